@@ -1,0 +1,170 @@
+"""The ``qsdc`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from . import __version__
+
+EXIT_USAGE = 2
+
+
+def _parse_sets(pairs: list[str]) -> dict[str, str]:
+    out = {}
+    for pair in pairs or []:
+        if "=" not in pair:
+            raise SystemExit(f"qsdc: error: --set takes KEY=VALUE, got {pair!r}")
+        key, value = pair.split("=", 1)
+        out[key.strip()] = value.strip()
+    return out
+
+
+class Progress:
+    """Progress on stderr: one rewritten line on a terminal, a few lines otherwise."""
+
+    def __init__(self, label: str):
+        self.label, self.tty, self.last = label, sys.stderr.isatty(), -1
+
+    def __call__(self, done: int, total: int) -> None:
+        pct = int(100 * done / total)
+        if self.tty:
+            sys.stderr.write(f"\r{self.label}: step {done}/{total} ({pct}%)")
+            if done == total:
+                sys.stderr.write("\n")
+        elif pct // 25 > self.last // 25 or done == total:
+            sys.stderr.write(f"{self.label}: step {done}/{total} ({pct}%)\n")
+        self.last = pct
+        sys.stderr.flush()
+
+
+def cmd_scenarios(args) -> int:
+    from .scenario import available_scenarios
+
+    names = available_scenarios()
+    width = max(len(n) for n in names)
+    for name, title in names.items():
+        print(f"{name:<{width}}  {title}")
+    return 0
+
+
+def cmd_run(args) -> int:
+    from .scenario import load_scenario
+
+    overrides = _parse_sets(args.set)
+    if args.seed is not None:
+        overrides["seed"] = str(args.seed)
+    scenario = load_scenario(args.scenario, overrides)
+    if scenario.kind == "eve":
+        from .security.eve_single_qubit import run_eve_experiment
+
+        s = scenario.settings
+        result = run_eve_experiment(s["phase"], s["shots"], s["trials"], s["seed"])
+        controller = "qsdc+qdc"
+    else:
+        from .engine import run_inproc
+
+        controller = args.controller or scenario.controllers[0]
+        result = run_inproc(scenario, controller, Progress(f"{scenario.name} {controller}"))
+    outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-{controller}"
+    files = result.write(outdir) + result.plot(outdir)
+    print(f"{scenario.name} ({controller}): wrote {len(files)} files to {outdir}/")
+    for path in files:
+        print(f"  {path}")
+    print("metrics: " + json.dumps(_headline(result.summary()["metrics"])))
+    return 0
+
+
+def _headline(metrics: dict) -> dict:
+    """The scalar metrics, for one printed line."""
+    out = {}
+    for key, value in metrics.items():
+        if isinstance(value, float):
+            out[key] = float(f"{value:.6g}")
+        elif isinstance(value, dict) and all(isinstance(v, float) for v in value.values()) and "x" in value:
+            out[key] = {k: float(f"{v:.4g}") for k, v in value.items() if k.endswith(("_error", "_mae"))}
+    return out
+
+
+def cmd_bench(args) -> int:
+    from . import bench
+
+    if args.what == "quantum":
+        result = bench.bench_quantum()
+        print(f"4-qubit local register, one step of dt = {result['dt_s'] * 1e3:g} ms:")
+        print(f"  fast path, first order : {result['fast_step_s'] * 1e6:10.1f} us per step")
+        print(f"  fast path, exact       : {result['fast_exact_step_s'] * 1e6:10.1f} us per step")
+        print(f"  qutip.mesolve          : {result['mesolve_step_s'] * 1e6:10.1f} us per step")
+        print(f"  ratio mesolve / fast   : {result['ratio']:10.1f} (first order), {result['ratio_exact']:.1f} (exact)")
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
+        print(f"wrote {args.json}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="qsdc",
+        description="Quantum-secure distributed control (QSDC) of microgrids: run the paper's scenarios, "
+                    "compare controllers, benchmark.",
+        epilog="Examples:\n  qsdc scenarios\n  qsdc run three-node\n  qsdc run two-node-mixed --controller qdc\n"
+               "  qsdc run three-node --set t_end=20 --set dt='5 ms'\n  qsdc bench quantum --json bench.json",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"qsdc {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    p = sub.add_parser("scenarios", help="list the built-in scenarios, one line each",
+                       description="List the built-in scenarios with their paper figure.")
+    p.set_defaults(func=cmd_scenarios)
+
+    p = sub.add_parser(
+        "run", help="run a scenario and write summary.json, trajectories.csv and plots",
+        description="Run SCENARIO (a name from `qsdc scenarios` or a .yaml path) in process and write "
+                    "DIR/summary.json, DIR/trajectories.csv (t, then phi_<id> ...), DIR/telemetry.csv and PNG plots.",
+        epilog="Settings for --set (bare numbers are in s or rad; units allowed, e.g. dt='5 ms'):\n"
+               "  dt, t_end      control step and duration (s)\n"
+               "  shots          shots per twin measurement, 0 = exact expectations\n"
+               "  seed           seed of all random streams\n"
+               "  integrator     first-order (the paper's step, needs K*dt <= 1) or exact\n"
+               "eve-single-qubit takes: phase (rad), shots, trials, seed.",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--controller", choices=["qsdc", "qdc"],
+                   help="secondary controller (default: the scenario's first)")
+    p.add_argument("--seed", type=int, help="seed (same as --set seed=N)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-CONTROLLER)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("bench", help="measure speed (not a test)",
+                       description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.")
+    p.add_argument("what", choices=["quantum"])
+    p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    p.set_defaults(func=cmd_bench)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    from .engine.factory import UnsupportedController
+    from .quantum.register import StepTooLargeError
+    from .scenario import ScenarioError
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return EXIT_USAGE
+    try:
+        return args.func(args)
+    except (ScenarioError, UnsupportedController, StepTooLargeError) as exc:
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("qsdc: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

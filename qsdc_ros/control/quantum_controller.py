@@ -1,0 +1,115 @@
+"""The quantum secondary controller of one DER: QSDC (random theta) and QDC (equator).
+
+One step, given the plant's measurement and the twin pairs of the connected
+neighbours:
+
+1. the pinner is ``pinner_gain * sharing_signal`` (k n_i P_i, c m_i I_i, or the
+   target phase itself);
+2. each twin register (own twin plus the neighbours' twins) evolves for dt with
+   Rz(pinner - phi) and the swaps;
+3. the mixing fault, if any, depolarizes the own qubit;
+4. sigma_x is measured on one twin, sigma_y on the other; QSDC reads
+   phi = atan2(<y>, <x>), QDC phi = arccos(<x>);
+5. the command is ``phi / pinner_gain``.
+
+The pair the DER sends at the next step is prepared from that phi with a fresh
+theta (QSDC) or theta = pi/2 (QDC).
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+
+from ..quantum.measurement import measure_expectation, readout_qdc, readout_qsdc
+from ..quantum.register import LocalRegister
+from ..quantum.states import bloch_vector, depolarize, qubit_state
+from .signals import Command, Measurement, Telemetry, TwinPair
+
+MODES = ("qsdc", "qdc")
+
+
+def der_rng(seed: int, der_id: int) -> np.random.Generator:
+    """The random stream of DER ``der_id`` in a run with ``seed``; the same in every engine."""
+    return np.random.default_rng([seed, der_id])
+
+
+class QuantumController:
+    """Per-DER QSDC/QDC controller that owns its quantum register and random stream.
+
+    Parameters
+    ----------
+    der_id : int
+        1-based DER id.
+    mode : {"qsdc", "qdc"}
+        QSDC draws theta uniformly in (0, pi) each step and reads atan2; QDC uses
+        theta = pi/2 and arccos.
+    phase0 : float
+        Initial phase phi_i(0) (rad).
+    seed : int
+        Run seed; the DER's stream is :func:`der_rng` (seed, der_id).
+    pinner_gain : float
+        Scale from the plant's sharing signal to the pinner: k (rad/Hz), c (rad/V), or 1.
+    shots : int
+        Shots per twin measurement; 0 for exact expectations.
+    integrator : {"first-order", "exact"}
+        Lindblad step of the register.
+    theta0 : float, optional
+        Polar angle (rad) of the first prepared pair (QSDC); random when omitted.
+    """
+
+    def __init__(self, der_id: int, mode: str, phase0: float, seed: int, pinner_gain: float = 1.0,
+                 shots: int = 0, integrator: str = "first-order", theta0: float | None = None):
+        if mode not in MODES:
+            raise ValueError(f"unknown quantum controller mode {mode!r}; choose one of {MODES}")
+        if pinner_gain <= 0:
+            raise ValueError(f"pinner_gain must be > 0, got {pinner_gain}")
+        self.der_id, self.mode, self.phase = der_id, mode, float(phase0)
+        self.pinner_gain, self.shots, self.integrator = pinner_gain, shots, integrator
+        self.rng = der_rng(seed, der_id)
+        self._theta0 = theta0
+        self._prepared: tuple[int, TwinPair] | None = None
+        self.telemetry: Telemetry | None = None
+
+    def _draw_theta(self) -> float:
+        if self.mode == "qdc":
+            return 0.5 * np.pi
+        if self._theta0 is not None:
+            theta, self._theta0 = self._theta0, None
+            return theta
+        theta = 0.0
+        while theta == 0.0:  # open interval (0, pi)
+            theta = self.rng.uniform(0.0, np.pi)
+        return theta
+
+    def outgoing(self, step: int) -> TwinPair:
+        """The twin pair this DER sends to every neighbour at ``step`` (prepared once per step)."""
+        if self._prepared is None or self._prepared[0] != step:
+            state = qubit_state(self._draw_theta(), self.phase)
+            self._prepared = (step, TwinPair(state, state.copy()))
+        return self._prepared[1]
+
+    def update(self, measurement: Measurement, received: Mapping[int, TwinPair], dt: float) -> Command:
+        """Run one control step; ``received`` maps neighbour id -> its pair for this step.
+
+        Only the neighbours listed in ``measurement.neighbors`` are used, in that order.
+        """
+        own = self.outgoing(measurement.step)
+        pinner = self.pinner_gain * measurement.sharing_signal
+        rotation = pinner - self.phase
+        missing = [j for j in measurement.neighbors if j not in received]
+        if missing:
+            raise KeyError(f"DER {self.der_id} step {measurement.step}: no pair from neighbours {missing}")
+        pairs = [received[j] for j in measurement.neighbors]
+        rho_x = LocalRegister(own.first, [p.first for p in pairs]).evolve(rotation, dt, self.integrator)
+        rho_y = LocalRegister(own.second, [p.second for p in pairs]).evolve(rotation, dt, self.integrator)
+        if measurement.mixing_purity < 1.0:
+            rho_x = depolarize(rho_x, measurement.mixing_purity)
+            rho_y = depolarize(rho_y, measurement.mixing_purity)
+        ex = measure_expectation(rho_x, 0, self.shots, self.rng)
+        ey = measure_expectation(rho_y, 1, self.shots, self.rng)
+        self.phase = readout_qsdc(ex, ey) if self.mode == "qsdc" else readout_qdc(ex, ey)
+        b = bloch_vector(rho_x)
+        self.telemetry = Telemetry(measurement.step, self.der_id, self.phase, pinner, (b[0], b[1], b[2]))
+        return Command(measurement.step, self.der_id, self.phase / self.pinner_gain, self.phase)

@@ -1,0 +1,59 @@
+"""What flows between the plant, the DERs and the channel, as plain data.
+
+These mirror the ``qsdc_msgs`` interfaces field by field; the ROS shell converts
+between the two and nothing else.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class TwinPair:
+    """Two identical qubits a DER prepared for one neighbour at one step.
+
+    ``first`` goes into the receiver's sigma_x register, ``second`` into its sigma_y register.
+    """
+
+    first: np.ndarray
+    second: np.ndarray
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """Plant -> DER at step ``step`` (time ``t`` = step * dt, s); see ``qsdc_msgs/Measurement``."""
+
+    step: int
+    t: float
+    der_id: int
+    connected: bool
+    neighbors: tuple[int, ...]
+    sharing_signal: float
+    droop_gain: float = 0.0
+    output: float = 0.0
+    local_value: float = 0.0
+    mixing_purity: float = 1.0
+
+
+@dataclass(frozen=True)
+class Command:
+    """DER -> plant for step ``step``: secondary correction (plant units) and controller phase (rad)."""
+
+    step: int
+    der_id: int
+    secondary: float
+    phase: float
+
+
+@dataclass(frozen=True)
+class Telemetry:
+    """A DER's local quantities after a step: phase and pinner (rad), own-qubit Bloch vector."""
+
+    step: int
+    der_id: int
+    phase: float
+    pinner: float
+    bloch: tuple[float, float, float]

@@ -1,0 +1,15 @@
+"""Plots of runs, drawn with matplotlib (Agg) into PNG files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def plot_run(result, outdir: Path) -> list[Path]:
+    """The scenario kind's plots of ``result``; returns the PNG paths."""
+    from . import phase
+
+    outdir.mkdir(parents=True, exist_ok=True)
+    if result.scenario.kind == "phase":
+        return phase.plot_phase_run(result, outdir)
+    return []

@@ -1,0 +1,20 @@
+"""Shared matplotlib setup: a non-interactive backend and one figure style."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def new_figure(rows: int = 1, cols: int = 1, width: float = 7.0, height: float = 3.6, **kwargs):
+    fig, axes = plt.subplots(rows, cols, figsize=(width, height), squeeze=False, **kwargs)
+    return fig, axes
+
+
+def save(fig, path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

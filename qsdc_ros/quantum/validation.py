@@ -1,0 +1,85 @@
+"""Validation of density matrices that arrive from outside (a channel, a file).
+
+Every defect class has its own :class:`DensityMatrixError` ``defect`` code and
+message, so a receiver can log and count rejections by reason.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+#: Default absolute tolerance for Hermiticity, trace and positivity checks.
+DEFAULT_ATOL = 1e-9
+
+DEFECTS = ("size", "shape", "not_finite", "not_hermitian", "trace", "not_positive")
+
+
+class DensityMatrixError(ValueError):
+    """A matrix is not a valid density matrix; ``defect`` names the reason (see ``DEFECTS``)."""
+
+    def __init__(self, defect: str, message: str):
+        super().__init__(message)
+        self.defect = defect
+
+
+def validate_density_matrix(rho, dim: int = 2, atol: float = DEFAULT_ATOL) -> np.ndarray:
+    """Check that ``rho`` is a ``dim`` x ``dim`` density matrix and return it as complex128.
+
+    Parameters
+    ----------
+    rho : array_like
+        Candidate matrix.
+    dim : int
+        Expected Hilbert-space dimension.
+    atol : float
+        Absolute tolerance (dimensionless) for ``||rho - rho^H||_max``, ``|tr rho - 1|``
+        and the smallest eigenvalue (must be >= -atol).
+
+    Raises
+    ------
+    DensityMatrixError
+        With ``defect`` one of ``shape``, ``not_finite``, ``not_hermitian``, ``trace``,
+        ``not_positive``.
+    """
+    arr = np.asarray(rho)
+    if arr.shape != (dim, dim):
+        raise DensityMatrixError("shape", f"density matrix has shape {arr.shape}, expected ({dim}, {dim})")
+    try:
+        arr = arr.astype(complex)
+    except (TypeError, ValueError) as exc:
+        raise DensityMatrixError("not_finite", f"density matrix entries are not numbers: {exc}") from None
+    if not np.all(np.isfinite(arr)):
+        raise DensityMatrixError("not_finite", "density matrix has NaN or infinite entries")
+    asym = float(np.max(np.abs(arr - arr.conj().T)))
+    if asym > atol:
+        raise DensityMatrixError("not_hermitian", f"density matrix is not Hermitian (max |rho - rho^H| = {asym:.3g})")
+    tr = complex(np.trace(arr))
+    if abs(tr - 1.0) > atol:
+        raise DensityMatrixError("trace", f"density matrix trace is {tr.real:.12g}, expected 1")
+    lowest = float(np.linalg.eigvalsh(0.5 * (arr + arr.conj().T))[0])
+    if lowest < -atol:
+        raise DensityMatrixError("not_positive", f"density matrix has a negative eigenvalue {lowest:.3g}")
+    return arr
+
+
+def density_matrix_from_parts(dim: int, real: Sequence[float], imag: Sequence[float],
+                              expected_dim: int = 2, atol: float = DEFAULT_ATOL) -> np.ndarray:
+    """Rebuild and validate a density matrix from its row-major real and imaginary parts.
+
+    This is the decoder of the wire format of ``qsdc_msgs/DensityMatrix``.
+
+    Raises
+    ------
+    DensityMatrixError
+        ``size`` when ``dim`` or the part lengths are wrong, else as :func:`validate_density_matrix`.
+    """
+    if dim != expected_dim:
+        raise DensityMatrixError("size", f"density matrix dim is {dim}, expected {expected_dim}")
+    n = expected_dim * expected_dim
+    if len(real) != n or len(imag) != n:
+        raise DensityMatrixError(
+            "size", f"density matrix has {len(real)} real and {len(imag)} imaginary entries, expected {n} each")
+    arr = (np.asarray(real, dtype=float) + 1j * np.asarray(imag, dtype=float)).reshape(expected_dim, expected_dim)
+    return validate_density_matrix(arr, expected_dim, atol)

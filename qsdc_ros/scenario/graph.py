@@ -1,0 +1,51 @@
+"""Communication graphs of scenario files: undirected edges between DER ids."""
+
+from __future__ import annotations
+
+from typing import Iterable
+
+from .reader import Section
+
+
+def parse_edges(section: Section, name: str, ids: Iterable[int]) -> tuple[tuple[int, int], ...]:
+    """Read a list of ``[i, j]`` pairs of known DER ids; returns sorted, de-duplicated pairs."""
+    known = set(ids)
+    edges = set()
+    for k, edge in enumerate(section.items(name)):
+        key = f"{name}[{k}]"
+        if not (isinstance(edge, list) and len(edge) == 2):
+            raise section.error(key, f"an edge is a pair [i, j] of DER ids, got {edge!r}")
+        i, j = edge
+        for der in (i, j):
+            if isinstance(der, bool) or not isinstance(der, int) or der not in known:
+                raise section.error(key, f"unknown DER id {der!r}; the DERs are {sorted(known)}")
+        if i == j:
+            raise section.error(key, f"edge [{i}, {j}] joins a DER to itself")
+        edges.add((min(i, j), max(i, j)))
+    return tuple(sorted(edges))
+
+
+def neighbours(edges: Iterable[tuple[int, int]], der_id: int) -> list[int]:
+    """Sorted neighbour ids of ``der_id``."""
+    return sorted({j for i, j in edges if i == der_id} | {i for i, j in edges if j == der_id})
+
+
+def is_connected(ids: Iterable[int], edges: Iterable[tuple[int, int]]) -> bool:
+    """True when the graph on ``ids`` is connected (an empty or one-node graph is)."""
+    ids = list(ids)
+    if len(ids) <= 1:
+        return True
+    edges = list(edges)
+    seen, frontier = {ids[0]}, [ids[0]]
+    while frontier:
+        node = frontier.pop()
+        for nxt in neighbours(edges, node):
+            if nxt in ids and nxt not in seen:
+                seen.add(nxt)
+                frontier.append(nxt)
+    return seen == set(ids)
+
+
+def check_connected(section: Section, name: str, ids, edges) -> None:
+    if not is_connected(ids, edges):
+        raise section.error(name, "the communication graph is not connected; every DER must reach every other")

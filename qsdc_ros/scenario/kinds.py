@@ -1,0 +1,10 @@
+"""Registration of the built-in scenario kinds."""
+
+from __future__ import annotations
+
+from .eve_spec import EVE_SETTINGS, parse_eve_spec
+from .loader import register_kind
+from .phase_spec import parse_phase_spec
+
+register_kind("phase", {}, parse_phase_spec)
+register_kind("eve", EVE_SETTINGS, parse_eve_spec)

@@ -1,0 +1,161 @@
+"""Finding, reading and overriding scenario files.
+
+A scenario file is YAML with ``name``, ``title``, ``paper``, ``kind``,
+``controllers``, ``settings`` (run settings, each overridable by ``--set``) and
+the kind's own keys. Built-in scenarios live in ``qsdc_ros/scenarios/``; any
+path to a ``.yaml`` file works too.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+import yaml
+
+from .errors import ScenarioError
+from .quantities import QuantityError, parse_quantity
+from .reader import Section
+
+SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
+
+CONTROLLERS = ("qsdc", "qdc", "dapi", "none")
+INTEGRATORS = ("first-order", "exact")
+
+#: settings every time-stepped scenario has: name -> (dimension or type, help)
+COMMON_SETTINGS: dict[str, tuple[str, str]] = {
+    "dt": ("time", "control step (s)"),
+    "t_end": ("time", "simulated duration (s)"),
+    "shots": ("count", "measurement shots per twin and step; 0 = exact expectations"),
+    "seed": ("integer", "seed of every random stream of the run"),
+    "integrator": ("integrator", "Lindblad step: first-order (the paper's) or exact"),
+}
+
+#: kind -> (extra settings, spec parser)
+KINDS: dict[str, tuple[dict[str, tuple[str, str]], Callable[[Section], Any]]] = {}
+
+
+def register_kind(kind: str, settings: dict[str, tuple[str, str]], parser: Callable[[Section], Any]) -> None:
+    """Make scenario files of ``kind`` loadable; ``parser`` reads the kind's own keys."""
+    KINDS[kind] = (settings, parser)
+
+
+@dataclass
+class Scenario:
+    """A loaded scenario: run settings (canonical units) and the kind's spec."""
+
+    name: str
+    title: str
+    paper: str
+    kind: str
+    controllers: tuple[str, ...]
+    settings: dict[str, Any]
+    spec: Any
+    source: str
+    overrides: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def n_steps(self) -> int:
+        return int(round(self.settings["t_end"] / self.settings["dt"]))
+
+
+def _parse_setting(kind: str, value: Any, source: str, key: str, from_cli: bool) -> Any:
+    try:
+        if kind in ("count", "integer"):
+            if isinstance(value, str):
+                value = int(value) if value.strip().lstrip("-").isdigit() else value
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise QuantityError(f"expected a whole number, got {value!r}")
+            if kind == "count" and value < 0:
+                raise QuantityError(f"must be >= 0, got {value}")
+            return value
+        if kind == "integrator":
+            if value not in INTEGRATORS:
+                raise QuantityError(f"{value!r} is not one of {', '.join(INTEGRATORS)}")
+            return value
+        if kind == "dimensionless":
+            return parse_quantity(value, kind)
+        out = parse_quantity(value, kind, bare_ok=from_cli)
+        if not math.isfinite(out):
+            raise QuantityError(f"must be finite, got {value!r}")
+        return out
+    except QuantityError as exc:
+        raise ScenarioError(source, key, str(exc)) from None
+
+
+def available_scenarios() -> dict[str, str]:
+    """Built-in scenario names and their one-line titles."""
+    out = {}
+    for path in sorted(SCENARIO_DIR.glob("*.yaml")):
+        with open(path) as fh:
+            data = yaml.safe_load(fh) or {}
+        out[path.stem] = f"{data.get('title', '')} [{data.get('paper', '')}]"
+    return out
+
+
+def resolve_scenario_path(name_or_path: str) -> Path:
+    candidate = Path(name_or_path)
+    if candidate.suffix in (".yaml", ".yml"):
+        if not candidate.is_file():
+            raise ScenarioError(str(candidate), "", "no such scenario file")
+        return candidate
+    path = SCENARIO_DIR / f"{name_or_path}.yaml"
+    if not path.is_file():
+        known = ", ".join(available_scenarios())
+        raise ScenarioError(name_or_path, "", f"unknown scenario; built-in scenarios are: {known} (or give a .yaml path)")
+    return path
+
+
+def load_scenario(name_or_path: str, overrides: Mapping[str, str] | None = None) -> Scenario:
+    """Load a built-in scenario by name, or a scenario file by path.
+
+    Parameters
+    ----------
+    name_or_path : str
+        ``three-node`` etc. (see ``qsdc scenarios``) or a path ending in ``.yaml``.
+    overrides : mapping of str to str, optional
+        ``--set`` values, e.g. ``{"t_end": "20", "dt": "5 ms"}``; bare numbers are
+        in the canonical unit (s, rad, ...).
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file and the key, for every defect found.
+    """
+    # make sure the built-in kinds are registered
+    from . import kinds  # noqa: F401
+
+    path = resolve_scenario_path(name_or_path)
+    source = str(path)
+    try:
+        with open(path) as fh:
+            data = yaml.safe_load(fh)
+    except yaml.YAMLError as exc:
+        raise ScenarioError(source, "", f"not valid YAML: {exc}") from None
+    top = Section(data if data is not None else {}, source)
+    kind = top.text("kind", tuple(KINDS))
+    extra_settings, parser = KINDS[kind]
+    schema = {**COMMON_SETTINGS, **extra_settings} if kind not in ("eve",) else extra_settings
+    settings_section = top.section("settings")
+    settings_section.unknown_keys(schema)
+    settings = {}
+    for name, (dimension, _help) in schema.items():
+        settings[name] = _parse_setting(dimension, settings_section.raw(name), source, f"settings.{name}", False)
+    applied = {}
+    for name, value in (overrides or {}).items():
+        if name not in schema:
+            raise ScenarioError("--set", name, f"unknown setting for a {kind} scenario; known: {', '.join(schema)}")
+        settings[name] = applied[name] = _parse_setting(schema[name][0], value, "--set", name, True)
+    if "dt" in settings and settings["dt"] <= 0:
+        raise ScenarioError(source, "settings.dt", f"must be > 0, got {settings['dt']}")
+    if "t_end" in settings and settings["t_end"] <= 0:
+        raise ScenarioError(source, "settings.t_end", f"must be > 0, got {settings['t_end']}")
+    controllers = tuple(top.raw("controllers"))
+    for c in controllers:
+        if c not in CONTROLLERS:
+            raise top.error("controllers", f"unknown controller {c!r}; known: {', '.join(CONTROLLERS)}")
+    return Scenario(
+        name=top.text("name"), title=top.text("title"), paper=top.text("paper", default=""), kind=kind,
+        controllers=controllers, settings=settings, spec=parser(top), source=source, overrides=applied)

@@ -1,0 +1,1 @@
+"""What an eavesdropper learns from intercepted qubits. No ROS."""
