@@ -67,7 +67,8 @@ def cmd_run(args) -> int:
         from .engine import run_inproc
 
         controller = args.controller or scenario.controllers[0]
-        result = run_inproc(scenario, controller, Progress(f"{scenario.name} {controller}"))
+        progress = None if args.quiet else Progress(f"{scenario.name} {controller}")
+        result = run_inproc(scenario, controller, progress)
     outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-{controller}"
     files = result.write(outdir) + result.plot(outdir)
     print(f"{scenario.name} ({controller}): wrote {len(files)} files to {outdir}/")
@@ -136,6 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, help="seed (same as --set seed=N)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-CONTROLLER)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("bench", help="measure speed (not a test)",

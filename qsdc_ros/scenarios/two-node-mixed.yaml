@@ -17,6 +17,6 @@ nodes:
   2: {phase0: 90 deg, theta0: 90 deg}
 edges: [[1, 2]]
 events:
-  # the mixing level: at each step, with probability 0.3, qubit 2's Bloch vector
-  # is shrunk to 0.9 of its length after the master-equation step
-  - {type: mixing, at: 0 s, ders: [2], purity: 0.9, probability: 0.3}
+  # the mixing level: at each step, with probability 0.1, qubit 2's Bloch vector
+  # is shrunk to 0.95 of its length after the master-equation step
+  - {type: mixing, at: 0 s, ders: [2], purity: 0.95, probability: 0.1}

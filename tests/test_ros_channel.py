@@ -1,0 +1,63 @@
+"""A channel packet published in one process arrives intact in another (real rclpy, own Context)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from rclpy.context import Context  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+
+from qsdc_msgs.msg import ChannelPacket  # noqa: E402
+from qsdc_ros.ros.codec import decode_channel_packet, seconds_of  # noqa: E402
+from qsdc_ros.ros.topics import channel_topic  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).parent))
+from ros_channel_publisher import sample_pair  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+
+def test_channel_packet_crosses_processes_unchanged(ros_domain):
+    domain_id, env = ros_domain
+    seed = 4242
+    child = subprocess.Popen([sys.executable, str(Path(__file__).parent / "ros_channel_publisher.py"),
+                              str(domain_id), str(seed)], env=env, stdin=subprocess.PIPE)
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=domain_id)
+    try:
+        node = rclpy.create_node("test_channel_subscriber", context=ctx)
+        received = []
+        qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        node.create_subscription(ChannelPacket, channel_topic(1, 2), received.append, qos)
+        executor = SingleThreadedExecutor(context=ctx)
+        executor.add_node(node)
+        deadline = time.monotonic() + 30.0
+        while not received and time.monotonic() < deadline and child.poll() is None:
+            executor.spin_once(timeout_sec=0.1)
+        executor.shutdown()
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)
+        child.stdin.close()
+        try:
+            child.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            child.kill()
+            child.wait()
+    assert received, "no channel packet arrived from the publisher process within 30 s"
+    msg = received[0]
+    assert (msg.source_der, msg.destination_der, msg.step) == (1, 2, 7)
+    assert seconds_of(msg.stamp) == pytest.approx(0.07, abs=1e-9)
+    pair = decode_channel_packet(msg, expected_source=1, expected_destination=2)
+    sent = sample_pair(seed)
+    np.testing.assert_array_equal(pair.first, sent.first)
+    np.testing.assert_array_equal(pair.second, sent.second)
+    assert child.returncode == 0
