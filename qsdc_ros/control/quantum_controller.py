@@ -18,6 +18,7 @@ theta (QSDC) or theta = pi/2 (QDC).
 
 from __future__ import annotations
 
+import logging
 from typing import Mapping
 
 import numpy as np
@@ -28,6 +29,8 @@ from ..quantum.states import bloch_vector, depolarize, qubit_state
 from .signals import Command, Measurement, Telemetry, TwinPair
 
 MODES = ("qsdc", "qdc")
+
+log = logging.getLogger(__name__)
 
 
 def der_rng(seed: int, der_id: int) -> np.random.Generator:
@@ -57,10 +60,15 @@ class QuantumController:
         Lindblad step of the register.
     theta0 : float, optional
         Polar angle (rad) of the first prepared pair (QSDC); random when omitted.
+    check_pinner_range : bool
+        Warn once (logged, and kept in :attr:`warnings`) when the pinner leaves
+        [0, pi/2), the range the gain k or c was chosen for (microgrid scenarios;
+        0 is allowed: a DER that just rejoined carries no current yet).
     """
 
     def __init__(self, der_id: int, mode: str, phase0: float, seed: int, pinner_gain: float = 1.0,
-                 shots: int = 0, integrator: str = "first-order", theta0: float | None = None):
+                 shots: int = 0, integrator: str = "first-order", theta0: float | None = None,
+                 check_pinner_range: bool = False):
         if mode not in MODES:
             raise ValueError(f"unknown quantum controller mode {mode!r}; choose one of {MODES}")
         if pinner_gain <= 0:
@@ -71,6 +79,8 @@ class QuantumController:
         self._theta0 = theta0
         self._prepared: tuple[int, TwinPair] | None = None
         self.telemetry: Telemetry | None = None
+        self.warnings: list[str] = []
+        self.check_pinner_range = check_pinner_range
 
     def _draw_theta(self) -> float:
         if self.mode == "qdc":
@@ -97,6 +107,10 @@ class QuantumController:
         """
         own = self.outgoing(measurement.step)
         pinner = self.pinner_gain * measurement.sharing_signal
+        if self.check_pinner_range and not self.warnings and not 0.0 <= pinner < 0.5 * np.pi:
+            self.warnings.append(f"DER {self.der_id}: pinner {pinner:.3f} rad left (0, pi/2) at t = "
+                                 f"{measurement.t:.3f} s; the gain {self.pinner_gain:g} is too large for this load")
+            log.warning(self.warnings[-1])
         rotation = pinner - self.phase
         missing = [j for j in measurement.neighbors if j not in received]
         if missing:

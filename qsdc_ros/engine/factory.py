@@ -6,7 +6,9 @@ identical objects for the same seed.
 
 from __future__ import annotations
 
+from ..control.dapi import DapiController, DroopOnly
 from ..control.quantum_controller import QuantumController
+from ..grid.ac_plant import AcPlant
 from ..grid.base import Plant
 from ..grid.phase_target import PhaseTargetPlant
 from ..scenario.loader import Scenario
@@ -22,18 +24,39 @@ def check_controller(scenario: Scenario, controller: str) -> None:
             f"controller {controller!r} does not apply to {scenario.name}; it runs with: {', '.join(scenario.controllers)}")
 
 
-def build_plant(scenario: Scenario) -> Plant:
+def build_plant(scenario: Scenario, controller: str) -> Plant:
+    """The scenario's plant, in its initial steady state for ``controller``."""
     s = scenario.settings
     if scenario.kind == "phase":
         return PhaseTargetPlant(scenario.spec, s["dt"], s["seed"])
+    if scenario.kind == "ac":
+        return AcPlant(scenario.spec, s["dt"], s["seed"], secondary=controller != "none")
+    if scenario.kind == "dc":
+        from ..grid.dc_plant import DcPlant
+
+        return DcPlant(scenario.spec, s["dt"], s["seed"], secondary=controller != "none")
     raise ValueError(f"scenario kind {scenario.kind!r} has no time-stepped plant")
 
 
-def build_controller(scenario: Scenario, controller: str, der_id: int):
-    """The controller object of DER ``der_id`` (it owns that DER's random stream)."""
+def build_controller(scenario: Scenario, controller: str, der_id: int, plant: Plant):
+    """The controller object of DER ``der_id`` (it owns that DER's random stream).
+
+    Microgrid controllers start in the steady state of ``plant`` at t = 0: the
+    secondary variable equals the DER's initial sharing term (n_i P_i or m_i I_i).
+    """
     s = scenario.settings
     if scenario.kind == "phase":
         node = next(n for n in scenario.spec.nodes if n.der_id == der_id)
         return QuantumController(der_id, controller, node.phase0, s["seed"], 1.0, s["shots"],
                                  s["integrator"], node.theta0)
-    raise ValueError(f"scenario kind {scenario.kind!r} has no controllers")
+    if scenario.kind in ("ac", "dc"):
+        params = scenario.spec.params
+        u0 = float(plant.u[plant.index[der_id]])
+        if controller in ("qsdc", "qdc"):
+            return QuantumController(der_id, controller, params.pinner_gain * u0, s["seed"], params.pinner_gain,
+                                     s["shots"], s["integrator"], check_pinner_range=True)
+        if controller == "dapi":
+            return DapiController(der_id, u0, params.dapi_gain, params.frequency)
+        if controller == "none":
+            return DroopOnly(der_id)
+    raise ValueError(f"scenario kind {scenario.kind!r} has no controller {controller!r}")

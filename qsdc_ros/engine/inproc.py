@@ -35,8 +35,8 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     RunResult
     """
     check_controller(scenario, controller)
-    plant = build_plant(scenario)
-    controllers = {i: build_controller(scenario, controller, i) for i in plant.ids}
+    plant = build_plant(scenario, controller)
+    controllers = {i: build_controller(scenario, controller, i, plant) for i in plant.ids}
     telemetry = TelemetryLog(plant.ids)
     dt, n_steps = scenario.settings["dt"], scenario.n_steps
     every = max(1, n_steps // 20)
@@ -54,4 +54,6 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         if progress and (step % every == 0 or step == n_steps - 1):
             progress(step + 1, n_steps)
     wall = time.perf_counter() - started
-    return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=wall)
+    warnings = [w for c in controllers.values() for w in getattr(c, "warnings", [])]
+    return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=wall,
+                     warnings=warnings, events=plant.fired_events())

@@ -61,9 +61,10 @@ class RunResult:
     """
 
     def __init__(self, scenario: Scenario, engine: str, controller: str, columns: dict, telemetry: dict,
-                 wall_s: float = float("nan")):
+                 wall_s: float = float("nan"), warnings: list | None = None, events: list | None = None):
         self.scenario, self.engine, self.controller = scenario, engine, controller
         self.columns, self.telemetry, self.wall_s = columns, telemetry, wall_s
+        self.warnings, self.events = list(warnings or []), list(events or [])
         self.metrics = metrics.compute(scenario, columns)
 
     @property
@@ -83,6 +84,8 @@ class RunResult:
             "integrator": s["integrator"],
             "overrides": self.scenario.overrides,
             "wall_s": self.wall_s,
+            "warnings": self.warnings,
+            "events": [{"t": t, "event": e} for t, e in self.events],
             "metrics": self.metrics,
         }
 

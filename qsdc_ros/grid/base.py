@@ -35,6 +35,11 @@ class Plant(ABC):
     def advance(self, step: int, commands: Mapping[int, Command]) -> None:
         """Apply the commands of the connected DERs and move from t_step to t_step+1."""
 
+    def fired_events(self) -> list[tuple[float, str]]:
+        """(step time in s, description) of every scenario event applied so far."""
+        queue = getattr(self, "events", None)
+        return [(t, repr(e)) for t, e in queue.fired] if queue is not None else []
+
     def columns(self) -> dict[str, np.ndarray]:
         data = np.asarray(self.rows, dtype=float)
         return {name: data[:, k] for k, name in enumerate(self.column_names())}

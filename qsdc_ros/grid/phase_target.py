@@ -4,17 +4,11 @@ from __future__ import annotations
 
 from typing import Mapping
 
-import numpy as np
-
 from ..control.signals import Command, Measurement
 from ..scenario.graph import neighbours
 from ..scenario.phase_spec import PhaseSpec
 from .base import Plant
-
-
-def plant_rng(seed: int) -> np.random.Generator:
-    """The plant's random stream (mixing faults) for a run with ``seed``; DER streams use ids >= 1."""
-    return np.random.default_rng([seed, 0])
+from .events import MixingSchedule, plant_rng
 
 
 class PhaseTargetPlant(Plant):
@@ -34,7 +28,7 @@ class PhaseTargetPlant(Plant):
         super().__init__()
         self.spec, self.dt = spec, dt
         self.ids = spec.ids
-        self.rng = plant_rng(seed)
+        self.mixing = MixingSchedule(spec.mixing, self.ids, plant_rng(seed))
         self.phases = {n.der_id: n.phase0 for n in spec.nodes}
         self._neighbours = {i: tuple(neighbours(spec.edges, i)) for i in self.ids}
         self.rows.append([0.0] + [self.phases[i] for i in self.ids])
@@ -42,20 +36,9 @@ class PhaseTargetPlant(Plant):
     def column_names(self) -> list[str]:
         return ["t"] + [f"phi_{i}" for i in self.ids]
 
-    def mixing_purities(self, t: float) -> dict[int, float]:
-        """Purity factor of each DER's fault at time ``t`` (1 = no fault this step)."""
-        out = {i: 1.0 for i in self.ids}
-        for event in self.spec.mixing:
-            if not event.active(t):
-                continue
-            for der in event.ders:
-                if event.probability >= 1.0 or self.rng.random() < event.probability:
-                    out[der] = min(out[der], event.purity)
-        return out
-
     def measurements(self, step: int) -> dict[int, Measurement]:
         t = step * self.dt
-        purity = self.mixing_purities(t)
+        purity = self.mixing.purities(t)
         return {i: Measurement(step, t, i, True, self._neighbours[i], self.spec.target_phase,
                                mixing_purity=purity[i]) for i in self.ids}
 

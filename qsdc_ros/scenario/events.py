@@ -45,3 +45,71 @@ def parse_mixing_event(section: Section, known_ids) -> MixingEvent:
         probability=section.number("probability", 1.0, low=0.0, high=1.0),
         end=section.quantity("until", "time", float("inf")),
     )
+
+
+@dataclass(frozen=True)
+class LoadStep:
+    """At ``at`` (s), add ``power`` (W) and ``reactive`` (var) at ``bus`` (AC); or add a
+    load of ``resistance`` (Ohm) in parallel at ``bus`` (DC)."""
+
+    at: float
+    bus: int
+    power: float = 0.0
+    reactive: float = 0.0
+    resistance: float = float("inf")
+
+
+@dataclass(frozen=True)
+class DroopChange:
+    """At ``at`` (s), DER ``der`` takes droop gain ``droop`` (Hz/kW for AC, Ohm = V/A for DC)."""
+
+    at: float
+    der: int
+    droop: float
+
+
+@dataclass(frozen=True)
+class Connection:
+    """At ``at`` (s), DER ``der`` leaves (``connected=False``) or rejoins the network."""
+
+    at: float
+    der: int
+    connected: bool
+
+
+def parse_grid_events(top: Section, der_ids, bus_ids, droop_dimension: str, ac: bool) -> tuple:
+    """The ``events`` list of an AC or DC scenario: load steps, droop changes,
+    disconnect/reconnect and mixing faults, sorted by time."""
+    events = []
+    for event in top.sections("events"):
+        kind = event.text("type", ("load_step", "droop_change", "disconnect", "reconnect", "mixing"))
+        if kind == "mixing":
+            events.append(parse_mixing_event(event, der_ids))
+            continue
+        if kind == "load_step":
+            if ac:
+                event.unknown_keys({"type", "at", "bus", "power", "reactive"})
+                load = dict(power=event.quantity("power", "power"), reactive=event.quantity("reactive", "reactive_power", 0.0))
+            else:
+                event.unknown_keys({"type", "at", "bus", "resistance"})
+                load = dict(resistance=event.quantity("resistance", "resistance"))
+                if load["resistance"] <= 0:
+                    raise event.error("resistance", "a load resistance must be > 0")
+            bus = event.integer("bus")
+            if bus not in bus_ids:
+                raise event.error("bus", f"unknown bus {bus}; the buses are {sorted(bus_ids)}")
+            events.append(LoadStep(event.quantity("at", "time"), bus, **load))
+            continue
+        der = event.integer("der")
+        if der not in der_ids:
+            raise event.error("der", f"unknown DER id {der}; the DERs are {sorted(der_ids)}")
+        if kind == "droop_change":
+            event.unknown_keys({"type", "at", "der", "droop"})
+            droop = event.quantity("droop", droop_dimension)
+            if droop <= 0:
+                raise event.error("droop", "a droop gain must be > 0")
+            events.append(DroopChange(event.quantity("at", "time"), der, droop))
+        else:
+            event.unknown_keys({"type", "at", "der"})
+            events.append(Connection(event.quantity("at", "time"), der, kind == "reconnect"))
+    return tuple(sorted(events, key=lambda e: getattr(e, "at", getattr(e, "start", 0.0))))

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+from .ac_spec import parse_ac_spec
 from .eve_spec import EVE_SETTINGS, parse_eve_spec
 from .loader import register_kind
 from .phase_spec import parse_phase_spec
 
 register_kind("phase", {}, parse_phase_spec)
 register_kind("eve", EVE_SETTINGS, parse_eve_spec)
+register_kind("ac", {}, parse_ac_spec)
+from .dc_spec import parse_dc_spec  # noqa: E402
+register_kind("dc", {}, parse_dc_spec)

@@ -1,0 +1,201 @@
+"""The AC networked microgrid: droop-controlled inverters behind coupling inductors.
+
+Per connected DER i (per-phase phasors, three-phase powers):
+
+    f_i      = f* - n_i Pf_i + u_i                   (Hz; n_i in Hz/kW, Pf_i in kW)
+    ddelta_i = 2 pi (f_i - f*) dt                     (rad, in the frame rotating at f*)
+    dPf_i    = omega_c (P_i - Pf_i) dt                (first-order power filter)
+    P_i      = 3 Re(E_i conj(I_i)),  I = Y_red E,  E_i = (V_LL/sqrt3) e^{j delta_i}
+
+with Y_red the Kron-reduced admittance of coupling branches, lines and
+constant-impedance loads at the nominal frequency. u_i is the secondary
+command, held over each step; RK4 integrates the step.
+
+Runs start in steady state at the initial load: the droop equilibrium (every
+DER at one frequency, so n_i P_i is equal for all i) and, under a secondary
+controller, u_i = n_i P_i, which puts that equilibrium at f*.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+from scipy.optimize import root
+
+from ..control.signals import Command, Measurement
+from ..scenario.ac_spec import AcSpec
+from ..scenario.events import Connection, DroopChange, LoadStep
+from ..scenario.graph import neighbours
+from .base import Plant
+from .events import EventQueue, MixingSchedule, plant_rng
+from .network import ReducedNetwork, kron_reduce
+
+SUBSTEPS = 2  # RK4 sub-steps per control step; the power filter (1/omega_c = 32 ms) is the fastest mode
+
+
+class AcPlant(Plant):
+    """The 15-DER AC plant of an :class:`AcSpec`.
+
+    Parameters
+    ----------
+    spec : AcSpec
+    dt : float
+        Control step (s).
+    seed : int
+        Run seed (mixing faults).
+    secondary : bool
+        Whether a secondary controller runs: then u_i(0) = n_i P_i(0), else u = 0.
+    """
+
+    def __init__(self, spec: AcSpec, dt: float, seed: int, secondary: bool = True):
+        super().__init__()
+        p = self.params = spec.params
+        self.spec, self.dt = spec, dt
+        self.ids = p.ids
+        self.n = len(self.ids)
+        self.index = {der: k for k, der in enumerate(self.ids)}
+        self.e_mag = p.voltage_ll / np.sqrt(3.0)
+        self.omega_nominal = 2 * np.pi * p.frequency
+        self.droop = np.array([p.droop[i] for i in self.ids])          # Hz/kW
+        self.connected = np.ones(self.n, dtype=bool)
+        self.loads = dict(p.loads)                                       # bus -> (W, var)
+        self.events = EventQueue(spec.events, dt)
+        self.mixing = MixingSchedule(spec.events, self.ids, plant_rng(seed))
+        self._network_cache: dict = {}
+        self.delta, self.pf = self._droop_equilibrium()
+        self.u = self.droop * self.pf / 1e3 if secondary else np.zeros(self.n)
+        self.phase = np.full(self.n, np.nan)
+        self._record(0.0)
+
+    # --- network -------------------------------------------------------------
+    def network(self) -> ReducedNetwork:
+        key = (tuple(self.connected), tuple(sorted(self.loads.items())))
+        if key not in self._network_cache:
+            p = self.params
+            z_c = p.coupling_resistance + 1j * self.omega_nominal * p.coupling_inductance
+            y_src = np.where(self.connected, 1.0 / z_c, 0.0).astype(complex)
+            lines = [(ln.a, ln.b, 1.0 / (ln.resistance + 1j * self.omega_nominal * ln.inductance)) for ln in p.lines]
+            shunts = {bus: (pw - 1j * q) / p.voltage_ll ** 2 for bus, (pw, q) in self.loads.items()}
+            self._network_cache[key] = kron_reduce(p.bus_ids, [p.der_bus[i] for i in self.ids], y_src, lines, shunts)
+        return self._network_cache[key]
+
+    def emf(self, delta: np.ndarray) -> np.ndarray:
+        return self.e_mag * np.exp(1j * delta)
+
+    def active_power(self, delta: np.ndarray) -> np.ndarray:
+        """Three-phase active power injected by each DER (W) at angles ``delta`` (rad)."""
+        e = self.emf(delta)
+        return 3.0 * np.real(e * np.conj(self.network().y_red @ e))
+
+    def power_balance(self) -> dict:
+        """Injections, load consumption and losses at the present state (W), for checks."""
+        p = self.params
+        e = self.emf(self.delta)
+        net = self.network()
+        v_bus = net.bus_voltages(e)
+        bus_index = {b: k for k, b in enumerate(p.bus_ids)}
+        injected = float(np.sum(3.0 * np.real(e * np.conj(net.y_red @ e))))
+        loads = sum(3.0 * abs(v_bus[bus_index[b]]) ** 2 * pw / p.voltage_ll ** 2 for b, (pw, _q) in self.loads.items())
+        losses = 0.0
+        for ln in p.lines:
+            y = 1.0 / (ln.resistance + 1j * self.omega_nominal * ln.inductance)
+            losses += 3.0 * abs(v_bus[bus_index[ln.a]] - v_bus[bus_index[ln.b]]) ** 2 * np.real(y)
+        z_c = p.coupling_resistance + 1j * self.omega_nominal * p.coupling_inductance
+        for k, der in enumerate(self.ids):
+            if self.connected[k]:
+                losses += 3.0 * abs(e[k] - v_bus[bus_index[p.der_bus[der]]]) ** 2 * np.real(1.0 / z_c)
+        return {"injected_w": injected, "loads_w": float(loads), "losses_w": float(losses)}
+
+    def _droop_equilibrium(self) -> tuple[np.ndarray, np.ndarray]:
+        """Angles (rad) and powers (W) where every connected DER runs at one frequency."""
+        live = np.flatnonzero(self.connected)
+
+        def residual(x):
+            delta = np.zeros(self.n)
+            delta[live[1:]] = x[:-1]
+            return (self.droop * self.active_power(delta) / 1e3)[live] - x[-1]
+
+        sol = root(residual, np.zeros(len(live)), tol=1e-13)
+        if not sol.success:
+            raise RuntimeError(f"no droop equilibrium found for {self.params.source}: {sol.message}")
+        delta = np.zeros(self.n)
+        delta[live[1:]] = sol.x[:-1]
+        return delta, self.active_power(delta)
+
+    # --- lockstep interface ----------------------------------------------------
+    def column_names(self) -> list[str]:
+        names = ["t"]
+        for prefix in ("phi", "f", "nP", "connected", "u"):
+            names += [f"{prefix}_{i}" for i in self.ids]
+        return names
+
+    def frequency(self) -> np.ndarray:
+        """Frequency of each DER (Hz): f* - n_i Pf_i + u_i."""
+        return self.params.frequency - self.droop * self.pf / 1e3 + self.u
+
+    def sharing(self) -> np.ndarray:
+        """n_i Pf_i of each DER (Hz)."""
+        return self.droop * self.pf / 1e3
+
+    def _record(self, t: float) -> None:
+        live = self.connected
+        f = np.where(live, self.frequency(), np.nan)
+        np_ = np.where(live, self.sharing(), np.nan)
+        self.rows.append([t, *self.phase, *f, *np_, *live.astype(float), *self.u])
+
+    def _apply(self, event) -> None:
+        if isinstance(event, LoadStep):
+            pw, q = self.loads.get(event.bus, (0.0, 0.0))
+            self.loads[event.bus] = (pw + event.power, q + event.reactive)
+        elif isinstance(event, DroopChange):
+            self.droop[self.index[event.der]] = event.droop
+        elif isinstance(event, Connection):
+            k = self.index[event.der]
+            if event.connected and not self.connected[k]:
+                # synchronized closing: the inverter matches its bus voltage angle
+                v_bus = self.network().bus_voltages(self.emf(self.delta))
+                bus = self.params.bus_ids.index(self.params.der_bus[event.der])
+                self.delta[k] = np.angle(v_bus[bus])
+            self.connected[k] = event.connected
+            self.pf[k] = 0.0
+
+    def connected_neighbours(self, der: int) -> tuple[int, ...]:
+        return tuple(j for j in neighbours(self.params.communication, der) if self.connected[self.index[j]])
+
+    def measurements(self, step: int) -> dict[int, Measurement]:
+        t = step * self.dt
+        for event in self.events.due(t):
+            self._apply(event)
+        purity = self.mixing.purities(t)
+        f, share = self.frequency(), self.sharing()
+        out = {}
+        for k, der in enumerate(self.ids):
+            live = bool(self.connected[k])
+            out[der] = Measurement(step, t, der, live, self.connected_neighbours(der) if live else (),
+                                   float(share[k]), float(self.droop[k]), float(self.pf[k]), float(f[k]),
+                                   purity[der])
+        return out
+
+    def _derivative(self, delta: np.ndarray, pf: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        live = self.connected
+        ddelta = np.where(live, 2 * np.pi * (self.u - self.droop * pf / 1e3), 0.0)
+        dpf = np.where(live, self.params.filter_cutoff * (self.active_power(delta) - pf), 0.0)
+        return ddelta, dpf
+
+    def advance(self, step: int, commands: Mapping[int, Command]) -> None:
+        for der, cmd in commands.items():
+            k = self.index[der]
+            self.u[k] = cmd.secondary
+            self.phase[k] = cmd.phase
+        h = self.dt / SUBSTEPS
+        d, p = self.delta, self.pf
+        for _ in range(SUBSTEPS):
+            k1 = self._derivative(d, p)
+            k2 = self._derivative(d + 0.5 * h * k1[0], p + 0.5 * h * k1[1])
+            k3 = self._derivative(d + 0.5 * h * k2[0], p + 0.5 * h * k2[1])
+            k4 = self._derivative(d + h * k3[0], p + h * k3[1])
+            d = d + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+            p = p + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        self.delta, self.pf = d, p
+        self._record((step + 1) * self.dt)

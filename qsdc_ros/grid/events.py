@@ -1,0 +1,54 @@
+"""Applying scenario events to a plant at their step, once each."""
+
+from __future__ import annotations
+
+from typing import Iterable
+
+import numpy as np
+
+from ..scenario.events import MixingEvent
+
+
+class EventQueue:
+    """Time-ordered events, released at the first step whose time reaches them.
+
+    An event at time t_e fires at the step k with k dt >= t_e - dt/2, so an event
+    on the step grid fires exactly on its step despite rounding.
+    """
+
+    def __init__(self, events: Iterable, dt: float):
+        self.pending = sorted((e for e in events if not isinstance(e, MixingEvent)), key=lambda e: e.at)
+        self.dt = dt
+        self.fired: list[tuple[float, object]] = []
+
+    def due(self, t: float) -> list:
+        out = []
+        while self.pending and self.pending[0].at <= t + 0.5 * self.dt:
+            event = self.pending.pop(0)
+            out.append(event)
+            self.fired.append((t, event))
+        return out
+
+
+class MixingSchedule:
+    """Which DERs' qubits are mixed at each step, drawn from the plant's random stream."""
+
+    def __init__(self, events: Iterable, ids: Iterable[int], rng: np.random.Generator):
+        self.events = [e for e in events if isinstance(e, MixingEvent)]
+        self.ids, self.rng = list(ids), rng
+
+    def purities(self, t: float) -> dict[int, float]:
+        """Purity factor of each DER's fault at time ``t`` (s); 1 = no fault this step."""
+        out = {i: 1.0 for i in self.ids}
+        for event in self.events:
+            if not event.active(t):
+                continue
+            for der in event.ders:
+                if event.probability >= 1.0 or self.rng.random() < event.probability:
+                    out[der] = min(out[der], event.purity)
+        return out
+
+
+def plant_rng(seed: int) -> np.random.Generator:
+    """The plant's random stream (mixing faults) for a run with ``seed``; DER streams use ids >= 1."""
+    return np.random.default_rng([seed, 0])

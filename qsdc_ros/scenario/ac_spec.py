@@ -1,0 +1,100 @@
+"""AC networked-microgrid scenarios and their parameter file."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .events import parse_grid_events
+from .graph import check_connected, parse_edges
+from .params import GRID_SCENARIO_KEYS, der_sections, read_yaml, resolve_params
+from .reader import Section
+
+
+@dataclass(frozen=True)
+class AcLine:
+    """A line between two buses: resistance (Ohm) and inductance (H) per phase."""
+
+    a: int
+    b: int
+    resistance: float
+    inductance: float
+
+
+@dataclass(frozen=True)
+class AcParameters:
+    """Every value of an AC parameter file, in canonical units (Hz, V, W, var, Ohm, H, rad/s, s)."""
+
+    source: str
+    frequency: float
+    voltage_ll: float
+    filter_cutoff: float
+    coupling_resistance: float
+    coupling_inductance: float
+    pinner_gain: float
+    dapi_gain: float
+    der_bus: dict
+    der_microgrid: dict
+    droop: dict
+    lines: tuple
+    loads: dict
+    communication: tuple
+
+    @property
+    def ids(self) -> list[int]:
+        return sorted(self.der_bus)
+
+    @property
+    def bus_ids(self) -> list[int]:
+        buses = set(self.der_bus.values()) | {b for line in self.lines for b in (line.a, line.b)} | set(self.loads)
+        return sorted(buses)
+
+
+@dataclass(frozen=True)
+class AcSpec:
+    params: AcParameters
+    events: tuple
+
+
+def parse_ac_parameters(p: Section) -> AcParameters:
+    p.unknown_keys({"name", "nominal", "filter_cutoff", "coupling", "pinner_gain", "dapi_gain", "ders", "lines",
+                    "loads", "communication"})
+    nominal, coupling = p.section("nominal"), p.section("coupling")
+    der_bus, der_mg, droop = {}, {}, {}
+    for der_id, d in der_sections(p):
+        d.unknown_keys({"microgrid", "bus", "droop"})
+        der_bus[der_id] = d.integer("bus")
+        der_mg[der_id] = d.integer("microgrid")
+        droop[der_id] = d.quantity("droop", "droop_ac")
+        if droop[der_id] <= 0:
+            raise d.error("droop", "a droop gain must be > 0")
+    lines = []
+    for line in p.sections("lines"):
+        line.unknown_keys({"from", "to", "resistance", "inductance"})
+        lines.append(AcLine(line.integer("from"), line.integer("to"), line.quantity("resistance", "resistance"),
+                            line.quantity("inductance", "inductance")))
+    loads = {}
+    for load in p.sections("loads"):
+        load.unknown_keys({"bus", "power", "reactive"})
+        bus = load.integer("bus")
+        prev = loads.get(bus, (0.0, 0.0))
+        loads[bus] = (prev[0] + load.quantity("power", "power"), prev[1] + load.quantity("reactive", "reactive_power"))
+    ids = sorted(der_bus)
+    comm = parse_edges(p, "communication", ids)
+    check_connected(p, "communication", ids, comm)
+    params = AcParameters(
+        source=p.source, frequency=nominal.quantity("frequency", "frequency"),
+        voltage_ll=nominal.quantity("voltage_ll", "voltage"), filter_cutoff=p.quantity("filter_cutoff", "angular_frequency"),
+        coupling_resistance=coupling.quantity("resistance", "resistance"),
+        coupling_inductance=coupling.quantity("inductance", "inductance"),
+        pinner_gain=p.quantity("pinner_gain", "gain_ac"), dapi_gain=p.quantity("dapi_gain", "time"),
+        der_bus=der_bus, der_microgrid=der_mg, droop=droop, lines=tuple(lines), loads=loads, communication=comm)
+    from ..grid.network import check_electrically_connected
+    check_electrically_connected(p, params.bus_ids, [(ln.a, ln.b) for ln in params.lines])
+    return params
+
+
+def parse_ac_spec(top: Section) -> AcSpec:
+    top.unknown_keys(GRID_SCENARIO_KEYS)
+    params = parse_ac_parameters(read_yaml(resolve_params(top)))
+    events = parse_grid_events(top, params.ids, params.bus_ids, "droop_ac", ac=True)
+    return AcSpec(params, events)

@@ -1,0 +1,83 @@
+"""DC microgrid scenarios and their parameter file."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .events import parse_grid_events
+from .graph import check_connected, parse_edges
+from .params import GRID_SCENARIO_KEYS, der_sections, read_yaml, resolve_params
+from .reader import Section
+
+
+@dataclass(frozen=True)
+class DcParameters:
+    """Every value of a DC parameter file, in canonical units (V, Ohm, rad/s, rad/V, s)."""
+
+    source: str
+    voltage: float
+    filter_cutoff: float
+    pinner_gain: float
+    dapi_gain: float
+    der_bus: dict
+    droop: dict
+    resistance: dict
+    lines: tuple          # (bus a, bus b, resistance in Ohm)
+    loads: dict           # bus -> resistance (Ohm) of the parallel loads
+    communication: tuple
+
+    @property
+    def ids(self) -> list[int]:
+        return sorted(self.der_bus)
+
+    @property
+    def bus_ids(self) -> list[int]:
+        return sorted(set(self.der_bus.values()) | {b for a, c, _ in self.lines for b in (a, c)} | set(self.loads))
+
+
+@dataclass(frozen=True)
+class DcSpec:
+    params: DcParameters
+    events: tuple
+
+
+def parallel(r1: float, r2: float) -> float:
+    return r1 * r2 / (r1 + r2)
+
+
+def parse_dc_parameters(p: Section) -> DcParameters:
+    p.unknown_keys({"name", "nominal", "filter_cutoff", "pinner_gain", "dapi_gain", "ders", "lines", "loads",
+                    "communication"})
+    der_bus, droop, resistance = {}, {}, {}
+    for der_id, d in der_sections(p):
+        d.unknown_keys({"bus", "droop", "resistance"})
+        der_bus[der_id] = d.integer("bus")
+        droop[der_id] = d.quantity("droop", "resistance")
+        resistance[der_id] = d.quantity("resistance", "resistance")
+        if droop[der_id] <= 0 or resistance[der_id] <= 0:
+            raise d.error("droop" if droop[der_id] <= 0 else "resistance", "must be > 0")
+    lines = []
+    for line in p.sections("lines"):
+        line.unknown_keys({"from", "to", "resistance"})
+        lines.append((line.integer("from"), line.integer("to"), line.quantity("resistance", "resistance")))
+    loads = {}
+    for load in p.sections("loads"):
+        load.unknown_keys({"bus", "resistance"})
+        bus, r = load.integer("bus"), load.quantity("resistance", "resistance")
+        loads[bus] = parallel(loads[bus], r) if bus in loads else r
+    ids = sorted(der_bus)
+    comm = parse_edges(p, "communication", ids)
+    check_connected(p, "communication", ids, comm)
+    params = DcParameters(p.source, p.section("nominal").quantity("voltage", "voltage"),
+                          p.quantity("filter_cutoff", "angular_frequency"), p.quantity("pinner_gain", "gain_dc"),
+                          p.quantity("dapi_gain", "time"), der_bus, droop, resistance, tuple(lines), loads, comm)
+    from ..grid.network import check_electrically_connected
+    check_electrically_connected(p, params.bus_ids, [(a, b) for a, b, _ in lines])
+    return params
+
+
+def parse_dc_spec(top: Section) -> DcSpec:
+    top.unknown_keys(GRID_SCENARIO_KEYS)
+    params = parse_dc_parameters(read_yaml(resolve_params(top)))
+    events = parse_grid_events(top, params.ids, params.bus_ids, "resistance", ac=False)
+    return DcSpec(params, events)

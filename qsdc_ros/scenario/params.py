@@ -1,0 +1,50 @@
+"""Parameter files of the microgrid scenarios: finding and reading them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from .errors import ScenarioError
+from .reader import Section
+
+PARAMS_DIR = Path(__file__).resolve().parent.parent / "params"
+
+#: top-level keys of an AC or DC scenario file
+GRID_SCENARIO_KEYS = {"name", "title", "paper", "kind", "controllers", "settings", "parameters", "events"}
+
+
+def read_yaml(path: Path) -> Section:
+    try:
+        with open(path) as fh:
+            data = yaml.safe_load(fh)
+    except OSError as exc:
+        raise ScenarioError(str(path), "", f"cannot read: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ScenarioError(str(path), "", f"not valid YAML: {exc}") from None
+    return Section(data if data is not None else {}, str(path))
+
+
+def resolve_params(top: Section) -> Path:
+    """The parameter file a scenario names: a built-in name, or a path relative to the scenario."""
+    name = top.text("parameters")
+    candidate = Path(name)
+    if candidate.suffix in (".yaml", ".yml"):
+        path = candidate if candidate.is_absolute() else Path(top.source).parent / candidate
+    else:
+        path = PARAMS_DIR / f"{name}.yaml"
+    if not path.is_file():
+        raise top.error("parameters", f"no parameter file {name!r} (looked for {path})")
+    return path
+
+
+def der_sections(p: Section):
+    """(DER id, its Section) for each entry of a parameter file's ``ders`` mapping."""
+    ders = p.section("ders")
+    if not ders.data:
+        raise p.error("ders", "no DERs listed")
+    for der_id in ders.data:
+        if isinstance(der_id, bool) or not isinstance(der_id, int) or der_id < 1:
+            raise ders.error(der_id, "DER ids are whole numbers from 1")
+        yield der_id, ders.section(der_id)
