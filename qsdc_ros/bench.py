@@ -60,3 +60,16 @@ def bench_quantum(dt: float = 0.01, seed: int = 0) -> dict:
                           min_seconds=1.0, min_calls=2)
     return {"register_qubits": 4, "dt_s": dt, "fast_step_s": fast, "fast_exact_step_s": fast_exact,
             "mesolve_step_s": slow, "ratio": slow / fast, "ratio_exact": slow / fast_exact}
+
+
+def bench_grid(t_end: float = 60.0, controller: str = "qsdc", scenario_name: str = "ac-step-load") -> dict:
+    """Wall time of an in-process run of ``scenario_name`` (default: 60 s of ac-step-load, QSDC,
+    exact expectations) and its real-time factor (simulated s per wall s)."""
+    from .engine import run_inproc
+    from .scenario import load_scenario
+
+    scenario = load_scenario(scenario_name, {"t_end": str(t_end), "shots": "0"})
+    result = run_inproc(scenario, controller)
+    return {"scenario": scenario_name, "controller": controller, "steps": scenario.n_steps,
+            "sim_s": t_end, "wall_s": result.wall_s, "rtf": t_end / result.wall_s,
+            "step_us": 1e6 * result.wall_s / scenario.n_steps}

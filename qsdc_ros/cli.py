@@ -78,6 +78,24 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_compare(args) -> int:
+    from .engine.compare import compare
+    from .scenario import load_scenario
+
+    overrides = _parse_sets(args.set)
+    if args.seed is not None:
+        overrides["seed"] = str(args.seed)
+    scenario = load_scenario(args.scenario, overrides)
+    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
+    progress = None if args.quiet else (lambda c: Progress(f"{scenario.name} {c}"))
+    comparison = compare(scenario, controllers, progress)
+    outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-compare"
+    files = comparison.write(outdir) + comparison.plot(outdir)
+    print(comparison.markdown())
+    print(f"wrote {outdir}/comparison.md, comparison.json, comparison.png and one folder per controller")
+    return 0
+
+
 def _headline(metrics: dict) -> dict:
     """The scalar metrics, for one printed line."""
     out = {}
@@ -99,6 +117,12 @@ def cmd_bench(args) -> int:
         print(f"  fast path, exact       : {result['fast_exact_step_s'] * 1e6:10.1f} us per step")
         print(f"  qutip.mesolve          : {result['mesolve_step_s'] * 1e6:10.1f} us per step")
         print(f"  ratio mesolve / fast   : {result['ratio']:10.1f} (first order), {result['ratio_exact']:.1f} (exact)")
+    elif args.what == "grid":
+        result = bench.bench_grid()
+        print(f"{result['scenario']}, {result['controller']}, in process, exact expectations, "
+              f"{result['sim_s']:g} s simulated in {result['steps']} steps:")
+        print(f"  wall time          : {result['wall_s']:.2f} s ({result['step_us']:.0f} us per step)")
+        print(f"  real-time factor   : {result['rtf']:.1f}x faster than real time")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
         print(f"wrote {args.json}")
@@ -132,17 +156,31 @@ def build_parser() -> argparse.ArgumentParser:
                "eve-single-qubit takes: phase (rad), shots, trials, seed.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenario", metavar="SCENARIO")
-    p.add_argument("--controller", choices=["qsdc", "qdc"],
-                   help="secondary controller (default: the scenario's first)")
+    p.add_argument("--controller", choices=["qsdc", "qdc", "dapi", "none"],
+                   help="secondary controller (default: the scenario's first); see `qsdc scenarios` for which apply")
     p.add_argument("--seed", type=int, help="seed (same as --set seed=N)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-CONTROLLER)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_run)
 
+    p = sub.add_parser(
+        "compare", help="run several controllers on one scenario, overlay plot and metrics table",
+        description="Run SCENARIO with each controller (same seed) and write DIR/comparison.md, "
+                    "DIR/comparison.json, DIR/comparison.png and each run in DIR/CONTROLLER/.")
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--controllers", default="qsdc,dapi", help="comma-separated, e.g. qsdc,dapi,qdc,none")
+    p.add_argument("--seed", type=int, help="seed (same as --set seed=N)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-compare)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=cmd_compare)
+
     p = sub.add_parser("bench", help="measure speed (not a test)",
-                       description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.")
-    p.add_argument("what", choices=["quantum"])
+                       description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"
+                                   "grid: 60 s of ac-step-load with QSDC in process; wall time and real-time factor.",
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("what", choices=["quantum", "grid"])
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     p.set_defaults(func=cmd_bench)
     return parser

@@ -1,8 +1,15 @@
-"""Scalar metrics of a run, by scenario kind. All angles in rad."""
+"""Scalar metrics of a run, by scenario kind. Angles in rad, frequencies in Hz, voltages in V."""
 
 from __future__ import annotations
 
 import numpy as np
+
+from .scenario.events import Connection, DroopChange, LoadStep, MixingEvent
+
+#: AC restoration band: every connected DER within this of the nominal frequency (Hz)
+AC_RESTORE_BAND_HZ = 0.01
+#: DC restoration band: mean DER voltage within this fraction of V*
+DC_RESTORE_BAND = 1e-3
 
 
 def wrap_angle(angle):
@@ -21,7 +28,107 @@ def phase_metrics(ids, columns: dict, target: float) -> dict:
     }
 
 
+def event_time(event) -> float:
+    return event.start if isinstance(event, MixingEvent) else event.at
+
+
+def describe_event(event) -> str:
+    if isinstance(event, LoadStep):
+        if np.isfinite(event.resistance):
+            return f"load step {event.resistance:g} Ohm at bus {event.bus}"
+        return f"load step {event.power / 1e3:g} kW at bus {event.bus}"
+    if isinstance(event, DroopChange):
+        return f"droop of DER {event.der} -> {event.droop:g}"
+    if isinstance(event, Connection):
+        return f"DER {event.der} {'reconnects' if event.connected else 'disconnects'}"
+    return f"qubits of DERs {list(event.ders)} mixed (r = {event.purity:g}, p = {event.probability:g})"
+
+
+def segments(events, t_end: float) -> list[tuple[float, float, list[str]]]:
+    """(start, end, descriptions) of the intervals between distinct event times."""
+    times: dict[float, list[str]] = {}
+    for e in events:
+        times.setdefault(round(event_time(e), 9), []).append(describe_event(e))
+    starts = sorted(times)
+    return [(s, starts[k + 1] if k + 1 < len(starts) else t_end, times[s]) for k, s in enumerate(starts)]
+
+
+def restore_time(t: np.ndarray, deviation: np.ndarray, band: float, start: float, end: float) -> float | None:
+    """Time after ``start`` (s) from which ``deviation`` stays below ``band`` until ``end``; None if it never does."""
+    window = (t >= start - 1e-9) & (t <= end + 1e-9)
+    tw, dw = t[window], deviation[window]
+    if len(tw) == 0 or dw[-1] >= band:
+        return None
+    outside = np.flatnonzero(dw >= band)
+    return 0.0 if len(outside) == 0 else float(tw[outside[-1] + 1] - start)
+
+
+def _stack(columns, prefix, ids):
+    return np.array([columns[f"{prefix}_{i}"] for i in ids])
+
+
+def spread(values: np.ndarray) -> float:
+    """(max - min) / mean of the finite entries."""
+    v = values[np.isfinite(values)]
+    return float((v.max() - v.min()) / v.mean())
+
+
+def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
+    params = scenario.spec.params
+    ids = params.ids
+    t = columns["t"]
+    value = _stack(columns, "f" if ac else "v", ids)
+    share = _stack(columns, "nP" if ac else "mI", ids)
+    nominal = params.frequency if ac else params.voltage
+    if ac:
+        deviation = np.nanmax(np.abs(value - nominal), axis=0)
+        band = AC_RESTORE_BAND_HZ
+    else:
+        deviation = np.abs(np.nanmean(value, axis=0) - nominal) / nominal
+        band = DC_RESTORE_BAND
+    segs = segments(scenario.spec.events, float(t[-1]))
+    by_segment = []
+    for start, end, what in segs:
+        k = min(np.searchsorted(t, end - 1e-9), len(t) - 1)
+        by_segment.append({"t_event": start, "events": what, "restore_s": restore_time(t, deviation, band, start, end),
+                           "sharing_at_end": float(np.nanmean(share[:, k])), "sharing_spread_at_end": spread(share[:, k])})
+    out = {
+        "final_sharing_spread": spread(share[:, -1]),
+        "restore_band": band,
+        "events": by_segment,
+        "restore_time_s": [s["restore_s"] for s in by_segment],
+    }
+    after0 = t > 0
+    if ac:
+        out["final_freq_dev_hz"] = float(np.nanmax(np.abs(value[:, -1] - nominal)))
+        low = np.nanmin(value[:, after0], axis=0)
+        k = int(np.argmin(low))
+        out["freq_nadir_hz"] = float(low[k])
+        out["freq_nadir_dev_hz"] = float(nominal - low[k])
+        out["freq_nadir_time_s"] = float(t[after0][k])
+        out["final_sharing_hz"] = float(np.nanmean(share[:, -1]))
+        droops = [s for s in segs if any(w.startswith("droop") for w in s[2])]
+        out["sharing_change_at_droop_events"] = []
+        for start, _end, what in droops:
+            k = [s["t_event"] for s in by_segment].index(start)
+            before = by_segment[k - 1]["sharing_at_end"] if k > 0 else float(np.nanmean(share[:, 0]))
+            after = by_segment[k]["sharing_at_end"]
+            out["sharing_change_at_droop_events"].append(
+                {"t_event": start, "events": what, "before_hz": before, "after_hz": after,
+                 "relative_change": abs(after - before) / before})
+    else:
+        bus = np.array([columns[f"vbus_{b}"] for b in params.bus_ids])
+        out["final_voltage_dev"] = float(abs(np.nanmean(value[:, -1]) - nominal) / nominal)
+        out["final_bus_voltage_dev"] = float(np.max(np.abs(bus[:, -1] - nominal)) / nominal)
+        out["final_mean_voltage_v"] = float(np.nanmean(value[:, -1]))
+        out["voltage_nadir_v"] = float(np.min(np.nanmean(value[:, after0], axis=0)))
+        out["droop_to_resistance"] = {str(i): params.droop[i] / params.resistance[i] for i in ids}
+    return out
+
+
 def compute(scenario, columns: dict) -> dict:
     if scenario.kind == "phase":
         return phase_metrics(scenario.spec.ids, columns, scenario.spec.target_phase)
+    if scenario.kind in ("ac", "dc"):
+        return grid_metrics(scenario, columns, scenario.kind == "ac")
     return {}

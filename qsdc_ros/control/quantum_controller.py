@@ -25,7 +25,7 @@ import numpy as np
 
 from ..quantum.measurement import measure_expectation, readout_qdc, readout_qsdc
 from ..quantum.register import LocalRegister
-from ..quantum.states import bloch_vector, depolarize, qubit_state
+from ..quantum.states import depolarize, qubit_state
 from .signals import Command, Measurement, Telemetry, TwinPair
 
 MODES = ("qsdc", "qdc")
@@ -97,7 +97,8 @@ class QuantumController:
         """The twin pair this DER sends to every neighbour at ``step`` (prepared once per step)."""
         if self._prepared is None or self._prepared[0] != step:
             state = qubit_state(self._draw_theta(), self.phase)
-            self._prepared = (step, TwinPair(state, state.copy()))
+            state.flags.writeable = False  # both twins share one read-only array
+            self._prepared = (step, TwinPair(state, state))
         return self._prepared[1]
 
     def update(self, measurement: Measurement, received: Mapping[int, TwinPair], dt: float) -> Command:
@@ -117,13 +118,17 @@ class QuantumController:
             raise KeyError(f"DER {self.der_id} step {measurement.step}: no pair from neighbours {missing}")
         pairs = [received[j] for j in measurement.neighbors]
         rho_x = LocalRegister(own.first, [p.first for p in pairs]).evolve(rotation, dt, self.integrator)
-        rho_y = LocalRegister(own.second, [p.second for p in pairs]).evolve(rotation, dt, self.integrator)
+        if own.second is own.first and all(p.second is p.first for p in pairs):
+            rho_y = rho_x  # identical twin registers evolve identically (in-process: shared arrays)
+        else:
+            rho_y = LocalRegister(own.second, [p.second for p in pairs]).evolve(rotation, dt, self.integrator)
         if measurement.mixing_purity < 1.0:
             rho_x = depolarize(rho_x, measurement.mixing_purity)
             rho_y = depolarize(rho_y, measurement.mixing_purity)
         ex = measure_expectation(rho_x, 0, self.shots, self.rng)
         ey = measure_expectation(rho_y, 1, self.shots, self.rng)
         self.phase = readout_qsdc(ex, ey) if self.mode == "qsdc" else readout_qdc(ex, ey)
-        b = bloch_vector(rho_x)
-        self.telemetry = Telemetry(measurement.step, self.der_id, self.phase, pinner, (b[0], b[1], b[2]))
+        (r00, _), (r10, r11) = rho_x.tolist()
+        self.telemetry = Telemetry(measurement.step, self.der_id, self.phase, pinner,
+                                   (2.0 * r10.real, 2.0 * r10.imag, (r00 - r11).real))
         return Command(measurement.step, self.der_id, self.phase / self.pinner_gain, self.phase)

@@ -1,7 +1,9 @@
 """What flows between the plant, the DERs and the channel, as plain data.
 
 These mirror the ``qsdc_msgs`` interfaces field by field; the ROS shell converts
-between the two and nothing else.
+between the two and nothing else. They are slotted dataclasses (treated as
+immutable; not frozen, because frozen dataclasses cost several microseconds
+per construction in the per-step loop).
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class TwinPair:
     """Two identical qubits a DER prepared for one neighbour at one step.
 
@@ -22,7 +24,7 @@ class TwinPair:
     second: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Measurement:
     """Plant -> DER at step ``step`` (time ``t`` = step * dt, s); see ``qsdc_msgs/Measurement``."""
 
@@ -38,7 +40,7 @@ class Measurement:
     mixing_purity: float = 1.0
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Command:
     """DER -> plant for step ``step``: secondary correction (plant units) and controller phase (rad)."""
 
@@ -48,7 +50,7 @@ class Command:
     phase: float
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Telemetry:
     """A DER's local quantities after a step: phase and pinner (rad), own-qubit Bloch vector."""
 

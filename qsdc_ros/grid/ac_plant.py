@@ -31,7 +31,8 @@ from .base import Plant
 from .events import EventQueue, MixingSchedule, plant_rng
 from .network import ReducedNetwork, kron_reduce
 
-SUBSTEPS = 2  # RK4 sub-steps per control step; the power filter (1/omega_c = 32 ms) is the fastest mode
+SUBSTEPS = 1  # RK4 steps per control step: the fastest modes (power filter omega_c = 31 1/s,
+              # synchronizing ~30 1/s) give |lambda dt| ~ 0.3 at dt = 10 ms, well inside RK4's region
 
 
 class AcPlant(Plant):
@@ -63,6 +64,8 @@ class AcPlant(Plant):
         self.events = EventQueue(spec.events, dt)
         self.mixing = MixingSchedule(spec.events, self.ids, plant_rng(seed))
         self._network_cache: dict = {}
+        self._network: ReducedNetwork | None = None
+        self._neighbours = {i: tuple(neighbours(p.communication, i)) for i in self.ids}
         self.delta, self.pf = self._droop_equilibrium()
         self.u = self.droop * self.pf / 1e3 if secondary else np.zeros(self.n)
         self.phase = np.full(self.n, np.nan)
@@ -70,6 +73,9 @@ class AcPlant(Plant):
 
     # --- network -------------------------------------------------------------
     def network(self) -> ReducedNetwork:
+        """The Kron-reduced network of the present configuration (cached; events invalidate it)."""
+        if self._network is not None:
+            return self._network
         key = (tuple(self.connected), tuple(sorted(self.loads.items())))
         if key not in self._network_cache:
             p = self.params
@@ -78,7 +84,8 @@ class AcPlant(Plant):
             lines = [(ln.a, ln.b, 1.0 / (ln.resistance + 1j * self.omega_nominal * ln.inductance)) for ln in p.lines]
             shunts = {bus: (pw - 1j * q) / p.voltage_ll ** 2 for bus, (pw, q) in self.loads.items()}
             self._network_cache[key] = kron_reduce(p.bus_ids, [p.der_bus[i] for i in self.ids], y_src, lines, shunts)
-        return self._network_cache[key]
+        self._network = self._network_cache[key]
+        return self._network
 
     def emf(self, delta: np.ndarray) -> np.ndarray:
         return self.e_mag * np.exp(1j * delta)
@@ -159,9 +166,10 @@ class AcPlant(Plant):
                 self.delta[k] = np.angle(v_bus[bus])
             self.connected[k] = event.connected
             self.pf[k] = 0.0
+        self._network = None  # the configuration may have changed
 
     def connected_neighbours(self, der: int) -> tuple[int, ...]:
-        return tuple(j for j in neighbours(self.params.communication, der) if self.connected[self.index[j]])
+        return tuple(j for j in self._neighbours[der] if self.connected[self.index[j]])
 
     def measurements(self, step: int) -> dict[int, Measurement]:
         t = step * self.dt

@@ -48,6 +48,7 @@ class DcPlant(Plant):
         self.mixing = MixingSchedule(spec.events, self.ids, plant_rng(seed))
         self._network_cache: dict = {}
         self._step_cache: dict = {}
+        self._neighbours = {i: tuple(neighbours(p.communication, i)) for i in self.ids}
         self.u = np.zeros(self.n)
         self.current = self._equilibrium_current()
         if secondary:
@@ -128,7 +129,7 @@ class DcPlant(Plant):
         out = {}
         for k, der in enumerate(self.ids):
             live = bool(self.connected[k])
-            nbrs = tuple(j for j in neighbours(self.params.communication, der) if self.connected[self.index[j]])
+            nbrs = tuple(j for j in self._neighbours[der] if self.connected[self.index[j]])
             out[der] = Measurement(step, t, der, live, nbrs if live else (), float(share[k]), float(self.droop[k]),
                                    float(self.current[k]), float(v[k]), purity[der])
         return out

@@ -7,9 +7,11 @@ from pathlib import Path
 
 def plot_run(result, outdir: Path) -> list[Path]:
     """The scenario kind's plots of ``result``; returns the PNG paths."""
-    from . import phase
+    from . import grid, phase
 
     outdir.mkdir(parents=True, exist_ok=True)
     if result.scenario.kind == "phase":
         return phase.plot_phase_run(result, outdir)
+    if result.scenario.kind in ("ac", "dc"):
+        return grid.plot_grid_run(result, outdir)
     return []

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
-from .states import bloch_vector
+import numpy as np
 
 
 def measure_expectation(rho: np.ndarray, axis: int, shots: int, rng: np.random.Generator | None) -> float:
@@ -27,7 +27,7 @@ def measure_expectation(rho: np.ndarray, axis: int, shots: int, rng: np.random.G
     float
         The (estimated) expectation value in [-1, 1] (dimensionless).
     """
-    exact = float(np.clip(bloch_vector(rho)[axis], -1.0, 1.0))
+    exact = min(1.0, max(-1.0, _component(rho, axis)))
     if shots == 0:
         return exact
     if shots < 0:
@@ -36,12 +36,21 @@ def measure_expectation(rho: np.ndarray, axis: int, shots: int, rng: np.random.G
     return (2.0 * ups - shots) / shots
 
 
+def _component(rho: np.ndarray, axis: int) -> float:
+    """<sigma_axis> of a 2x2 density matrix, without building the whole Bloch vector."""
+    if axis == 0:
+        return 2.0 * float(rho[1, 0].real)
+    if axis == 1:
+        return 2.0 * float(rho[1, 0].imag)
+    return float((rho[0, 0] - rho[1, 1]).real)
+
+
 def readout_qsdc(ex: float, ey: float) -> float:
     """QSDC phase readout atan2(<sigma_y>, <sigma_x>) (rad); blind to theta and to mixing."""
-    return float(np.arctan2(ey, ex))
+    return math.atan2(ey, ex)
 
 
 def readout_qdc(ex: float, ey: float) -> float:
     """QDC phase readout arccos(<sigma_x>) (rad); right only for pure equator states."""
     del ey  # QDC uses a single axis
-    return float(np.arccos(np.clip(ex, -1.0, 1.0)))
+    return math.acos(min(1.0, max(-1.0, ex)))

@@ -16,6 +16,7 @@ the 2^(d+1)-dimensional density matrix. :meth:`LocalRegister.dense_state` and
 
 from __future__ import annotations
 
+import cmath
 from typing import Sequence
 
 import numpy as np
@@ -67,7 +68,7 @@ class LocalRegister:
 
     def __init__(self, own: np.ndarray, copies: Sequence[np.ndarray]):
         self.own = np.asarray(own, dtype=complex)
-        self.copies = [np.asarray(c, dtype=complex) for c in copies]
+        self.copies = [c if isinstance(c, np.ndarray) else np.asarray(c, dtype=complex) for c in copies]
 
     @property
     def jump_count(self) -> int:
@@ -104,13 +105,22 @@ class LocalRegister:
         raise ValueError(f"unknown integrator {integrator!r}; choose one of {INTEGRATORS}")
 
     def _first_order(self, rotation: float, dt: float) -> np.ndarray:
-        own = self.own
-        phase = np.exp(-1j * rotation)
-        rotated = np.array([[own[0, 0], own[0, 1] * phase], [own[1, 0] * np.conj(phase), own[1, 1]]])
-        out = (1.0 - self.jump_count * dt) * own + dt * rotated
+        # Hot path: (1 - K dt) rho_0 + dt Rz rho_0 Rz^H + dt sum_j rho_j, in Python scalars
+        # (numpy's per-call overhead dominates on 2x2 matrices).
+        (a00, a01), (a10, a11) = self.own.tolist()
+        s00 = s01 = s10 = s11 = 0j
         for copy in self.copies:
-            out = out + dt * copy
-        return out
+            (c00, c01), (c10, c11) = copy.tolist()
+            s00 += c00
+            s01 += c01
+            s10 += c10
+            s11 += c11
+        k = len(self.copies) + 1
+        keep = 1.0 - (k - 1) * dt   # identity weight plus the diagonal part of Rz
+        phase = cmath.exp(-1j * rotation)
+        w = 1.0 - k * dt
+        return np.array([[keep * a00 + dt * s00, (w + dt * phase) * a01 + dt * s01],
+                         [(w + dt * phase.conjugate()) * a10 + dt * s10, keep * a11 + dt * s11]])
 
     def _exact(self, rotation: float, dt: float) -> np.ndarray:
         # Per matrix element (a, b) the marginals v = (m_0[a,b], ..., m_d[a,b]) obey

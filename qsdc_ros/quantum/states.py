@@ -7,6 +7,9 @@ Rz(a) = diag(e^{-ia/2}, e^{ia/2}) advances phi by a.
 
 from __future__ import annotations
 
+import cmath
+import math
+
 import numpy as np
 
 IDENTITY = np.eye(2, dtype=complex)
@@ -35,9 +38,10 @@ def qubit_state(theta: float, phi: float, purity: float = 1.0) -> np.ndarray:
     """
     if not 0.0 <= purity <= 1.0:
         raise ValueError(f"purity must lie in [0, 1], got {purity}")
-    st, ct = np.sin(theta), np.cos(theta)
-    x, y, z = purity * st * np.cos(phi), purity * st * np.sin(phi), purity * ct
-    return 0.5 * np.array([[1 + z, x - 1j * y], [x + 1j * y, 1 - z]], dtype=complex)
+    st = purity * math.sin(theta)
+    z = purity * math.cos(theta)
+    off = 0.5 * st * cmath.exp(1j * phi)  # rho_10 = (x + iy)/2
+    return np.array([[0.5 * (1 + z), off.conjugate()], [off, 0.5 * (1 - z)]], dtype=complex)
 
 
 def bloch_vector(rho: np.ndarray) -> np.ndarray:
