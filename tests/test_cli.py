@@ -60,3 +60,35 @@ def test_help_of_every_subcommand():
     for argv in (["--help"], ["run", "--help"], ["scenarios", "--help"], ["bench", "--help"]):
         proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", *argv], capture_output=True, text=True)
         assert proc.returncode == 0 and "usage: qsdc" in proc.stdout
+
+
+def test_grid_run_columns_and_plots(tmp_path):
+    out = tmp_path / "dc"
+    assert main(["run", "dc-microgrid", "--controller", "none", "--out", str(out), "--set", "t_end=1", "-q"]) == 0
+    with open(out / "trajectories.csv") as fh:
+        header = next(csv.reader(fh))
+    ids = range(1, 10)
+    expected = ["t"] + [f"{p}_{i}" for p in ("phi", "v", "mI", "connected", "u") for i in ids]
+    assert header[:len(expected)] == expected and header[len(expected):] == ["vbus_1", "vbus_2", "vbus_3"]
+    summary = json.loads((out / "summary.json").read_text())
+    assert {"final_voltage_dev", "final_bus_voltage_dev", "final_sharing_spread"} <= set(summary["metrics"])
+    assert (out / "run.png").is_file() and (out / "communication_graph.png").is_file()
+
+
+def test_compare_writes_table_and_overlay(tmp_path, capsys):
+    out = tmp_path / "cmp"
+    assert main(["compare", "ac-step-load", "--controllers", "qsdc,none", "--out", str(out),
+                 "--set", "t_end=12", "-q"]) == 0
+    table = json.loads((out / "comparison.json").read_text())
+    assert set(table["metrics"]["final_freq_dev_hz"]) == {"qsdc", "none"}
+    assert table["metrics"]["final_freq_dev_hz"]["none"] > 0.1 > table["metrics"]["final_freq_dev_hz"]["qsdc"]
+    md = (out / "comparison.md").read_text()
+    assert "| final_freq_dev_hz |" in md and "QSDC" in md
+    assert (out / "comparison.png").stat().st_size > 10_000
+    assert (out / "qsdc" / "summary.json").is_file()
+    assert "final_freq_dev_hz" in capsys.readouterr().out
+
+
+def test_compare_refuses_a_controller_the_scenario_lacks(capsys):
+    assert main(["compare", "dc-microgrid", "--controllers", "qsdc,dapi"]) == 2
+    assert "does not apply" in capsys.readouterr().err

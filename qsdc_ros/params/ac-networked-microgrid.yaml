@@ -63,7 +63,9 @@ lines:
   - {from: 11, to: 14, resistance: 0.5 Ohm, inductance: 2.122 mH}
   - {from: 14, to: 2,  resistance: 0.5 Ohm, inductance: 2.122 mH}
 # Constant-impedance loads, rated at nominal voltage: 60 kW + 20 kvar per
-# microgrid [D], split over its first and last bus [ours].
+# microgrid [D], split over its first and last bus [ours]. They draw (|V|/380 V)^2
+# of their rating; the buses sit about 5 % below the inverters' fixed 380 V, so
+# the 300 kW draw about 270 kW (and the 40 kW step about 36 kW).
 loads:
   - {bus: 1,  power: 25 kW, reactive: 8 kvar}
   - {bus: 3,  power: 35 kW, reactive: 12 kvar}

@@ -91,7 +91,8 @@ def available_scenarios() -> dict[str, str]:
     for path in sorted(SCENARIO_DIR.glob("*.yaml")):
         with open(path) as fh:
             data = yaml.safe_load(fh) or {}
-        out[path.stem] = f"{data.get('title', '')} [{data.get('paper', '')}]"
+        controllers = ", ".join(data.get("controllers", []))
+        out[path.stem] = f"{data.get('title', '')} [{data.get('paper', '')}; {controllers}]"
     return out
 
 
