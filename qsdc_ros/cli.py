@@ -50,13 +50,18 @@ def cmd_scenarios(args) -> int:
     return 0
 
 
-def cmd_run(args) -> int:
+def _load_scenario(args):
+    """The scenario named on the command line, with ``--set`` and ``--seed`` applied."""
     from .scenario import load_scenario
 
     overrides = _parse_sets(args.set)
     if args.seed is not None:
         overrides["seed"] = str(args.seed)
-    scenario = load_scenario(args.scenario, overrides)
+    return load_scenario(args.scenario, overrides)
+
+
+def cmd_run(args) -> int:
+    scenario = _load_scenario(args)
     if scenario.kind == "eve":
         from .security.eve_single_qubit import run_eve_experiment
 
@@ -80,17 +85,14 @@ def cmd_run(args) -> int:
 
 def cmd_compare(args) -> int:
     from .engine.compare import compare
-    from .scenario import load_scenario
 
-    overrides = _parse_sets(args.set)
-    if args.seed is not None:
-        overrides["seed"] = str(args.seed)
-    scenario = load_scenario(args.scenario, overrides)
+    scenario = _load_scenario(args)
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     progress = None if args.quiet else (lambda c: Progress(f"{scenario.name} {c}"))
     comparison = compare(scenario, controllers, progress)
     outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-compare"
-    files = comparison.write(outdir) + comparison.plot(outdir)
+    comparison.write(outdir)
+    comparison.plot(outdir)
     print(comparison.markdown())
     print(f"wrote {outdir}/comparison.md, comparison.json, comparison.png and one folder per controller")
     return 0

@@ -18,24 +18,19 @@ controller, u_i = n_i P_i, which puts that equilibrium at f*.
 
 from __future__ import annotations
 
-from typing import Mapping
-
 import numpy as np
 from scipy.optimize import root
 
-from ..control.signals import Command, Measurement
 from ..scenario.ac_spec import AcSpec
-from ..scenario.events import Connection, DroopChange, LoadStep
-from ..scenario.graph import neighbours
-from .base import Plant
-from .events import EventQueue, MixingSchedule, plant_rng
+from ..scenario.events import LoadStep
+from .microgrid import MicrogridPlant
 from .network import ReducedNetwork, kron_reduce
 
 SUBSTEPS = 1  # RK4 steps per control step: the fastest modes (power filter omega_c = 31 1/s,
               # synchronizing ~30 1/s) give |lambda dt| ~ 0.3 at dt = 10 ms, well inside RK4's region
 
 
-class AcPlant(Plant):
+class AcPlant(MicrogridPlant):
     """The 15-DER AC plant of an :class:`AcSpec`.
 
     Parameters
@@ -49,26 +44,18 @@ class AcPlant(Plant):
         Whether a secondary controller runs: then u_i(0) = n_i P_i(0), else u = 0.
     """
 
+    VALUE_COLUMN, SHARE_COLUMN = "f", "nP"
+
     def __init__(self, spec: AcSpec, dt: float, seed: int, secondary: bool = True):
-        super().__init__()
-        p = self.params = spec.params
-        self.spec, self.dt = spec, dt
-        self.ids = p.ids
-        self.n = len(self.ids)
-        self.index = {der: k for k, der in enumerate(self.ids)}
+        super().__init__(spec, dt, seed)  # droop in Hz/kW, loads bus -> (W, var)
+        p = self.params
         self.e_mag = p.voltage_ll / np.sqrt(3.0)
         self.omega_nominal = 2 * np.pi * p.frequency
-        self.droop = np.array([p.droop[i] for i in self.ids])          # Hz/kW
-        self.connected = np.ones(self.n, dtype=bool)
-        self.loads = dict(p.loads)                                       # bus -> (W, var)
-        self.events = EventQueue(spec.events, dt)
-        self.mixing = MixingSchedule(spec.events, self.ids, plant_rng(seed))
         self._network_cache: dict = {}
         self._network: ReducedNetwork | None = None
-        self._neighbours = {i: tuple(neighbours(p.communication, i)) for i in self.ids}
         self.delta, self.pf = self._droop_equilibrium()
-        self.u = self.droop * self.pf / 1e3 if secondary else np.zeros(self.n)
-        self.phase = np.full(self.n, np.nan)
+        if secondary:
+            self.u = self.sharing()
         self._record(0.0)
 
     # --- network -------------------------------------------------------------
@@ -130,60 +117,36 @@ class AcPlant(Plant):
         delta[live[1:]] = sol.x[:-1]
         return delta, self.active_power(delta)
 
-    # --- lockstep interface ----------------------------------------------------
-    def column_names(self) -> list[str]:
-        names = ["t"]
-        for prefix in ("phi", "f", "nP", "connected", "u"):
-            names += [f"{prefix}_{i}" for i in self.ids]
-        return names
-
-    def frequency(self) -> np.ndarray:
+    # --- MicrogridPlant physics --------------------------------------------------
+    def local_values(self) -> np.ndarray:
         """Frequency of each DER (Hz): f* - n_i Pf_i + u_i."""
         return self.params.frequency - self.droop * self.pf / 1e3 + self.u
+
+    frequency = local_values
 
     def sharing(self) -> np.ndarray:
         """n_i Pf_i of each DER (Hz)."""
         return self.droop * self.pf / 1e3
 
-    def _record(self, t: float) -> None:
-        live = self.connected
-        f = np.where(live, self.frequency(), np.nan)
-        np_ = np.where(live, self.sharing(), np.nan)
-        self.rows.append([t, *self.phase, *f, *np_, *live.astype(float), *self.u])
+    def outputs(self) -> np.ndarray:
+        """Filtered active power of each DER (W)."""
+        return self.pf
 
-    def _apply(self, event) -> None:
-        if isinstance(event, LoadStep):
-            pw, q = self.loads.get(event.bus, (0.0, 0.0))
-            self.loads[event.bus] = (pw + event.power, q + event.reactive)
-        elif isinstance(event, DroopChange):
-            self.droop[self.index[event.der]] = event.droop
-        elif isinstance(event, Connection):
-            k = self.index[event.der]
-            if event.connected and not self.connected[k]:
-                # synchronized closing: the inverter matches its bus voltage angle
-                v_bus = self.network().bus_voltages(self.emf(self.delta))
-                bus = self.params.bus_ids.index(self.params.der_bus[event.der])
-                self.delta[k] = np.angle(v_bus[bus])
-            self.connected[k] = event.connected
-            self.pf[k] = 0.0
-        self._network = None  # the configuration may have changed
+    def _add_load(self, event: LoadStep) -> None:
+        pw, q = self.loads.get(event.bus, (0.0, 0.0))
+        self.loads[event.bus] = (pw + event.power, q + event.reactive)
 
-    def connected_neighbours(self, der: int) -> tuple[int, ...]:
-        return tuple(j for j in self._neighbours[der] if self.connected[self.index[j]])
+    def _set_connection(self, k: int, connected: bool) -> None:
+        if connected:
+            # synchronized closing: the inverter matches its bus voltage angle
+            v_bus = self.network().bus_voltages(self.emf(self.delta))
+            bus = self.params.bus_ids.index(self.params.der_bus[self.ids[k]])
+            self.delta[k] = np.angle(v_bus[bus])
+        self.connected[k] = connected
+        self.pf[k] = 0.0
 
-    def measurements(self, step: int) -> dict[int, Measurement]:
-        t = step * self.dt
-        for event in self.events.due(t):
-            self._apply(event)
-        purity = self.mixing.purities(t)
-        f, share = self.frequency(), self.sharing()
-        out = {}
-        for k, der in enumerate(self.ids):
-            live = bool(self.connected[k])
-            out[der] = Measurement(step, t, der, live, self.connected_neighbours(der) if live else (),
-                                   float(share[k]), float(self.droop[k]), float(self.pf[k]), float(f[k]),
-                                   purity[der])
-        return out
+    def _configuration_changed(self) -> None:
+        self._network = None
 
     def _derivative(self, delta: np.ndarray, pf: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         live = self.connected
@@ -191,11 +154,7 @@ class AcPlant(Plant):
         dpf = np.where(live, self.params.filter_cutoff * (self.active_power(delta) - pf), 0.0)
         return ddelta, dpf
 
-    def advance(self, step: int, commands: Mapping[int, Command]) -> None:
-        for der, cmd in commands.items():
-            k = self.index[der]
-            self.u[k] = cmd.secondary
-            self.phase[k] = cmd.phase
+    def _integrate(self) -> None:
         h = self.dt / SUBSTEPS
         d, p = self.delta, self.pf
         for _ in range(SUBSTEPS):
@@ -206,4 +165,3 @@ class AcPlant(Plant):
             d = d + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
             p = p + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
         self.delta, self.pf = d, p
-        self._record((step + 1) * self.dt)

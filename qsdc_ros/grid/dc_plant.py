@@ -17,43 +17,27 @@ controller u_i(0) = m_i I_i(0).
 
 from __future__ import annotations
 
-from typing import Mapping
-
 import numpy as np
 from scipy.linalg import expm
 
-from ..control.signals import Command, Measurement
 from ..scenario.dc_spec import DcSpec, parallel
-from ..scenario.events import Connection, DroopChange, LoadStep
-from ..scenario.graph import neighbours
-from .base import Plant
-from .events import EventQueue, MixingSchedule, plant_rng
+from ..scenario.events import LoadStep
+from .microgrid import MicrogridPlant
 from .network import ReducedNetwork, kron_reduce
 
 
-class DcPlant(Plant):
+class DcPlant(MicrogridPlant):
     """The 9-DER DC plant of a :class:`DcSpec`; parameters as :class:`~qsdc_ros.grid.ac_plant.AcPlant`."""
 
+    VALUE_COLUMN, SHARE_COLUMN = "v", "mI"
+
     def __init__(self, spec: DcSpec, dt: float, seed: int, secondary: bool = True):
-        super().__init__()
-        p = self.params = spec.params
-        self.spec, self.dt = spec, dt
-        self.ids = p.ids
-        self.n = len(self.ids)
-        self.index = {der: k for k, der in enumerate(self.ids)}
-        self.droop = np.array([p.droop[i] for i in self.ids])     # V/A
-        self.connected = np.ones(self.n, dtype=bool)
-        self.loads = dict(p.loads)                                 # bus -> Ohm
-        self.events = EventQueue(spec.events, dt)
-        self.mixing = MixingSchedule(spec.events, self.ids, plant_rng(seed))
+        super().__init__(spec, dt, seed)  # droop in V/A, loads bus -> Ohm
         self._network_cache: dict = {}
         self._step_cache: dict = {}
-        self._neighbours = {i: tuple(neighbours(p.communication, i)) for i in self.ids}
-        self.u = np.zeros(self.n)
         self.current = self._equilibrium_current()
         if secondary:
-            self.u = self.droop * self.current
-        self.phase = np.full(self.n, np.nan)
+            self.u = self.sharing()
         self._record(0.0)
 
     def network(self) -> ReducedNetwork:
@@ -93,46 +77,31 @@ class DcPlant(Plant):
         losses += sum((v[k] - vb[p.der_bus[d]]) ** 2 / p.resistance[d] for k, d in enumerate(self.ids) if self.connected[k])
         return {"injected_w": float(np.sum(v * i)), "loads_w": float(loads), "losses_w": float(losses)}
 
-    def column_names(self) -> list[str]:
-        names = ["t"]
-        for prefix in ("phi", "v", "mI", "connected", "u"):
-            names += [f"{prefix}_{i}" for i in self.ids]
-        return names + [f"vbus_{b}" for b in self.params.bus_ids]
+    # --- MicrogridPlant physics --------------------------------------------------
+    def local_values(self) -> np.ndarray:
+        return self.output_voltage()
 
     def sharing(self) -> np.ndarray:
         """m_i If_i of each DER (V)."""
         return self.droop * self.current
 
-    def _record(self, t: float) -> None:
-        live = self.connected
-        v = np.where(live, self.output_voltage(), np.nan)
-        mi = np.where(live, self.sharing(), np.nan)
-        self.rows.append([t, *self.phase, *v, *mi, *live.astype(float), *self.u, *self.bus_voltages()])
+    def outputs(self) -> np.ndarray:
+        """Filtered output current of each DER (A)."""
+        return self.current
 
-    def _apply(self, event) -> None:
-        if isinstance(event, LoadStep):
-            old = self.loads.get(event.bus)
-            self.loads[event.bus] = parallel(old, event.resistance) if old else event.resistance
-        elif isinstance(event, DroopChange):
-            self.droop[self.index[event.der]] = event.droop
-        elif isinstance(event, Connection):
-            k = self.index[event.der]
-            self.connected[k] = event.connected
-            self.current[k] = 0.0
+    def extra_columns(self) -> list[str]:
+        return [f"vbus_{b}" for b in self.params.bus_ids]
 
-    def measurements(self, step: int) -> dict[int, Measurement]:
-        t = step * self.dt
-        for event in self.events.due(t):
-            self._apply(event)
-        purity = self.mixing.purities(t)
-        v, share = self.output_voltage(), self.sharing()
-        out = {}
-        for k, der in enumerate(self.ids):
-            live = bool(self.connected[k])
-            nbrs = tuple(j for j in self._neighbours[der] if self.connected[self.index[j]])
-            out[der] = Measurement(step, t, der, live, nbrs if live else (), float(share[k]), float(self.droop[k]),
-                                   float(self.current[k]), float(v[k]), purity[der])
-        return out
+    def extra_values(self) -> list[float]:
+        return list(self.bus_voltages())
+
+    def _add_load(self, event: LoadStep) -> None:
+        old = self.loads.get(event.bus)
+        self.loads[event.bus] = parallel(old, event.resistance) if old else event.resistance
+
+    def _set_connection(self, k: int, connected: bool) -> None:
+        self.connected[k] = connected
+        self.current[k] = 0.0
 
     def _step_map(self) -> np.ndarray:
         """e^{A dt} of the filter dynamics in the present configuration."""
@@ -143,11 +112,6 @@ class DcPlant(Plant):
             self._step_cache[key] = expm(a * self.dt)
         return self._step_cache[key]
 
-    def advance(self, step: int, commands: Mapping[int, Command]) -> None:
-        for der, cmd in commands.items():
-            k = self.index[der]
-            self.u[k] = cmd.secondary
-            self.phase[k] = cmd.phase
+    def _integrate(self) -> None:
         steady = self._equilibrium_current()
         self.current = steady + self._step_map() @ (self.current - steady)
-        self._record((step + 1) * self.dt)
