@@ -68,6 +68,8 @@ def cmd_run(args) -> int:
         s = scenario.settings
         result = run_eve_experiment(s["phase"], s["shots"], s["trials"], s["seed"])
         controller = "qsdc+qdc"
+    elif args.engine == "ros":
+        return _run_ros(args, scenario)
     else:
         from .engine import run_inproc
 
@@ -81,6 +83,46 @@ def cmd_run(args) -> int:
         print(f"  {path}")
     print("metrics: " + json.dumps(_headline(result.summary()["metrics"])))
     return 0
+
+
+def _run_ros(args, scenario) -> int:
+    from .engine.factory import build_plant, check_controller
+    from .ros.launcher import LaunchError, run_ros
+
+    controller = args.controller or scenario.controllers[0]
+    check_controller(scenario, controller)
+    if scenario.kind not in ("phase", "ac", "dc"):
+        raise SystemExit(f"qsdc: error: {scenario.name} is not time-stepped; it has no ROS run")
+    ids = build_plant(scenario, controller).ids
+    settings = _parse_sets(args.set)
+    if args.seed is not None:
+        settings["seed"] = str(args.seed)
+    outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-{controller}-ros"
+    progress = None if args.quiet else Progress(f"{scenario.name} {controller} (ros, {len(ids)} DER processes)")
+    try:
+        run_ros(args.scenario, controller, settings, outdir, ids,
+                progress, executor=args.executor, eavesdrop=not args.no_eavesdropper, links=args.links,
+                realtime=args.realtime)
+    except LaunchError as exc:
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return 1
+    summary = json.loads((outdir / "summary.json").read_text())
+    print(f"{scenario.name} ({controller}, ros): results in {outdir}/")
+    for name in ("summary.json", "trajectories.csv", "eve.mcap", "run.mcap"):
+        if (outdir / name).exists():
+            print(f"  {outdir / name}")
+    print("metrics: " + json.dumps(_headline(summary["metrics"])))
+    return 0
+
+
+def cmd_node(args, ros_args) -> int:
+    from .ros import entry
+
+    if args.command == "der":
+        return entry.der_main(args, ros_args)
+    if args.command == "plant":
+        return entry.plant_main(args, ros_args)
+    return entry.recorder_main(args, ros_args, eavesdropper=args.command == "eavesdropper")
 
 
 def cmd_compare(args) -> int:
@@ -131,6 +173,36 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def _add_node_parsers(sub) -> None:
+    """The processes of a ROS run; the launcher starts them, and they can be started by hand."""
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--scenario", help="scenario name or .yaml path (ROS parameter 'scenario')")
+    common.add_argument("--controller", help="qsdc, qdc, dapi or none (default: the scenario's first)")
+    common.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="as for qsdc run")
+    common.add_argument("--executor", choices=["events", "single"], default="events")
+    tail = "Anything after --ros-args goes to ROS, e.g. --ros-args -p der_id:=3 or --ros-args --params-file f.yaml."
+    p = sub.add_parser("der", parents=[common], help="(ROS) one DER node",
+                       description="One DER node: its controller and quantum register. " + tail)
+    p.add_argument("--der-id", type=int, help="1-based DER id (ROS parameter 'der_id')")
+    p.add_argument("--neighbour-timeout", type=float, help="s to wait for a silent neighbour (default 1.0)")
+    p.set_defaults(func=cmd_node)
+    p = sub.add_parser("plant", parents=[common], help="(ROS) the plant node, pacing the lockstep",
+                       description="The plant node: model, events, lockstep, /clock; writes the run's outputs. "
+                                   + tail)
+    p.add_argument("--out", help="output folder for summary.json, trajectories.csv and plots")
+    p.add_argument("--timeout", type=float, help="s a DER may take to answer a step (default 2.0)")
+    p.add_argument("--realtime", action="store_true", help="pace the steps to the wall clock")
+    p.add_argument("--expect", action="append", default=[], help="a node name that must announce ready")
+    p.set_defaults(func=cmd_node)
+    for name, what in (("eavesdropper", "taps channel links and records them to MCAP"),
+                       ("recorder", "records measurements, commands, telemetry, plant state and /clock to MCAP")):
+        p = sub.add_parser(name, parents=[common], help=f"(ROS) {what}", description=f"The {name}: {what}. " + tail)
+        p.add_argument("--out", required=True, help="MCAP file to write")
+        if name == "eavesdropper":
+            p.add_argument("--links", help="links to tap, e.g. 1-2,3>4 (default all)")
+        p.set_defaults(func=cmd_node)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="qsdc",
@@ -164,6 +236,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-CONTROLLER)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.add_argument("--engine", choices=["inproc", "ros"], default="inproc",
+                   help="inproc (default): one process; ros: one OS process per DER, plant, eavesdropper, recorder")
+    p.add_argument("--executor", choices=["events", "single"], default="events",
+                   help="ros engine: rclpy executor of every node (default events)")
+    p.add_argument("--no-eavesdropper", action="store_true", help="ros engine: do not tap the links")
+    p.add_argument("--links", help="ros engine: links the eavesdropper taps, e.g. 1-2,3>4 (default all)")
+    p.add_argument("--realtime", action="store_true", help="ros engine: pace the steps to the wall clock")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser(
@@ -177,6 +256,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_compare)
+
+    _add_node_parsers(sub)
 
     p = sub.add_parser("bench", help="measure speed (not a test)",
                        description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"
@@ -194,11 +275,18 @@ def main(argv: list[str] | None = None) -> int:
     from .scenario import ScenarioError
 
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ros_args = []
+    if "--ros-args" in argv:
+        cut = argv.index("--ros-args")
+        argv, ros_args = argv[:cut], argv[cut:]
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
         return EXIT_USAGE
     try:
+        if args.func is cmd_node:
+            return cmd_node(args, ros_args)
         return args.func(args)
     except (ScenarioError, UnsupportedController, StepTooLargeError) as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)

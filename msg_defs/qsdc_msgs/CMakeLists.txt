@@ -13,6 +13,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Command.msg"
   "msg/ClassicalPacket.msg"
   "msg/Telemetry.msg"
+  "msg/PlantState.msg"
   DEPENDENCIES builtin_interfaces
 )
 

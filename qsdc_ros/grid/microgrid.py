@@ -42,7 +42,9 @@ class MicrogridPlant(Plant):
         self.n = len(self.ids)
         self.index = {der: k for k, der in enumerate(self.ids)}
         self.droop = np.array([p.droop[i] for i in self.ids])
-        self.connected = np.ones(self.n, dtype=bool)
+        self.connected = np.ones(self.n, dtype=bool)   # electrically in the network now
+        self.scheduled = np.ones(self.n, dtype=bool)   # connected as far as the scenario's events go
+        self.available = np.ones(self.n, dtype=bool)   # answering (the ROS plant's liveness view)
         self.loads = dict(p.loads)
         self.events = EventQueue(spec.events, dt)
         self.mixing = MixingSchedule(spec.events, self.ids, plant_rng(seed))
@@ -103,9 +105,23 @@ class MicrogridPlant(Plant):
         elif isinstance(event, DroopChange):
             self.droop[self.index[event.der]] = event.droop
         elif isinstance(event, Connection):
-            k = self.index[event.der]
-            if bool(self.connected[k]) != event.connected:
-                self._set_connection(k, event.connected)
+            self.scheduled[self.index[event.der]] = event.connected
+            self._sync_connections()
+        self._configuration_changed()
+
+    def _sync_connections(self) -> None:
+        want = self.scheduled & self.available
+        for k in np.flatnonzero(want != self.connected):
+            self._set_connection(int(k), bool(want[k]))
+
+    def set_available(self, der: int, available: bool) -> None:
+        """Mark DER ``der`` as answering or silent (plug-and-play on a timeout, never a deadlock).
+
+        A silent DER leaves the electrical network and the communication graph as on a
+        scenario disconnect; it rejoins, by synchronized closing, once it answers again.
+        """
+        self.available[self.index[der]] = available
+        self._sync_connections()
         self._configuration_changed()
 
     def connected_neighbours(self, der: int) -> tuple[int, ...]:

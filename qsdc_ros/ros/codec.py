@@ -6,11 +6,16 @@ raises :class:`PacketRejected` with a ``reason`` code, never a crash.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from builtin_interfaces.msg import Time
-from qsdc_msgs.msg import ChannelPacket, DensityMatrix
+from qsdc_msgs.msg import ChannelPacket, ClassicalPacket, DensityMatrix
+from qsdc_msgs.msg import Command as CommandMsg
+from qsdc_msgs.msg import Measurement as MeasurementMsg
+from qsdc_msgs.msg import Telemetry as TelemetryMsg
 
-from ..control.signals import TwinPair
+from ..control.signals import Command, Measurement, Telemetry, TwinPair
 from ..quantum.validation import DensityMatrixError, density_matrix_from_parts
 
 
@@ -58,6 +63,15 @@ def encode_channel_packet(pair: TwinPair, source: int, destination: int, step: i
     return msg
 
 
+def _check_link(msg, expected_source, expected_destination) -> None:
+    if expected_source is not None and msg.source_der != expected_source:
+        raise PacketRejected("wrong_source", f"packet claims source DER {msg.source_der} on the link from DER "
+                                             f"{expected_source}")
+    if expected_destination is not None and msg.destination_der != expected_destination:
+        raise PacketRejected("wrong_destination", f"packet for DER {msg.destination_der} arrived at DER "
+                                                  f"{expected_destination}")
+
+
 def decode_channel_packet(msg: ChannelPacket, expected_source: int | None = None,
                           expected_destination: int | None = None) -> TwinPair:
     """Check a received packet and return its twin pair.
@@ -69,12 +83,7 @@ def decode_channel_packet(msg: ChannelPacket, expected_source: int | None = None
         the packet came in on, else the density-matrix defect of either twin
         (``size``, ``shape``, ``not_finite``, ``not_hermitian``, ``trace``, ``not_positive``).
     """
-    if expected_source is not None and msg.source_der != expected_source:
-        raise PacketRejected("wrong_source", f"packet claims source DER {msg.source_der} on the link from DER "
-                                             f"{expected_source}")
-    if expected_destination is not None and msg.destination_der != expected_destination:
-        raise PacketRejected("wrong_destination", f"packet for DER {msg.destination_der} arrived at DER "
-                                                  f"{expected_destination}")
+    _check_link(msg, expected_source, expected_destination)
     twins = []
     for name in ("first_twin", "second_twin"):
         try:
@@ -82,3 +91,74 @@ def decode_channel_packet(msg: ChannelPacket, expected_source: int | None = None
         except DensityMatrixError as exc:
             raise PacketRejected(exc.defect, f"{name}: {exc}") from None
     return TwinPair(*twins)
+
+
+# --- plant <-> DER ---------------------------------------------------------------
+def encode_measurement(m: Measurement) -> MeasurementMsg:
+    msg = MeasurementMsg()
+    msg.stamp = stamp_of(m.t)
+    msg.step = m.step
+    msg.der_id = m.der_id
+    msg.connected = m.connected
+    msg.neighbors = list(m.neighbors)
+    msg.sharing_signal = m.sharing_signal
+    msg.droop_gain = m.droop_gain
+    msg.output = m.output
+    msg.local_value = m.local_value
+    msg.mixing_purity = m.mixing_purity
+    return msg
+
+
+def decode_measurement(msg: MeasurementMsg) -> Measurement:
+    return Measurement(int(msg.step), seconds_of(msg.stamp), int(msg.der_id), bool(msg.connected),
+                       tuple(int(j) for j in msg.neighbors), msg.sharing_signal, msg.droop_gain, msg.output,
+                       msg.local_value, msg.mixing_purity)
+
+
+def encode_command(c: Command, t: float) -> CommandMsg:
+    msg = CommandMsg()
+    msg.stamp = stamp_of(t)
+    msg.step = c.step
+    msg.der_id = c.der_id
+    msg.secondary = c.secondary
+    msg.phase = c.phase
+    return msg
+
+
+def decode_command(msg: CommandMsg) -> Command:
+    return Command(int(msg.step), int(msg.der_id), msg.secondary, msg.phase)
+
+
+def encode_telemetry(tel: Telemetry, t: float, rejected: int) -> TelemetryMsg:
+    msg = TelemetryMsg()
+    msg.stamp = stamp_of(t)
+    msg.step = tel.step
+    msg.der_id = tel.der_id
+    msg.phase = tel.phase
+    msg.pinner = tel.pinner
+    msg.bloch_x, msg.bloch_y, msg.bloch_z = (float(v) for v in tel.bloch)
+    msg.rejected_packets = rejected
+    return msg
+
+
+def decode_telemetry(msg: TelemetryMsg) -> Telemetry:
+    return Telemetry(int(msg.step), int(msg.der_id), msg.phase, msg.pinner, (msg.bloch_x, msg.bloch_y, msg.bloch_z))
+
+
+def encode_classical_packet(value: float, source: int, destination: int, step: int, t: float) -> ClassicalPacket:
+    msg = ClassicalPacket()
+    msg.stamp = stamp_of(t)
+    msg.step = step
+    msg.source_der = source
+    msg.destination_der = destination
+    msg.value = float(value)
+    return msg
+
+
+def decode_classical_packet(msg: ClassicalPacket, expected_source: int | None = None,
+                            expected_destination: int | None = None) -> float:
+    """The DAPI value of a received packet (Hz or V); raises PacketRejected."""
+    _check_link(msg, expected_source, expected_destination)
+    if not math.isfinite(msg.value):
+        raise PacketRejected("not_finite", f"classical value is {msg.value}")
+    return float(msg.value)

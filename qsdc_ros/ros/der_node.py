@@ -1,0 +1,213 @@
+"""One DER as a ROS 2 node: its controller and quantum register, on topics.
+
+Per lockstep step k: on the plant's measurement k the DER sends its twin pair
+(or, for DAPI, its classical value) on one topic per directed link to each
+neighbour the plant listed, waits for theirs, runs the core controller and
+publishes its command and telemetry. Everything that arrives on a link is
+validated; a malformed packet is logged with its reason and counted, never
+used. A neighbour that stays silent for ``neighbour_timeout`` seconds is left
+out of that step, so a killed DER cannot stall the others.
+
+Run it as ``qsdc der --scenario ac-step-load --der-id 3 [--controller qsdc]``,
+or with ROS parameters: ``qsdc der --ros-args -p scenario:=ac-step-load -p
+der_id:=3`` or ``--ros-args --params-file der3.yaml``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import Counter, defaultdict
+
+from qsdc_msgs.msg import ChannelPacket, ClassicalPacket, Measurement as MeasurementMsg
+from qsdc_msgs.msg import Command as CommandMsg
+from qsdc_msgs.msg import Telemetry as TelemetryMsg
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from ..control.signals import Command, Measurement
+from ..engine.factory import build_controller, build_plant, check_controller
+from ..scenario.graph import neighbours
+from ..scenario.loader import load_scenario
+from . import codec, topics
+from .node_main import LIGHT_NODE
+from .qos import LATCHED, LOCKSTEP
+
+#: how far ahead of the current step a packet may be before it is refused (steps)
+MAX_LEAD_STEPS = 1000
+
+
+def parse_settings(items) -> dict[str, str]:
+    """``["t_end=2", "dt=5 ms"]`` -> ``{"t_end": "2", "dt": "5 ms"}``."""
+    out = {}
+    for item in items or []:
+        if "=" not in item:
+            raise ValueError(f"a setting is KEY=VALUE, got {item!r}")
+        key, value = item.split("=", 1)
+        out[key.strip()] = value.strip()
+    return out
+
+
+class DerNode(Node):
+    """A DER: subscribes to its measurement and incoming links, publishes its links, command and telemetry.
+
+    ROS parameters: ``scenario`` (name or .yaml path), ``der_id`` (1-based),
+    ``controller`` (qsdc, qdc, dapi, none; default the scenario's first),
+    ``settings`` (string array of KEY=VALUE, as ``qsdc run --set``),
+    ``neighbour_timeout`` (s, default 1.0).
+    """
+
+    def __init__(self, context, parameter_overrides=None, name: str | None = None):
+        super().__init__(name or "qsdc_der", context=context, parameter_overrides=parameter_overrides or [],
+                         automatically_declare_parameters_from_overrides=False, **LIGHT_NODE)
+        self.declare_parameter("scenario", "")
+        self.declare_parameter("der_id", 0)
+        self.declare_parameter("controller", "")
+        self.declare_parameter("settings", [""])
+        self.declare_parameter("neighbour_timeout", 1.0)
+        scenario_name = self.get_parameter("scenario").value
+        self.der_id = int(self.get_parameter("der_id").value)
+        settings = [s for s in self.get_parameter("settings").value if s]
+        self.neighbour_timeout = float(self.get_parameter("neighbour_timeout").value)
+        if not scenario_name:
+            raise ValueError("the DER needs a scenario (parameter 'scenario' or --scenario)")
+        self.scenario = load_scenario(scenario_name, parse_settings(settings))
+        self.controller_name = self.get_parameter("controller").value or self.scenario.controllers[0]
+        check_controller(self.scenario, self.controller_name)
+        plant = build_plant(self.scenario, self.controller_name)  # for the initial steady state only
+        if self.der_id not in plant.ids:
+            raise ValueError(f"unknown DER id {self.der_id} in {self.scenario.name}; the DERs are {plant.ids}")
+        self.controller = build_controller(self.scenario, self.controller_name, self.der_id, plant)
+        self.dt = self.scenario.settings["dt"]
+        edges = plant.params.communication if hasattr(plant, "params") else self.scenario.spec.edges
+        self.graph_neighbours = neighbours(edges, self.der_id)
+        self.mode = {"qsdc": "quantum", "qdc": "quantum", "dapi": "classical"}.get(self.controller_name, "none")
+
+        # state of the lockstep
+        self.measurement: Measurement | None = None
+        self.measurement_since = 0.0
+        self.answered_step = -1
+        self.inbox: dict[int, dict[int, object]] = defaultdict(dict)
+        self.rejected = Counter()
+        self.published = Counter()
+
+        self.command_pub = self.create_publisher(CommandMsg, topics.command_topic(self.der_id), LOCKSTEP)
+        self.telemetry_pub = self.create_publisher(TelemetryMsg, topics.telemetry_topic(self.der_id), LOCKSTEP)
+        self.ready_pub = self.create_publisher(String, topics.READY, LATCHED)
+        self.create_subscription(MeasurementMsg, topics.measurement_topic(self.der_id), self.on_measurement, LOCKSTEP)
+        self.link_pubs, self.link_subs = {}, []
+        if self.mode != "none":
+            msg_type, topic = (ChannelPacket, topics.channel_topic) if self.mode == "quantum" else \
+                (ClassicalPacket, topics.classical_topic)
+            for j in self.graph_neighbours:
+                self.link_pubs[j] = self.create_publisher(msg_type, topic(self.der_id, j), LOCKSTEP)
+                self.link_subs.append(self.create_subscription(
+                    msg_type, topic(j, self.der_id), lambda msg, j=j: self.on_link(j, msg), LOCKSTEP))
+        self.ready = False
+        self.create_timer(0.05, self.on_timer)
+        self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
+                               f"neighbours {self.graph_neighbours})")
+
+    # --- readiness ------------------------------------------------------------
+    def _matched(self) -> bool:
+        links_out = all(p.get_subscription_count() >= 1 for p in self.link_pubs.values())
+        links_in = all(s.get_publisher_count() >= 1 for s in self.link_subs)
+        return links_out and links_in and self.command_pub.get_subscription_count() >= 1
+
+    def on_timer(self) -> None:
+        if not self.ready and self._matched():
+            self.ready = True
+            self.ready_pub.publish(String(data=f"der{self.der_id}"))
+        if self.measurement is not None and time.monotonic() - self.measurement_since > self.neighbour_timeout:
+            missing = [j for j in self.measurement.neighbors if j not in self.inbox[self.measurement.step]]
+            self.get_logger().warning(f"step {self.measurement.step}: no packet from DER(s) {missing} within "
+                                      f"{self.neighbour_timeout:g} s; stepping without them")
+            m = self.measurement
+            self.measurement = Measurement(m.step, m.t, m.der_id, m.connected,
+                                           tuple(j for j in m.neighbors if j not in missing), m.sharing_signal,
+                                           m.droop_gain, m.output, m.local_value, m.mixing_purity)
+            self.try_step()
+
+    # --- inputs -----------------------------------------------------------------
+    def reject(self, topic: str, reason: str, detail: str) -> None:
+        self.rejected[reason] += 1
+        self.get_logger().warning(f"rejected packet on {topic}: {reason}: {detail} "
+                                  f"(rejected so far: {sum(self.rejected.values())})")
+
+    def on_link(self, source: int, msg) -> None:
+        topic = (topics.channel_topic if self.mode == "quantum" else topics.classical_topic)(source, self.der_id)
+        try:
+            if self.mode == "quantum":
+                payload = codec.decode_channel_packet(msg, source, self.der_id)
+            else:
+                payload = codec.decode_classical_packet(msg, source, self.der_id)
+        except codec.PacketRejected as exc:
+            self.reject(topic, exc.reason, str(exc))
+            return
+        step = int(msg.step)
+        if step <= self.answered_step:
+            self.reject(topic, "stale_step", f"step {step} is already done (now at {self.answered_step + 1})")
+            return
+        if step > self.answered_step + MAX_LEAD_STEPS:
+            self.reject(topic, "future_step", f"step {step} is too far ahead of {self.answered_step + 1}")
+            return
+        if source in self.inbox[step]:
+            self.reject(topic, "duplicate", f"a second packet from DER {source} for step {step}")
+            return
+        self.inbox[step][source] = payload
+        self.try_step()
+
+    def on_measurement(self, msg) -> None:
+        m = codec.decode_measurement(msg)
+        if m.der_id != self.der_id:
+            self.get_logger().warning(f"measurement for DER {m.der_id} on DER {self.der_id}'s topic ignored")
+            return
+        if m.step <= self.answered_step:
+            # the plant repeats a step only when it lost our answer: resend it
+            if m.step == self.answered_step and self._last_command is not None:
+                self.command_pub.publish(self._last_command)
+            return
+        if not m.connected:
+            self._answer(Command(m.step, self.der_id, math.nan, math.nan), m.t, telemetry=False)
+            return
+        self.measurement, self.measurement_since = m, time.monotonic()
+        if self.mode != "none":
+            self._send_links(m)
+        self.try_step()
+
+    _last_command = None
+
+    def _send_links(self, m: Measurement) -> None:
+        payload = self.controller.outgoing(m.step)
+        for j in m.neighbors:
+            if j not in self.link_pubs:
+                continue
+            if self.mode == "quantum":
+                msg = codec.encode_channel_packet(payload, self.der_id, j, m.step, m.t)
+            else:
+                msg = codec.encode_classical_packet(payload, self.der_id, j, m.step, m.t)
+            self.link_pubs[j].publish(msg)
+            self.published[j] += 1
+
+    # --- the step -----------------------------------------------------------------
+    def try_step(self) -> None:
+        m = self.measurement
+        if m is None:
+            return
+        received = self.inbox.get(m.step, {})
+        if any(j not in received for j in m.neighbors):
+            return
+        command = self.controller.update(m, {j: received[j] for j in m.neighbors}, self.dt)
+        self._answer(command, m.t, telemetry=True)
+
+    def _answer(self, command: Command, t: float, telemetry: bool) -> None:
+        msg = codec.encode_command(command, t)
+        self.command_pub.publish(msg)
+        self._last_command = msg
+        if telemetry and self.controller.telemetry is not None:
+            self.telemetry_pub.publish(codec.encode_telemetry(self.controller.telemetry, t,
+                                                              sum(self.rejected.values())))
+        self.answered_step = command.step
+        self.measurement = None
+        for step in [s for s in self.inbox if s <= command.step]:
+            del self.inbox[step]

@@ -1,0 +1,153 @@
+"""``main()`` of each qsdc_ros process: ``qsdc der``, ``qsdc plant``, ``qsdc eavesdropper``, ``qsdc recorder``.
+
+Each follows ros2/demos: init a context, build the node, spin, and tear down
+in ``finally``. Options given as flags become ROS parameter overrides; the
+rest of the command line after ``--ros-args`` goes to rclpy, so
+``--ros-args -p der_id:=3`` and ``--ros-args --params-file der.yaml`` work.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from rclpy.parameter import Parameter
+
+from ..engine.factory import UnsupportedController
+from ..scenario import ScenarioError
+from .node_main import StopFlag, init_context, make_executor, shutdown
+
+EXIT_CONFIG = 2
+EXIT_TIMEOUT = 3
+
+
+def _overrides(**values) -> list[Parameter]:
+    out = []
+    for name, value in values.items():
+        if value is None or value == [] or value == "":
+            continue
+        out.append(Parameter(name, value=value))
+    return out
+
+
+def _fail(what: str, exc: Exception) -> int:
+    print(f"qsdc {what}: error: {exc}", file=sys.stderr, flush=True)
+    return EXIT_CONFIG
+
+
+def der_main(args, ros_args: list[str]) -> int:
+    from .der_node import DerNode
+
+    ctx = init_context(ros_args)
+    stop = StopFlag()
+    node = executor = None
+    try:
+        node = DerNode(ctx, _overrides(scenario=args.scenario, der_id=args.der_id, controller=args.controller,
+                                       settings=args.set, neighbour_timeout=args.neighbour_timeout),
+                       name=f"qsdc_der{args.der_id}" if args.der_id else None)
+        executor = make_executor(ctx, args.executor)
+        executor.add_node(node)
+        while not stop.stopped:
+            executor.spin_once(timeout_sec=0.1)
+        return 0
+    except (ScenarioError, UnsupportedController, ValueError) as exc:
+        return _fail("der", exc)
+    finally:
+        shutdown(ctx, executor, node)
+
+
+def plant_main(args, ros_args: list[str]) -> int:
+    from .plant_node import PlantNode, print_progress
+
+    ctx = init_context(ros_args)
+    stop = StopFlag()
+    node = executor = None
+    try:
+        node = PlantNode(ctx, _overrides(scenario=args.scenario, controller=args.controller, settings=args.set,
+                                         timeout=args.timeout, realtime=args.realtime or None, expect=args.expect,
+                                         out=args.out))
+        executor = make_executor(ctx, args.executor)
+        executor.add_node(node)
+        result = node.run(executor, stop, print_progress)
+        if result is None:
+            return 130
+        if node.out:
+            outdir = Path(node.out)
+            result.write(outdir)
+            result.plot(outdir)
+            print(f"wrote {outdir}/summary.json", flush=True)
+        return 0
+    except (ScenarioError, UnsupportedController, ValueError) as exc:
+        return _fail("plant", exc)
+    except TimeoutError as exc:
+        print(f"qsdc plant: error: {exc}", file=sys.stderr, flush=True)
+        return EXIT_TIMEOUT
+    finally:
+        shutdown(ctx, executor, node)
+
+
+def parse_links(text: str | None, edges) -> list[tuple[int, int]] | None:
+    """``"1-2,3>4"`` -> directed links [(1,2),(2,1),(3,4)]; None for all. Unknown links are refused."""
+    if not text:
+        return None
+    known = {(i, j) for i, j in edges} | {(j, i) for i, j in edges}
+    out = []
+    for item in text.split(","):
+        item = item.strip()
+        sep = ">" if ">" in item else "-"
+        try:
+            i, j = (int(x) for x in item.split(sep))
+        except ValueError:
+            raise ValueError(f"a link is I-J (both directions) or I>J, got {item!r}") from None
+        pairs = [(i, j)] if sep == ">" else [(i, j), (j, i)]
+        for pair in pairs:
+            if pair not in known:
+                raise ValueError(f"no link {pair[0]}>{pair[1]} in the communication graph")
+            out.append(pair)
+    return out
+
+
+def recorder_main(args, ros_args: list[str], eavesdropper: bool) -> int:
+    from ..engine.factory import build_plant
+    from ..scenario.loader import load_scenario
+    from . import topics
+    from .der_node import parse_settings
+    from .recorder_node import RecorderNode
+
+    what = "eavesdropper" if eavesdropper else "recorder"
+    ctx = init_context(ros_args)
+    stop = StopFlag()
+    node = executor = None
+    try:
+        scenario = load_scenario(args.scenario, parse_settings(args.set))
+        controller = args.controller or scenario.controllers[0]
+        plant = build_plant(scenario, controller)
+        edges = plant.params.communication if hasattr(plant, "params") else scenario.spec.edges
+        if eavesdropper:
+            classical = controller == "dapi"
+            chosen = parse_links(args.links, edges)
+            make = topics.classical_topic if classical else topics.channel_topic
+            kind = "qsdc_msgs/msg/ClassicalPacket" if classical else "qsdc_msgs/msg/ChannelPacket"
+            wanted = topics.link_topics(edges, classical) if chosen is None else \
+                sorted((make(i, j), kind) for i, j in chosen)
+            if controller == "none":
+                wanted = []
+        else:
+            wanted = topics.run_topics(plant.ids)
+        metadata = {"scenario": scenario.name, "scenario_source": scenario.source, "controller": controller,
+                    "seed": scenario.settings["seed"], "dt": scenario.settings["dt"],
+                    "t_end": scenario.settings["t_end"], "settings": json.dumps(parse_settings(args.set)),
+                    "role": what}
+        node = RecorderNode(ctx, f"qsdc_{what}", args.out, wanted, metadata, what)
+        executor = make_executor(ctx, args.executor)
+        executor.add_node(node)
+        while not stop.stopped:
+            executor.spin_once(timeout_sec=0.1)
+        return 0
+    except (ScenarioError, UnsupportedController, ValueError) as exc:
+        return _fail(what, exc)
+    finally:
+        if node is not None:
+            node.close()
+        shutdown(ctx, executor, node)

@@ -1,0 +1,193 @@
+"""``qsdc run SCENARIO --engine ros``: one OS process per DER, the plant, the eavesdropper and the recorder.
+
+All run in an isolated ROS domain (a free ROS_DOMAIN_ID held for the run,
+discovery limited to this host). The launcher shows the plant's progress,
+stops everything cleanly when the plant is done, on Ctrl-C or SIGTERM, and
+when a child dies; a child also gets SIGTERM if the launcher itself dies
+(Linux parent-death signal), so no process outlives it.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import queue
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+STOP_GRACE_S = 10.0
+
+
+class LaunchError(RuntimeError):
+    """A process of the run failed; the message names it and quotes its log."""
+
+
+def _die_with_parent() -> None:  # runs in the child between fork and exec
+    try:
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+def _tail(path: Path, lines: int = 15) -> str:
+    try:
+        return "\n".join(path.read_text(errors="replace").splitlines()[-lines:])
+    except OSError:
+        return "(no log)"
+
+
+class RosRun:
+    """The processes of one ROS run and their orderly start and stop.
+
+    Parameters
+    ----------
+    scenario : str
+        Scenario name or path (passed to every process).
+    controller : str
+    settings : dict of str to str
+        ``--set`` values, seed included.
+    outdir : pathlib.Path
+        Output folder: the plant's results, ``eve.mcap``, ``run.mcap`` and ``logs/``.
+    ids : list of int
+        The scenario's DER ids.
+    executor : {"events", "single"}
+    eavesdrop, record : bool
+        Start the eavesdropper / the run recorder.
+    links : str, optional
+        Links the eavesdropper taps ("1-2,3>4"); all by default.
+    realtime : bool
+        Pace the plant to the wall clock.
+    timeout : float
+        The plant's per-step answer timeout (s).
+    """
+
+    def __init__(self, scenario: str, controller: str, settings: dict, outdir: Path, ids, executor="events",
+                 eavesdrop=True, record=True, links=None, realtime=False, timeout=2.0):
+        self.scenario, self.controller, self.settings = scenario, controller, settings
+        self.outdir, self.ids, self.executor = Path(outdir), list(ids), executor
+        self.eavesdrop, self.record, self.links = eavesdrop, record, links
+        self.realtime, self.timeout = realtime, timeout
+        self.children: dict[str, subprocess.Popen] = {}
+        self.logs = self.outdir / "logs"
+        self._lines: queue.Queue = queue.Queue()
+        self._stopping = False
+
+    # --- processes ------------------------------------------------------------
+    def _common(self) -> list[str]:
+        args = ["--scenario", self.scenario, "--controller", self.controller, "--executor", self.executor]
+        for key, value in self.settings.items():
+            args += ["--set", f"{key}={value}"]
+        return args
+
+    def _spawn(self, name: str, args: list[str], env: dict, capture: bool = False) -> None:
+        log = open(self.logs / f"{name}.log", "w")
+        cmd = [sys.executable, "-m", "qsdc_ros.cli", *args]
+        proc = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL,
+                                stdout=subprocess.PIPE if capture else log, stderr=log,
+                                start_new_session=True, preexec_fn=_die_with_parent, text=True)
+        self.children[name] = proc
+        if capture:
+            threading.Thread(target=self._pump, args=(proc, log), daemon=True).start()
+
+    def _pump(self, proc: subprocess.Popen, log) -> None:
+        for line in proc.stdout:
+            log.write(line)
+            log.flush()
+            self._lines.put(line.rstrip("\n"))
+
+    def expected_ready(self) -> list[str]:
+        names = [f"der{i}" for i in self.ids]
+        if self.eavesdrop and self.controller != "none":
+            names.append("eavesdropper")
+        if self.record:
+            names.append("recorder")
+        return names
+
+    def start(self, domain_id: int) -> None:
+        self.outdir.mkdir(parents=True, exist_ok=True)
+        self.logs.mkdir(exist_ok=True)
+        env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+                   PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
+        plant = ["plant", *self._common(), "--out", str(self.outdir), "--timeout", str(self.timeout)]
+        for name in self.expected_ready():
+            plant += ["--expect", name]
+        if self.realtime:
+            plant.append("--realtime")
+        self._spawn("plant", plant, env, capture=True)
+        if self.record:
+            self._spawn("recorder", ["recorder", *self._common(), "--out", str(self.outdir / "run.mcap")], env)
+        if self.eavesdrop and self.controller != "none":
+            eve = ["eavesdropper", *self._common(), "--out", str(self.outdir / "eve.mcap")]
+            if self.links:
+                eve += ["--links", self.links]
+            self._spawn("eavesdropper", eve, env)
+        for i in self.ids:
+            self._spawn(f"der{i}", ["der", *self._common(), "--der-id", str(i)], env)
+
+    def stop(self, names=None) -> None:
+        """SIGINT, then SIGKILL after a grace period, for ``names`` (default: all still running)."""
+        self._stopping = True
+        procs = [(n, p) for n, p in self.children.items() if (names is None or n in names) and p.poll() is None]
+        for _, proc in procs:
+            try:
+                proc.send_signal(signal.SIGINT)
+            except ProcessLookupError:
+                pass
+        deadline = time.monotonic() + STOP_GRACE_S
+        for _, proc in procs:
+            try:
+                proc.wait(timeout=max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+
+    def wait(self, progress=None) -> None:
+        """Until the plant exits; raises LaunchError if it fails or another process dies first."""
+        plant = self.children["plant"]
+        while True:
+            try:
+                line = self._lines.get(timeout=0.2)
+                if line.startswith("progress ") and progress:
+                    done, total = (int(x) for x in line.split()[1:3])
+                    progress(done, total)
+            except queue.Empty:
+                pass
+            if plant.poll() is not None and self._lines.empty():
+                break
+            for name, proc in self.children.items():
+                if name != "plant" and proc.poll() is not None and not self._stopping:
+                    raise LaunchError(f"process {name} exited with status {proc.returncode} during the run:\n"
+                                      f"{_tail(self.logs / f'{name}.log')}")
+        if plant.returncode != 0:
+            raise LaunchError(f"the plant exited with status {plant.returncode}:\n{_tail(self.logs / 'plant.log')}")
+
+
+def run_ros(scenario: str, controller: str, settings: dict, outdir: Path, ids, progress=None, **options) -> Path:
+    """Run a scenario as a multi-process ROS network; returns the output folder.
+
+    Raises
+    ------
+    LaunchError
+        When a process fails; everything is stopped first.
+    KeyboardInterrupt
+        On Ctrl-C or SIGTERM, after stopping everything cleanly.
+    """
+    import domain_coordinator
+
+    run = RosRun(scenario, controller, settings, outdir, ids, **options)
+    previous = signal.signal(signal.SIGTERM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt()))
+    try:
+        with domain_coordinator.domain_id() as domain_id:
+            try:
+                run.start(domain_id)
+                run.wait(progress)
+            finally:
+                run.stop()
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    return Path(outdir)

@@ -1,0 +1,76 @@
+"""What every qsdc_ros process does around its node: context, executor, signals, spin."""
+
+from __future__ import annotations
+
+import signal
+import time
+from typing import Callable
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
+
+EXECUTORS = ("events", "single")
+
+#: node options that keep discovery light: no parameter services, no /rosout publisher
+LIGHT_NODE = {"start_parameter_services": False, "enable_rosout": False}
+
+
+class StopFlag:
+    """Set by SIGINT or SIGTERM, so a node can finish cleanly (close files) instead of dying."""
+
+    def __init__(self):
+        self.stopped = False
+        self.signal = None
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, self._handle)
+
+    def _handle(self, signum, frame) -> None:
+        self.stopped, self.signal = True, signum
+
+
+def init_context(args: list[str] | None = None, domain_id: int | None = None) -> Context:
+    """A fresh rclpy Context; our own signal handling, not rclpy's."""
+    ctx = Context()
+    rclpy.init(args=args, context=ctx, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
+    return ctx
+
+
+def make_executor(ctx: Context, kind: str = "events"):
+    """The EventsExecutor (about 2.5x cheaper per callback here) or the default SingleThreadedExecutor."""
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor(context=ctx)
+    if kind == "single":
+        return SingleThreadedExecutor(context=ctx)
+    raise ValueError(f"unknown executor {kind!r}; choose one of {EXECUTORS}")
+
+
+def spin_until(executor, done: Callable[[], bool], timeout: float | None = None, stop: StopFlag | None = None,
+               slice_s: float = 0.05) -> bool:
+    """Spin ``executor`` until ``done()`` is true; False on timeout (s) or a stop signal."""
+    deadline = None if timeout is None else time.monotonic() + timeout
+    while not done():
+        if stop is not None and stop.stopped:
+            return False
+        remaining = slice_s if deadline is None else min(slice_s, deadline - time.monotonic())
+        if remaining <= 0:
+            return False
+        executor.spin_once(timeout_sec=remaining)
+    return True
+
+
+def shutdown(ctx: Context, executor=None, node=None) -> None:
+    """Tear down in order; every step tolerant of a half-built process."""
+    try:
+        if executor is not None:
+            executor.shutdown()
+    finally:
+        try:
+            if node is not None:
+                node.destroy_node()
+        finally:
+            if ctx.ok():
+                rclpy.shutdown(context=ctx)

@@ -1,0 +1,32 @@
+"""QoS profiles of a qsdc_ros network, and their rosbag2 YAML form for MCAP metadata."""
+
+from __future__ import annotations
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+#: lockstep traffic: nothing may be lost, and a step never has more than a few messages per topic
+LOCKSTEP = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+#: readiness announcements: a late joiner still sees who is ready
+LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+
+def qos_yaml(profile: QoSProfile) -> str:
+    """``offered_qos_profiles`` metadata as rosbag2 (Jazzy) writes it: a YAML list of one profile."""
+    history = "keep_last" if profile.history == HistoryPolicy.KEEP_LAST else "keep_all"
+    reliability = "reliable" if profile.reliability == ReliabilityPolicy.RELIABLE else "best_effort"
+    durability = "transient_local" if profile.durability == DurabilityPolicy.TRANSIENT_LOCAL else "volatile"
+    inf = {"sec": 9223372036, "nsec": 854775807}
+    lines = [
+        f"- history: {history}",
+        f"  depth: {profile.depth}",
+        f"  reliability: {reliability}",
+        f"  durability: {durability}",
+    ]
+    for key in ("deadline", "lifespan"):
+        lines += [f"  {key}:", f"    sec: {inf['sec']}", f"    nsec: {inf['nsec']}"]
+    lines += ["  liveliness: automatic", "  liveliness_lease_duration:", f"    sec: {inf['sec']}",
+              f"    nsec: {inf['nsec']}", "  avoid_ros_namespace_conventions: false"]
+    return "\n".join(lines) + "\n"
