@@ -90,6 +90,7 @@ class DerNode(Node):
         self.inbox: dict[int, dict[int, object]] = defaultdict(dict)
         self.rejected = Counter()
         self.published = Counter()
+        self._last_command = None
 
         self.command_pub = self.create_publisher(CommandMsg, topics.command_topic(self.der_id), LOCKSTEP)
         self.telemetry_pub = self.create_publisher(TelemetryMsg, topics.telemetry_topic(self.der_id), LOCKSTEP)
@@ -158,6 +159,8 @@ class DerNode(Node):
         self.try_step()
 
     def on_measurement(self, msg) -> None:
+        if not self.ready:
+            return  # links not matched yet: what we sent could be lost; the plant counts us silent until ready
         m = codec.decode_measurement(msg)
         if m.der_id != self.der_id:
             self.get_logger().warning(f"measurement for DER {m.der_id} on DER {self.der_id}'s topic ignored")
@@ -175,8 +178,6 @@ class DerNode(Node):
             self._send_links(m)
         self.try_step()
 
-    _last_command = None
-
     def _send_links(self, m: Measurement) -> None:
         payload = self.controller.outgoing(m.step)
         for j in m.neighbors:
@@ -188,6 +189,13 @@ class DerNode(Node):
                 msg = codec.encode_classical_packet(payload, self.der_id, j, m.step, m.t)
             self.link_pubs[j].publish(msg)
             self.published[j] += 1
+
+    def report(self) -> None:
+        """Log what was published per link and what was rejected, by reason (read by tests and users)."""
+        make = topics.channel_topic if self.mode == "quantum" else topics.classical_topic
+        for j, count in sorted(self.published.items()):
+            self.get_logger().info(f"published {count} packets on {make(self.der_id, j)}")
+        self.get_logger().info(f"rejected {sum(self.rejected.values())} packets: {dict(self.rejected)}")
 
     # --- the step -----------------------------------------------------------------
     def try_step(self) -> None:

@@ -50,6 +50,7 @@ def der_main(args, ros_args: list[str]) -> int:
         executor.add_node(node)
         while not stop.stopped:
             executor.spin_once(timeout_sec=0.1)
+        node.report()
         return 0
     except (ScenarioError, UnsupportedController, ValueError) as exc:
         return _fail("der", exc)

@@ -1,10 +1,13 @@
 """``qsdc run SCENARIO --engine ros``: one OS process per DER, the plant, the eavesdropper and the recorder.
 
 All run in an isolated ROS domain (a free ROS_DOMAIN_ID held for the run,
-discovery limited to this host). The launcher shows the plant's progress,
+discovery limited to this host). The launcher shows the plant's progress and
 stops everything cleanly when the plant is done, on Ctrl-C or SIGTERM, and
-when a child dies; a child also gets SIGTERM if the launcher itself dies
-(Linux parent-death signal), so no process outlives it.
+when the plant, the eavesdropper or the recorder dies. A DER that dies is
+reported and left to the plant, which counts it as disconnected after its
+timeout (the plug-and-play path). Every child also gets SIGTERM if the
+launcher itself dies (Linux parent-death signal), so no process outlives it.
+The PIDs of a run are listed in ``logs/pids.txt``.
 """
 
 from __future__ import annotations
@@ -76,6 +79,7 @@ class RosRun:
         self.logs = self.outdir / "logs"
         self._lines: queue.Queue = queue.Queue()
         self._stopping = False
+        self.lost: set[str] = set()
 
     # --- processes ------------------------------------------------------------
     def _common(self) -> list[str]:
@@ -84,6 +88,10 @@ class RosRun:
             args += ["--set", f"{key}={value}"]
         return args
 
+    def restart_der(self, der_id: int) -> None:
+        """Start DER ``der_id`` again (after it died); it rejoins once it answers the plant."""
+        self._spawn(f"der{der_id}", ["der", *self._common(), "--der-id", str(der_id)], self.env)
+
     def _spawn(self, name: str, args: list[str], env: dict, capture: bool = False) -> None:
         log = open(self.logs / f"{name}.log", "w")
         cmd = [sys.executable, "-m", "qsdc_ros.cli", *args]
@@ -91,6 +99,9 @@ class RosRun:
                                 stdout=subprocess.PIPE if capture else log, stderr=log,
                                 start_new_session=True, preexec_fn=_die_with_parent, text=True)
         self.children[name] = proc
+        self.lost.discard(name)
+        with open(self.logs / "pids.txt", "a") as fh:
+            fh.write(f"{name} {proc.pid}\n")
         if capture:
             threading.Thread(target=self._pump, args=(proc, log), daemon=True).start()
 
@@ -111,8 +122,9 @@ class RosRun:
     def start(self, domain_id: int) -> None:
         self.outdir.mkdir(parents=True, exist_ok=True)
         self.logs.mkdir(exist_ok=True)
-        env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-                   PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
+        env = self.env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+                              PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
+        (self.logs / "pids.txt").write_text("")
         plant = ["plant", *self._common(), "--out", str(self.outdir), "--timeout", str(self.timeout)]
         for name in self.expected_ready():
             plant += ["--expect", name]
@@ -159,10 +171,17 @@ class RosRun:
                 pass
             if plant.poll() is not None and self._lines.empty():
                 break
-            for name, proc in self.children.items():
-                if name != "plant" and proc.poll() is not None and not self._stopping:
-                    raise LaunchError(f"process {name} exited with status {proc.returncode} during the run:\n"
-                                      f"{_tail(self.logs / f'{name}.log')}")
+            for name, proc in list(self.children.items()):
+                if name == "plant" or proc.poll() is None or self._stopping or name in self.lost:
+                    continue
+                if name.startswith("der"):
+                    # a lost DER is a plug-and-play event the plant rides through, not a failure of the run
+                    self.lost.add(name)
+                    print(f"qsdc: warning: {name} exited with status {proc.returncode}; the plant goes on "
+                          f"without it (log: {self.logs / (name + '.log')})", file=sys.stderr)
+                    continue
+                raise LaunchError(f"process {name} exited with status {proc.returncode} during the run:\n"
+                                  f"{_tail(self.logs / f'{name}.log')}")
         if plant.returncode != 0:
             raise LaunchError(f"the plant exited with status {plant.returncode}:\n{_tail(self.logs / 'plant.log')}")
 

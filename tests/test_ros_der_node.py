@@ -1,0 +1,124 @@
+"""A DER node fed scripted measurements and neighbour packets, in this process (own Context and domain)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+
+from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg  # noqa: E402
+from qsdc_ros.control.signals import Measurement  # noqa: E402
+from qsdc_ros.engine.factory import build_controller, build_plant  # noqa: E402
+from qsdc_ros.ros import codec, topics  # noqa: E402
+from qsdc_ros.ros.der_node import DerNode  # noqa: E402
+from qsdc_ros.ros.node_main import init_context, spin_until  # noqa: E402
+from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
+from qsdc_ros.scenario import load_scenario  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.fixture
+def der1(ros_domain):
+    domain_id, _env = ros_domain
+    ctx = init_context(domain_id=domain_id)
+    der = DerNode(ctx, [Parameter("scenario", value="three-node"), Parameter("der_id", value=1),
+                        Parameter("controller", value="qsdc")], name="qsdc_der1")
+    driver = rclpy.create_node("test_driver", context=ctx)
+    commands = []
+    driver.create_subscription(CommandMsg, topics.command_topic(1), commands.append, LOCKSTEP)
+    for j in (2, 3):  # stand-ins for the neighbours' subscriptions to DER 1's links
+        driver.create_subscription(ChannelPacket, topics.channel_topic(1, j), lambda msg: None, LOCKSTEP)
+    pubs = {"meas": driver.create_publisher(MeasurementMsg, topics.measurement_topic(1), LOCKSTEP),
+            2: driver.create_publisher(ChannelPacket, topics.channel_topic(2, 1), LOCKSTEP),
+            3: driver.create_publisher(ChannelPacket, topics.channel_topic(3, 1), LOCKSTEP)}
+    executor = SingleThreadedExecutor(context=ctx)
+    executor.add_node(der)
+    executor.add_node(driver)
+    assert spin_until(executor, lambda: der.ready and all(p.get_subscription_count() >= 1 for p in pubs.values()), 20)
+    yield der, pubs, commands, executor
+    executor.shutdown()
+    der.destroy_node()
+    driver.destroy_node()
+    rclpy.shutdown(context=ctx)
+
+
+def reference():
+    """What the in-process engine computes for DER 1 at step 0 of three-node."""
+    scenario = load_scenario("three-node")
+    plant = build_plant(scenario, "qsdc")
+    ctrls = {i: build_controller(scenario, "qsdc", i, plant) for i in plant.ids}
+    meas = plant.measurements(0)
+    pairs = {i: ctrls[i].outgoing(0) for i in plant.ids}
+    expected = ctrls[1].update(meas[1], {2: pairs[2], 3: pairs[3]}, scenario.settings["dt"])
+    return meas[1], pairs, expected
+
+
+def test_der_node_answers_with_the_expected_command(der1):
+    der, pubs, commands, executor = der1
+    meas, pairs, expected = reference()
+    pubs["meas"].publish(codec.encode_measurement(meas))
+    for j in (2, 3):
+        pubs[j].publish(codec.encode_channel_packet(pairs[j], j, 1, 0, 0.0))
+    assert spin_until(executor, lambda: commands, 20), "no command from the DER node"
+    got = codec.decode_command(commands[0])
+    assert (got.step, got.der_id) == (0, 1)
+    assert got.phase == expected.phase and got.secondary == expected.secondary
+
+
+def malformed_packets(good: ChannelPacket):
+    """(reason, packet) for each defect class, built from a valid packet."""
+    def variant(edit):
+        msg = codec.encode_channel_packet(codec.decode_channel_packet(good), good.source_der, good.destination_der,
+                                          good.step, codec.seconds_of(good.stamp))
+        edit(msg)
+        return msg
+
+    def set_entry(k, value, part="real"):
+        def edit(msg):
+            values = list(getattr(msg.first_twin, part))
+            values[k] = value
+            setattr(msg.first_twin, part, values)
+        return edit
+
+    return [
+        ("not_finite", variant(set_entry(1, float("nan")))),
+        ("size", variant(lambda m: setattr(m.first_twin, "real", [0.5, 0.0, 0.0]))),
+        ("not_hermitian", variant(set_entry(1, 0.3, "imag"))),
+        ("trace", variant(set_entry(0, 0.9))),
+        ("not_positive", variant(lambda m: (setattr(m.first_twin, "real", [1.3, 0.0, 0.0, -0.3]),
+                                            setattr(m.first_twin, "imag", [0.0] * 4)))),
+        ("wrong_source", variant(lambda m: setattr(m, "source_der", 3))),
+    ]
+
+
+def test_malformed_packets_are_rejected_counted_and_the_step_goes_on(der1, capfd):
+    der, pubs, commands, executor = der1
+    meas, pairs, expected = reference()
+    good = codec.encode_channel_packet(pairs[2], 2, 1, 0, 0.0)
+    bad = malformed_packets(good)
+    for _reason, msg in bad:
+        pubs[2].publish(msg)
+    assert spin_until(executor, lambda: sum(der.rejected.values()) == len(bad), 20)
+    assert dict(der.rejected) == {reason: 1 for reason, _ in bad}
+    pubs["meas"].publish(codec.encode_measurement(meas))
+    pubs[2].publish(good)
+    pubs[3].publish(codec.encode_channel_packet(pairs[3], 3, 1, 0, 0.0))
+    assert spin_until(executor, lambda: commands, 20)
+    assert codec.decode_command(commands[0]).phase == expected.phase  # the run goes on, unaffected
+    pubs[2].publish(good)  # a replay of step 0 after the step is done
+    assert spin_until(executor, lambda: der.rejected["stale_step"] == 1, 20)
+    err = capfd.readouterr().err
+    for reason, _ in bad:
+        assert f"rejected packet on /qsdc/channel/der2_to_der1: {reason}" in err
+
+
+def test_disconnected_measurement_gets_a_heartbeat_not_a_step(der1):
+    der, pubs, commands, executor = der1
+    m = Measurement(0, 0.0, 1, False, (), 1.0)
+    pubs["meas"].publish(codec.encode_measurement(m))
+    assert spin_until(executor, lambda: commands, 20)
+    assert np.isnan(commands[0].phase) and der.controller.phase == 0.0
