@@ -73,3 +73,65 @@ def bench_grid(t_end: float = 60.0, controller: str = "qsdc", scenario_name: str
     return {"scenario": scenario_name, "controller": controller, "steps": scenario.n_steps,
             "sim_s": t_end, "wall_s": result.wall_s, "rtf": t_end / result.wall_s,
             "step_us": 1e6 * result.wall_s / scenario.n_steps}
+
+
+def _ros_pass(scenario: str, t_end: float, dt: float, skeleton: bool, executor: str) -> dict:
+    import tempfile
+    from pathlib import Path
+
+    import domain_coordinator
+
+    from .ros.launcher import RosRun
+    from .ros.mcap_io import Recording
+
+    ids = list(range(1, 16))
+    with tempfile.TemporaryDirectory(prefix="qsdc-bench-") as tmp:
+        out = Path(tmp)
+        run = RosRun(scenario, "qsdc", {"t_end": str(t_end), "dt": str(dt)}, out, ids, executor=executor,
+                     skeleton=skeleton)
+        marks = {}
+
+        def on_progress(done, total):
+            if "start" not in marks:
+                marks["start"] = (time.perf_counter(), done, run.cpu_seconds())
+            if done == total:
+                marks["end"] = (time.perf_counter(), done, run.cpu_seconds())
+
+        with domain_coordinator.domain_id() as domain_id:
+            try:
+                run.start(domain_id)
+                run.wait(on_progress)
+            finally:
+                run.stop()
+        (t0, s0, cpu0), (t1, s1, cpu1) = marks["start"], marks["end"]
+        steps = s1 - s0
+        step_s = (t1 - t0) / steps
+        n_steps = int(round(t_end / dt))
+        messages = sum(len(Recording(out / f).messages) for f in ("eve.mcap", "run.mcap"))
+        roles = {"plant": ["plant"], "ders": [f"der{i}" for i in ids], "eavesdropper": ["eavesdropper"],
+                 "recorder": ["recorder"]}
+        cpu = {role: sum(cpu1.get(n, 0) - cpu0.get(n, 0) for n in names) / steps for role, names in roles.items()}
+    return {"step_s": step_s, "messages_per_step": messages / n_steps, "cpu_s_per_step": cpu}
+
+
+def bench_ros(t_end: float = 4.0, dt: float = 0.01, executor: str = "events") -> dict:
+    """Real-time factor of the 15-DER ac-step-load as a multi-process ROS run, and its floor.
+
+    Two runs of the same processes and topics: the real one, and a skeleton whose
+    DERs and plant send the same messages but compute nothing. Steps are timed
+    from the plant's progress between its first and last step (startup and
+    discovery excluded); CPU time per step is read from /proc for each role.
+
+    Returns
+    -------
+    dict
+        ``rtf`` (simulated s per wall s), ``step_s`` (s), ``messages_per_step``,
+        ``floor_step_s`` (s), ``ratio_to_floor`` = floor_step_s / step_s, and the
+        per-role CPU seconds per step of both runs (``cpu_s_per_step``, ``floor_cpu_s_per_step``).
+    """
+    real = _ros_pass("ac-step-load", t_end, dt, False, executor)
+    floor = _ros_pass("ac-step-load", t_end, dt, True, executor)
+    return {"scenario": "ac-step-load", "ders": 15, "dt_s": dt, "t_end_s": t_end, "executor": executor,
+            "rtf": dt / real["step_s"], "step_s": real["step_s"], "messages_per_step": real["messages_per_step"],
+            "floor_step_s": floor["step_s"], "ratio_to_floor": floor["step_s"] / real["step_s"],
+            "cpu_s_per_step": real["cpu_s_per_step"], "floor_cpu_s_per_step": floor["cpu_s_per_step"]}

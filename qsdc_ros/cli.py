@@ -125,6 +125,49 @@ def cmd_node(args, ros_args) -> int:
     return entry.recorder_main(args, ros_args, eavesdropper=args.command == "eavesdropper")
 
 
+def cmd_replay(args) -> int:
+    from .ros.replay import replay
+
+    topics = [t for item in args.topics or [] for t in item.split(",") if t]
+    try:
+        counts = replay(args.bag, args.rate, topics or None, progress=None if args.quiet else Progress("replay"))
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    print(f"replayed {sum(counts.values())} messages on {len(counts)} topics from {args.bag}")
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from .ros.replot import NotARunRecording, result_from_recording
+
+    try:
+        result = result_from_recording(args.bag)
+    except (NotARunRecording, FileNotFoundError, KeyError) as exc:
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    outdir = Path(args.out) if args.out else Path(args.bag).with_suffix("")
+    files = result.write(outdir) + result.plot(outdir)
+    print(f"redrew {result.scenario.name} ({result.controller}) from {args.bag}: {len(files)} files in {outdir}/")
+    print("metrics: " + json.dumps(_headline(result.metrics)))
+    return 0
+
+
+def cmd_demo(args) -> int:
+    from . import demo
+
+    outdir = Path(args.out)
+    if args.paper:
+        return demo.paper_demo(outdir)
+    from .ros.launcher import LaunchError
+
+    try:
+        return demo.ros_demo(outdir, lambda label: None if args.quiet else Progress(label))
+    except LaunchError as exc:
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return 1
+
+
 def cmd_compare(args) -> int:
     from .engine.compare import compare
 
@@ -167,6 +210,17 @@ def cmd_bench(args) -> int:
               f"{result['sim_s']:g} s simulated in {result['steps']} steps:")
         print(f"  wall time          : {result['wall_s']:.2f} s ({result['step_us']:.0f} us per step)")
         print(f"  real-time factor   : {result['rtf']:.1f}x faster than real time")
+    elif args.what == "ros":
+        result = bench.bench_ros(executor=args.executor)
+        print(f"ac-step-load, 15 DER processes + plant + eavesdropper + recorder, dt = {result['dt_s'] * 1e3:g} ms, "
+              f"{result['executor']} executor:")
+        print(f"  step                : {result['step_s'] * 1e3:.1f} ms  (real-time factor {result['rtf']:.2f})")
+        print(f"  floor (no compute)  : {result['floor_step_s'] * 1e3:.1f} ms  "
+              f"(ratio floor/step {result['ratio_to_floor']:.2f})")
+        print(f"  messages per step   : {result['messages_per_step']:.0f}")
+        for label, key in (("CPU per step, run  ", "cpu_s_per_step"), ("CPU per step, floor", "floor_cpu_s_per_step")):
+            parts = ", ".join(f"{role} {v * 1e3:.1f} ms" for role, v in result[key].items())
+            print(f"  {label} : {parts}")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
         print(f"wrote {args.json}")
@@ -180,6 +234,8 @@ def _add_node_parsers(sub) -> None:
     common.add_argument("--controller", help="qsdc, qdc, dapi or none (default: the scenario's first)")
     common.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="as for qsdc run")
     common.add_argument("--executor", choices=["events", "single"], default="events")
+    common.add_argument("--skeleton", action="store_true",
+                        help="benchmark floor: same topics and messages, no computation (der, plant)")
     tail = "Anything after --ros-args goes to ROS, e.g. --ros-args -p der_id:=3 or --ros-args --params-file f.yaml."
     p = sub.add_parser("der", parents=[common], help="(ROS) one DER node",
                        description="One DER node: its controller and quantum register. " + tail)
@@ -259,11 +315,39 @@ def build_parser() -> argparse.ArgumentParser:
 
     _add_node_parsers(sub)
 
+    p = sub.add_parser("demo", help="the main job: ac-step-load with QSDC as a multi-process ROS run",
+                       description="Run ac-step-load with QSDC as a multi-process ROS run with the eavesdropper, "
+                                   "the same run in process, and print a results table and where the plots and "
+                                   "MCAP files are. --paper: every paper scenario in process instead.")
+    p.add_argument("--paper", action="store_true", help="all paper scenarios in process, with the baselines")
+    p.add_argument("--out", default="runs/demo", metavar="DIR", help="output folder (default runs/demo)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=cmd_demo)
+
+    p = sub.add_parser("replay", help="republish a recording's messages on their topics",
+                       description="Republish the messages of BAG (an MCAP file) into the current ROS domain "
+                                   "(ROS_DOMAIN_ID) with their original relative timing.")
+    p.add_argument("bag", metavar="BAG.mcap")
+    p.add_argument("--rate", type=float, default=1.0, help="speed factor; 0 = as fast as possible (default 1)")
+    p.add_argument("--topics", nargs="+", help="only these topics")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser("plot", help="redraw a run's plots (and CSV, metrics) from its recording",
+                       description="Rebuild trajectories, telemetry, metrics and plots of a ROS run from the run "
+                                   "recorder's MCAP (run.mcap).")
+    p.add_argument("bag", metavar="BAG.mcap")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: next to BAG, named after it)")
+    p.set_defaults(func=cmd_plot)
+
     p = sub.add_parser("bench", help="measure speed (not a test)",
                        description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"
-                                   "grid: 60 s of ac-step-load with QSDC in process; wall time and real-time factor.",
+                                   "grid: 60 s of ac-step-load with QSDC in process; wall time and real-time factor.\n"
+                                   "ros: 15-DER ac-step-load as a multi-process ROS run at dt = 10 ms, against\n"
+                                   "     a skeleton of the same processes and messages with no computation.",
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("what", choices=["quantum", "grid"])
+    p.add_argument("what", choices=["quantum", "grid", "ros"])
+    p.add_argument("--executor", choices=["events", "single"], default="events", help="ros: executor of the nodes")
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     p.set_defaults(func=cmd_bench)
     return parser

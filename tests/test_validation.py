@@ -70,3 +70,29 @@ def test_wire_parts_round_trip():
     rho = qubit_state(2.0, -0.7, 0.9)
     back = density_matrix_from_parts(2, rho.real.ravel().tolist(), rho.imag.ravel().tolist())
     np.testing.assert_array_equal(back, rho)
+
+
+def test_scalar_qubit_path_agrees_with_the_numpy_validator():
+    rng = np.random.default_rng(7)
+    for _ in range(2000):
+        rho = qubit_state(rng.uniform(0, np.pi), rng.uniform(-np.pi, np.pi), rng.uniform(0, 1))
+        kind = rng.integers(5)
+        if kind == 1:
+            rho = rho + rng.normal(0, 1e-3) * np.eye(2)                      # trace off
+        elif kind == 2:
+            rho = rho + np.array([[0, rng.normal(0, 1e-3)], [0, 0]])          # not Hermitian
+        elif kind == 3:
+            rho = np.diag([1 + abs(rng.normal(0, 0.1)), -abs(rng.normal(0, 0.1))]).astype(complex)  # negative
+        elif kind == 4:
+            rho = rho.copy()
+            rho[rng.integers(2), rng.integers(2)] = np.nan
+        outcomes = []
+        for check in (lambda: validate_density_matrix(rho),
+                      lambda: density_matrix_from_parts(2, rho.real.ravel().tolist(), rho.imag.ravel().tolist())):
+            try:
+                outcomes.append(("ok", check()))
+            except DensityMatrixError as exc:
+                outcomes.append((exc.defect, None))
+        assert outcomes[0][0] == outcomes[1][0]
+        if outcomes[0][0] == "ok":
+            np.testing.assert_array_equal(outcomes[0][1], outcomes[1][1])

@@ -6,6 +6,7 @@ message, so a receiver can log and count rejections by reason.
 
 from __future__ import annotations
 
+import math
 from typing import Sequence
 
 import numpy as np
@@ -81,5 +82,29 @@ def density_matrix_from_parts(dim: int, real: Sequence[float], imag: Sequence[fl
     if len(real) != n or len(imag) != n:
         raise DensityMatrixError(
             "size", f"density matrix has {len(real)} real and {len(imag)} imaginary entries, expected {n} each")
+    if expected_dim == 2:
+        return _qubit_from_parts(list(real), list(imag), atol)
     arr = (np.asarray(real, dtype=float) + 1j * np.asarray(imag, dtype=float)).reshape(expected_dim, expected_dim)
     return validate_density_matrix(arr, expected_dim, atol)
+
+
+def _qubit_from_parts(re: list, im: list, atol: float) -> np.ndarray:
+    """The checks of :func:`validate_density_matrix` for one qubit, in scalar arithmetic.
+
+    This is the receive path of every channel packet; numpy's per-call overhead on
+    2x2 matrices costs more than the checks. For a Hermitian 2x2 matrix the smaller
+    eigenvalue is tr/2 - sqrt(((a - d)/2)^2 + |b|^2).
+    """
+    if not all(math.isfinite(v) for v in re) or not all(math.isfinite(v) for v in im):
+        raise DensityMatrixError("not_finite", "density matrix has NaN or infinite entries")
+    asym = max(abs(re[1] - re[2]), abs(im[1] + im[2]), 2 * abs(im[0]), 2 * abs(im[3]))
+    if asym > atol:
+        raise DensityMatrixError("not_hermitian", f"density matrix is not Hermitian (max |rho - rho^H| = {asym:.3g})")
+    trace = re[0] + re[3]
+    if abs(trace - 1.0) > atol or abs(im[0] + im[3]) > atol:
+        raise DensityMatrixError("trace", f"density matrix trace is {trace:.12g}, expected 1")
+    b_re, b_im = 0.5 * (re[1] + re[2]), 0.5 * (im[1] - im[2])
+    lowest = 0.5 * trace - math.sqrt((0.5 * (re[0] - re[3])) ** 2 + b_re * b_re + b_im * b_im)
+    if lowest < -atol:
+        raise DensityMatrixError("not_positive", f"density matrix has a negative eigenvalue {lowest:.3g}")
+    return np.array([[complex(re[0], im[0]), complex(re[1], im[1])], [complex(re[2], im[2]), complex(re[3], im[3])]])

@@ -65,10 +65,13 @@ class DerNode(Node):
         self.declare_parameter("controller", "")
         self.declare_parameter("settings", [""])
         self.declare_parameter("neighbour_timeout", 1.0)
+        self.declare_parameter("skeleton", False)
         scenario_name = self.get_parameter("scenario").value
         self.der_id = int(self.get_parameter("der_id").value)
         settings = [s for s in self.get_parameter("settings").value if s]
         self.neighbour_timeout = float(self.get_parameter("neighbour_timeout").value)
+        # skeleton: the same topics and message pattern with no computation (the benchmark's floor)
+        self.skeleton = bool(self.get_parameter("skeleton").value)
         if not scenario_name:
             raise ValueError("the DER needs a scenario (parameter 'scenario' or --scenario)")
         self.scenario = load_scenario(scenario_name, parse_settings(settings))
@@ -136,6 +139,10 @@ class DerNode(Node):
                                   f"(rejected so far: {sum(self.rejected.values())})")
 
     def on_link(self, source: int, msg) -> None:
+        if self.skeleton:
+            self.inbox[int(msg.step)][source] = msg
+            self.try_step()
+            return
         topic = (topics.channel_topic if self.mode == "quantum" else topics.classical_topic)(source, self.der_id)
         try:
             if self.mode == "quantum":
@@ -179,15 +186,14 @@ class DerNode(Node):
         self.try_step()
 
     def _send_links(self, m: Measurement) -> None:
-        payload = self.controller.outgoing(m.step)
+        payload = self.controller.outgoing(0 if self.skeleton else m.step)
+        encode = codec.encode_channel_packet if self.mode == "quantum" else codec.encode_classical_packet
+        msg = encode(payload, self.der_id, 0, m.step, m.t)  # one message; only the destination differs
         for j in m.neighbors:
             if j not in self.link_pubs:
                 continue
-            if self.mode == "quantum":
-                msg = codec.encode_channel_packet(payload, self.der_id, j, m.step, m.t)
-            else:
-                msg = codec.encode_classical_packet(payload, self.der_id, j, m.step, m.t)
-            self.link_pubs[j].publish(msg)
+            msg.destination_der = j
+            self.link_pubs[j].publish(msg)  # serialized here, so reusing msg is safe
             self.published[j] += 1
 
     def report(self) -> None:
@@ -204,6 +210,13 @@ class DerNode(Node):
             return
         received = self.inbox.get(m.step, {})
         if any(j not in received for j in m.neighbors):
+            return
+        if self.skeleton:
+            if self.controller.telemetry is None:  # one real step, reused: same message sizes, no computation
+                self._skeleton_command = self.controller.update(
+                    Measurement(0, 0.0, self.der_id, True, (), m.sharing_signal), {}, self.dt)
+            c = self._skeleton_command
+            self._answer(Command(m.step, self.der_id, c.secondary, c.phase), m.t, telemetry=True)
             return
         command = self.controller.update(m, {j: received[j] for j in m.neighbors}, self.dt)
         self._answer(command, m.t, telemetry=True)

@@ -44,7 +44,8 @@ def der_main(args, ros_args: list[str]) -> int:
     node = executor = None
     try:
         node = DerNode(ctx, _overrides(scenario=args.scenario, der_id=args.der_id, controller=args.controller,
-                                       settings=args.set, neighbour_timeout=args.neighbour_timeout),
+                                       settings=args.set, neighbour_timeout=args.neighbour_timeout,
+                                       skeleton=args.skeleton or None),
                        name=f"qsdc_der{args.der_id}" if args.der_id else None)
         executor = make_executor(ctx, args.executor)
         executor.add_node(node)
@@ -67,13 +68,13 @@ def plant_main(args, ros_args: list[str]) -> int:
     try:
         node = PlantNode(ctx, _overrides(scenario=args.scenario, controller=args.controller, settings=args.set,
                                          timeout=args.timeout, realtime=args.realtime or None, expect=args.expect,
-                                         out=args.out))
+                                         out=args.out, skeleton=args.skeleton or None))
         executor = make_executor(ctx, args.executor)
         executor.add_node(node)
         result = node.run(executor, stop, print_progress)
         if result is None:
             return 130
-        if node.out:
+        if node.out and not node.skeleton:
             outdir = Path(node.out)
             result.write(outdir)
             result.plot(outdir)
@@ -136,7 +137,8 @@ def recorder_main(args, ros_args: list[str], eavesdropper: bool) -> int:
                 wanted = []
         else:
             wanted = topics.run_topics(plant.ids)
-        metadata = {"scenario": scenario.name, "scenario_source": scenario.source, "controller": controller,
+        metadata = {"scenario": scenario.name, "scenario_yaml": Path(scenario.source).read_text(),
+                    "controller": controller,
                     "seed": scenario.settings["seed"], "dt": scenario.settings["dt"],
                     "t_end": scenario.settings["t_end"], "settings": json.dumps(parse_settings(args.set)),
                     "role": what}

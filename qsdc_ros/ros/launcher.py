@@ -70,11 +70,11 @@ class RosRun:
     """
 
     def __init__(self, scenario: str, controller: str, settings: dict, outdir: Path, ids, executor="events",
-                 eavesdrop=True, record=True, links=None, realtime=False, timeout=2.0):
+                 eavesdrop=True, record=True, links=None, realtime=False, timeout=2.0, skeleton=False):
         self.scenario, self.controller, self.settings = scenario, controller, settings
         self.outdir, self.ids, self.executor = Path(outdir), list(ids), executor
         self.eavesdrop, self.record, self.links = eavesdrop, record, links
-        self.realtime, self.timeout = realtime, timeout
+        self.realtime, self.timeout, self.skeleton = realtime, timeout, skeleton
         self.children: dict[str, subprocess.Popen] = {}
         self.logs = self.outdir / "logs"
         self._lines: queue.Queue = queue.Queue()
@@ -90,7 +90,7 @@ class RosRun:
 
     def restart_der(self, der_id: int) -> None:
         """Start DER ``der_id`` again (after it died); it rejoins once it answers the plant."""
-        self._spawn(f"der{der_id}", ["der", *self._common(), "--der-id", str(der_id)], self.env)
+        self._spawn(f"der{der_id}", self._der_args(der_id), self.env)
 
     def _spawn(self, name: str, args: list[str], env: dict, capture: bool = False) -> None:
         log = open(self.logs / f"{name}.log", "w")
@@ -130,6 +130,8 @@ class RosRun:
             plant += ["--expect", name]
         if self.realtime:
             plant.append("--realtime")
+        if self.skeleton:
+            plant.append("--skeleton")
         self._spawn("plant", plant, env, capture=True)
         if self.record:
             self._spawn("recorder", ["recorder", *self._common(), "--out", str(self.outdir / "run.mcap")], env)
@@ -139,7 +141,22 @@ class RosRun:
                 eve += ["--links", self.links]
             self._spawn("eavesdropper", eve, env)
         for i in self.ids:
-            self._spawn(f"der{i}", ["der", *self._common(), "--der-id", str(i)], env)
+            self._spawn(f"der{i}", self._der_args(i), env)
+
+    def _der_args(self, der_id: int) -> list[str]:
+        return ["der", *self._common(), "--der-id", str(der_id)] + (["--skeleton"] if self.skeleton else [])
+
+    def cpu_seconds(self) -> dict[str, float]:
+        """User + system CPU time (s) of each child still running (from /proc), for profiles."""
+        tick = os.sysconf("SC_CLK_TCK")
+        out = {}
+        for name, proc in self.children.items():
+            try:
+                fields = Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
+                out[name] = (int(fields[11]) + int(fields[12])) / tick
+            except (OSError, IndexError, ValueError):
+                pass
+        return out
 
     def stop(self, names=None) -> None:
         """SIGINT, then SIGKILL after a grace period, for ``names`` (default: all still running)."""

@@ -21,6 +21,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
+from ..control.signals import Measurement
 from ..engine.factory import build_plant, check_controller
 from ..engine.result import RunResult, TelemetryLog
 from ..scenario.loader import load_scenario
@@ -38,7 +39,8 @@ class PlantNode(Node):
     def __init__(self, context, parameter_overrides=None):
         super().__init__("qsdc_plant", context=context, parameter_overrides=parameter_overrides or [], **LIGHT_NODE)
         for name, default in (("scenario", ""), ("controller", ""), ("settings", [""]), ("timeout", 2.0),
-                              ("startup_timeout", 120.0), ("realtime", False), ("expect", [""]), ("out", "")):
+                              ("startup_timeout", 120.0), ("realtime", False), ("expect", [""]), ("out", ""),
+                              ("skeleton", False)):
             self.declare_parameter(name, default)
         value = lambda n: self.get_parameter(n).value  # noqa: E731
         self.scenario = load_scenario(value("scenario"), parse_settings([s for s in value("settings") if s]))
@@ -46,6 +48,7 @@ class PlantNode(Node):
         check_controller(self.scenario, self.controller)
         self.timeout, self.startup_timeout = float(value("timeout")), float(value("startup_timeout"))
         self.realtime, self.out = bool(value("realtime")), value("out")
+        self.skeleton = bool(value("skeleton"))  # same messages, no plant computation (benchmark floor)
         self.plant = build_plant(self.scenario, self.controller)
         self.ids = list(self.plant.ids)
         self.expect = {s for s in value("expect") if s} or {f"der{i}" for i in self.ids}
@@ -102,7 +105,13 @@ class PlantNode(Node):
         self._publish_state(0)
         for step in range(n_steps):
             self.step, self.commands = step, {}
-            measurements = self.plant.measurements(step)
+            if self.skeleton:
+                if step == 0:
+                    first = self.plant.measurements(0)
+                measurements = {i: Measurement(step, step * dt, i, True, m.neighbors, m.sharing_signal, m.droop_gain,
+                                               m.output, m.local_value) for i, m in first.items()}
+            else:
+                measurements = self.plant.measurements(step)
             t = step * dt
             self.clock_pub.publish(Clock(clock=codec.stamp_of(t)))
             for i, m in measurements.items():
@@ -121,7 +130,8 @@ class PlantNode(Node):
                     if bool(self.plant.available[self.plant.index[i]]) != self.answering[i]:
                         self.plant.set_available(i, self.answering[i])
             live = {i: c for i, c in self.commands.items() if measurements[i].connected}
-            self.plant.advance(step, live)
+            if not self.skeleton:
+                self.plant.advance(step, live)
             self._publish_state(step + 1)
             if progress:
                 progress(step + 1, n_steps)
@@ -132,6 +142,8 @@ class PlantNode(Node):
         wall = time.perf_counter() - started
         # let the last telemetry arrive
         spin_until(executor, lambda: False, 0.2, stop)
+        if self.skeleton:
+            return "skeleton"
         return RunResult(self.scenario, "ros", self.controller, self.plant.columns(), self.telemetry.columns(),
                          wall_s=wall, warnings=self.notes, events=self.plant.fired_events())
 

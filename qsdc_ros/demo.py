@@ -1,0 +1,88 @@
+"""``qsdc demo``: the main job, as ``./scripts/demo`` runs it.
+
+Default: ac-step-load with QSDC as a multi-process ROS run (15 DER processes,
+the plant, the eavesdropper and the recorder), the same run in process for
+comparison, a short results table, and where the plots and recordings are.
+``--paper``: every scenario of the paper in process, with the baselines.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from .engine.result import read_columns_csv
+
+
+def ros_demo(outdir: Path, progress_factory) -> int:
+    from .engine import run_inproc
+    from .ros.launcher import run_ros
+    from .scenario import load_scenario
+
+    scenario = load_scenario("ac-step-load")
+    ros_dir, in_dir = outdir / "ac-step-load-qsdc-ros", outdir / "ac-step-load-qsdc-inproc"
+    print(f"ac-step-load with QSDC as a multi-process ROS run: 15 DER processes, plant, eavesdropper, recorder "
+          f"({scenario.n_steps} lockstep steps of {scenario.settings['dt'] * 1e3:g} ms; about two minutes)")
+    run_ros("ac-step-load", "qsdc", {}, ros_dir, list(range(1, 16)), progress_factory("ros run"))
+    inproc = run_inproc(scenario, "qsdc", progress_factory("in-process run"))
+    inproc.write(in_dir)
+    inproc.plot(in_dir)
+    ros_summary = json.loads((ros_dir / "summary.json").read_text())
+    m = ros_summary["metrics"]
+    ros_cols = read_columns_csv(ros_dir / "trajectories.csv")
+    diff = max(float(np.nanmax(np.abs(ros_cols[k] - v))) for k, v in inproc.columns.items())
+    from .ros.mcap_io import Recording
+
+    eve = Recording(ros_dir / "eve.mcap")
+    rows = [
+        ("final frequency deviation", f"{m['final_freq_dev_hz']:.2e} Hz", "< 0.01 Hz"),
+        ("final sharing spread of n_i P_i", f"{m['final_sharing_spread']:.2e}", "< 0.01"),
+        ("frequency nadir after the 40 kW step", f"{m['freq_nadir_hz']:.3f} Hz at {m['freq_nadir_time_s']:.2f} s", ""),
+        ("restore time after each event", ", ".join(f"{r:.2f} s" for r in m["restore_time_s"]), "within 0.01 Hz"),
+        ("ROS run vs in-process run", f"max |difference| {diff:.1e}", "<= 1e-9"),
+        ("wall time of the lockstep", f"{ros_summary['wall_s']:.1f} s for {scenario.settings['t_end']:g} s simulated",
+         ""),
+        ("channel packets the eavesdropper recorded", f"{len(eve.messages)} on {len(eve.topics())} links", ""),
+    ]
+    width = max(len(r[0]) for r in rows)
+    print()
+    print(f"{'quantity':<{width}}  measured")
+    for name, value, goal in rows:
+        print(f"{name:<{width}}  {value}" + (f"   (goal {goal})" if goal else ""))
+    print()
+    print("Plots:      " + "  ".join(str(p) for p in sorted(ros_dir.glob("*.png"))))
+    print("Recordings: " + "  ".join(str(ros_dir / f) for f in ("eve.mcap", "run.mcap")))
+    print("Numbers:    " + str(ros_dir / "summary.json") + "  " + str(ros_dir / "trajectories.csv"))
+    print("Next:       qsdc plot " + str(ros_dir / "run.mcap") + "   (redraw from the recording)")
+    return 0 if diff <= 1e-9 else 1
+
+
+def paper_demo(outdir: Path) -> int:
+    from .engine import run_inproc
+    from .engine.compare import compare
+    from .scenario import load_scenario
+    from .security.eve_single_qubit import run_eve_experiment
+
+    for name in ("three-node", "two-node-mixed"):
+        for controller in ("qsdc", "qdc"):
+            result = run_inproc(load_scenario(name), controller)
+            result.write(outdir / f"{name}-{controller}")
+            result.plot(outdir / f"{name}-{controller}")
+            print(f"{name} {controller}: final_phase_error {result.metrics['final_phase_error']:.3g} rad")
+    s = load_scenario("eve-single-qubit").settings
+    eve = run_eve_experiment(s["phase"], s["shots"], s["trials"], s["seed"])
+    eve.write(outdir / "eve-single-qubit")
+    eve.plot(outdir / "eve-single-qubit")
+    rnd = eve.metrics()["random_theta"]
+    print(f"eve-single-qubit, random theta, {s['shots']} shots: paper's attacker off by {rnd['paper_error']:.3f} rad, "
+          f"two-axis attacker off by {rnd['two_axis_error']:.3f} rad")
+    for name, controllers in (("ac-step-load", "qsdc,dapi,qdc,none"), ("ac-plug-and-play", "qsdc,dapi"),
+                              ("ac-mixed", "qsdc,qdc"), ("dc-microgrid", "qsdc,qdc,none")):
+        comparison = compare(load_scenario(name), controllers.split(","))
+        comparison.write(outdir / name)
+        comparison.plot(outdir / name)
+        print(f"\n== {name} ==\n{comparison.markdown()}")
+    print("Plots: " + "  ".join(str(p) for p in sorted(outdir.glob("*/*.png"))))
+    return 0

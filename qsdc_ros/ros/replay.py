@@ -1,0 +1,71 @@
+"""``qsdc replay``: republish a recording's messages on their topics, with their original relative timing."""
+
+from __future__ import annotations
+
+import time
+
+from .mcap_io import Recording, message_class
+from .node_main import LIGHT_NODE, StopFlag, init_context, make_executor, shutdown, spin_until
+from .qos import LOCKSTEP
+
+
+def replay(path, rate: float = 1.0, topics=None, wait_s: float = 1.0, progress=None,
+           domain_id: int | None = None) -> dict[str, int]:
+    """Publish every message of ``path`` (optionally only ``topics``) into the current ROS domain.
+
+    Parameters
+    ----------
+    path : path-like
+        An MCAP recording (eve.mcap, run.mcap, or a sample in bags/).
+    rate : float
+        Speed factor on the recorded timing; 0 publishes as fast as possible.
+    topics : list of str, optional
+    wait_s : float
+        Seconds to wait for subscribers to be discovered before the first message.
+    domain_id : int, optional
+        ROS domain; default ROS_DOMAIN_ID of the environment.
+
+    Returns
+    -------
+    dict
+        Messages published per topic.
+    """
+    import rclpy
+
+    recording = Recording(path)
+    types = recording.topics()
+    unknown = [t for t in (topics or []) if t not in types]
+    if unknown:
+        raise ValueError(f"{path} has no topic {', '.join(unknown)}; it has: {', '.join(sorted(types))}")
+    chosen = topics or sorted(types)
+    ctx = init_context(domain_id=domain_id)
+    stop = StopFlag()
+    node = executor = None
+    counts = {t: 0 for t in chosen}
+    try:
+        node = rclpy.create_node("qsdc_replay", context=ctx, **LIGHT_NODE)
+        pubs = {t: node.create_publisher(message_class(types[t]), t, LOCKSTEP) for t in chosen}
+        executor = make_executor(ctx, "single")
+        executor.add_node(node)
+        spin_until(executor, lambda: False, wait_s, stop)
+        messages = list(recording.iter(chosen))
+        if not messages:
+            return counts
+        first = messages[0][1].log_time
+        started = time.monotonic()
+        for k, (topic, message) in enumerate(messages):
+            if stop.stopped:
+                break
+            if rate > 0:
+                due = started + (message.log_time - first) / 1e9 / rate
+                delay = due - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+            pubs[topic].publish(message.data)
+            counts[topic] += 1
+            if progress and (k % 1000 == 0 or k == len(messages) - 1):
+                progress(k + 1, len(messages))
+        spin_until(executor, lambda: False, 0.5, stop)  # let the last messages leave
+        return counts
+    finally:
+        shutdown(ctx, executor, node)

@@ -1,0 +1,62 @@
+"""``qsdc plot``: rebuild a run's result (trajectories, telemetry, metrics, plots) from its recording."""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..engine.result import RunResult, TelemetryLog
+from ..scenario.loader import SCENARIO_DIR, load_scenario
+from . import topics as topic_names
+from .codec import decode_telemetry
+from .mcap_io import Recording
+
+
+class NotARunRecording(ValueError):
+    """The file lacks the plant's state topic (an eavesdropper's file, say)."""
+
+
+def scenario_of(meta: dict):
+    """The scenario a recording was made with: its stored YAML text, with the run's settings applied.
+
+    A built-in scenario whose text is unchanged loads by name; otherwise the stored
+    text is loaded from a temporary file (so recordings are self-contained).
+    """
+    settings = json.loads(meta.get("settings", "{}"))
+    name, text = meta["scenario"], meta.get("scenario_yaml")
+    builtin = SCENARIO_DIR / f"{name}.yaml"
+    if text is None or (builtin.is_file() and builtin.read_text() == text):
+        return load_scenario(name, settings)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / f"{name}.yaml"
+        path.write_text(text)
+        return load_scenario(str(path), settings)
+
+
+def result_from_recording(path) -> RunResult:
+    """The RunResult of the run a recorder's MCAP holds (``run.mcap``)."""
+    recording = Recording(path)
+    if topic_names.PLANT_STATE not in recording.topics():
+        raise NotARunRecording(f"{path} has no {topic_names.PLANT_STATE}; give the run recorder's file "
+                               f"(run.mcap), not the eavesdropper's")
+    meta = recording.metadata
+    scenario = scenario_of(meta)
+    rows, names = {}, None
+    telemetry = None
+    for topic, msg in recording.decoded():
+        if topic == topic_names.PLANT_STATE:
+            names = list(msg.names)
+            rows[int(msg.step)] = list(msg.values)
+        elif topic.endswith("/telemetry"):
+            if telemetry is None:
+                from ..engine.factory import build_plant
+
+                telemetry = TelemetryLog(build_plant(scenario, meta["controller"]).ids)
+            telemetry.add(decode_telemetry(msg))
+    data = np.array([rows[k] for k in sorted(rows)])
+    columns = {n: data[:, k] for k, n in enumerate(names)}
+    tel = telemetry.columns() if telemetry else {"step": np.array([])}
+    return RunResult(scenario, "ros", meta["controller"], columns, tel)

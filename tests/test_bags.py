@@ -1,0 +1,53 @@
+"""The committed sample recordings: readable by our reader and by rosbags, and faithful to the run."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from qsdc_ros.engine import run_inproc  # noqa: E402
+from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
+from qsdc_ros.ros.replot import result_from_recording  # noqa: E402
+from qsdc_ros.scenario import load_scenario  # noqa: E402
+
+BAGS = Path(__file__).resolve().parent.parent / "bags"
+SAMPLES = {"three-node-qsdc": ("three-node", 1000, 6), "ac-step-load-short-qsdc": (str(BAGS / "ac-step-load-short.yaml"),
+                                                                                   300, 40)}
+
+
+def test_samples_are_small():
+    assert sum(p.stat().st_size for p in BAGS.rglob("*.mcap")) < 5e6
+
+
+@pytest.mark.parametrize("sample", sorted(SAMPLES))
+def test_sample_is_complete_and_counts_match(sample):
+    _scenario, steps, links = SAMPLES[sample]
+    eve, run = Recording(BAGS / sample / "eve.mcap"), Recording(BAGS / sample / "run.mcap")
+    assert eve.complete and run.complete
+    assert len(eve.topics()) == links and all(eve.count(t) == steps for t in eve.topics())
+    assert run.count("/qsdc/plant/state") == steps + 1 and run.count("/clock") == steps
+
+
+@pytest.mark.parametrize("sample", sorted(SAMPLES))
+def test_rosbags_opens_the_sample(sample):
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([BAGS / sample / "eve.mcap"]) as reader:
+        conn = reader.connections[0]
+        _c, _t, raw = next(reader.messages(connections=[conn]))
+        msg = reader.deserialize(raw, conn.msgtype)
+        rho = (np.asarray(msg.first_twin.real) + 1j * np.asarray(msg.first_twin.imag)).reshape(2, 2)
+        assert np.trace(rho).real == pytest.approx(1.0) and np.allclose(rho, rho.conj().T)
+
+
+@pytest.mark.parametrize("sample", sorted(SAMPLES))
+def test_replot_equals_the_inproc_run(sample):
+    scenario_name, _steps, _links = SAMPLES[sample]
+    result = result_from_recording(BAGS / sample / "run.mcap")
+    inproc = run_inproc(load_scenario(scenario_name), "qsdc")
+    for name, values in inproc.columns.items():
+        np.testing.assert_allclose(result.columns[name], values, atol=1e-9, rtol=0, equal_nan=True, err_msg=name)
