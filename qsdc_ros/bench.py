@@ -114,7 +114,7 @@ def _ros_pass(scenario: str, t_end: float, dt: float, skeleton: bool, executor: 
     return {"step_s": step_s, "messages_per_step": messages / n_steps, "cpu_s_per_step": cpu}
 
 
-def bench_ros(t_end: float = 4.0, dt: float = 0.01, executor: str = "events") -> dict:
+def bench_ros(t_end: float = 10.0, dt: float = 0.01, executor: str = "events") -> dict:
     """Real-time factor of the 15-DER ac-step-load as a multi-process ROS run, and its floor.
 
     Two runs of the same processes and topics: the real one, and a skeleton whose
