@@ -168,6 +168,23 @@ def cmd_demo(args) -> int:
         return 1
 
 
+def cmd_attack(args) -> int:
+    from .ros.attack_io import NotAnEavesdropperRecording, attack_recordings, write_report
+
+    try:
+        report, notes = attack_recordings(args.bags, args.links, args.copies, args.window, args.seed)
+    except (NotAnEavesdropperRecording, FileNotFoundError, ValueError) as exc:
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    outdir = Path(args.out) if args.out else Path(args.bags[0]).parent / "attack"
+    files = write_report(report, outdir, notes)
+    print(report.markdown())
+    for note in notes:
+        print(f"note: {note}")
+    print(f"wrote {', '.join(str(f) for f in files)}")
+    return 0
+
+
 def cmd_compare(args) -> int:
     from .engine.compare import compare
 
@@ -286,7 +303,7 @@ def build_parser() -> argparse.ArgumentParser:
                "eve-single-qubit takes: phase (rad), shots, trials, seed.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenario", metavar="SCENARIO")
-    p.add_argument("--controller", choices=["qsdc", "qdc", "dapi", "none"],
+    p.add_argument("--controller", choices=["qsdc", "qdc", "qsdc-keyed", "dapi", "none"],
                    help="secondary controller (default: the scenario's first); see `qsdc scenarios` for which apply")
     p.add_argument("--seed", type=int, help="seed (same as --set seed=N)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-CONTROLLER)")
@@ -332,6 +349,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--topics", nargs="+", help="only these topics")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser("attack", help="run the eavesdropping attacks on recorded channel traffic",
+                       description="Attack the channel links of eavesdropper recordings (eve.mcap): the paper's "
+                                   "one-axis attacker, a tomographic (sigma_x and sigma_y) attacker and a "
+                                   "sliding-window tracking attacker; each copy is measured once. True phases for "
+                                   "scoring come from the run.mcap beside each file. DAPI links are simply read.")
+    p.add_argument("bags", nargs="+", metavar="BAG.mcap", help="one or more eve.mcap files (one mode each)")
+    p.add_argument("--links", help="only these links, e.g. 1-2,3>4 (default all)")
+    p.add_argument("--copies", type=int, default=2000, help="copies per link for the headline numbers (default 2000)")
+    p.add_argument("--window", type=int, default=200, help="copies per window of the tracking attacker (default 200)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the simulated measurement outcomes")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: attack/ beside the first BAG)")
+    p.set_defaults(func=cmd_attack)
 
     p = sub.add_parser("plot", help="redraw a run's plots (and CSV, metrics) from its recording",
                        description="Rebuild trajectories, telemetry, metrics and plots of a ROS run from the run "

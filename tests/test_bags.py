@@ -16,7 +16,7 @@ from qsdc_ros.scenario import load_scenario  # noqa: E402
 
 BAGS = Path(__file__).resolve().parent.parent / "bags"
 SAMPLES = {"three-node-qsdc": ("three-node", 1000, 6), "ac-step-load-short-qsdc": (str(BAGS / "ac-step-load-short.yaml"),
-                                                                                   300, 40)}
+                                                                                   600, 40)}
 
 
 def test_samples_are_small():

@@ -19,6 +19,7 @@ theta (QSDC) or theta = pi/2 (QDC).
 from __future__ import annotations
 
 import logging
+import math
 from typing import Mapping
 
 import numpy as np
@@ -26,9 +27,10 @@ import numpy as np
 from ..quantum.measurement import measure_expectation, readout_qdc, readout_qsdc
 from ..quantum.register import LocalRegister
 from ..quantum.states import depolarize, qubit_state
+from .phase_key import network_phase_key
 from .signals import Command, Measurement, Telemetry, TwinPair
 
-MODES = ("qsdc", "qdc")
+MODES = ("qsdc", "qdc", "qsdc-keyed")
 
 log = logging.getLogger(__name__)
 
@@ -45,9 +47,10 @@ class QuantumController:
     ----------
     der_id : int
         1-based DER id.
-    mode : {"qsdc", "qdc"}
+    mode : {"qsdc", "qdc", "qsdc-keyed"}
         QSDC draws theta uniformly in (0, pi) each step and reads atan2; QDC uses
-        theta = pi/2 and arccos.
+        theta = pi/2 and arccos; qsdc-keyed is QSDC with every phase on the channel
+        shifted by the secret network key k_t (:mod:`qsdc_ros.control.phase_key`).
     phase0 : float
         Initial phase phi_i(0) (rad).
     seed : int
@@ -68,7 +71,7 @@ class QuantumController:
 
     def __init__(self, der_id: int, mode: str, phase0: float, seed: int, pinner_gain: float = 1.0,
                  shots: int = 0, integrator: str = "first-order", theta0: float | None = None,
-                 check_pinner_range: bool = False):
+                 check_pinner_range: bool = False, key_seed: int | None = None):
         if mode not in MODES:
             raise ValueError(f"unknown quantum controller mode {mode!r}; choose one of {MODES}")
         if pinner_gain <= 0:
@@ -81,6 +84,12 @@ class QuantumController:
         self.telemetry: Telemetry | None = None
         self.warnings: list[str] = []
         self.check_pinner_range = check_pinner_range
+        if mode == "qsdc-keyed" and key_seed is None:
+            raise ValueError("the keyed mode needs a key_seed (the pre-shared secret)")
+        self.key_seed = key_seed
+
+    def _key(self, step: int) -> float:
+        return network_phase_key(self.key_seed, step) if self.mode == "qsdc-keyed" else 0.0
 
     def _draw_theta(self) -> float:
         if self.mode == "qdc":
@@ -96,7 +105,7 @@ class QuantumController:
     def outgoing(self, step: int) -> TwinPair:
         """The twin pair this DER sends to every neighbour at ``step`` (prepared once per step)."""
         if self._prepared is None or self._prepared[0] != step:
-            state = qubit_state(self._draw_theta(), self.phase)
+            state = qubit_state(self._draw_theta(), self.phase + self._key(step))
             state.flags.writeable = False  # both twins share one read-only array
             self._prepared = (step, TwinPair(state, state))
         return self._prepared[1]
@@ -127,7 +136,12 @@ class QuantumController:
             rho_y = depolarize(rho_y, measurement.mixing_purity)
         ex = measure_expectation(rho_x, 0, self.shots, self.rng)
         ey = measure_expectation(rho_y, 1, self.shots, self.rng)
-        self.phase = readout_qsdc(ex, ey) if self.mode == "qsdc" else readout_qdc(ex, ey)
+        if self.mode == "qdc":
+            self.phase = readout_qdc(ex, ey)
+        elif self.mode == "qsdc":
+            self.phase = readout_qsdc(ex, ey)
+        else:  # keyed: the register held phi + k everywhere; take the key off again
+            self.phase = math.remainder(readout_qsdc(ex, ey) - self._key(measurement.step), 2.0 * math.pi)
         (r00, _), (r10, r11) = rho_x.tolist()
         self.telemetry = Telemetry(measurement.step, self.der_id, self.phase, pinner,
                                    (2.0 * r10.real, 2.0 * r10.imag, (r00 - r11).real))

@@ -48,13 +48,13 @@ def build_controller(scenario: Scenario, controller: str, der_id: int, plant: Pl
     if scenario.kind == "phase":
         node = next(n for n in scenario.spec.nodes if n.der_id == der_id)
         return QuantumController(der_id, controller, node.phase0, s["seed"], 1.0, s["shots"],
-                                 s["integrator"], node.theta0)
+                                 s["integrator"], node.theta0, key_seed=s["key_seed"])
     if scenario.kind in ("ac", "dc"):
         params = scenario.spec.params
         u0 = float(plant.u[plant.index[der_id]])
-        if controller in ("qsdc", "qdc"):
+        if controller in ("qsdc", "qdc", "qsdc-keyed"):
             return QuantumController(der_id, controller, params.pinner_gain * u0, s["seed"], params.pinner_gain,
-                                     s["shots"], s["integrator"], check_pinner_range=True)
+                                     s["shots"], s["integrator"], check_pinner_range=True, key_seed=s["key_seed"])
         if controller == "dapi":
             return DapiController(der_id, u0, params.dapi_gain, params.frequency)
         if controller == "none":

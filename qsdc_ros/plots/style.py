@@ -10,7 +10,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def new_figure(rows: int = 1, cols: int = 1, width: float = 7.0, height: float = 3.6, **kwargs):
-    fig, axes = plt.subplots(rows, cols, figsize=(width, height), squeeze=False, **kwargs)
+    kwargs.setdefault("squeeze", False)
+    fig, axes = plt.subplots(rows, cols, figsize=(width, height), **kwargs)
     return fig, axes
 
 

@@ -84,7 +84,8 @@ class DerNode(Node):
         self.dt = self.scenario.settings["dt"]
         edges = plant.params.communication if hasattr(plant, "params") else self.scenario.spec.edges
         self.graph_neighbours = neighbours(edges, self.der_id)
-        self.mode = {"qsdc": "quantum", "qdc": "quantum", "dapi": "classical"}.get(self.controller_name, "none")
+        self.mode = {"qsdc": "quantum", "qdc": "quantum", "qsdc-keyed": "quantum",
+                     "dapi": "classical"}.get(self.controller_name, "none")
 
         # state of the lockstep
         self.measurement: Measurement | None = None

@@ -17,11 +17,11 @@ import yaml
 
 from .errors import ScenarioError
 from .quantities import QuantityError, parse_quantity
-from .reader import Section
+from .reader import MISSING, Section
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 
-CONTROLLERS = ("qsdc", "qdc", "dapi", "none")
+CONTROLLERS = ("qsdc", "qdc", "qsdc-keyed", "dapi", "none")
 INTEGRATORS = ("first-order", "exact")
 
 #: settings every time-stepped scenario has: name -> (dimension or type, help)
@@ -31,7 +31,11 @@ COMMON_SETTINGS: dict[str, tuple[str, str]] = {
     "shots": ("count", "measurement shots per twin and step; 0 = exact expectations"),
     "seed": ("integer", "seed of every random stream of the run"),
     "integrator": ("integrator", "Lindblad step: first-order (the paper's) or exact"),
+    "key_seed": ("integer", "pre-shared secret of the qsdc-keyed network phase key"),
 }
+
+#: settings a scenario file may leave out
+SETTING_DEFAULTS = {"key_seed": 20261213}
 
 #: kind -> (extra settings, spec parser)
 KINDS: dict[str, tuple[dict[str, tuple[str, str]], Callable[[Section], Any]]] = {}
@@ -143,7 +147,8 @@ def load_scenario(name_or_path: str, overrides: Mapping[str, str] | None = None)
     settings_section.unknown_keys(schema)
     settings = {}
     for name, (dimension, _help) in schema.items():
-        settings[name] = _parse_setting(dimension, settings_section.raw(name), source, f"settings.{name}", False)
+        raw = settings_section.raw(name, SETTING_DEFAULTS.get(name, MISSING))
+        settings[name] = _parse_setting(dimension, raw, source, f"settings.{name}", False)
     applied = {}
     for name, value in (overrides or {}).items():
         if name not in schema:

@@ -11,7 +11,7 @@ from typing import Any, Iterable
 from .errors import ScenarioError
 from .quantities import QuantityError, parse_quantity
 
-_MISSING = object()
+MISSING = _MISSING = object()  # "no default": the key is required
 
 
 class Section:

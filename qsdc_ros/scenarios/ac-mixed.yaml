@@ -5,7 +5,7 @@ title: ac-step-load with the qubits of DERs 1, 5, 9, 11 mixed after 10 s
 paper: Fig. 999
 kind: ac
 parameters: ac-networked-microgrid
-controllers: [qsdc, qdc]
+controllers: [qsdc, qsdc-keyed, qdc]
 settings:
   dt: 10 ms
   t_end: 30 s

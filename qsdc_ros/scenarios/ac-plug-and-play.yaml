@@ -5,7 +5,7 @@ title: AC networked microgrid, DER 8 and DER 11 leave (20 s, 30 s) and rejoin (4
 paper: Fig. 8
 kind: ac
 parameters: ac-networked-microgrid
-controllers: [qsdc, dapi, qdc, none]
+controllers: [qsdc, qsdc-keyed, dapi, qdc, none]
 settings:
   dt: 10 ms
   t_end: 60 s

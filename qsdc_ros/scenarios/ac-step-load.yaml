@@ -6,7 +6,7 @@ title: AC networked microgrid, 40 kW step on MG2 at 10 s, droop changes at 17 s 
 paper: Fig. s1
 kind: ac
 parameters: ac-networked-microgrid
-controllers: [qsdc, qdc, dapi, none]
+controllers: [qsdc, qsdc-keyed, qdc, dapi, none]
 settings:
   dt: 10 ms
   t_end: 30 s

@@ -5,7 +5,7 @@ title: DC microgrid, 3 Ohm step at 20 s, DERs 2, 3, 5 mixed after 20 s, DER 2 of
 paper: Fig. 9
 kind: dc
 parameters: dc-microgrid
-controllers: [qsdc, qdc, none]
+controllers: [qsdc, qsdc-keyed, qdc, none]
 settings:
   dt: 10 ms
   t_end: 45 s

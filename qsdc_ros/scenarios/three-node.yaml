@@ -3,7 +3,7 @@ name: three-node
 title: three quantum nodes, complete graph, synchronise to pi/3
 paper: Fig. 3
 kind: phase
-controllers: [qsdc, qdc]
+controllers: [qsdc, qsdc-keyed, qdc]
 settings:
   dt: 10 ms            # control step; first-order needs K*dt <= 1 (K = 3 here)
   t_end: 10 s

@@ -4,7 +4,7 @@ name: two-node-mixed
 title: QDC vs QSDC when qubit 2 becomes mixed at random steps
 paper: Fig. violation
 kind: phase
-controllers: [qsdc, qdc]
+controllers: [qsdc, qsdc-keyed, qdc]
 settings:
   dt: 10 ms
   t_end: 10 s

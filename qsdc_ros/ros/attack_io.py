@@ -1,0 +1,113 @@
+"""``qsdc attack``: the attackers of :mod:`qsdc_ros.security.attacks` on recorded channel traffic.
+
+Reads the eavesdropper's MCAP (``eve.mcap``) and, for scoring, the true phases
+from the run recorder's ``run.mcap`` beside it (telemetry: the phase each DER
+prepared its step-k pair from is its phase after step k-1).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..metrics import wrap_angle
+from ..security.attacks import AttackReport, LinkTraffic, run_attacks
+from .entry import parse_links
+from .mcap_io import Recording
+from .replot import scenario_of
+
+
+class NotAnEavesdropperRecording(ValueError):
+    """The file holds no channel links."""
+
+
+def _truth_tables(run_path: Path, scenario, controller: str):
+    """{der: {step: phase after that step}} and the initial phases, from run.mcap telemetry and commands."""
+    from ..engine.factory import build_controller, build_plant
+
+    plant = build_plant(scenario, controller)
+    initial = {i: getattr(build_controller(scenario, controller, i, plant), "phase", None) for i in plant.ids}
+    phases, secondaries = {i: {} for i in plant.ids}, {i: {} for i in plant.ids}
+    if run_path.is_file():
+        for topic, msg in Recording(run_path).decoded():
+            if topic.endswith("/telemetry"):
+                phases[int(msg.der_id)][int(msg.step)] = msg.phase
+            elif topic.endswith("/command"):
+                secondaries[int(msg.der_id)][int(msg.step)] = msg.secondary
+    return initial, phases, secondaries
+
+
+def load_traffic(eve_path, links_text: str | None = None):
+    """(mode, [LinkTraffic] or classical {link: (values, truths)}, notes) of one eavesdropper recording."""
+    eve_path = Path(eve_path)
+    recording = Recording(eve_path)
+    types = recording.topics()
+    if not types or not all(t.startswith(("/qsdc/channel/", "/qsdc/classical/")) for t in types):
+        raise NotAnEavesdropperRecording(f"{eve_path} is not an eavesdropper's recording (no channel links); "
+                                         f"it has {', '.join(sorted(types)) or 'no topics'}")
+    meta = recording.metadata
+    mode = meta.get("controller", "unknown")
+    scenario = scenario_of(meta)
+    run_path = eve_path.with_name("run.mcap")
+    notes = [] if run_path.is_file() else [f"no {run_path.name} beside {eve_path.name}: true phases taken from "
+                                           f"the packets themselves (wrong for the keyed mode)"]
+    initial, phases, secondaries = _truth_tables(run_path, scenario, mode)
+    chosen = None
+    if links_text:
+        edges = scenario.spec.params.communication if hasattr(scenario.spec, "params") else scenario.spec.edges
+        chosen = {f"{i}>{j}" for i, j in parse_links(links_text, edges)}
+    per_link: dict[str, dict] = {}
+    for topic, msg in recording.decoded():
+        link = f"{msg.source_der}>{msg.destination_der}"
+        if chosen is not None and link not in chosen:
+            continue
+        per_link.setdefault(link, {"steps": [], "payload": [], "truth": []})
+        entry = per_link[link]
+        step, src = int(msg.step), int(msg.source_der)
+        entry["steps"].append(step)
+        if topic.startswith("/qsdc/classical/"):
+            entry["payload"].append(msg.value)
+            entry["truth"].append(secondaries[src].get(step - 1, np.nan) if step else np.nan)
+            continue
+        twins = [(np.asarray(t.real) + 1j * np.asarray(t.imag)).reshape(2, 2) for t in (msg.first_twin, msg.second_twin)]
+        entry["payload"].append(np.stack(twins))
+        truth = phases[src].get(step - 1) if step else initial[src]
+        if truth is None:  # no telemetry: the phase the packet itself carries
+            truth = float(np.angle(twins[0][1, 0]))
+        entry["truth"].append(truth)
+    if mode == "dapi":
+        return mode, {k: (np.array(v["payload"]), np.array(v["truth"])) for k, v in per_link.items()}, notes
+    links = [LinkTraffic(k, np.array(v["steps"]), np.array(v["payload"]), np.array(v["truth"]))
+             for k, v in sorted(per_link.items())]
+    return mode, links, notes
+
+
+def attack_recordings(paths, links_text=None, n_copies=2000, window=200, seed=0) -> tuple[AttackReport, list[str]]:
+    report, notes = AttackReport(), []
+    for path in paths:
+        mode, traffic, more = load_traffic(path, links_text)
+        notes += more
+        if mode == "dapi":
+            errors = [np.nanmean(np.abs(values - truth)) for values, truth in traffic.values()]
+            packets = min(len(v) for v, _ in traffic.values())
+            report.classical[mode] = {"packets": int(packets), "mae": float(np.nanmax(errors))}
+        else:
+            run_attacks(mode, traffic, n_copies, window, seed, report)
+    return report, notes
+
+
+def write_report(report: AttackReport, outdir: Path, notes) -> list[Path]:
+    from ..plots.attack import plot_attack
+
+    outdir.mkdir(parents=True, exist_ok=True)
+    js, md = outdir / "attack.json", outdir / "attack.md"
+    js.write_text(json.dumps({**report.summary(), "notes": notes,
+                              "per_link": {m: {a: r["per_link"] for a, r in att.items()}
+                                           for m, att in report.results.items()}}, indent=2) + "\n")
+    md.write_text(report.markdown() + ("\n" + "\n".join(f"- {n}" for n in notes) + "\n" if notes else ""))
+    return [js, md] + plot_attack(report, outdir)
+
+
+__all__ = ["attack_recordings", "write_report", "load_traffic", "wrap_angle"]

@@ -1,0 +1,198 @@
+"""Attacks on intercepted channel traffic, as a physical eavesdropper must make them.
+
+Eve holds copies of qubits (the twins of each intercepted packet). Each copy
+can be measured once, projectively, along one axis: :func:`measure_copies`
+samples the +-1 outcome from the copy's state; that is the only place a
+density matrix is used. The attackers see only (axis, outcome) pairs:
+
+* ``paper``: every copy in sigma_x, phi = arccos(<x>) -- the attack the paper defeats;
+* ``tomographic``: the first twin of each packet in sigma_x, the second in sigma_y,
+  phi = atan2(<y>, <x>) -- random theta only shrinks both by E[sin theta] = 2/pi;
+* ``tracking``: ``tomographic`` over a sliding window, following a phi that moves.
+
+Errors are scored against the true phase each packet was prepared from (from
+the run's telemetry), never seen by the attackers.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..metrics import wrap_angle
+
+ATTACKERS = ("paper", "tomographic", "tracking")
+
+
+@dataclass
+class LinkTraffic:
+    """What Eve intercepted on one directed link.
+
+    Attributes
+    ----------
+    link : str
+        Topic or ``i>j`` name.
+    steps : numpy.ndarray
+        Step of each packet.
+    copies : numpy.ndarray
+        (packets, 2, 2, 2) complex: the two twins of each packet.
+    truth : numpy.ndarray
+        True phase (rad) each packet was prepared from, for scoring only.
+    """
+
+    link: str
+    steps: np.ndarray
+    copies: np.ndarray
+    truth: np.ndarray
+
+
+def measure_copies(states: np.ndarray, axes: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """One projective measurement per copy: +1/-1 outcomes along ``axes`` (0 = x, 1 = y, 2 = z).
+
+    Parameters
+    ----------
+    states : numpy.ndarray
+        (n, 2, 2) density matrices of the copies.
+    axes : numpy.ndarray
+        (n,) axis of each measurement.
+    """
+    bloch = np.stack([2 * states[:, 1, 0].real, 2 * states[:, 1, 0].imag,
+                      (states[:, 0, 0] - states[:, 1, 1]).real])
+    expectation = bloch[axes, np.arange(len(axes))]
+    return np.where(rng.random(len(axes)) < 0.5 * (1 + expectation), 1.0, -1.0)
+
+
+def circular_mean(angles: np.ndarray) -> float:
+    return float(np.arctan2(np.mean(np.sin(angles)), np.mean(np.cos(angles))))
+
+
+def estimate_paper(axes, outcomes) -> float:
+    x = outcomes[axes == 0]
+    return float(np.arccos(np.clip(x.mean(), -1, 1))) if len(x) else math.nan
+
+
+def estimate_tomographic(axes, outcomes) -> float:
+    x, y = outcomes[axes == 0], outcomes[axes == 1]
+    return float(np.arctan2(y.mean(), x.mean())) if len(x) and len(y) else math.nan
+
+
+def _plan(attacker: str, n_packets: int) -> np.ndarray:
+    """Axis of each copy, packet by packet (two twins each)."""
+    if attacker == "paper":
+        return np.zeros(2 * n_packets, dtype=int)
+    return np.tile([0, 1], n_packets)
+
+
+def attack_tail(traffic: LinkTraffic, attacker: str, n_copies: int, rng) -> tuple[float, float, int]:
+    """(estimate, true circular mean, copies used) from the last ``n_copies`` copies of a link."""
+    packets = min(len(traffic.steps), max(1, n_copies // 2))
+    states = traffic.copies[-packets:].reshape(-1, 2, 2)
+    axes = _plan(attacker, packets)
+    outcomes = measure_copies(states, axes, rng)
+    estimate = estimate_paper(axes, outcomes) if attacker == "paper" else estimate_tomographic(axes, outcomes)
+    return estimate, circular_mean(traffic.truth[-packets:]), 2 * packets
+
+
+def track(traffic: LinkTraffic, window_copies: int, rng) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Sliding-window tomography: (step, estimate, truth) at the centre of each window (rad)."""
+    n = len(traffic.steps)
+    states = traffic.copies.reshape(-1, 2, 2)
+    axes = _plan("tomographic", n)
+    outcomes = measure_copies(states, axes, rng)  # each copy measured once, reused by every window it is in
+    w = max(1, window_copies // 2)
+    steps, est, truth = [], [], []
+    x = np.where(axes == 0, outcomes, 0.0).reshape(n, 2).sum(axis=1)
+    y = np.where(axes == 1, outcomes, 0.0).reshape(n, 2).sum(axis=1)
+    cx, cy = np.concatenate([[0], np.cumsum(x)]), np.concatenate([[0], np.cumsum(y)])
+    for end in range(w, n + 1, max(1, w // 4)):
+        start = end - w
+        est.append(math.atan2(cy[end] - cy[start], cx[end] - cx[start]))
+        truth.append(circular_mean(traffic.truth[start:end]))
+        steps.append(int(traffic.steps[(start + end) // 2]))
+    return np.array(steps), np.array(est), np.array(truth)
+
+
+@dataclass
+class AttackReport:
+    """Per mode, attacker and link: copies used and absolute error (rad); plus the curves for plots."""
+
+    results: dict = field(default_factory=dict)       # mode -> attacker -> {"copies", "mae_rad", "per_link"}
+    scaling: dict = field(default_factory=dict)       # mode -> attacker -> (copies list, mae list)
+    tracking: dict = field(default_factory=dict)      # mode -> (link, steps, estimate, truth)
+    classical: dict = field(default_factory=dict)     # mode -> {"packets", "mae"} for DAPI
+
+    def summary(self) -> dict:
+        modes = {}
+        for mode, attackers in self.results.items():
+            modes[mode] = {a: {"copies": r["copies"], "mae_rad": r["mae_rad"]} for a, r in attackers.items()}
+        for mode, r in self.classical.items():
+            modes[mode] = {a: {"copies": r["packets"], "mae_rad": r["mae"]} for a in ("paper", "tomographic",
+                                                                                      "tracking")}
+            modes[mode]["read"] = {"copies": r["packets"], "mae_rad": r["mae"]}
+        return {"modes": modes}
+
+    def markdown(self) -> str:
+        lines = ["| mode | attacker | copies per link | mean abs. phase error (rad) | verdict |", "|---|---|---|---|---|"]
+        for mode, attackers in self.summary()["modes"].items():
+            for attacker, r in attackers.items():
+                if mode in self.classical:
+                    verdict = "read in the clear (error in the value's unit)"
+                else:
+                    verdict = "phi recovered" if r["mae_rad"] < 0.1 else ("off" if r["mae_rad"] < 1.0 else "phi hidden")
+                lines.append(f"| {mode} | {attacker} | {r['copies']} | {r['mae_rad']:.3g} | {verdict} |")
+        return "\n".join(lines) + "\n"
+
+
+def run_attacks(mode: str, links: list[LinkTraffic], n_copies: int = 2000, window_copies: int = 200,
+                seed: int = 0, report: AttackReport | None = None, repeats: int = 20) -> AttackReport:
+    """Every attacker on every link of one recording; adds to ``report``.
+
+    Parameters
+    ----------
+    mode : str
+        Controller mode of the recording (qsdc, qdc, qsdc-keyed).
+    links : list of LinkTraffic
+    n_copies : int
+        Copies per link for the headline numbers (the last ones: the converged part).
+    window_copies : int
+        Window of the tracking attacker.
+    repeats : int
+        Independent measurement experiments on each link's copies (each copy is
+        measured once per experiment); the mean absolute error is over links and repeats.
+    """
+    report = report or AttackReport()
+    rng = np.random.default_rng([seed, 4242])
+    out = {}
+    for attacker in ("paper", "tomographic"):
+        errors, used = [], []
+        for traffic in links:
+            link_errors = []
+            for _ in range(repeats):
+                est, truth, copies = attack_tail(traffic, attacker, n_copies, rng)
+                link_errors.append(abs(float(wrap_angle(est - truth))))
+            errors.append(float(np.mean(link_errors)))
+            used.append(copies)
+        out[attacker] = {"copies": int(min(used)), "mae_rad": float(np.mean(errors)),
+                         "per_link": dict(zip((t.link for t in links), errors))}
+    track_errors = []
+    for k, traffic in enumerate(links):
+        steps, est, truth = track(traffic, window_copies, rng)
+        track_errors.append(float(np.mean(np.abs(wrap_angle(est - truth)))))
+        if k == 0:
+            report.tracking[mode] = (traffic.link, steps, est, truth)
+    out["tracking"] = {"copies": window_copies, "mae_rad": float(np.mean(track_errors)),
+                       "per_link": dict(zip((t.link for t in links), track_errors))}
+    report.results[mode] = out
+    max_copies = 2 * min(len(t.steps) for t in links)
+    grid = sorted({int(c) for c in np.logspace(1, math.log10(max_copies), 12)})
+    report.scaling[mode] = {}
+    for attacker in ("paper", "tomographic"):
+        maes = []
+        for n in grid:
+            errs = [abs(float(wrap_angle(e - t))) for traffic in links for _ in range(5)
+                    for e, t, _c in [attack_tail(traffic, attacker, n, rng)]]
+            maes.append(float(np.mean(errs)))
+        report.scaling[mode][attacker] = (grid, maes)
+    return report

@@ -1,0 +1,119 @@
+"""Attacks on intercepted copies: synthetic traffic (core) and recorded ROS runs of every mode."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from qsdc_ros.control.phase_key import network_phase_key
+from qsdc_ros.quantum.states import qubit_state
+from qsdc_ros.security.attacks import LinkTraffic, measure_copies, run_attacks
+
+BAGS = Path(__file__).resolve().parent.parent / "bags"
+
+
+def synthetic(phi: float, packets: int, theta: str, key_seed: int | None = None, seed: int = 0) -> LinkTraffic:
+    rng = np.random.default_rng(seed)
+    copies, truth = [], []
+    for step in range(packets):
+        th = rng.uniform(0, np.pi) if theta == "random" else np.pi / 2
+        shown = phi + (network_phase_key(key_seed, step) if key_seed is not None else 0.0)
+        rho = qubit_state(th, shown)
+        copies.append([rho, rho])
+        truth.append(phi)
+    return LinkTraffic("1>2", np.arange(packets), np.array(copies), np.array(truth))
+
+
+def test_measurement_outcomes_follow_born_rule():
+    rho = qubit_state(1.1, 0.4)
+    states = np.repeat(rho[None], 20000, axis=0)
+    for axis, expected in enumerate((np.sin(1.1) * np.cos(0.4), np.sin(1.1) * np.sin(0.4), np.cos(1.1))):
+        out = measure_copies(states, np.full(20000, axis), np.random.default_rng(axis))
+        assert set(np.unique(out)) <= {-1.0, 1.0}
+        assert out.mean() == pytest.approx(expected, abs=0.03)
+
+
+@pytest.mark.parametrize("phi", [0.3, 0.8, 2.0])
+def test_random_theta_does_not_hide_phi_from_the_tomographic_attacker(phi):
+    report = run_attacks("qsdc", [synthetic(phi, 1000, "random")], n_copies=2000)
+    r = report.results["qsdc"]
+    assert r["tomographic"]["mae_rad"] < 0.1
+    expected_paper_bias = abs(np.arccos(2 / np.pi * np.cos(phi)) - phi)
+    assert r["paper"]["mae_rad"] == pytest.approx(expected_paper_bias, abs=0.06)
+    grid, maes = report.scaling["qsdc"]["tomographic"]
+    assert maes[-1] < maes[0] / 5  # error falls with the number of copies (~1/sqrt(N))
+
+
+def test_the_network_key_hides_phi_from_every_attacker():
+    report = run_attacks("qsdc-keyed", [synthetic(0.2, 1000, "random", key_seed=99)], n_copies=2000)
+    r = report.results["qsdc-keyed"]
+    assert r["tomographic"]["mae_rad"] > 1.0 and r["tracking"]["mae_rad"] > 1.0
+    assert r["paper"]["mae_rad"] == pytest.approx(np.pi / 2 - 0.2, abs=0.1)  # a constant pi/2 answer
+
+
+def test_network_key_is_uniform_and_deterministic():
+    keys = np.array([network_phase_key(5, s) for s in range(20000)])
+    assert keys.min() >= 0 and keys.max() < 2 * np.pi
+    assert np.histogram(keys, bins=8, range=(0, 2 * np.pi))[0].min() > 2200
+    assert network_phase_key(5, 17) == network_phase_key(5, 17) != network_phase_key(6, 17)
+
+
+def test_keyed_mode_controls_like_qsdc():
+    from qsdc_ros.engine import run_inproc
+    from qsdc_ros.scenario import load_scenario
+
+    scenario = load_scenario("ac-step-load")
+    keyed, plain = run_inproc(scenario, "qsdc-keyed"), run_inproc(scenario, "qsdc")
+    assert keyed.metrics["final_freq_dev_hz"] < 0.01 and keyed.metrics["final_sharing_spread"] < 0.01
+    for name in plain.columns:
+        np.testing.assert_allclose(keyed.columns[name], plain.columns[name], atol=1e-9, equal_nan=True)
+
+
+ros = pytest.importorskip("rclpy")
+
+
+@pytest.fixture(scope="module")
+def recordings(tmp_path_factory):
+    from qsdc_ros.ros.launcher import run_ros
+
+    root = tmp_path_factory.mktemp("attack-recordings")
+    runs = {"qdc": ("three-node", {"t_end": "6"}, [1, 2, 3]),
+            "qsdc-keyed": ("three-node", {"t_end": "6"}, [1, 2, 3]),
+            "dapi": (str(BAGS / "ac-step-load-short.yaml"), {"t_end": "1"}, list(range(1, 16)))}
+    paths = {"qsdc": BAGS / "ac-step-load-short-qsdc" / "eve.mcap"}
+    for mode, (scenario, settings, ids) in runs.items():
+        run_ros(scenario, mode, settings, root / mode, ids)
+        paths[mode] = root / mode / "eve.mcap"
+    return paths
+
+
+@pytest.mark.ros
+def test_attack_command_on_recorded_runs_of_every_mode(recordings, tmp_path):
+    from qsdc_ros.cli import main
+
+    out = tmp_path / "attack"
+    assert main(["attack", *map(str, recordings.values()), "--out", str(out)]) == 0
+    modes = json.loads((out / "attack.json").read_text())["modes"]
+    assert set(modes) == {"qsdc", "qdc", "qsdc-keyed", "dapi"}
+    for mode, attackers in modes.items():
+        assert {"paper", "tomographic", "tracking"} <= set(attackers)
+    assert modes["qsdc"]["tomographic"]["copies"] >= 1000 and modes["qsdc"]["tomographic"]["mae_rad"] < 0.1
+    assert modes["qsdc"]["paper"]["mae_rad"] > 0.2
+    assert modes["qdc"]["paper"]["copies"] >= 1000
+    assert modes["qdc"]["paper"]["mae_rad"] < 0.1 and modes["qdc"]["tomographic"]["mae_rad"] < 0.1
+    assert modes["qsdc-keyed"]["tomographic"]["mae_rad"] >= 1.0
+    assert modes["qsdc-keyed"]["tracking"]["mae_rad"] >= 1.0
+    # the paper's attacker answers ~pi/2 whatever phi is: its error is |pi/2 - phi*| = 0.52 rad here
+    assert modes["qsdc-keyed"]["paper"]["mae_rad"] == pytest.approx(np.pi / 2 - np.pi / 3, abs=0.1)
+    assert modes["dapi"]["read"]["mae_rad"] == 0.0
+    assert (out / "error_vs_copies.png").is_file() and (out / "tracking.png").is_file()
+
+
+def test_attack_refuses_a_run_recording(capsys):
+    from qsdc_ros.cli import main
+
+    assert main(["attack", str(BAGS / "three-node-qsdc" / "run.mcap")]) == 2
+    assert "not an eavesdropper's recording" in capsys.readouterr().err
