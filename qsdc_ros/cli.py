@@ -102,7 +102,7 @@ def _run_ros(args, scenario) -> int:
     try:
         run_ros(args.scenario, controller, settings, outdir, ids,
                 progress, executor=args.executor, eavesdrop=not args.no_eavesdropper, links=args.links,
-                realtime=args.realtime)
+                realtime=args.realtime, keystore=args.keystore, attack=args.attack)
     except LaunchError as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return 1
@@ -122,6 +122,8 @@ def cmd_node(args, ros_args) -> int:
         return entry.der_main(args, ros_args)
     if args.command == "plant":
         return entry.plant_main(args, ros_args)
+    if args.command == "forger":
+        return entry.forger_main(args, ros_args)
     return entry.recorder_main(args, ros_args, eavesdropper=args.command == "eavesdropper")
 
 
@@ -182,6 +184,18 @@ def cmd_attack(args) -> int:
     for note in notes:
         print(f"note: {note}")
     print(f"wrote {', '.join(str(f) for f in files)}")
+    return 0
+
+
+def cmd_keystore(args) -> int:
+    from .engine.factory import build_plant
+    from .security.keystore import Keystore
+
+    scenario = _load_scenario(args)
+    plant = build_plant(scenario, scenario.controllers[0])
+    edges = plant.params.communication if hasattr(plant, "params") else scenario.spec.edges
+    Keystore.generate(edges).save(args.out)
+    print(f"wrote {args.out}: {2 * len(edges)} link keys for {scenario.name} (keep it secret)")
     return 0
 
 
@@ -258,6 +272,17 @@ def _add_node_parsers(sub) -> None:
                        description="One DER node: its controller and quantum register. " + tail)
     p.add_argument("--der-id", type=int, help="1-based DER id (ROS parameter 'der_id')")
     p.add_argument("--neighbour-timeout", type=float, help="s to wait for a silent neighbour (default 1.0)")
+    p.add_argument("--keystore", help="authenticate channel packets with the per-link keys of this file")
+    p.set_defaults(func=cmd_node)
+    p = sub.add_parser("forger", parents=[common], help="(ROS) false data injection on one link",
+                       description="Publish forged packets (--kind forge: twins encoding --phase) or replays of "
+                                   "old packets (--kind replay) on one channel link, ahead of the genuine ones. "
+                                   + tail)
+    p.add_argument("--link", required=True, help="the attacked link, I>J")
+    p.add_argument("--kind", choices=["forge", "replay"], default="forge")
+    p.add_argument("--phase", type=float, default=0.0, help="phase (rad) the forged twins encode (default 0)")
+    p.add_argument("--lead", type=int, default=3, help="steps ahead forged packets are sent (default 3)")
+    p.add_argument("--lag", type=int, default=50, help="age in steps of replayed packets (default 50)")
     p.set_defaults(func=cmd_node)
     p = sub.add_parser("plant", parents=[common], help="(ROS) the plant node, pacing the lockstep",
                        description="The plant node: model, events, lockstep, /clock; writes the run's outputs. "
@@ -316,6 +341,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-eavesdropper", action="store_true", help="ros engine: do not tap the links")
     p.add_argument("--links", help="ros engine: links the eavesdropper taps, e.g. 1-2,3>4 (default all)")
     p.add_argument("--realtime", action="store_true", help="ros engine: pace the steps to the wall clock")
+    p.add_argument("--keystore", help="ros engine: authenticate channel packets with this keystore (qsdc keystore)")
+    p.add_argument("--attack", help="ros engine: false data injection, forge:I>J[:PHASE] or replay:I>J[:LAG]")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser(
@@ -362,6 +389,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="seed of the simulated measurement outcomes")
     p.add_argument("--out", metavar="DIR", help="output folder (default: attack/ beside the first BAG)")
     p.set_defaults(func=cmd_attack)
+
+    p = sub.add_parser("keystore", help="make a keystore of fresh per-link keys for packet authentication",
+                       description="Write a YAML keystore with a fresh random HMAC-SHA256 key for every directed "
+                                   "link of SCENARIO's communication graph.")
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--out", required=True, metavar="FILE")
+    p.set_defaults(func=cmd_keystore, set=None, seed=None)
 
     p = sub.add_parser("plot", help="redraw a run's plots (and CSV, metrics) from its recording",
                        description="Rebuild trajectories, telemetry, metrics and plots of a ROS run from the run "

@@ -7,6 +7,7 @@ raises :class:`PacketRejected` with a ``reason`` code, never a crash.
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -162,3 +163,34 @@ def decode_classical_packet(msg: ClassicalPacket, expected_source: int | None = 
     if not math.isfinite(msg.value):
         raise PacketRejected("not_finite", f"classical value is {msg.value}")
     return float(msg.value)
+
+
+# --- authentication ------------------------------------------------------------------
+def _signed_bytes(msg) -> bytes:
+    """A canonical byte string of every field but the tag: what the tag covers (step and link ids included).
+
+    Not the CDR serialization: CDR leaves its alignment padding bytes
+    unspecified, so the same message can serialize to different bytes.
+    """
+    head = struct.pack("<QiIHH", msg.step, msg.stamp.sec, msg.stamp.nanosec, msg.source_der, msg.destination_der)
+    if isinstance(msg, ClassicalPacket):
+        return b"classical" + head + struct.pack("<d", msg.value)
+    parts = [b"channel", head]
+    for twin in (msg.first_twin, msg.second_twin):
+        parts.append(struct.pack("<III", twin.dim, len(twin.real), len(twin.imag)))
+        parts.append(struct.pack(f"<{len(twin.real)}d", *twin.real))
+        parts.append(struct.pack(f"<{len(twin.imag)}d", *twin.imag))
+    return b"".join(parts)
+
+
+def sign_packet(msg, keystore) -> None:
+    """Set ``msg.auth_tag`` to the HMAC of the packet under its link's key."""
+    msg.auth_tag = list(keystore.tag(msg.source_der, msg.destination_der, _signed_bytes(msg)))
+
+
+def check_tag(msg, keystore, source: int, destination: int) -> None:
+    """Raise PacketRejected (``missing_tag`` / ``bad_tag``) unless the tag is right for the link it came on."""
+    if len(msg.auth_tag) == 0:
+        raise PacketRejected("missing_tag", "packet has no authentication tag")
+    if not keystore.verify(source, destination, _signed_bytes(msg), bytes(msg.auth_tag)):
+        raise PacketRejected("bad_tag", "authentication tag does not match the packet")

@@ -66,12 +66,19 @@ class DerNode(Node):
         self.declare_parameter("settings", [""])
         self.declare_parameter("neighbour_timeout", 1.0)
         self.declare_parameter("skeleton", False)
+        self.declare_parameter("keystore", "")
         scenario_name = self.get_parameter("scenario").value
         self.der_id = int(self.get_parameter("der_id").value)
         settings = [s for s in self.get_parameter("settings").value if s]
         self.neighbour_timeout = float(self.get_parameter("neighbour_timeout").value)
         # skeleton: the same topics and message pattern with no computation (the benchmark's floor)
         self.skeleton = bool(self.get_parameter("skeleton").value)
+        keystore = self.get_parameter("keystore").value
+        self.keystore = None
+        if keystore:
+            from ..security.keystore import Keystore
+
+            self.keystore = Keystore.load(keystore)
         if not scenario_name:
             raise ValueError("the DER needs a scenario (parameter 'scenario' or --scenario)")
         self.scenario = load_scenario(scenario_name, parse_settings(settings))
@@ -146,6 +153,8 @@ class DerNode(Node):
             return
         topic = (topics.channel_topic if self.mode == "quantum" else topics.classical_topic)(source, self.der_id)
         try:
+            if self.keystore is not None:
+                codec.check_tag(msg, self.keystore, source, self.der_id)
             if self.mode == "quantum":
                 payload = codec.decode_channel_packet(msg, source, self.der_id)
             else:
@@ -194,6 +203,8 @@ class DerNode(Node):
             if j not in self.link_pubs:
                 continue
             msg.destination_der = j
+            if self.keystore is not None:
+                codec.sign_packet(msg, self.keystore)
             self.link_pubs[j].publish(msg)  # serialized here, so reusing msg is safe
             self.published[j] += 1
 

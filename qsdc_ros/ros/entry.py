@@ -45,7 +45,7 @@ def der_main(args, ros_args: list[str]) -> int:
     try:
         node = DerNode(ctx, _overrides(scenario=args.scenario, der_id=args.der_id, controller=args.controller,
                                        settings=args.set, neighbour_timeout=args.neighbour_timeout,
-                                       skeleton=args.skeleton or None),
+                                       skeleton=args.skeleton or None, keystore=args.keystore),
                        name=f"qsdc_der{args.der_id}" if args.der_id else None)
         executor = make_executor(ctx, args.executor)
         executor.add_node(node)
@@ -154,3 +154,34 @@ def recorder_main(args, ros_args: list[str], eavesdropper: bool) -> int:
         if node is not None:
             node.close()
         shutdown(ctx, executor, node)
+
+
+def forger_main(args, ros_args: list[str]) -> int:
+    from .forger_node import ForgerNode
+
+    ctx = init_context(ros_args)
+    stop = StopFlag()
+    node = executor = None
+    try:
+        (source, destination), = parse_links(args.link.replace("-", ">"), _edges_of(args))
+        node = ForgerNode(ctx, args.kind, source, destination, phase=args.phase, lead=args.lead, lag=args.lag)
+        executor = make_executor(ctx, args.executor)
+        executor.add_node(node)
+        while not stop.stopped:
+            executor.spin_once(timeout_sec=0.1)
+        node.report()
+        return 0
+    except (ScenarioError, UnsupportedController, ValueError) as exc:
+        return _fail("forger", exc)
+    finally:
+        shutdown(ctx, executor, node)
+
+
+def _edges_of(args):
+    from ..engine.factory import build_plant
+    from ..scenario.loader import load_scenario
+    from .der_node import parse_settings
+
+    scenario = load_scenario(args.scenario, parse_settings(args.set))
+    plant = build_plant(scenario, args.controller or scenario.controllers[0])
+    return plant.params.communication if hasattr(plant, "params") else scenario.spec.edges

@@ -29,6 +29,16 @@ class LaunchError(RuntimeError):
     """A process of the run failed; the message names it and quotes its log."""
 
 
+def parse_attack(text: str | None):
+    """``forge:1>2:0.3`` or ``replay:1>2:50`` -> (kind, link, value or ""); None for no attack."""
+    if not text:
+        return None
+    parts = text.split(":")
+    if len(parts) not in (2, 3) or parts[0] not in ("forge", "replay") or ">" not in parts[1]:
+        raise ValueError(f"an attack is forge:I>J[:PHASE] or replay:I>J[:LAG], got {text!r}")
+    return parts[0], parts[1], parts[2] if len(parts) == 3 else ""
+
+
 def _die_with_parent() -> None:  # runs in the child between fork and exec
     try:
         libc = ctypes.CDLL("libc.so.6", use_errno=True)
@@ -70,11 +80,13 @@ class RosRun:
     """
 
     def __init__(self, scenario: str, controller: str, settings: dict, outdir: Path, ids, executor="events",
-                 eavesdrop=True, record=True, links=None, realtime=False, timeout=2.0, skeleton=False):
+                 eavesdrop=True, record=True, links=None, realtime=False, timeout=2.0, skeleton=False,
+                 keystore=None, attack=None):
         self.scenario, self.controller, self.settings = scenario, controller, settings
         self.outdir, self.ids, self.executor = Path(outdir), list(ids), executor
         self.eavesdrop, self.record, self.links = eavesdrop, record, links
         self.realtime, self.timeout, self.skeleton = realtime, timeout, skeleton
+        self.keystore, self.attack = keystore, parse_attack(attack)
         self.children: dict[str, subprocess.Popen] = {}
         self.logs = self.outdir / "logs"
         self._lines: queue.Queue = queue.Queue()
@@ -112,7 +124,7 @@ class RosRun:
             self._lines.put(line.rstrip("\n"))
 
     def expected_ready(self) -> list[str]:
-        names = [f"der{i}" for i in self.ids]
+        names = [f"der{i}" for i in self.ids] + (["forger"] if self.attack else [])
         if self.eavesdrop and self.controller != "none":
             names.append("eavesdropper")
         if self.record:
@@ -140,11 +152,16 @@ class RosRun:
             if self.links:
                 eve += ["--links", self.links]
             self._spawn("eavesdropper", eve, env)
+        if self.attack:
+            kind, link, value = self.attack
+            extra = ["--phase", value] if kind == "forge" and value else ["--lag", value] if value else []
+            self._spawn("forger", ["forger", *self._common(), "--kind", kind, "--link", link, *extra], env)
         for i in self.ids:
             self._spawn(f"der{i}", self._der_args(i), env)
 
     def _der_args(self, der_id: int) -> list[str]:
-        return ["der", *self._common(), "--der-id", str(der_id)] + (["--skeleton"] if self.skeleton else [])
+        return (["der", *self._common(), "--der-id", str(der_id)] + (["--skeleton"] if self.skeleton else [])
+                + (["--keystore", str(self.keystore)] if self.keystore else []))
 
     def cpu_seconds(self) -> dict[str, float]:
         """User + system CPU time (s) of each child still running (from /proc), for profiles."""

@@ -1,0 +1,82 @@
+"""Per-link keys for authenticating channel packets (HMAC-SHA256), kept in a YAML keystore file.
+
+Format::
+
+    # qsdc keystore: one secret per directed link, hex
+    links:
+      "1>2": 3f9c...   # 32 bytes
+      "2>1": a01b...
+
+Every DER needs the keys of its own links: it signs what it sends on i>j with
+the key of i>j and checks what arrives on j>i with the key of j>i. Keep the
+file secret; ``qsdc keystore`` makes one with fresh random keys.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import hmac
+import secrets
+from pathlib import Path
+
+import yaml
+
+from ..scenario.errors import ScenarioError
+
+TAG_BYTES = 32
+
+
+class Keystore:
+    """Keys by directed link (source, destination)."""
+
+    def __init__(self, keys: dict[tuple[int, int], bytes], source: str = "<memory>"):
+        self.keys, self.source = keys, source
+
+    def key(self, source: int, destination: int) -> bytes:
+        try:
+            return self.keys[(source, destination)]
+        except KeyError:
+            raise KeyError(f"{self.source}: no key for link {source}>{destination}") from None
+
+    def tag(self, source: int, destination: int, data: bytes) -> bytes:
+        """HMAC-SHA256 of ``data`` under the key of link source>destination."""
+        return hmac.new(self.key(source, destination), data, hashlib.sha256).digest()
+
+    def verify(self, source: int, destination: int, data: bytes, tag: bytes) -> bool:
+        return hmac.compare_digest(self.tag(source, destination, data), bytes(tag))
+
+    @classmethod
+    def load(cls, path) -> "Keystore":
+        path = Path(path)
+        try:
+            data = yaml.safe_load(path.read_text()) or {}
+        except (OSError, yaml.YAMLError) as exc:
+            raise ScenarioError(str(path), "", f"cannot read the keystore: {exc}") from None
+        links = data.get("links") if isinstance(data, dict) else None
+        if not isinstance(links, dict) or not links:
+            raise ScenarioError(str(path), "links", "a keystore needs a 'links' mapping of \"i>j\": hex key")
+        keys = {}
+        for name, value in links.items():
+            try:
+                i, j = (int(x) for x in str(name).split(">"))
+                key = bytes.fromhex(str(value))
+            except ValueError:
+                raise ScenarioError(str(path), f"links.{name}", "expected \"i>j\": <hex key>") from None
+            if len(key) < 16:
+                raise ScenarioError(str(path), f"links.{name}", "a key needs at least 16 bytes")
+            keys[(i, j)] = key
+        return cls(keys, str(path))
+
+    @classmethod
+    def generate(cls, edges) -> "Keystore":
+        keys = {}
+        for i, j in edges:
+            keys[(i, j)] = secrets.token_bytes(32)
+            keys[(j, i)] = secrets.token_bytes(32)
+        return cls(keys)
+
+    def save(self, path) -> None:
+        lines = ["# qsdc keystore: one secret per directed link (HMAC-SHA256 keys, hex). Keep it secret.",
+                 "links:"]
+        lines += [f'  "{i}>{j}": {key.hex()}' for (i, j), key in sorted(self.keys.items())]
+        Path(path).write_text("\n".join(lines) + "\n")
