@@ -122,3 +122,40 @@ def test_disconnected_measurement_gets_a_heartbeat_not_a_step(der1):
     pubs["meas"].publish(codec.encode_measurement(m))
     assert spin_until(executor, lambda: commands, 20)
     assert np.isnan(commands[0].phase) and der.controller.phase == 0.0
+
+
+def test_packet_tags_cover_every_field_and_ignore_cdr_padding(tmp_path):
+    from qsdc_ros.security.keystore import Keystore
+
+    keys = Keystore.generate([(1, 2)])
+    path = tmp_path / "k.yaml"
+    keys.save(path)
+    loaded = Keystore.load(path)
+    meas, pairs, _expected = reference()
+    msg = codec.encode_channel_packet(pairs[1], 1, 2, 7, 0.07)
+    codec.sign_packet(msg, loaded)
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    received = deserialize_message(serialize_message(msg), ChannelPacket)
+    codec.check_tag(received, keys, 1, 2)
+    for edit in (lambda m: setattr(m, "step", 8), lambda m: setattr(m, "destination_der", 3),
+                 lambda m: setattr(m.first_twin, "real", [0.5, 0.0, 0.0, 0.5])):
+        tampered = deserialize_message(serialize_message(msg), ChannelPacket)
+        edit(tampered)
+        with pytest.raises(codec.PacketRejected, match="bad_tag|does not match"):
+            codec.check_tag(tampered, keys, 1, 2)
+    with pytest.raises(codec.PacketRejected) as info:
+        codec.check_tag(codec.encode_channel_packet(pairs[1], 1, 2, 7, 0.07), keys, 1, 2)
+    assert info.value.reason == "missing_tag"
+
+
+def test_broken_keystore_files_are_named(tmp_path):
+    from qsdc_ros.scenario import ScenarioError
+    from qsdc_ros.security.keystore import Keystore
+
+    bad = tmp_path / "k.yaml"
+    for text, key in (("links: {}", "links"), ('links: {"1>2": zz}', "links.1>2"), ('links: {"1>2": abcd}', "links.1>2")):
+        bad.write_text(text)
+        with pytest.raises(ScenarioError) as info:
+            Keystore.load(bad)
+        assert info.value.key == key and str(bad) in str(info.value)

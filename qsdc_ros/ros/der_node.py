@@ -23,6 +23,7 @@ from qsdc_msgs.msg import ChannelPacket, ClassicalPacket, Measurement as Measure
 from qsdc_msgs.msg import Command as CommandMsg
 from qsdc_msgs.msg import Telemetry as TelemetryMsg
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from std_msgs.msg import String
 
 from ..control.signals import Command, Measurement
@@ -113,8 +114,11 @@ class DerNode(Node):
                 (ClassicalPacket, topics.classical_topic)
             for j in self.graph_neighbours:
                 self.link_pubs[j] = self.create_publisher(msg_type, topic(self.der_id, j), LOCKSTEP)
+                # raw: we deserialize ourselves, so bytes that are not a packet are a counted rejection
                 self.link_subs.append(self.create_subscription(
-                    msg_type, topic(j, self.der_id), lambda msg, j=j: self.on_link(j, msg), LOCKSTEP))
+                    msg_type, topic(j, self.der_id), lambda data, j=j: self.on_link_bytes(j, data), LOCKSTEP,
+                    raw=True))
+            self.link_type = msg_type
         self.ready = False
         self.create_timer(0.05, self.on_timer)
         self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
@@ -145,6 +149,16 @@ class DerNode(Node):
         self.rejected[reason] += 1
         self.get_logger().warning(f"rejected packet on {topic}: {reason}: {detail} "
                                   f"(rejected so far: {sum(self.rejected.values())})")
+
+    def on_link_bytes(self, source: int, data: bytes) -> None:
+        """A packet as it came off the wire; undecodable bytes are rejected, never raised."""
+        try:
+            msg = deserialize_message(data, self.link_type)
+        except Exception as exc:  # rclpy raises RMWError (or others) for bytes that are not the type
+            self.reject((topics.channel_topic if self.mode == "quantum" else topics.classical_topic)(
+                source, self.der_id), "undecodable", f"{type(exc).__name__}: {exc}".strip())
+            return
+        self.on_link(source, msg)
 
     def on_link(self, source: int, msg) -> None:
         if self.skeleton:

@@ -1,0 +1,93 @@
+"""Property-based fuzzing of the channel receive path: nothing a link delivers crashes a DER.
+
+Two generators, 6,000 packets each: arbitrary field values of a ChannelPacket,
+and wire bytes of a valid packet with random bytes overwritten (half of which
+no longer deserialize). Each packet is either accepted into the DER's inbox or
+rejected with exactly one counted reason.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.serialization import serialize_message  # noqa: E402
+
+from qsdc_msgs.msg import ChannelPacket  # noqa: E402
+from qsdc_ros.control.signals import TwinPair  # noqa: E402
+from qsdc_ros.quantum.states import qubit_state  # noqa: E402
+from qsdc_ros.ros import codec  # noqa: E402
+from qsdc_ros.ros.der_node import DerNode  # noqa: E402
+from qsdc_ros.ros.node_main import init_context  # noqa: E402
+
+pytestmark = pytest.mark.ros
+REASONS = {"size", "shape", "not_finite", "not_hermitian", "trace", "not_positive", "wrong_source",
+           "wrong_destination", "stale_step", "future_step", "duplicate", "missing_tag", "bad_tag", "undecodable"}
+FUZZ = settings(max_examples=6000, deadline=None, suppress_health_check=list(HealthCheck), derandomize=True)
+COUNT = {"packets": 0}
+
+
+@pytest.fixture(scope="module")
+def der():
+    import domain_coordinator
+
+    with domain_coordinator.domain_id() as domain_id:
+        ctx = init_context(domain_id=domain_id)
+        node = DerNode(ctx, [Parameter("scenario", value="three-node"), Parameter("der_id", value=2)],
+                       name="fuzzed_der")
+        yield node
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+    assert COUNT["packets"] >= 10_000
+
+
+def feed(der, deliver) -> None:
+    before = sum(der.rejected.values())
+    inbox_before = sum(len(v) for v in der.inbox.values())
+    deliver()  # must not raise
+    rejected = sum(der.rejected.values()) - before
+    accepted = sum(len(v) for v in der.inbox.values()) - inbox_before
+    assert (rejected, accepted) in ((1, 0), (0, 1))
+    assert set(der.rejected) <= REASONS
+    der.inbox.clear()  # keep every packet a fresh case
+    COUNT["packets"] += 1
+
+
+floats = st.floats(allow_nan=True, allow_infinity=True, width=64) | st.sampled_from([0.0, 0.5, -0.5, 1.0, 1e308])
+entries = st.lists(floats, min_size=4, max_size=4) | st.lists(floats, max_size=9)
+matrices = st.builds(lambda dim, re, im: (dim, re, im), st.just(2) | st.integers(0, 2 ** 32 - 1), entries, entries)
+
+
+@FUZZ
+@given(step=st.integers(0, 2 ** 64 - 1), source=st.just(1) | st.integers(0, 2 ** 16 - 1),
+       dest=st.just(2) | st.integers(0, 2 ** 16 - 1),
+       first=matrices, second=matrices, tag=st.binary(max_size=40))
+def test_arbitrary_field_values_never_crash_a_der(der, step, source, dest, first, second, tag):
+    msg = ChannelPacket(step=step, source_der=source, destination_der=dest, auth_tag=list(tag))
+    for twin, (dim, re, im) in ((msg.first_twin, first), (msg.second_twin, second)):
+        twin.dim, twin.real, twin.imag = dim, re, im
+    feed(der, lambda: der.on_link(1, msg))
+
+
+_rho = qubit_state(1.0, 0.4)
+VALID = serialize_message(codec.encode_channel_packet(TwinPair(_rho, _rho), 1, 2, 3, 0.03))
+
+
+@FUZZ
+@given(edits=st.lists(st.tuples(st.integers(0, len(VALID) - 1), st.integers(0, 255)), min_size=1, max_size=6),
+       cut=st.integers(0, len(VALID)))
+def test_corrupted_wire_bytes_never_crash_a_der(der, edits, cut):
+    data = bytearray(VALID)
+    for index, value in edits:
+        data[index] = value
+    feed(der, lambda: der.on_link_bytes(1, bytes(data[: max(cut, 4)])))
+
+
+def test_the_fuzzed_reasons_cover_the_defect_classes(der):
+    expected = {"not_finite", "size", "not_hermitian", "trace", "wrong_source", "wrong_destination", "undecodable"}
+    assert expected <= set(der.rejected), dict(der.rejected)
+    assert not math.isnan(sum(der.rejected.values()))

@@ -1,0 +1,68 @@
+"""False data injection against QSDC, with and without per-link authentication (multi-process ROS runs)."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from qsdc_ros.engine.result import read_columns_csv  # noqa: E402
+from qsdc_ros.ros.launcher import run_ros  # noqa: E402
+from qsdc_ros.security.keystore import Keystore  # noqa: E402
+
+pytestmark = pytest.mark.ros
+SETTINGS = {"t_end": "3"}
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    root = tmp_path_factory.mktemp("fdi")
+    keys = root / "keys.yaml"
+    Keystore.generate([(1, 2), (2, 3), (1, 3)]).save(keys)
+    plan = {"clean": {}, "clean-auth": {"keystore": keys}, "forge": {"attack": "forge:1>2:0.3"},
+            "forge-auth": {"attack": "forge:1>2:0.3", "keystore": keys},
+            "replay": {"attack": "replay:1>2:50"}, "replay-auth": {"attack": "replay:1>2:50", "keystore": keys}}
+    for name, options in plan.items():
+        run_ros("three-node", "qsdc", SETTINGS, root / name, [1, 2, 3], eavesdrop=False, **options)
+    return root
+
+
+def trajectories(root, name):
+    return read_columns_csv(root / name / "trajectories.csv")
+
+
+def max_difference(a, b):
+    return max(float(np.max(np.abs(a[k] - b[k]))) for k in a)
+
+
+def counts(log: str, pattern: str) -> int:
+    return sum(int(m.group(1)) for m in re.finditer(pattern, log))
+
+
+def test_authentication_alone_changes_nothing(runs):
+    assert max_difference(trajectories(runs, "clean"), trajectories(runs, "clean-auth")) <= 1e-9
+
+
+def test_forged_packets_pull_the_target_off_consensus_without_authentication(runs):
+    clean, forged = trajectories(runs, "clean"), trajectories(runs, "forge")
+    assert abs(forged["phi_2"][-1] - np.pi / 3) > 0.1 and abs(clean["phi_2"][-1] - np.pi / 3) < 0.05
+    assert max_difference(clean, forged) > 0.1
+
+
+def test_replayed_packets_perturb_unprotected_qsdc(runs):
+    assert max_difference(trajectories(runs, "clean"), trajectories(runs, "replay")) > 1e-3
+
+
+@pytest.mark.parametrize("attack", ["forge", "replay"])
+def test_authentication_rejects_every_injected_packet_and_the_run_is_clean(runs, attack):
+    assert max_difference(trajectories(runs, "clean"), trajectories(runs, f"{attack}-auth")) <= 1e-9
+    forger = (runs / f"{attack}-auth" / "logs" / "forger.log").read_text()
+    der2 = (runs / f"{attack}-auth" / "logs" / "der2.log").read_text()
+    published = counts(forger, r"published (\d+) packets")
+    rejected = re.search(r"rejected (\d+) packets: (\{.*\})", der2)
+    assert published > 100 and int(rejected.group(1)) == published
+    reasons = set(re.findall(r"'(\w+)'", rejected.group(2)))
+    assert reasons <= {"missing_tag", "bad_tag", "stale_step"}
