@@ -102,7 +102,8 @@ def _run_ros(args, scenario) -> int:
     try:
         run_ros(args.scenario, controller, settings, outdir, ids,
                 progress, executor=args.executor, eavesdrop=not args.no_eavesdropper, links=args.links,
-                realtime=args.realtime, keystore=args.keystore, attack=args.attack)
+                realtime=args.realtime, keystore=args.keystore, attack=args.attack,
+                intercept_resend=args.intercept_resend)
     except LaunchError as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return 1
@@ -199,6 +200,48 @@ def cmd_keystore(args) -> int:
     return 0
 
 
+def cmd_intercept(args) -> int:
+    from .engine import run_inproc
+    from .ros.entry import parse_links
+    from .security.intercept_resend import InterceptResend
+
+    scenario = _load_scenario(args)
+    controller = args.controller or scenario.controllers[0]
+    from .engine.factory import build_plant, check_controller
+
+    check_controller(scenario, controller)
+    if controller not in ("qsdc", "qdc", "qsdc-keyed"):
+        raise SystemExit(f"qsdc: error: intercept-resend needs a quantum controller, not {controller}")
+    plant = build_plant(scenario, controller)
+    edges = plant.params.communication if hasattr(plant, "params") else scenario.spec.edges
+    try:
+        links = parse_links(args.links, edges)
+    except ValueError as exc:
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    eve = InterceptResend(links, seed=scenario.settings["seed"])
+    clean = run_inproc(scenario, controller)
+    attacked = run_inproc(scenario, controller, channel=eve)
+    outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-{controller}-intercept"
+    clean.write(outdir / "clean")
+    attacked.write(outdir / "intercepted")
+    attacked.plot(outdir / "intercepted")
+    detection = eve.summary(scenario.n_steps)
+    keys = [k for k in ("final_freq_dev_hz", "final_sharing_spread", "final_voltage_dev", "final_phase_error")
+            if k in clean.metrics]
+    table = {"metrics": {k: {"clean": clean.metrics[k], "intercept-resend": attacked.metrics[k]} for k in keys},
+             "detection": detection, "links": "all" if links is None else [f"{i}>{j}" for i, j in links]}
+    (outdir / "intercept.json").write_text(json.dumps(table, indent=2) + "\n")
+    print(f"| metric | clean | intercept-resend |\n|---|---|---|")
+    for k in keys:
+        print(f"| {k} | {clean.metrics[k]:.4g} | {attacked.metrics[k]:.4g} |")
+    print(f"\nEve intercepted {detection['pairs_intercepted']} pairs; a swap test on the twins of a forwarded pair "
+          f"fails with probability {detection['swap_test_failure_per_pair']:.3f} (0 for honest twins), so the DERs "
+          f"notice within one step with probability {detection['detected_within_one_step']:.3f}.")
+    print(f"wrote {outdir}/intercept.json and the two runs")
+    return 0
+
+
 def cmd_compare(args) -> int:
     from .engine.compare import compare
 
@@ -273,6 +316,7 @@ def _add_node_parsers(sub) -> None:
     p.add_argument("--der-id", type=int, help="1-based DER id (ROS parameter 'der_id')")
     p.add_argument("--neighbour-timeout", type=float, help="s to wait for a silent neighbour (default 1.0)")
     p.add_argument("--keystore", help="authenticate channel packets with the per-link keys of this file")
+    p.add_argument("--listen-prefix", help="topic prefix of incoming channel links (default /qsdc/channel)")
     p.set_defaults(func=cmd_node)
     p = sub.add_parser("forger", parents=[common], help="(ROS) false data injection on one link",
                        description="Publish forged packets (--kind forge: twins encoding --phase) or replays of "
@@ -298,6 +342,8 @@ def _add_node_parsers(sub) -> None:
         p.add_argument("--out", required=True, help="MCAP file to write")
         if name == "eavesdropper":
             p.add_argument("--links", help="links to tap, e.g. 1-2,3>4 (default all)")
+            p.add_argument("--intercept-resend", action="store_true",
+                           help="measure each copy once and forward the collapsed states on /qsdc/intercepted/...")
         p.set_defaults(func=cmd_node)
 
 
@@ -343,6 +389,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--realtime", action="store_true", help="ros engine: pace the steps to the wall clock")
     p.add_argument("--keystore", help="ros engine: authenticate channel packets with this keystore (qsdc keystore)")
     p.add_argument("--attack", help="ros engine: false data injection, forge:I>J[:PHASE] or replay:I>J[:LAG]")
+    p.add_argument("--intercept-resend", action="store_true",
+                   help="ros engine: the eavesdropper measures every copy and forwards the collapsed states")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser(
@@ -389,6 +437,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="seed of the simulated measurement outcomes")
     p.add_argument("--out", metavar="DIR", help="output folder (default: attack/ beside the first BAG)")
     p.set_defaults(func=cmd_attack)
+
+    p = sub.add_parser("intercept", help="intercept-resend: what Eve measuring and forwarding does to control",
+                       description="Run SCENARIO in process twice, clean and with Eve measuring every copy on the "
+                                   "chosen links once (sigma_x on the first twin, sigma_y on the second) and "
+                                   "forwarding the collapsed states; compare control and report how surely a swap "
+                                   "test on received twins would reveal her.")
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--controller", choices=["qsdc", "qdc", "qsdc-keyed"])
+    p.add_argument("--links", help="links she sits on, e.g. 1-2,3>4 (default all)")
+    p.add_argument("--seed", type=int)
+    p.add_argument("--set", action="append", metavar="KEY=VALUE")
+    p.add_argument("--out", metavar="DIR")
+    p.set_defaults(func=cmd_intercept)
 
     p = sub.add_parser("keystore", help="make a keystore of fresh per-link keys for packet authentication",
                        description="Write a YAML keystore with a fresh random HMAC-SHA256 key for every directed "

@@ -18,7 +18,7 @@ from .result import RunResult, TelemetryLog
 ProgressFn = Callable[[int, int], None]
 
 
-def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None = None) -> RunResult:
+def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None = None, channel=None) -> RunResult:
     """Run ``scenario`` with ``controller`` in this process.
 
     Parameters
@@ -29,6 +29,10 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         One of ``scenario.controllers``.
     progress : callable, optional
         Called as ``progress(step, n_steps)`` now and then.
+    channel : callable, optional
+        ``channel(step, source, destination, payload) -> payload``: what the link does
+        to a packet (an attacker such as :class:`~qsdc_ros.security.intercept_resend.InterceptResend`);
+        the identity when omitted.
 
     Returns
     -------
@@ -47,7 +51,10 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         outgoing = {i: controllers[i].outgoing(step) for i in live}
         commands = {}
         for i in live:
-            received = {j: outgoing[j] for j in measurements[i].neighbors}
+            if channel is None:
+                received = {j: outgoing[j] for j in measurements[i].neighbors}
+            else:
+                received = {j: channel(step, j, i, outgoing[j]) for j in measurements[i].neighbors}
             commands[i] = controllers[i].update(measurements[i], received, dt)
             telemetry.add(controllers[i].telemetry)
         plant.advance(step, commands)

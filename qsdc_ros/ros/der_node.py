@@ -68,6 +68,7 @@ class DerNode(Node):
         self.declare_parameter("neighbour_timeout", 1.0)
         self.declare_parameter("skeleton", False)
         self.declare_parameter("keystore", "")
+        self.declare_parameter("listen_prefix", topics.CHANNEL_PREFIX)
         scenario_name = self.get_parameter("scenario").value
         self.der_id = int(self.get_parameter("der_id").value)
         settings = [s for s in self.get_parameter("settings").value if s]
@@ -115,9 +116,11 @@ class DerNode(Node):
             for j in self.graph_neighbours:
                 self.link_pubs[j] = self.create_publisher(msg_type, topic(self.der_id, j), LOCKSTEP)
                 # raw: we deserialize ourselves, so bytes that are not a packet are a counted rejection
+                listen = topic(j, self.der_id)
+                if self.mode == "quantum":  # an intercept-resend run moves the receiving ends
+                    listen = topics.channel_topic(j, self.der_id, self.get_parameter("listen_prefix").value)
                 self.link_subs.append(self.create_subscription(
-                    msg_type, topic(j, self.der_id), lambda data, j=j: self.on_link_bytes(j, data), LOCKSTEP,
-                    raw=True))
+                    msg_type, listen, lambda data, j=j: self.on_link_bytes(j, data), LOCKSTEP, raw=True))
             self.link_type = msg_type
         self.ready = False
         self.create_timer(0.05, self.on_timer)

@@ -45,7 +45,8 @@ def der_main(args, ros_args: list[str]) -> int:
     try:
         node = DerNode(ctx, _overrides(scenario=args.scenario, der_id=args.der_id, controller=args.controller,
                                        settings=args.set, neighbour_timeout=args.neighbour_timeout,
-                                       skeleton=args.skeleton or None, keystore=args.keystore),
+                                       skeleton=args.skeleton or None, keystore=args.keystore,
+                                       listen_prefix=args.listen_prefix),
                        name=f"qsdc_der{args.der_id}" if args.der_id else None)
         executor = make_executor(ctx, args.executor)
         executor.add_node(node)
@@ -142,7 +143,12 @@ def recorder_main(args, ros_args: list[str], eavesdropper: bool) -> int:
                     "seed": scenario.settings["seed"], "dt": scenario.settings["dt"],
                     "t_end": scenario.settings["t_end"], "settings": json.dumps(parse_settings(args.set)),
                     "role": what}
+        metadata["intercept_resend"] = str(bool(eavesdropper and args.intercept_resend))
         node = RecorderNode(ctx, f"qsdc_{what}", args.out, wanted, metadata, what)
+        if eavesdropper and args.intercept_resend:
+            if controller not in ("qsdc", "qdc", "qsdc-keyed"):
+                raise ValueError("intercept-resend needs quantum links")
+            node.enable_intercept_resend(scenario.settings["seed"])
         executor = make_executor(ctx, args.executor)
         executor.add_node(node)
         while not stop.stopped:

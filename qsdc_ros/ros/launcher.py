@@ -81,12 +81,15 @@ class RosRun:
 
     def __init__(self, scenario: str, controller: str, settings: dict, outdir: Path, ids, executor="events",
                  eavesdrop=True, record=True, links=None, realtime=False, timeout=2.0, skeleton=False,
-                 keystore=None, attack=None):
+                 keystore=None, attack=None, intercept_resend=False):
         self.scenario, self.controller, self.settings = scenario, controller, settings
         self.outdir, self.ids, self.executor = Path(outdir), list(ids), executor
         self.eavesdrop, self.record, self.links = eavesdrop, record, links
         self.realtime, self.timeout, self.skeleton = realtime, timeout, skeleton
         self.keystore, self.attack = keystore, parse_attack(attack)
+        self.intercept_resend = intercept_resend
+        if intercept_resend and (not eavesdrop or links):
+            raise ValueError("intercept-resend needs the eavesdropper on every link")
         self.children: dict[str, subprocess.Popen] = {}
         self.logs = self.outdir / "logs"
         self._lines: queue.Queue = queue.Queue()
@@ -151,6 +154,8 @@ class RosRun:
             eve = ["eavesdropper", *self._common(), "--out", str(self.outdir / "eve.mcap")]
             if self.links:
                 eve += ["--links", self.links]
+            if self.intercept_resend:
+                eve.append("--intercept-resend")
             self._spawn("eavesdropper", eve, env)
         if self.attack:
             kind, link, value = self.attack
@@ -161,7 +166,8 @@ class RosRun:
 
     def _der_args(self, der_id: int) -> list[str]:
         return (["der", *self._common(), "--der-id", str(der_id)] + (["--skeleton"] if self.skeleton else [])
-                + (["--keystore", str(self.keystore)] if self.keystore else []))
+                + (["--keystore", str(self.keystore)] if self.keystore else [])
+                + (["--listen-prefix", "/qsdc/intercepted"] if self.intercept_resend else []))
 
     def cpu_seconds(self) -> dict[str, float]:
         """User + system CPU time (s) of each child still running (from /proc), for profiles."""

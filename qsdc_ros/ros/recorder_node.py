@@ -49,14 +49,47 @@ class RecorderNode(Node):
                 raw=True)
         self.ready_pub = self.create_publisher(String, topic_names.READY, LATCHED)
         self.ready_name, self.ready = ready_name, False
+        self.interceptor, self.forward_pubs = None, {}
         self.create_timer(flush_period, self.writer.flush)
         self.create_timer(0.05, self.check_ready)
 
     def on_data(self, topic: str, data: bytes) -> None:
         self.writer.add(topic, data, time.time_ns())
+        if self.interceptor is not None:
+            self.forward(topic, data)
+
+    def enable_intercept_resend(self, seed: int) -> None:
+        """Measure every tapped copy once and forward the collapsed pair on the intercepted topic."""
+        from qsdc_msgs.msg import ChannelPacket
+
+        from ..security.intercept_resend import InterceptResend
+
+        self.interceptor = InterceptResend(seed=seed)
+        self.forward_pubs = {}
+        for topic in self.subscriptions_by_topic:
+            out = topic.replace(topic_names.CHANNEL_PREFIX, topic_names.INTERCEPTED_PREFIX, 1)
+            self.forward_pubs[topic] = self.create_publisher(ChannelPacket, out, LOCKSTEP)
+
+    def forward(self, topic: str, data: bytes) -> None:
+        from qsdc_msgs.msg import ChannelPacket
+        from rclpy.serialization import deserialize_message
+
+        from . import codec
+
+        try:
+            msg = deserialize_message(data, ChannelPacket)
+            pair = codec.decode_channel_packet(msg)
+        except Exception:  # noqa: BLE001 - Eve forwards what she cannot read unchanged
+            self.forward_pubs[topic].publish(data)
+            return
+        out = self.interceptor(int(msg.step), int(msg.source_der), int(msg.destination_der), pair)
+        self.forward_pubs[topic].publish(codec.encode_channel_packet(out, msg.source_der, msg.destination_der,
+                                                                     msg.step, codec.seconds_of(msg.stamp)))
 
     def check_ready(self) -> None:
-        if not self.ready and all(s.get_publisher_count() >= 1 for s in self.subscriptions_by_topic.values()):
+        forwards_matched = all(p.get_subscription_count() >= 1 for p in self.forward_pubs.values())
+        if not self.ready and forwards_matched and all(
+                s.get_publisher_count() >= 1 for s in self.subscriptions_by_topic.values()):
             self.ready = True
             self.ready_pub.publish(String(data=self.ready_name))
 

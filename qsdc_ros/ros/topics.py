@@ -7,9 +7,14 @@ CLOCK = "/clock"                 # rosgraph_msgs/Clock: simulated time of the st
 PLANT_STATE = "/qsdc/plant/state"  # qsdc_msgs/PlantState: one trajectory row per step
 
 
-def channel_topic(source: int, destination: int) -> str:
+CHANNEL_PREFIX = "/qsdc/channel"
+#: where an intercept-resend eavesdropper forwards the states she collapsed, and the receivers then listen
+INTERCEPTED_PREFIX = "/qsdc/intercepted"
+
+
+def channel_topic(source: int, destination: int, prefix: str = CHANNEL_PREFIX) -> str:
     """The quantum-channel link from DER ``source`` to DER ``destination`` (qsdc_msgs/ChannelPacket)."""
-    return f"/qsdc/channel/der{source}_to_der{destination}"
+    return f"{prefix}/der{source}_to_der{destination}"
 
 
 def classical_topic(source: int, destination: int) -> str:

@@ -1,0 +1,59 @@
+"""Intercept-resend: unbiased but noisy forwarded states, wrecked control, and a swap test that reveals Eve."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from qsdc_ros.control.signals import TwinPair
+from qsdc_ros.engine import run_inproc
+from qsdc_ros.quantum.states import bloch_vector, qubit_state
+from qsdc_ros.scenario import load_scenario
+from qsdc_ros.security.intercept_resend import InterceptResend, swap_test_failure
+
+
+def test_forwarded_states_are_unbiased_collapsed_and_detectable():
+    eve = InterceptResend(seed=3)
+    rho = qubit_state(1.2, 0.7)
+    pair = TwinPair(rho, rho)
+    firsts, seconds = [], []
+    for step in range(20000):
+        out = eve(step, 1, 2, pair)
+        firsts.append(bloch_vector(out.first))
+        seconds.append(bloch_vector(out.second))
+    firsts, seconds = np.array(firsts), np.array(seconds)
+    assert set(np.round(firsts[:, 0], 12)) == {-1.0, 1.0} and np.allclose(firsts[:, 1:], 0, atol=1e-12)
+    assert firsts[:, 0].mean() == pytest.approx(bloch_vector(rho)[0], abs=0.02)
+    assert seconds[:, 1].mean() == pytest.approx(bloch_vector(rho)[1], abs=0.02)
+    assert eve.summary(20000)["swap_test_failure_per_pair"] == pytest.approx(0.25)
+    assert swap_test_failure(rho, rho) == pytest.approx(0.0, abs=1e-12)  # honest twins pass
+
+
+def test_intercept_resend_wrecks_control_and_only_on_the_chosen_links():
+    scenario = load_scenario("ac-step-load")
+    clean = run_inproc(scenario, "qsdc").metrics
+    eve = InterceptResend(seed=1)
+    attacked = run_inproc(scenario, "qsdc", channel=eve).metrics
+    assert clean["final_freq_dev_hz"] < 0.01 and attacked["final_freq_dev_hz"] > 0.05
+    assert attacked["final_sharing_spread"] > 0.1
+    assert eve.summary(scenario.n_steps)["detected_within_one_step"] > 0.999
+    one_link = InterceptResend(links={(1, 2)}, seed=1)
+    run_inproc(load_scenario("ac-step-load", {"t_end": "1"}), "qsdc", channel=one_link)
+    assert one_link.intercepted == 100
+
+
+@pytest.mark.ros
+def test_ros_eavesdropper_intercept_resend_mode(tmp_path):
+    pytest.importorskip("rclpy")
+    from qsdc_ros.engine.result import read_columns_csv
+    from qsdc_ros.ros.launcher import run_ros
+    from qsdc_ros.ros.mcap_io import Recording
+
+    run_ros("three-node", "qsdc", {"t_end": "2"}, tmp_path / "ir", [1, 2, 3], intercept_resend=True)
+    cols = read_columns_csv(tmp_path / "ir" / "trajectories.csv")
+    errors = [abs(cols[f"phi_{i}"][-1] - np.pi / 3) for i in (1, 2, 3)]
+    clean = run_inproc(load_scenario("three-node", {"t_end": "2"}), "qsdc").metrics["final_phase_error"]
+    assert max(errors) > 5 * clean
+    eve = Recording(tmp_path / "ir" / "eve.mcap")
+    assert eve.metadata["intercept_resend"] == "True"
+    assert all(eve.count(t) == 200 for t in eve.topics())  # she still records every original packet
