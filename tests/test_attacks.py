@@ -109,6 +109,8 @@ def test_attack_command_on_recorded_runs_of_every_mode(recordings, tmp_path):
     # the paper's attacker answers ~pi/2 whatever phi is: its error is |pi/2 - phi*| = 0.52 rad here
     assert modes["qsdc-keyed"]["paper"]["mae_rad"] == pytest.approx(np.pi / 2 - np.pi / 3, abs=0.1)
     assert modes["dapi"]["read"]["mae_rad"] == 0.0
+    # what the key does not hide: phase differences between nodes at the same step
+    assert modes["qsdc-keyed"]["difference"]["mae_rad"] < 0.3
     assert (out / "error_vs_copies.png").is_file() and (out / "tracking.png").is_file()
 
 

@@ -8,7 +8,9 @@ density matrix is used. The attackers see only (axis, outcome) pairs:
 * ``paper``: every copy in sigma_x, phi = arccos(<x>) -- the attack the paper defeats;
 * ``tomographic``: the first twin of each packet in sigma_x, the second in sigma_y,
   phi = atan2(<y>, <x>) -- random theta only shrinks both by E[sin theta] = 2/pi;
-* ``tracking``: ``tomographic`` over a sliding window, following a phi that moves.
+* ``tracking``: ``tomographic`` over a sliding window, following a phi that moves;
+* ``difference``: correlations between two links at the same steps, which give
+  phi_i - phi_j even when every phase carries a common secret key.
 
 Errors are scored against the true phase each packet was prepared from (from
 the run's telemetry), never seen by the attackers.
@@ -23,7 +25,7 @@ import numpy as np
 
 from ..metrics import wrap_angle
 
-ATTACKERS = ("paper", "tomographic", "tracking")
+ATTACKERS = ("paper", "tomographic", "tracking", "difference")
 
 
 @dataclass
@@ -95,6 +97,25 @@ def attack_tail(traffic: LinkTraffic, attacker: str, n_copies: int, rng) -> tupl
     return estimate, circular_mean(traffic.truth[-packets:]), 2 * packets
 
 
+def difference_attack(a: LinkTraffic, b: LinkTraffic, rng) -> tuple[float, float, int]:
+    """Estimate phi_a - phi_b from two links' copies of the same steps (rad): what a common key leaves.
+
+    With the first twins in sigma_x and the second in sigma_y on both links,
+    E[x_a x_b + y_a y_b] is proportional to cos(phi_a - phi_b) and E[y_a x_b - x_a y_b]
+    to sin(phi_a - phi_b), whatever common phase (key) both carry.
+    Returns (estimate, true circular mean of the difference, packet pairs used).
+    """
+    common = np.intersect1d(a.steps, b.steps)
+    ia, ib = np.searchsorted(a.steps, common), np.searchsorted(b.steps, common)
+    n = len(common)
+    axes = _plan("tomographic", n)
+    oa = measure_copies(a.copies[ia].reshape(-1, 2, 2), axes, rng).reshape(n, 2)
+    ob = measure_copies(b.copies[ib].reshape(-1, 2, 2), axes, rng).reshape(n, 2)
+    c = np.mean(oa[:, 0] * ob[:, 0] + oa[:, 1] * ob[:, 1])
+    s_ = np.mean(oa[:, 1] * ob[:, 0] - oa[:, 0] * ob[:, 1])
+    return float(np.arctan2(s_, c)), circular_mean(a.truth[ia] - b.truth[ib]), n
+
+
 def track(traffic: LinkTraffic, window_copies: int, rng) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sliding-window tomography: (step, estimate, truth) at the centre of each window (rad)."""
     n = len(traffic.steps)
@@ -140,7 +161,9 @@ class AttackReport:
                 if mode in self.classical:
                     verdict = "read in the clear (error in the value's unit)"
                 else:
-                    verdict = "phi recovered" if r["mae_rad"] < 0.1 else ("off" if r["mae_rad"] < 1.0 else "phi hidden")
+                    what = "phi_i - phi_j" if attacker == "difference" else "phi"
+                    verdict = (f"{what} recovered" if r["mae_rad"] < 0.1 else
+                               ("off" if r["mae_rad"] < 1.0 else f"{what} hidden"))
                 lines.append(f"| {mode} | {attacker} | {r['copies']} | {r['mae_rad']:.3g} | {verdict} |")
         return "\n".join(lines) + "\n"
 
@@ -184,6 +207,16 @@ def run_attacks(mode: str, links: list[LinkTraffic], n_copies: int = 2000, windo
             report.tracking[mode] = (traffic.link, steps, est, truth)
     out["tracking"] = {"copies": window_copies, "mae_rad": float(np.mean(track_errors)),
                        "per_link": dict(zip((t.link for t in links), track_errors))}
+    pairs = [(x, y) for k, x in enumerate(links) for y in links[k + 1:]
+             if x.link.split(">")[0] != y.link.split(">")[0]][:10]
+    if pairs:
+        diffs, used = [], []
+        for x, y in pairs:
+            est, truth, n = difference_attack(x, y, rng)
+            diffs.append(abs(float(wrap_angle(est - truth))))
+            used.append(n)
+        out["difference"] = {"copies": int(2 * min(used)), "mae_rad": float(np.mean(diffs)),
+                             "per_link": {f"{x.link} - {y.link}": d for (x, y), d in zip(pairs, diffs)}}
     report.results[mode] = out
     max_copies = 2 * min(len(t.steps) for t in links)
     grid = sorted({int(c) for c in np.logspace(1, math.log10(max_copies), 12)})
