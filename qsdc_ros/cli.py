@@ -86,14 +86,14 @@ def cmd_run(args) -> int:
 
 
 def _run_ros(args, scenario) -> int:
-    from .engine.factory import build_plant, check_controller
+    from .engine.factory import check_controller, der_ids
     from .ros.launcher import LaunchError, run_ros
 
     controller = args.controller or scenario.controllers[0]
     check_controller(scenario, controller)
     if scenario.kind not in ("phase", "ac", "dc"):
         raise SystemExit(f"qsdc: error: {scenario.name} is not time-stepped; it has no ROS run")
-    ids = build_plant(scenario, controller).ids
+    ids = der_ids(scenario)
     settings = _parse_sets(args.set)
     if args.seed is not None:
         settings["seed"] = str(args.seed)
@@ -189,12 +189,11 @@ def cmd_attack(args) -> int:
 
 
 def cmd_keystore(args) -> int:
-    from .engine.factory import build_plant
+    from .engine.factory import communication_edges
     from .security.keystore import Keystore
 
     scenario = _load_scenario(args)
-    plant = build_plant(scenario, scenario.controllers[0])
-    edges = plant.params.communication if hasattr(plant, "params") else scenario.spec.edges
+    edges = communication_edges(scenario)
     Keystore.generate(edges).save(args.out)
     print(f"wrote {args.out}: {2 * len(edges)} link keys for {scenario.name} (keep it secret)")
     return 0
@@ -207,15 +206,13 @@ def cmd_intercept(args) -> int:
 
     scenario = _load_scenario(args)
     controller = args.controller or scenario.controllers[0]
-    from .engine.factory import build_plant, check_controller
+    from .engine.factory import check_controller, communication_edges
 
     check_controller(scenario, controller)
     if controller not in ("qsdc", "qdc", "qsdc-keyed"):
         raise SystemExit(f"qsdc: error: intercept-resend needs a quantum controller, not {controller}")
-    plant = build_plant(scenario, controller)
-    edges = plant.params.communication if hasattr(plant, "params") else scenario.spec.edges
     try:
-        links = parse_links(args.links, edges)
+        links = parse_links(args.links, communication_edges(scenario))
     except ValueError as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE

@@ -24,6 +24,18 @@ def check_controller(scenario: Scenario, controller: str) -> None:
             f"controller {controller!r} does not apply to {scenario.name}; it runs with: {', '.join(scenario.controllers)}")
 
 
+def communication_edges(scenario: Scenario) -> tuple[tuple[int, int], ...]:
+    """The scenario's communication graph: undirected (i, j) DER pairs."""
+    spec = scenario.spec
+    return spec.params.communication if hasattr(spec, "params") else spec.edges
+
+
+def der_ids(scenario: Scenario) -> list[int]:
+    """The scenario's DER ids, 1-based."""
+    spec = scenario.spec
+    return spec.params.ids if hasattr(spec, "params") else spec.ids
+
+
 def build_plant(scenario: Scenario, controller: str) -> Plant:
     """The scenario's plant, in its initial steady state for ``controller``."""
     s = scenario.settings

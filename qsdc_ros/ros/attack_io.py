@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..engine.factory import communication_edges
 from ..metrics import wrap_angle
 from ..security.attacks import AttackReport, LinkTraffic, run_attacks
 from .entry import parse_links
@@ -56,8 +57,7 @@ def load_traffic(eve_path, links_text: str | None = None):
     initial, phases, secondaries = _truth_tables(run_path, scenario, mode)
     chosen = None
     if links_text:
-        edges = scenario.spec.params.communication if hasattr(scenario.spec, "params") else scenario.spec.edges
-        chosen = {f"{i}>{j}" for i, j in parse_links(links_text, edges)}
+        chosen = {f"{i}>{j}" for i, j in parse_links(links_text, communication_edges(scenario))}
     per_link: dict[str, dict] = {}
     for topic, msg in recording.decoded():
         link = f"{msg.source_der}>{msg.destination_der}"

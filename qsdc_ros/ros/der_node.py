@@ -27,7 +27,7 @@ from rclpy.serialization import deserialize_message
 from std_msgs.msg import String
 
 from ..control.signals import Command, Measurement
-from ..engine.factory import build_controller, build_plant, check_controller
+from ..engine.factory import build_controller, build_plant, check_controller, communication_edges
 from ..scenario.graph import neighbours
 from ..scenario.loader import load_scenario
 from . import codec, topics
@@ -91,8 +91,7 @@ class DerNode(Node):
             raise ValueError(f"unknown DER id {self.der_id} in {self.scenario.name}; the DERs are {plant.ids}")
         self.controller = build_controller(self.scenario, self.controller_name, self.der_id, plant)
         self.dt = self.scenario.settings["dt"]
-        edges = plant.params.communication if hasattr(plant, "params") else self.scenario.spec.edges
-        self.graph_neighbours = neighbours(edges, self.der_id)
+        self.graph_neighbours = neighbours(communication_edges(self.scenario), self.der_id)
         self.mode = {"qsdc": "quantum", "qdc": "quantum", "qsdc-keyed": "quantum",
                      "dapi": "classical"}.get(self.controller_name, "none")
 

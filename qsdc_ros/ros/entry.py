@@ -14,7 +14,7 @@ from pathlib import Path
 
 from rclpy.parameter import Parameter
 
-from ..engine.factory import UnsupportedController
+from ..engine.factory import UnsupportedController, communication_edges
 from ..scenario import ScenarioError
 from .node_main import StopFlag, init_context, make_executor, shutdown
 
@@ -36,28 +36,36 @@ def _fail(what: str, exc: Exception) -> int:
     return EXIT_CONFIG
 
 
-def der_main(args, ros_args: list[str]) -> int:
-    from .der_node import DerNode
-
+def _serve(what: str, args, ros_args: list[str], build) -> int:
+    """init, build the node, spin until SIGINT/SIGTERM, report, tear down (the ros2/demos shape)."""
     ctx = init_context(ros_args)
     stop = StopFlag()
     node = executor = None
     try:
-        node = DerNode(ctx, _overrides(scenario=args.scenario, der_id=args.der_id, controller=args.controller,
-                                       settings=args.set, neighbour_timeout=args.neighbour_timeout,
-                                       skeleton=args.skeleton or None, keystore=args.keystore,
-                                       listen_prefix=args.listen_prefix),
-                       name=f"qsdc_der{args.der_id}" if args.der_id else None)
+        node = build(ctx)
         executor = make_executor(ctx, args.executor)
         executor.add_node(node)
         while not stop.stopped:
             executor.spin_once(timeout_sec=0.1)
-        node.report()
+        if hasattr(node, "report"):
+            node.report()
         return 0
     except (ScenarioError, UnsupportedController, ValueError) as exc:
-        return _fail("der", exc)
+        return _fail(what, exc)
     finally:
+        if hasattr(node, "close"):
+            node.close()
         shutdown(ctx, executor, node)
+
+
+def der_main(args, ros_args: list[str]) -> int:
+    from .der_node import DerNode
+
+    return _serve("der", args, ros_args, lambda ctx: DerNode(
+        ctx, _overrides(scenario=args.scenario, der_id=args.der_id, controller=args.controller, settings=args.set,
+                        neighbour_timeout=args.neighbour_timeout, skeleton=args.skeleton or None,
+                        keystore=args.keystore, listen_prefix=args.listen_prefix),
+        name=f"qsdc_der{args.der_id}" if args.der_id else None))
 
 
 def plant_main(args, ros_args: list[str]) -> int:
@@ -112,82 +120,52 @@ def parse_links(text: str | None, edges) -> list[tuple[int, int]] | None:
 
 
 def recorder_main(args, ros_args: list[str], eavesdropper: bool) -> int:
-    from ..engine.factory import build_plant
+    from ..engine.factory import der_ids
     from ..scenario.loader import load_scenario
     from . import topics
     from .der_node import parse_settings
     from .recorder_node import RecorderNode
 
     what = "eavesdropper" if eavesdropper else "recorder"
-    ctx = init_context(ros_args)
-    stop = StopFlag()
-    node = executor = None
-    try:
+
+    def build(ctx):
         scenario = load_scenario(args.scenario, parse_settings(args.set))
         controller = args.controller or scenario.controllers[0]
-        plant = build_plant(scenario, controller)
-        edges = plant.params.communication if hasattr(plant, "params") else scenario.spec.edges
-        if eavesdropper:
+        edges = communication_edges(scenario)
+        if not eavesdropper:
+            wanted = topics.run_topics(der_ids(scenario))
+        elif controller == "none":
+            wanted = []
+        else:
             classical = controller == "dapi"
             chosen = parse_links(args.links, edges)
             make = topics.classical_topic if classical else topics.channel_topic
             kind = "qsdc_msgs/msg/ClassicalPacket" if classical else "qsdc_msgs/msg/ChannelPacket"
             wanted = topics.link_topics(edges, classical) if chosen is None else \
                 sorted((make(i, j), kind) for i, j in chosen)
-            if controller == "none":
-                wanted = []
-        else:
-            wanted = topics.run_topics(plant.ids)
+        intercept = bool(eavesdropper and args.intercept_resend)
         metadata = {"scenario": scenario.name, "scenario_yaml": Path(scenario.source).read_text(),
-                    "controller": controller,
-                    "seed": scenario.settings["seed"], "dt": scenario.settings["dt"],
+                    "controller": controller, "seed": scenario.settings["seed"], "dt": scenario.settings["dt"],
                     "t_end": scenario.settings["t_end"], "settings": json.dumps(parse_settings(args.set)),
-                    "role": what}
-        metadata["intercept_resend"] = str(bool(eavesdropper and args.intercept_resend))
+                    "role": what, "intercept_resend": str(intercept)}
         node = RecorderNode(ctx, f"qsdc_{what}", args.out, wanted, metadata, what)
-        if eavesdropper and args.intercept_resend:
+        if intercept:
             if controller not in ("qsdc", "qdc", "qsdc-keyed"):
                 raise ValueError("intercept-resend needs quantum links")
             node.enable_intercept_resend(scenario.settings["seed"])
-        executor = make_executor(ctx, args.executor)
-        executor.add_node(node)
-        while not stop.stopped:
-            executor.spin_once(timeout_sec=0.1)
-        return 0
-    except (ScenarioError, UnsupportedController, ValueError) as exc:
-        return _fail(what, exc)
-    finally:
-        if node is not None:
-            node.close()
-        shutdown(ctx, executor, node)
+        return node
+
+    return _serve(what, args, ros_args, build)
 
 
 def forger_main(args, ros_args: list[str]) -> int:
-    from .forger_node import ForgerNode
-
-    ctx = init_context(ros_args)
-    stop = StopFlag()
-    node = executor = None
-    try:
-        (source, destination), = parse_links(args.link.replace("-", ">"), _edges_of(args))
-        node = ForgerNode(ctx, args.kind, source, destination, phase=args.phase, lead=args.lead, lag=args.lag)
-        executor = make_executor(ctx, args.executor)
-        executor.add_node(node)
-        while not stop.stopped:
-            executor.spin_once(timeout_sec=0.1)
-        node.report()
-        return 0
-    except (ScenarioError, UnsupportedController, ValueError) as exc:
-        return _fail("forger", exc)
-    finally:
-        shutdown(ctx, executor, node)
-
-
-def _edges_of(args):
-    from ..engine.factory import build_plant
     from ..scenario.loader import load_scenario
     from .der_node import parse_settings
+    from .forger_node import ForgerNode
 
-    scenario = load_scenario(args.scenario, parse_settings(args.set))
-    plant = build_plant(scenario, args.controller or scenario.controllers[0])
-    return plant.params.communication if hasattr(plant, "params") else scenario.spec.edges
+    def build(ctx):
+        edges = communication_edges(load_scenario(args.scenario, parse_settings(args.set)))
+        (source, destination), = parse_links(args.link.replace("-", ">"), edges)
+        return ForgerNode(ctx, args.kind, source, destination, phase=args.phase, lead=args.lead, lag=args.lag)
+
+    return _serve("forger", args, ros_args, build)
