@@ -347,10 +347,14 @@ def _add_node_parsers(sub) -> None:
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="qsdc",
-        description="Quantum-secure distributed control (QSDC) of microgrids: run the paper's scenarios, "
-                    "compare controllers, benchmark.",
+        description="Quantum-secure distributed control (QSDC) of microgrids: run the paper's scenarios in "
+                    "process or as a multi-process ROS 2 network, record what an eavesdropper sees, replay and "
+                    "attack the recordings, compare controllers, benchmark.",
         epilog="Examples:\n  qsdc scenarios\n  qsdc run three-node\n  qsdc run two-node-mixed --controller qdc\n"
-               "  qsdc run three-node --set t_end=20 --set dt='5 ms'\n  qsdc bench quantum --json bench.json",
+               "  qsdc run three-node --set t_end=20 --set dt='5 ms'\n"
+               "  qsdc compare ac-step-load --controllers qsdc,dapi,none\n"
+               "  qsdc run ac-step-load --engine ros --out runs/ac\n"
+               "  qsdc attack runs/ac/eve.mcap\n  qsdc plot runs/ac/run.mcap\n  qsdc bench quantum --json bench.json",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"qsdc {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -368,6 +372,7 @@ def build_parser() -> argparse.ArgumentParser:
                "  shots          shots per twin measurement, 0 = exact expectations\n"
                "  seed           seed of all random streams\n"
                "  integrator     first-order (the paper's step, needs K*dt <= 1) or exact\n"
+               "  key_seed       pre-shared secret of the qsdc-keyed network phase key\n"
                "eve-single-qubit takes: phase (rad), shots, trials, seed.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenario", metavar="SCENARIO")

@@ -70,6 +70,10 @@ class Comparison:
 
 def compare(scenario: Scenario, controllers: list[str], progress_factory=None) -> Comparison:
     """Run ``scenario`` once per controller (same seed) and collect the results."""
+    if scenario.kind == "eve":
+        from .factory import UnsupportedController
+
+        raise UnsupportedController(f"{scenario.name} is not time-stepped; run it with `qsdc run {scenario.name}`")
     for c in controllers:
         check_controller(scenario, c)
     results = {}
