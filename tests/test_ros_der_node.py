@@ -159,3 +159,25 @@ def test_broken_keystore_files_are_named(tmp_path):
         with pytest.raises(ScenarioError) as info:
             Keystore.load(bad)
         assert info.value.key == key and str(bad) in str(info.value)
+
+
+def test_der_parameters_from_a_ros_params_file(tmp_path, ros_domain):
+    import subprocess
+    import sys
+    import time
+
+    _domain, env = ros_domain
+    params = tmp_path / "der3.yaml"
+    params.write_text("/**:\n  ros__parameters:\n    scenario: three-node\n    der_id: 3\n    controller: qdc\n")
+    proc = subprocess.Popen([sys.executable, "-m", "qsdc_ros.cli", "der", "--ros-args", "--params-file", str(params)],
+                            env=env, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 30
+        line = ""
+        while time.monotonic() < deadline and "up" not in line:
+            line = proc.stderr.readline()
+        assert "DER 3 of three-node up (qdc, neighbours [1, 2])" in line
+    finally:
+        proc.send_signal(2)
+        proc.wait(timeout=20)
+    assert proc.returncode == 0
