@@ -13,13 +13,9 @@ EXIT_USAGE = 2
 
 
 def _parse_sets(pairs: list[str]) -> dict[str, str]:
-    out = {}
-    for pair in pairs or []:
-        if "=" not in pair:
-            raise SystemExit(f"qsdc: error: --set takes KEY=VALUE, got {pair!r}")
-        key, value = pair.split("=", 1)
-        out[key.strip()] = value.strip()
-    return out
+    from .scenario.loader import parse_assignments
+
+    return parse_assignments(pairs)
 
 
 class Progress:

@@ -30,23 +30,13 @@ from ..control.signals import Command, Measurement
 from ..engine.factory import build_controller, build_plant, check_controller, communication_edges
 from ..scenario.graph import neighbours
 from ..scenario.loader import load_scenario
+from ..scenario.loader import parse_assignments as parse_settings
 from . import codec, topics
 from .node_main import LIGHT_NODE
 from .qos import LATCHED, LOCKSTEP
 
 #: how far ahead of the current step a packet may be before it is refused (steps)
 MAX_LEAD_STEPS = 1000
-
-
-def parse_settings(items) -> dict[str, str]:
-    """``["t_end=2", "dt=5 ms"]`` -> ``{"t_end": "2", "dt": "5 ms"}``."""
-    out = {}
-    for item in items or []:
-        if "=" not in item:
-            raise ValueError(f"a setting is KEY=VALUE, got {item!r}")
-        key, value = item.split("=", 1)
-        out[key.strip()] = value.strip()
-    return out
 
 
 class DerNode(Node):

@@ -123,7 +123,7 @@ def recorder_main(args, ros_args: list[str], eavesdropper: bool) -> int:
     from ..engine.factory import der_ids
     from ..scenario.loader import load_scenario
     from . import topics
-    from .der_node import parse_settings
+    from ..scenario.loader import parse_assignments as parse_settings
     from .recorder_node import RecorderNode
 
     what = "eavesdropper" if eavesdropper else "recorder"
@@ -160,7 +160,7 @@ def recorder_main(args, ros_args: list[str], eavesdropper: bool) -> int:
 
 def forger_main(args, ros_args: list[str]) -> int:
     from ..scenario.loader import load_scenario
-    from .der_node import parse_settings
+    from ..scenario.loader import parse_assignments as parse_settings
     from .forger_node import ForgerNode
 
     def build(ctx):

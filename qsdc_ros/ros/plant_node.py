@@ -26,7 +26,7 @@ from ..engine.factory import build_plant, check_controller
 from ..engine.result import RunResult, TelemetryLog
 from ..scenario.loader import load_scenario
 from . import codec, topics
-from .der_node import parse_settings
+from ..scenario.loader import parse_assignments as parse_settings
 from .node_main import LIGHT_NODE, spin_until
 from .qos import LATCHED, LOCKSTEP
 

@@ -26,9 +26,7 @@ class DcParameters:
     loads: dict           # bus -> resistance (Ohm) of the parallel loads
     communication: tuple
 
-    @property
-    def ids(self) -> list[int]:
-        return sorted(self.der_bus)
+    ids = property(lambda self: sorted(self.der_bus), doc="DER ids, sorted")
 
     @property
     def bus_ids(self) -> list[int]:

@@ -89,6 +89,17 @@ def _parse_setting(kind: str, value: Any, source: str, key: str, from_cli: bool)
         raise ScenarioError(source, key, str(exc)) from None
 
 
+def parse_assignments(items) -> dict[str, str]:
+    """``["t_end=2", "dt=5 ms"]`` (``--set`` values) -> ``{"t_end": "2", "dt": "5 ms"}``."""
+    out = {}
+    for item in items or []:
+        if "=" not in item:
+            raise ScenarioError("--set", str(item), "a setting is KEY=VALUE")
+        key, value = item.split("=", 1)
+        out[key.strip()] = value.strip()
+    return out
+
+
 def available_scenarios() -> dict[str, str]:
     """Built-in scenario names and their one-line titles."""
     out = {}
