@@ -6,7 +6,7 @@ title: ac-step-load compressed into 6 s (40 kW step at 1 s, droop changes at 1.7
 paper: Fig. s1
 kind: ac
 parameters: ac-networked-microgrid
-controllers: [qsdc, qdc, dapi, none]
+controllers: [qsdc, qsdc-keyed, qdc, dapi, none]
 settings:
   dt: 10 ms
   t_end: 6 s
