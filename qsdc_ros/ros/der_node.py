@@ -92,7 +92,6 @@ class DerNode(Node):
         self.inbox: dict[int, dict[int, object]] = defaultdict(dict)
         self.rejected = Counter()
         self.published = Counter()
-        self._last_command = None
 
         self.command_pub = self.create_publisher(CommandMsg, topics.command_topic(self.der_id), LOCKSTEP)
         self.telemetry_pub = self.create_publisher(TelemetryMsg, topics.telemetry_topic(self.der_id), LOCKSTEP)
@@ -189,10 +188,7 @@ class DerNode(Node):
             self.get_logger().warning(f"measurement for DER {m.der_id} on DER {self.der_id}'s topic ignored")
             return
         if m.step <= self.answered_step:
-            # the plant repeats a step only when it lost our answer: resend it
-            if m.step == self.answered_step and self._last_command is not None:
-                self.command_pub.publish(self._last_command)
-            return
+            return  # already answered (a late duplicate)
         if not m.connected:
             self._answer(Command(m.step, self.der_id, math.nan, math.nan), m.t, telemetry=False)
             return
@@ -240,9 +236,7 @@ class DerNode(Node):
         self._answer(command, m.t, telemetry=True)
 
     def _answer(self, command: Command, t: float, telemetry: bool) -> None:
-        msg = codec.encode_command(command, t)
-        self.command_pub.publish(msg)
-        self._last_command = msg
+        self.command_pub.publish(codec.encode_command(command, t))
         if telemetry and self.controller.telemetry is not None:
             self.telemetry_pub.publish(codec.encode_telemetry(self.controller.telemetry, t,
                                                               sum(self.rejected.values())))

@@ -226,6 +226,11 @@ class RosRun:
             raise LaunchError(f"the plant exited with status {plant.returncode}:\n{_tail(self.logs / 'plant.log')}")
 
 
+def _terminate_as_interrupt(signum, frame):
+    """SIGTERM to the launcher stops the run exactly as Ctrl-C does."""
+    raise KeyboardInterrupt
+
+
 def run_ros(scenario: str, controller: str, settings: dict, outdir: Path, ids, progress=None, **options) -> Path:
     """Run a scenario as a multi-process ROS network; returns the output folder.
 
@@ -239,7 +244,7 @@ def run_ros(scenario: str, controller: str, settings: dict, outdir: Path, ids, p
     import domain_coordinator
 
     run = RosRun(scenario, controller, settings, outdir, ids, **options)
-    previous = signal.signal(signal.SIGTERM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt()))
+    previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
     try:
         with domain_coordinator.domain_id() as domain_id:
             try:
