@@ -147,3 +147,14 @@ def test_interrupted_launcher_leaves_no_process_and_a_closed_mcap(tmp_path):
         rec = Recording(out / name)
         assert rec.complete, f"{name} was not closed cleanly"
         assert len(rec.messages) > 0
+
+
+def test_realtime_paces_the_lockstep_to_the_wall_clock(tmp_path):
+    import json
+
+    out = tmp_path / "rt"
+    run_ros("three-node", "qsdc", {"t_end": "2"}, out, [1, 2, 3], realtime=True, eavesdrop=False, record=False)
+    summary = json.loads((out / "summary.json").read_text())
+    assert 2.0 <= summary["wall_s"] < 3.0  # 200 steps of 10 ms, paced, not faster
+    inproc = run_inproc(load_scenario("three-node", {"t_end": "2"}), "qsdc")
+    assert_same_trajectories(out, inproc)
