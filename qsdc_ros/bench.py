@@ -79,8 +79,6 @@ def _ros_pass(scenario: str, t_end: float, dt: float, skeleton: bool, executor: 
     import tempfile
     from pathlib import Path
 
-    import domain_coordinator
-
     from .ros.launcher import RosRun
     from .ros.mcap_io import Recording
 
@@ -97,12 +95,7 @@ def _ros_pass(scenario: str, t_end: float, dt: float, skeleton: bool, executor: 
             if done == total:
                 marks["end"] = (time.perf_counter(), done, run.cpu_seconds())
 
-        with domain_coordinator.domain_id() as domain_id:
-            try:
-                run.start(domain_id)
-                run.wait(on_progress)
-            finally:
-                run.stop()
+        run.run(on_progress)
         (t0, s0, cpu0), (t1, s1, cpu1) = marks["start"], marks["end"]
         steps = s1 - s0
         step_s = (t1 - t0) / steps

@@ -198,6 +198,17 @@ class RosRun:
                 proc.kill()
                 proc.wait()
 
+    def run(self, progress=None) -> None:
+        """Start in a free ROS domain, wait for the plant, and stop everything, whatever happens."""
+        import domain_coordinator
+
+        with domain_coordinator.domain_id() as domain_id:
+            try:
+                self.start(domain_id)
+                self.wait(progress)
+            finally:
+                self.stop()
+
     def wait(self, progress=None) -> None:
         """Until the plant exits; raises LaunchError if it fails or another process dies first."""
         plant = self.children["plant"]
@@ -241,17 +252,10 @@ def run_ros(scenario: str, controller: str, settings: dict, outdir: Path, ids, p
     KeyboardInterrupt
         On Ctrl-C or SIGTERM, after stopping everything cleanly.
     """
-    import domain_coordinator
-
     run = RosRun(scenario, controller, settings, outdir, ids, **options)
     previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
     try:
-        with domain_coordinator.domain_id() as domain_id:
-            try:
-                run.start(domain_id)
-                run.wait(progress)
-            finally:
-                run.stop()
+        run.run(progress)
     finally:
         signal.signal(signal.SIGTERM, previous)
     return Path(outdir)

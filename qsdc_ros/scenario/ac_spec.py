@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .events import parse_grid_events
 from .graph import check_connected, parse_edges
-from .params import GRID_SCENARIO_KEYS, der_sections, read_yaml, resolve_params
+from .params import der_sections, parse_grid_spec
 from .reader import Section
 
 
@@ -94,7 +93,4 @@ def parse_ac_parameters(p: Section) -> AcParameters:
 
 
 def parse_ac_spec(top: Section) -> AcSpec:
-    top.unknown_keys(GRID_SCENARIO_KEYS)
-    params = parse_ac_parameters(read_yaml(resolve_params(top)))
-    events = parse_grid_events(top, params.ids, params.bus_ids, "droop_ac", ac=True)
-    return AcSpec(params, events)
+    return parse_grid_spec(top, parse_ac_parameters, AcSpec, "droop_ac", ac=True)

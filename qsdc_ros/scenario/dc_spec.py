@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .events import parse_grid_events
 from .graph import check_connected, parse_edges
-from .params import GRID_SCENARIO_KEYS, der_sections, read_yaml, resolve_params
+from .params import der_sections, parse_grid_spec
 from .reader import Section
 
 
@@ -75,7 +74,4 @@ def parse_dc_parameters(p: Section) -> DcParameters:
 
 
 def parse_dc_spec(top: Section) -> DcSpec:
-    top.unknown_keys(GRID_SCENARIO_KEYS)
-    params = parse_dc_parameters(read_yaml(resolve_params(top)))
-    events = parse_grid_events(top, params.ids, params.bus_ids, "resistance", ac=False)
-    return DcSpec(params, events)
+    return parse_grid_spec(top, parse_dc_parameters, DcSpec, "resistance", ac=False)

@@ -48,3 +48,12 @@ def der_sections(p: Section):
         if isinstance(der_id, bool) or not isinstance(der_id, int) or der_id < 1:
             raise ders.error(der_id, "DER ids are whole numbers from 1")
         yield der_id, ders.section(der_id)
+
+
+def parse_grid_spec(top: Section, parse_parameters, spec_class, droop_dimension: str, ac: bool):
+    """An AC or DC scenario: its parameter file (through ``parse_parameters``) and its events."""
+    from .events import parse_grid_events
+
+    top.unknown_keys(GRID_SCENARIO_KEYS)
+    params = parse_parameters(read_yaml(resolve_params(top)))
+    return spec_class(params, parse_grid_events(top, params.ids, params.bus_ids, droop_dimension, ac=ac))
