@@ -197,7 +197,7 @@ def cmd_keystore(args) -> int:
 
 def cmd_intercept(args) -> int:
     from .engine import run_inproc
-    from .ros.entry import parse_links
+    from .scenario.graph import parse_links
     from .security.intercept_resend import InterceptResend
 
     scenario = _load_scenario(args)
@@ -303,6 +303,8 @@ def _add_node_parsers(sub) -> None:
     common.add_argument("--executor", choices=["events", "single"], default="events")
     common.add_argument("--skeleton", action="store_true",
                         help="benchmark floor: same topics and messages, no computation (der, plant)")
+    common.add_argument("--recorded", action="store_true",
+                        help="a run recorder listens: announce ready only once it is matched (der, plant)")
     tail = "Anything after --ros-args goes to ROS, e.g. --ros-args -p der_id:=3 or --ros-args --params-file f.yaml."
     p = sub.add_parser("der", parents=[common], help="(ROS) one DER node",
                        description="One DER node: its controller and quantum register. " + tail)
@@ -310,6 +312,8 @@ def _add_node_parsers(sub) -> None:
     p.add_argument("--neighbour-timeout", type=float, help="s to wait for a silent neighbour (default 1.0)")
     p.add_argument("--keystore", help="authenticate channel packets with the per-link keys of this file")
     p.add_argument("--listen-prefix", help="topic prefix of incoming channel links (default /qsdc/channel)")
+    p.add_argument("--tapped-links", metavar="LINKS",
+                   help="links an eavesdropper taps (1-2,3>4 or all): announce ready only once it is matched")
     p.set_defaults(func=cmd_node)
     p = sub.add_parser("forger", parents=[common], help="(ROS) false data injection on one link",
                        description="Publish forged packets (--kind forge: twins encoding --phase) or replays of "

@@ -49,11 +49,14 @@ def test_ros_eavesdropper_intercept_resend_mode(tmp_path):
     from qsdc_ros.ros.launcher import run_ros
     from qsdc_ros.ros.mcap_io import Recording
 
+    scenario = load_scenario("three-node", {"t_end": "2"})
     run_ros("three-node", "qsdc", {"t_end": "2"}, tmp_path / "ir", [1, 2, 3], intercept_resend=True)
     cols = read_columns_csv(tmp_path / "ir" / "trajectories.csv")
-    errors = [abs(cols[f"phi_{i}"][-1] - np.pi / 3) for i in (1, 2, 3)]
-    clean = run_inproc(load_scenario("three-node", {"t_end": "2"}), "qsdc").metrics["final_phase_error"]
-    assert max(errors) > 5 * clean
+    attacked = run_inproc(scenario, "qsdc", channel=InterceptResend(seed=scenario.settings["seed"]))
+    for name, values in attacked.columns.items():  # her draws do not depend on arrival order
+        np.testing.assert_allclose(cols[name], values, atol=1e-9, rtol=0, err_msg=name)
+    clean = run_inproc(scenario, "qsdc").metrics["final_phase_error"]
+    assert attacked.metrics["final_phase_error"] > 5 * clean
     eve = Recording(tmp_path / "ir" / "eve.mcap")
     assert eve.metadata["intercept_resend"] == "True"
     assert all(eve.count(t) == 200 for t in eve.topics())  # she still records every original packet

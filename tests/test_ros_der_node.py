@@ -10,6 +10,7 @@ from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 
 from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg  # noqa: E402
+from qsdc_msgs.msg import Telemetry as TelemetryMsg  # noqa: E402
 from qsdc_ros.control.signals import Measurement  # noqa: E402
 from qsdc_ros.engine.factory import build_controller, build_plant  # noqa: E402
 from qsdc_ros.ros import codec, topics  # noqa: E402
@@ -30,6 +31,7 @@ def der1(ros_domain):
     driver = rclpy.create_node("test_driver", context=ctx)
     commands = []
     driver.create_subscription(CommandMsg, topics.command_topic(1), commands.append, LOCKSTEP)
+    driver.create_subscription(TelemetryMsg, topics.telemetry_topic(1), lambda msg: None, LOCKSTEP)
     for j in (2, 3):  # stand-ins for the neighbours' subscriptions to DER 1's links
         driver.create_subscription(ChannelPacket, topics.channel_topic(1, j), lambda msg: None, LOCKSTEP)
     pubs = {"meas": driver.create_publisher(MeasurementMsg, topics.measurement_topic(1), LOCKSTEP),
@@ -44,6 +46,37 @@ def der1(ros_domain):
     der.destroy_node()
     driver.destroy_node()
     rclpy.shutdown(context=ctx)
+
+
+def test_der_is_ready_only_once_the_eavesdropper_and_recorder_are_matched(ros_domain):
+    domain_id, _env = ros_domain
+    ctx = init_context(domain_id=domain_id)
+    der = DerNode(ctx, [Parameter("scenario", value="three-node"), Parameter("der_id", value=1),
+                        Parameter("controller", value="qsdc"), Parameter("recorded", value=True),
+                        Parameter("tapped_links", value="1>3")], name="qsdc_der1")
+    plant = rclpy.create_node("stand_in_plant_and_neighbours", context=ctx)
+    plant.create_subscription(CommandMsg, topics.command_topic(1), lambda msg: None, LOCKSTEP)
+    plant.create_subscription(TelemetryMsg, topics.telemetry_topic(1), lambda msg: None, LOCKSTEP)
+    for j in (2, 3):
+        plant.create_subscription(ChannelPacket, topics.channel_topic(1, j), lambda msg: None, LOCKSTEP)
+        plant.create_publisher(ChannelPacket, topics.channel_topic(j, 1), LOCKSTEP)
+    executor = SingleThreadedExecutor(context=ctx)
+    executor.add_node(der)
+    executor.add_node(plant)
+    try:
+        spin_until(executor, lambda: der.ready, 3.0)
+        assert not der.ready, "ready before its recorder and eavesdropper were matched"
+        recorders = rclpy.create_node("stand_in_recorders", context=ctx)
+        executor.add_node(recorders)
+        recorders.create_subscription(CommandMsg, topics.command_topic(1), lambda msg: None, LOCKSTEP)
+        recorders.create_subscription(TelemetryMsg, topics.telemetry_topic(1), lambda msg: None, LOCKSTEP)
+        spin_until(executor, lambda: der.ready, 3.0)
+        assert not der.ready, "ready before the eavesdropper on 1>3 was matched"
+        recorders.create_subscription(ChannelPacket, topics.channel_topic(1, 3), lambda msg: None, LOCKSTEP)
+        assert spin_until(executor, lambda: der.ready, 20)
+    finally:
+        executor.shutdown()
+        rclpy.shutdown(context=ctx)
 
 
 def reference():

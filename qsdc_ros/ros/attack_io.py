@@ -15,7 +15,7 @@ import numpy as np
 from ..engine.factory import communication_edges
 from ..metrics import wrap_angle
 from ..security.attacks import AttackReport, LinkTraffic, run_attacks
-from .entry import parse_links
+from ..scenario.graph import parse_links
 from .mcap_io import Recording
 from .replot import scenario_of
 

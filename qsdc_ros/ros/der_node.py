@@ -22,13 +22,14 @@ from collections import Counter, defaultdict
 from qsdc_msgs.msg import ChannelPacket, ClassicalPacket, Measurement as MeasurementMsg
 from qsdc_msgs.msg import Command as CommandMsg
 from qsdc_msgs.msg import Telemetry as TelemetryMsg
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import String
 
 from ..control.signals import Command, Measurement
 from ..engine.factory import build_controller, build_plant, check_controller, communication_edges
-from ..scenario.graph import neighbours
+from ..scenario.graph import neighbours, parse_links
 from ..scenario.loader import load_scenario
 from ..scenario.loader import parse_assignments as parse_settings
 from . import codec, topics
@@ -45,7 +46,10 @@ class DerNode(Node):
     ROS parameters: ``scenario`` (name or .yaml path), ``der_id`` (1-based),
     ``controller`` (qsdc, qdc, dapi, none; default the scenario's first),
     ``settings`` (string array of KEY=VALUE, as ``qsdc run --set``),
-    ``neighbour_timeout`` (s, default 1.0).
+    ``neighbour_timeout`` (s, default 1.0), ``recorded`` (bool: a run recorder listens to the command
+    and telemetry), ``tapped_links`` (links an eavesdropper listens to, "1-2,3>4" or "all"). The DER
+    announces ready only once every publisher is matched by every listener it expects, so nothing it
+    sends is missed by a late-discovered reader.
     """
 
     def __init__(self, context, parameter_overrides=None, name: str | None = None):
@@ -59,6 +63,8 @@ class DerNode(Node):
         self.declare_parameter("skeleton", False)
         self.declare_parameter("keystore", "")
         self.declare_parameter("listen_prefix", topics.CHANNEL_PREFIX)
+        self.declare_parameter("recorded", False)
+        self.declare_parameter("tapped_links", "")
         scenario_name = self.get_parameter("scenario").value
         self.der_id = int(self.get_parameter("der_id").value)
         settings = [s for s in self.get_parameter("settings").value if s]
@@ -110,16 +116,36 @@ class DerNode(Node):
                 self.link_subs.append(self.create_subscription(
                     msg_type, listen, lambda data, j=j: self.on_link_bytes(j, data), LOCKSTEP, raw=True))
             self.link_type = msg_type
+        self.expected_subscribers = self._expected_subscribers()
         self.ready = False
         self.create_timer(0.05, self.on_timer)
         self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
                                f"neighbours {self.graph_neighbours})")
 
     # --- readiness ------------------------------------------------------------
+    def _expected_subscribers(self) -> list[tuple[object, int]]:
+        """(publisher, how many readers must match it) for every publisher of the lockstep."""
+        recorded = int(bool(self.get_parameter("recorded").value))
+        tapped = set(parse_links(self.get_parameter("tapped_links").value,
+                                 communication_edges(self.scenario)) or ())
+        # in an intercept-resend run the neighbour listens on the eavesdropper's forwarding topic instead
+        neighbour_listens = int(self.get_parameter("listen_prefix").value == topics.CHANNEL_PREFIX)
+        out = [(self.command_pub, 1 + recorded), (self.telemetry_pub, 1 + recorded)]
+        for j, pub in self.link_pubs.items():
+            out.append((pub, max(1, neighbour_listens + int((self.der_id, j) in tapped))))
+        return out
+
     def _matched(self) -> bool:
-        links_out = all(p.get_subscription_count() >= 1 for p in self.link_pubs.values())
         links_in = all(s.get_publisher_count() >= 1 for s in self.link_subs)
-        return links_out and links_in and self.command_pub.get_subscription_count() >= 1
+        return links_in and all(pub.get_subscription_count() >= n for pub, n in self.expected_subscribers)
+
+    def finish(self, executor, timeout_s: float = 1.0) -> None:
+        """Before shutting down: wait (at most ``timeout_s`` s) until every reader has acknowledged what we sent."""
+        deadline = time.monotonic() + timeout_s
+        for pub, _ in self.expected_subscribers:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0 or not pub.wait_for_all_acked(Duration(nanoseconds=int(remaining * 1e9))):
+                self.get_logger().warning(f"not every reader acknowledged {pub.topic_name} before shutdown")
 
     def on_timer(self) -> None:
         if not self.ready and self._matched():

@@ -15,6 +15,7 @@ from pathlib import Path
 from rclpy.parameter import Parameter
 
 from ..engine.factory import UnsupportedController, communication_edges
+from ..scenario.graph import parse_links
 from ..scenario import ScenarioError
 from .node_main import StopFlag, init_context, make_executor, shutdown
 
@@ -47,6 +48,8 @@ def _serve(what: str, args, ros_args: list[str], build) -> int:
         executor.add_node(node)
         while not stop.stopped:
             executor.spin_once(timeout_sec=0.1)
+        if hasattr(node, "finish"):  # deliver what is in flight (DER) / record what is queued (recorders)
+            node.finish(executor)
         if hasattr(node, "report"):
             node.report()
         return 0
@@ -64,7 +67,8 @@ def der_main(args, ros_args: list[str]) -> int:
     return _serve("der", args, ros_args, lambda ctx: DerNode(
         ctx, _overrides(scenario=args.scenario, der_id=args.der_id, controller=args.controller, settings=args.set,
                         neighbour_timeout=args.neighbour_timeout, skeleton=args.skeleton or None,
-                        keystore=args.keystore, listen_prefix=args.listen_prefix),
+                        keystore=args.keystore, listen_prefix=args.listen_prefix,
+                        recorded=args.recorded or None, tapped_links=args.tapped_links),
         name=f"qsdc_der{args.der_id}" if args.der_id else None))
 
 
@@ -77,7 +81,8 @@ def plant_main(args, ros_args: list[str]) -> int:
     try:
         node = PlantNode(ctx, _overrides(scenario=args.scenario, controller=args.controller, settings=args.set,
                                          timeout=args.timeout, realtime=args.realtime or None, expect=args.expect,
-                                         out=args.out, skeleton=args.skeleton or None))
+                                         out=args.out, skeleton=args.skeleton or None,
+                                         recorded=args.recorded or None))
         executor = make_executor(ctx, args.executor)
         executor.add_node(node)
         result = node.run(executor, stop, print_progress)
@@ -96,27 +101,6 @@ def plant_main(args, ros_args: list[str]) -> int:
         return EXIT_TIMEOUT
     finally:
         shutdown(ctx, executor, node)
-
-
-def parse_links(text: str | None, edges) -> list[tuple[int, int]] | None:
-    """``"1-2,3>4"`` -> directed links [(1,2),(2,1),(3,4)]; None for all. Unknown links are refused."""
-    if not text:
-        return None
-    known = {(i, j) for i, j in edges} | {(j, i) for i, j in edges}
-    out = []
-    for item in text.split(","):
-        item = item.strip()
-        sep = ">" if ">" in item else "-"
-        try:
-            i, j = (int(x) for x in item.split(sep))
-        except ValueError:
-            raise ValueError(f"a link is I-J (both directions) or I>J, got {item!r}") from None
-        pairs = [(i, j)] if sep == ">" else [(i, j), (j, i)]
-        for pair in pairs:
-            if pair not in known:
-                raise ValueError(f"no link {pair[0]}>{pair[1]} in the communication graph")
-            out.append(pair)
-    return out
 
 
 def recorder_main(args, ros_args: list[str], eavesdropper: bool) -> int:

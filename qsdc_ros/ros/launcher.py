@@ -147,6 +147,8 @@ class RosRun:
             plant.append("--realtime")
         if self.skeleton:
             plant.append("--skeleton")
+        if self.record:
+            plant.append("--recorded")
         self._spawn("plant", plant, env, capture=True)
         if self.record:
             self._spawn("recorder", ["recorder", *self._common(), "--out", str(self.outdir / "run.mcap")], env)
@@ -165,7 +167,10 @@ class RosRun:
             self._spawn(f"der{i}", self._der_args(i), env)
 
     def _der_args(self, der_id: int) -> list[str]:
+        tapped = self.eavesdrop and self.controller != "none"
         return (["der", *self._common(), "--der-id", str(der_id)] + (["--skeleton"] if self.skeleton else [])
+                + (["--recorded"] if self.record else [])
+                + (["--tapped-links", self.links or "all"] if tapped else [])
                 + (["--keystore", str(self.keystore)] if self.keystore else [])
                 + (["--listen-prefix", "/qsdc/intercepted"] if self.intercept_resend else []))
 
@@ -182,9 +187,20 @@ class RosRun:
         return out
 
     def stop(self, names=None) -> None:
-        """SIGINT, then SIGKILL after a grace period, for ``names`` (default: all still running)."""
+        """SIGINT, then SIGKILL after a grace period, for ``names`` (default: all still running).
+
+        The recorders go last, so they record everything the others sent before stopping.
+        """
         self._stopping = True
-        procs = [(n, p) for n, p in self.children.items() if (names is None or n in names) and p.poll() is None]
+        if names is None:
+            recorders = [n for n in ("eavesdropper", "recorder") if n in self.children]
+            self._signal_and_wait([n for n in self.children if n not in recorders])
+            self._signal_and_wait(recorders)
+        else:
+            self._signal_and_wait(names)
+
+    def _signal_and_wait(self, names) -> None:
+        procs = [(n, p) for n, p in self.children.items() if n in names and p.poll() is None]
         for _, proc in procs:
             try:
                 proc.send_signal(signal.SIGINT)

@@ -34,13 +34,14 @@ from .qos import LATCHED, LOCKSTEP
 class PlantNode(Node):
     """ROS parameters: ``scenario``, ``controller``, ``settings`` (KEY=VALUE array), ``timeout`` (s, 2.0),
     ``startup_timeout`` (s, 120), ``realtime`` (bool), ``expect`` (names that must announce ready:
-    default every DER), ``out`` (output folder, empty for none)."""
+    default every DER), ``out`` (output folder, empty for none), ``recorded`` (bool: wait until the run
+    recorder is matched to every publisher before the first step)."""
 
     def __init__(self, context, parameter_overrides=None):
         super().__init__("qsdc_plant", context=context, parameter_overrides=parameter_overrides or [], **LIGHT_NODE)
         for name, default in (("scenario", ""), ("controller", ""), ("settings", [""]), ("timeout", 2.0),
                               ("startup_timeout", 120.0), ("realtime", False), ("expect", [""]), ("out", ""),
-                              ("skeleton", False)):
+                              ("skeleton", False), ("recorded", False)):
             self.declare_parameter(name, default)
         value = lambda n: self.get_parameter(n).value  # noqa: E731
         self.scenario = load_scenario(value("scenario"), parse_settings([s for s in value("settings") if s]))
@@ -56,6 +57,9 @@ class PlantNode(Node):
                                  for i in self.ids}
         self.clock_pub = self.create_publisher(Clock, topics.CLOCK, LOCKSTEP)
         self.state_pub = self.create_publisher(PlantState, topics.PLANT_STATE, LOCKSTEP)
+        recorded = int(bool(value("recorded")))
+        self.expected_subscribers = [(self.clock_pub, recorded), (self.state_pub, recorded)] + [
+            (pub, 1 + recorded) for pub in self.measurement_pubs.values()]
         for i in self.ids:
             self.create_subscription(CommandMsg, topics.command_topic(i), self.on_command, LOCKSTEP)
             self.create_subscription(TelemetryMsg, topics.telemetry_topic(i), self.on_telemetry, LOCKSTEP)
@@ -67,6 +71,11 @@ class PlantNode(Node):
         self.telemetry = TelemetryLog(self.ids)
         self.notes: list[str] = []
         self.names = self.plant.column_names()
+
+    def all_ready(self) -> bool:
+        """Every expected node announced ready and every publisher of ours has its readers."""
+        return self.expect <= self.ready and all(
+            pub.get_subscription_count() >= n for pub, n in self.expected_subscribers)
 
     def on_ready(self, msg: String) -> None:
         self.ready.add(msg.data)
@@ -95,9 +104,11 @@ class PlantNode(Node):
 
     def run(self, executor, stop, progress=None) -> RunResult | None:
         """Wait for every expected node, then step the scenario to its end; None if stopped."""
-        if not spin_until(executor, lambda: self.expect <= self.ready, self.startup_timeout, stop):
+        if not spin_until(executor, self.all_ready, self.startup_timeout, stop):
             if not stop.stopped:
-                missing = sorted(self.expect - self.ready)
+                missing = sorted(self.expect - self.ready) + [
+                    f"{pub.topic_name} ({pub.get_subscription_count()} of {n} readers)"
+                    for pub, n in self.expected_subscribers if pub.get_subscription_count() < n]
                 raise TimeoutError(f"not ready after {self.startup_timeout:g} s: {', '.join(missing)}")
             return None
         n_steps, dt = self.scenario.n_steps, self.scenario.settings["dt"]

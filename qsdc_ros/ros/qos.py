@@ -7,10 +7,13 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 #: lockstep traffic: nothing may be lost, and a step never has more than a few messages per topic
 LOCKSTEP = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
+#: what recorders subscribe with: a recorder that falls behind queues instead of overwriting (KEEP_LAST
+#: would drop the oldest unread samples of a link once it lags by ``depth`` steps)
+RECORDING = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE)
 #: readiness announcements: a late joiner still sees who is ready
 LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
 
 
 def qos_yaml(profile: QoSProfile) -> str:

@@ -3,7 +3,10 @@
 Both subscribe raw (the CDR bytes as published, never deserialized) and write
 them as rosbag2 does, so Foxglove and ``rosbags`` open the files. The file is
 flushed every ``flush_period`` seconds: a killed recorder leaves a file
-readable up to its last flush; on SIGINT or SIGTERM it is closed cleanly.
+readable up to its last flush; on SIGINT or SIGTERM it first records what is
+still queued (``finish``), then closes the file cleanly. Subscriptions keep
+all samples (``RECORDING`` QoS), so a recorder that falls behind catches up
+instead of losing the oldest.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from std_msgs.msg import String
 from . import topics as topic_names
 from .mcap_io import RosbagMcapWriter, message_class
 from .node_main import LIGHT_NODE
-from .qos import LATCHED, LOCKSTEP, qos_yaml
+from .qos import LATCHED, LOCKSTEP, RECORDING, qos_yaml
 
 
 class RecorderNode(Node):
@@ -45,16 +48,18 @@ class RecorderNode(Node):
         self.subscriptions_by_topic = {}
         for topic, type_name in topics:
             self.subscriptions_by_topic[topic] = self.create_subscription(
-                message_class(type_name), topic, lambda data, topic=topic: self.on_data(topic, data), LOCKSTEP,
+                message_class(type_name), topic, lambda data, topic=topic: self.on_data(topic, data), RECORDING,
                 raw=True)
         self.ready_pub = self.create_publisher(String, topic_names.READY, LATCHED)
         self.ready_name, self.ready = ready_name, False
         self.interceptor, self.forward_pubs = None, {}
+        self.last_data = time.monotonic()
         self.create_timer(flush_period, self.writer.flush)
         self.create_timer(0.05, self.check_ready)
 
     def on_data(self, topic: str, data: bytes) -> None:
         self.writer.add(topic, data, time.time_ns())
+        self.last_data = time.monotonic()
         if self.interceptor is not None:
             self.forward(topic, data)
 
@@ -92,6 +97,21 @@ class RecorderNode(Node):
                 s.get_publisher_count() >= 1 for s in self.subscriptions_by_topic.values()):
             self.ready = True
             self.ready_pub.publish(String(data=self.ready_name))
+
+    def finish(self, executor, quiet_s: float = 0.3, limit_s: float = 8.0) -> None:
+        """Record what is still queued: spin until no message came for ``quiet_s`` s (at most ``limit_s`` s;
+        the launcher's grace period before SIGKILL is 10 s)."""
+        start = time.monotonic()
+        deadline = start + limit_s
+        before = sum(self.writer.counts.values())
+        while time.monotonic() - max(start, self.last_data) < quiet_s:
+            if time.monotonic() > deadline:
+                self.get_logger().warning(f"still receiving after {limit_s:g} s of shutdown; closing anyway")
+                break
+            executor.spin_once(timeout_sec=0.05)
+        recorded = sum(self.writer.counts.values()) - before
+        if recorded:
+            self.get_logger().info(f"recorded {recorded} queued messages while shutting down")
 
     def close(self) -> None:
         self.writer.close()

@@ -49,3 +49,27 @@ def is_connected(ids: Iterable[int], edges: Iterable[tuple[int, int]]) -> bool:
 def check_connected(section: Section, name: str, ids, edges) -> None:
     if not is_connected(ids, edges):
         raise section.error(name, "the communication graph is not connected; every DER must reach every other")
+
+
+def parse_links(text: str | None, edges) -> list[tuple[int, int]] | None:
+    """``"1-2,3>4"`` -> directed links [(1,2),(2,1),(3,4)]; ``"all"`` -> every directed link; None for
+    an empty text (callers read that as "all" or "none", as they document). Unknown links are refused."""
+    if not text:
+        return None
+    known = {(i, j) for i, j in edges} | {(j, i) for i, j in edges}
+    if text.strip() == "all":
+        return sorted(known)
+    out = []
+    for item in text.split(","):
+        item = item.strip()
+        sep = ">" if ">" in item else "-"
+        try:
+            i, j = (int(x) for x in item.split(sep))
+        except ValueError:
+            raise ValueError(f"a link is I-J (both directions) or I>J, got {item!r}") from None
+        pairs = [(i, j)] if sep == ">" else [(i, j), (j, i)]
+        for pair in pairs:
+            if pair not in known:
+                raise ValueError(f"no link {pair[0]}>{pair[1]} in the communication graph")
+            out.append(pair)
+    return out

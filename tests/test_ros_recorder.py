@@ -1,0 +1,50 @@
+"""The recorder node keeps what it falls behind on, and records its backlog before it closes."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+
+from qsdc_msgs.msg import ChannelPacket  # noqa: E402
+from qsdc_ros.ros import codec, topics  # noqa: E402
+from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
+from qsdc_ros.ros.node_main import init_context, spin_until  # noqa: E402
+from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
+from qsdc_ros.ros.recorder_node import RecorderNode  # noqa: E402
+from qsdc_ros.quantum.states import qubit_state  # noqa: E402
+from qsdc_ros.control.signals import TwinPair  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+BACKLOG = 3 * LOCKSTEP.depth  # more unread samples than a KEEP_LAST reader of the lockstep depth could hold
+
+
+def test_a_recorder_that_falls_behind_loses_nothing(ros_domain, tmp_path):
+    domain_id, _env = ros_domain
+    ctx = init_context(domain_id=domain_id)
+    topic = topics.channel_topic(1, 2)
+    recorder = RecorderNode(ctx, "qsdc_eavesdropper", tmp_path / "eve.mcap",
+                            [(topic, "qsdc_msgs/msg/ChannelPacket")], {"role": "test"}, "eavesdropper")
+    sender = rclpy.create_node("sender", context=ctx)
+    pub = sender.create_publisher(ChannelPacket, topic, LOCKSTEP)
+    executor = SingleThreadedExecutor(context=ctx)
+    executor.add_node(recorder)
+    executor.add_node(sender)
+    try:
+        assert spin_until(executor, lambda: recorder.ready and pub.get_subscription_count() >= 1, 20)
+        rho = qubit_state(1.0, 0.5)
+        for step in range(BACKLOG):  # the recorder is not spun meanwhile: it falls BACKLOG messages behind
+            pub.publish(codec.encode_channel_packet(TwinPair(rho, rho), 1, 2, step, 0.01 * step))
+            time.sleep(0.001)
+        assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=10))
+        recorder.finish(executor)  # what a SIGINT does before the file is closed
+        recorder.close()
+    finally:
+        executor.shutdown()
+        rclpy.shutdown(context=ctx)
+    recording = Recording(tmp_path / "eve.mcap")
+    assert recording.complete and recording.count(topic) == BACKLOG
