@@ -21,7 +21,8 @@ def replay(path, rate: float = 1.0, topics=None, wait_s: float = 1.0, progress=N
         Speed factor on the recorded timing; 0 publishes as fast as possible.
     topics : list of str, optional
     wait_s : float
-        Seconds to wait for subscribers to be discovered before the first message.
+        Longest wait (s) for every topic to have a subscriber before the first message; publishing
+        starts as soon as they all have one (or after ``wait_s`` without them).
     domain_id : int, optional
         ROS domain; default ROS_DOMAIN_ID of the environment.
 
@@ -31,6 +32,7 @@ def replay(path, rate: float = 1.0, topics=None, wait_s: float = 1.0, progress=N
         Messages published per topic.
     """
     import rclpy
+    from rclpy.duration import Duration
 
     recording = Recording(path)
     types = recording.topics()
@@ -47,7 +49,7 @@ def replay(path, rate: float = 1.0, topics=None, wait_s: float = 1.0, progress=N
         pubs = {t: node.create_publisher(message_class(types[t]), t, LOCKSTEP) for t in chosen}
         executor = make_executor(ctx, "single")
         executor.add_node(node)
-        spin_until(executor, lambda: False, wait_s, stop)
+        spin_until(executor, lambda: all(p.get_subscription_count() >= 1 for p in pubs.values()), wait_s, stop)
         messages = list(recording.iter(chosen))
         if not messages:
             return counts
@@ -65,7 +67,8 @@ def replay(path, rate: float = 1.0, topics=None, wait_s: float = 1.0, progress=N
             counts[topic] += 1
             if progress and (k % 1000 == 0 or k == len(messages) - 1):
                 progress(k + 1, len(messages))
-        spin_until(executor, lambda: False, 0.5, stop)  # let the last messages leave
+        for pub in pubs.values():  # let the last messages reach every reader before the node goes
+            pub.wait_for_all_acked(Duration(seconds=2))
         return counts
     finally:
         shutdown(ctx, executor, node)
