@@ -239,7 +239,8 @@ def cmd_compare(args) -> int:
     from .engine.compare import compare
 
     scenario = _load_scenario(args)
-    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
+    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()] if args.controllers else \
+        list(scenario.controllers)
     progress = None if args.quiet else (lambda c: Progress(f"{scenario.name} {c}"))
     comparison = compare(scenario, controllers, progress)
     outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-compare"
@@ -400,7 +401,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="Run SCENARIO with each controller (same seed) and write DIR/comparison.md, "
                     "DIR/comparison.json, DIR/comparison.png and each run in DIR/CONTROLLER/.")
     p.add_argument("scenario", metavar="SCENARIO")
-    p.add_argument("--controllers", default="qsdc,dapi", help="comma-separated, e.g. qsdc,dapi,qdc,none")
+    p.add_argument("--controllers", help="comma-separated, e.g. qsdc,dapi,qdc,none "
+                                         "(default: every controller the scenario lists)")
     p.add_argument("--seed", type=int, help="seed (same as --set seed=N)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-compare)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")

@@ -89,6 +89,15 @@ def test_compare_writes_table_and_overlay(tmp_path, capsys):
     assert "final_freq_dev_hz" in capsys.readouterr().out
 
 
+def test_compare_defaults_to_the_controllers_the_scenario_lists(tmp_path):
+    from qsdc_ros.scenario import load_scenario
+
+    out = tmp_path / "cmp"
+    assert main(["compare", "dc-microgrid", "--out", str(out), "--set", "t_end=0.2", "-q"]) == 0
+    table = json.loads((out / "comparison.json").read_text())
+    assert set(table["metrics"]["final_voltage_dev"]) == set(load_scenario("dc-microgrid").controllers)
+
+
 def test_compare_refuses_a_controller_the_scenario_lacks(capsys):
     assert main(["compare", "dc-microgrid", "--controllers", "qsdc,dapi"]) == 2
     assert "does not apply" in capsys.readouterr().err
