@@ -82,13 +82,19 @@ def cmd_run(args) -> int:
 
 
 def _run_ros(args, scenario) -> int:
-    from .engine.factory import check_controller, der_ids
+    from .engine.factory import check_controller, communication_edges, der_ids
     from .ros.launcher import LaunchError, run_ros
+    from .scenario.graph import parse_links
 
     controller = args.controller or scenario.controllers[0]
     check_controller(scenario, controller)
     if scenario.kind not in ("phase", "ac", "dc"):
         raise SystemExit(f"qsdc: error: {scenario.name} is not time-stepped; it has no ROS run")
+    try:  # refused here, before any process starts
+        parse_links(args.links, communication_edges(scenario))
+    except ValueError as exc:
+        print(f"qsdc: error: --links: {exc}", file=sys.stderr)
+        return EXIT_USAGE
     ids = der_ids(scenario)
     settings = _parse_sets(args.set)
     if args.seed is not None:
@@ -142,7 +148,7 @@ def cmd_plot(args) -> int:
 
     try:
         result = result_from_recording(args.bag)
-    except (NotARunRecording, FileNotFoundError, KeyError) as exc:
+    except (NotARunRecording, ValueError, OSError, KeyError) as exc:  # ValueError: not an MCAP file
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     outdir = Path(args.out) if args.out else Path(args.bag).with_suffix("")

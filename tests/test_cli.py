@@ -48,7 +48,8 @@ def test_scenarios_lists_one_line_each(capsys):
 @pytest.mark.parametrize("argv,words", [
     (["run", "no-such"], "unknown scenario"),
     (["run", "three-node", "--set", "dt=0.5"], "K*dt <= 1"),
-    (["run", "three-node", "--set", "dt=fast"], "settings" if False else "dt"),
+    (["run", "three-node", "--set", "dt=fast"], "dt"),
+    (["run", "three-node", "--engine", "ros", "--links", "1-9"], "no link 1>9"),
 ])
 def test_errors_exit_2_with_one_line(argv, words, capsys):
     assert main(argv) == 2

@@ -48,3 +48,16 @@ def test_a_killed_writer_leaves_everything_up_to_its_last_flush(tmp_path):
     channel = next(iter(closed.channels.values()))
     assert channel.message_encoding == "cdr" and "reliability: reliable" in channel.metadata["offered_qos_profiles"]
     assert channel.metadata["topic_type_hash"].startswith("RIHS01_")
+
+
+def test_a_file_that_is_not_mcap_is_named_not_read_as_empty(tmp_path, capsys):
+    from qsdc_ros.cli import main
+    from qsdc_ros.ros.mcap_io import NotAnMcapFile
+
+    bogus = tmp_path / "notes.mcap"
+    bogus.write_text("these are not the bytes of a recording\n")
+    with pytest.raises(NotAnMcapFile, match="notes.mcap is not an MCAP file"):
+        Recording(bogus)
+    for command in (["plot", str(bogus)], ["attack", str(bogus)], ["replay", str(bogus)]):
+        assert main(command) == 2, command
+        assert "is not an MCAP file" in capsys.readouterr().err

@@ -144,6 +144,14 @@ class RosbagMcapWriter:
             self.closed = True
 
 
+#: the first bytes of every MCAP file (MCAP specification, "Magic")
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+class NotAnMcapFile(ValueError):
+    """The file given as a recording is not an MCAP file."""
+
+
 class Recording:
     """The messages of an MCAP file, with a flag saying whether it was complete.
 
@@ -158,6 +166,9 @@ class Recording:
 
     def __init__(self, path):
         self.path = Path(path)
+        with open(self.path, "rb") as fh:  # FileNotFoundError and the like pass through as they are
+            if fh.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
+                raise NotAnMcapFile(f"{self.path} is not an MCAP file (it does not start with the MCAP magic bytes)")
         self.schemas: dict[int, Schema] = {}
         self.channels: dict[int, Channel] = {}
         self.metadata: dict[str, str] = {}
