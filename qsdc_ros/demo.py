@@ -17,6 +17,9 @@ from .engine.result import read_columns_csv
 
 
 def ros_demo(outdir: Path, progress_factory) -> int:
+    """``./scripts/demo``: ac-step-load with QSDC as a multi-process ROS run (eavesdropper on), the same run in
+    process, and a table of the paper's criteria and the agreement of the two; exit status 0 on success.
+    """
     from .engine import run_inproc
     from .ros.launcher import run_ros
     from .scenario import load_scenario
@@ -60,6 +63,7 @@ def ros_demo(outdir: Path, progress_factory) -> int:
 
 
 def paper_demo(outdir: Path) -> int:
+    """``qsdc demo --paper``: every paper scenario in process (comparisons for the microgrids); exit status."""
     from .engine import run_inproc
     from .engine.compare import compare
     from .scenario import load_scenario

@@ -29,10 +29,12 @@ def phase_metrics(ids, columns: dict, target: float) -> dict:
 
 
 def event_time(event) -> float:
+    """When ``event`` takes effect (s): a mixing event's start, any other event's time."""
     return event.start if isinstance(event, MixingEvent) else event.at
 
 
 def describe_event(event) -> str:
+    """One line naming ``event`` for tables and plots, with its quantity and unit (kW or Ohm for load steps)."""
     if isinstance(event, LoadStep):
         if np.isfinite(event.resistance):
             return f"load step {event.resistance:g} Ohm at bus {event.bus}"
@@ -74,6 +76,28 @@ def spread(values: np.ndarray) -> float:
 
 
 def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
+    """The paper's criteria for a microgrid run, from its trajectory columns.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        An ``ac`` or ``dc`` scenario (its parameters and events).
+    columns : dict of str to ndarray
+        Trajectory columns: ``t`` (s), ``f_<i>`` (Hz) and ``nP_<i>`` (Hz) for AC, or ``v_<i>`` (V),
+        ``mI_<i>`` (V) and ``vbus_<b>`` (V) for DC.
+    ac : bool
+        True for the AC microgrid, False for the DC one.
+
+    Returns
+    -------
+    dict
+        AC: ``final_freq_dev_hz`` (Hz, largest over the DERs), ``freq_nadir_hz`` / ``freq_nadir_dev_hz`` (Hz),
+        ``freq_nadir_time_s`` (s), ``final_sharing_hz`` (Hz), ``sharing_change_at_droop_events``. DC:
+        ``final_voltage_dev`` and ``final_bus_voltage_dev`` (fractions of the nominal voltage),
+        ``final_mean_voltage_v`` and ``voltage_nadir_v`` (V), ``droop_to_resistance``. Both:
+        ``final_sharing_spread`` ((max - min) / mean of the sharing signal), ``restore_band`` (Hz or fraction),
+        ``restore_time_s`` (s after each event, None when never restored) and ``events`` (per interval).
+    """
     params = scenario.spec.params
     ids = params.ids
     t = columns["t"]
@@ -127,6 +151,7 @@ def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
 
 
 def compute(scenario, columns: dict) -> dict:
+    """The metrics of a run of ``scenario``: phase metrics (rad) or grid metrics; {} for other kinds."""
     if scenario.kind == "phase":
         return phase_metrics(scenario.spec.ids, columns, scenario.spec.target_phase)
     if scenario.kind in ("ac", "dc"):

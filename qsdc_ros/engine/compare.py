@@ -39,6 +39,7 @@ class Comparison:
         return {m: {c: r.metrics.get(m) for c, r in self.results.items()} for m in names}
 
     def markdown(self) -> str:
+        """The table as markdown: one row per headline metric, one column per controller."""
         controllers = list(self.results)
         lines = [f"| metric | {' | '.join(c.upper() for c in controllers)} |",
                  "|---|" + "---|" * len(controllers)]
@@ -47,6 +48,7 @@ class Comparison:
         return "\n".join(lines) + "\n"
 
     def write(self, outdir: Path) -> list[Path]:
+        """Write ``comparison.md``, ``comparison.json`` and each controller's run (``outdir/<controller>/``); the paths."""
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
         md, js = outdir / "comparison.md", outdir / "comparison.json"
@@ -61,6 +63,7 @@ class Comparison:
         return paths
 
     def plot(self, outdir: Path) -> list[Path]:
+        """``comparison.png``: the controllers' trajectories overlaid (microgrid scenarios only); the paths."""
         from ..plots.grid import plot_comparison
 
         if self.scenario.kind not in ("ac", "dc"):

@@ -19,6 +19,7 @@ class UnsupportedController(ValueError):
 
 
 def check_controller(scenario: Scenario, controller: str) -> None:
+    """Raise UnsupportedController, naming the ones that apply, when ``scenario`` does not list ``controller``."""
     if controller not in scenario.controllers:
         raise UnsupportedController(
             f"controller {controller!r} does not apply to {scenario.name}; it runs with: {', '.join(scenario.controllers)}")

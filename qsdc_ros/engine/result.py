@@ -23,6 +23,7 @@ class TelemetryLog:
         self.rows: dict[int, list[tuple]] = {}
 
     def add(self, telemetry) -> None:
+        """Keep one DER's Telemetry of one step (phase in rad, pinner in rad, Bloch vector); None is ignored."""
         if telemetry is None:
             return
         self.rows.setdefault(telemetry.step, [])
@@ -30,6 +31,7 @@ class TelemetryLog:
             (telemetry.der_id, telemetry.phase, telemetry.pinner) + tuple(telemetry.bloch))
 
     def columns(self) -> dict[str, np.ndarray]:
+        """``step``, then ``<field>_<i>`` for each of FIELDS and DER i (phase and pinner in rad), NaN where missing."""
         steps = sorted(self.rows)
         out = {"step": np.asarray(steps, dtype=float)}
         index = {der: k for k, der in enumerate(self.ids)}
@@ -69,9 +71,12 @@ class RunResult:
 
     @property
     def t(self) -> np.ndarray:
+        """Time of each recorded row (s)."""
         return self.columns["t"]
 
     def summary(self) -> dict:
+        """What ``summary.json`` holds: scenario, engine, controller, settings (dt and t_end in s), wall time (s),
+        warnings, fired events and metrics."""
         s = self.scenario.settings
         return {
             "scenario": self.scenario.name,
@@ -107,6 +112,7 @@ class RunResult:
 
 
 def write_columns_csv(path: Path, columns: dict) -> None:
+    """Write ``columns`` (name -> equal-length array) as a CSV file with one header row."""
     names = list(columns)
     with open(path, "w", newline="") as fh:
         writer = csv.writer(fh)

@@ -75,6 +75,7 @@ class AcPlant(MicrogridPlant):
         return self._network
 
     def emf(self, delta: np.ndarray) -> np.ndarray:
+        """Phasors E_i (V, line-to-neutral) of the DER sources at angles ``delta`` (rad), magnitudes fixed."""
         return self.e_mag * np.exp(1j * delta)
 
     def active_power(self, delta: np.ndarray) -> np.ndarray:
@@ -106,6 +107,7 @@ class AcPlant(MicrogridPlant):
         live = np.flatnonzero(self.connected)
 
         def residual(x):
+            """Droop mismatch n_i P_i - x_last (Hz) of the connected DERs for angles x[:-1] (rad)."""
             delta = np.zeros(self.n)
             delta[live[1:]] = x[:-1]
             return (self.droop * self.active_power(delta) / 1e3)[live] - x[-1]

@@ -41,5 +41,6 @@ class Plant(ABC):
         return [(t, repr(e)) for t, e in queue.fired] if queue is not None else []
 
     def columns(self) -> dict[str, np.ndarray]:
+        """The recorded trajectory as columns, ``column_names()`` -> one value per recorded step."""
         data = np.asarray(self.rows, dtype=float)
         return {name: data[:, k] for k, name in enumerate(self.column_names())}

@@ -41,6 +41,7 @@ class DcPlant(MicrogridPlant):
         self._record(0.0)
 
     def network(self) -> ReducedNetwork:
+        """The Kron-reduced conductance network (S) for the present loads and connections, cached per configuration."""
         key = (tuple(self.connected), tuple(sorted(self.loads.items())))
         if key not in self._network_cache:
             p = self.params
@@ -79,6 +80,7 @@ class DcPlant(MicrogridPlant):
 
     # --- MicrogridPlant physics --------------------------------------------------
     def local_values(self) -> np.ndarray:
+        """Output voltage of each DER (V)."""
         return self.output_voltage()
 
     def sharing(self) -> np.ndarray:
@@ -90,9 +92,11 @@ class DcPlant(MicrogridPlant):
         return self.current
 
     def extra_columns(self) -> list[str]:
+        """``vbus_<b>``: the voltage (V) of each bus."""
         return [f"vbus_{b}" for b in self.params.bus_ids]
 
     def extra_values(self) -> list[float]:
+        """Bus voltages (V) at the present state."""
         return list(self.bus_voltages())
 
     def _add_load(self, event: LoadStep) -> None:

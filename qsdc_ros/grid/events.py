@@ -22,6 +22,7 @@ class EventQueue:
         self.fired: list[tuple[float, object]] = []
 
     def due(self, t: float) -> list:
+        """Pop and return the events that fire at time ``t`` (s), recording them as fired."""
         out = []
         while self.pending and self.pending[0].at <= t + 0.5 * self.dt:
             event = self.pending.pop(0)

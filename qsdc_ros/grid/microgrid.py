@@ -81,13 +81,18 @@ class MicrogridPlant(Plant):
         """Drop what depends on loads, droops or connections (after an event)."""
 
     def extra_columns(self) -> list[str]:
+        """Names of the plant-specific columns recorded after the common ones (none here)."""
         return []
 
     def extra_values(self) -> list[float]:
+        """Values of ``extra_columns()`` at the present state."""
         return []
 
     # --- shared machinery -------------------------------------------------------
     def column_names(self) -> list[str]:
+        """``t`` (s), then per DER ``phi`` (rad), the local value (Hz or V), the sharing signal, ``connected`` (0/1) and
+        the secondary input ``u``; then ``extra_columns()``.
+        """
         names = ["t"]
         for prefix in ("phi", self.VALUE_COLUMN, self.SHARE_COLUMN, "connected", "u"):
             names += [f"{prefix}_{i}" for i in self.ids]
@@ -125,6 +130,7 @@ class MicrogridPlant(Plant):
         self._configuration_changed()
 
     def connected_neighbours(self, der: int) -> tuple[int, ...]:
+        """Ids of the communication neighbours of DER ``der`` that are connected now."""
         return tuple(j for j in self._neighbours[der] if self.connected[self.index[j]])
 
     def measurements(self, step: int) -> dict[int, Measurement]:

@@ -35,9 +35,11 @@ class ReducedNetwork:
     bus_map: np.ndarray
 
     def source_currents(self, e: np.ndarray) -> np.ndarray:
+        """Currents (A) injected by the sources at source voltages ``e`` (V)."""
         return self.y_red @ e
 
     def bus_voltages(self, e: np.ndarray) -> np.ndarray:
+        """Voltages (V) of every bus at source voltages ``e`` (V)."""
         return self.bus_map @ e
 
 

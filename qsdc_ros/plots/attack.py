@@ -10,6 +10,9 @@ from .style import new_figure, save
 
 
 def plot_attack(report, outdir: Path) -> list[Path]:
+    """``error_vs_copies.png`` (phase error, rad, against copies per link, log-log, with the 1/sqrt(N) line) and
+    ``tracking.png`` (the sliding-window estimate against the true phase, rad); the paths written.
+    """
     paths = []
     if report.scaling:
         fig, axes = new_figure(1, 1, width=7.0, height=4.5)

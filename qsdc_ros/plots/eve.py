@@ -10,6 +10,8 @@ from .style import new_figure, save
 
 
 def plot_eve(result, outdir: Path) -> list[Path]:
+    """``eve.png``: the X-circuit outcome probabilities of equator and random-theta states, and each attacker's
+    mean phase error (rad) against the copies per basis (log-log, with 1/sqrt(N)); the paths."""
     outdir.mkdir(parents=True, exist_ok=True)
     fig, axes = new_figure(1, 2, width=10.0)
     ax_hist, ax_scale = axes[0]

@@ -22,6 +22,9 @@ def _event_lines(ax, result) -> None:
 
 
 def plot_grid_run(result, outdir: Path) -> list[Path]:
+    """``run.png`` (local value in Hz or V, sharing signal and phases in rad, against time in s, events marked)
+    and ``communication_graph.png``; the paths written.
+    """
     kind = result.scenario.kind
     ids = result.scenario.spec.params.ids
     lab = LABELS[kind]

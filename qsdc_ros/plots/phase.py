@@ -10,6 +10,7 @@ from .style import new_figure, plt, save
 
 
 def plot_phase_run(result, outdir: Path) -> list[Path]:
+    """``phases.png`` (phi_i in rad against t in s, with the target) and the Bloch-sphere figure; the paths."""
     ids = result.scenario.spec.ids
     target = result.scenario.spec.target_phase
     t = result.t

@@ -10,12 +10,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def new_figure(rows: int = 1, cols: int = 1, width: float = 7.0, height: float = 3.6, **kwargs):
+    """A figure and a 2-D array of axes, ``rows`` x ``cols``, ``width`` x ``height`` inches."""
     kwargs.setdefault("squeeze", False)
     fig, axes = plt.subplots(rows, cols, figsize=(width, height), **kwargs)
     return fig, axes
 
 
 def save(fig, path) -> None:
+    """Lay out ``fig``, write it to ``path`` (PNG, 110 dpi) and close it."""
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -77,6 +77,7 @@ class LocalRegister:
 
     @property
     def n_qubits(self) -> int:
+        """Qubits in the register: the own qubit and one per received neighbour copy."""
         return 1 + len(self.copies)
 
     def evolve(self, rotation: float, dt: float, integrator: str = "first-order") -> np.ndarray:

@@ -85,6 +85,26 @@ def load_traffic(eve_path, links_text: str | None = None):
 
 
 def attack_recordings(paths, links_text=None, n_copies=2000, window=200, seed=0) -> tuple[AttackReport, list[str]]:
+    """Run every attacker on the channel traffic of each eavesdropper recording in ``paths``.
+
+    Parameters
+    ----------
+    paths : list of path-like
+        ``eve.mcap`` files; the true phases come from the ``run.mcap`` beside each.
+    links_text : str, optional
+        Links to attack ("1-2,3>4"); all recorded links by default.
+    n_copies : int
+        Copies per link the attackers may measure.
+    window : int
+        Copies in the tracking attacker's sliding window.
+    seed : int
+        Seed of the sampled measurement outcomes.
+
+    Returns
+    -------
+    (AttackReport, list of str)
+        The report and notes on what was skipped.
+    """
     report, notes = AttackReport(), []
     for path in paths:
         mode, traffic, more = load_traffic(path, links_text)
@@ -99,6 +119,7 @@ def attack_recordings(paths, links_text=None, n_copies=2000, window=200, seed=0)
 
 
 def write_report(report: AttackReport, outdir: Path, notes) -> list[Path]:
+    """Write ``attack.json``, ``attack.md`` and the attack plots into ``outdir``; the paths."""
     from ..plots.attack import plot_attack
 
     outdir.mkdir(parents=True, exist_ok=True)

@@ -35,10 +35,12 @@ def stamp_of(t: float) -> Time:
 
 
 def seconds_of(stamp: Time) -> float:
+    """Simulated time (s) of a ``builtin_interfaces/Time``."""
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
 def encode_density_matrix(rho: np.ndarray) -> DensityMatrix:
+    """A ``qsdc_msgs/DensityMatrix`` of ``rho`` (row-major real and imaginary parts, dimensionless)."""
     rho = np.asarray(rho, dtype=complex)
     msg = DensityMatrix()
     msg.dim = rho.shape[0]
@@ -96,6 +98,7 @@ def decode_channel_packet(msg: ChannelPacket, expected_source: int | None = None
 
 # --- plant <-> DER ---------------------------------------------------------------
 def encode_measurement(m: Measurement) -> MeasurementMsg:
+    """The ``qsdc_msgs/Measurement`` of ``m`` (its stamp is ``m.t``, s; quantities in the units of the .msg)."""
     msg = MeasurementMsg()
     msg.stamp = stamp_of(m.t)
     msg.step = m.step
@@ -111,12 +114,14 @@ def encode_measurement(m: Measurement) -> MeasurementMsg:
 
 
 def decode_measurement(msg: MeasurementMsg) -> Measurement:
+    """The core's Measurement from a ``qsdc_msgs/Measurement``."""
     return Measurement(int(msg.step), seconds_of(msg.stamp), int(msg.der_id), bool(msg.connected),
                        tuple(int(j) for j in msg.neighbors), msg.sharing_signal, msg.droop_gain, msg.output,
                        msg.local_value, msg.mixing_purity)
 
 
 def encode_command(c: Command, t: float) -> CommandMsg:
+    """The ``qsdc_msgs/Command`` of ``c``, stamped at simulated time ``t`` (s)."""
     msg = CommandMsg()
     msg.stamp = stamp_of(t)
     msg.step = c.step
@@ -127,10 +132,12 @@ def encode_command(c: Command, t: float) -> CommandMsg:
 
 
 def decode_command(msg: CommandMsg) -> Command:
+    """The core's Command from a ``qsdc_msgs/Command``."""
     return Command(int(msg.step), int(msg.der_id), msg.secondary, msg.phase)
 
 
 def encode_telemetry(tel: Telemetry, t: float, rejected: int) -> TelemetryMsg:
+    """The ``qsdc_msgs/Telemetry`` of ``tel`` at time ``t`` (s), with the DER's count of ``rejected`` packets."""
     msg = TelemetryMsg()
     msg.stamp = stamp_of(t)
     msg.step = tel.step
@@ -143,10 +150,12 @@ def encode_telemetry(tel: Telemetry, t: float, rejected: int) -> TelemetryMsg:
 
 
 def decode_telemetry(msg: TelemetryMsg) -> Telemetry:
+    """The core's Telemetry from a ``qsdc_msgs/Telemetry``."""
     return Telemetry(int(msg.step), int(msg.der_id), msg.phase, msg.pinner, (msg.bloch_x, msg.bloch_y, msg.bloch_z))
 
 
 def encode_classical_packet(value: float, source: int, destination: int, step: int, t: float) -> ClassicalPacket:
+    """The DAPI packet carrying ``value`` (the sharing signal, in its unit) from ``source`` to ``destination``."""
     msg = ClassicalPacket()
     msg.stamp = stamp_of(t)
     msg.step = step

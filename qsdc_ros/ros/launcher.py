@@ -127,6 +127,7 @@ class RosRun:
             self._lines.put(line.rstrip("\n"))
 
     def expected_ready(self) -> list[str]:
+        """Names the plant waits for on /qsdc/ready before the first step."""
         names = [f"der{i}" for i in self.ids] + (["forger"] if self.attack else [])
         if self.eavesdrop and self.controller != "none":
             names.append("eavesdropper")
@@ -135,6 +136,7 @@ class RosRun:
         return names
 
     def start(self, domain_id: int) -> None:
+        """Spawn the plant, the recorders, the forger (if any) and the DERs in ROS domain ``domain_id``."""
         self.outdir.mkdir(parents=True, exist_ok=True)
         self.logs.mkdir(exist_ok=True)
         env = self.env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",

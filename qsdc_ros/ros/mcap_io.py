@@ -126,6 +126,7 @@ class RosbagMcapWriter:
         self.closed = False
 
     def add(self, topic: str, data: bytes, log_time_ns: int) -> None:
+        """Write one serialized message of ``topic`` logged at ``log_time_ns`` (ns since the epoch)."""
         sequence = self.counts[topic]
         self._writer.add_message(self.channels[topic], log_time=log_time_ns, data=data,
                                  publish_time=log_time_ns, sequence=sequence)
@@ -218,6 +219,7 @@ class Recording:
                 yield channel.topic, message
 
     def count(self, topic: str) -> int:
+        """Number of messages of ``topic`` in the file."""
         return sum(1 for c, _ in self.messages if c.topic == topic)
 
     def decoded(self, topics=None) -> Iterator[tuple[str, object]]:

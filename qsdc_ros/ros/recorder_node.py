@@ -58,6 +58,7 @@ class RecorderNode(Node):
         self.create_timer(0.05, self.check_ready)
 
     def on_data(self, topic: str, data: bytes) -> None:
+        """Write one raw message of ``topic``; with intercept-resend also forward Eve's collapsed copy."""
         self.writer.add(topic, data, time.time_ns())
         self.last_data = time.monotonic()
         if self.interceptor is not None:
@@ -76,6 +77,7 @@ class RecorderNode(Node):
             self.forward_pubs[topic] = self.create_publisher(ChannelPacket, out, LOCKSTEP)
 
     def forward(self, topic: str, data: bytes) -> None:
+        """Measure a tapped packet's twins and publish the collapsed pair on the intercepted topic."""
         from qsdc_msgs.msg import ChannelPacket
         from rclpy.serialization import deserialize_message
 
@@ -92,6 +94,7 @@ class RecorderNode(Node):
                                                                      msg.step, codec.seconds_of(msg.stamp)))
 
     def check_ready(self) -> None:
+        """Announce ready once every tapped topic has its publisher (and every forwarding topic its reader)."""
         forwards_matched = all(p.get_subscription_count() >= 1 for p in self.forward_pubs.values())
         if not self.ready and forwards_matched and all(
                 s.get_publisher_count() >= 1 for s in self.subscriptions_by_topic.values()):
@@ -114,4 +117,5 @@ class RecorderNode(Node):
             self.get_logger().info(f"recorded {recorded} queued messages while shutting down")
 
     def close(self) -> None:
+        """Finish the MCAP file (summary and footer)."""
         self.writer.close()

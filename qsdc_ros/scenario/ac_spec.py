@@ -40,21 +40,27 @@ class AcParameters:
 
     @property
     def ids(self) -> list[int]:
+        """DER ids, sorted."""
         return sorted(self.der_bus)
 
     @property
     def bus_ids(self) -> list[int]:
+        """Every bus named by a DER, a line or a load, sorted."""
         buses = set(self.der_bus.values()) | {b for line in self.lines for b in (line.a, line.b)} | set(self.loads)
         return sorted(buses)
 
 
 @dataclass(frozen=True)
 class AcSpec:
+    """An AC microgrid scenario: its parameters and its events (load steps, droop changes, connections, mixing)."""
     params: AcParameters
     events: tuple
 
 
 def parse_ac_parameters(p: Section) -> AcParameters:
+    """Read an AC parameter file (nominal V and Hz, filter cut-off, coupling impedance, gains, DERs with droops
+    in Hz/kW, lines in Ohm and H, loads in W and var); ScenarioError naming the key for any defect.
+    """
     p.unknown_keys({"name", "nominal", "filter_cutoff", "coupling", "pinner_gain", "dapi_gain", "ders", "lines",
                     "loads", "communication"})
     nominal, coupling = p.section("nominal"), p.section("coupling")
@@ -93,4 +99,5 @@ def parse_ac_parameters(p: Section) -> AcParameters:
 
 
 def parse_ac_spec(top: Section) -> AcSpec:
+    """Read the AC part of a scenario file: its parameter file and its events."""
     return parse_grid_spec(top, parse_ac_parameters, AcSpec, "droop_ac", ac=True)

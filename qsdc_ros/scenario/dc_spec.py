@@ -29,20 +29,26 @@ class DcParameters:
 
     @property
     def bus_ids(self) -> list[int]:
+        """Every bus named by a DER, a line or a load, sorted."""
         return sorted(set(self.der_bus.values()) | {b for a, c, _ in self.lines for b in (a, c)} | set(self.loads))
 
 
 @dataclass(frozen=True)
 class DcSpec:
+    """A DC microgrid scenario: its parameters and its events."""
     params: DcParameters
     events: tuple
 
 
 def parallel(r1: float, r2: float) -> float:
+    """Resistance (Ohm) of ``r1`` and ``r2`` (Ohm) in parallel."""
     return r1 * r2 / (r1 + r2)
 
 
 def parse_dc_parameters(p: Section) -> DcParameters:
+    """Read a DC parameter file (nominal V, gains, DERs with droops in V/A and resistances in Ohm, lines and
+    loads in Ohm); ScenarioError naming the key for any defect.
+    """
     p.unknown_keys({"name", "nominal", "filter_cutoff", "pinner_gain", "dapi_gain", "ders", "lines", "loads",
                     "communication"})
     der_bus, droop, resistance = {}, {}, {}
@@ -74,4 +80,5 @@ def parse_dc_parameters(p: Section) -> DcParameters:
 
 
 def parse_dc_spec(top: Section) -> DcSpec:
+    """Read the DC part of a scenario file: its parameter file and its events."""
     return parse_grid_spec(top, parse_dc_parameters, DcSpec, "resistance", ac=False)

@@ -20,4 +20,5 @@ class EveSpec:
 
 
 def parse_eve_spec(top: Section) -> EveSpec:
+    """The eve-single-qubit scenario has no section of its own; its settings say everything."""
     return EveSpec()

@@ -32,6 +32,7 @@ class MixingEvent:
     end: float = float("inf")
 
     def active(self, t: float) -> bool:
+        """True while the mixing applies at time ``t`` (s): start <= t < end."""
         return self.start <= t < self.end
 
 

@@ -47,6 +47,7 @@ def is_connected(ids: Iterable[int], edges: Iterable[tuple[int, int]]) -> bool:
 
 
 def check_connected(section: Section, name: str, ids, edges) -> None:
+    """Refuse (ScenarioError at key ``name``) a communication graph that does not reach every DER."""
     if not is_connected(ids, edges):
         raise section.error(name, "the communication graph is not connected; every DER must reach every other")
 

@@ -62,6 +62,7 @@ class Scenario:
 
     @property
     def n_steps(self) -> int:
+        """Number of control steps, round(t_end / dt)."""
         return int(round(self.settings["t_end"] / self.settings["dt"]))
 
 
@@ -112,6 +113,7 @@ def available_scenarios() -> dict[str, str]:
 
 
 def resolve_scenario_path(name_or_path: str) -> Path:
+    """The file of a built-in scenario name, or ``name_or_path`` itself when it is a .yaml path."""
     candidate = Path(name_or_path)
     if candidate.suffix in (".yaml", ".yml"):
         if not candidate.is_file():

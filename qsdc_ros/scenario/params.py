@@ -16,6 +16,7 @@ GRID_SCENARIO_KEYS = {"name", "title", "paper", "kind", "controllers", "settings
 
 
 def read_yaml(path: Path) -> Section:
+    """The top-level mapping of a YAML file as a Section; ScenarioError if it cannot be read or parsed."""
     try:
         with open(path) as fh:
             data = yaml.safe_load(fh)

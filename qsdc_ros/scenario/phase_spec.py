@@ -29,10 +29,12 @@ class PhaseSpec:
 
     @property
     def ids(self) -> list[int]:
+        """Node ids, in file order."""
         return [n.der_id for n in self.nodes]
 
 
 def parse_phase_spec(top: Section) -> PhaseSpec:
+    """Read the nodes (initial phases, rad), the communication graph, the target phase (rad) and mixing events."""
     nodes_section = top.section("nodes")
     nodes = []
     for der_id in nodes_section.data:

@@ -33,15 +33,19 @@ class Section:
         self.data, self.source, self.path = data, source, path
 
     def key(self, name) -> str:
+        """The dotted path of ``name`` inside this section (for error messages)."""
         return f"{self.path}.{name}" if self.path else str(name)
 
     def error(self, name, problem: str) -> ScenarioError:
+        """A ScenarioError naming the file, the key ``name`` and the ``problem``."""
         return ScenarioError(self.source, self.key(name), problem)
 
     def has(self, name) -> bool:
+        """True when the section sets ``name``."""
         return name in self.data
 
     def raw(self, name, default: Any = _MISSING) -> Any:
+        """The value of ``name`` as written; ``default`` when absent, a ScenarioError when required and absent."""
         if name in self.data:
             return self.data[name]
         if default is _MISSING:
@@ -58,6 +62,7 @@ class Section:
             raise self.error(name, str(exc)) from None
 
     def integer(self, name, default: Any = _MISSING, minimum: int | None = None) -> int:
+        """``name`` as an int (booleans refused), at least ``minimum`` when given."""
         value = self.raw(name, default)
         if isinstance(value, bool) or not isinstance(value, int):
             raise self.error(name, f"expected a whole number, got {value!r}")
@@ -66,6 +71,7 @@ class Section:
         return value
 
     def number(self, name, default: Any = _MISSING, low: float | None = None, high: float | None = None) -> float:
+        """``name`` as a dimensionless number, within [``low``, ``high``] when given."""
         value = self.raw(name, default)
         try:
             out = parse_quantity(value, "dimensionless")
@@ -76,6 +82,7 @@ class Section:
         return out
 
     def text(self, name, choices: Iterable[str] | None = None, default: Any = _MISSING) -> str:
+        """``name`` as a string, one of ``choices`` when given."""
         value = self.raw(name, default)
         if not isinstance(value, str):
             raise self.error(name, f"expected text, got {value!r}")
@@ -84,9 +91,11 @@ class Section:
         return value
 
     def section(self, name, default: Any = _MISSING) -> "Section":
+        """The mapping ``name`` as a Section of its own."""
         return Section(self.raw(name, default), self.source, self.key(name))
 
     def items(self, name) -> list:
+        """The list ``name`` (empty when absent)."""
         value = self.raw(name, [])
         if value is None:
             return []
@@ -95,6 +104,7 @@ class Section:
         return value
 
     def sections(self, name) -> list["Section"]:
+        """Each mapping of the list ``name`` as a Section."""
         return [Section(item, self.source, f"{self.key(name)}[{k}]") for k, item in enumerate(self.items(name))]
 
     def id_list(self, name, known_ids: Iterable[int]) -> list[int]:

@@ -67,15 +67,34 @@ def measure_copies(states: np.ndarray, axes: np.ndarray, rng: np.random.Generato
 
 
 def circular_mean(angles: np.ndarray) -> float:
+    """Mean direction (rad, in (-pi, pi]) of ``angles`` (rad): atan2 of the mean sine and mean cosine."""
     return float(np.arctan2(np.mean(np.sin(angles)), np.mean(np.cos(angles))))
 
 
 def estimate_paper(axes, outcomes) -> float:
+    """The paper's attacker: arccos of the mean sigma_x outcome (rad, in [0, pi]); NaN without sigma_x outcomes.
+
+    Parameters
+    ----------
+    axes : ndarray of int
+        Axis of each measured copy (0 = sigma_x, 1 = sigma_y).
+    outcomes : ndarray of float
+        The +-1 outcome of each copy.
+    """
     x = outcomes[axes == 0]
     return float(np.arccos(np.clip(x.mean(), -1, 1))) if len(x) else math.nan
 
 
 def estimate_tomographic(axes, outcomes) -> float:
+    """The two-axis attacker: atan2 of the mean sigma_y and sigma_x outcomes (rad); NaN unless both axes were used.
+
+    Parameters
+    ----------
+    axes : ndarray of int
+        Axis of each measured copy (0 = sigma_x, 1 = sigma_y).
+    outcomes : ndarray of float
+        The +-1 outcome of each copy.
+    """
     x, y = outcomes[axes == 0], outcomes[axes == 1]
     return float(np.arctan2(y.mean(), x.mean())) if len(x) and len(y) else math.nan
 
@@ -145,6 +164,7 @@ class AttackReport:
     classical: dict = field(default_factory=dict)     # mode -> {"packets", "mae"} for DAPI
 
     def summary(self) -> dict:
+        """``{"modes": {MODE: {ATTACKER: {"copies": N, "mae_rad": x}}}}``, as ``attack.json`` holds it."""
         modes = {}
         for mode, attackers in self.results.items():
             modes[mode] = {a: {"copies": r["copies"], "mae_rad": r["mae_rad"]} for a, r in attackers.items()}
@@ -155,6 +175,7 @@ class AttackReport:
         return {"modes": modes}
 
     def markdown(self) -> str:
+        """The verdict table: mode x attacker -> copies per link, mean absolute phase error (rad), verdict."""
         lines = ["| mode | attacker | copies per link | mean abs. phase error (rad) | verdict |", "|---|---|---|---|---|"]
         for mode, attackers in self.summary()["modes"].items():
             for attacker, r in attackers.items():

@@ -63,6 +63,7 @@ class EveResult:
     scaling: dict
 
     def metrics(self) -> dict:
+        """Per state family: the X, Y, Z estimates and each attacker's phase estimate and error (rad), and the theory."""
         out = {"phase": self.phase, "shots": self.shots, "trials": self.trials}
         for family in FAMILIES:
             out[family] = {**self.experiments[family], **self.statistics[family]}
@@ -73,10 +74,12 @@ class EveResult:
         return out
 
     def summary(self, scenario_name: str = "eve-single-qubit") -> dict:
+        """What ``summary.json`` holds for this experiment."""
         return {"scenario": scenario_name, "engine": "inproc", "controller": "qsdc+qdc", "seed": self.seed,
                 "dt": None, "t_end": None, "metrics": self.metrics()}
 
     def write(self, outdir: Path) -> list[Path]:
+        """Write ``summary.json`` and ``error_vs_copies.csv`` (mean phase error in rad per copies) into ``outdir``."""
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
         summary = outdir / "summary.json"
@@ -90,6 +93,7 @@ class EveResult:
         return [summary, scaling]
 
     def plot(self, outdir: Path) -> list[Path]:
+        """Draw ``eve.png`` into ``outdir``; the paths."""
         from ..plots.eve import plot_eve
 
         return plot_eve(self, Path(outdir))

@@ -33,6 +33,7 @@ class Keystore:
         self.keys, self.source = keys, source
 
     def key(self, source: int, destination: int) -> bytes:
+        """The secret key of link ``source``>``destination``; KeyError naming the keystore file if it has none."""
         try:
             return self.keys[(source, destination)]
         except KeyError:
@@ -43,10 +44,18 @@ class Keystore:
         return hmac.new(self.key(source, destination), data, hashlib.sha256).digest()
 
     def verify(self, source: int, destination: int, data: bytes, tag: bytes) -> bool:
+        """True when ``tag`` is the HMAC of ``data`` for link ``source``>``destination`` (constant-time comparison)."""
         return hmac.compare_digest(self.tag(source, destination, data), bytes(tag))
 
     @classmethod
     def load(cls, path) -> "Keystore":
+        """Read a keystore file (``links: {"i>j": hex key}``, keys of at least 16 bytes).
+
+        Raises
+        ------
+        ScenarioError
+            Naming the file and the key when it cannot be read or a link or key is malformed.
+        """
         path = Path(path)
         try:
             data = yaml.safe_load(path.read_text()) or {}
@@ -69,6 +78,7 @@ class Keystore:
 
     @classmethod
     def generate(cls, edges) -> "Keystore":
+        """Fresh random 32-byte keys (``secrets``) for both directions of every edge in ``edges``."""
         keys = {}
         for i, j in edges:
             keys[(i, j)] = secrets.token_bytes(32)
@@ -76,6 +86,7 @@ class Keystore:
         return cls(keys)
 
     def save(self, path) -> None:
+        """Write the keys to ``path`` in the format ``load`` reads."""
         lines = ["# qsdc keystore: one secret per directed link (HMAC-SHA256 keys, hex). Keep it secret.",
                  "links:"]
         lines += [f'  "{i}>{j}": {key.hex()}' for (i, j), key in sorted(self.keys.items())]
