@@ -88,12 +88,7 @@ def estimate_paper(axes, outcomes) -> float:
 def estimate_tomographic(axes, outcomes) -> float:
     """The two-axis attacker: atan2 of the mean sigma_y and sigma_x outcomes (rad); NaN unless both axes were used.
 
-    Parameters
-    ----------
-    axes : ndarray of int
-        Axis of each measured copy (0 = sigma_x, 1 = sigma_y).
-    outcomes : ndarray of float
-        The +-1 outcome of each copy.
+    ``axes`` and ``outcomes`` as for ``estimate_paper``.
     """
     x, y = outcomes[axes == 0], outcomes[axes == 1]
     return float(np.arctan2(y.mean(), x.mean())) if len(x) and len(y) else math.nan
