@@ -33,7 +33,7 @@ from ..scenario.graph import neighbours, parse_links
 from ..scenario.loader import load_scenario
 from ..scenario.loader import parse_assignments as parse_settings
 from . import codec, topics
-from .node_main import LIGHT_NODE
+from .node_main import LIGHT_NODE, spin_until_quiet
 from .qos import LATCHED, LOCKSTEP
 
 #: how far ahead of the current step a packet may be before it is refused (steps)
@@ -97,6 +97,7 @@ class DerNode(Node):
         self.answered_step = -1
         self.inbox: dict[int, dict[int, object]] = defaultdict(dict)
         self.rejected = Counter()
+        self.last_packet = 0.0  # time.monotonic() of the latest link callback
         self.published = Counter()
 
         self.command_pub = self.create_publisher(CommandMsg, topics.command_topic(self.der_id), LOCKSTEP)
@@ -140,7 +141,9 @@ class DerNode(Node):
         return links_in and all(pub.get_subscription_count() >= n for pub, n in self.expected_subscribers)
 
     def finish(self, executor, timeout_s: float = 1.0) -> None:
-        """Before shutting down: wait (at most ``timeout_s`` s) until every reader has acknowledged what we sent."""
+        """Before shutting down: handle the packets that already arrived (so the rejection counts are complete),
+        then wait (at most ``timeout_s`` s) until every reader has acknowledged what we sent."""
+        spin_until_quiet(executor, lambda: self.last_packet, quiet_s=0.2, limit_s=2.0)
         deadline = time.monotonic() + timeout_s
         for pub, _ in self.expected_subscribers:
             remaining = deadline - time.monotonic()
@@ -169,6 +172,7 @@ class DerNode(Node):
 
     def on_link_bytes(self, source: int, data: bytes) -> None:
         """A packet as it came off the wire; undecodable bytes are rejected, never raised."""
+        self.last_packet = time.monotonic()
         try:
             msg = deserialize_message(data, self.link_type)
         except Exception as exc:  # rclpy raises RMWError (or others) for bytes that are not the type

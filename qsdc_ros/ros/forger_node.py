@@ -21,6 +21,7 @@ import hashlib
 import math
 
 from qsdc_msgs.msg import ChannelPacket
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import String
@@ -101,6 +102,11 @@ class ForgerNode(Node):
             relabelled = deserialize_message(old, ChannelPacket)
             relabelled.step = step + 1                         # the same old states as the next step
             self._publish(serialize_message(relabelled))
+
+    def finish(self, executor, timeout_s: float = 2.0) -> None:
+        """Before shutting down: wait until the receiver has acknowledged every packet we injected."""
+        if not self.pub.wait_for_all_acked(Duration(seconds=timeout_s)):
+            self.get_logger().warning("not every injected packet was acknowledged before shutdown")
 
     def report(self) -> None:
         self.get_logger().info(f"{self.kind}: published {self.published} packets on "

@@ -191,12 +191,15 @@ class RosRun:
     def stop(self, names=None) -> None:
         """SIGINT, then SIGKILL after a grace period, for ``names`` (default: all still running).
 
-        The recorders go last, so they record everything the others sent before stopping.
+        In stages: the attacker first, then the DERs and the plant, the recorders last, so each stage
+        still has its readers while it delivers what it sent, and every count it reports is complete.
         """
         self._stopping = True
         if names is None:
+            attackers = [n for n in ("forger",) if n in self.children]
             recorders = [n for n in ("eavesdropper", "recorder") if n in self.children]
-            self._signal_and_wait([n for n in self.children if n not in recorders])
+            self._signal_and_wait(attackers)
+            self._signal_and_wait([n for n in self.children if n not in attackers + recorders])
             self._signal_and_wait(recorders)
         else:
             self._signal_and_wait(names)

@@ -18,7 +18,7 @@ from std_msgs.msg import String
 
 from . import topics as topic_names
 from .mcap_io import RosbagMcapWriter, message_class
-from .node_main import LIGHT_NODE
+from .node_main import LIGHT_NODE, spin_until_quiet
 from .qos import LATCHED, LOCKSTEP, RECORDING, qos_yaml
 
 
@@ -104,14 +104,9 @@ class RecorderNode(Node):
     def finish(self, executor, quiet_s: float = 0.3, limit_s: float = 8.0) -> None:
         """Record what is still queued: spin until no message came for ``quiet_s`` s (at most ``limit_s`` s;
         the launcher's grace period before SIGKILL is 10 s)."""
-        start = time.monotonic()
-        deadline = start + limit_s
         before = sum(self.writer.counts.values())
-        while time.monotonic() - max(start, self.last_data) < quiet_s:
-            if time.monotonic() > deadline:
-                self.get_logger().warning(f"still receiving after {limit_s:g} s of shutdown; closing anyway")
-                break
-            executor.spin_once(timeout_sec=0.05)
+        if not spin_until_quiet(executor, lambda: self.last_data, quiet_s, limit_s):
+            self.get_logger().warning(f"still receiving after {limit_s:g} s of shutdown; closing anyway")
         recorded = sum(self.writer.counts.values()) - before
         if recorded:
             self.get_logger().info(f"recorded {recorded} queued messages while shutting down")
