@@ -321,6 +321,8 @@ def _add_node_parsers(sub) -> None:
     p.add_argument("--listen-prefix", help="topic prefix of incoming channel links (default /qsdc/channel)")
     p.add_argument("--tapped-links", metavar="LINKS",
                    help="links an eavesdropper taps (1-2,3>4 or all): announce ready only once it is matched")
+    p.add_argument("--attacked-links", metavar="LINKS",
+                   help="links a forger publishes on and listens to: announce ready only once it is matched")
     p.set_defaults(func=cmd_node)
     p = sub.add_parser("forger", parents=[common], help="(ROS) false data injection on one link",
                        description="Publish forged packets (--kind forge: twins encoding --phase) or replays of "
@@ -346,6 +348,8 @@ def _add_node_parsers(sub) -> None:
         p.add_argument("--out", required=True, help="MCAP file to write")
         if name == "eavesdropper":
             p.add_argument("--links", help="links to tap, e.g. 1-2,3>4 (default all)")
+            p.add_argument("--attacked-links", metavar="LINKS",
+                           help="links a forger also publishes on: announce ready once both writers are matched")
             p.add_argument("--intercept-resend", action="store_true",
                            help="measure each copy once and forward the collapsed states on /qsdc/intercepted/...")
         p.set_defaults(func=cmd_node)

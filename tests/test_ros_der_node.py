@@ -48,7 +48,7 @@ def der1(ros_domain):
     rclpy.shutdown(context=ctx)
 
 
-def test_der_is_ready_only_once_the_eavesdropper_and_recorder_are_matched(ros_domain):
+def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_domain):
     domain_id, _env = ros_domain
     ctx = init_context(domain_id=domain_id)
     der = DerNode(ctx, [Parameter("scenario", value="three-node"), Parameter("der_id", value=1),
@@ -73,6 +73,9 @@ def test_der_is_ready_only_once_the_eavesdropper_and_recorder_are_matched(ros_do
         spin_until(executor, lambda: der.ready, 3.0)
         assert not der.ready, "ready before the eavesdropper on 1>3 was matched"
         recorders.create_subscription(ChannelPacket, topics.channel_topic(1, 3), lambda msg: None, LOCKSTEP)
+        spin_until(executor, lambda: der.ready, 3.0)
+        assert not der.ready, "ready before its own reader had matched the plant's measurement writer"
+        plant.create_publisher(MeasurementMsg, topics.measurement_topic(1), LOCKSTEP)
         assert spin_until(executor, lambda: der.ready, 20)
     finally:
         executor.shutdown()

@@ -47,9 +47,11 @@ class DerNode(Node):
     ``controller`` (qsdc, qdc, dapi, none; default the scenario's first),
     ``settings`` (string array of KEY=VALUE, as ``qsdc run --set``),
     ``neighbour_timeout`` (s, default 1.0), ``recorded`` (bool: a run recorder listens to the command
-    and telemetry), ``tapped_links`` (links an eavesdropper listens to, "1-2,3>4" or "all"). The DER
-    announces ready only once every publisher is matched by every listener it expects, so nothing it
-    sends is missed by a late-discovered reader.
+    and telemetry), ``tapped_links`` (links an eavesdropper listens to, "1-2,3>4" or "all"),
+    ``attacked_links`` (links a forger publishes on and listens to). The DER announces ready only once
+    every publisher is matched by every reader it expects and every subscription by every writer it
+    expects: a DDS reader drops data from a writer it has not discovered yet, and the writer only
+    resends after its next heartbeat, seconds later.
     """
 
     def __init__(self, context, parameter_overrides=None, name: str | None = None):
@@ -65,6 +67,7 @@ class DerNode(Node):
         self.declare_parameter("listen_prefix", topics.CHANNEL_PREFIX)
         self.declare_parameter("recorded", False)
         self.declare_parameter("tapped_links", "")
+        self.declare_parameter("attacked_links", "")
         scenario_name = self.get_parameter("scenario").value
         self.der_id = int(self.get_parameter("der_id").value)
         settings = [s for s in self.get_parameter("settings").value if s]
@@ -103,8 +106,9 @@ class DerNode(Node):
         self.command_pub = self.create_publisher(CommandMsg, topics.command_topic(self.der_id), LOCKSTEP)
         self.telemetry_pub = self.create_publisher(TelemetryMsg, topics.telemetry_topic(self.der_id), LOCKSTEP)
         self.ready_pub = self.create_publisher(String, topics.READY, LATCHED)
-        self.create_subscription(MeasurementMsg, topics.measurement_topic(self.der_id), self.on_measurement, LOCKSTEP)
-        self.link_pubs, self.link_subs = {}, []
+        self.measurement_sub = self.create_subscription(MeasurementMsg, topics.measurement_topic(self.der_id),
+                                                        self.on_measurement, LOCKSTEP)
+        self.link_pubs, self.link_subs = {}, {}
         if self.mode != "none":
             msg_type, topic = (ChannelPacket, topics.channel_topic) if self.mode == "quantum" else \
                 (ClassicalPacket, topics.classical_topic)
@@ -114,38 +118,43 @@ class DerNode(Node):
                 listen = topic(j, self.der_id)
                 if self.mode == "quantum":  # an intercept-resend run moves the receiving ends
                     listen = topics.channel_topic(j, self.der_id, self.get_parameter("listen_prefix").value)
-                self.link_subs.append(self.create_subscription(
-                    msg_type, listen, lambda data, j=j: self.on_link_bytes(j, data), LOCKSTEP, raw=True))
+                self.link_subs[j] = self.create_subscription(
+                    msg_type, listen, lambda data, j=j: self.on_link_bytes(j, data), LOCKSTEP, raw=True)
             self.link_type = msg_type
-        self.expected_subscribers = self._expected_subscribers()
+        self.expected_readers, self.expected_writers = self._expected_matches()
         self.ready = False
         self.create_timer(0.05, self.on_timer)
         self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
                                f"neighbours {self.graph_neighbours})")
 
     # --- readiness ------------------------------------------------------------
-    def _expected_subscribers(self) -> list[tuple[object, int]]:
-        """(publisher, how many readers must match it) for every publisher of the lockstep."""
+    def _expected_matches(self) -> tuple[list[tuple[object, int]], list[tuple[object, int]]]:
+        """(publisher, readers it must have) and (subscription, writers it must have) for the lockstep."""
+        edges = communication_edges(self.scenario)
+        links = lambda name: set(parse_links(self.get_parameter(name).value, edges) or ())  # noqa: E731
+        tapped, attacked = links("tapped_links"), links("attacked_links")
         recorded = int(bool(self.get_parameter("recorded").value))
-        tapped = set(parse_links(self.get_parameter("tapped_links").value,
-                                 communication_edges(self.scenario)) or ())
         # in an intercept-resend run the neighbour listens on the eavesdropper's forwarding topic instead
         neighbour_listens = int(self.get_parameter("listen_prefix").value == topics.CHANNEL_PREFIX)
-        out = [(self.command_pub, 1 + recorded), (self.telemetry_pub, 1 + recorded)]
+        readers = [(self.command_pub, 1 + recorded), (self.telemetry_pub, 1 + recorded)]
         for j, pub in self.link_pubs.items():
-            out.append((pub, max(1, neighbour_listens + int((self.der_id, j) in tapped))))
-        return out
+            out = (self.der_id, j)
+            readers.append((pub, max(1, neighbour_listens + int(out in tapped) + int(out in attacked))))
+        writers = [(self.measurement_sub, 1)]
+        for j, sub in self.link_subs.items():
+            writers.append((sub, 1 + int((j, self.der_id) in attacked and neighbour_listens)))
+        return readers, writers
 
     def _matched(self) -> bool:
-        links_in = all(s.get_publisher_count() >= 1 for s in self.link_subs)
-        return links_in and all(pub.get_subscription_count() >= n for pub, n in self.expected_subscribers)
+        return all(pub.get_subscription_count() >= n for pub, n in self.expected_readers) and all(
+            sub.get_publisher_count() >= n for sub, n in self.expected_writers)
 
     def finish(self, executor, timeout_s: float = 1.0) -> None:
         """Before shutting down: handle the packets that already arrived (so the rejection counts are complete),
         then wait (at most ``timeout_s`` s) until every reader has acknowledged what we sent."""
         spin_until_quiet(executor, lambda: self.last_packet, quiet_s=0.2, limit_s=2.0)
         deadline = time.monotonic() + timeout_s
-        for pub, _ in self.expected_subscribers:
+        for pub, _ in self.expected_readers:
             remaining = deadline - time.monotonic()
             if remaining <= 0 or not pub.wait_for_all_acked(Duration(nanoseconds=int(remaining * 1e9))):
                 self.get_logger().warning(f"not every reader acknowledged {pub.topic_name} before shutdown")

@@ -68,7 +68,8 @@ def der_main(args, ros_args: list[str]) -> int:
         ctx, _overrides(scenario=args.scenario, der_id=args.der_id, controller=args.controller, settings=args.set,
                         neighbour_timeout=args.neighbour_timeout, skeleton=args.skeleton or None,
                         keystore=args.keystore, listen_prefix=args.listen_prefix,
-                        recorded=args.recorded or None, tapped_links=args.tapped_links),
+                        recorded=args.recorded or None, tapped_links=args.tapped_links,
+                        attacked_links=args.attacked_links),
         name=f"qsdc_der{args.der_id}" if args.der_id else None))
 
 
@@ -132,7 +133,9 @@ def recorder_main(args, ros_args: list[str], eavesdropper: bool) -> int:
                     "controller": controller, "seed": scenario.settings["seed"], "dt": scenario.settings["dt"],
                     "t_end": scenario.settings["t_end"], "settings": json.dumps(parse_settings(args.set)),
                     "role": what, "intercept_resend": str(intercept)}
-        node = RecorderNode(ctx, f"qsdc_{what}", args.out, wanted, metadata, what)
+        attacked = parse_links(getattr(args, "attacked_links", None), edges) or []
+        writers = {topics.channel_topic(i, j): 2 for i, j in attacked}  # the DER and the forger
+        node = RecorderNode(ctx, f"qsdc_{what}", args.out, wanted, metadata, what, expected_writers=writers)
         if intercept:
             if controller not in ("qsdc", "qdc", "qsdc-keyed"):
                 raise ValueError("intercept-resend needs quantum links")

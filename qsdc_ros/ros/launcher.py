@@ -160,6 +160,8 @@ class RosRun:
                 eve += ["--links", self.links]
             if self.intercept_resend:
                 eve.append("--intercept-resend")
+            if self.attack:
+                eve += ["--attacked-links", self.attack[1]]
             self._spawn("eavesdropper", eve, env)
         if self.attack:
             kind, link, value = self.attack
@@ -173,6 +175,7 @@ class RosRun:
         return (["der", *self._common(), "--der-id", str(der_id)] + (["--skeleton"] if self.skeleton else [])
                 + (["--recorded"] if self.record else [])
                 + (["--tapped-links", self.links or "all"] if tapped else [])
+                + (["--attacked-links", self.attack[1]] if self.attack else [])
                 + (["--keystore", str(self.keystore)] if self.keystore else [])
                 + (["--listen-prefix", "/qsdc/intercepted"] if self.intercept_resend else []))
 

@@ -58,11 +58,14 @@ class PlantNode(Node):
         self.clock_pub = self.create_publisher(Clock, topics.CLOCK, LOCKSTEP)
         self.state_pub = self.create_publisher(PlantState, topics.PLANT_STATE, LOCKSTEP)
         recorded = int(bool(value("recorded")))
-        self.expected_subscribers = [(self.clock_pub, recorded), (self.state_pub, recorded)] + [
+        self.expected_readers = [(self.clock_pub, recorded), (self.state_pub, recorded)] + [
             (pub, 1 + recorded) for pub in self.measurement_pubs.values()]
+        # the DERs' writers must be matched on our side too: a reader drops data of an undiscovered writer
+        self.expected_writers = []
         for i in self.ids:
-            self.create_subscription(CommandMsg, topics.command_topic(i), self.on_command, LOCKSTEP)
-            self.create_subscription(TelemetryMsg, topics.telemetry_topic(i), self.on_telemetry, LOCKSTEP)
+            self.expected_writers += [
+                (self.create_subscription(CommandMsg, topics.command_topic(i), self.on_command, LOCKSTEP), 1),
+                (self.create_subscription(TelemetryMsg, topics.telemetry_topic(i), self.on_telemetry, LOCKSTEP), 1)]
         self.create_subscription(String, topics.READY, self.on_ready, LATCHED)
         self.ready: set[str] = set()
         self.commands: dict[int, object] = {}
@@ -74,8 +77,14 @@ class PlantNode(Node):
 
     def all_ready(self) -> bool:
         """Every expected node announced ready and every publisher of ours has its readers."""
-        return self.expect <= self.ready and all(
-            pub.get_subscription_count() >= n for pub, n in self.expected_subscribers)
+        return self.expect <= self.ready and not self._unmatched()
+
+    def _unmatched(self) -> list[str]:
+        """Our topics still short of the readers or writers they need, e.g. "/clock (0 of 1 readers)"."""
+        return [f"{pub.topic_name} ({pub.get_subscription_count()} of {n} readers)"
+                for pub, n in self.expected_readers if pub.get_subscription_count() < n] + [
+                f"{sub.topic_name} ({sub.get_publisher_count()} of {n} writers)"
+                for sub, n in self.expected_writers if sub.get_publisher_count() < n]
 
     def on_ready(self, msg: String) -> None:
         self.ready.add(msg.data)
@@ -106,9 +115,7 @@ class PlantNode(Node):
         """Wait for every expected node, then step the scenario to its end; None if stopped."""
         if not spin_until(executor, self.all_ready, self.startup_timeout, stop):
             if not stop.stopped:
-                missing = sorted(self.expect - self.ready) + [
-                    f"{pub.topic_name} ({pub.get_subscription_count()} of {n} readers)"
-                    for pub, n in self.expected_subscribers if pub.get_subscription_count() < n]
+                missing = sorted(self.expect - self.ready) + self._unmatched()
                 raise TimeoutError(f"not ready after {self.startup_timeout:g} s: {', '.join(missing)}")
             return None
         n_steps, dt = self.scenario.n_steps, self.scenario.settings["dt"]

@@ -39,10 +39,12 @@ class RecorderNode(Node):
         What to publish on /qsdc/ready when every topic has a publisher.
     flush_period : float
         Seconds between flushes.
+    expected_writers : dict of str to int, optional
+        Writers a topic must have matched before the node is ready (default 1 each).
     """
 
     def __init__(self, context, name: str, path, topics, metadata: dict, ready_name: str,
-                 flush_period: float = 1.0):
+                 flush_period: float = 1.0, expected_writers: dict | None = None):
         super().__init__(name, context=context, **LIGHT_NODE)
         self.writer = RosbagMcapWriter(path, topics, qos_yaml(LOCKSTEP), metadata)
         self.subscriptions_by_topic = {}
@@ -52,6 +54,7 @@ class RecorderNode(Node):
                 raw=True)
         self.ready_pub = self.create_publisher(String, topic_names.READY, LATCHED)
         self.ready_name, self.ready = ready_name, False
+        self.expected_writers = {t: (expected_writers or {}).get(t, 1) for t in self.subscriptions_by_topic}
         self.interceptor, self.forward_pubs = None, {}
         self.last_data = time.monotonic()
         self.create_timer(flush_period, self.writer.flush)
@@ -97,7 +100,7 @@ class RecorderNode(Node):
         """Announce ready once every tapped topic has its publisher (and every forwarding topic its reader)."""
         forwards_matched = all(p.get_subscription_count() >= 1 for p in self.forward_pubs.values())
         if not self.ready and forwards_matched and all(
-                s.get_publisher_count() >= 1 for s in self.subscriptions_by_topic.values()):
+                s.get_publisher_count() >= self.expected_writers[t] for t, s in self.subscriptions_by_topic.items()):
             self.ready = True
             self.ready_pub.publish(String(data=self.ready_name))
 
