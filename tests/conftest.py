@@ -24,8 +24,8 @@ def rng() -> np.random.Generator:
 @pytest.fixture
 def ros_domain():
     """A ROS_DOMAIN_ID no other test or run holds, and the environment for child processes."""
-    import domain_coordinator
+    from qsdc_ros.ros.isolation import free_domain
 
-    with domain_coordinator.domain_id() as domain_id:
+    with free_domain() as domain_id:
         env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
         yield domain_id, env

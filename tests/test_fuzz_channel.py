@@ -33,9 +33,9 @@ COUNT = {"packets": 0}
 
 @pytest.fixture(scope="module")
 def der():
-    import domain_coordinator
+    from qsdc_ros.ros.isolation import free_domain
 
-    with domain_coordinator.domain_id() as domain_id:
+    with free_domain() as domain_id:
         ctx = init_context(domain_id=domain_id)
         node = DerNode(ctx, [Parameter("scenario", value="three-node"), Parameter("der_id", value=2)],
                        name="fuzzed_der")

@@ -55,28 +55,34 @@ def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_
                         Parameter("controller", value="qsdc"), Parameter("recorded", value=True),
                         Parameter("tapped_links", value="1>3")], name="qsdc_der1")
     plant = rclpy.create_node("stand_in_plant_and_neighbours", context=ctx)
-    plant.create_subscription(CommandMsg, topics.command_topic(1), lambda msg: None, LOCKSTEP)
+    commands = []
+    plant.create_subscription(CommandMsg, topics.command_topic(1), commands.append, LOCKSTEP)
     plant.create_subscription(TelemetryMsg, topics.telemetry_topic(1), lambda msg: None, LOCKSTEP)
+    links = {}
     for j in (2, 3):
         plant.create_subscription(ChannelPacket, topics.channel_topic(1, j), lambda msg: None, LOCKSTEP)
-        plant.create_publisher(ChannelPacket, topics.channel_topic(j, 1), LOCKSTEP)
+        links[j] = plant.create_publisher(ChannelPacket, topics.channel_topic(j, 1), LOCKSTEP)
     executor = SingleThreadedExecutor(context=ctx)
     executor.add_node(der)
     executor.add_node(plant)
     try:
         spin_until(executor, lambda: der.ready, 3.0)
-        assert not der.ready, "ready before its recorder and eavesdropper were matched"
+        assert not der.ready, "ready before the plant's measurement writer and the recorders were matched"
+        measurements = plant.create_publisher(MeasurementMsg, topics.measurement_topic(1), LOCKSTEP)
         recorders = rclpy.create_node("stand_in_recorders", context=ctx)
         executor.add_node(recorders)
         recorders.create_subscription(CommandMsg, topics.command_topic(1), lambda msg: None, LOCKSTEP)
         recorders.create_subscription(TelemetryMsg, topics.telemetry_topic(1), lambda msg: None, LOCKSTEP)
+        assert spin_until(executor, lambda: measurements.get_subscription_count() >= 1, 20)
+        meas, pairs, expected = reference()
+        measurements.publish(codec.encode_measurement(meas))  # arrives while DER 1 is not ready yet
+        for j in (2, 3):
+            links[j].publish(codec.encode_channel_packet(pairs[j], j, 1, 0, 0.0))
         spin_until(executor, lambda: der.ready, 3.0)
-        assert not der.ready, "ready before the eavesdropper on 1>3 was matched"
+        assert not der.ready and not commands, "ready before the eavesdropper on 1>3 was matched"
         recorders.create_subscription(ChannelPacket, topics.channel_topic(1, 3), lambda msg: None, LOCKSTEP)
-        spin_until(executor, lambda: der.ready, 3.0)
-        assert not der.ready, "ready before its own reader had matched the plant's measurement writer"
-        plant.create_publisher(MeasurementMsg, topics.measurement_topic(1), LOCKSTEP)
-        assert spin_until(executor, lambda: der.ready, 20)
+        assert spin_until(executor, lambda: der.ready and commands, 20)
+        assert codec.decode_command(commands[0]).phase == expected.phase  # the early measurement, answered
     finally:
         executor.shutdown()
         rclpy.shutdown(context=ctx)

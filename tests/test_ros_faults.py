@@ -16,7 +16,7 @@ pytestmark = pytest.mark.ros
 
 
 def test_killed_der_is_ridden_through_and_rejoins_after_restart(tmp_path):
-    import domain_coordinator
+    from qsdc_ros.ros.isolation import free_domain
 
     out = tmp_path / "kill"
     run = RosRun("ac-step-load", "qsdc", {"t_end": "9"}, out, list(range(1, 16)), eavesdrop=False, record=False)
@@ -32,7 +32,7 @@ def test_killed_der_is_ridden_through_and_rejoins_after_restart(tmp_path):
             run.restart_der(5)
             events["restarted"] = done
 
-    with domain_coordinator.domain_id() as domain_id:
+    with free_domain() as domain_id:
         try:
             run.start(domain_id)
             started = time.monotonic()

@@ -33,6 +33,7 @@ from ..scenario.graph import neighbours, parse_links
 from ..scenario.loader import load_scenario
 from ..scenario.loader import parse_assignments as parse_settings
 from . import codec, topics
+from .isolation import ready_token
 from .node_main import LIGHT_NODE, spin_until_quiet
 from .qos import LATCHED, LOCKSTEP
 
@@ -123,6 +124,7 @@ class DerNode(Node):
             self.link_type = msg_type
         self.expected_readers, self.expected_writers = self._expected_matches()
         self.ready = False
+        self.early_measurement = None
         self.create_timer(0.05, self.on_timer)
         self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
                                f"neighbours {self.graph_neighbours})")
@@ -162,7 +164,9 @@ class DerNode(Node):
     def on_timer(self) -> None:
         if not self.ready and self._matched():
             self.ready = True
-            self.ready_pub.publish(String(data=f"der{self.der_id}"))
+            self.ready_pub.publish(String(data=ready_token(f"der{self.der_id}")))
+            if self.early_measurement is not None:  # it came before we were ready: answer it now
+                self.on_measurement(self.early_measurement)
         if self.measurement is not None and time.monotonic() - self.measurement_since > self.neighbour_timeout:
             missing = [j for j in self.measurement.neighbors if j not in self.inbox[self.measurement.step]]
             self.get_logger().warning(f"step {self.measurement.step}: no packet from DER(s) {missing} within "
@@ -221,7 +225,9 @@ class DerNode(Node):
 
     def on_measurement(self, msg) -> None:
         if not self.ready:
-            return  # links not matched yet: what we sent could be lost; the plant counts us silent until ready
+            self.early_measurement = msg  # links not matched yet: what we sent could be lost; answer once ready
+            return
+        self.early_measurement = None
         m = codec.decode_measurement(msg)
         if m.der_id != self.der_id:
             self.get_logger().warning(f"measurement for DER {m.der_id} on DER {self.der_id}'s topic ignored")

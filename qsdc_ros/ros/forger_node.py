@@ -29,6 +29,7 @@ from std_msgs.msg import String
 from ..control.signals import TwinPair
 from ..quantum.states import qubit_state
 from . import codec, topics
+from .isolation import ready_token
 from .node_main import LIGHT_NODE
 from .qos import LATCHED, LOCKSTEP
 
@@ -75,7 +76,7 @@ class ForgerNode(Node):
         # ready once the receiver listens to us and the sender's packets reach us
         if not self.ready and self.pub.get_subscription_count() >= 2 and self.sub.get_publisher_count() >= 2:
             self.ready = True
-            self.ready_pub.publish(String(data="forger"))
+            self.ready_pub.publish(String(data=ready_token("forger")))
 
     def _publish(self, data: bytes) -> None:
         self.own.add(hashlib.sha1(data).digest())

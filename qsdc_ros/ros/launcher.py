@@ -15,12 +15,15 @@ from __future__ import annotations
 import ctypes
 import os
 import queue
+import secrets
 import signal
 import subprocess
 import sys
 import threading
 import time
 from pathlib import Path
+
+from .isolation import RUN_ID_ENV, free_domain
 
 STOP_GRACE_S = 10.0
 
@@ -140,7 +143,7 @@ class RosRun:
         self.outdir.mkdir(parents=True, exist_ok=True)
         self.logs.mkdir(exist_ok=True)
         env = self.env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-                              PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
+                              PYTHONUNBUFFERED="1", MPLBACKEND="Agg", **{RUN_ID_ENV: secrets.token_hex(4)})
         (self.logs / "pids.txt").write_text("")
         plant = ["plant", *self._common(), "--out", str(self.outdir), "--timeout", str(self.timeout)]
         for name in self.expected_ready():
@@ -224,9 +227,7 @@ class RosRun:
 
     def run(self, progress=None) -> None:
         """Start in a free ROS domain, wait for the plant, and stop everything, whatever happens."""
-        import domain_coordinator
-
-        with domain_coordinator.domain_id() as domain_id:
+        with free_domain() as domain_id:
             try:
                 self.start(domain_id)
                 self.wait(progress)

@@ -27,6 +27,7 @@ from ..engine.result import RunResult, TelemetryLog
 from ..scenario.loader import load_scenario
 from . import codec, topics
 from ..scenario.loader import parse_assignments as parse_settings
+from .isolation import ready_token
 from .node_main import LIGHT_NODE, spin_until
 from .qos import LATCHED, LOCKSTEP
 
@@ -52,7 +53,7 @@ class PlantNode(Node):
         self.skeleton = bool(value("skeleton"))  # same messages, no plant computation (benchmark floor)
         self.plant = build_plant(self.scenario, self.controller)
         self.ids = list(self.plant.ids)
-        self.expect = {s for s in value("expect") if s} or {f"der{i}" for i in self.ids}
+        self.expect = {ready_token(s) for s in value("expect") if s} or {ready_token(f"der{i}") for i in self.ids}
         self.measurement_pubs = {i: self.create_publisher(MeasurementMsg, topics.measurement_topic(i), LOCKSTEP)
                                  for i in self.ids}
         self.clock_pub = self.create_publisher(Clock, topics.CLOCK, LOCKSTEP)

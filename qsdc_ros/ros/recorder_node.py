@@ -18,6 +18,7 @@ from std_msgs.msg import String
 
 from . import topics as topic_names
 from .mcap_io import RosbagMcapWriter, message_class
+from .isolation import ready_token
 from .node_main import LIGHT_NODE, spin_until_quiet
 from .qos import LATCHED, LOCKSTEP, RECORDING, qos_yaml
 
@@ -102,7 +103,7 @@ class RecorderNode(Node):
         if not self.ready and forwards_matched and all(
                 s.get_publisher_count() >= self.expected_writers[t] for t, s in self.subscriptions_by_topic.items()):
             self.ready = True
-            self.ready_pub.publish(String(data=self.ready_name))
+            self.ready_pub.publish(String(data=ready_token(self.ready_name)))
 
     def finish(self, executor, quiet_s: float = 0.3, limit_s: float = 8.0) -> None:
         """Record what is still queued: spin until no message came for ``quiet_s`` s (at most ``limit_s`` s;
