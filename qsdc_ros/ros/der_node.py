@@ -22,7 +22,6 @@ from collections import Counter, defaultdict
 from qsdc_msgs.msg import ChannelPacket, ClassicalPacket, Measurement as MeasurementMsg
 from qsdc_msgs.msg import Command as CommandMsg
 from qsdc_msgs.msg import Telemetry as TelemetryMsg
-from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import String
@@ -34,7 +33,7 @@ from ..scenario.loader import load_scenario
 from ..scenario.loader import parse_assignments as parse_settings
 from . import codec, topics
 from .isolation import ready_token
-from .node_main import LIGHT_NODE, spin_until_quiet
+from .node_main import LIGHT_NODE, spin_until_quiet, unmatched, wait_for_acks
 from .qos import LATCHED, LOCKSTEP
 
 #: how far ahead of the current step a packet may be before it is refused (steps)
@@ -148,18 +147,14 @@ class DerNode(Node):
         return readers, writers
 
     def _matched(self) -> bool:
-        return all(pub.get_subscription_count() >= n for pub, n in self.expected_readers) and all(
-            sub.get_publisher_count() >= n for sub, n in self.expected_writers)
+        return not unmatched(self.expected_readers, self.expected_writers)
 
     def finish(self, executor, timeout_s: float = 1.0) -> None:
         """Before shutting down: handle the packets that already arrived (so the rejection counts are complete),
         then wait (at most ``timeout_s`` s) until every reader has acknowledged what we sent."""
         spin_until_quiet(executor, lambda: self.last_packet, quiet_s=0.2, limit_s=2.0)
-        deadline = time.monotonic() + timeout_s
-        for pub, _ in self.expected_readers:
-            remaining = deadline - time.monotonic()
-            if remaining <= 0 or not pub.wait_for_all_acked(Duration(nanoseconds=int(remaining * 1e9))):
-                self.get_logger().warning(f"not every reader acknowledged {pub.topic_name} before shutdown")
+        for topic in wait_for_acks([pub for pub, _ in self.expected_readers], timeout_s):
+            self.get_logger().warning(f"not every reader acknowledged {topic} before shutdown")
 
     def on_timer(self) -> None:
         if not self.ready and self._matched():

@@ -21,7 +21,6 @@ import hashlib
 import math
 
 from qsdc_msgs.msg import ChannelPacket
-from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import String
@@ -30,7 +29,7 @@ from ..control.signals import TwinPair
 from ..quantum.states import qubit_state
 from . import codec, topics
 from .isolation import ready_token
-from .node_main import LIGHT_NODE
+from .node_main import LIGHT_NODE, wait_for_acks
 from .qos import LATCHED, LOCKSTEP
 
 KINDS = ("forge", "replay")
@@ -106,7 +105,7 @@ class ForgerNode(Node):
 
     def finish(self, executor, timeout_s: float = 2.0) -> None:
         """Before shutting down: wait until the receiver has acknowledged every packet we injected."""
-        if not self.pub.wait_for_all_acked(Duration(seconds=timeout_s)):
+        if wait_for_acks([self.pub], timeout_s):
             self.get_logger().warning("not every injected packet was acknowledged before shutdown")
 
     def report(self) -> None:

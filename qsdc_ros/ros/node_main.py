@@ -77,6 +77,30 @@ def spin_until_quiet(executor, last_activity: Callable[[], float], quiet_s: floa
     return True
 
 
+def unmatched(readers=(), writers=()) -> list[str]:
+    """Topics still short of the endpoints they need, e.g. ``"/clock (0 of 1 readers)"``; [] when all are matched.
+
+    ``readers``: (publisher, readers it must have matched); ``writers``: (subscription, writers it must have).
+    """
+    return [f"{pub.topic_name} ({pub.get_subscription_count()} of {n} readers)"
+            for pub, n in readers if pub.get_subscription_count() < n] + [
+            f"{sub.topic_name} ({sub.get_publisher_count()} of {n} writers)"
+            for sub, n in writers if sub.get_publisher_count() < n]
+
+
+def wait_for_acks(publishers, timeout_s: float) -> list[str]:
+    """Wait (at most ``timeout_s`` s in all) until every reader acknowledged what ``publishers`` sent;
+    returns the topics still unacknowledged."""
+    from rclpy.duration import Duration
+
+    deadline, late = time.monotonic() + timeout_s, []
+    for pub in publishers:
+        remaining = deadline - time.monotonic()
+        if remaining <= 0 or not pub.wait_for_all_acked(Duration(nanoseconds=int(remaining * 1e9))):
+            late.append(pub.topic_name)
+    return late
+
+
 def shutdown(ctx: Context, executor=None, node=None) -> None:
     """Tear down in order; every step tolerant of a half-built process."""
     try:

@@ -28,7 +28,7 @@ from ..scenario.loader import load_scenario
 from . import codec, topics
 from ..scenario.loader import parse_assignments as parse_settings
 from .isolation import ready_token
-from .node_main import LIGHT_NODE, spin_until
+from .node_main import LIGHT_NODE, spin_until, unmatched
 from .qos import LATCHED, LOCKSTEP
 
 
@@ -78,14 +78,7 @@ class PlantNode(Node):
 
     def all_ready(self) -> bool:
         """Every expected node announced ready and every publisher of ours has its readers."""
-        return self.expect <= self.ready and not self._unmatched()
-
-    def _unmatched(self) -> list[str]:
-        """Our topics still short of the readers or writers they need, e.g. "/clock (0 of 1 readers)"."""
-        return [f"{pub.topic_name} ({pub.get_subscription_count()} of {n} readers)"
-                for pub, n in self.expected_readers if pub.get_subscription_count() < n] + [
-                f"{sub.topic_name} ({sub.get_publisher_count()} of {n} writers)"
-                for sub, n in self.expected_writers if sub.get_publisher_count() < n]
+        return self.expect <= self.ready and not unmatched(self.expected_readers, self.expected_writers)
 
     def on_ready(self, msg: String) -> None:
         self.ready.add(msg.data)
@@ -116,7 +109,7 @@ class PlantNode(Node):
         """Wait for every expected node, then step the scenario to its end; None if stopped."""
         if not spin_until(executor, self.all_ready, self.startup_timeout, stop):
             if not stop.stopped:
-                missing = sorted(self.expect - self.ready) + self._unmatched()
+                missing = sorted(self.expect - self.ready) + unmatched(self.expected_readers, self.expected_writers)
                 raise TimeoutError(f"not ready after {self.startup_timeout:g} s: {', '.join(missing)}")
             return None
         n_steps, dt = self.scenario.n_steps, self.scenario.settings["dt"]

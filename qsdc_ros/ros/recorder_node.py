@@ -19,7 +19,7 @@ from std_msgs.msg import String
 from . import topics as topic_names
 from .mcap_io import RosbagMcapWriter, message_class
 from .isolation import ready_token
-from .node_main import LIGHT_NODE, spin_until_quiet
+from .node_main import LIGHT_NODE, spin_until_quiet, unmatched
 from .qos import LATCHED, LOCKSTEP, RECORDING, qos_yaml
 
 
@@ -99,9 +99,8 @@ class RecorderNode(Node):
 
     def check_ready(self) -> None:
         """Announce ready once every tapped topic has its publisher (and every forwarding topic its reader)."""
-        forwards_matched = all(p.get_subscription_count() >= 1 for p in self.forward_pubs.values())
-        if not self.ready and forwards_matched and all(
-                s.get_publisher_count() >= self.expected_writers[t] for t, s in self.subscriptions_by_topic.items()):
+        if not self.ready and not unmatched([(p, 1) for p in self.forward_pubs.values()],
+                                            [(s, self.expected_writers[t]) for t, s in self.subscriptions_by_topic.items()]):
             self.ready = True
             self.ready_pub.publish(String(data=ready_token(self.ready_name)))
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 
 from .mcap_io import Recording, message_class
-from .node_main import LIGHT_NODE, StopFlag, init_context, make_executor, shutdown, spin_until
+from .node_main import LIGHT_NODE, StopFlag, init_context, make_executor, shutdown, spin_until, wait_for_acks
 from .qos import LOCKSTEP
 
 
@@ -32,7 +32,6 @@ def replay(path, rate: float = 1.0, topics=None, wait_s: float = 1.0, progress=N
         Messages published per topic.
     """
     import rclpy
-    from rclpy.duration import Duration
 
     recording = Recording(path)
     types = recording.topics()
@@ -67,8 +66,7 @@ def replay(path, rate: float = 1.0, topics=None, wait_s: float = 1.0, progress=N
             counts[topic] += 1
             if progress and (k % 1000 == 0 or k == len(messages) - 1):
                 progress(k + 1, len(messages))
-        for pub in pubs.values():  # let the last messages reach every reader before the node goes
-            pub.wait_for_all_acked(Duration(seconds=2))
+        wait_for_acks(pubs.values(), 2.0)  # let the last messages reach every reader before the node goes
         return counts
     finally:
         shutdown(ctx, executor, node)
