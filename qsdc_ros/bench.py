@@ -75,18 +75,22 @@ def bench_grid(t_end: float = 60.0, controller: str = "qsdc", scenario_name: str
             "step_us": 1e6 * result.wall_s / scenario.n_steps}
 
 
-def _ros_pass(scenario: str, t_end: float, dt: float, skeleton: bool, executor: str) -> dict:
+def _roles(plan, process: str) -> str:
+    """What a process hosts, for the CPU table: ``ders``, ``plant``, ... or ``plant+recorder`` when mixed."""
+    roles = sorted({"ders" if n.role == "der" else n.role for n in plan.nodes_of(process)})
+    return "+".join(roles)
+
+
+def _ros_pass(plan) -> dict:
     import tempfile
     from pathlib import Path
 
     from .ros.launcher import RosRun
     from .ros.mcap_io import Recording
 
-    ids = list(range(1, 16))
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-") as tmp:
         out = Path(tmp)
-        run = RosRun(scenario, "qsdc", {"t_end": str(t_end), "dt": str(dt)}, out, ids, executor=executor,
-                     skeleton=skeleton)
+        run = RosRun(plan, out)
         marks = {}
 
         def on_progress(done, total):
@@ -98,33 +102,65 @@ def _ros_pass(scenario: str, t_end: float, dt: float, skeleton: bool, executor: 
         run.run(on_progress)
         (t0, s0, cpu0), (t1, s1, cpu1) = marks["start"], marks["end"]
         steps = s1 - s0
-        step_s = (t1 - t0) / steps
-        n_steps = int(round(t_end / dt))
-        messages = sum(len(Recording(out / f).messages) for f in ("eve.mcap", "run.mcap"))
-        roles = {"plant": ["plant"], "ders": [f"der{i}" for i in ids], "eavesdropper": ["eavesdropper"],
-                 "recorder": ["recorder"]}
-        cpu = {role: sum(cpu1.get(n, 0) - cpu0.get(n, 0) for n in names) / steps for role, names in roles.items()}
-    return {"step_s": step_s, "messages_per_step": messages / n_steps, "cpu_s_per_step": cpu}
+        n_steps = int(round(float(run.plan.settings["t_end"]) / float(run.plan.settings["dt"])))
+        files = [out / n.file for n in plan.nodes.values() if n.file]
+        messages = sum(len(Recording(f).messages) for f in files if f.is_file())
+        cpu: dict[str, float] = {}
+        for process in plan.processes:
+            label = _roles(plan, process)
+            cpu[label] = cpu.get(label, 0.0) + (cpu1.get(process, 0) - cpu0.get(process, 0)) / steps
+    return {"step_s": (t1 - t0) / steps, "messages_per_step": messages / n_steps, "cpu_s_per_step": cpu}
 
 
-def bench_ros(t_end: float = 10.0, dt: float = 0.01, executor: str = "events") -> dict:
-    """Real-time factor of the 15-DER ac-step-load as a multi-process ROS run, and its floor.
+def bench_ros(ders_per_process: int = 1, scenario: str = "ac-step-load", plan_path=None, t_end: float = 10.0,
+              dt: float = 0.01, executor: str = "events") -> dict:
+    """Real-time factor of a ROS run (default: 15-DER ac-step-load, QSDC, eavesdropper and recorder on), and
+    its floor.
 
-    Two runs of the same processes and topics: the real one, and a skeleton whose
-    DERs and plant send the same messages but compute nothing. Steps are timed
-    from the plant's progress between its first and last step (startup and
-    discovery excluded); CPU time per step is read from /proc for each role.
+    Two runs of the same plan: the real one, and one whose DERs run the registry's ``floor`` controller
+    (the same nodes, topics and message sizes, no computation in the DERs). Steps are timed from the
+    plant's progress between its first and last step (startup and discovery excluded); CPU time per step
+    is read from /proc for each process and summed by what the processes host.
+
+    Parameters
+    ----------
+    ders_per_process : int
+        DER nodes composed into one process (ignored with ``plan_path``).
+    scenario : str
+        Scenario name or path (ignored with ``plan_path``).
+    plan_path : path-like, optional
+        A plan file to measure instead; its ``t_end`` and ``dt`` are replaced by the arguments.
+    t_end, dt : float
+        Simulated duration and step (s).
+    executor : {"events", "single"}
 
     Returns
     -------
     dict
-        ``rtf`` (simulated s per wall s), ``step_s`` (s), ``messages_per_step``,
-        ``floor_step_s`` (s), ``ratio_to_floor`` = floor_step_s / step_s, and the
-        per-role CPU seconds per step of both runs (``cpu_s_per_step``, ``floor_cpu_s_per_step``).
+        ``rtf`` (simulated s per wall s), ``step_s`` (s), ``messages_per_step`` (recorded), ``floor_step_s``
+        (s), ``ratio_to_floor`` = floor_step_s / step_s, and the CPU seconds per step by role of both runs
+        (``cpu_s_per_step``, ``floor_cpu_s_per_step``).
     """
-    real = _ros_pass("ac-step-load", t_end, dt, False, executor)
-    floor = _ros_pass("ac-step-load", t_end, dt, True, executor)
-    return {"scenario": "ac-step-load", "ders": 15, "dt_s": dt, "t_end_s": t_end, "executor": executor,
-            "rtf": dt / real["step_s"], "step_s": real["step_s"], "messages_per_step": real["messages_per_step"],
-            "floor_step_s": floor["step_s"], "ratio_to_floor": floor["step_s"] / real["step_s"],
-            "cpu_s_per_step": real["cpu_s_per_step"], "floor_cpu_s_per_step": floor["cpu_s_per_step"]}
+    from dataclasses import replace
+
+    from .control.registry import controller_kind
+    from .plan import build_plan, load_plan
+
+    timing = {"t_end": str(t_end), "dt": str(dt)}
+    if plan_path:
+        plan = load_plan(plan_path)
+        plan = replace(plan, settings={**plan.settings, **timing})
+    else:
+        plan = build_plan(scenario, "qsdc", timing, ders_per_process=ders_per_process, executor=executor)
+    real = _ros_pass(plan)
+    out = {"scenario": plan.scenario, "controller": plan.controller, "ders": len(plan.ders()),
+           "processes": len(plan.processes), "ders_per_process": max(
+               sum(1 for n in plan.nodes_of(p) if n.role == "der") for p in plan.processes),
+           "hosts": len(plan.hosts), "dt_s": dt, "t_end_s": t_end, "executor": plan.ros.executor,
+           "rtf": dt / real["step_s"], "step_s": real["step_s"], "messages_per_step": real["messages_per_step"],
+           "cpu_s_per_step": real["cpu_s_per_step"]}
+    if controller_kind(plan.controller).link == "quantum":  # the floor sends the same quantum packets
+        floor = _ros_pass(replace(plan, controller="floor"))
+        out.update(floor_step_s=floor["step_s"], ratio_to_floor=floor["step_s"] / real["step_s"],
+                   floor_cpu_s_per_step=floor["cpu_s_per_step"])
+    return out

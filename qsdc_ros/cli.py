@@ -57,6 +57,22 @@ def _load_scenario(args):
 
 
 def cmd_run(args) -> int:
+    if args.plan:
+        if args.scenario:
+            print("qsdc: error: give a SCENARIO or --plan, not both (the plan names its scenario)", file=sys.stderr)
+            return EXIT_USAGE
+        shaping = [f"--{k.replace('_', '-')}" for k, v in vars(args).items()
+                   if k in PLAN_SHAPING and v not in (None, False, [], PLAN_SHAPING[k])]
+        if shaping:
+            print(f"qsdc: error: {', '.join(shaping)} would change the plan; edit {args.plan} or write a new one "
+                  f"with qsdc plan", file=sys.stderr)
+            return EXIT_USAGE
+        from .plan import load_plan
+
+        return _run_plan(args, load_plan(args.plan))
+    if not args.scenario:
+        print("qsdc: error: which scenario? (qsdc run SCENARIO, or qsdc run --plan plan.yaml)", file=sys.stderr)
+        return EXIT_USAGE
     scenario = _load_scenario(args)
     if scenario.kind == "eve":
         from .security.eve_single_qubit import run_eve_experiment
@@ -65,7 +81,7 @@ def cmd_run(args) -> int:
         result = run_eve_experiment(s["phase"], s["shots"], s["trials"], s["seed"])
         controller = "qsdc+qdc"
     elif args.engine == "ros":
-        return _run_ros(args, scenario)
+        return _run_plan(args, _plan_from_args(args))
     else:
         from .engine import run_inproc
 
@@ -81,37 +97,53 @@ def cmd_run(args) -> int:
     return 0
 
 
-def _run_ros(args, scenario) -> int:
-    from .engine.factory import check_controller, communication_edges, der_ids
-    from .ros.launcher import LaunchError, run_ros
-    from .scenario.graph import parse_links
+#: options of qsdc run that shape a plan, with their defaults (refused together with --plan)
+PLAN_SHAPING = {"controller": None, "seed": None, "set": None, "ders_per_process": 1,
+                "executor": "events", "no_eavesdropper": False, "no_recorder": False, "links": None,
+                "realtime": False, "timeout": 2.0, "keystore": None, "attack": None, "intercept_resend": False}
 
-    controller = args.controller or scenario.controllers[0]
-    check_controller(scenario, controller)
-    if scenario.kind not in ("phase", "ac", "dc"):
-        raise SystemExit(f"qsdc: error: {scenario.name} is not time-stepped; it has no ROS run")
-    try:  # refused here, before any process starts
-        parse_links(args.links, communication_edges(scenario))
-    except ValueError as exc:
-        print(f"qsdc: error: --links: {exc}", file=sys.stderr)
-        return EXIT_USAGE
-    ids = der_ids(scenario)
+
+def _plan_from_args(args):
+    """The run plan the ``qsdc plan`` / ``qsdc run --engine ros`` options describe (PlanError if they do not fit)."""
+    from .plan import build_plan
+
     settings = _parse_sets(args.set)
     if args.seed is not None:
         settings["seed"] = str(args.seed)
-    outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-{controller}-ros"
-    progress = None if args.quiet else Progress(f"{scenario.name} {controller} (ros, {len(ids)} DER processes)")
+    return build_plan(args.scenario, args.controller, settings, ders_per_process=args.ders_per_process,
+                      eavesdropper=not args.no_eavesdropper, links=args.links, recorder=not args.no_recorder,
+                      attack=args.attack, intercept_resend=args.intercept_resend, keystore=args.keystore,
+                      executor=args.executor, realtime=args.realtime, timeout=args.timeout)
+
+
+def cmd_plan(args) -> int:
+    plan = _plan_from_args(args)
+    if args.out:
+        plan.save(args.out)
+        print(f"wrote {args.out}: {plan.scenario} with {plan.controller}, {len(plan.ders())} DER nodes in "
+              f"{len(plan.processes)} processes, {len(plan.topics)} topics; run it with `qsdc run --plan {args.out}`")
+    else:
+        sys.stdout.write(plan.dumps())
+    return 0
+
+
+def _run_plan(args, plan) -> int:
+    from .ros.launcher import LaunchError, run_ros
+
+    label = f"{plan.scenario}-{plan.controller}-ros"
+    outdir = Path(args.out) if args.out else Path(plan.output) if plan.output else Path("runs") / Path(label).name
+    ders = len(plan.ders())
+    shape = f"{ders} DERs in {sum(1 for p in plan.processes if all(n.startswith('der') for n in plan.process(p).nodes))} " \
+            f"processes"
+    progress = None if args.quiet else Progress(f"{Path(plan.scenario).stem} {plan.controller} (ros, {shape})")
     try:
-        run_ros(args.scenario, controller, settings, outdir, ids,
-                progress, executor=args.executor, eavesdrop=not args.no_eavesdropper, links=args.links,
-                realtime=args.realtime, keystore=args.keystore, attack=args.attack,
-                intercept_resend=args.intercept_resend)
+        run_ros(plan, outdir, progress)
     except LaunchError as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return 1
     summary = json.loads((outdir / "summary.json").read_text())
-    print(f"{scenario.name} ({controller}, ros): results in {outdir}/")
-    for name in ("summary.json", "trajectories.csv", "eve.mcap", "run.mcap"):
+    print(f"{summary['scenario']} ({plan.controller}, ros): results in {outdir}/")
+    for name in ("plan.yaml", "summary.json", "trajectories.csv", "eve.mcap", "run.mcap"):
         if (outdir / name).exists():
             print(f"  {outdir / name}")
     print("metrics: " + json.dumps(_headline(summary["metrics"])))
@@ -121,13 +153,9 @@ def _run_ros(args, scenario) -> int:
 def cmd_node(args, ros_args) -> int:
     from .ros import entry
 
-    if args.command == "der":
-        return entry.der_main(args, ros_args)
-    if args.command == "plant":
-        return entry.plant_main(args, ros_args)
-    if args.command == "forger":
-        return entry.forger_main(args, ros_args)
-    return entry.recorder_main(args, ros_args, eavesdropper=args.command == "eavesdropper")
+    if args.command == "process":
+        return entry.process_main(args, ros_args)
+    return entry.node_main(args, ros_args)
 
 
 def cmd_replay(args) -> int:
@@ -211,7 +239,7 @@ def cmd_intercept(args) -> int:
     from .engine.factory import check_controller, communication_edges
 
     check_controller(scenario, controller)
-    if controller not in ("qsdc", "qdc", "qsdc-keyed"):
+    if controller not in _controller_choices(quantum_only=True):
         raise SystemExit(f"qsdc: error: intercept-resend needs a quantum controller, not {controller}")
     try:
         links = parse_links(args.links, communication_edges(scenario))
@@ -285,16 +313,20 @@ def cmd_bench(args) -> int:
         print(f"  wall time          : {result['wall_s']:.2f} s ({result['step_us']:.0f} us per step)")
         print(f"  real-time factor   : {result['rtf']:.1f}x faster than real time")
     elif args.what == "ros":
-        result = bench.bench_ros(executor=args.executor)
-        print(f"ac-step-load, 15 DER processes + plant + eavesdropper + recorder, dt = {result['dt_s'] * 1e3:g} ms, "
-              f"{result['executor']} executor:")
-        print(f"  step                : {result['step_s'] * 1e3:.1f} ms  (real-time factor {result['rtf']:.2f})")
-        print(f"  floor (no compute)  : {result['floor_step_s'] * 1e3:.1f} ms  "
-              f"(ratio floor/step {result['ratio_to_floor']:.2f})")
-        print(f"  messages per step   : {result['messages_per_step']:.0f}")
+        result = bench.bench_ros(ders_per_process=args.ders_per_process, scenario=args.scenario,
+                                 plan_path=args.plan, t_end=args.t_end, executor=args.executor)
+        print(f"{result['scenario']} with {result['controller']} as a ROS run: {result['ders']} DER nodes, "
+              f"{result['processes']} processes (up to {result['ders_per_process']} DERs each) on "
+              f"{result['hosts']} host(s), dt = {result['dt_s'] * 1e3:g} ms, {result['executor']} executor:")
+        print(f"  step                : {result['step_s'] * 1e3:.2f} ms  (real-time factor {result['rtf']:.2f})")
+        if "floor_step_s" in result:
+            print(f"  floor (no compute)  : {result['floor_step_s'] * 1e3:.2f} ms  "
+                  f"(ratio floor/step {result['ratio_to_floor']:.2f})")
+        print(f"  messages per step   : {result['messages_per_step']:.0f} (recorded)")
         for label, key in (("CPU per step, run  ", "cpu_s_per_step"), ("CPU per step, floor", "floor_cpu_s_per_step")):
-            parts = ", ".join(f"{role} {v * 1e3:.1f} ms" for role, v in result[key].items())
-            print(f"  {label} : {parts}")
+            if key in result:
+                parts = ", ".join(f"{role} {v * 1e3:.2f} ms" for role, v in result[key].items())
+                print(f"  {label} : {parts} (total {sum(result[key].values()) * 1e3:.2f} ms)")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
         print(f"wrote {args.json}")
@@ -303,56 +335,59 @@ def cmd_bench(args) -> int:
 
 def _add_node_parsers(sub) -> None:
     """The processes of a ROS run; the launcher starts them, and they can be started by hand."""
+    tail = ("Anything after --ros-args goes to ROS, e.g. --ros-args -p plan:=plan.yaml -p node:=der3, "
+            "-p scenario:=three-node -p der_id:=3, or --ros-args --params-file f.yaml.")
+    p = sub.add_parser("process", help="(ROS) one process of a run plan: its nodes on one executor",
+                       description="Host every node the plan puts in process NAME (several DERs, say) on one "
+                                   "executor, until the run is done or SIGINT/SIGTERM. " + tail)
+    p.add_argument("--plan", required=True, help="the run plan (qsdc plan writes one)")
+    p.add_argument("--name", required=True, help="the process, as the plan names it (e.g. ders1-4, plant)")
+    p.add_argument("--out", metavar="DIR", help="the run's output folder (plant results, MCAP files)")
+    p.set_defaults(func=cmd_node)
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--scenario", help="scenario name or .yaml path (ROS parameter 'scenario')")
-    common.add_argument("--controller", help="qsdc, qdc, dapi or none (default: the scenario's first)")
-    common.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="as for qsdc run")
-    common.add_argument("--executor", choices=["events", "single"], default="events")
-    common.add_argument("--skeleton", action="store_true",
-                        help="benchmark floor: same topics and messages, no computation (der, plant)")
-    common.add_argument("--recorded", action="store_true",
-                        help="a run recorder listens: announce ready only once it is matched (der, plant)")
-    tail = "Anything after --ros-args goes to ROS, e.g. --ros-args -p der_id:=3 or --ros-args --params-file f.yaml."
-    p = sub.add_parser("der", parents=[common], help="(ROS) one DER node",
-                       description="One DER node: its controller and quantum register. " + tail)
-    p.add_argument("--der-id", type=int, help="1-based DER id (ROS parameter 'der_id')")
-    p.add_argument("--neighbour-timeout", type=float, help="s to wait for a silent neighbour (default 1.0)")
-    p.add_argument("--keystore", help="authenticate channel packets with the per-link keys of this file")
-    p.add_argument("--listen-prefix", help="topic prefix of incoming channel links (default /qsdc/channel)")
-    p.add_argument("--tapped-links", metavar="LINKS",
-                   help="links an eavesdropper taps (1-2,3>4 or all): announce ready only once it is matched")
-    p.add_argument("--attacked-links", metavar="LINKS",
-                   help="links a forger publishes on and listens to: announce ready only once it is matched")
-    p.set_defaults(func=cmd_node)
-    p = sub.add_parser("forger", parents=[common], help="(ROS) false data injection on one link",
-                       description="Publish forged packets (--kind forge: twins encoding --phase) or replays of "
-                                   "old packets (--kind replay) on one channel link, ahead of the genuine ones. "
-                                   + tail)
-    p.add_argument("--link", required=True, help="the attacked link, I>J")
-    p.add_argument("--kind", choices=["forge", "replay"], default="forge")
-    p.add_argument("--phase", type=float, default=0.0, help="phase (rad) the forged twins encode (default 0)")
-    p.add_argument("--lead", type=int, default=3, help="steps ahead forged packets are sent (default 3)")
-    p.add_argument("--lag", type=int, default=50, help="age in steps of replayed packets (default 50)")
-    p.set_defaults(func=cmd_node)
-    p = sub.add_parser("plant", parents=[common], help="(ROS) the plant node, pacing the lockstep",
-                       description="The plant node: model, events, lockstep, /clock; writes the run's outputs. "
-                                   + tail)
-    p.add_argument("--out", help="output folder for summary.json, trajectories.csv and plots")
-    p.add_argument("--timeout", type=float, help="s a DER may take to answer a step (default 2.0)")
-    p.add_argument("--realtime", action="store_true", help="pace the steps to the wall clock")
-    p.add_argument("--expect", action="append", default=[], help="a node name that must announce ready")
-    p.set_defaults(func=cmd_node)
-    for name, what in (("eavesdropper", "taps channel links and records them to MCAP"),
-                       ("recorder", "records measurements, commands, telemetry, plant state and /clock to MCAP")):
-        p = sub.add_parser(name, parents=[common], help=f"(ROS) {what}", description=f"The {name}: {what}. " + tail)
-        p.add_argument("--out", required=True, help="MCAP file to write")
-        if name == "eavesdropper":
-            p.add_argument("--links", help="links to tap, e.g. 1-2,3>4 (default all)")
-            p.add_argument("--attacked-links", metavar="LINKS",
-                           help="links a forger also publishes on: announce ready once both writers are matched")
-            p.add_argument("--intercept-resend", action="store_true",
-                           help="measure each copy once and forward the collapsed states on /qsdc/intercepted/...")
+    common.add_argument("--plan", help="the run plan this node belongs to (qsdc plan writes one)")
+    common.add_argument("--node", help="the node's name in the plan (default: the role, or der<ID>)")
+    common.add_argument("--scenario", help="without a plan: scenario name or .yaml path (der and plant only)")
+    common.add_argument("--controller", choices=_controller_choices(),
+                        help="without a plan: the controller (default: the scenario's first)")
+    common.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="without a plan: as for "
+                                                                                        "qsdc run")
+    common.add_argument("--out", metavar="DIR", help="the run's output folder (plant results, MCAP files)")
+    for name, what in (("der", "one DER node: its controller and quantum register"),
+                       ("plant", "the plant node: model, events, lockstep, /clock; writes the run's outputs"),
+                       ("eavesdropper", "taps the plan's channel links and records them to DIR/eve.mcap"),
+                       ("recorder", "records measurements, commands, telemetry, plant state, /clock to DIR/run.mcap"),
+                       ("forger", "false data injection on the link the plan names: forged or replayed packets")):
+        p = sub.add_parser(name, parents=[common], help=f"(ROS) {what}",
+                           description=f"{what[0].upper()}{what[1:]}. Without a plan, a DER or the plant uses the "
+                                       "scenario's minimal plan (no eavesdropper, no recorder). " + tail)
+        if name == "der":
+            p.add_argument("--der-id", type=int, help="without a plan, or to pick der<ID> in it: the 1-based DER id")
         p.set_defaults(func=cmd_node)
+
+
+def _controller_choices(quantum_only: bool = False) -> list[str]:
+    from .control.registry import names, quantum_names
+
+    return list(quantum_names() if quantum_only else names())
+
+
+def _add_plan_options(p) -> None:
+    """The options that shape a ROS run plan (``qsdc plan`` and ``qsdc run --engine ros``)."""
+    p.add_argument("--ders-per-process", type=int, default=1, metavar="N",
+                   help="ros: DER nodes composed into one process (default 1: a process per DER; 15: one for all)")
+    p.add_argument("--executor", choices=["events", "single"], default="events",
+                   help="ros: rclpy executor of every process (default events)")
+    p.add_argument("--no-eavesdropper", action="store_true", help="ros: do not tap the links")
+    p.add_argument("--no-recorder", action="store_true", help="ros: no run recorder (run.mcap)")
+    p.add_argument("--links", help="ros: links the eavesdropper taps, e.g. 1-2,3>4 (default all)")
+    p.add_argument("--realtime", action="store_true", help="ros: pace the steps to the wall clock")
+    p.add_argument("--timeout", type=float, default=2.0,
+                   help="ros: s a DER may take to answer a step before it counts as disconnected (default 2)")
+    p.add_argument("--keystore", help="ros: authenticate channel packets with this keystore (qsdc keystore)")
+    p.add_argument("--attack", help="ros: false data injection, forge:I>J[:PHASE] or replay:I>J[:LAG]")
+    p.add_argument("--intercept-resend", action="store_true",
+                   help="ros: the eavesdropper measures every copy and forwards the collapsed states")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -386,25 +421,32 @@ def build_parser() -> argparse.ArgumentParser:
                "  key_seed       pre-shared secret of the qsdc-keyed network phase key\n"
                "eve-single-qubit takes: phase (rad), shots, trials, seed.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scenario", metavar="SCENARIO")
-    p.add_argument("--controller", choices=["qsdc", "qdc", "qsdc-keyed", "dapi", "none"],
+    p.add_argument("scenario", metavar="SCENARIO", nargs="?", help="a name from `qsdc scenarios` or a .yaml path")
+    p.add_argument("--plan", help="run this plan (qsdc plan writes one) as a ROS run on this host")
+    p.add_argument("--controller", choices=_controller_choices(),
                    help="secondary controller (default: the scenario's first); see `qsdc scenarios` for which apply")
     p.add_argument("--seed", type=int, help="seed (same as --set seed=N)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-CONTROLLER)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-CONTROLLER[-ros])")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.add_argument("--engine", choices=["inproc", "ros"], default="inproc",
-                   help="inproc (default): one process; ros: one OS process per DER, plant, eavesdropper, recorder")
-    p.add_argument("--executor", choices=["events", "single"], default="events",
-                   help="ros engine: rclpy executor of every node (default events)")
-    p.add_argument("--no-eavesdropper", action="store_true", help="ros engine: do not tap the links")
-    p.add_argument("--links", help="ros engine: links the eavesdropper taps, e.g. 1-2,3>4 (default all)")
-    p.add_argument("--realtime", action="store_true", help="ros engine: pace the steps to the wall clock")
-    p.add_argument("--keystore", help="ros engine: authenticate channel packets with this keystore (qsdc keystore)")
-    p.add_argument("--attack", help="ros engine: false data injection, forge:I>J[:PHASE] or replay:I>J[:LAG]")
-    p.add_argument("--intercept-resend", action="store_true",
-                   help="ros engine: the eavesdropper measures every copy and forwards the collapsed states")
+                   help="inproc (default): one process; ros: a ROS 2 network of processes (see --ders-per-process)")
+    _add_plan_options(p)
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser(
+        "plan", help="write the run plan of a ROS run: nodes, processes, hosts, topics",
+        description="Write the run plan of SCENARIO as a ROS run: every node (DERs, plant, eavesdropper, recorder, "
+                    "forger), the process and host it lives in, every topic with its writers, readers and QoS, the "
+                    "ROS domain and discovery, the run id. Edit it (e.g. regroup the processes) and run it with "
+                    "`qsdc run --plan FILE`.")
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--controller", choices=_controller_choices(), help="default: the scenario's first")
+    p.add_argument("--seed", type=int, help="seed (same as --set seed=N)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
+    p.add_argument("--out", metavar="FILE", help="plan file to write (default: print it)")
+    _add_plan_options(p)
+    p.set_defaults(func=cmd_plan)
 
     p = sub.add_parser(
         "compare", help="run several controllers on one scenario, overlay plot and metrics table",
@@ -458,7 +500,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "forwarding the collapsed states; compare control and report how surely a swap "
                                    "test on received twins would reveal her.")
     p.add_argument("scenario", metavar="SCENARIO")
-    p.add_argument("--controller", choices=["qsdc", "qdc", "qsdc-keyed"])
+    p.add_argument("--controller", choices=_controller_choices(quantum_only=True))
     p.add_argument("--links", help="links she sits on, e.g. 1-2,3>4 (default all)")
     p.add_argument("--seed", type=int)
     p.add_argument("--set", action="append", metavar="KEY=VALUE")
@@ -482,11 +524,17 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="measure speed (not a test)",
                        description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"
                                    "grid: 60 s of ac-step-load with QSDC in process; wall time and real-time factor.\n"
-                                   "ros: 15-DER ac-step-load as a multi-process ROS run at dt = 10 ms, against\n"
-                                   "     a skeleton of the same processes and messages with no computation.",
+                                   "ros: a ROS run (default 15-DER ac-step-load, QSDC, eavesdropper and recorder,\n"
+                                   "     --ders-per-process N) against its floor: the same plan with the registry's\n"
+                                   "     'floor' controller (same nodes and messages, no DER computation).",
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("what", choices=["quantum", "grid", "ros"])
     p.add_argument("--executor", choices=["events", "single"], default="events", help="ros: executor of the nodes")
+    p.add_argument("--ders-per-process", type=int, default=1, metavar="N",
+                   help="ros: DER nodes composed into one process (default 1; 15 puts all of ac-step-load's in one)")
+    p.add_argument("--scenario", default="ac-step-load", help="ros: the scenario (default ac-step-load)")
+    p.add_argument("--plan", help="ros: measure this plan file instead (its t_end is replaced by --t-end)")
+    p.add_argument("--t-end", type=float, default=10.0, help="ros: simulated seconds per run (default 10)")
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     p.set_defaults(func=cmd_bench)
     return parser

@@ -16,11 +16,16 @@ import numpy as np
 from .engine.result import read_columns_csv
 
 
+#: the demo's composition: every DER its own node, five per process
+DEMO_DERS_PER_PROCESS = 5
+
+
 def ros_demo(outdir: Path, progress_factory) -> int:
     """``./scripts/demo``: ac-step-load with QSDC as a multi-process ROS run (eavesdropper on), the same run in
     process, and a table of the paper's criteria and the agreement of the two; exit status 0 on success.
     """
     from .engine import run_inproc
+    from .plan import build_plan
     from .ros.launcher import run_ros
     from .scenario import load_scenario
 
@@ -28,7 +33,8 @@ def ros_demo(outdir: Path, progress_factory) -> int:
     ros_dir, in_dir = outdir / "ac-step-load-qsdc-ros", outdir / "ac-step-load-qsdc-inproc"
     print(f"ac-step-load with QSDC as a multi-process ROS run: 15 DER processes, plant, eavesdropper, recorder "
           f"({scenario.n_steps} lockstep steps of {scenario.settings['dt'] * 1e3:g} ms; about two minutes)")
-    run_ros("ac-step-load", "qsdc", {}, ros_dir, list(range(1, 16)), progress_factory("ros run"))
+    run_ros(build_plan("ac-step-load", "qsdc", ders_per_process=DEMO_DERS_PER_PROCESS), ros_dir,
+            progress_factory("ros run"))
     inproc = run_inproc(scenario, "qsdc", progress_factory("in-process run"))
     inproc.write(in_dir)
     inproc.plot(in_dir)

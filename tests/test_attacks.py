@@ -77,7 +77,7 @@ ros = pytest.importorskip("rclpy")
 
 @pytest.fixture(scope="module")
 def recordings(tmp_path_factory):
-    from qsdc_ros.ros.launcher import run_ros
+    from qsdc_ros.ros.launcher import run_scenario
 
     root = tmp_path_factory.mktemp("attack-recordings")
     runs = {"qdc": ("three-node", {"t_end": "6"}, [1, 2, 3]),
@@ -85,7 +85,7 @@ def recordings(tmp_path_factory):
             "dapi": (str(BAGS / "ac-step-load-short.yaml"), {"t_end": "1"}, list(range(1, 16)))}
     paths = {"qsdc": BAGS / "ac-step-load-short-qsdc" / "eve.mcap"}
     for mode, (scenario, settings, ids) in runs.items():
-        run_ros(scenario, mode, settings, root / mode, ids)
+        run_scenario(scenario, mode, settings, root / mode)
         paths[mode] = root / mode / "eve.mcap"
     return paths
 

@@ -14,12 +14,12 @@ import pytest
 
 rclpy = pytest.importorskip("rclpy")
 from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
-from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.serialization import serialize_message  # noqa: E402
 
 from qsdc_msgs.msg import ChannelPacket  # noqa: E402
 from qsdc_ros.control.signals import TwinPair  # noqa: E402
 from qsdc_ros.quantum.states import qubit_state  # noqa: E402
+from qsdc_ros.plan import build_plan  # noqa: E402
 from qsdc_ros.ros import codec  # noqa: E402
 from qsdc_ros.ros.der_node import DerNode  # noqa: E402
 from qsdc_ros.ros.node_main import init_context  # noqa: E402
@@ -37,8 +37,7 @@ def der():
 
     with free_domain() as domain_id:
         ctx = init_context(domain_id=domain_id)
-        node = DerNode(ctx, [Parameter("scenario", value="three-node"), Parameter("der_id", value=2)],
-                       name="fuzzed_der")
+        node = DerNode(ctx, build_plan("three-node", eavesdropper=False, recorder=False), "der2")
         yield node
         node.destroy_node()
         rclpy.shutdown(context=ctx)

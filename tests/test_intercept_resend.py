@@ -46,11 +46,11 @@ def test_intercept_resend_wrecks_control_and_only_on_the_chosen_links():
 def test_ros_eavesdropper_intercept_resend_mode(tmp_path):
     pytest.importorskip("rclpy")
     from qsdc_ros.engine.result import read_columns_csv
-    from qsdc_ros.ros.launcher import run_ros
+    from qsdc_ros.ros.launcher import run_scenario
     from qsdc_ros.ros.mcap_io import Recording
 
     scenario = load_scenario("three-node", {"t_end": "2"})
-    run_ros("three-node", "qsdc", {"t_end": "2"}, tmp_path / "ir", [1, 2, 3], intercept_resend=True)
+    run_scenario("three-node", "qsdc", {"t_end": "2"}, tmp_path / "ir", intercept_resend=True)
     cols = read_columns_csv(tmp_path / "ir" / "trajectories.csv")
     attacked = run_inproc(scenario, "qsdc", channel=InterceptResend(seed=scenario.settings["seed"]))
     for name, values in attacked.columns.items():  # her draws do not depend on arrival order

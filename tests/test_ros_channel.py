@@ -17,7 +17,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E
 
 from qsdc_msgs.msg import ChannelPacket  # noqa: E402
 from qsdc_ros.ros.codec import decode_channel_packet, seconds_of  # noqa: E402
-from qsdc_ros.ros.topics import channel_topic  # noqa: E402
+from qsdc_ros.plan.topics import channel_topic  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
 from ros_channel_publisher import sample_pair  # noqa: E402

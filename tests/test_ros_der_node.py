@@ -7,13 +7,14 @@ import pytest
 
 rclpy = pytest.importorskip("rclpy")
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
-from rclpy.parameter import Parameter  # noqa: E402
 
 from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg  # noqa: E402
 from qsdc_msgs.msg import Telemetry as TelemetryMsg  # noqa: E402
 from qsdc_ros.control.signals import Measurement  # noqa: E402
-from qsdc_ros.engine.factory import build_controller, build_plant  # noqa: E402
-from qsdc_ros.ros import codec, topics  # noqa: E402
+from qsdc_ros.control.registry import build_controller  # noqa: E402
+from qsdc_ros.engine.factory import build_plant  # noqa: E402
+from qsdc_ros.plan import build_plan, topics  # noqa: E402
+from qsdc_ros.ros import codec  # noqa: E402
 from qsdc_ros.ros.der_node import DerNode  # noqa: E402
 from qsdc_ros.ros.node_main import init_context, spin_until  # noqa: E402
 from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
@@ -26,8 +27,7 @@ pytestmark = pytest.mark.ros
 def der1(ros_domain):
     domain_id, _env = ros_domain
     ctx = init_context(domain_id=domain_id)
-    der = DerNode(ctx, [Parameter("scenario", value="three-node"), Parameter("der_id", value=1),
-                        Parameter("controller", value="qsdc")], name="qsdc_der1")
+    der = DerNode(ctx, build_plan("three-node", "qsdc", eavesdropper=False, recorder=False), "der1")
     driver = rclpy.create_node("test_driver", context=ctx)
     commands = []
     driver.create_subscription(CommandMsg, topics.command_topic(1), commands.append, LOCKSTEP)
@@ -51,9 +51,7 @@ def der1(ros_domain):
 def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_domain):
     domain_id, _env = ros_domain
     ctx = init_context(domain_id=domain_id)
-    der = DerNode(ctx, [Parameter("scenario", value="three-node"), Parameter("der_id", value=1),
-                        Parameter("controller", value="qsdc"), Parameter("recorded", value=True),
-                        Parameter("tapped_links", value="1>3")], name="qsdc_der1")
+    der = DerNode(ctx, build_plan("three-node", "qsdc", links="1>3"), "der1")
     plant = rclpy.create_node("stand_in_plant_and_neighbours", context=ctx)
     commands = []
     plant.create_subscription(CommandMsg, topics.command_topic(1), commands.append, LOCKSTEP)
@@ -92,8 +90,8 @@ def reference():
     """What the in-process engine computes for DER 1 at step 0 of three-node."""
     scenario = load_scenario("three-node")
     plant = build_plant(scenario, "qsdc")
-    ctrls = {i: build_controller(scenario, "qsdc", i, plant) for i in plant.ids}
     meas = plant.measurements(0)
+    ctrls = {i: build_controller(scenario, "qsdc", i, meas[i]) for i in plant.ids}
     pairs = {i: ctrls[i].outgoing(0) for i in plant.ids}
     expected = ctrls[1].update(meas[1], {2: pairs[2], 3: pairs[3]}, scenario.settings["dt"])
     return meas[1], pairs, expected
@@ -163,7 +161,7 @@ def test_disconnected_measurement_gets_a_heartbeat_not_a_step(der1):
     m = Measurement(0, 0.0, 1, False, (), 1.0)
     pubs["meas"].publish(codec.encode_measurement(m))
     assert spin_until(executor, lambda: commands, 20)
-    assert np.isnan(commands[0].phase) and der.controller.phase == 0.0
+    assert np.isnan(commands[0].phase) and der.controller is None  # no step: not even a controller yet
 
 
 def test_packet_tags_cover_every_field_and_ignore_cdr_padding(tmp_path):

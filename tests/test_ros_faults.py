@@ -10,6 +10,7 @@ import pytest
 pytest.importorskip("rclpy")
 
 from qsdc_ros.engine.result import read_columns_csv  # noqa: E402
+from qsdc_ros.plan import build_plan  # noqa: E402
 from qsdc_ros.ros.launcher import RosRun  # noqa: E402
 
 pytestmark = pytest.mark.ros
@@ -19,7 +20,7 @@ def test_killed_der_is_ridden_through_and_rejoins_after_restart(tmp_path):
     from qsdc_ros.ros.isolation import free_domain
 
     out = tmp_path / "kill"
-    run = RosRun("ac-step-load", "qsdc", {"t_end": "9"}, out, list(range(1, 16)), eavesdrop=False, record=False)
+    run = RosRun(build_plan("ac-step-load", "qsdc", {"t_end": "9"}, eavesdropper=False, recorder=False), out)
     progress = {"step": 0}
     events = {}
 

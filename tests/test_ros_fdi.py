@@ -10,7 +10,7 @@ import pytest
 pytest.importorskip("rclpy")
 
 from qsdc_ros.engine.result import read_columns_csv  # noqa: E402
-from qsdc_ros.ros.launcher import run_ros  # noqa: E402
+from qsdc_ros.ros.launcher import run_scenario  # noqa: E402
 from qsdc_ros.security.keystore import Keystore  # noqa: E402
 
 pytestmark = pytest.mark.ros
@@ -26,7 +26,8 @@ def runs(tmp_path_factory):
             "forge-auth": {"attack": "forge:1>2:0.3", "keystore": keys},
             "replay": {"attack": "replay:1>2:50"}, "replay-auth": {"attack": "replay:1>2:50", "keystore": keys}}
     for name, options in plan.items():
-        run_ros("three-node", "qsdc", SETTINGS, root / name, [1, 2, 3], eavesdrop=False, **options)
+        run_scenario("three-node", "qsdc", SETTINGS, root / name, eavesdropper=False,
+                     **{k: str(v) for k, v in options.items()})
     return root
 
 

@@ -10,7 +10,9 @@ rclpy = pytest.importorskip("rclpy")
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 
 from qsdc_msgs.msg import ChannelPacket  # noqa: E402
-from qsdc_ros.ros import codec, topics  # noqa: E402
+from qsdc_ros.plan import build_plan, topics  # noqa: E402
+from qsdc_ros.ros import codec  # noqa: E402
+from qsdc_ros.ros.process import finish  # noqa: E402
 from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
 from qsdc_ros.ros.node_main import init_context, spin_until  # noqa: E402
 from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
@@ -27,8 +29,8 @@ def test_a_recorder_that_falls_behind_loses_nothing(ros_domain, tmp_path):
     domain_id, _env = ros_domain
     ctx = init_context(domain_id=domain_id)
     topic = topics.channel_topic(1, 2)
-    recorder = RecorderNode(ctx, "qsdc_eavesdropper", tmp_path / "eve.mcap",
-                            [(topic, "qsdc_msgs/msg/ChannelPacket")], {"role": "test"}, "eavesdropper")
+    plan = build_plan("three-node", "qsdc", links="1>2", recorder=False)
+    recorder = RecorderNode(ctx, plan, "eavesdropper", tmp_path / "eve.mcap")
     sender = rclpy.create_node("sender", context=ctx)
     pub = sender.create_publisher(ChannelPacket, topic, LOCKSTEP)
     executor = SingleThreadedExecutor(context=ctx)
@@ -41,7 +43,7 @@ def test_a_recorder_that_falls_behind_loses_nothing(ros_domain, tmp_path):
             pub.publish(codec.encode_channel_packet(TwinPair(rho, rho), 1, 2, step, 0.01 * step))
             time.sleep(0.001)
         assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=10))
-        recorder.finish(executor)  # what a SIGINT does before the file is closed
+        finish(executor, [recorder])  # what a SIGINT does before the file is closed
         recorder.close()
     finally:
         executor.shutdown()

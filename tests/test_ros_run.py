@@ -16,9 +16,10 @@ import pytest
 pytest.importorskip("rclpy")
 
 from qsdc_ros.engine import run_inproc  # noqa: E402
-from qsdc_ros.engine.factory import build_controller, build_plant  # noqa: E402
+from qsdc_ros.control.registry import build_controller  # noqa: E402
+from qsdc_ros.engine.factory import build_plant  # noqa: E402
 from qsdc_ros.engine.result import read_columns_csv  # noqa: E402
-from qsdc_ros.ros.launcher import run_ros  # noqa: E402
+from qsdc_ros.ros.launcher import run_scenario  # noqa: E402
 from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
 from qsdc_ros.scenario import load_scenario  # noqa: E402
 
@@ -30,7 +31,7 @@ THREE_NODE = {"t_end": "1.5"}
 @pytest.fixture(scope="module")
 def three_node_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("three-node-ros")
-    run_ros("three-node", "qsdc", THREE_NODE, out, [1, 2, 3])
+    run_scenario("three-node", "qsdc", THREE_NODE, out)
     return out
 
 
@@ -69,7 +70,8 @@ def test_rosbags_decodes_the_channel_and_matrices_equal_what_was_sent(three_node
 
     scenario = load_scenario("three-node", THREE_NODE)
     plant = build_plant(scenario, "qsdc")
-    ctrls = {i: build_controller(scenario, "qsdc", i, plant) for i in plant.ids}
+    first = plant.measurements(0)
+    ctrls = {i: build_controller(scenario, "qsdc", i, first[i]) for i in plant.ids}
     sent = {}
     for step in range(scenario.n_steps):  # the in-process lockstep, keeping every prepared pair
         meas = plant.measurements(step)
@@ -109,7 +111,7 @@ def test_shortened_ac_step_load_ros_matches_inproc(tmp_path):
     path.write_text(text)
     scenario = load_scenario(str(path))
     out = tmp_path / "ros"
-    run_ros(str(path), "qsdc", {}, out, list(range(1, 16)))
+    run_scenario(str(path), "qsdc", {}, out)
     inproc = run_inproc(scenario, "qsdc")
     assert_same_trajectories(out, inproc)
     assert len(inproc.events) == 3
@@ -153,7 +155,7 @@ def test_realtime_paces_the_lockstep_to_the_wall_clock(tmp_path):
     import json
 
     out = tmp_path / "rt"
-    run_ros("three-node", "qsdc", {"t_end": "2"}, out, [1, 2, 3], realtime=True, eavesdrop=False, record=False)
+    run_scenario("three-node", "qsdc", {"t_end": "2"}, out, realtime=True, eavesdropper=False, recorder=False)
     summary = json.loads((out / "summary.json").read_text())
     assert 2.0 <= summary["wall_s"] < 3.0  # 200 steps of 10 ms, paced, not faster
     inproc = run_inproc(load_scenario("three-node", {"t_end": "2"}), "qsdc")

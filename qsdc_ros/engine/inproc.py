@@ -40,7 +40,7 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     """
     check_controller(scenario, controller)
     plant = build_plant(scenario, controller)
-    controllers = {i: build_controller(scenario, controller, i, plant) for i in plant.ids}
+    controllers = {}  # built at each DER's first connected step, as a DER node does
     telemetry = TelemetryLog(plant.ids)
     dt, n_steps = scenario.settings["dt"], scenario.n_steps
     every = max(1, n_steps // 20)
@@ -48,6 +48,9 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     for step in range(n_steps):
         measurements = plant.measurements(step)
         live = [i for i in plant.ids if measurements[i].connected]
+        for i in live:
+            if i not in controllers:
+                controllers[i] = build_controller(scenario, controller, i, measurements[i])
         outgoing = {i: controllers[i].outgoing(step) for i in live}
         commands = {}
         for i in live:

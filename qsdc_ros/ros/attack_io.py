@@ -29,7 +29,8 @@ def _truth_tables(run_path: Path, scenario, controller: str):
     from ..engine.factory import build_controller, build_plant
 
     plant = build_plant(scenario, controller)
-    initial = {i: getattr(build_controller(scenario, controller, i, plant), "phase", None) for i in plant.ids}
+    first = plant.measurements(0)
+    initial = {i: getattr(build_controller(scenario, controller, i, first[i]), "phase", None) for i in plant.ids}
     phases, secondaries = {i: {} for i in plant.ids}, {i: {} for i in plant.ids}
     if run_path.is_file():
         for topic, msg in Recording(run_path).decoded():

@@ -203,3 +203,17 @@ def check_tag(msg, keystore, source: int, destination: int) -> None:
         raise PacketRejected("missing_tag", "packet has no authentication tag")
     if not keystore.verify(source, destination, _signed_bytes(msg), bytes(msg.auth_tag)):
         raise PacketRejected("bad_tag", "authentication tag does not match the packet")
+
+
+class LinkCodec:
+    """How a controller kind's link payloads travel: the message class and its encoder and decoder."""
+
+    __slots__ = ("msg_type", "encode", "decode")
+
+    def __init__(self, msg_type, encode, decode):
+        self.msg_type, self.encode, self.decode = msg_type, encode, decode
+
+
+#: by the ``link`` of the controller registry
+LINK_CODECS = {"quantum": LinkCodec(ChannelPacket, encode_channel_packet, decode_channel_packet),
+               "classical": LinkCodec(ClassicalPacket, encode_classical_packet, decode_classical_packet)}

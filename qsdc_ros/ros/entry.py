@@ -1,35 +1,24 @@
-"""``main()`` of each qsdc_ros process: ``qsdc der``, ``qsdc plant``, ``qsdc eavesdropper``, ``qsdc recorder``.
+"""The command-line entries of the node processes: ``qsdc process`` and ``qsdc der|plant|...``.
 
-Each follows ros2/demos: init a context, build the node, spin, and tear down
-in ``finally``. Options given as flags become ROS parameter overrides; the
-rest of the command line after ``--ros-args`` goes to rclpy, so
-``--ros-args -p der_id:=3`` and ``--ros-args --params-file der.yaml`` work.
+Every node takes its part of a run plan: ``--plan plan.yaml`` (``qsdc plan``
+writes one; ``qsdc run`` writes the one it runs into its output folder) and
+``--name PROCESS`` or ``--node NODE``. Without a plan, a DER or the plant can be
+started from a scenario (``--scenario S --der-id 3``), or from ROS parameters
+(``--ros-args -p scenario:=S -p der_id:=3`` or ``--ros-args --params-file f.yaml``,
+also ``-p plan:=plan.yaml -p node:=der3``); they then use the scenario's
+minimal plan (no eavesdropper, no recorder, run id ``manual``), which every
+node started that way shares.
 """
 
 from __future__ import annotations
 
-import json
 import sys
-from pathlib import Path
 
-from rclpy.parameter import Parameter
+from ..plan import PlanError, build_plan, load_plan
+from .process import EXIT_CONFIG, run_nodes, run_process
 
-from ..engine.factory import UnsupportedController, communication_edges
-from ..scenario.graph import parse_links
-from ..scenario import ScenarioError
-from .node_main import StopFlag, init_context, make_executor, shutdown
-
-EXIT_CONFIG = 2
-EXIT_TIMEOUT = 3
-
-
-def _overrides(**values) -> list[Parameter]:
-    out = []
-    for name, value in values.items():
-        if value is None or value == [] or value == "":
-            continue
-        out.append(Parameter(name, value=value))
-    return out
+#: the run id of plans built for nodes started by hand (they must agree without a plan file)
+MANUAL_RUN_ID = "manual"
 
 
 def _fail(what: str, exc: Exception) -> int:
@@ -37,122 +26,69 @@ def _fail(what: str, exc: Exception) -> int:
     return EXIT_CONFIG
 
 
-def _serve(what: str, args, ros_args: list[str], build) -> int:
-    """init, build the node, spin until SIGINT/SIGTERM, report, tear down (the ros2/demos shape)."""
-    ctx = init_context(ros_args)
-    stop = StopFlag()
-    node = executor = None
-    try:
-        node = build(ctx)
-        executor = make_executor(ctx, args.executor)
-        executor.add_node(node)
-        while not stop.stopped:
-            executor.spin_once(timeout_sec=0.1)
-        if hasattr(node, "finish"):  # deliver what is in flight (DER) / record what is queued (recorders)
-            node.finish(executor)
-        if hasattr(node, "report"):
-            node.report()
-        return 0
-    except (ScenarioError, UnsupportedController, ValueError) as exc:
-        return _fail(what, exc)
-    finally:
-        if hasattr(node, "close"):
-            node.close()
-        shutdown(ctx, executor, node)
-
-
-def der_main(args, ros_args: list[str]) -> int:
-    from .der_node import DerNode
-
-    return _serve("der", args, ros_args, lambda ctx: DerNode(
-        ctx, _overrides(scenario=args.scenario, der_id=args.der_id, controller=args.controller, settings=args.set,
-                        neighbour_timeout=args.neighbour_timeout, skeleton=args.skeleton or None,
-                        keystore=args.keystore, listen_prefix=args.listen_prefix,
-                        recorded=args.recorded or None, tapped_links=args.tapped_links,
-                        attacked_links=args.attacked_links),
-        name=f"qsdc_der{args.der_id}" if args.der_id else None))
-
-
-def plant_main(args, ros_args: list[str]) -> int:
-    from .plant_node import PlantNode, print_progress
+def _parameters(ros_args: list[str], names: dict) -> dict:
+    """ROS parameters ``names`` (name -> default) as given by ``--ros-args`` (-p or --params-file)."""
+    from .node_main import init_context, shutdown
 
     ctx = init_context(ros_args)
-    stop = StopFlag()
-    node = executor = None
+    node = None
     try:
-        node = PlantNode(ctx, _overrides(scenario=args.scenario, controller=args.controller, settings=args.set,
-                                         timeout=args.timeout, realtime=args.realtime or None, expect=args.expect,
-                                         out=args.out, skeleton=args.skeleton or None,
-                                         recorded=args.recorded or None))
-        executor = make_executor(ctx, args.executor)
-        executor.add_node(node)
-        result = node.run(executor, stop, print_progress)
-        if result is None:
-            return 130
-        if node.out and not node.skeleton:
-            outdir = Path(node.out)
-            result.write(outdir)
-            result.plot(outdir)
-            print(f"wrote {outdir}/summary.json", flush=True)
-        return 0
-    except (ScenarioError, UnsupportedController, ValueError) as exc:
-        return _fail("plant", exc)
-    except TimeoutError as exc:
-        print(f"qsdc plant: error: {exc}", file=sys.stderr, flush=True)
-        return EXIT_TIMEOUT
+        import rclpy
+
+        node = rclpy.create_node("qsdc_der", context=ctx, start_parameter_services=False, enable_rosout=False)
+        return {n: node.declare_parameter(n, default).value for n, default in names.items()}
     finally:
-        shutdown(ctx, executor, node)
+        shutdown(ctx, None, [node] if node else [])
 
 
-def recorder_main(args, ros_args: list[str], eavesdropper: bool) -> int:
-    from ..engine.factory import der_ids
-    from ..scenario.loader import load_scenario
-    from . import topics
-    from ..scenario.loader import parse_assignments as parse_settings
-    from .recorder_node import RecorderNode
+def minimal_plan(scenario: str, controller: str | None, settings: list[str]):
+    """The plan of a scenario's DERs and plant alone, as nodes started by hand share it."""
+    from ..scenario.loader import parse_assignments
 
-    what = "eavesdropper" if eavesdropper else "recorder"
+    return build_plan(scenario, controller or None, parse_assignments(settings), eavesdropper=False,
+                      recorder=False, run_id=MANUAL_RUN_ID)
 
-    def build(ctx):
-        scenario = load_scenario(args.scenario, parse_settings(args.set))
-        controller = args.controller or scenario.controllers[0]
-        edges = communication_edges(scenario)
-        if not eavesdropper:
-            wanted = topics.run_topics(der_ids(scenario))
-        elif controller == "none":
-            wanted = []
+
+def process_main(args, ros_args: list[str]) -> int:
+    """``qsdc process --plan P --name PROCESS [--out DIR]``."""
+    try:
+        plan = load_plan(args.plan)
+        plan.process(args.name)
+    except PlanError as exc:
+        return _fail("process", exc)
+    return run_process(plan, args.name, args.out, ros_args)
+
+
+def node_main(args, ros_args: list[str]) -> int:
+    """``qsdc der|plant|eavesdropper|recorder|forger``: one node of a plan (or of a scenario's minimal plan)."""
+    role = args.command
+    try:
+        if args.plan:
+            plan = load_plan(args.plan)
+            name = args.node or (f"der{args.der_id}" if role == "der" and getattr(args, "der_id", None) else role)
+        elif args.scenario:
+            if role not in ("der", "plant"):
+                raise PlanError(f"qsdc {role}", "", "needs --plan (qsdc plan writes one)")
+            plan = minimal_plan(args.scenario, args.controller, args.set)
+            name = f"der{args.der_id}" if role == "der" else "plant"
+            if role == "der" and not args.der_id:
+                raise PlanError("qsdc der", "--der-id", "which DER? (--der-id N)")
+        elif role == "der":
+            p = _parameters(ros_args, {"plan": "", "node": "", "scenario": "", "der_id": 0, "controller": "",
+                                       "settings": [""]})
+            if p["plan"]:
+                plan = load_plan(p["plan"])
+                name = p["node"] or f"der{p['der_id']}"
+            elif p["scenario"] and p["der_id"]:
+                plan = minimal_plan(p["scenario"], p["controller"], [s for s in p["settings"] if s])
+                name = f"der{p['der_id']}"
+            else:
+                raise PlanError("qsdc der", "", "give --plan P --node derN, --scenario S --der-id N, or ROS "
+                                               "parameters (plan and node, or scenario and der_id)")
         else:
-            classical = controller == "dapi"
-            chosen = parse_links(args.links, edges)
-            make = topics.classical_topic if classical else topics.channel_topic
-            kind = "qsdc_msgs/msg/ClassicalPacket" if classical else "qsdc_msgs/msg/ChannelPacket"
-            wanted = topics.link_topics(edges, classical) if chosen is None else \
-                sorted((make(i, j), kind) for i, j in chosen)
-        intercept = bool(eavesdropper and args.intercept_resend)
-        metadata = {"scenario": scenario.name, "scenario_yaml": Path(scenario.source).read_text(),
-                    "controller": controller, "seed": scenario.settings["seed"], "dt": scenario.settings["dt"],
-                    "t_end": scenario.settings["t_end"], "settings": json.dumps(parse_settings(args.set)),
-                    "role": what, "intercept_resend": str(intercept)}
-        attacked = parse_links(getattr(args, "attacked_links", None), edges) or []
-        writers = {topics.channel_topic(i, j): 2 for i, j in attacked}  # the DER and the forger
-        node = RecorderNode(ctx, f"qsdc_{what}", args.out, wanted, metadata, what, expected_writers=writers)
-        if intercept:
-            if controller not in ("qsdc", "qdc", "qsdc-keyed"):
-                raise ValueError("intercept-resend needs quantum links")
-            node.enable_intercept_resend(scenario.settings["seed"])
-        return node
-
-    return _serve(what, args, ros_args, build)
-
-
-def forger_main(args, ros_args: list[str]) -> int:
-    from ..scenario.loader import load_scenario
-    from ..scenario.loader import parse_assignments as parse_settings
-    from .forger_node import ForgerNode
-
-    def build(ctx):
-        edges = communication_edges(load_scenario(args.scenario, parse_settings(args.set)))
-        (source, destination), = parse_links(args.link.replace("-", ">"), edges)
-        return ForgerNode(ctx, args.kind, source, destination, phase=args.phase, lead=args.lead, lag=args.lag)
-
-    return _serve("forger", args, ros_args, build)
+            raise PlanError(f"qsdc {role}", "", "give --plan P (or, for a DER or the plant, --scenario S)")
+        if plan.node(name).role != role:
+            raise PlanError(plan.source, "nodes", f"node {name} is a {plan.node(name).role}, not a {role}")
+    except (PlanError, ValueError) as exc:
+        return _fail(role, exc)
+    return run_nodes(plan, [name], args.out, ros_args)

@@ -21,61 +21,46 @@ import hashlib
 import math
 
 from qsdc_msgs.msg import ChannelPacket
-from rclpy.node import Node
 from rclpy.serialization import deserialize_message, serialize_message
-from std_msgs.msg import String
 
 from ..control.signals import TwinPair
+from ..plan.model import RunPlan
 from ..quantum.states import qubit_state
-from . import codec, topics
-from .isolation import ready_token
-from .node_main import LIGHT_NODE, wait_for_acks
-from .qos import LATCHED, LOCKSTEP
+from . import codec
+from .node_main import wait_for_acks
+from .plan_node import PlanNode
 
 KINDS = ("forge", "replay")
 
 
-class ForgerNode(Node):
-    """Publishes forged or replayed packets on ``source>destination``.
+class ForgerNode(PlanNode):
+    """Publishes forged or replayed packets on the link its plan entry names.
 
-    Parameters
-    ----------
-    kind : {"forge", "replay"}
-    source, destination : int
-        The attacked link.
-    phase : float
-        Phase (rad) the forged twins encode.
-    lead : int
-        How many steps ahead forged packets are sent.
-    lag : int
-        Age (steps) of replayed packets.
+    The plan entry gives ``attack`` (forge or replay), ``link`` and ``value``: the phase (rad, default 0)
+    the forged twins encode, or the age (steps, default 50) of replayed packets. Forged packets are sent
+    ``lead`` steps ahead.
     """
 
-    def __init__(self, context, kind: str, source: int, destination: int, phase: float = 0.0, lead: int = 3,
-                 lag: int = 50):
-        super().__init__("qsdc_forger", context=context, **LIGHT_NODE)
-        if kind not in KINDS:
-            raise ValueError(f"unknown attack {kind!r}; choose one of {KINDS}")
-        self.kind, self.source, self.destination = kind, source, destination
-        self.phase, self.lead, self.lag = phase, lead, lag
-        topic = topics.channel_topic(source, destination)
-        self.pub = self.create_publisher(ChannelPacket, topic, LOCKSTEP)
-        self.sub = self.create_subscription(ChannelPacket, topic, self.on_genuine, LOCKSTEP, raw=True)
-        self.ready_pub = self.create_publisher(String, topics.READY, LATCHED)
-        self.ready = False
+    def __init__(self, context, plan: RunPlan, name: str = "forger", lead: int = 3):
+        super().__init__(context, plan, name)
+        spec = self.spec
+        if spec.attack not in KINDS:
+            raise ValueError(f"unknown attack {spec.attack!r}; choose one of {KINDS}")
+        self.kind, self.source, self.destination = spec.attack, spec.link.source, spec.link.destination
+        self.phase = float(spec.value) if spec.value is not None and self.kind == "forge" else 0.0
+        self.lag = int(spec.value) if spec.value is not None and self.kind == "replay" else 50
+        self.lead = lead
+        (topic,) = [t for t in plan.writes(name) if t.kind == "link"]
+        self.topic = topic.name
+        self.pub = self.publisher(topic, ChannelPacket)
+        self.sub = self.subscription(topic, self.on_genuine, raw=True, msg_type=ChannelPacket)
         self.sent_until = -1
         self.history: dict[int, bytes] = {}
         self.own: set[bytes] = set()  # digests of what we published: our subscription hears it too
         self.published = 0
-        forged_state = qubit_state(0.5 * math.pi, phase)
+        forged_state = qubit_state(0.5 * math.pi, self.phase)
         self.forged_pair = TwinPair(forged_state, forged_state)
         self.create_timer(0.05, self.check_ready)
-
-    def check_ready(self) -> None:
-        # ready once the receiver listens to us and the sender's packets reach us
-        if not self.ready and self.pub.get_subscription_count() >= 2 and self.sub.get_publisher_count() >= 2:
-            self.ready = True
-            self.ready_pub.publish(String(data=ready_token("forger")))
 
     def _publish(self, data: bytes) -> None:
         self.own.add(hashlib.sha1(data).digest())
@@ -109,5 +94,4 @@ class ForgerNode(Node):
             self.get_logger().warning("not every injected packet was acknowledged before shutdown")
 
     def report(self) -> None:
-        self.get_logger().info(f"{self.kind}: published {self.published} packets on "
-                               f"{topics.channel_topic(self.source, self.destination)}")
+        self.get_logger().info(f"{self.kind}: published {self.published} packets on {self.topic}")

@@ -1,20 +1,13 @@
-"""Keeping runs apart: a free ROS domain per run, and a run id on readiness announcements (no rclpy here)."""
+"""Keeping runs apart: a free ROS domain per run on this host (no rclpy here).
+
+The run id of the plan, on every readiness announcement, guards the rest: a plant never takes an
+announcement of another run in the same domain for one of its own.
+"""
 
 from __future__ import annotations
 
 import contextlib
-import os
 import random
-
-#: environment variable the launcher sets to one fresh id per run; nodes add it to their readiness
-#: announcements, so a plant never takes an announcement of an earlier run in the same domain for one of its own
-RUN_ID_ENV = "QSDC_RUN_ID"
-
-
-def ready_token(name: str) -> str:
-    """What node ``name`` announces on /qsdc/ready: ``name@RUN_ID`` inside a launched run, else ``name``."""
-    run_id = os.environ.get(RUN_ID_ENV, "")
-    return f"{name}@{run_id}" if run_id else name
 
 
 @contextlib.contextmanager
@@ -22,7 +15,7 @@ def free_domain():
     """A ROS_DOMAIN_ID (1-100) that no other run or test on this host holds, for the ``with`` block.
 
     domain_coordinator's own selector always tries 1 first, so consecutive runs would share a domain;
-    we start at a random id, so they mostly do not (and ``ready_token`` guards the rest).
+    we start at a random id, so they mostly do not (and the plan's run id guards the rest).
     """
     import domain_coordinator
 

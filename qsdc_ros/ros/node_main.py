@@ -11,7 +11,7 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
-EXECUTORS = ("events", "single")
+from ..plan.model import EXECUTORS
 
 #: node options that keep discovery light: no parameter services, no /rosout publisher
 LIGHT_NODE = {"start_parameter_services": False, "enable_rosout": False}
@@ -101,14 +101,14 @@ def wait_for_acks(publishers, timeout_s: float) -> list[str]:
     return late
 
 
-def shutdown(ctx: Context, executor=None, node=None) -> None:
-    """Tear down in order; every step tolerant of a half-built process."""
+def shutdown(ctx: Context, executor=None, nodes=()) -> None:
+    """Tear down in order; every step tolerant of a half-built process. ``nodes``: a node or a list of them."""
     try:
         if executor is not None:
             executor.shutdown()
     finally:
         try:
-            if node is not None:
+            for node in ([nodes] if hasattr(nodes, "destroy_node") else nodes or []):
                 node.destroy_node()
         finally:
             if ctx.ok():

@@ -17,58 +17,60 @@ from qsdc_msgs.msg import Command as CommandMsg
 from qsdc_msgs.msg import Measurement as MeasurementMsg
 from qsdc_msgs.msg import PlantState
 from qsdc_msgs.msg import Telemetry as TelemetryMsg
-from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
-from ..control.signals import Measurement
 from ..engine.factory import build_plant, check_controller
 from ..engine.result import RunResult, TelemetryLog
-from ..scenario.loader import load_scenario
-from . import codec, topics
-from ..scenario.loader import parse_assignments as parse_settings
-from .isolation import ready_token
-from .node_main import LIGHT_NODE, spin_until, unmatched
-from .qos import LATCHED, LOCKSTEP
+from ..plan.model import RunPlan
+from . import codec
+from .node_main import spin_until
+from .plan_node import PlanNode
 
 
-class PlantNode(Node):
-    """ROS parameters: ``scenario``, ``controller``, ``settings`` (KEY=VALUE array), ``timeout`` (s, 2.0),
-    ``startup_timeout`` (s, 120), ``realtime`` (bool), ``expect`` (names that must announce ready:
-    default every DER), ``out`` (output folder, empty for none), ``recorded`` (bool: wait until the run
-    recorder is matched to every publisher before the first step)."""
+class PlantNode(PlanNode):
+    """The plant of a run plan: it waits until every node the plan lists announced ready and every topic of
+    its own has the endpoints the plan gives it, then steps the scenario.
 
-    def __init__(self, context, parameter_overrides=None):
-        super().__init__("qsdc_plant", context=context, parameter_overrides=parameter_overrides or [], **LIGHT_NODE)
-        for name, default in (("scenario", ""), ("controller", ""), ("settings", [""]), ("timeout", 2.0),
-                              ("startup_timeout", 120.0), ("realtime", False), ("expect", [""]), ("out", ""),
-                              ("skeleton", False), ("recorded", False)):
-            self.declare_parameter(name, default)
-        value = lambda n: self.get_parameter(n).value  # noqa: E731
-        self.scenario = load_scenario(value("scenario"), parse_settings([s for s in value("settings") if s]))
-        self.controller = value("controller") or self.scenario.controllers[0]
+    Parameters
+    ----------
+    context : rclpy.context.Context
+    plan : RunPlan
+    name : str
+        The plant's node in the plan.
+    scenario : Scenario, optional
+        The plan's scenario, already loaded.
+    """
+
+    def __init__(self, context, plan: RunPlan, name: str = "plant", scenario=None):
+        super().__init__(context, plan, name)
+        from .process import plan_scenario
+
+        self.scenario = scenario or plan_scenario(plan)
+        self.controller = plan.controller
         check_controller(self.scenario, self.controller)
-        self.timeout, self.startup_timeout = float(value("timeout")), float(value("startup_timeout"))
-        self.realtime, self.out = bool(value("realtime")), value("out")
-        self.skeleton = bool(value("skeleton"))  # same messages, no plant computation (benchmark floor)
+        self.timeout, self.startup_timeout = plan.lockstep.timeout, plan.lockstep.startup_timeout
+        self.realtime = plan.lockstep.realtime
         self.plant = build_plant(self.scenario, self.controller)
         self.ids = list(self.plant.ids)
-        self.expect = {ready_token(s) for s in value("expect") if s} or {ready_token(f"der{i}") for i in self.ids}
-        self.measurement_pubs = {i: self.create_publisher(MeasurementMsg, topics.measurement_topic(i), LOCKSTEP)
-                                 for i in self.ids}
-        self.clock_pub = self.create_publisher(Clock, topics.CLOCK, LOCKSTEP)
-        self.state_pub = self.create_publisher(PlantState, topics.PLANT_STATE, LOCKSTEP)
-        recorded = int(bool(value("recorded")))
-        self.expected_readers = [(self.clock_pub, recorded), (self.state_pub, recorded)] + [
-            (pub, 1 + recorded) for pub in self.measurement_pubs.values()]
-        # the DERs' writers must be matched on our side too: a reader drops data of an undiscovered writer
-        self.expected_writers = []
-        for i in self.ids:
-            self.expected_writers += [
-                (self.create_subscription(CommandMsg, topics.command_topic(i), self.on_command, LOCKSTEP), 1),
-                (self.create_subscription(TelemetryMsg, topics.telemetry_topic(i), self.on_telemetry, LOCKSTEP), 1)]
-        self.create_subscription(String, topics.READY, self.on_ready, LATCHED)
-        self.ready: set[str] = set()
+        planned = sorted(plan.ders())
+        if planned != sorted(self.ids):
+            raise ValueError(f"the plan's DERs {planned} are not the scenario's {self.ids}")
+        self.expect = {plan.ready_token(n) for n in plan.announcers()}
+        self.measurement_pubs = {}
+        for topic in plan.writes(name):
+            if topic.kind == "measurement":
+                self.measurement_pubs[topic.der] = self.publisher(topic, MeasurementMsg)
+            elif topic.kind == "clock":
+                self.clock_pub = self.publisher(topic, Clock)
+            elif topic.kind == "state":
+                self.state_pub = self.publisher(topic, PlantState)
+        callbacks = {"command": (CommandMsg, self.on_command), "telemetry": (TelemetryMsg, self.on_telemetry),
+                     "ready": (String, self.on_announcement)}
+        for topic in plan.reads(name):
+            msg_type, callback = callbacks[topic.kind]
+            self.subscription(topic, callback, msg_type=msg_type)
+        self.announced: set[str] = set()
         self.commands: dict[int, object] = {}
         self.step = -1
         self.answering = {i: True for i in self.ids}
@@ -78,10 +80,10 @@ class PlantNode(Node):
 
     def all_ready(self) -> bool:
         """Every expected node announced ready and every publisher of ours has its readers."""
-        return self.expect <= self.ready and not unmatched(self.expected_readers, self.expected_writers)
+        return self.expect <= self.announced and not self.unmatched()
 
-    def on_ready(self, msg: String) -> None:
-        self.ready.add(msg.data)
+    def on_announcement(self, msg: String) -> None:
+        self.announced.add(msg.data)
 
     def on_command(self, msg: CommandMsg) -> None:
         der = int(msg.der_id)
@@ -109,7 +111,7 @@ class PlantNode(Node):
         """Wait for every expected node, then step the scenario to its end; None if stopped."""
         if not spin_until(executor, self.all_ready, self.startup_timeout, stop):
             if not stop.stopped:
-                missing = sorted(self.expect - self.ready) + unmatched(self.expected_readers, self.expected_writers)
+                missing = [t.split('@')[0] for t in sorted(self.expect - self.announced)] + self.unmatched()
                 raise TimeoutError(f"not ready after {self.startup_timeout:g} s: {', '.join(missing)}")
             return None
         n_steps, dt = self.scenario.n_steps, self.scenario.settings["dt"]
@@ -117,13 +119,7 @@ class PlantNode(Node):
         self._publish_state(0)
         for step in range(n_steps):
             self.step, self.commands = step, {}
-            if self.skeleton:
-                if step == 0:
-                    first = self.plant.measurements(0)
-                measurements = {i: Measurement(step, step * dt, i, True, m.neighbors, m.sharing_signal, m.droop_gain,
-                                               m.output, m.local_value) for i, m in first.items()}
-            else:
-                measurements = self.plant.measurements(step)
+            measurements = self.plant.measurements(step)
             t = step * dt
             self.clock_pub.publish(Clock(clock=codec.stamp_of(t)))
             for i, m in measurements.items():
@@ -142,8 +138,7 @@ class PlantNode(Node):
                     if bool(self.plant.available[self.plant.index[i]]) != self.answering[i]:
                         self.plant.set_available(i, self.answering[i])
             live = {i: c for i, c in self.commands.items() if measurements[i].connected}
-            if not self.skeleton:
-                self.plant.advance(step, live)
+            self.plant.advance(step, live)
             self._publish_state(step + 1)
             if progress:
                 progress(step + 1, n_steps)
@@ -154,8 +149,6 @@ class PlantNode(Node):
         wall = time.perf_counter() - started
         # let the last telemetry arrive
         spin_until(executor, lambda: False, 0.2, stop)
-        if self.skeleton:
-            return "skeleton"
         return RunResult(self.scenario, "ros", self.controller, self.plant.columns(), self.telemetry.columns(),
                          wall_s=wall, warnings=self.notes, events=self.plant.fired_events())
 

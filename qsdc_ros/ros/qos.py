@@ -16,6 +16,10 @@ LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=Rel
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
+#: the profile a topic's writers offer, by its name in the run plan
+PROFILES = {"lockstep": LOCKSTEP, "latched": LATCHED}
+
+
 def qos_yaml(profile: QoSProfile) -> str:
     """``offered_qos_profiles`` metadata as rosbag2 (Jazzy) writes it: a YAML list of one profile."""
     history = "keep_last" if profile.history == HistoryPolicy.KEEP_LAST else "keep_all"

@@ -11,53 +11,52 @@ instead of losing the oldest.
 
 from __future__ import annotations
 
+import json
 import time
+from pathlib import Path
 
-from rclpy.node import Node
-from std_msgs.msg import String
-
-from . import topics as topic_names
-from .mcap_io import RosbagMcapWriter, message_class
-from .isolation import ready_token
-from .node_main import LIGHT_NODE, spin_until_quiet, unmatched
-from .qos import LATCHED, LOCKSTEP, RECORDING, qos_yaml
+from ..plan.model import RunPlan
+from .mcap_io import RosbagMcapWriter
+from .plan_node import PlanNode
+from .qos import LOCKSTEP, qos_yaml
 
 
-class RecorderNode(Node):
-    """Writes ``topics`` (list of (topic, type)) to ``path``; announces ``ready_name`` once all are matched.
+class RecorderNode(PlanNode):
+    """Writes every topic the plan has ``name`` read to ``path``; announces ready once all are matched.
+
+    An eavesdropper is a recorder whose topics are the tapped links; with ``intercept_resend`` in its plan
+    entry it also forwards a collapsed copy of each packet on the topic its receiver reads instead.
 
     Parameters
     ----------
     context : rclpy.context.Context
+    plan : RunPlan
     name : str
-        Node name (``qsdc_eavesdropper`` or ``qsdc_recorder``).
+        The recorder's node in the plan (``eavesdropper`` or ``recorder``).
     path : path-like
         MCAP file to write.
-    topics : list of (str, str)
-    metadata : dict
-        Stored in the file's ``qsdc_run`` metadata record (scenario, controller, seed, ...).
-    ready_name : str
-        What to publish on /qsdc/ready when every topic has a publisher.
+    scenario : Scenario, optional
+        The plan's scenario, already loaded.
     flush_period : float
         Seconds between flushes.
-    expected_writers : dict of str to int, optional
-        Writers a topic must have matched before the node is ready (default 1 each).
     """
 
-    def __init__(self, context, name: str, path, topics, metadata: dict, ready_name: str,
-                 flush_period: float = 1.0, expected_writers: dict | None = None):
-        super().__init__(name, context=context, **LIGHT_NODE)
-        self.writer = RosbagMcapWriter(path, topics, qos_yaml(LOCKSTEP), metadata)
-        self.subscriptions_by_topic = {}
-        for topic, type_name in topics:
-            self.subscriptions_by_topic[topic] = self.create_subscription(
-                message_class(type_name), topic, lambda data, topic=topic: self.on_data(topic, data), RECORDING,
-                raw=True)
-        self.ready_pub = self.create_publisher(String, topic_names.READY, LATCHED)
-        self.ready_name, self.ready = ready_name, False
-        self.expected_writers = {t: (expected_writers or {}).get(t, 1) for t in self.subscriptions_by_topic}
+    def __init__(self, context, plan: RunPlan, name: str, path, scenario=None, flush_period: float = 1.0):
+        super().__init__(context, plan, name)
+        from .process import plan_scenario
+
+        self.scenario = scenario or plan_scenario(plan)
+        wanted = sorted(plan.reads(name), key=lambda t: t.name)
+        self.writer = RosbagMcapWriter(path, [(t.name, t.type) for t in wanted], qos_yaml(LOCKSTEP),
+                                       self.metadata())
+        self.subscriptions_by_topic = {
+            t.name: self.subscription(t, lambda data, topic=t.name: self.on_data(topic, data), raw=True,
+                                      keep_all=True) for t in wanted}
         self.interceptor, self.forward_pubs = None, {}
+        if self.spec.intercept_resend:
+            self._enable_intercept_resend(plan, wanted)
         self.last_data = time.monotonic()
+        self.recorded_at_stop = 0
         self.create_timer(flush_period, self.writer.flush)
         self.create_timer(0.05, self.check_ready)
 
@@ -68,17 +67,25 @@ class RecorderNode(Node):
         if self.interceptor is not None:
             self.forward(topic, data)
 
-    def enable_intercept_resend(self, seed: int) -> None:
-        """Measure every tapped copy once and forward the collapsed pair on the intercepted topic."""
+    def _enable_intercept_resend(self, plan: RunPlan, tapped) -> None:
+        """Measure every tapped copy once and forward the collapsed pair on the topic of the same link
+        that the plan has this node write."""
         from qsdc_msgs.msg import ChannelPacket
 
         from ..security.intercept_resend import InterceptResend
 
-        self.interceptor = InterceptResend(seed=seed)
-        self.forward_pubs = {}
-        for topic in self.subscriptions_by_topic:
-            out = topic.replace(topic_names.CHANNEL_PREFIX, topic_names.INTERCEPTED_PREFIX, 1)
-            self.forward_pubs[topic] = self.create_publisher(ChannelPacket, out, LOCKSTEP)
+        self.interceptor = InterceptResend(seed=self.scenario.settings["seed"])
+        out = {t.link: t for t in plan.writes(self.plan_name) if t.kind == "link"}
+        self.forward_pubs = {t.name: self.publisher(out[t.link], ChannelPacket) for t in tapped}
+
+    def metadata(self) -> dict[str, str]:
+        """What the file's ``qsdc_run`` record says about the run: enough for ``qsdc plot`` and ``qsdc attack``
+        to rebuild the scenario (its YAML text is stored) and score against it."""
+        s, plan = self.scenario.settings, self.plan
+        return {"scenario": self.scenario.name, "scenario_yaml": Path(self.scenario.source).read_text(),
+                "controller": plan.controller, "seed": s["seed"], "dt": s["dt"], "t_end": s["t_end"],
+                "settings": json.dumps(plan.settings), "role": self.spec.role,
+                "intercept_resend": str(self.spec.intercept_resend), "run_id": plan.run_id}
 
     def forward(self, topic: str, data: bytes) -> None:
         """Measure a tapped packet's twins and publish the collapsed pair on the intercepted topic."""
@@ -97,22 +104,21 @@ class RecorderNode(Node):
         self.forward_pubs[topic].publish(codec.encode_channel_packet(out, msg.source_der, msg.destination_der,
                                                                      msg.step, codec.seconds_of(msg.stamp)))
 
-    def check_ready(self) -> None:
-        """Announce ready once every tapped topic has its publisher (and every forwarding topic its reader)."""
-        if not self.ready and not unmatched([(p, 1) for p in self.forward_pubs.values()],
-                                            [(s, self.expected_writers[t]) for t, s in self.subscriptions_by_topic.items()]):
-            self.ready = True
-            self.ready_pub.publish(String(data=ready_token(self.ready_name)))
+    #: record the backlog until no message came for 0.3 s, at most 8 s (the launcher's grace before SIGKILL is 10 s)
+    QUIET_S, DRAIN_LIMIT_S = 0.3, 8.0
 
-    def finish(self, executor, quiet_s: float = 0.3, limit_s: float = 8.0) -> None:
-        """Record what is still queued: spin until no message came for ``quiet_s`` s (at most ``limit_s`` s;
-        the launcher's grace period before SIGKILL is 10 s)."""
-        before = sum(self.writer.counts.values())
-        if not spin_until_quiet(executor, lambda: self.last_data, quiet_s, limit_s):
-            self.get_logger().warning(f"still receiving after {limit_s:g} s of shutdown; closing anyway")
-        recorded = sum(self.writer.counts.values()) - before
-        if recorded:
-            self.get_logger().info(f"recorded {recorded} queued messages while shutting down")
+    def last_activity(self) -> float:
+        return self.last_data
+
+    def report(self) -> None:
+        total = sum(self.writer.counts.values())
+        self.get_logger().info(f"recorded {total} messages on {len(self.writer.counts)} topics"
+                               + (f", {total - self.recorded_at_stop} of them while shutting down"
+                                  if total > self.recorded_at_stop else ""))
+
+    def stopping(self) -> None:
+        """The stop signal came: what is recorded from now on was queued."""
+        self.recorded_at_stop = sum(self.writer.counts.values())
 
     def close(self) -> None:
         """Finish the MCAP file (summary and footer)."""

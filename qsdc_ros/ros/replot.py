@@ -10,7 +10,7 @@ import numpy as np
 
 from ..engine.result import RunResult, TelemetryLog
 from ..scenario.loader import SCENARIO_DIR, load_scenario
-from . import topics as topic_names
+from ..plan import topics as topic_names
 from .codec import decode_telemetry
 from .mcap_io import Recording
 
@@ -52,9 +52,9 @@ def result_from_recording(path) -> RunResult:
             rows[int(msg.step)] = list(msg.values)
         elif topic.endswith("/telemetry"):
             if telemetry is None:
-                from ..engine.factory import build_plant
+                from ..engine.factory import der_ids
 
-                telemetry = TelemetryLog(build_plant(scenario, meta["controller"]).ids)
+                telemetry = TelemetryLog(der_ids(scenario))
             telemetry.add(decode_telemetry(msg))
     data = np.array([rows[k] for k in sorted(rows)])
     columns = {n: data[:, k] for k, n in enumerate(names)}

@@ -21,7 +21,6 @@ from .reader import MISSING, Section
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 
-CONTROLLERS = ("qsdc", "qdc", "qsdc-keyed", "dapi", "none")
 INTEGRATORS = ("first-order", "exact")
 
 #: settings every time-stepped scenario has: name -> (dimension or type, help)
@@ -171,10 +170,12 @@ def load_scenario(name_or_path: str, overrides: Mapping[str, str] | None = None)
         raise ScenarioError(source, "settings.dt", f"must be > 0, got {settings['dt']}")
     if "t_end" in settings and settings["t_end"] <= 0:
         raise ScenarioError(source, "settings.t_end", f"must be > 0, got {settings['t_end']}")
+    from ..control.registry import names as controller_names
+
     controllers = tuple(top.raw("controllers"))
     for c in controllers:
-        if c not in CONTROLLERS:
-            raise top.error("controllers", f"unknown controller {c!r}; known: {', '.join(CONTROLLERS)}")
+        if c not in controller_names():
+            raise top.error("controllers", f"unknown controller {c!r}; known: {', '.join(controller_names())}")
     return Scenario(
         name=top.text("name"), title=top.text("title"), paper=top.text("paper", default=""), kind=kind,
         controllers=controllers, settings=settings, spec=parser(top), source=source, overrides=applied)

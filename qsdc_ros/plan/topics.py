@@ -1,15 +1,19 @@
-"""Topic names of a qsdc_ros network (documented in the README)."""
+"""Topic names and types of a qsdc_ros network (documented in the README). No ROS here."""
 
 from __future__ import annotations
 
-READY = "/qsdc/ready"            # std_msgs/String: "der<id>", "eavesdropper", "recorder"
+READY = "/qsdc/ready"            # std_msgs/String: "<node>@<run id>" once the node's topics are matched
 CLOCK = "/clock"                 # rosgraph_msgs/Clock: simulated time of the step
 PLANT_STATE = "/qsdc/plant/state"  # qsdc_msgs/PlantState: one trajectory row per step
 
-
 CHANNEL_PREFIX = "/qsdc/channel"
+CLASSICAL_PREFIX = "/qsdc/classical"
 #: where an intercept-resend eavesdropper forwards the states she collapsed, and the receivers then listen
 INTERCEPTED_PREFIX = "/qsdc/intercepted"
+
+#: message type of each link kind of the controller registry
+LINK_TYPES = {"quantum": "qsdc_msgs/msg/ChannelPacket", "classical": "qsdc_msgs/msg/ClassicalPacket"}
+LINK_PREFIXES = {"quantum": CHANNEL_PREFIX, "classical": CLASSICAL_PREFIX}
 
 
 def channel_topic(source: int, destination: int, prefix: str = CHANNEL_PREFIX) -> str:
@@ -19,7 +23,12 @@ def channel_topic(source: int, destination: int, prefix: str = CHANNEL_PREFIX) -
 
 def classical_topic(source: int, destination: int) -> str:
     """The classical DAPI link from DER ``source`` to DER ``destination`` (qsdc_msgs/ClassicalPacket)."""
-    return f"/qsdc/classical/der{source}_to_der{destination}"
+    return channel_topic(source, destination, CLASSICAL_PREFIX)
+
+
+def link_topic(kind: str, source: int, destination: int) -> str:
+    """The topic of link ``source`` > ``destination`` for a controller whose links are ``kind``."""
+    return channel_topic(source, destination, LINK_PREFIXES[kind])
 
 
 def measurement_topic(der_id: int) -> str:
@@ -33,24 +42,5 @@ def command_topic(der_id: int) -> str:
 
 
 def telemetry_topic(der_id: int) -> str:
-    """DER ``der_id`` -> recorder (qsdc_msgs/Telemetry)."""
+    """DER ``der_id`` -> plant and recorder (qsdc_msgs/Telemetry)."""
     return f"/qsdc/der{der_id}/telemetry"
-
-
-def link_topics(edges, classical: bool) -> list[tuple[str, str]]:
-    """(topic, type) of every directed link of a communication graph."""
-    make, kind = (classical_topic, "qsdc_msgs/msg/ClassicalPacket") if classical else \
-        (channel_topic, "qsdc_msgs/msg/ChannelPacket")
-    out = []
-    for i, j in edges:
-        out += [(make(i, j), kind), (make(j, i), kind)]
-    return sorted(out)
-
-
-def run_topics(ids) -> list[tuple[str, str]]:
-    """(topic, type) of everything but the links: what the run recorder keeps."""
-    out = [(CLOCK, "rosgraph_msgs/msg/Clock"), (PLANT_STATE, "qsdc_msgs/msg/PlantState")]
-    for i in ids:
-        out += [(measurement_topic(i), "qsdc_msgs/msg/Measurement"), (command_topic(i), "qsdc_msgs/msg/Command"),
-                (telemetry_topic(i), "qsdc_msgs/msg/Telemetry")]
-    return out

@@ -1,0 +1,255 @@
+"""Building a run plan from a scenario and the options of ``qsdc plan`` / ``qsdc run --engine ros``. No ROS."""
+
+from __future__ import annotations
+
+import re
+import secrets
+from dataclasses import dataclass
+
+from ..control.registry import controller_kind
+from ..engine.factory import check_controller, communication_edges, der_ids
+from ..scenario.graph import parse_links
+from ..scenario.loader import load_scenario
+from . import topics as names
+from .model import (ATTACKS, DISCOVERY, EXECUTORS, HostSpec, Link, LockstepSettings, NodeSpec, PlanError,
+                    ProcessSpec, RosSettings, RunPlan, TopicSpec)
+
+#: message types of the fixed topics
+MEASUREMENT, COMMAND, TELEMETRY = "qsdc_msgs/msg/Measurement", "qsdc_msgs/msg/Command", "qsdc_msgs/msg/Telemetry"
+CLOCK, STATE, READY = "rosgraph_msgs/msg/Clock", "qsdc_msgs/msg/PlantState", "std_msgs/msg/String"
+FILES = {"eavesdropper": "eve.mcap", "recorder": "run.mcap"}
+
+
+@dataclass(frozen=True)
+class Attack:
+    """False data injection on one link: ``forge`` (phase in rad) or ``replay`` (lag in steps)."""
+
+    kind: str
+    link: Link
+    value: float | None = None
+
+    @classmethod
+    def parse(cls, text: str) -> "Attack":
+        """``forge:1>2:0.3`` or ``replay:1>2:50``; ValueError naming the form otherwise."""
+        parts = text.split(":")
+        if len(parts) not in (2, 3) or parts[0] not in ATTACKS or ">" not in parts[1]:
+            raise ValueError(f"an attack is forge:I>J[:PHASE] or replay:I>J[:LAG], got {text!r}")
+        try:
+            value = float(parts[2]) if len(parts) == 3 and parts[2] else None
+        except ValueError:
+            raise ValueError(f"the value of attack {text!r} is not a number") from None
+        return cls(parts[0], Link.parse(parts[1]), value)
+
+
+def parse_host(text: str) -> tuple[str, str | None, list[str]]:
+    """``A=plant,recorder`` or ``B@198.18.0.2=der1-8`` -> (name, address or None, node patterns)."""
+    if "=" not in text:
+        raise ValueError(f"a host is NAME[@ADDRESS]=NODES, e.g. B=der1-8,eavesdropper; got {text!r}")
+    head, body = text.split("=", 1)
+    name, _, address = head.partition("@")
+    if not re.fullmatch(r"[A-Za-z0-9_-]+", name):
+        raise ValueError(f"a host name is letters, digits, - and _; got {name!r}")
+    return name, address or None, [p.strip() for p in body.split(",") if p.strip()]
+
+
+def parse_discovery(text: str) -> tuple[str, tuple[str, ...]]:
+    """``localhost``, ``subnet`` or ``peers:ADDR;ADDR`` -> (mode, peers)."""
+    mode, _, rest = text.partition(":")
+    if mode not in DISCOVERY:
+        raise ValueError(f"discovery is localhost, subnet or peers:ADDR;ADDR; got {text!r}")
+    peers = tuple(p.strip() for p in rest.replace(",", ";").split(";") if p.strip())
+    if mode == "peers" and not peers:
+        raise ValueError("discovery peers: needs the addresses, e.g. peers:198.18.0.1;198.18.0.2")
+    if mode != "peers" and peers:
+        raise ValueError(f"only discovery 'peers' takes addresses, got {text!r}")
+    return mode, peers
+
+
+def _expand(pattern: str, present: list[str], ids: list[int]) -> list[str]:
+    """Node names a host pattern means: ``plant``, ``der3``, ``der1-8`` (a range of DER ids)."""
+    m = re.fullmatch(r"der(\d+)-(\d+)", pattern)
+    if m:
+        lo, hi = int(m.group(1)), int(m.group(2))
+        chosen = [f"der{i}" for i in ids if lo <= i <= hi]
+        if not chosen:
+            raise ValueError(f"no DER in {pattern!r}; the DERs are {ids[0]}-{ids[-1]}")
+        return chosen
+    if pattern not in present:
+        raise ValueError(f"no node {pattern!r} in this run; nodes: {', '.join(present[:6])}"
+                         + (", ..." if len(present) > 6 else ""))
+    return [pattern]
+
+
+def build_plan(scenario: str, controller: str | None = None, settings: dict[str, str] | None = None, *,
+               ders_per_process: int = 1, eavesdropper: bool = True, links: str | None = None,
+               recorder: bool = True, attack: str | None = None, intercept_resend: bool = False,
+               keystore: str | None = None, executor: str = "events", realtime: bool = False,
+               timeout: float = 2.0, neighbour_timeout: float = 1.0, startup_timeout: float = 120.0,
+               hosts: list[str] | None = None, discovery: str = "localhost", domain_id: int | None = None,
+               run_id: str | None = None, output: str | None = None) -> RunPlan:
+    """The plan of a ROS run of ``scenario``.
+
+    Parameters
+    ----------
+    scenario : str
+        Scenario name or .yaml path, as every process will load it.
+    controller : str, optional
+        A registered controller (default: the scenario's first).
+    settings : dict of str to str
+        ``--set`` values.
+    ders_per_process : int
+        DER nodes composed into one process (1: a process per DER), per host in DER id order.
+    eavesdropper, recorder : bool
+        Tap the links (default all, or ``links``, e.g. ``"1-2,3>4"``) / record everything else.
+    attack : str, optional
+        ``forge:I>J[:PHASE]`` or ``replay:I>J[:LAG]``: a forger node on that link.
+    intercept_resend : bool
+        The eavesdropper measures every copy and forwards the collapsed pair (all links).
+    keystore : str, optional
+        Path of the per-link HMAC keys; every DER signs and checks its packets.
+    executor : {"events", "single"}
+    realtime : bool
+        Pace the lockstep to the wall clock.
+    timeout, neighbour_timeout, startup_timeout : float
+        The plant's answer timeout, a DER's neighbour timeout, the start-up limit (s).
+    hosts : list of str, optional
+        ``NAME[@ADDRESS]=NODES`` per host (nodes not named go to the first host); one host ``local`` by default.
+    discovery : str
+        ``localhost``, ``subnet`` or ``peers:ADDR;ADDR``.
+    domain_id : int, optional
+        ROS domain; None lets ``qsdc run`` pick a free one on this host.
+    run_id : str, optional
+        Default: fresh random hex.
+
+    Raises
+    ------
+    PlanError
+        For any option that does not fit the scenario (unknown link or node, bad host list, ...).
+    """
+    def refuse(key: str, problem: str):
+        return PlanError(key, "", problem)
+
+    sc = load_scenario(scenario, settings or {})
+    if sc.kind not in ("phase", "ac", "dc"):
+        raise refuse(scenario, f"{sc.name} is not time-stepped; it has no ROS run")
+    controller = controller or sc.controllers[0]
+    check_controller(sc, controller)
+    kind = controller_kind(controller)
+    if ders_per_process < 1:
+        raise refuse("--ders-per-process", f"must be >= 1, got {ders_per_process}")
+    if executor not in EXECUTORS:
+        raise refuse("--executor", f"{executor!r} is not one of {', '.join(EXECUTORS)}")
+    ids, edges = der_ids(sc), communication_edges(sc)
+    directed = sorted({(i, j) for i, j in edges} | {(j, i) for i, j in edges})
+    try:
+        tapped = set(parse_links(links, edges) or directed) if eavesdropper and kind.link else set()
+    except ValueError as exc:
+        raise refuse("--links", str(exc)) from None
+    try:
+        attack_spec = Attack.parse(attack) if attack else None
+    except ValueError as exc:
+        raise refuse("--attack", str(exc)) from None
+    if attack_spec and (attack_spec.link.source, attack_spec.link.destination) not in directed:
+        raise refuse("--attack", f"no link {attack_spec.link} in the communication graph")
+    if attack_spec and kind.link != "quantum":
+        raise refuse("--attack", f"the forger injects channel packets; {controller} has no quantum links")
+    if intercept_resend:
+        if kind.link != "quantum":
+            raise refuse("--intercept-resend", f"intercept-resend needs quantum links; {controller} has none")
+        if not eavesdropper or links:
+            raise refuse("--intercept-resend", "intercept-resend needs the eavesdropper on every link")
+        if attack_spec:
+            raise refuse("--intercept-resend", "choose one attack: intercept-resend or a forger")
+    try:
+        mode, peers = parse_discovery(discovery)
+    except ValueError as exc:
+        raise refuse("--discovery", str(exc)) from None
+
+    # --- nodes -----------------------------------------------------------------------
+    der_name = {i: f"der{i}" for i in ids}
+    roles = {"plant": "plant", **{der_name[i]: "der" for i in ids}}
+    if tapped:
+        roles["eavesdropper"] = "eavesdropper"
+    if recorder:
+        roles["recorder"] = "recorder"
+    if attack_spec:
+        roles["forger"] = "forger"
+    present = list(roles)
+
+    # --- hosts and processes ----------------------------------------------------------
+    host_specs, home = {}, {}
+    for text in hosts or ["local="]:
+        try:
+            name, address, patterns = parse_host(text)
+            if name in host_specs:
+                raise ValueError(f"host {name} is named twice")
+            host_specs[name] = HostSpec(name, address)
+            for pattern in patterns:
+                for node in _expand(pattern, present, ids):
+                    if node in home:
+                        raise ValueError(f"node {node} is on host {home[node]} already")
+                    home[node] = name
+        except ValueError as exc:
+            raise refuse("--host", str(exc)) from None
+    first_host = next(iter(host_specs))
+    for node in present:
+        home.setdefault(node, first_host)
+    processes = {}
+    for host in host_specs:
+        for node in present:
+            if roles[node] != "der" and home[node] == host:
+                processes[node] = ProcessSpec(node, host, (node,))
+        on_host = [der_name[i] for i in ids if home[der_name[i]] == host]
+        for k in range(0, len(on_host), ders_per_process):
+            group = tuple(on_host[k:k + ders_per_process])
+            pname = group[0] if len(group) == 1 else f"ders{group[0][3:]}-{group[-1][3:]}"
+            processes[pname] = ProcessSpec(pname, host, group)
+    process_of = {n: p.name for p in processes.values() for n in p.nodes}
+    nodes = {}
+    for node in present:
+        role = roles[node]
+        spec = {"name": node, "role": role, "process": process_of[node]}
+        if role == "der":
+            spec["der_id"] = int(node[3:])
+        if role in FILES:
+            spec["file"] = FILES[role]
+            spec["intercept_resend"] = intercept_resend and role == "eavesdropper"
+        if role == "forger":
+            spec.update(attack=attack_spec.kind, link=attack_spec.link, value=attack_spec.value)
+        nodes[node] = NodeSpec(**spec)
+
+    # --- topics --------------------------------------------------------------------------
+    rec = ["recorder"] if recorder else []
+    topic_list = []
+    for i in ids:
+        d = der_name[i]
+        topic_list += [
+            TopicSpec(names.measurement_topic(i), MEASUREMENT, "lockstep", "measurement", ("plant",), (d, *rec), der=i),
+            TopicSpec(names.command_topic(i), COMMAND, "lockstep", "command", (d,), ("plant", *rec), der=i),
+            TopicSpec(names.telemetry_topic(i), TELEMETRY, "lockstep", "telemetry", (d,), ("plant", *rec), der=i)]
+    topic_list += [TopicSpec(names.CLOCK, CLOCK, "lockstep", "clock", ("plant",), tuple(rec)),
+                   TopicSpec(names.PLANT_STATE, STATE, "lockstep", "state", ("plant",), tuple(rec)),
+                   TopicSpec(names.READY, READY, "latched", "ready", tuple(n for n in present if n != "plant"),
+                             ("plant",))]
+    if kind.link:
+        link_type = names.LINK_TYPES[kind.link]
+        for i, j in directed:
+            link, src, dst = Link(i, j), der_name[i], der_name[j]
+            topic = names.link_topic(kind.link, i, j)
+            if intercept_resend:
+                topic_list += [
+                    TopicSpec(topic, link_type, "lockstep", "link", (src,), ("eavesdropper",), link=link),
+                    TopicSpec(names.channel_topic(i, j, names.INTERCEPTED_PREFIX), link_type, "lockstep", "link",
+                              ("eavesdropper",), (dst,), link=link)]
+                continue
+            attacked = attack_spec is not None and attack_spec.link == link
+            writers = (src, "forger") if attacked else (src,)
+            readers = (dst,) + (("eavesdropper",) if (i, j) in tapped else ()) + (("forger",) if attacked else ())
+            topic_list.append(TopicSpec(topic, link_type, "lockstep", "link", writers, readers, link=link))
+    return RunPlan(
+        run_id=run_id or secrets.token_hex(4), scenario=scenario, controller=controller,
+        settings={k: str(v) for k, v in (settings or {}).items()},
+        ros=RosSettings(domain_id, mode, peers, executor),
+        lockstep=LockstepSettings(timeout, neighbour_timeout, startup_timeout, realtime),
+        hosts=host_specs, processes=processes, nodes=nodes, topics={t.name: t for t in topic_list},
+        keystore=keystore, output=output)

@@ -1,0 +1,513 @@
+"""The run plan: one object that describes a ROS run completely, and its YAML form. No ROS here.
+
+A plan names the scenario and its settings, the run id, the ROS domain and
+discovery, every node (DER i, plant, eavesdropper, recorder, forger) with the
+process it lives in and the host that process runs on, and every topic with
+its writer nodes, reader nodes and QoS. The launcher, each node's readiness
+wait, the plant's expectations and the benchmarks are all derived from it:
+one process per DER, several DERs per process and a run spread over several
+hosts are the same code with a different plan.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from ..scenario.errors import ScenarioError
+from ..scenario.reader import Section
+
+VERSION = 1
+ROLES = ("der", "plant", "eavesdropper", "recorder", "forger")
+#: the order a run stops in: attackers first, then the lockstep, the recorders last
+STOP_STAGE = {"forger": 0, "der": 1, "plant": 1, "eavesdropper": 2, "recorder": 2}
+#: the QoS a topic's writers offer (ros/qos.py holds the profiles; recorders read keep-all)
+QOS_NAMES = ("lockstep", "latched")
+#: what a topic carries, for the nodes that use it
+TOPIC_KINDS = ("measurement", "command", "telemetry", "link", "clock", "state", "ready")
+DISCOVERY = ("localhost", "subnet", "peers")
+EXECUTORS = ("events", "single")
+ATTACKS = ("forge", "replay")
+
+
+class PlanError(ScenarioError):
+    """A plan file (or a request for a plan) is broken; the message names the file (or option) and the key."""
+
+    def __init__(self, source: str, key: str, problem: str):
+        super().__init__(source, key, problem)
+        if not key:  # an option of qsdc plan, say: "--links: no link 1>9 in the communication graph"
+            self.args = (f"{source}: {problem}",)
+
+
+@dataclass(frozen=True)
+class Link:
+    """A directed link: DER ``source`` sends to DER ``destination``; written ``source>destination``."""
+
+    source: int
+    destination: int
+
+    def __str__(self) -> str:
+        return f"{self.source}>{self.destination}"
+
+    @classmethod
+    def parse(cls, text: str) -> "Link":
+        """``"1>2"`` -> Link(1, 2); ValueError otherwise."""
+        try:
+            i, j = (int(x) for x in str(text).split(">"))
+        except ValueError:
+            raise ValueError(f"a link is written I>J, got {text!r}") from None
+        return cls(i, j)
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    """One ROS node of the run.
+
+    Attributes
+    ----------
+    name : str
+        Unique in the plan: ``der<i>``, ``plant``, ``eavesdropper``, ``recorder``, ``forger``.
+    role : str
+        One of :data:`ROLES`.
+    process : str
+        The process that hosts it.
+    der_id : int, optional
+        The DER (role ``der``).
+    file : str, optional
+        The MCAP file a recorder writes, relative to the run's output folder.
+    intercept_resend : bool
+        Eavesdropper: measure every tapped copy and forward the collapsed pair.
+    attack : str, optional
+        Forger: ``forge`` or ``replay``.
+    link : Link, optional
+        Forger: the attacked link.
+    value : float, optional
+        Forger: the forged phase (rad) or the replay lag (steps).
+    """
+
+    name: str
+    role: str
+    process: str
+    der_id: int | None = None
+    file: str | None = None
+    intercept_resend: bool = False
+    attack: str | None = None
+    link: Link | None = None
+    value: float | None = None
+
+
+@dataclass(frozen=True)
+class ProcessSpec:
+    """One OS process: the host it runs on and the nodes it hosts (one executor for all of them)."""
+
+    name: str
+    host: str
+    nodes: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class TopicSpec:
+    """One topic: its type, the QoS its writers offer, what it carries, its writer and reader nodes."""
+
+    name: str
+    type: str
+    qos: str
+    kind: str
+    writers: tuple[str, ...]
+    readers: tuple[str, ...]
+    der: int | None = None
+    link: Link | None = None
+
+
+@dataclass(frozen=True)
+class HostSpec:
+    """A machine (or network namespace) of the run; ``address`` is what its peers reach it at, if set."""
+
+    name: str
+    address: str | None = None
+
+
+@dataclass(frozen=True)
+class RosSettings:
+    """ROS settings every process of the run applies.
+
+    Attributes
+    ----------
+    domain_id : int, optional
+        ROS_DOMAIN_ID (0-101); None: ``qsdc run`` picks a free one on this host.
+    discovery : {"localhost", "subnet", "peers"}
+        ROS_AUTOMATIC_DISCOVERY_RANGE, or static peers (``peers``) for networks without multicast.
+    peers : tuple of str
+        Addresses of the hosts (discovery ``peers``).
+    executor : {"events", "single"}
+        The rclpy executor of every process.
+    """
+
+    domain_id: int | None = None
+    discovery: str = "localhost"
+    peers: tuple[str, ...] = ()
+    executor: str = "events"
+
+
+@dataclass(frozen=True)
+class LockstepSettings:
+    """Timing of the lockstep (s): a DER's answer timeout at the plant, a neighbour's at a DER, start-up."""
+
+    timeout: float = 2.0
+    neighbour_timeout: float = 1.0
+    startup_timeout: float = 120.0
+    realtime: bool = False
+
+
+@dataclass(frozen=True)
+class RunPlan:
+    """A ROS run, completely: scenario, settings, ROS, lockstep, hosts, processes, nodes, topics.
+
+    Build one with :func:`qsdc_ros.plan.build_plan`, save it with :meth:`save`, read one with
+    :func:`load_plan`. Derived views (who writes and reads what, which nodes announce ready, the
+    processes of a host) are methods, so no fact is held twice.
+    """
+
+    run_id: str
+    scenario: str
+    controller: str
+    settings: dict[str, str]
+    ros: RosSettings
+    lockstep: LockstepSettings
+    hosts: dict[str, HostSpec]
+    processes: dict[str, ProcessSpec]
+    nodes: dict[str, NodeSpec]
+    topics: dict[str, TopicSpec]
+    keystore: str | None = None
+    output: str | None = None
+    source: str = "<plan>"
+    _writes: dict = field(default=None, repr=False, compare=False)
+    _reads: dict = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self):
+        writes = {n: [] for n in self.nodes}
+        reads = {n: [] for n in self.nodes}
+        for topic in self.topics.values():
+            for n in topic.writers:
+                writes[n].append(topic)
+            for n in topic.readers:
+                reads[n].append(topic)
+        object.__setattr__(self, "_writes", writes)
+        object.__setattr__(self, "_reads", reads)
+
+    # --- derived views --------------------------------------------------------------
+    def writes(self, node: str) -> list[TopicSpec]:
+        """The topics ``node`` publishes."""
+        return self._writes[node]
+
+    def reads(self, node: str) -> list[TopicSpec]:
+        """The topics ``node`` subscribes to."""
+        return self._reads[node]
+
+    def node(self, name: str) -> NodeSpec:
+        """The node ``name``; PlanError naming the known ones otherwise."""
+        if name not in self.nodes:
+            raise PlanError(self.source, "nodes", f"no node {name!r}; the plan has: {', '.join(self.nodes)}")
+        return self.nodes[name]
+
+    def process(self, name: str) -> ProcessSpec:
+        """The process ``name``; PlanError naming the known ones otherwise."""
+        if name not in self.processes:
+            raise PlanError(self.source, "processes",
+                            f"no process {name!r}; the plan has: {', '.join(self.processes)}")
+        return self.processes[name]
+
+    def host(self, name: str) -> HostSpec:
+        """The host ``name``; PlanError naming the known ones otherwise."""
+        if name not in self.hosts:
+            raise PlanError(self.source, "hosts", f"no host {name!r}; the plan has: {', '.join(self.hosts)}")
+        return self.hosts[name]
+
+    def processes_on(self, host: str) -> list[ProcessSpec]:
+        """The processes of ``host``, in plan order."""
+        self.host(host)
+        return [p for p in self.processes.values() if p.host == host]
+
+    def nodes_of(self, process: str) -> list[NodeSpec]:
+        """The nodes hosted by ``process``."""
+        return [self.nodes[n] for n in self.process(process).nodes]
+
+    def host_of(self, node: str) -> str:
+        """The host the node ``node`` runs on."""
+        return self.processes[self.node(node).process].host
+
+    def ders(self) -> dict[int, str]:
+        """DER id -> node name."""
+        return {n.der_id: n.name for n in self.nodes.values() if n.role == "der"}
+
+    def by_role(self, role: str) -> list[NodeSpec]:
+        """The nodes of ``role``, in plan order."""
+        return [n for n in self.nodes.values() if n.role == role]
+
+    @property
+    def plant(self) -> NodeSpec:
+        """The plant node (every plan has exactly one)."""
+        return self.by_role("plant")[0]
+
+    def announcers(self) -> list[str]:
+        """Nodes that announce readiness on /qsdc/ready (all but the plant, which waits for them)."""
+        return [n for n, spec in self.nodes.items() if spec.role != "plant"]
+
+    def stop_stage(self, process: str) -> int:
+        """When the process is stopped: 0 attackers, 1 DERs and plant, 2 recorders (its latest node's stage)."""
+        return max(STOP_STAGE[n.role] for n in self.nodes_of(process))
+
+    def ready_token(self, node: str) -> str:
+        """What ``node`` announces on /qsdc/ready: ``node@run_id``."""
+        return f"{node}@{self.run_id}"
+
+    def with_ros(self, **changes) -> "RunPlan":
+        """A copy with ROS settings changed (e.g. the domain id a launcher chose)."""
+        return replace(self, ros=replace(self.ros, **changes))
+
+    # --- YAML ---------------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """The plan as plain data, in the layout of the YAML file."""
+        def node_dict(n: NodeSpec) -> dict:
+            out: dict[str, Any] = {"role": n.role}
+            if n.der_id is not None:
+                out["der_id"] = n.der_id
+            if n.file is not None:
+                out["file"] = n.file
+            if n.intercept_resend:
+                out["intercept_resend"] = True
+            if n.attack is not None:
+                out.update(attack=n.attack, link=str(n.link))
+                if n.value is not None:
+                    out["value"] = n.value
+            return out
+
+        def topic_dict(t: TopicSpec) -> dict:
+            out: dict[str, Any] = {"type": t.type, "qos": t.qos, "kind": t.kind}
+            if t.der is not None:
+                out["der"] = t.der
+            if t.link is not None:
+                out["link"] = str(t.link)
+            out.update(writers=list(t.writers), readers=list(t.readers))
+            return out
+
+        ros: dict[str, Any] = {"domain_id": self.ros.domain_id, "discovery": self.ros.discovery,
+                               "executor": self.ros.executor}
+        if self.ros.peers:
+            ros["peers"] = list(self.ros.peers)
+        return {
+            "version": VERSION,
+            "run_id": self.run_id,
+            "scenario": self.scenario,
+            "controller": self.controller,
+            "settings": dict(self.settings),
+            "ros": ros,
+            "lockstep": {"timeout": self.lockstep.timeout, "neighbour_timeout": self.lockstep.neighbour_timeout,
+                         "startup_timeout": self.lockstep.startup_timeout, "realtime": self.lockstep.realtime},
+            "keystore": self.keystore,
+            "output": self.output,
+            "hosts": {h.name: ({"address": h.address} if h.address else {}) for h in self.hosts.values()},
+            "processes": {p.name: {"host": p.host, "nodes": list(p.nodes)} for p in self.processes.values()},
+            "nodes": {n.name: node_dict(n) for n in self.nodes.values()},
+            "topics": {t.name: topic_dict(t) for t in self.topics.values()},
+        }
+
+    def dumps(self) -> str:
+        """The plan as YAML text (with a header comment saying what it is)."""
+        head = (f"# qsdc run plan: {self.scenario} with {self.controller}, {len(self.ders())} DER nodes in "
+                f"{len(self.processes)} processes on {len(self.hosts)} host(s).\n"
+                "# Run it with `qsdc run --plan FILE` (one host) or `qsdc host --plan FILE --name HOST` (each host).\n")
+        data = self.to_dict()
+        # one line per host, process, node and topic: a 15-DER plan stays readable and diffable
+        per_line = ("hosts", "processes", "nodes", "topics")
+        text = yaml.safe_dump({k: v for k, v in data.items() if k not in per_line}, sort_keys=False,
+                              default_flow_style=None, width=120)
+        for key in per_line:
+            text += f"{key}:\n"
+            for name, value in data[key].items():
+                entry = yaml.safe_dump({name: value}, sort_keys=False, default_flow_style=True, width=10 ** 6)
+                text += "  " + entry.strip()[1:-1] + "\n"
+        return head + text
+
+    def save(self, path) -> Path:
+        """Write the YAML form to ``path``; returns the path."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(self.dumps())
+        return path
+
+
+def _section(data, source: str, key: str) -> Section:
+    try:
+        return Section(data, source, key)
+    except ScenarioError as exc:
+        raise PlanError(exc.source, exc.key, exc.problem) from None
+
+
+def _names(section: Section, key: str, known, what: str) -> tuple[str, ...]:
+    value = section.raw(key)
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise PlanError(section.source, section.key(key), f"expected a list of {what} names, got {value!r}")
+    unknown = [v for v in value if v not in known]
+    if unknown:
+        raise PlanError(section.source, section.key(key), f"unknown {what} {', '.join(unknown)}")
+    return tuple(value)
+
+
+def _choice(section: Section, key: str, choices, default=None):
+    value = section.raw(key, default)
+    if value not in choices:
+        raise PlanError(section.source, section.key(key), f"{value!r} is not one of {', '.join(map(str, choices))}")
+    return value
+
+
+def _number(section: Section, key: str, default: float) -> float:
+    value = section.raw(key, default)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
+        raise PlanError(section.source, section.key(key), f"expected a positive number of seconds, got {value!r}")
+    return float(value)
+
+
+def _link(section: Section, key: str) -> Link:
+    try:
+        return Link.parse(section.raw(key))
+    except ValueError as exc:
+        raise PlanError(section.source, section.key(key), str(exc)) from None
+
+
+def plan_from_dict(data: Any, source: str = "<plan>") -> RunPlan:
+    """Check and read plain plan data (as :meth:`RunPlan.to_dict` writes it).
+
+    Raises
+    ------
+    PlanError
+        Naming the file and the key of the first defect: unknown keys, a node in no process
+        or in two, a topic naming an unknown node, a process on an unknown host, ...
+    """
+    try:
+        return _plan_from_dict(data, source)
+    except PlanError:
+        raise
+    except ScenarioError as exc:  # from Section's accessors
+        raise PlanError(exc.source, exc.key, exc.problem) from None
+
+
+def _plan_from_dict(data: Any, source: str) -> RunPlan:
+    top = _section(data if data is not None else {}, source, "")
+    top.unknown_keys({"version", "run_id", "scenario", "controller", "settings", "ros", "lockstep", "keystore",
+                      "output", "hosts", "processes", "nodes", "topics"})
+    if top.raw("version") != VERSION:
+        raise PlanError(source, "version", f"this qsdc reads plan version {VERSION}, got {top.raw('version')!r}")
+    run_id = str(top.raw("run_id"))
+    settings = top.raw("settings", {}) or {}
+    if not isinstance(settings, dict):
+        raise PlanError(source, "settings", "expected a mapping of KEY: VALUE (as for --set)")
+    settings = {str(k): str(v) for k, v in settings.items()}
+
+    ros_s = _section(top.raw("ros", {}) or {}, source, "ros")
+    ros_s.unknown_keys({"domain_id", "discovery", "peers", "executor"})
+    domain_id = ros_s.raw("domain_id", None)
+    if domain_id is not None and (isinstance(domain_id, bool) or not isinstance(domain_id, int)
+                                  or not 0 <= domain_id <= 101):
+        raise PlanError(source, "ros.domain_id", f"a ROS domain id is 0-101 (or null: pick a free one), got {domain_id!r}")
+    peers = ros_s.raw("peers", []) or []
+    if not isinstance(peers, list) or not all(isinstance(p, str) for p in peers):
+        raise PlanError(source, "ros.peers", f"expected a list of addresses, got {peers!r}")
+    ros = RosSettings(domain_id, _choice(ros_s, "discovery", DISCOVERY, "localhost"), tuple(peers),
+                      _choice(ros_s, "executor", EXECUTORS, "events"))
+    if ros.discovery == "peers" and not ros.peers:
+        raise PlanError(source, "ros.peers", "discovery 'peers' needs the peers' addresses")
+
+    ls = _section(top.raw("lockstep", {}) or {}, source, "lockstep")
+    ls.unknown_keys({"timeout", "neighbour_timeout", "startup_timeout", "realtime"})
+    realtime = ls.raw("realtime", False)
+    if not isinstance(realtime, bool):
+        raise PlanError(source, "lockstep.realtime", f"expected true or false, got {realtime!r}")
+    lockstep = LockstepSettings(_number(ls, "timeout", 2.0), _number(ls, "neighbour_timeout", 1.0),
+                                _number(ls, "startup_timeout", 120.0), realtime)
+
+    hosts_s = _section(top.raw("hosts"), source, "hosts")
+    hosts = {}
+    for name in hosts_s.data:
+        h = _section(hosts_s.data[name] or {}, source, hosts_s.key(name))
+        h.unknown_keys({"address"})
+        address = h.raw("address", None)
+        hosts[str(name)] = HostSpec(str(name), None if address is None else str(address))
+    if not hosts:
+        raise PlanError(source, "hosts", "a plan needs at least one host")
+
+    nodes_s = _section(top.raw("nodes"), source, "nodes")
+    procs_s = _section(top.raw("processes"), source, "processes")
+    home: dict[str, str] = {}
+    processes = {}
+    for name in procs_s.data:
+        p = _section(procs_s.data[name], source, procs_s.key(name))
+        p.unknown_keys({"host", "nodes"})
+        host = p.raw("host")
+        if host not in hosts:
+            raise PlanError(source, p.key("host"), f"unknown host {host!r}; the plan has: {', '.join(hosts)}")
+        members = _names(p, "nodes", nodes_s.data, "node")
+        if not members:
+            raise PlanError(source, p.key("nodes"), "a process hosts at least one node")
+        for n in members:
+            if n in home:
+                raise PlanError(source, p.key("nodes"), f"node {n} is already in process {home[n]}")
+            home[n] = str(name)
+        processes[str(name)] = ProcessSpec(str(name), host, members)
+
+    nodes = {}
+    for name in nodes_s.data:
+        n = _section(nodes_s.data[name], source, nodes_s.key(name))
+        n.unknown_keys({"role", "der_id", "file", "intercept_resend", "attack", "link", "value"})
+        role = _choice(n, "role", ROLES)
+        if name not in home:
+            raise PlanError(source, n.key("role"), f"node {name} is in no process")
+        spec = {"name": str(name), "role": role, "process": home[name]}
+        if role == "der":
+            der_id = n.raw("der_id")
+            if isinstance(der_id, bool) or not isinstance(der_id, int) or der_id < 1:
+                raise PlanError(source, n.key("der_id"), f"a DER id is a whole number >= 1, got {der_id!r}")
+            spec["der_id"] = der_id
+        if role in ("eavesdropper", "recorder"):
+            spec["file"] = str(n.raw("file"))
+            spec["intercept_resend"] = bool(n.raw("intercept_resend", False))
+        if role == "forger":
+            spec.update(attack=_choice(n, "attack", ATTACKS), link=_link(n, "link"), value=n.raw("value", None))
+        nodes[str(name)] = NodeSpec(**spec)
+    plants = [n for n in nodes.values() if n.role == "plant"]
+    if len(plants) != 1:
+        raise PlanError(source, "nodes", f"a plan has exactly one plant node, this one has {len(plants)}")
+    ders = [n.der_id for n in nodes.values() if n.role == "der"]
+    if len(set(ders)) != len(ders):
+        raise PlanError(source, "nodes", "two nodes claim the same der_id")
+
+    topics_s = _section(top.raw("topics"), source, "topics")
+    topics = {}
+    for name in topics_s.data:
+        t = _section(topics_s.data[name], source, topics_s.key(name))
+        t.unknown_keys({"type", "qos", "kind", "der", "link", "writers", "readers"})
+        kind = _choice(t, "kind", TOPIC_KINDS)
+        topics[str(name)] = TopicSpec(
+            str(name), str(t.raw("type")), _choice(t, "qos", QOS_NAMES, "lockstep"), kind,
+            _names(t, "writers", nodes, "node"), _names(t, "readers", nodes, "node"),
+            der=t.raw("der", None), link=_link(t, "link") if t.has("link") else None)
+    return RunPlan(run_id=run_id, scenario=str(top.raw("scenario")), controller=str(top.raw("controller")),
+                   settings=settings, ros=ros, lockstep=lockstep, hosts=hosts, processes=processes, nodes=nodes,
+                   topics=topics, keystore=top.raw("keystore", None), output=top.raw("output", None), source=source)
+
+
+def load_plan(path) -> RunPlan:
+    """Read and check a plan file; PlanError naming the file and key of any defect."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise PlanError(str(path), "", f"cannot read the plan: {exc.strerror or exc}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise PlanError(str(path), "", f"not valid YAML: {exc}") from None
+    return plan_from_dict(data, str(path))

@@ -1,0 +1,91 @@
+"""A node whose topics, and what it waits for before it is ready, come from the run plan.
+
+Readiness is counted on both sides of every topic: a publisher is matched once
+it has every reader node the plan lists, a subscription once it has every
+writer node. A DDS reader drops data from a writer it has not discovered yet,
+and the writer resends only after its next heartbeat, seconds later, so a node
+that announced ready too early could miss a step.
+"""
+
+from __future__ import annotations
+
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from ..plan.model import RunPlan, TopicSpec
+from .mcap_io import message_class
+from .node_main import LIGHT_NODE, unmatched
+from .qos import LATCHED, PROFILES, RECORDING
+
+
+class PlanNode(Node):
+    """Base of every qsdc_ros node: its endpoints from ``plan``, its readiness from their matches.
+
+    Parameters
+    ----------
+    context : rclpy.context.Context
+    plan : RunPlan
+    name : str
+        The node's name in the plan (its ROS name is ``qsdc_<name>``).
+    """
+
+    def __init__(self, context, plan: RunPlan, name: str, **node_options):
+        super().__init__(f"qsdc_{name}", context=context, **{**LIGHT_NODE, **node_options})
+        self.plan, self.plan_name = plan, name
+        self.spec = plan.node(name)
+        self._expected_readers: list = []
+        self._expected_writers: list = []
+        self.ready = False
+        ready = [t for t in plan.writes(name) if t.kind == "ready"]
+        self._ready_pub = self.create_publisher(String, ready[0].name, LATCHED) if ready else None
+
+    def publisher(self, topic: TopicSpec, msg_type=None):
+        """A publisher of ``topic`` with its plan QoS; readiness waits for every reader node the plan lists."""
+        pub = self.create_publisher(msg_type or message_class(topic.type), topic.name, PROFILES[topic.qos])
+        if topic.kind != "ready":  # latched: a late reader still gets it
+            self._expected_readers.append((pub, len(topic.readers)))
+        return pub
+
+    def subscription(self, topic: TopicSpec, callback, raw: bool = False, msg_type=None, keep_all: bool = False):
+        """A subscription to ``topic``; readiness waits for every writer node the plan lists.
+
+        ``keep_all`` subscribes with keep-all history (recorders: a reader that falls behind queues).
+        """
+        qos = RECORDING if keep_all else PROFILES[topic.qos]
+        sub = self.create_subscription(msg_type or message_class(topic.type), topic.name, callback, qos, raw=raw)
+        if topic.kind != "ready":
+            self._expected_writers.append((sub, len(topic.writers)))
+        return sub
+
+    def unmatched(self) -> list[str]:
+        """Topics still short of the endpoints the plan gives them (``[]`` when all are matched)."""
+        return unmatched(self._expected_readers, self._expected_writers)
+
+    def lockstep_publishers(self) -> list:
+        """Every publisher that must have been acknowledged before the node goes."""
+        return [pub for pub, _ in self._expected_readers]
+
+    def check_ready(self) -> bool:
+        """Announce ready on /qsdc/ready once every endpoint is matched; True once announced."""
+        if not self.ready and not self.unmatched():
+            self.ready = True
+            if self._ready_pub is not None:
+                self._ready_pub.publish(String(data=self.plan.ready_token(self.plan_name)))
+            self.on_ready()
+        return self.ready
+
+    def on_ready(self) -> None:
+        """Called once, right after the node announced ready."""
+
+    #: on the way out, spin until no input came for ``QUIET_S`` s (at most ``DRAIN_LIMIT_S`` s)
+    QUIET_S, DRAIN_LIMIT_S = 0.2, 2.0
+
+    def last_activity(self) -> float:
+        """``time.monotonic()`` of the node's latest input (what draining on shutdown waits to fall quiet)."""
+        return 0.0
+
+    def finish(self, executor) -> None:
+        """After draining, before the node goes: e.g. wait until readers acknowledged what it sent."""
+
+    def report(self) -> None:
+        """Log what the node did (counts tests and users read)."""
