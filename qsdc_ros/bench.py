@@ -87,6 +87,7 @@ def _ros_pass(plan) -> dict:
 
     from .ros.launcher import RosRun
     from .ros.mcap_io import Recording
+    from .ros.process import plan_scenario
 
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-") as tmp:
         out = Path(tmp)
@@ -102,7 +103,7 @@ def _ros_pass(plan) -> dict:
         run.run(on_progress)
         (t0, s0, cpu0), (t1, s1, cpu1) = marks["start"], marks["end"]
         steps = s1 - s0
-        n_steps = int(round(float(run.plan.settings["t_end"]) / float(run.plan.settings["dt"])))
+        n_steps = plan_scenario(plan).n_steps
         files = [out / n.file for n in plan.nodes.values() if n.file]
         messages = sum(len(Recording(f).messages) for f in files if f.is_file())
         cpu: dict[str, float] = {}

@@ -9,7 +9,6 @@ rclpy = pytest.importorskip("rclpy")
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 
 from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg  # noqa: E402
-from qsdc_msgs.msg import Telemetry as TelemetryMsg  # noqa: E402
 from qsdc_ros.control.signals import Measurement  # noqa: E402
 from qsdc_ros.control.registry import build_controller  # noqa: E402
 from qsdc_ros.engine.factory import build_plant  # noqa: E402
@@ -31,7 +30,6 @@ def der1(ros_domain):
     driver = rclpy.create_node("test_driver", context=ctx)
     commands = []
     driver.create_subscription(CommandMsg, topics.command_topic(1), commands.append, LOCKSTEP)
-    driver.create_subscription(TelemetryMsg, topics.telemetry_topic(1), lambda msg: None, LOCKSTEP)
     for j in (2, 3):  # stand-ins for the neighbours' subscriptions to DER 1's links
         driver.create_subscription(ChannelPacket, topics.channel_topic(1, j), lambda msg: None, LOCKSTEP)
     pubs = {"meas": driver.create_publisher(MeasurementMsg, topics.measurement_topic(1), LOCKSTEP),
@@ -55,7 +53,6 @@ def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_
     plant = rclpy.create_node("stand_in_plant_and_neighbours", context=ctx)
     commands = []
     plant.create_subscription(CommandMsg, topics.command_topic(1), commands.append, LOCKSTEP)
-    plant.create_subscription(TelemetryMsg, topics.telemetry_topic(1), lambda msg: None, LOCKSTEP)
     links = {}
     for j in (2, 3):
         plant.create_subscription(ChannelPacket, topics.channel_topic(1, j), lambda msg: None, LOCKSTEP)
@@ -70,7 +67,6 @@ def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_
         recorders = rclpy.create_node("stand_in_recorders", context=ctx)
         executor.add_node(recorders)
         recorders.create_subscription(CommandMsg, topics.command_topic(1), lambda msg: None, LOCKSTEP)
-        recorders.create_subscription(TelemetryMsg, topics.telemetry_topic(1), lambda msg: None, LOCKSTEP)
         assert spin_until(executor, lambda: measurements.get_subscription_count() >= 1, 20)
         meas, pairs, expected = reference()
         measurements.publish(codec.encode_measurement(meas))  # arrives while DER 1 is not ready yet

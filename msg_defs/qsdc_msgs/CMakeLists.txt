@@ -12,7 +12,6 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Measurement.msg"
   "msg/Command.msg"
   "msg/ClassicalPacket.msg"
-  "msg/Telemetry.msg"
   "msg/PlantState.msg"
   DEPENDENCIES builtin_interfaces
 )

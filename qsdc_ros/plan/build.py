@@ -15,7 +15,7 @@ from .model import (ATTACKS, DISCOVERY, EXECUTORS, HostSpec, Link, LockstepSetti
                     ProcessSpec, RosSettings, RunPlan, TopicSpec)
 
 #: message types of the fixed topics
-MEASUREMENT, COMMAND, TELEMETRY = "qsdc_msgs/msg/Measurement", "qsdc_msgs/msg/Command", "qsdc_msgs/msg/Telemetry"
+MEASUREMENT, COMMAND = "qsdc_msgs/msg/Measurement", "qsdc_msgs/msg/Command"
 CLOCK, STATE, READY = "rosgraph_msgs/msg/Clock", "qsdc_msgs/msg/PlantState", "std_msgs/msg/String"
 FILES = {"eavesdropper": "eve.mcap", "recorder": "run.mcap"}
 
@@ -225,8 +225,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         d = der_name[i]
         topic_list += [
             TopicSpec(names.measurement_topic(i), MEASUREMENT, "lockstep", "measurement", ("plant",), (d, *rec), der=i),
-            TopicSpec(names.command_topic(i), COMMAND, "lockstep", "command", (d,), ("plant", *rec), der=i),
-            TopicSpec(names.telemetry_topic(i), TELEMETRY, "lockstep", "telemetry", (d,), ("plant", *rec), der=i)]
+            TopicSpec(names.command_topic(i), COMMAND, "lockstep", "command", (d,), ("plant", *rec), der=i)]
     topic_list += [TopicSpec(names.CLOCK, CLOCK, "lockstep", "clock", ("plant",), tuple(rec)),
                    TopicSpec(names.PLANT_STATE, STATE, "lockstep", "state", ("plant",), tuple(rec)),
                    TopicSpec(names.READY, READY, "latched", "ready", tuple(n for n in present if n != "plant"),

@@ -37,10 +37,5 @@ def measurement_topic(der_id: int) -> str:
 
 
 def command_topic(der_id: int) -> str:
-    """DER ``der_id`` -> plant (qsdc_msgs/Command)."""
+    """DER ``der_id`` -> plant and recorder (qsdc_msgs/Command, with the DER's telemetry of the step)."""
     return f"/qsdc/der{der_id}/command"
-
-
-def telemetry_topic(der_id: int) -> str:
-    """DER ``der_id`` -> plant and recorder (qsdc_msgs/Telemetry)."""
-    return f"/qsdc/der{der_id}/telemetry"

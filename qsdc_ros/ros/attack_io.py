@@ -1,13 +1,14 @@
 """``qsdc attack``: the attackers of :mod:`qsdc_ros.security.attacks` on recorded channel traffic.
 
 Reads the eavesdropper's MCAP (``eve.mcap``) and, for scoring, the true phases
-from the run recorder's ``run.mcap`` beside it (telemetry: the phase each DER
+from the run recorder's ``run.mcap`` beside it (the commands' telemetry: the phase each DER
 prepared its step-k pair from is its phase after step k-1).
 """
 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +26,7 @@ class NotAnEavesdropperRecording(ValueError):
 
 
 def _truth_tables(run_path: Path, scenario, controller: str):
-    """{der: {step: phase after that step}} and the initial phases, from run.mcap telemetry and commands."""
+    """{der: {step: phase after that step}} and the initial phases, from the commands in run.mcap."""
     from ..engine.factory import build_controller, build_plant
 
     plant = build_plant(scenario, controller)
@@ -34,10 +35,10 @@ def _truth_tables(run_path: Path, scenario, controller: str):
     phases, secondaries = {i: {} for i in plant.ids}, {i: {} for i in plant.ids}
     if run_path.is_file():
         for topic, msg in Recording(run_path).decoded():
-            if topic.endswith("/telemetry"):
-                phases[int(msg.der_id)][int(msg.step)] = msg.phase
-            elif topic.endswith("/command"):
+            if topic.endswith("/command"):
                 secondaries[int(msg.der_id)][int(msg.step)] = msg.secondary
+                if not math.isnan(msg.pinner):  # quantum telemetry: the phase after the step
+                    phases[int(msg.der_id)][int(msg.step)] = msg.phase
     return initial, phases, secondaries
 
 

@@ -14,10 +14,10 @@ from builtin_interfaces.msg import Time
 from qsdc_msgs.msg import ChannelPacket, ClassicalPacket, DensityMatrix
 from qsdc_msgs.msg import Command as CommandMsg
 from qsdc_msgs.msg import Measurement as MeasurementMsg
-from qsdc_msgs.msg import Telemetry as TelemetryMsg
 
 from ..control.signals import Command, Measurement, Telemetry, TwinPair
 from ..quantum.validation import DensityMatrixError, density_matrix_from_parts
+from . import wire
 
 
 class PacketRejected(ValueError):
@@ -120,14 +120,21 @@ def decode_measurement(msg: MeasurementMsg) -> Measurement:
                        msg.local_value, msg.mixing_purity)
 
 
-def encode_command(c: Command, t: float) -> CommandMsg:
-    """The ``qsdc_msgs/Command`` of ``c``, stamped at simulated time ``t`` (s)."""
+def encode_command(c: Command, t: float, telemetry: Telemetry | None = None, rejected: int = 0) -> CommandMsg:
+    """The ``qsdc_msgs/Command`` of ``c`` stamped at simulated time ``t`` (s), with the DER's ``telemetry`` of the
+    step (NaN fields without) and its count of ``rejected`` packets."""
     msg = CommandMsg()
     msg.stamp = stamp_of(t)
     msg.step = c.step
     msg.der_id = c.der_id
     msg.secondary = c.secondary
     msg.phase = c.phase
+    if telemetry is None:
+        msg.pinner = msg.bloch_x = msg.bloch_y = msg.bloch_z = math.nan
+    else:
+        msg.pinner = telemetry.pinner
+        msg.bloch_x, msg.bloch_y, msg.bloch_z = (float(v) for v in telemetry.bloch)
+    msg.rejected_packets = rejected
     return msg
 
 
@@ -136,21 +143,10 @@ def decode_command(msg: CommandMsg) -> Command:
     return Command(int(msg.step), int(msg.der_id), msg.secondary, msg.phase)
 
 
-def encode_telemetry(tel: Telemetry, t: float, rejected: int) -> TelemetryMsg:
-    """The ``qsdc_msgs/Telemetry`` of ``tel`` at time ``t`` (s), with the DER's count of ``rejected`` packets."""
-    msg = TelemetryMsg()
-    msg.stamp = stamp_of(t)
-    msg.step = tel.step
-    msg.der_id = tel.der_id
-    msg.phase = tel.phase
-    msg.pinner = tel.pinner
-    msg.bloch_x, msg.bloch_y, msg.bloch_z = (float(v) for v in tel.bloch)
-    msg.rejected_packets = rejected
-    return msg
-
-
-def decode_telemetry(msg: TelemetryMsg) -> Telemetry:
-    """The core's Telemetry from a ``qsdc_msgs/Telemetry``."""
+def decode_telemetry(msg: CommandMsg) -> Telemetry | None:
+    """The DER's Telemetry carried by a ``qsdc_msgs/Command``; None when it carries none (NaN pinner)."""
+    if math.isnan(msg.pinner):
+        return None
     return Telemetry(int(msg.step), int(msg.der_id), msg.phase, msg.pinner, (msg.bloch_x, msg.bloch_y, msg.bloch_z))
 
 
@@ -194,7 +190,7 @@ def _signed_bytes(msg) -> bytes:
 
 def sign_packet(msg, keystore) -> None:
     """Set ``msg.auth_tag`` to the HMAC of the packet under its link's key."""
-    msg.auth_tag = list(keystore.tag(msg.source_der, msg.destination_der, _signed_bytes(msg)))
+    msg.auth_tag = list(tag_of(msg, keystore))
 
 
 def check_tag(msg, keystore, source: int, destination: int) -> None:
@@ -206,14 +202,40 @@ def check_tag(msg, keystore, source: int, destination: int) -> None:
 
 
 class LinkCodec:
-    """How a controller kind's link payloads travel: the message class and its encoder and decoder."""
+    """How a controller kind's link payloads travel as raw CDR bytes (see :mod:`qsdc_ros.ros.wire`).
 
-    __slots__ = ("msg_type", "encode", "decode")
+    ``prepare(payload)`` once per step, then ``encode(prepared, source, destination, step, t, tag)`` per
+    destination; ``fields(prepared, source, destination, step, t)`` is what an HMAC tag covers; on the
+    receiving side ``read(bytes)`` (WireError) and ``check(fields, source, destination)`` (PacketRejected).
+    """
 
-    def __init__(self, msg_type, encode, decode):
-        self.msg_type, self.encode, self.decode = msg_type, encode, decode
+    __slots__ = ("msg_type", "prepare", "encode", "fields", "read", "check")
+
+    def __init__(self, msg_type, prepare, encode, fields, read, check):
+        self.msg_type, self.prepare, self.encode, self.fields = msg_type, prepare, encode, fields
+        self.read, self.check = read, check
+
+
+def _channel_fields(parts, source, destination, step, t):
+    sec, nanosec = wire._stamp(t)
+    r1, i1, r2, i2 = parts
+    return wire.ChannelFields(wire.Stamp(sec, nanosec), step, source, destination, wire.Twin(2, r1, i1),
+                              wire.Twin(2, r2, i2), b"")
+
+
+def _classical_fields(value, source, destination, step, t):
+    sec, nanosec = wire._stamp(t)
+    return wire.ClassicalFields(wire.Stamp(sec, nanosec), step, source, destination, float(value), b"")
 
 
 #: by the ``link`` of the controller registry
-LINK_CODECS = {"quantum": LinkCodec(ChannelPacket, encode_channel_packet, decode_channel_packet),
-               "classical": LinkCodec(ClassicalPacket, encode_classical_packet, decode_classical_packet)}
+LINK_CODECS = {
+    "quantum": LinkCodec(ChannelPacket, lambda pair: wire.channel_parts(pair.first, pair.second), wire.encode_channel,
+                         _channel_fields, wire.decode_channel, decode_channel_packet),
+    "classical": LinkCodec(ClassicalPacket, float, wire.encode_classical, _classical_fields, wire.decode_classical,
+                           decode_classical_packet)}
+
+
+def tag_of(fields, keystore) -> bytes:
+    """The HMAC tag of a packet's ``fields`` (a message or wire fields) under its link's key."""
+    return keystore.tag(fields.source_der, fields.destination_der, _signed_bytes(fields))

@@ -3,7 +3,7 @@
 Per lockstep step k: on the plant's measurement k the DER sends its twin pair
 (or, for DAPI, its classical value) on one topic per directed link to each
 neighbour the plant listed, waits for theirs, runs the core controller and
-publishes its command and telemetry. Everything that arrives on a link is
+publishes its command (with its telemetry). Everything that arrives on a link is
 validated; a malformed packet is logged with its reason and counted, never
 used. A neighbour that stays silent for the plan's ``neighbour_timeout`` is
 left out of that step, so a killed DER cannot stall the others. The
@@ -23,14 +23,12 @@ from collections import Counter, defaultdict
 
 from qsdc_msgs.msg import Command as CommandMsg
 from qsdc_msgs.msg import Measurement as MeasurementMsg
-from qsdc_msgs.msg import Telemetry as TelemetryMsg
-from rclpy.serialization import deserialize_message
 
 from ..control.registry import build_controller, controller_kind
 from ..control.signals import Command, Measurement
 from ..engine.factory import der_ids
 from ..plan.model import RunPlan
-from . import codec
+from . import codec, wire
 from .node_main import wait_for_acks
 from .plan_node import PlanNode
 
@@ -40,7 +38,7 @@ MAX_LEAD_STEPS = 1000
 
 class DerNode(PlanNode):
     """A DER of a run plan: subscribes to its measurement and incoming links, publishes its links, command
-    and telemetry.
+    (with its telemetry).
 
     Parameters
     ----------
@@ -63,7 +61,7 @@ class DerNode(PlanNode):
                              f"{der_ids(self.scenario)}")
         self.controller_name = plan.controller
         self.kind = controller_kind(plan.controller)
-        self.codec = codec.LINK_CODECS.get(self.kind.link)
+        self.link_codec = codec.LINK_CODECS.get(self.kind.link)
         self.controller = None  # built at the first connected measurement
         self.dt = self.scenario.settings["dt"]
         self.neighbour_timeout = plan.lockstep.neighbour_timeout
@@ -87,19 +85,17 @@ class DerNode(PlanNode):
         for topic in plan.writes(name):
             if topic.kind == "command":
                 self.command_pub = self.publisher(topic, CommandMsg)
-            elif topic.kind == "telemetry":
-                self.telemetry_pub = self.publisher(topic, TelemetryMsg)
             elif topic.kind == "link":
-                self.link_pubs[topic.link.destination] = self.publisher(topic, self.codec.msg_type)
+                self.link_pubs[topic.link.destination] = self.publisher(topic, self.link_codec.msg_type)
         for topic in plan.reads(name):
             if topic.kind == "measurement":
-                self.subscription(topic, self.on_measurement, msg_type=MeasurementMsg)
+                self.subscription(topic, self.on_measurement, raw=True, msg_type=MeasurementMsg)
             elif topic.kind == "link":
                 j = topic.link.source
                 self.link_topics[j] = topic.name
                 # raw: we deserialize ourselves, so bytes that are not a packet are a counted rejection
                 self.link_subs[j] = self.subscription(topic, lambda data, j=j: self.on_link_bytes(j, data),
-                                                      raw=True, msg_type=self.codec.msg_type)
+                                                      raw=True, msg_type=self.link_codec.msg_type)
         self.graph_neighbours = sorted(self.link_pubs)
         self.create_timer(0.05, self.on_timer)
         self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
@@ -141,18 +137,19 @@ class DerNode(PlanNode):
         """A packet as it came off the wire; undecodable bytes are rejected, never raised."""
         self.last_packet = time.monotonic()
         try:
-            msg = deserialize_message(data, self.codec.msg_type)
-        except Exception as exc:  # rclpy raises RMWError (or others) for bytes that are not the type
-            self.reject(self.link_topics[source], "undecodable", f"{type(exc).__name__}: {exc}".strip())
+            msg = self.link_codec.read(data)
+        except wire.WireError as exc:
+            self.reject(self.link_topics[source], "undecodable", str(exc))
             return
         self.on_link(source, msg)
 
     def on_link(self, source: int, msg) -> None:
+        """A decoded packet (a message, or its fields as :mod:`wire` reads them) from DER ``source``."""
         topic = self.link_topics[source]
         try:
             if self.keystore is not None:
                 codec.check_tag(msg, self.keystore, source, self.der_id)
-            payload = self.codec.decode(msg, source, self.der_id)
+            payload = self.link_codec.check(msg, source, self.der_id)
         except codec.PacketRejected as exc:
             self.reject(topic, exc.reason, str(exc))
             return
@@ -169,36 +166,41 @@ class DerNode(PlanNode):
         self.inbox[step][source] = payload
         self.try_step()
 
-    def on_measurement(self, msg) -> None:
+    def on_measurement(self, data: bytes) -> None:
         if not self.ready:
-            self.early_measurement = msg  # links not matched yet: what we sent could be lost; answer once ready
+            self.early_measurement = data  # links not matched yet: what we sent could be lost; answer once ready
             return
         self.early_measurement = None
-        m = codec.decode_measurement(msg)
+        try:
+            m = wire.decode_measurement(data)
+        except wire.WireError as exc:
+            self.get_logger().warning(f"undecodable measurement ignored: {exc}")
+            return
         if m.der_id != self.der_id:
             self.get_logger().warning(f"measurement for DER {m.der_id} on DER {self.der_id}'s topic ignored")
             return
         if m.step <= self.answered_step:
             return  # already answered (a late duplicate)
         if not m.connected:
-            self._answer(Command(m.step, self.der_id, math.nan, math.nan), m.t, telemetry=False)
+            self._answer(Command(m.step, self.der_id, math.nan, math.nan), m.t, None)
             return
         if self.controller is None:
             self.controller = build_controller(self.scenario, self.controller_name, self.der_id, m)
         self.measurement, self.measurement_since = m, time.monotonic()
-        if self.codec is not None:
+        if self.link_codec is not None:
             self._send_links(m)
         self.try_step()
 
     def _send_links(self, m: Measurement) -> None:
-        msg = self.codec.encode(self.controller.outgoing(m.step), self.der_id, 0, m.step, m.t)
-        for j in m.neighbors:  # one message; only the destination differs
-            if j not in self.link_pubs:
+        link, me = self.link_codec, self.der_id
+        prepared = link.prepare(self.controller.outgoing(m.step))  # once; only the destination differs
+        for j in m.neighbors:
+            pub = self.link_pubs.get(j)
+            if pub is None:
                 continue
-            msg.destination_der = j
-            if self.keystore is not None:
-                codec.sign_packet(msg, self.keystore)
-            self.link_pubs[j].publish(msg)  # serialized here, so reusing msg is safe
+            tag = b"" if self.keystore is None else codec.tag_of(link.fields(prepared, me, j, m.step, m.t),
+                                                                 self.keystore)
+            pub.publish(link.encode(prepared, me, j, m.step, m.t, tag))
             self.published[j] += 1
 
     def report(self) -> None:
@@ -216,13 +218,10 @@ class DerNode(PlanNode):
         if any(j not in received for j in m.neighbors):
             return
         command = self.controller.update(m, {j: received[j] for j in m.neighbors}, self.dt)
-        self._answer(command, m.t, telemetry=True)
+        self._answer(command, m.t, self.controller.telemetry)
 
-    def _answer(self, command: Command, t: float, telemetry: bool) -> None:
-        self.command_pub.publish(codec.encode_command(command, t))
-        if telemetry and self.controller.telemetry is not None:
-            self.telemetry_pub.publish(codec.encode_telemetry(self.controller.telemetry, t,
-                                                              sum(self.rejected.values())))
+    def _answer(self, command: Command, t: float, telemetry) -> None:
+        self.command_pub.publish(wire.encode_command(command, t, telemetry, sum(self.rejected.values())))
         self.answered_step = command.step
         self.measurement = None
         for step in [s for s in self.inbox if s <= command.step]:

@@ -16,14 +16,13 @@ import time
 from qsdc_msgs.msg import Command as CommandMsg
 from qsdc_msgs.msg import Measurement as MeasurementMsg
 from qsdc_msgs.msg import PlantState
-from qsdc_msgs.msg import Telemetry as TelemetryMsg
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
 from ..engine.factory import build_plant, check_controller
 from ..engine.result import RunResult, TelemetryLog
 from ..plan.model import RunPlan
-from . import codec
+from . import wire
 from .node_main import spin_until
 from .plan_node import PlanNode
 
@@ -65,11 +64,10 @@ class PlantNode(PlanNode):
                 self.clock_pub = self.publisher(topic, Clock)
             elif topic.kind == "state":
                 self.state_pub = self.publisher(topic, PlantState)
-        callbacks = {"command": (CommandMsg, self.on_command), "telemetry": (TelemetryMsg, self.on_telemetry),
-                     "ready": (String, self.on_announcement)}
+        callbacks = {"command": (CommandMsg, self.on_command, True), "ready": (String, self.on_announcement, False)}
         for topic in plan.reads(name):
-            msg_type, callback = callbacks[topic.kind]
-            self.subscription(topic, callback, msg_type=msg_type)
+            msg_type, callback, raw = callbacks[topic.kind]
+            self.subscription(topic, callback, raw=raw, msg_type=msg_type)
         self.announced: set[str] = set()
         self.commands: dict[int, object] = {}
         self.step = -1
@@ -77,6 +75,7 @@ class PlantNode(PlanNode):
         self.telemetry = TelemetryLog(self.ids)
         self.notes: list[str] = []
         self.names = self.plant.column_names()
+        self.state_encoder = wire.PlantStateEncoder(self.names)
 
     def all_ready(self) -> bool:
         """Every expected node announced ready and every publisher of ours has its readers."""
@@ -85,18 +84,21 @@ class PlantNode(PlanNode):
     def on_announcement(self, msg: String) -> None:
         self.announced.add(msg.data)
 
-    def on_command(self, msg: CommandMsg) -> None:
-        der = int(msg.der_id)
+    def on_command(self, data: bytes) -> None:
+        try:
+            command, telemetry = wire.decode_report(data)
+        except wire.WireError as exc:
+            self._note(f"undecodable command ignored: {exc}")
+            return
+        self.telemetry.add(telemetry)
+        der = command.der_id
         if der not in self.answering:
             return
         if not self.answering[der]:
             self.answering[der] = True  # it answers again: rejoins from the next step
             self._note(f"DER {der} answers again at step {self.step}; it rejoins")
-        if int(msg.step) == self.step:
-            self.commands[der] = codec.decode_command(msg)
-
-    def on_telemetry(self, msg: TelemetryMsg) -> None:
-        self.telemetry.add(codec.decode_telemetry(msg))
+        if command.step == self.step:
+            self.commands[der] = command
 
     def _note(self, text: str) -> None:
         self.notes.append(text)
@@ -104,8 +106,7 @@ class PlantNode(PlanNode):
 
     def _publish_state(self, step: int) -> None:
         row = self.plant.rows[-1]
-        msg = PlantState(stamp=codec.stamp_of(row[0]), step=step, names=self.names, values=[float(v) for v in row])
-        self.state_pub.publish(msg)
+        self.state_pub.publish(self.state_encoder.encode(step, row[0], row))
 
     def run(self, executor, stop, progress=None) -> RunResult | None:
         """Wait for every expected node, then step the scenario to its end; None if stopped."""
@@ -121,9 +122,9 @@ class PlantNode(PlanNode):
             self.step, self.commands = step, {}
             measurements = self.plant.measurements(step)
             t = step * dt
-            self.clock_pub.publish(Clock(clock=codec.stamp_of(t)))
+            self.clock_pub.publish(wire.encode_clock(t))
             for i, m in measurements.items():
-                self.measurement_pubs[i].publish(codec.encode_measurement(m))
+                self.measurement_pubs[i].publish(wire.encode_measurement(m))
             waiting = [i for i in self.ids if self.answering[i]]
             spin_until(executor, lambda: all(i in self.commands for i in waiting), self.timeout, stop, slice_s=0.02)
             if stop.stopped:
@@ -147,7 +148,7 @@ class PlantNode(PlanNode):
                 if lag > 0:
                     spin_until(executor, lambda: False, lag, stop)
         wall = time.perf_counter() - started
-        # let the last telemetry arrive
+        # let the last commands' echoes settle (a late duplicate is ignored)
         spin_until(executor, lambda: False, 0.2, stop)
         return RunResult(self.scenario, "ros", self.controller, self.plant.columns(), self.telemetry.columns(),
                          wall_s=wall, warnings=self.notes, events=self.plant.fired_events())

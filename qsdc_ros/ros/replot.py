@@ -44,19 +44,16 @@ def result_from_recording(path) -> RunResult:
                                f"(run.mcap), not the eavesdropper's")
     meta = recording.metadata
     scenario = scenario_of(meta)
+    from ..engine.factory import der_ids
+
     rows, names = {}, None
-    telemetry = None
+    telemetry = TelemetryLog(der_ids(scenario))
     for topic, msg in recording.decoded():
         if topic == topic_names.PLANT_STATE:
             names = list(msg.names)
             rows[int(msg.step)] = list(msg.values)
-        elif topic.endswith("/telemetry"):
-            if telemetry is None:
-                from ..engine.factory import der_ids
-
-                telemetry = TelemetryLog(der_ids(scenario))
+        elif topic.endswith("/command"):
             telemetry.add(decode_telemetry(msg))
     data = np.array([rows[k] for k in sorted(rows)])
     columns = {n: data[:, k] for k, n in enumerate(names)}
-    tel = telemetry.columns() if telemetry else {"step": np.array([])}
-    return RunResult(scenario, "ros", meta["controller"], columns, tel)
+    return RunResult(scenario, "ros", meta["controller"], columns, telemetry.columns())
