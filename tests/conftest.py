@@ -29,3 +29,39 @@ def ros_domain():
     with free_domain() as domain_id:
         env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
         yield domain_id, env
+
+
+def compressed_scenario(path, name: str, times: tuple[float, ...], t_end: str):
+    """Write scenario ``name`` with its events moved to ``times`` (s) and ``t_end`` to ``path``; built from the
+    loaded file's data, so a renamed key fails here instead of leaving the events where they were."""
+    from pathlib import Path
+
+    import yaml
+
+    from qsdc_ros.scenario import load_scenario
+
+    data = yaml.safe_load(Path(load_scenario(name).source).read_text())
+    events = data["events"]
+    assert len(events) == len(times), f"{name} has {len(events)} events, not {len(times)}"
+    for event, at in zip(events, times):
+        event["at"] = f"{at} s"
+    data["name"], data["settings"]["t_end"] = f"{name}-short", t_end
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    assert [e.at for e in load_scenario(str(path)).spec.events] == list(times)
+    return path
+
+
+@pytest.fixture(scope="session")
+def short_ac_step_load(tmp_path_factory):
+    """ac-step-load with its three events at 0.3, 0.6 and 0.8 s and t_end 1 s (a short ROS run sees them all)."""
+    return compressed_scenario(tmp_path_factory.mktemp("scenarios") / "ac-step-load-short.yaml", "ac-step-load",
+                               (0.3, 0.6, 0.8), "1 s")
+
+
+@pytest.fixture(scope="session")
+def short_ac_step_load_inproc(short_ac_step_load):
+    """The in-process QSDC run of :func:`short_ac_step_load`: what every ROS run of it must reproduce."""
+    from qsdc_ros.engine import run_inproc
+    from qsdc_ros.scenario import load_scenario
+
+    return run_inproc(load_scenario(str(short_ac_step_load)), "qsdc")

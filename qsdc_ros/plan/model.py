@@ -183,7 +183,7 @@ class RunPlan:
     topics: dict[str, TopicSpec]
     keystore: str | None = None
     output: str | None = None
-    source: str = "<plan>"
+    source: str = field(default="<plan>", compare=False)
     _writes: dict = field(default=None, repr=False, compare=False)
     _reads: dict = field(default=None, repr=False, compare=False)
 

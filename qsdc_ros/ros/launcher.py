@@ -214,7 +214,7 @@ class RosRun:
                     continue
                 raise LaunchError(f"process {name} exited with status {proc.returncode} during the run:\n"
                                   f"{_tail(self.logs / f'{name}.log')}")
-        if not self.complete:
+        if not self.complete and not self._stopping:
             plant.wait()
             raise LaunchError(f"the plant's process {self.plant_process} exited with status {plant.returncode}:\n"
                               f"{_tail(self.logs / f'{self.plant_process}.log')}")

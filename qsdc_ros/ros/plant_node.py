@@ -109,7 +109,11 @@ class PlantNode(PlanNode):
         self.state_pub.publish(self.state_encoder.encode(step, row[0], row))
 
     def run(self, executor, stop, progress=None) -> RunResult | None:
-        """Wait for every expected node, then step the scenario to its end; None if stopped."""
+        """Wait for every expected node, then step the scenario to its end.
+
+        Returns the run's result; if a stop signal comes first, the result of the steps done so far (with a
+        warning saying where it stopped), or None when it came before the first step.
+        """
         if not spin_until(executor, self.all_ready, self.startup_timeout, stop):
             if not stop.stopped:
                 missing = [t.split('@')[0] for t in sorted(self.expect - self.announced)] + self.unmatched()
@@ -128,7 +132,9 @@ class PlantNode(PlanNode):
             waiting = [i for i in self.ids if self.answering[i]]
             spin_until(executor, lambda: all(i in self.commands for i in waiting), self.timeout, stop, slice_s=0.02)
             if stop.stopped:
-                return None
+                self._note(f"stopped at step {step} of {n_steps} (t = {step * dt:g} s): the outputs hold the steps "
+                           f"done so far")
+                break
             for i in waiting:
                 if i not in self.commands:
                     self.answering[i] = False
@@ -148,8 +154,8 @@ class PlantNode(PlanNode):
                 if lag > 0:
                     spin_until(executor, lambda: False, lag, stop)
         wall = time.perf_counter() - started
-        # let the last commands' echoes settle (a late duplicate is ignored)
-        spin_until(executor, lambda: False, 0.2, stop)
+        if not stop.stopped:  # let the last commands' echoes settle (a late duplicate is ignored)
+            spin_until(executor, lambda: False, 0.2, stop)
         return RunResult(self.scenario, "ros", self.controller, self.plant.columns(), self.telemetry.columns(),
                          wall_s=wall, warnings=self.notes, events=self.plant.fired_events())
 

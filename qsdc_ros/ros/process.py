@@ -101,13 +101,13 @@ def run_nodes(plan: RunPlan, names: list[str], out_dir=None, ros_args: list[str]
         plant = next((n for n in nodes if isinstance(n, PlantNode)), None)
         if plant is not None:
             result = plant.run(executor, stop, print_progress)
-            if result is None:
+            if stop.stopped:
                 status = EXIT_INTERRUPTED
-            else:
-                if out_dir is not None:
-                    result.write(Path(out_dir))
-                    result.plot(Path(out_dir))
-                    print(f"wrote {out_dir}/summary.json", flush=True)
+            if result is not None and out_dir is not None:
+                result.write(Path(out_dir))
+                result.plot(Path(out_dir))
+                print(f"wrote {out_dir}/summary.json", flush=True)
+            if not stop.stopped:
                 print(RUN_COMPLETE, flush=True)
         if plant is None or len(nodes) > 1:
             while not stop.stopped:

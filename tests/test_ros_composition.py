@@ -1,0 +1,143 @@
+"""DER nodes composed into processes: the same trajectories as in process, and faults that take down one process."""
+
+from __future__ import annotations
+
+import re
+import threading
+import time
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.serialization import deserialize_message  # noqa: E402
+
+from qsdc_msgs.msg import PlantState  # noqa: E402
+from qsdc_ros.engine import run_inproc  # noqa: E402
+from qsdc_ros.engine.result import read_columns_csv  # noqa: E402
+from qsdc_ros.plan import build_plan, topics  # noqa: E402
+from qsdc_ros.ros.launcher import RosRun, run_scenario  # noqa: E402
+from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
+from qsdc_ros.ros.node_main import init_context  # noqa: E402
+from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
+from qsdc_ros.scenario import load_scenario  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+
+def assert_bit_identical(ros_dir, inproc):
+    ros = read_columns_csv(ros_dir / "trajectories.csv")
+    assert list(ros) == list(inproc.columns)
+    for name, values in inproc.columns.items():
+        np.testing.assert_array_equal(ros[name], values, err_msg=name)  # NaN == NaN here, nothing else differs
+
+
+@pytest.mark.parametrize("per_process", [4, 15])
+def test_composed_ac_step_load_is_bit_identical_to_inproc(per_process, short_ac_step_load, short_ac_step_load_inproc,
+                                                          tmp_path):
+    out = tmp_path / f"composed{per_process}"
+    run_scenario(str(short_ac_step_load), "qsdc", {}, out, ders_per_process=per_process)
+    assert_bit_identical(out, short_ac_step_load_inproc)
+    assert len(short_ac_step_load_inproc.events) == 3
+    plan_processes = (out / "plan.yaml").read_text().count("ders")
+    assert plan_processes >= 1
+    eve, run = Recording(out / "eve.mcap"), Recording(out / "run.mcap")
+    steps = load_scenario(str(short_ac_step_load)).n_steps
+    assert eve.complete and len(eve.topics()) == 40 and all(eve.count(t) == steps for t in eve.topics())
+    assert run.complete and run.count(topics.PLANT_STATE) == steps + 1
+
+
+def test_three_ders_in_one_process_are_three_nodes_with_their_own_registers(tmp_path):
+    out = tmp_path / "one-process"
+    settings = {"t_end": "1"}
+    run_scenario("three-node", "qsdc", settings, out, ders_per_process=3)
+    assert_bit_identical(out, run_inproc(load_scenario("three-node", settings), "qsdc"))
+    log = (out / "logs" / "ders1-3.log").read_text()
+    for der in (1, 2, 3):  # each node logs its own links under its own name
+        published = re.findall(rf"\[qsdc_der{der}\]: published (\d+) packets on (\S+)", log)
+        assert len(published) == 2 and all(int(n) == 100 for n, _ in published)
+        assert all(topic.startswith(f"/qsdc/channel/der{der}_to_") for _, topic in published)
+    assert sorted(p.name for p in (out / "logs").glob("*.log")) == ["ders1-3.log", "eavesdropper.log", "plant.log",
+                                                                    "recorder.log"]
+
+
+class PlantStateWatcher:
+    """Follows /qsdc/plant/state of a run from this process (its own context in the run's domain)."""
+
+    def __init__(self, domain_id: int):
+        self.ctx = init_context(domain_id=domain_id)
+        self.node = rclpy.create_node("state_watcher", context=self.ctx)
+        self.latest: dict[str, float] = {}
+        self.node.create_subscription(PlantState, topics.PLANT_STATE, self._on_state, LOCKSTEP, raw=True)
+        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _on_state(self, data: bytes) -> None:
+        msg = deserialize_message(data, PlantState)
+        self.latest = dict(zip(msg.names, msg.values), step=msg.step)
+
+    def _spin(self) -> None:
+        while not self._stop.is_set():
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def wait_for(self, what: str, predicate, timeout_s: float) -> dict:
+        """Until ``predicate(latest row)`` holds (a generous ``timeout_s`` of wall time, then a failure)."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            row = self.latest
+            if row and predicate(row):
+                return row
+            time.sleep(0.05)
+        pytest.fail(f"not seen within {timeout_s:g} s: {what}; last row at step {self.latest.get('step')}")
+
+    def close(self) -> None:
+        self._stop.set()
+        self._thread.join()
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.ctx)
+
+
+def test_a_killed_process_of_five_ders_is_ridden_through_and_its_ders_rejoin_after_restart(tmp_path):
+    from qsdc_ros.ros.isolation import free_domain
+
+    out = tmp_path / "kill"
+    # long enough never to end first: the test stops the run once it has seen what it checks
+    plan = build_plan("ac-step-load", "qsdc", {"t_end": "600"}, ders_per_process=5, eavesdropper=False,
+                      recorder=False)
+    run = RosRun(plan, out)
+    victims, others = range(6, 11), [i for i in range(1, 16) if not 6 <= i <= 10]
+    connected = lambda row, ids: all(row[f"connected_{i}"] == 1.0 for i in ids)  # noqa: E731
+    gone = lambda row, ids: all(row[f"connected_{i}"] == 0.0 for i in ids)  # noqa: E731
+    restored = lambda row, ids: all(abs(row[f"f_{i}"] - 60.0) < 0.01 for i in ids)  # noqa: E731
+    with free_domain() as domain_id:
+        watcher = PlantStateWatcher(domain_id)
+        try:
+            run.start(domain_id)
+            waiter = threading.Thread(target=run.wait, daemon=True)
+            waiter.start()
+            watcher.wait_for("the lockstep under way", lambda r: r["step"] >= 200, 180)
+            assert run.process_of_der(6) == "ders6-10"
+            run.children["ders6-10"].kill()  # SIGKILL, no goodbye
+            watcher.wait_for("DERs 6-10 counted as disconnected", lambda r: gone(r, victims), 120)
+            out_row = watcher.wait_for("the other ten restoring 60 Hz without them",
+                                       lambda r: gone(r, victims) and connected(r, others) and restored(r, others), 120)
+            run.restart("ders6-10")
+            watcher.wait_for("DERs 6-10 back", lambda r: connected(r, range(1, 16)), 180)
+            back_row = watcher.wait_for("all fifteen at 60 Hz", lambda r: restored(r, range(1, 16)), 120)
+        finally:
+            watcher.close()
+            run.stop()
+    assert out_row["step"] < back_row["step"]
+    plant_log = (out / "logs" / "plant.log").read_text()
+    for der in victims:
+        assert f"DER {der} did not answer" in plant_log and f"DER {der} answers again" in plant_log
+    for der in others:  # only the killed process's nodes went down
+        assert f"DER {der} did not answer" not in plant_log
+    cols = read_columns_csv(out / "trajectories.csv")  # what the plant did until it was stopped
+    assert all(np.all(cols[f"connected_{i}"] == 1.0) for i in others)
+    assert all(np.any(cols[f"connected_{i}"] == 0.0) and cols[f"connected_{i}"][-1] == 1.0 for i in victims)
