@@ -2,6 +2,7 @@
 
 import csv
 import json
+import re
 import subprocess
 import sys
 
@@ -50,15 +51,42 @@ def test_scenarios_lists_one_line_each(capsys):
     (["run", "three-node", "--set", "dt=0.5"], "K*dt <= 1"),
     (["run", "three-node", "--set", "dt=fast"], "dt"),
     (["run", "three-node", "--engine", "ros", "--links", "1-9"], "no link 1>9"),
+    (["plan", "three-node", "--attack", "forge:1>9"], "--attack: no link 1>9"),
+    (["plan", "eve-single-qubit"], "not time-stepped"),
+    (["run", "--plan", "no-such-plan.yaml"], "cannot read the plan"),
+    (["run"], "which scenario?"),
+    (["process", "--plan", "no-such-plan.yaml", "--name", "der1"], "cannot read the plan"),
+    (["recorder", "--scenario", "three-node"], "needs --plan"),
+    (["der", "--scenario", "three-node"], "which DER?"),
 ])
 def test_errors_exit_2_with_one_line(argv, words, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
-    assert err.startswith("qsdc: error:") and words in err and "Traceback" not in err
+    assert re.match(r"qsdc( \w+)?: error:", err) and words in err and "Traceback" not in err
+
+
+def test_plan_writes_a_plan_that_run_refuses_to_reshape(tmp_path, capsys):
+    from qsdc_ros.plan import load_plan
+
+    path = tmp_path / "plan.yaml"
+    assert main(["plan", "ac-step-load", "--ders-per-process", "5", "--no-eavesdropper", "--set", "t_end=2",
+                 "--out", str(path)]) == 0
+    plan = load_plan(path)
+    assert sorted(plan.processes) == ["ders1-5", "ders11-15", "ders6-10", "plant", "recorder"]
+    assert plan.settings == {"t_end": "2"} and "eavesdropper" not in plan.nodes
+    assert f"qsdc run --plan {path}" in capsys.readouterr().out
+    assert main(["run", "--plan", str(path), "--set", "t_end=3"]) == 2
+    err = capsys.readouterr().err
+    assert "--set would change the plan" in err
+    assert main(["plan", "three-node"]) == 0 and capsys.readouterr().out.startswith("# qsdc run plan")
+    (tmp_path / "bad.yaml").write_text(path.read_text().replace("host: local", "host: moon", 1))
+    assert main(["run", "--plan", str(tmp_path / "bad.yaml")]) == 2
+    assert "unknown host 'moon'" in capsys.readouterr().err
 
 
 def test_help_of_every_subcommand():
-    for argv in (["--help"], ["run", "--help"], ["scenarios", "--help"], ["bench", "--help"]):
+    for argv in (["--help"], ["run", "--help"], ["scenarios", "--help"], ["bench", "--help"], ["plan", "--help"],
+                 ["process", "--help"], ["der", "--help"]):
         proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", *argv], capture_output=True, text=True)
         assert proc.returncode == 0 and "usage: qsdc" in proc.stdout
 
