@@ -95,7 +95,8 @@ def _qubit_from_parts(re: list, im: list, atol: float) -> np.ndarray:
     2x2 matrices costs more than the checks. For a Hermitian 2x2 matrix the smaller
     eigenvalue is tr/2 - sqrt(((a - d)/2)^2 + |b|^2).
     """
-    if not all(math.isfinite(v) for v in re) or not all(math.isfinite(v) for v in im):
+    # a finite sum means finite entries; an infinite one may be an overflow of finite entries: check each
+    if not math.isfinite(sum(re) + sum(im)) and not all(math.isfinite(v) for v in (*re, *im)):
         raise DensityMatrixError("not_finite", "density matrix has NaN or infinite entries")
     asym = max(abs(re[1] - re[2]), abs(im[1] + im[2]), 2 * abs(im[0]), 2 * abs(im[3]))
     if asym > atol:

@@ -87,13 +87,18 @@ def decode_channel_packet(msg: ChannelPacket, expected_source: int | None = None
         (``size``, ``shape``, ``not_finite``, ``not_hermitian``, ``trace``, ``not_positive``).
     """
     _check_link(msg, expected_source, expected_destination)
-    twins = []
-    for name in ("first_twin", "second_twin"):
-        try:
-            twins.append(decode_density_matrix(getattr(msg, name)))
-        except DensityMatrixError as exc:
-            raise PacketRejected(exc.defect, f"{name}: {exc}") from None
-    return TwinPair(*twins)
+    first, second = msg.first_twin, msg.second_twin
+    try:
+        rho = decode_density_matrix(first)
+    except DensityMatrixError as exc:
+        raise PacketRejected(exc.defect, f"first_twin: {exc}") from None
+    if first.dim == second.dim and list(first.real) == list(second.real) and list(first.imag) == list(second.imag):
+        return TwinPair(rho, rho)  # identical twins, as honest senders send them: one matrix (the controller
+                                   # then evolves one register for both, as in process)
+    try:
+        return TwinPair(rho, decode_density_matrix(second))
+    except DensityMatrixError as exc:
+        raise PacketRejected(exc.defect, f"second_twin: {exc}") from None
 
 
 # --- plant <-> DER ---------------------------------------------------------------
