@@ -113,7 +113,9 @@ def _plan_from_args(args):
     return build_plan(args.scenario, args.controller, settings, ders_per_process=args.ders_per_process,
                       eavesdropper=not args.no_eavesdropper, links=args.links, recorder=not args.no_recorder,
                       attack=args.attack, intercept_resend=args.intercept_resend, keystore=args.keystore,
-                      executor=args.executor, realtime=args.realtime, timeout=args.timeout)
+                      executor=args.executor, realtime=args.realtime, timeout=args.timeout,
+                      hosts=getattr(args, "host", None), discovery=getattr(args, "discovery", None),
+                      domain_id=getattr(args, "domain_id", None), output=getattr(args, "output", None))
 
 
 def cmd_plan(args) -> int:
@@ -137,16 +139,67 @@ def _run_plan(args, plan) -> int:
             f"processes"
     progress = None if args.quiet else Progress(f"{Path(plan.scenario).stem} {plan.controller} (ros, {shape})")
     try:
-        run_ros(plan, outdir, progress)
+        end = run_ros(plan, outdir, progress)
     except LaunchError as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return 1
+    if end.lost:
+        print(f"qsdc: warning: not answering at the end (left out by the plant): {', '.join(end.lost)}",
+              file=sys.stderr)
     summary = json.loads((outdir / "summary.json").read_text())
     print(f"{summary['scenario']} ({plan.controller}, ros): results in {outdir}/")
     for name in ("plan.yaml", "summary.json", "trajectories.csv", "eve.mcap", "run.mcap"):
         if (outdir / name).exists():
             print(f"  {outdir / name}")
     print("metrics: " + json.dumps(_headline(summary["metrics"])))
+    return 0
+
+
+def cmd_host(args) -> int:
+    from .plan import load_plan
+    from .ros.launcher import LaunchError, run_ros
+
+    plan = load_plan(args.plan)
+    plan.host(args.name)
+    me = f"qsdc host {args.name}"
+    if plan.ros.domain_id is None:
+        print(f"{me}: error: {args.plan} has no ROS domain id; every host must use the same one "
+              f"(qsdc plan ... --domain-id N)", file=sys.stderr)
+        return EXIT_USAGE
+    outdir = Path(args.out) if args.out else Path(plan.output) if plan.output else \
+        Path("runs") / f"{Path(plan.scenario).stem}-{plan.controller}-ros"
+    processes = plan.processes_on(args.name)
+    has_plant = plan.plant.process in {p.name for p in processes}
+    label = f"{me} ({len(processes)} processes)"
+    progress = None if args.quiet or not has_plant else Progress(label)
+    if not args.quiet:
+        print(f"{me}: starting {', '.join(p.name for p in processes)} in ROS domain {plan.ros.domain_id} "
+              f"({plan.ros.discovery} discovery); outputs in {outdir}/", file=sys.stderr, flush=True)
+    try:
+        end = run_ros(plan, outdir, progress, host=args.name)
+    except LaunchError as exc:
+        print(f"{me}: error: {exc}", file=sys.stderr)
+        return 1
+    if end.lost:
+        lost = {n: plan.host_of(n) for n in end.lost}
+        hosts = sorted(set(lost.values()))
+        print(f"{me}: error: the run {end.status}, but these nodes were lost: " + "; ".join(
+            f"host {h}: {', '.join(n for n, hh in lost.items() if hh == h)}" for h in hosts), file=sys.stderr)
+        return 1
+    print(f"{me}: run {end.status} ({end.detail}); stopped its processes")
+    return 0
+
+
+def cmd_collect(args) -> int:
+    from .ros.collect import collect
+
+    try:
+        files = collect([Path(d) for d in args.dirs], Path(args.out))
+    except ValueError as exc:
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    print(f"collected {len(files)} files into {args.out}/ (qsdc plot {args.out}/run.mcap, "
+          f"qsdc attack {args.out}/eve.mcap)")
     return 0
 
 
@@ -446,7 +499,35 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
     p.add_argument("--out", metavar="FILE", help="plan file to write (default: print it)")
     _add_plan_options(p)
+    p.add_argument("--host", action="append", metavar="NAME[@ADDRESS]=NODES",
+                   help="put NODES (e.g. plant,recorder or der1-8,eavesdropper) on host NAME; repeatable; nodes "
+                        "not named go to the first host (default: one host, 'local')")
+    p.add_argument("--discovery", metavar="MODE", help="localhost, subnet or peers:ADDR;ADDR (default: localhost "
+                                                       "for one host, subnet for several)")
+    p.add_argument("--domain-id", type=int, metavar="N",
+                   help="ROS domain of the run (0-101; default: a free one at run time for one host, a random "
+                        "one written into the plan for several)")
+    p.add_argument("--output", metavar="DIR", help="the run's output folder every host writes to by default")
     p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("host", help="start one host's share of a run plan; stop when the run is done",
+                       description="Start exactly the processes the plan puts on host NAME (composition as "
+                                   "planned) in the plan's ROS domain and discovery, and stop them in stages when "
+                                   "the plant announces the end of the run. Exit 0 when the run completed with "
+                                   "every node; 1 when it failed, nodes never became ready or were lost (one line "
+                                   "says which nodes of which host), or the plant's host fell silent.")
+    p.add_argument("--plan", required=True, help="the run plan (qsdc plan ... --host ... writes one)")
+    p.add_argument("--name", required=True, help="this host's name in the plan")
+    p.add_argument("--out", metavar="DIR", help="output folder of this host (default: the plan's output)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=cmd_host)
+
+    p = sub.add_parser("collect", help="bring the output folders of a multi-host run together",
+                       description="Copy the files of each host's output folder (summary, CSVs, plots, MCAPs, "
+                                   "logs) into one folder, after checking they belong to the same run.")
+    p.add_argument("dirs", nargs="+", metavar="DIR")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.set_defaults(func=cmd_collect)
 
     p = sub.add_parser(
         "compare", help="run several controllers on one scenario, overlay plot and metrics table",

@@ -43,7 +43,11 @@ def test_a_recorder_that_falls_behind_loses_nothing(ros_domain, tmp_path):
             pub.publish(codec.encode_channel_packet(TwinPair(rho, rho), 1, 2, step, 0.01 * step))
             time.sleep(0.001)
         assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=10))
+        executor.remove_node(sender)
+        sender.destroy_node()  # the writers leave first, as in a run's stop order
+        started = time.monotonic()
         finish(executor, [recorder])  # what a SIGINT does before the file is closed
+        assert time.monotonic() - started < recorder.DRAIN_LIMIT_S, "waited for a writer that had left"
         recorder.close()
     finally:
         executor.shutdown()

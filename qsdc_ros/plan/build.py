@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import random
 import re
 import secrets
 from dataclasses import dataclass
@@ -85,7 +86,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
                recorder: bool = True, attack: str | None = None, intercept_resend: bool = False,
                keystore: str | None = None, executor: str = "events", realtime: bool = False,
                timeout: float = 2.0, neighbour_timeout: float = 1.0, startup_timeout: float = 120.0,
-               hosts: list[str] | None = None, discovery: str = "localhost", domain_id: int | None = None,
+               hosts: list[str] | None = None, discovery: str | None = None, domain_id: int | None = None,
                run_id: str | None = None, output: str | None = None) -> RunPlan:
     """The plan of a ROS run of ``scenario``.
 
@@ -114,10 +115,11 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         The plant's answer timeout, a DER's neighbour timeout, the start-up limit (s).
     hosts : list of str, optional
         ``NAME[@ADDRESS]=NODES`` per host (nodes not named go to the first host); one host ``local`` by default.
-    discovery : str
-        ``localhost``, ``subnet`` or ``peers:ADDR;ADDR``.
+    discovery : str, optional
+        ``localhost``, ``subnet`` or ``peers:ADDR;ADDR``; default ``localhost`` for one host, ``subnet`` for more.
     domain_id : int, optional
-        ROS domain; None lets ``qsdc run`` pick a free one on this host.
+        ROS domain; None lets ``qsdc run`` pick a free one on this host. A plan for several hosts gets one
+        here (a random id 1-100), since every host must use the same.
     run_id : str, optional
         Default: fresh random hex.
 
@@ -160,10 +162,6 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             raise refuse("--intercept-resend", "intercept-resend needs the eavesdropper on every link")
         if attack_spec:
             raise refuse("--intercept-resend", "choose one attack: intercept-resend or a forger")
-    try:
-        mode, peers = parse_discovery(discovery)
-    except ValueError as exc:
-        raise refuse("--discovery", str(exc)) from None
 
     # --- nodes -----------------------------------------------------------------------
     der_name = {i: f"der{i}" for i in ids}
@@ -191,6 +189,16 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
                     home[node] = name
         except ValueError as exc:
             raise refuse("--host", str(exc)) from None
+    if len(host_specs) > 1 and domain_id is None:
+        domain_id = random.SystemRandom().randrange(1, 101)
+    try:
+        mode, peers = parse_discovery(discovery or ("localhost" if len(host_specs) == 1 else "subnet"))
+    except ValueError as exc:
+        raise refuse("--discovery", str(exc)) from None
+    if mode == "localhost" and len(host_specs) > 1:
+        raise refuse("--discovery", "localhost discovery cannot reach other hosts; use subnet or peers:ADDR;ADDR")
+    if domain_id is not None and not 0 <= domain_id <= 101:
+        raise refuse("--domain-id", f"a ROS domain id is 0-101, got {domain_id}")
     first_host = next(iter(host_specs))
     for node in present:
         home.setdefault(node, first_host)
@@ -229,7 +237,9 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
     topic_list += [TopicSpec(names.CLOCK, CLOCK, "lockstep", "clock", ("plant",), tuple(rec)),
                    TopicSpec(names.PLANT_STATE, STATE, "lockstep", "state", ("plant",), tuple(rec)),
                    TopicSpec(names.READY, READY, "latched", "ready", tuple(n for n in present if n != "plant"),
-                             ("plant",))]
+                             ("plant",)),
+                   # read by the host agents (qsdc host), which are not nodes of the plan
+                   TopicSpec(names.RUN_END, READY, "latched", "run_end", ("plant",), ())]
     if kind.link:
         link_type = names.LINK_TYPES[kind.link]
         for i, j in directed:

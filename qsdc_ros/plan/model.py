@@ -27,7 +27,7 @@ STOP_STAGE = {"forger": 0, "der": 1, "plant": 1, "eavesdropper": 2, "recorder": 
 #: the QoS a topic's writers offer (ros/qos.py holds the profiles; recorders read keep-all)
 QOS_NAMES = ("lockstep", "latched")
 #: what a topic carries, for the nodes that use it
-TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready")
+TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end")
 DISCOVERY = ("localhost", "subnet", "peers")
 EXECUTORS = ("events", "single")
 ATTACKS = ("forge", "replay")

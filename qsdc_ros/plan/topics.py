@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 READY = "/qsdc/ready"            # std_msgs/String: "<node>@<run id>" once the node's topics are matched
+RUN_END = "/qsdc/run_end"        # std_msgs/String: "<run id> complete" or "<run id> failed: why" (every host stops)
 CLOCK = "/clock"                 # rosgraph_msgs/Clock: simulated time of the step
 PLANT_STATE = "/qsdc/plant/state"  # qsdc_msgs/PlantState: one trajectory row per step
 

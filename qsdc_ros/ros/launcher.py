@@ -25,8 +25,9 @@ import time
 from pathlib import Path
 
 from ..plan.model import RunPlan
+from ..plan.run_end import RunEnd
 from .isolation import free_domain
-from .process import RUN_COMPLETE
+from .process import RUN_END_PREFIX
 
 STOP_GRACE_S = 10.0
 
@@ -71,9 +72,11 @@ class RosRun:
         self.logs = self.outdir / "logs"
         self._lines: queue.Queue = queue.Queue()
         self._stopping = False
-        self.complete = False
+        self.end: RunEnd | None = None
+        self.agent = None  # HostAgent, on a host without the plant
         self.lost: set[str] = set()
         self.env: dict = {}
+        self.pids = self.logs / (f"pids-{host}.txt" if host else "pids.txt")
 
     # --- processes ------------------------------------------------------------
     def der_only(self, process: str) -> bool:
@@ -102,7 +105,7 @@ class RosRun:
                                 start_new_session=True, preexec_fn=_die_with_parent, text=True)
         self.children[process] = proc
         self.lost.discard(process)
-        with open(self.logs / "pids.txt", "a") as fh:
+        with open(self.pids, "a") as fh:
             fh.write(f"{process} {proc.pid}\n")
         if capture:
             self._pump_thread = threading.Thread(target=self._pump, args=(proc, log), daemon=True)
@@ -125,7 +128,11 @@ class RosRun:
         self.logs.mkdir(exist_ok=True)
         self.plan_path = self.plan.save(self.outdir / "plan.yaml")
         self.env = dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
-        (self.logs / "pids.txt").write_text("")
+        self.pids.write_text("")
+        if self.plant_process is None:  # the run's end reaches this host as data
+            from .host_agent import HostAgent
+
+            self.agent = HostAgent(self.plan, self.host)
         for proc in sorted(self.processes, key=lambda p: -self.plan.stop_stage(p)):
             self._spawn(proc)
 
@@ -169,55 +176,83 @@ class RosRun:
                 proc.kill()
                 proc.wait()
 
-    def run(self, progress=None) -> None:
-        """Start (in the plan's domain, or a free one held for the run), wait for the plant, and stop
-        everything, whatever happens."""
+    def run(self, progress=None) -> RunEnd:
+        """Start (in the plan's domain, or a free one held for the run), wait for the run's end, and stop
+        everything, whatever happens; returns the run's end."""
         if self.plan.ros.domain_id is not None:
             try:
                 self.start()
-                self.wait(progress)
+                return self.wait(progress)
             finally:
                 self.stop()
-            return
+                self.close()
         with free_domain() as domain_id:
             try:
                 self.start(domain_id)
-                self.wait(progress)
+                return self.wait(progress)
             finally:
                 self.stop()
+                self.close()
 
-    def wait(self, progress=None) -> None:
-        """Until the plant's run is complete; raises LaunchError if it fails or another process dies first."""
-        plant = self.children[self.plant_process]
-        while not self.complete:
+    def close(self) -> None:
+        """Tear down the host agent, if any."""
+        if self.agent is not None:
+            self.agent.close()
+            self.agent = None
+
+    def peer_silence_limit(self) -> float:
+        """How long (s) the plant may be silent before this host counts its peers as gone: the start-up
+        limit before the first step, then five answer timeouts (at least 10 s)."""
+        if self.agent is None or self.agent.last_clock is None:
+            return self.plan.lockstep.startup_timeout + 30.0
+        return max(10.0, 5.0 * self.plan.lockstep.timeout)
+
+    def wait(self, progress=None) -> RunEnd:
+        """Until the run ends (the plant's process says so, or on another host, the plant's announcement);
+        raises LaunchError if the run failed, the plant vanished, or a process other than DERs dies first."""
+        plant = self.children.get(self.plant_process)
+        while self.end is None:
             try:
                 line = self._lines.get(timeout=0.2)
                 if line.startswith("progress ") and progress:
                     done, total = (int(x) for x in line.split()[1:3])
                     progress(done, total)
-                elif line == RUN_COMPLETE:
-                    self.complete = True
+                elif line.startswith(RUN_END_PREFIX):
+                    self.end = RunEnd.loads(line[len(RUN_END_PREFIX):])
             except queue.Empty:
                 pass
-            if plant.poll() is not None and self._lines.empty():
+            if self.agent is not None:
+                self.end = self.end or self.agent.end
+                if self.end is None and self.agent.silence() > self.peer_silence_limit():
+                    raise LaunchError(f"no word from the plant (host {self.plan.host_of(self.plan.plant.name)}) for "
+                                      f"{self.agent.silence():.0f} s: its host is gone or cut off")
+            if plant is not None and plant.poll() is not None and self._lines.empty():
                 self._pump_thread.join(timeout=5.0)  # what it printed last may still be in the pipe
                 if self._lines.empty():
                     break
-            for name, proc in list(self.children.items()):
-                if name == self.plant_process or proc.poll() is None or self._stopping or name in self.lost:
-                    continue
-                if self.der_only(name):
-                    # lost DERs are a plug-and-play event the plant rides through, not a failure of the run
-                    self.lost.add(name)
-                    print(f"qsdc: warning: {name} exited with status {proc.returncode}; the plant goes on "
-                          f"without its DERs (log: {self.logs / (name + '.log')})", file=sys.stderr)
-                    continue
-                raise LaunchError(f"process {name} exited with status {proc.returncode} during the run:\n"
-                                  f"{_tail(self.logs / f'{name}.log')}")
-        if not self.complete and not self._stopping:
+            self._check_children()
+        if self.end is None:
+            if self._stopping:
+                return RunEnd(self.plan.run_id, "stopped", "stopped by the launcher")
             plant.wait()
             raise LaunchError(f"the plant's process {self.plant_process} exited with status {plant.returncode}:\n"
                               f"{_tail(self.logs / f'{self.plant_process}.log')}")
+        if self.end.status == "failed":
+            raise LaunchError(f"the run failed: {self.end.detail}")
+        return self.end
+
+    def _check_children(self) -> None:
+        for name, proc in list(self.children.items()):
+            if name == self.plant_process or proc.poll() is None or self._stopping or name in self.lost:
+                continue
+            if self.der_only(name):
+                # lost DERs are a plug-and-play event the plant rides through, not a failure of the run
+                self.lost.add(name)
+                print(f"qsdc: warning: {name} exited with status {proc.returncode}; the plant goes on "
+                      f"without its DERs (log: {self.logs / (name + '.log')})", file=sys.stderr)
+                continue
+            raise LaunchError(f"process {name} exited with status {proc.returncode} during the run:\n"
+                              f"{_tail(self.logs / f'{name}.log')}")
 
 
 def _terminate_as_interrupt(signum, frame):
@@ -225,8 +260,8 @@ def _terminate_as_interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
-def run_ros(plan: RunPlan, outdir, progress=None) -> Path:
-    """Run a plan on this host; returns the output folder.
+def run_ros(plan: RunPlan, outdir, progress=None, host: str | None = None) -> RunEnd:
+    """Run a plan on this host (every process, or with ``host`` only that host's share); returns the run's end.
 
     Raises
     ------
@@ -235,16 +270,15 @@ def run_ros(plan: RunPlan, outdir, progress=None) -> Path:
     KeyboardInterrupt
         On Ctrl-C or SIGTERM, after stopping everything cleanly.
     """
-    run = RosRun(plan, outdir)
+    run = RosRun(plan, outdir, host)
     previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
     try:
-        run.run(progress)
+        return run.run(progress)
     finally:
         signal.signal(signal.SIGTERM, previous)
-    return Path(outdir)
 
 
-def run_scenario(scenario: str, controller: str | None, settings: dict, outdir, progress=None, **plan_options) -> Path:
+def run_scenario(scenario: str, controller: str | None, settings: dict, outdir, progress=None, **plan_options) -> RunEnd:
     """Build the plan of ``scenario`` (options as for :func:`qsdc_ros.plan.build_plan`) and run it on this host."""
     from ..plan import build_plan
 

@@ -63,14 +63,15 @@ def spin_until(executor, done: Callable[[], bool], timeout: float | None = None,
 
 
 def spin_until_quiet(executor, last_activity: Callable[[], float], quiet_s: float = 0.3,
-                     limit_s: float = 8.0) -> bool:
-    """Spin until no callback ran for ``quiet_s`` s, at most ``limit_s`` s; False if still busy then.
+                     limit_s: float = 8.0, busy: Callable[[], bool] = lambda: False) -> bool:
+    """Spin until no callback ran for ``quiet_s`` s and ``busy()`` is false, at most ``limit_s`` s; False if
+    still busy then.
 
     ``last_activity()`` is the ``time.monotonic()`` of the node's latest callback. Nodes call this while
     shutting down, so what already arrived is handled (recorded, counted) before they report and close.
     """
     start = time.monotonic()
-    while time.monotonic() - max(start, last_activity()) < quiet_s:
+    while time.monotonic() - max(start, last_activity()) < quiet_s or busy():
         if time.monotonic() - start > limit_s:
             return False
         executor.spin_once(timeout_sec=0.05)

@@ -84,6 +84,11 @@ class PlanNode(Node):
         """``time.monotonic()`` of the node's latest input (what draining on shutdown waits to fall quiet)."""
         return 0.0
 
+    def busy(self) -> bool:
+        """True while draining on shutdown should go on although the input fell quiet (a recorder whose
+        writers on other hosts have not finished yet)."""
+        return False
+
     def finish(self, executor) -> None:
         """After draining, before the node goes: e.g. wait until readers acknowledged what it sent."""
 

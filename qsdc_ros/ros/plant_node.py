@@ -23,7 +23,7 @@ from ..engine.factory import build_plant, check_controller
 from ..engine.result import RunResult, TelemetryLog
 from ..plan.model import RunPlan
 from . import wire
-from .node_main import spin_until
+from .node_main import spin_until, wait_for_acks
 from .plan_node import PlanNode
 
 
@@ -64,6 +64,8 @@ class PlantNode(PlanNode):
                 self.clock_pub = self.publisher(topic, Clock)
             elif topic.kind == "state":
                 self.state_pub = self.publisher(topic, PlantState)
+            elif topic.kind == "run_end":
+                self.run_end_pub = self.publisher(topic, String)
         callbacks = {"command": (CommandMsg, self.on_command, True), "ready": (String, self.on_announcement, False)}
         for topic in plan.reads(name):
             msg_type, callback, raw = callbacks[topic.kind]
@@ -75,7 +77,33 @@ class PlantNode(PlanNode):
         self.telemetry = TelemetryLog(self.ids)
         self.notes: list[str] = []
         self.names = self.plant.column_names()
+        self.end = None  # RunEnd, once announced
         self.state_encoder = wire.PlantStateEncoder(self.names)
+
+    def by_host(self, names) -> str:
+        """``host B: der1, der2; host C: der9`` (node names grouped by the host the plan puts them on)."""
+        hosts: dict[str, list[str]] = {}
+        for name in names:
+            hosts.setdefault(self.plan.host_of(name), []).append(name)
+        return "; ".join(f"host {h}: {', '.join(n)}" for h, n in hosts.items())
+
+    def missing(self) -> str:
+        """What the plant still waits for before the first step: nodes by host, then unmatched topics."""
+        silent = [t.split("@")[0] for t in sorted(self.expect - self.announced)]
+        parts = ([f"never ready: {self.by_host(silent)}"] if silent else []) + self.unmatched()
+        return "; ".join(parts)
+
+    def announce_end(self, status: str, detail: str, lost=()) -> None:
+        """Tell every host how the run ended (transient local: a host that joins late still reads it)."""
+        from ..plan.run_end import RunEnd
+
+        self.end = RunEnd(self.plan.run_id, status, detail, tuple(lost))
+        self.run_end_pub.publish(String(data=self.end.dumps()))
+
+    def finish(self, executor) -> None:
+        """Before the plant goes: every host agent must have read the run's end (it stops that host)."""
+        if wait_for_acks([self.run_end_pub], 2.0):
+            self.get_logger().warning("not every host acknowledged the end of the run")
 
     def all_ready(self) -> bool:
         """Every expected node announced ready and every publisher of ours has its readers."""
@@ -116,8 +144,10 @@ class PlantNode(PlanNode):
         """
         if not spin_until(executor, self.all_ready, self.startup_timeout, stop):
             if not stop.stopped:
-                missing = [t.split('@')[0] for t in sorted(self.expect - self.announced)] + self.unmatched()
-                raise TimeoutError(f"not ready after {self.startup_timeout:g} s: {', '.join(missing)}")
+                problem = f"not ready after {self.startup_timeout:g} s: {self.missing()}"
+                self.announce_end("failed", problem)
+                raise TimeoutError(problem)
+            self.announce_end("stopped", "stopped before the first step")
             return None
         n_steps, dt = self.scenario.n_steps, self.scenario.settings["dt"]
         started = time.perf_counter()
@@ -154,8 +184,14 @@ class PlantNode(PlanNode):
                 if lag > 0:
                     spin_until(executor, lambda: False, lag, stop)
         wall = time.perf_counter() - started
-        if not stop.stopped:  # let the last commands' echoes settle (a late duplicate is ignored)
-            spin_until(executor, lambda: False, 0.2, stop)
+        lost = [self.plan.ders()[i] for i in self.ids if not self.answering[i]]
+        if lost:
+            self._note(f"not answering at the end: {self.by_host(lost)}")
+        if stop.stopped:
+            self.announce_end("stopped", f"stopped at step {self.step} of {n_steps}", lost)
+        else:
+            self.announce_end("complete", f"{n_steps} steps", lost)
+            spin_until(executor, lambda: False, 0.2, stop)  # let the last commands' echoes settle
         return RunResult(self.scenario, "ros", self.controller, self.plant.columns(), self.telemetry.columns(),
                          wall_s=wall, warnings=self.notes, events=self.plant.fired_events())
 

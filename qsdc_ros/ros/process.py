@@ -25,8 +25,8 @@ from .node_main import StopFlag, init_context, make_executor, shutdown, spin_unt
 EXIT_CONFIG = 2
 EXIT_TIMEOUT = 3
 EXIT_INTERRUPTED = 130
-#: printed on stdout by the process hosting the plant once the run's outputs are written
-RUN_COMPLETE = "qsdc: run complete"
+#: printed on stdout by the process hosting the plant, then the run's end as JSON (plan/run_end.py)
+RUN_END_PREFIX = "qsdc: run end: "
 
 
 def plan_scenario(plan: RunPlan):
@@ -34,13 +34,21 @@ def plan_scenario(plan: RunPlan):
     return load_scenario(plan.scenario, plan.settings)
 
 
+#: the Fast DDS profile of runs over several hosts (its comments say what it changes and why)
+HOSTS_PROFILE = Path(__file__).resolve().parent / "profiles" / "fastdds_hosts.xml"
+PROFILE_VARIABLES = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE")
+
+
 def discovery_environment(plan: RunPlan) -> dict[str, str]:
-    """The environment variables that give a process the plan's ROS discovery."""
-    if plan.ros.discovery == "localhost":
+    """The environment variables that give a process the plan's ROS discovery (and, for a plan beyond one
+    host, the Fast DDS profile of :data:`HOSTS_PROFILE`, unless the user named a profile of their own)."""
+    if plan.ros.discovery == "localhost" and len(plan.hosts) == 1:
         return {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
-    env = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
+    env = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST" if plan.ros.discovery == "localhost" else "SUBNET"}
     if plan.ros.discovery == "peers":
         env["ROS_STATIC_PEERS"] = ";".join(plan.ros.peers)
+    if not any(os.environ.get(v) for v in PROFILE_VARIABLES):
+        env.update({v: str(HOSTS_PROFILE) for v in PROFILE_VARIABLES})
     return env
 
 
@@ -100,15 +108,17 @@ def run_nodes(plan: RunPlan, names: list[str], out_dir=None, ros_args: list[str]
             executor.add_node(node)
         plant = next((n for n in nodes if isinstance(n, PlantNode)), None)
         if plant is not None:
-            result = plant.run(executor, stop, print_progress)
-            if stop.stopped:
-                status = EXIT_INTERRUPTED
-            if result is not None and out_dir is not None:
-                result.write(Path(out_dir))
-                result.plot(Path(out_dir))
-                print(f"wrote {out_dir}/summary.json", flush=True)
-            if not stop.stopped:
-                print(RUN_COMPLETE, flush=True)
+            try:
+                result = plant.run(executor, stop, print_progress)
+                if stop.stopped:
+                    status = EXIT_INTERRUPTED
+                if result is not None and out_dir is not None:
+                    result.write(Path(out_dir))
+                    result.plot(Path(out_dir))
+                    print(f"wrote {out_dir}/summary.json", flush=True)
+            finally:
+                if plant.end is not None:  # after the outputs: the launcher stops the run when it reads this
+                    print(RUN_END_PREFIX + plant.end.dumps(), flush=True)
         if plant is None or len(nodes) > 1:
             while not stop.stopped:
                 executor.spin_once(timeout_sec=0.1)
@@ -137,7 +147,8 @@ def finish(executor, nodes) -> None:
     for stage in sorted({STOP_STAGE[n.spec.role] for n in nodes}):
         group = [n for n in nodes if STOP_STAGE[n.spec.role] == stage]
         quiet, limit = max(n.QUIET_S for n in group), max(n.DRAIN_LIMIT_S for n in group)
-        if not spin_until_quiet(executor, lambda: max(n.last_activity() for n in group), quiet, limit):
+        if not spin_until_quiet(executor, lambda: max(n.last_activity() for n in group), quiet, limit,
+                                busy=lambda: any(n.busy() for n in group)):
             for n in group:
                 n.get_logger().warning(f"still receiving after {limit:g} s of shutdown; going anyway")
         for n in group:

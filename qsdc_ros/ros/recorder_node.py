@@ -110,6 +110,11 @@ class RecorderNode(PlanNode):
     def last_activity(self) -> float:
         return self.last_data
 
+    def busy(self) -> bool:
+        """A writer is still matched: it may still deliver (on another host, a DER finishing its last step).
+        Writers that finish wait for our acknowledgements and then leave, so this ends."""
+        return any(sub.get_publisher_count() > 0 for sub in self.subscriptions_by_topic.values())
+
     def report(self) -> None:
         total = sum(self.writer.counts.values())
         self.get_logger().info(f"recorded {total} messages on {len(self.writer.counts)} topics"
