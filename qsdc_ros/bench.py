@@ -114,7 +114,7 @@ def _ros_pass(plan) -> dict:
 
 
 def bench_ros(ders_per_process: int = 1, scenario: str = "ac-step-load", plan_path=None, t_end: float = 10.0,
-              dt: float = 0.01, executor: str = "events") -> dict:
+              dt: float = 0.01, executor: str = "events", compose=None) -> dict:
     """Real-time factor of a ROS run (default: 15-DER ac-step-load, QSDC, eavesdropper and recorder on), and
     its floor.
 
@@ -127,6 +127,8 @@ def bench_ros(ders_per_process: int = 1, scenario: str = "ac-step-load", plan_pa
     ----------
     ders_per_process : int
         DER nodes composed into one process (ignored with ``plan_path``).
+    compose : list of str, optional
+        ``NAME=NODES`` process groups, as ``qsdc plan --compose`` (ignored with ``plan_path``).
     scenario : str
         Scenario name or path (ignored with ``plan_path``).
     plan_path : path-like, optional
@@ -152,7 +154,8 @@ def bench_ros(ders_per_process: int = 1, scenario: str = "ac-step-load", plan_pa
         plan = load_plan(plan_path)
         plan = replace(plan, settings={**plan.settings, **timing})
     else:
-        plan = build_plan(scenario, "qsdc", timing, ders_per_process=ders_per_process, executor=executor)
+        plan = build_plan(scenario, "qsdc", timing, ders_per_process=ders_per_process, executor=executor,
+                          compose=compose)
     real = _ros_pass(plan)
     out = {"scenario": plan.scenario, "controller": plan.controller, "ders": len(plan.ders()),
            "processes": len(plan.processes), "ders_per_process": max(

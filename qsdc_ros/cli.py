@@ -98,7 +98,7 @@ def cmd_run(args) -> int:
 
 
 #: options of qsdc run that shape a plan, with their defaults (refused together with --plan)
-PLAN_SHAPING = {"controller": None, "seed": None, "set": None, "ders_per_process": 1,
+PLAN_SHAPING = {"controller": None, "seed": None, "set": None, "ders_per_process": 1, "compose": None,
                 "executor": "events", "no_eavesdropper": False, "no_recorder": False, "links": None,
                 "realtime": False, "timeout": 2.0, "keystore": None, "attack": None, "intercept_resend": False}
 
@@ -113,7 +113,7 @@ def _plan_from_args(args):
     return build_plan(args.scenario, args.controller, settings, ders_per_process=args.ders_per_process,
                       eavesdropper=not args.no_eavesdropper, links=args.links, recorder=not args.no_recorder,
                       attack=args.attack, intercept_resend=args.intercept_resend, keystore=args.keystore,
-                      executor=args.executor, realtime=args.realtime, timeout=args.timeout,
+                      executor=args.executor, realtime=args.realtime, timeout=args.timeout, compose=args.compose,
                       hosts=getattr(args, "host", None), discovery=getattr(args, "discovery", None),
                       domain_id=getattr(args, "domain_id", None), output=getattr(args, "output", None))
 
@@ -367,7 +367,7 @@ def cmd_bench(args) -> int:
         print(f"  real-time factor   : {result['rtf']:.1f}x faster than real time")
     elif args.what == "ros":
         result = bench.bench_ros(ders_per_process=args.ders_per_process, scenario=args.scenario,
-                                 plan_path=args.plan, t_end=args.t_end, executor=args.executor)
+                                 plan_path=args.plan, t_end=args.t_end, executor=args.executor, compose=args.compose)
         print(f"{result['scenario']} with {result['controller']} as a ROS run: {result['ders']} DER nodes, "
               f"{result['processes']} processes (up to {result['ders_per_process']} DERs each) on "
               f"{result['hosts']} host(s), dt = {result['dt_s'] * 1e3:g} ms, {result['executor']} executor:")
@@ -429,6 +429,9 @@ def _add_plan_options(p) -> None:
     """The options that shape a ROS run plan (``qsdc plan`` and ``qsdc run --engine ros``)."""
     p.add_argument("--ders-per-process", type=int, default=1, metavar="N",
                    help="ros: DER nodes composed into one process (default 1: a process per DER; 15: one for all)")
+    p.add_argument("--compose", action="append", metavar="NAME=NODES",
+                   help="ros: one process NAME for NODES, e.g. lockstep=plant,der1-15 (repeatable); the rest as "
+                        "--ders-per-process says")
     p.add_argument("--executor", choices=["events", "single"], default="events",
                    help="ros: rclpy executor of every process (default events)")
     p.add_argument("--no-eavesdropper", action="store_true", help="ros: do not tap the links")
@@ -613,6 +616,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--executor", choices=["events", "single"], default="events", help="ros: executor of the nodes")
     p.add_argument("--ders-per-process", type=int, default=1, metavar="N",
                    help="ros: DER nodes composed into one process (default 1; 15 puts all of ac-step-load's in one)")
+    p.add_argument("--compose", action="append", metavar="NAME=NODES",
+                   help="ros: one process for NODES, e.g. lockstep=plant,der1-15 (as qsdc plan --compose)")
     p.add_argument("--scenario", default="ac-step-load", help="ros: the scenario (default ac-step-load)")
     p.add_argument("--plan", help="ros: measure this plan file instead (its t_end is replaced by --t-end)")
     p.add_argument("--t-end", type=float, default=10.0, help="ros: simulated seconds per run (default 10)")

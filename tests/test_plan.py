@@ -67,6 +67,20 @@ def test_ders_are_grouped_into_processes_in_id_order(per_process):
         assert plan.nodes_of(plan.node(name).process) == [plan.node(name)]
 
 
+def test_compose_puts_the_named_nodes_in_one_process_and_groups_the_rest():
+    plan = build_plan("ac-step-load", compose=["lockstep=plant,der1-10", "recorders=eavesdropper,recorder"],
+                      ders_per_process=3)
+    assert plan.process("lockstep").nodes == ("plant", *(f"der{i}" for i in range(1, 11)))
+    assert plan.process("recorders").nodes == ("eavesdropper", "recorder")
+    assert [p.nodes for p in plan.processes.values() if p.name.startswith("ders")] == [
+        ("der11", "der12", "der13"), ("der14", "der15")]
+    assert plan.stop_stage("lockstep") == 1 and plan.stop_stage("recorders") == 2
+    with pytest.raises(PlanError, match="would span hosts"):
+        build_plan("three-node", compose=["x=der1,der2"], hosts=["A=der1", "B=der2"])
+    with pytest.raises(PlanError, match="process name plant is taken"):
+        build_plan("three-node", compose=["plant=der1"])
+
+
 def test_hosts_take_the_nodes_they_name_and_the_first_host_the_rest():
     plan = build_plan("ac-step-load", hosts=["A=plant,recorder", "B@198.18.0.2=der1-8", "C=der9-15,eavesdropper"],
                       ders_per_process=4)

@@ -62,6 +62,15 @@ def test_three_ders_in_one_process_are_three_nodes_with_their_own_registers(tmp_
                                                                     "recorder.log"]
 
 
+def test_the_whole_run_in_one_process_is_bit_identical_and_records_everything(tmp_path):
+    out, settings = tmp_path / "all-in-one", {"t_end": "1"}
+    run_scenario("three-node", "qsdc", settings, out, compose=["everything=plant,der1-3,eavesdropper,recorder"])
+    assert_bit_identical(out, run_inproc(load_scenario("three-node", settings), "qsdc"))
+    eve = Recording(out / "eve.mcap")
+    assert eve.complete and len(eve.topics()) == 6 and all(eve.count(t) == 100 for t in eve.topics())
+    assert Recording(out / "run.mcap").count(topics.PLANT_STATE) == 101
+
+
 class PlantStateWatcher:
     """Follows /qsdc/plant/state of a run from this process (its own context in the run's domain)."""
 

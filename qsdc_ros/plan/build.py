@@ -49,7 +49,7 @@ def parse_host(text: str) -> tuple[str, str | None, list[str]]:
     head, body = text.split("=", 1)
     name, _, address = head.partition("@")
     if not re.fullmatch(r"[A-Za-z0-9_-]+", name):
-        raise ValueError(f"a host name is letters, digits, - and _; got {name!r}")
+        raise ValueError(f"a host or process name is letters, digits, - and _; got {name!r}")
     return name, address or None, [p.strip() for p in body.split(",") if p.strip()]
 
 
@@ -86,7 +86,8 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
                recorder: bool = True, attack: str | None = None, intercept_resend: bool = False,
                keystore: str | None = None, executor: str = "events", realtime: bool = False,
                timeout: float = 2.0, neighbour_timeout: float = 1.0, startup_timeout: float = 120.0,
-               hosts: list[str] | None = None, discovery: str | None = None, domain_id: int | None = None,
+               compose: list[str] | None = None, hosts: list[str] | None = None, discovery: str | None = None,
+               domain_id: int | None = None,
                run_id: str | None = None, output: str | None = None) -> RunPlan:
     """The plan of a ROS run of ``scenario``.
 
@@ -113,6 +114,9 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         Pace the lockstep to the wall clock.
     timeout, neighbour_timeout, startup_timeout : float
         The plant's answer timeout, a DER's neighbour timeout, the start-up limit (s).
+    compose : list of str, optional
+        ``NAME=NODES`` per process that composes the nodes named (e.g. ``lockstep=plant,der1-15``); the DERs
+        not named are grouped by ``ders_per_process``, every other node not named gets a process of its own.
     hosts : list of str, optional
         ``NAME[@ADDRESS]=NODES`` per host (nodes not named go to the first host); one host ``local`` by default.
     discovery : str, optional
@@ -202,12 +206,27 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
     first_host = next(iter(host_specs))
     for node in present:
         home.setdefault(node, first_host)
-    processes = {}
+    processes, grouped = {}, {}
+    for text in compose or []:
+        try:
+            pname, _, patterns = parse_host(text)
+            members = tuple(n for pattern in patterns for n in _expand(pattern, present, ids))
+            if pname in processes or pname in present:
+                raise ValueError(f"process name {pname} is taken")
+            for node in members:
+                if node in grouped:
+                    raise ValueError(f"node {node} is in process {grouped[node]} already")
+                grouped[node] = pname
+            if len({home[n] for n in members}) > 1:
+                raise ValueError(f"process {pname} would span hosts {sorted({home[n] for n in members})}")
+            processes[pname] = ProcessSpec(pname, home[members[0]], members)
+        except (ValueError, IndexError) as exc:
+            raise refuse("--compose", str(exc) or f"process {text!r} names no node") from None
     for host in host_specs:
         for node in present:
-            if roles[node] != "der" and home[node] == host:
+            if roles[node] != "der" and home[node] == host and node not in grouped:
                 processes[node] = ProcessSpec(node, host, (node,))
-        on_host = [der_name[i] for i in ids if home[der_name[i]] == host]
+        on_host = [der_name[i] for i in ids if home[der_name[i]] == host and der_name[i] not in grouped]
         for k in range(0, len(on_host), ders_per_process):
             group = tuple(on_host[k:k + ders_per_process])
             pname = group[0] if len(group) == 1 else f"ders{group[0][3:]}-{group[-1][3:]}"
