@@ -88,7 +88,7 @@ def _run_ros(args, scenario) -> int:
 
     controller = args.controller or scenario.controllers[0]
     check_controller(scenario, controller)
-    if scenario.kind not in ("phase", "ac", "dc"):
+    if scenario.model not in ("phase", "ac", "dc"):
         raise SystemExit(f"qsdc: error: {scenario.name} is not time-stepped; it has no ROS run")
     try:  # refused here, before any process starts
         parse_links(args.links, communication_edges(scenario))

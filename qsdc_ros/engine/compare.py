@@ -35,7 +35,7 @@ class Comparison:
 
     def table(self) -> dict:
         """{metric: {controller: value}} for the kind's headline metrics."""
-        names = TABLE_METRICS.get(self.scenario.kind, [])
+        names = TABLE_METRICS.get(self.scenario.model, [])
         return {m: {c: r.metrics.get(m) for c, r in self.results.items()} for m in names}
 
     def markdown(self) -> str:
@@ -66,7 +66,7 @@ class Comparison:
         """``comparison.png``: the controllers' trajectories overlaid (microgrid scenarios only); the paths."""
         from ..plots.grid import plot_comparison
 
-        if self.scenario.kind not in ("ac", "dc"):
+        if self.scenario.model not in ("ac", "dc"):
             return []
         return [plot_comparison(self.results, Path(outdir) / "comparison.png")]
 

@@ -10,8 +10,8 @@ def plot_run(result, outdir: Path) -> list[Path]:
     from . import grid, phase
 
     outdir.mkdir(parents=True, exist_ok=True)
-    if result.scenario.kind == "phase":
+    if result.scenario.model == "phase":
         return phase.plot_phase_run(result, outdir)
-    if result.scenario.kind in ("ac", "dc"):
+    if result.scenario.model in ("ac", "dc"):
         return grid.plot_grid_run(result, outdir)
     return []

@@ -25,7 +25,7 @@ def plot_grid_run(result, outdir: Path) -> list[Path]:
     """``run.png`` (local value in Hz or V, sharing signal and phases in rad, against time in s, events marked)
     and ``communication_graph.png``; the paths written.
     """
-    kind = result.scenario.kind
+    kind = result.scenario.model
     ids = result.scenario.spec.params.ids
     lab = LABELS[kind]
     t = result.t
@@ -92,7 +92,7 @@ def plot_communication_graph(params, path: Path) -> Path:
 def plot_comparison(results: dict, path: Path) -> Path:
     """Overlay of several controllers on one scenario: value and sharing of every DER."""
     first = next(iter(results.values()))
-    kind = first.scenario.kind
+    kind = first.scenario.model
     ids = first.scenario.spec.params.ids
     lab = LABELS[kind]
     fig, axes = new_figure(2, 1, width=10.0, height=7.0, sharex=True)

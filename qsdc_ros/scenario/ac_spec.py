@@ -98,6 +98,6 @@ def parse_ac_parameters(p: Section) -> AcParameters:
     return params
 
 
-def parse_ac_spec(top: Section) -> AcSpec:
+def parse_ac_spec(top: Section, settings: dict | None = None) -> AcSpec:
     """Read the AC part of a scenario file: its parameter file and its events."""
     return parse_grid_spec(top, parse_ac_parameters, AcSpec, "droop_ac", ac=True)

@@ -79,6 +79,6 @@ def parse_dc_parameters(p: Section) -> DcParameters:
     return params
 
 
-def parse_dc_spec(top: Section) -> DcSpec:
+def parse_dc_spec(top: Section, settings: dict | None = None) -> DcSpec:
     """Read the DC part of a scenario file: its parameter file and its events."""
     return parse_grid_spec(top, parse_dc_parameters, DcSpec, "resistance", ac=False)

@@ -19,6 +19,6 @@ class EveSpec:
     """Nothing beyond the settings: the experiment is fixed by the paper."""
 
 
-def parse_eve_spec(top: Section) -> EveSpec:
+def parse_eve_spec(top: Section, settings: dict | None = None) -> EveSpec:
     """The eve-single-qubit scenario has no section of its own; its settings say everything."""
     return EveSpec()

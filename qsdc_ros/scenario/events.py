@@ -81,36 +81,41 @@ class Connection:
 def parse_grid_events(top: Section, der_ids, bus_ids, droop_dimension: str, ac: bool) -> tuple:
     """The ``events`` list of an AC or DC scenario: load steps, droop changes,
     disconnect/reconnect and mixing faults, sorted by time."""
-    events = []
-    for event in top.sections("events"):
-        kind = event.text("type", ("load_step", "droop_change", "disconnect", "reconnect", "mixing"))
-        if kind == "mixing":
-            events.append(parse_mixing_event(event, der_ids))
-            continue
-        if kind == "load_step":
-            if ac:
-                event.unknown_keys({"type", "at", "bus", "power", "reactive"})
-                load = dict(power=event.quantity("power", "power"), reactive=event.quantity("reactive", "reactive_power", 0.0))
-            else:
-                event.unknown_keys({"type", "at", "bus", "resistance"})
-                load = dict(resistance=event.quantity("resistance", "resistance"))
-                if load["resistance"] <= 0:
-                    raise event.error("resistance", "a load resistance must be > 0")
-            bus = event.integer("bus")
-            if bus not in bus_ids:
-                raise event.error("bus", f"unknown bus {bus}; the buses are {sorted(bus_ids)}")
-            events.append(LoadStep(event.quantity("at", "time"), bus, **load))
-            continue
-        der = event.integer("der")
-        if der not in der_ids:
-            raise event.error("der", f"unknown DER id {der}; the DERs are {sorted(der_ids)}")
-        if kind == "droop_change":
-            event.unknown_keys({"type", "at", "der", "droop"})
-            droop = event.quantity("droop", droop_dimension)
-            if droop <= 0:
-                raise event.error("droop", "a droop gain must be > 0")
-            events.append(DroopChange(event.quantity("at", "time"), der, droop))
-        else:
-            event.unknown_keys({"type", "at", "der"})
-            events.append(Connection(event.quantity("at", "time"), der, kind == "reconnect"))
+    events = [parse_grid_event(event, der_ids, bus_ids, droop_dimension, ac) for event in top.sections("events")]
+    return sort_events(events)
+
+
+def sort_events(events) -> tuple:
+    """``events`` ordered by the time they take effect (s); the sort is stable."""
     return tuple(sorted(events, key=lambda e: getattr(e, "at", getattr(e, "start", 0.0))))
+
+
+def parse_grid_event(event: Section, der_ids, bus_ids, droop_dimension: str, ac: bool):
+    """One event of an AC or DC scenario (see :func:`parse_grid_events`)."""
+    kind = event.text("type", ("load_step", "droop_change", "disconnect", "reconnect", "mixing"))
+    if kind == "mixing":
+        return parse_mixing_event(event, der_ids)
+    if kind == "load_step":
+        if ac:
+            event.unknown_keys({"type", "at", "bus", "power", "reactive"})
+            load = dict(power=event.quantity("power", "power"), reactive=event.quantity("reactive", "reactive_power", 0.0))
+        else:
+            event.unknown_keys({"type", "at", "bus", "resistance"})
+            load = dict(resistance=event.quantity("resistance", "resistance"))
+            if load["resistance"] <= 0:
+                raise event.error("resistance", "a load resistance must be > 0")
+        bus = event.integer("bus")
+        if bus not in bus_ids:
+            raise event.error("bus", f"unknown bus {bus}; the buses are {sorted(bus_ids)}")
+        return LoadStep(event.quantity("at", "time"), bus, **load)
+    der = event.integer("der")
+    if der not in der_ids:
+        raise event.error("der", f"unknown DER id {der}; the DERs are {sorted(der_ids)}")
+    if kind == "droop_change":
+        event.unknown_keys({"type", "at", "der", "droop"})
+        droop = event.quantity("droop", droop_dimension)
+        if droop <= 0:
+            raise event.error("droop", "a droop gain must be > 0")
+        return DroopChange(event.quantity("at", "time"), der, droop)
+    event.unknown_keys({"type", "at", "der"})
+    return Connection(event.quantity("at", "time"), der, kind == "reconnect")

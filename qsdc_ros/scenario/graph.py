@@ -30,17 +30,27 @@ def neighbours(edges: Iterable[tuple[int, int]], der_id: int) -> list[int]:
     return sorted({j for i, j in edges if i == der_id} | {i for i, j in edges if j == der_id})
 
 
+def neighbour_lists(edges: Iterable[tuple[int, int]], ids: Iterable[int]) -> dict[int, tuple[int, ...]]:
+    """Sorted neighbour ids of every node of ``ids`` (edges to other nodes ignored), in one pass over ``edges``."""
+    out: dict[int, set] = {i: set() for i in ids}
+    for i, j in edges:
+        if i in out and j in out:
+            out[i].add(j)
+            out[j].add(i)
+    return {i: tuple(sorted(v)) for i, v in out.items()}
+
+
 def is_connected(ids: Iterable[int], edges: Iterable[tuple[int, int]]) -> bool:
     """True when the graph on ``ids`` is connected (an empty or one-node graph is)."""
     ids = list(ids)
     if len(ids) <= 1:
         return True
-    edges = list(edges)
+    adjacent = neighbour_lists(edges, ids)
     seen, frontier = {ids[0]}, [ids[0]]
     while frontier:
         node = frontier.pop()
-        for nxt in neighbours(edges, node):
-            if nxt in ids and nxt not in seen:
+        for nxt in adjacent[node]:
+            if nxt not in seen:
                 seen.add(nxt)
                 frontier.append(nxt)
     return seen == set(ids)

@@ -12,3 +12,7 @@ register_kind("eve", EVE_SETTINGS, parse_eve_spec)
 register_kind("ac", {}, parse_ac_spec)
 from .dc_spec import parse_dc_spec  # noqa: E402
 register_kind("dc", {}, parse_dc_spec)
+from .ac_ring import RING_SETTINGS as AC_RING_SETTINGS, parse_ac_ring_spec  # noqa: E402
+from .phase_ring import RING_SETTINGS as PHASE_RING_SETTINGS, parse_phase_ring_spec  # noqa: E402
+register_kind("ac-ring", AC_RING_SETTINGS, parse_ac_ring_spec, model="ac")
+register_kind("phase-ring", PHASE_RING_SETTINGS, parse_phase_ring_spec, model="phase")

@@ -37,13 +37,29 @@ COMMON_SETTINGS: dict[str, tuple[str, str]] = {
 #: settings a scenario file may leave out
 SETTING_DEFAULTS = {"key_seed": 20261213}
 
-#: kind -> (extra settings, spec parser)
-KINDS: dict[str, tuple[dict[str, tuple[str, str]], Callable[[Section], Any]]] = {}
+#: kind -> (extra settings, spec parser, plant model)
+KINDS: dict[str, tuple[dict[str, tuple[str, str]], Callable[[Section, dict], Any], str]] = {}
 
 
-def register_kind(kind: str, settings: dict[str, tuple[str, str]], parser: Callable[[Section], Any]) -> None:
-    """Make scenario files of ``kind`` loadable; ``parser`` reads the kind's own keys."""
-    KINDS[kind] = (settings, parser)
+def register_kind(kind: str, settings: dict[str, tuple[str, str]], parser: Callable[[Section, dict], Any],
+                  model: str | None = None) -> None:
+    """Make scenario files of ``kind`` loadable.
+
+    Parameters
+    ----------
+    kind : str
+        The value of a scenario file's ``kind`` key.
+    settings : dict
+        The kind's settings beyond the common ones: name -> (dimension or type, help).
+    parser : callable
+        ``parser(top, settings)`` reads the kind's own keys; ``settings`` are the run
+        settings in canonical units, ``--set`` overrides applied (a family such as
+        ``ac-ring`` builds its network from them).
+    model : str, optional
+        The plant model the kind's spec runs on (``phase``, ``ac``, ``dc``, ``eve``);
+        ``kind`` itself when omitted. Plants, metrics and plots dispatch on it.
+    """
+    KINDS[kind] = (settings, parser, model or kind)
 
 
 @dataclass
@@ -61,6 +77,11 @@ class Scenario:
     overrides: dict[str, Any] = field(default_factory=dict)
 
     @property
+    def model(self) -> str:
+        """The plant model of the kind: ``phase``, ``ac``, ``dc`` or ``eve`` (``ac-ring`` runs on ``ac``)."""
+        return KINDS[self.kind][2]
+
+    @property
     def n_steps(self) -> int:
         """Number of control steps, round(t_end / dt)."""
         return int(round(self.settings["t_end"] / self.settings["dt"]))
@@ -75,6 +96,11 @@ def _parse_setting(kind: str, value: Any, source: str, key: str, from_cli: bool)
                 raise QuantityError(f"expected a whole number, got {value!r}")
             if kind == "count" and value < 0:
                 raise QuantityError(f"must be >= 0, got {value}")
+            return value
+        if kind == "ring_size":
+            value = _parse_setting("count", value, source, key, from_cli)
+            if value < 3:
+                raise QuantityError(f"a ring needs at least 3 members, got {value}")
             return value
         if kind == "integrator":
             if value not in INTEGRATORS:
@@ -154,7 +180,7 @@ def load_scenario(name_or_path: str, overrides: Mapping[str, str] | None = None)
         raise ScenarioError(source, "", f"not valid YAML: {exc}") from None
     top = Section(data if data is not None else {}, source)
     kind = top.text("kind", tuple(KINDS))
-    extra_settings, parser = KINDS[kind]
+    extra_settings, parser, _model = KINDS[kind]
     schema = {**COMMON_SETTINGS, **extra_settings} if kind not in ("eve",) else extra_settings
     settings_section = top.section("settings")
     settings_section.unknown_keys(schema)
@@ -177,4 +203,4 @@ def load_scenario(name_or_path: str, overrides: Mapping[str, str] | None = None)
             raise top.error("controllers", f"unknown controller {c!r}; known: {', '.join(CONTROLLERS)}")
     return Scenario(
         name=top.text("name"), title=top.text("title"), paper=top.text("paper", default=""), kind=kind,
-        controllers=controllers, settings=settings, spec=parser(top), source=source, overrides=applied)
+        controllers=controllers, settings=settings, spec=parser(top, settings), source=source, overrides=applied)

@@ -33,7 +33,7 @@ class PhaseSpec:
         return [n.der_id for n in self.nodes]
 
 
-def parse_phase_spec(top: Section) -> PhaseSpec:
+def parse_phase_spec(top: Section, settings: dict | None = None) -> PhaseSpec:
     """Read the nodes (initial phases, rad), the communication graph, the target phase (rad) and mixing events."""
     nodes_section = top.section("nodes")
     nodes = []

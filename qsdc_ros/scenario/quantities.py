@@ -2,7 +2,8 @@
 
 Each dimension has one canonical unit, the one the core computes in:
 s, rad, Hz, W, var, V, A, Ohm, H, Hz/kW (AC droop), rad/Hz (AC pinner gain),
-rad/V (DC pinner gain), 1/s.
+rad/V (DC pinner gain), 1/s; fractions are written in % and computed as
+fractions (10 % -> 0.1).
 """
 
 from __future__ import annotations
@@ -27,11 +28,13 @@ UNITS: dict[str, tuple[str, float]] = {
     "V/kvar": ("droop_q", 1e-3), "V/var": ("droop_q", 1.0),
     "rad/Hz": ("gain_ac", 1.0), "rad/V": ("gain_dc", 1.0),
     "1/s": ("rate", 1.0), "rad/s": ("angular_frequency", 1.0),
+    "%": ("fraction", 0.01),
 }
 
 CANONICAL = {dim: unit for unit, (dim, factor) in UNITS.items() if factor == 1.0 and unit not in ("ohm", "V/A")}
+CANONICAL["fraction"] = "%"  # written in per cent, computed as a fraction (1 = 100 %)
 
-_QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z/]+)?\s*$")
+_QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z/%]+)?\s*$")
 
 
 class QuantityError(ValueError):

@@ -1,0 +1,41 @@
+"""The ``phase-ring`` family: N quantum nodes on a ring, every node pinned to one target.
+
+The nodes repeat the initial states of a template phase scenario (``three-node``:
+phi(0) = 0, pi/8, pi/2 and the paper's first-step theta = 1.96, 1.49, 2.07 rad)
+around the ring, node k taking template node ((k - 1) mod P) + 1, and share its
+target phase. With N = 3 the ring is the complete graph, so the ring is the
+template itself.
+"""
+
+from __future__ import annotations
+
+from .events import parse_mixing_event
+from .phase_spec import PhaseNode, PhaseSpec
+from .reader import Section
+
+RING_SETTINGS = {"nodes": ("ring_size", "quantum nodes on the ring (at least 3)")}
+
+
+def ring_edges(n: int) -> tuple[tuple[int, int], ...]:
+    """The undirected edges (i, i+1) and (1, n) of a ring of nodes 1..n, sorted."""
+    return tuple(sorted({(min(k, k % n + 1), max(k, k % n + 1)) for k in range(1, n + 1)}))
+
+
+def parse_phase_ring_spec(top: Section, settings: dict) -> PhaseSpec:
+    """A ``phase-ring`` scenario: ``template`` (a phase scenario), N = ``settings["nodes"]``, mixing ``events``."""
+    from .loader import load_scenario
+
+    top.unknown_keys({"name", "title", "paper", "kind", "controllers", "settings", "template", "events"})
+    template = load_scenario(top.text("template"))
+    if template.kind != "phase":
+        raise top.error("template", f"{template.name} is a {template.kind} scenario; the template must be a phase one")
+    pattern = template.spec.nodes
+    n = settings["nodes"]
+    nodes = tuple(PhaseNode(k, pattern[(k - 1) % len(pattern)].phase0, pattern[(k - 1) % len(pattern)].theta0)
+                  for k in range(1, n + 1))
+    ids = list(range(1, n + 1))
+    events = []
+    for event in top.sections("events"):
+        event.text("type", ("mixing",))
+        events.append(parse_mixing_event(event, ids))
+    return PhaseSpec(nodes, ring_edges(n), template.spec.target_phase, tuple(events))
