@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .grid.trajectory import Trajectory
 from .scenario.events import Connection, DroopChange, LoadStep, MixingEvent
 
 #: AC restoration band: every connected DER within this of the nominal frequency (Hz)
@@ -17,15 +18,58 @@ def wrap_angle(angle):
     return np.pi - np.mod(np.pi - np.asarray(angle), 2 * np.pi)
 
 
-def phase_metrics(ids, columns: dict, target: float) -> dict:
-    """Final error and spread of the phases phi_i(t_end) (rad) against ``target`` (rad)."""
-    final = np.array([columns[f"phi_{i}"][-1] for i in ids])
-    return {
+def phase_metrics(ids, columns, target: float, edges=None) -> dict:
+    """Final error and spread of the phases phi_i(t_end) (rad) against ``target`` (rad), and the convergence
+    rate of ||phi - target|| with the Appendix B bound for the graph ``edges`` (see :func:`convergence_metrics`)."""
+    traj = Trajectory.from_columns(columns)
+    names = [f"phi_{i}" for i in ids]
+    final = traj.row(-1)[traj.index(names)]
+    out = {
         "final_phase_error": float(np.max(np.abs(wrap_angle(final - target)))),
         "final_phase_spread": float(np.max(final) - np.min(final)),
         "target_phase": float(target),
         "final_phases": {str(i): float(v) for i, v in zip(ids, final)},
     }
+    if edges is not None:
+        out["convergence"] = convergence_metrics(traj, ids, target, edges)
+    return out
+
+
+#: the rate is measured while ||zeta|| stays above this fraction of ||zeta(0)|| (far above rounding)
+RATE_FLOOR = 1e-8
+
+
+def convergence_metrics(traj: Trajectory, ids, target: float, edges) -> dict:
+    """How fast the phase errors zeta_i = phi_i - target (rad) decay, against paper Appendix B's bound.
+
+    Appendix B: with eps = max_i |zeta_i(0)| < pi/2 and Laplacian L of the communication graph,
+    V = ||zeta||^2 / 2 obeys dV/dt <= -2 mu V, mu = lambda_min(sinc(eps) I + sinc(2 eps) L), so
+    ||zeta(t)|| <= ||zeta(0)|| e^{-mu t}.
+
+    Returns
+    -------
+    dict
+        ``epsilon`` (rad); ``bound_rate`` mu (1/s; None when eps >= pi/2); ``laplacian_min_eigenvalue``;
+        ``mean_rate`` -ln(||zeta(T)|| / ||zeta(0)||) / T (1/s) and ``slowest_step_rate`` (the smallest
+        -d ln||zeta|| / dt over one step, 1/s), both over t <= T, where T is the end of the run or the first
+        time ||zeta|| falls below ``RATE_FLOOR`` ||zeta(0)||; ``rate_window_s`` T.
+    """
+    from .control.convergence_bound import appendix_b_rate
+
+    t = traj["t"]
+    norm = traj.reduce([f"phi_{i}" for i in ids], lambda b: np.sqrt(np.sum(wrap_angle(b - target) ** 2, axis=1)))
+    eps = float(np.max(np.abs(wrap_angle(traj.row(0)[traj.index([f"phi_{i}" for i in ids])] - target))))
+    below = np.flatnonzero(norm < RATE_FLOOR * norm[0])
+    end = int(below[0]) if len(below) else len(t) - 1
+    out = {"epsilon": eps, "rate_window_s": float(t[end] - t[0])}
+    out.update(appendix_b_rate(ids, edges, eps))
+    if end > 0 and norm[0] > 0:
+        log_norm = np.log(norm[:end + 1])
+        out["mean_rate"] = float(-(log_norm[-1] - log_norm[0]) / (t[end] - t[0]))
+        out["slowest_step_rate"] = float(np.min(-np.diff(log_norm) / np.diff(t[:end + 1])))
+    else:
+        out["mean_rate"] = out["slowest_step_rate"] = None
+    return out
 
 
 def event_time(event) -> float:
@@ -65,10 +109,6 @@ def restore_time(t: np.ndarray, deviation: np.ndarray, band: float, start: float
     return 0.0 if len(outside) == 0 else float(tw[outside[-1] + 1] - start)
 
 
-def _stack(columns, prefix, ids):
-    return np.array([columns[f"{prefix}_{i}"] for i in ids])
-
-
 def spread(values: np.ndarray) -> float:
     """(max - min) / mean of the finite entries."""
     v = values[np.isfinite(values)]
@@ -82,9 +122,9 @@ def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
     ----------
     scenario : Scenario
         An ``ac`` or ``dc`` scenario (its parameters and events).
-    columns : dict of str to ndarray
+    columns : Trajectory or dict of str to ndarray
         Trajectory columns: ``t`` (s), ``f_<i>`` (Hz) and ``nP_<i>`` (Hz) for AC, or ``v_<i>`` (V),
-        ``mI_<i>`` (V) and ``vbus_<b>`` (V) for DC.
+        ``mI_<i>`` (V) and ``vbus_<b>`` (V) for DC. A long file-backed Trajectory is read in chunks.
     ac : bool
         True for the AC microgrid, False for the DC one.
 
@@ -100,60 +140,66 @@ def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
     """
     params = scenario.spec.params
     ids = params.ids
-    t = columns["t"]
-    value = _stack(columns, "f" if ac else "v", ids)
-    share = _stack(columns, "nP" if ac else "mI", ids)
+    traj = Trajectory.from_columns(columns)  # long runs: every pass below reads the rows in chunks
+    t = traj["t"]
+    value_names = [f"{'f' if ac else 'v'}_{i}" for i in ids]
+    share_index = traj.index([f"{'nP' if ac else 'mI'}_{i}" for i in ids])
+    value_index = traj.index(value_names)
+    share_at = lambda k: traj.row(k)[share_index]  # noqa: E731  (the sharing terms of row k)
     nominal = params.frequency if ac else params.voltage
     if ac:
-        deviation = np.nanmax(np.abs(value - nominal), axis=0)
+        deviation = traj.reduce(value_names, lambda b: np.nanmax(np.abs(b - nominal), axis=1))
         band = AC_RESTORE_BAND_HZ
     else:
-        deviation = np.abs(np.nanmean(value, axis=0) - nominal) / nominal
+        mean_value = traj.reduce(value_names, lambda b: np.nanmean(b, axis=1))
+        deviation = np.abs(mean_value - nominal) / nominal
         band = DC_RESTORE_BAND
     segs = segments(scenario.spec.events, float(t[-1]))
     by_segment = []
     for start, end, what in segs:
         k = min(np.searchsorted(t, end - 1e-9), len(t) - 1)
+        share = share_at(k)
         by_segment.append({"t_event": start, "events": what, "restore_s": restore_time(t, deviation, band, start, end),
-                           "sharing_at_end": float(np.nanmean(share[:, k])), "sharing_spread_at_end": spread(share[:, k])})
+                           "sharing_at_end": float(np.nanmean(share)), "sharing_spread_at_end": spread(share)})
+    last = traj.row(-1)
     out = {
-        "final_sharing_spread": spread(share[:, -1]),
+        "final_sharing_spread": spread(last[share_index]),
         "restore_band": band,
         "events": by_segment,
         "restore_time_s": [s["restore_s"] for s in by_segment],
     }
     after0 = t > 0
     if ac:
-        out["final_freq_dev_hz"] = float(np.nanmax(np.abs(value[:, -1] - nominal)))
-        low = np.nanmin(value[:, after0], axis=0)
+        out["final_freq_dev_hz"] = float(np.nanmax(np.abs(last[value_index] - nominal)))
+        low = traj.reduce(value_names, lambda b: np.nanmin(b, axis=1))[after0]
         k = int(np.argmin(low))
         out["freq_nadir_hz"] = float(low[k])
         out["freq_nadir_dev_hz"] = float(nominal - low[k])
         out["freq_nadir_time_s"] = float(t[after0][k])
-        out["final_sharing_hz"] = float(np.nanmean(share[:, -1]))
+        out["final_sharing_hz"] = float(np.nanmean(last[share_index]))
         droops = [s for s in segs if any(w.startswith("droop") for w in s[2])]
         out["sharing_change_at_droop_events"] = []
         for start, _end, what in droops:
             k = [s["t_event"] for s in by_segment].index(start)
-            before = by_segment[k - 1]["sharing_at_end"] if k > 0 else float(np.nanmean(share[:, 0]))
+            before = by_segment[k - 1]["sharing_at_end"] if k > 0 else float(np.nanmean(share_at(0)))
             after = by_segment[k]["sharing_at_end"]
             out["sharing_change_at_droop_events"].append(
                 {"t_event": start, "events": what, "before_hz": before, "after_hz": after,
                  "relative_change": abs(after - before) / before})
     else:
-        bus = np.array([columns[f"vbus_{b}"] for b in params.bus_ids])
-        out["final_voltage_dev"] = float(abs(np.nanmean(value[:, -1]) - nominal) / nominal)
-        out["final_bus_voltage_dev"] = float(np.max(np.abs(bus[:, -1] - nominal)) / nominal)
-        out["final_mean_voltage_v"] = float(np.nanmean(value[:, -1]))
-        out["voltage_nadir_v"] = float(np.min(np.nanmean(value[:, after0], axis=0)))
+        bus = last[traj.index([f"vbus_{b}" for b in params.bus_ids])]
+        out["final_voltage_dev"] = float(abs(np.nanmean(last[value_index]) - nominal) / nominal)
+        out["final_bus_voltage_dev"] = float(np.max(np.abs(bus - nominal)) / nominal)
+        out["final_mean_voltage_v"] = float(np.nanmean(last[value_index]))
+        out["voltage_nadir_v"] = float(np.min(mean_value[after0]))
         out["droop_to_resistance"] = {str(i): params.droop[i] / params.resistance[i] for i in ids}
     return out
 
 
 def compute(scenario, columns: dict) -> dict:
     """The metrics of a run of ``scenario``: phase metrics (rad) or grid metrics; {} for other kinds."""
-    if scenario.kind == "phase":
-        return phase_metrics(scenario.spec.ids, columns, scenario.spec.target_phase)
-    if scenario.kind in ("ac", "dc"):
-        return grid_metrics(scenario, columns, scenario.kind == "ac")
+    if scenario.model == "phase":
+        return phase_metrics(scenario.spec.ids, columns, scenario.spec.target_phase, scenario.spec.edges)
+    if scenario.model in ("ac", "dc"):
+        return grid_metrics(scenario, columns, scenario.model == "ac")
     return {}

@@ -10,39 +10,101 @@ from typing import Iterable
 import numpy as np
 
 from .. import metrics
+from ..grid.trajectory import Trajectory, TrajectorySink
 from ..scenario.loader import Scenario
 
 
 class TelemetryLog:
-    """Per-step DER telemetry (phase, pinner, own-qubit Bloch vector), collected as columns."""
+    """Per-step DER telemetry (phase, pinner, own-qubit Bloch vector), streamed to disk as rows.
+
+    One row per step that has any telemetry: ``step``, then ``<field>_<id>`` for each of
+    FIELDS and DER. Telemetry may arrive out of step order (the ROS plant node gets it as
+    messages): a step's row stays in memory until a step ``window`` steps newer has arrived,
+    then goes to a :class:`~qsdc_ros.grid.trajectory.TrajectorySink`, so memory stays bounded
+    however long the run. Telemetry for a step already written (later than ``window``) is kept
+    aside and merged into :meth:`columns` (see :attr:`late`).
+
+    Parameters
+    ----------
+    ids : iterable of int
+        DER ids, in column order.
+    window : int
+        Steps a row waits for late telemetry before it is written.
+    """
 
     FIELDS = ("phase", "pinner", "bloch_x", "bloch_y", "bloch_z")
 
-    def __init__(self, ids: Iterable[int]):
+    def __init__(self, ids: Iterable[int], window: int = 100):
         self.ids = list(ids)
-        self.rows: dict[int, list[tuple]] = {}
+        self.window = window
+        self._index = {der: k for k, der in enumerate(self.ids)}
+        self._pending: dict[int, np.ndarray] = {}
+        self._sink: TrajectorySink | None = None
+        self._written_through = -1
+        self._latest = -1
+        #: (step, DER id, phase, pinner, x, y, z) of telemetry that came after its step's row was written
+        self.late: list[tuple] = []
+
+    def names(self) -> list[str]:
+        """Column names: ``step``, then ``<field>_<id>``."""
+        return ["step"] + [f"{name}_{der}" for name in self.FIELDS for der in self.ids]
 
     def add(self, telemetry) -> None:
         """Keep one DER's Telemetry of one step (phase in rad, pinner in rad, Bloch vector); None is ignored."""
         if telemetry is None:
             return
-        self.rows.setdefault(telemetry.step, [])
-        self.rows[telemetry.step].append(
-            (telemetry.der_id, telemetry.phase, telemetry.pinner) + tuple(telemetry.bloch))
+        values = (telemetry.phase, telemetry.pinner) + tuple(telemetry.bloch)
+        step = int(telemetry.step)
+        if step <= self._written_through:
+            self.late.append((step, telemetry.der_id) + values)
+            return
+        block = self._pending.get(step)
+        if block is None:
+            block = self._pending[step] = np.full((len(self.FIELDS), len(self.ids)), np.nan)
+        block[:, self._index[telemetry.der_id]] = values
+        if step > self._latest:
+            self._latest = step
+            self._write_through(step - self.window - 1)
 
-    def columns(self) -> dict[str, np.ndarray]:
-        """``step``, then ``<field>_<i>`` for each of FIELDS and DER i (phase and pinner in rad), NaN where missing."""
-        steps = sorted(self.rows)
-        out = {"step": np.asarray(steps, dtype=float)}
-        index = {der: k for k, der in enumerate(self.ids)}
-        for k, name in enumerate(self.FIELDS):
-            table = np.full((len(steps), len(self.ids)), np.nan)
-            for r, step in enumerate(steps):
-                for row in self.rows[step]:
-                    table[r, index[row[0]]] = row[1 + k]
-            for der in self.ids:
-                out[f"{name}_{der}"] = table[:, index[der]]
-        return out
+    def add_step(self, step: int, values: np.ndarray) -> None:
+        """Keep the telemetry of every DER for ``step`` at once: ``values`` of shape (len(FIELDS), n), NaN for
+        DERs without telemetry this step (steps must come in order; the batched engine)."""
+        self._write_through(step - 1)
+        self._write(step, values)
+
+    def _write(self, step: int, block: np.ndarray) -> None:
+        if self._sink is None:
+            self._sink = TrajectorySink(self.names())
+        self._sink.append(np.concatenate(([float(step)], block.ravel())))
+        self._written_through = step
+
+    def _write_through(self, last: int) -> None:
+        if any(k <= last for k in self._pending):
+            for step in sorted(k for k in self._pending if k <= last):
+                self._write(step, self._pending.pop(step))
+
+    def columns(self) -> Trajectory:
+        """Every row so far as a Trajectory (``step``, then ``<field>_<i>``; phase and pinner in rad), NaN where
+        missing."""
+        if self._pending:
+            self._write_through(max(self._pending))
+        if self._sink is None:
+            return Trajectory.from_columns({name: np.empty(0) for name in self.names()})
+        traj = self._sink.trajectory()
+        if not self.late:
+            return traj
+        table = {name: traj[name] for name in traj}  # late telemetry: rare, merged in memory
+        steps = list(table["step"])
+        for step, der, *values in self.late:
+            if step not in steps:
+                k = int(np.searchsorted(np.asarray(steps), step))
+                steps.insert(k, step)
+                for name in table:
+                    table[name] = np.insert(table[name], k, float(step) if name == "step" else np.nan)
+            k = steps.index(step)
+            for name, value in zip(self.FIELDS, values):
+                table[f"{name}_{der}"][k] = value
+        return Trajectory.from_columns(table)
 
 
 class RunResult:
@@ -54,18 +116,23 @@ class RunResult:
     engine : str
         ``inproc`` or ``ros``.
     controller : str
-    columns : dict of str to numpy.ndarray
-        Trajectory columns, ``t`` (s) first, one row per step time.
-    telemetry : dict of str to numpy.ndarray
+    columns : Trajectory or dict of str to numpy.ndarray
+        Trajectory columns, ``t`` (s) first, one row per step time (kept as a
+        :class:`~qsdc_ros.grid.trajectory.Trajectory`: a mapping, file-backed for long runs).
+    telemetry : Trajectory or dict of str to numpy.ndarray
         Telemetry columns (``step``, then ``<field>_<id>``).
     wall_s : float
         Wall-clock time of the run (s).
+    engine_path : str, optional
+        Which in-process path stepped the DERs (``batched``, or ``per-der`` with the reason).
     """
 
-    def __init__(self, scenario: Scenario, engine: str, controller: str, columns: dict, telemetry: dict,
-                 wall_s: float = float("nan"), warnings: list | None = None, events: list | None = None):
+    def __init__(self, scenario: Scenario, engine: str, controller: str, columns, telemetry,
+                 wall_s: float = float("nan"), warnings: list | None = None, events: list | None = None,
+                 engine_path: str | None = None, setup_s: float = float("nan")):
         self.scenario, self.engine, self.controller = scenario, engine, controller
-        self.columns, self.telemetry, self.wall_s = columns, telemetry, wall_s
+        self.columns, self.telemetry = Trajectory.from_columns(columns), Trajectory.from_columns(telemetry)
+        self.wall_s, self.engine_path, self.setup_s = wall_s, engine_path, setup_s
         self.warnings, self.events = list(warnings or []), list(events or [])
         self.metrics = metrics.compute(scenario, columns)
 
@@ -75,8 +142,8 @@ class RunResult:
         return self.columns["t"]
 
     def summary(self) -> dict:
-        """What ``summary.json`` holds: scenario, engine, controller, settings (dt and t_end in s), wall time (s),
-        warnings, fired events and metrics."""
+        """What ``summary.json`` holds: scenario, engine, controller, settings (dt and t_end in s), wall time of
+        the steps and set-up time before them (s), the in-process path, warnings, fired events and metrics."""
         s = self.scenario.settings
         return {
             "scenario": self.scenario.name,
@@ -89,6 +156,8 @@ class RunResult:
             "integrator": s["integrator"],
             "overrides": self.scenario.overrides,
             "wall_s": self.wall_s,
+            "setup_s": self.setup_s,
+            "engine_path": self.engine_path,
             "warnings": self.warnings,
             "events": [{"t": t, "event": e} for t, e in self.events],
             "metrics": self.metrics,
@@ -111,14 +180,15 @@ class RunResult:
         return plot_run(self, Path(outdir))
 
 
-def write_columns_csv(path: Path, columns: dict) -> None:
-    """Write ``columns`` (name -> equal-length array) as a CSV file with one header row."""
-    names = list(columns)
+def write_columns_csv(path: Path, columns) -> None:
+    """Write ``columns`` (a Trajectory, or name -> equal-length array) as a CSV file with one header row,
+    chunk by chunk (bounded memory for long runs)."""
+    traj = Trajectory.from_columns(columns)
     with open(path, "w", newline="") as fh:
         writer = csv.writer(fh)
-        writer.writerow(names)
-        for row in zip(*(columns[n] for n in names)):
-            writer.writerow([repr(float(v)) for v in row])
+        writer.writerow(traj.names)
+        for _, block in traj.chunks():
+            writer.writerows([repr(v) for v in row] for row in block.tolist())
 
 
 def read_columns_csv(path: Path) -> dict[str, np.ndarray]:

@@ -38,16 +38,27 @@ class MixingSchedule:
         self.events = [e for e in events if isinstance(e, MixingEvent)]
         self.ids, self.rng = list(ids), rng
 
-    def purities(self, t: float) -> dict[int, float]:
-        """Purity factor of each DER's fault at time ``t`` (s); 1 = no fault this step."""
-        out = {i: 1.0 for i in self.ids}
+        self._index = {der: k for k, der in enumerate(self.ids)}
+
+    def purity_array(self, t: float) -> np.ndarray:
+        """Purity factor of each DER's fault at time ``t`` (s), in ``ids`` order; 1 = no fault this step.
+
+        Draws, in event order and the event's DER order, one number per DER of each active
+        event that strikes with a probability below 1.
+        """
+        out = np.ones(len(self.ids))
         for event in self.events:
             if not event.active(t):
                 continue
             for der in event.ders:
                 if event.probability >= 1.0 or self.rng.random() < event.probability:
-                    out[der] = min(out[der], event.purity)
+                    k = self._index[der]
+                    out[k] = min(out[k], event.purity)
         return out
+
+    def purities(self, t: float) -> dict[int, float]:
+        """:meth:`purity_array` as DER id -> purity."""
+        return dict(zip(self.ids, self.purity_array(t).tolist()))
 
 
 def plant_rng(seed: int) -> np.random.Generator:

@@ -3,14 +3,11 @@
 from __future__ import annotations
 
 from abc import abstractmethod
-from typing import Mapping
-
 import numpy as np
 
-from ..control.signals import Command, Measurement
 from ..scenario.events import Connection, DroopChange, LoadStep
-from ..scenario.graph import neighbours
-from .base import Plant
+from ..scenario.graph import neighbour_lists
+from .base import Plant, Readings
 from .events import EventQueue, MixingSchedule, plant_rng
 
 
@@ -48,7 +45,7 @@ class MicrogridPlant(Plant):
         self.loads = dict(p.loads)
         self.events = EventQueue(spec.events, dt)
         self.mixing = MixingSchedule(spec.events, self.ids, plant_rng(seed))
-        self._neighbours = {i: tuple(neighbours(p.communication, i)) for i in self.ids}
+        self._neighbours = neighbour_lists(p.communication, self.ids)
         self.u = np.zeros(self.n)
         self.phase = np.full(self.n, np.nan)
 
@@ -102,7 +99,7 @@ class MicrogridPlant(Plant):
         live = self.connected
         value = np.where(live, self.local_values(), np.nan)
         share = np.where(live, self.sharing(), np.nan)
-        self.rows.append([t, *self.phase, *value, *share, *live.astype(float), *self.u, *self.extra_values()])
+        self._record_row(np.concatenate(([t], self.phase, value, share, live, self.u, self.extra_values())))
 
     def _apply(self, event) -> None:
         if isinstance(event, LoadStep):
@@ -129,28 +126,15 @@ class MicrogridPlant(Plant):
         self._sync_connections()
         self._configuration_changed()
 
-    def connected_neighbours(self, der: int) -> tuple[int, ...]:
-        """Ids of the communication neighbours of DER ``der`` that are connected now."""
-        return tuple(j for j in self._neighbours[der] if self.connected[self.index[j]])
-
-    def measurements(self, step: int) -> dict[int, Measurement]:
+    def read(self, step: int) -> Readings:
         t = step * self.dt
         for event in self.events.due(t):
             self._apply(event)
-        purity = self.mixing.purities(t)
-        value, share, output = self.local_values(), self.sharing(), self.outputs()
-        out = {}
-        for k, der in enumerate(self.ids):
-            live = bool(self.connected[k])
-            out[der] = Measurement(step, t, der, live, self.connected_neighbours(der) if live else (),
-                                   float(share[k]), float(self.droop[k]), float(output[k]), float(value[k]),
-                                   purity[der])
-        return out
+        return Readings(step, t, self.connected.copy(), self.sharing(), self.droop.copy(), self.outputs().copy(),
+                        self.local_values(), self.mixing.purity_array(t))
 
-    def advance(self, step: int, commands: Mapping[int, Command]) -> None:
-        for der, cmd in commands.items():
-            k = self.index[der]
-            self.u[k] = cmd.secondary
-            self.phase[k] = cmd.phase
+    def apply(self, step: int, secondary: np.ndarray, phase: np.ndarray, answered: np.ndarray) -> None:
+        self.u[answered] = secondary[answered]
+        self.phase[answered] = phase[answered]
         self._integrate()
         self._record((step + 1) * self.dt)

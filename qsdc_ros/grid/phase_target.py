@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Mapping
+import numpy as np
 
-from ..control.signals import Command, Measurement
-from ..scenario.graph import neighbours
+from ..scenario.graph import neighbour_lists
 from ..scenario.phase_spec import PhaseSpec
-from .base import Plant
+from .base import Plant, Readings
 from .events import MixingSchedule, plant_rng
 
 
@@ -28,21 +27,24 @@ class PhaseTargetPlant(Plant):
         super().__init__()
         self.spec, self.dt = spec, dt
         self.ids = spec.ids
+        self.index = {der: k for k, der in enumerate(self.ids)}
+        self.connected = np.ones(len(self.ids), dtype=bool)
         self.mixing = MixingSchedule(spec.mixing, self.ids, plant_rng(seed))
-        self.phases = {n.der_id: n.phase0 for n in spec.nodes}
-        self._neighbours = {i: tuple(neighbours(spec.edges, i)) for i in self.ids}
-        self.rows.append([0.0] + [self.phases[i] for i in self.ids])
+        self.phases = np.array([n.phase0 for n in spec.nodes], dtype=float)
+        self._neighbours = neighbour_lists(spec.edges, self.ids)
+        self._target = np.full(len(self.ids), spec.target_phase)
+        self._zeros = np.zeros(len(self.ids))
+        self._record_row(np.concatenate(([0.0], self.phases)))
 
     def column_names(self) -> list[str]:
         return ["t"] + [f"phi_{i}" for i in self.ids]
 
-    def measurements(self, step: int) -> dict[int, Measurement]:
+    def read(self, step: int) -> Readings:
         t = step * self.dt
-        purity = self.mixing.purities(t)
-        return {i: Measurement(step, t, i, True, self._neighbours[i], self.spec.target_phase,
-                               mixing_purity=purity[i]) for i in self.ids}
+        return Readings(step, t, self.connected, self._target, self._zeros, self._zeros, self._zeros,
+                        self.mixing.purity_array(t))
 
-    def advance(self, step: int, commands: Mapping[int, Command]) -> None:
-        for i, cmd in commands.items():
-            self.phases[i] = cmd.phase
-        self.rows.append([(step + 1) * self.dt] + [self.phases[i] for i in self.ids])
+    def apply(self, step: int, secondary: np.ndarray, phase: np.ndarray, answered: np.ndarray) -> None:
+        self.phases[answered] = phase[answered]
+        self._record_row(np.concatenate(([(step + 1) * self.dt], self.phases)))
+
