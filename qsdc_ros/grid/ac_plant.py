@@ -8,7 +8,9 @@ Per connected DER i (per-phase phasors, three-phase powers):
     P_i      = 3 Re(E_i conj(I_i)),  I = Y_red E,  E_i = (V_LL/sqrt3) e^{j delta_i}
 
 with Y_red the Kron-reduced admittance of coupling branches, lines and
-constant-impedance loads at the nominal frequency. u_i is the secondary
+constant-impedance loads at the nominal frequency: formed densely for networks
+of up to ``DENSE_BUSES`` buses, kept sparse and LU-factorized once per
+configuration beyond (:mod:`qsdc_ros.grid.network`). u_i is the secondary
 command, held over each step; RK4 integrates the step.
 
 Runs start in steady state at the initial load: the droop equilibrium (every
@@ -19,19 +21,20 @@ controller, u_i = n_i P_i, which puts that equilibrium at f*.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import root
 
 from ..scenario.ac_spec import AcSpec
 from ..scenario.events import LoadStep
+from .ac_equilibrium import droop_equilibrium
 from .microgrid import MicrogridPlant
-from .network import ReducedNetwork, kron_reduce
+from .network import FactorizedNetwork, ReducedNetwork, factorize_network, kron_reduce
 
 SUBSTEPS = 1  # RK4 steps per control step: the fastest modes (power filter omega_c = 31 1/s,
               # synchronizing ~30 1/s) give |lambda dt| ~ 0.3 at dt = 10 ms, well inside RK4's region
+DENSE_BUSES = 60  # up to this many buses a dense Y_red @ E (n^2) beats a sparse solve (~20 us of call overhead)
 
 
 class AcPlant(MicrogridPlant):
-    """The 15-DER AC plant of an :class:`AcSpec`.
+    """The AC plant of an :class:`AcSpec` (the paper's 15 DERs, or an ``ac-ring`` of any size).
 
     Parameters
     ----------
@@ -42,12 +45,15 @@ class AcPlant(MicrogridPlant):
         Run seed (mixing faults).
     secondary : bool
         Whether a secondary controller runs: then u_i(0) = n_i P_i(0), else u = 0.
+    dense : bool, optional
+        Force the dense (True) or the factorized (False) network solver; by size when omitted.
     """
 
     VALUE_COLUMN, SHARE_COLUMN = "f", "nP"
 
-    def __init__(self, spec: AcSpec, dt: float, seed: int, secondary: bool = True):
+    def __init__(self, spec: AcSpec, dt: float, seed: int, secondary: bool = True, dense: bool | None = None):
         super().__init__(spec, dt, seed)  # droop in Hz/kW, loads bus -> (W, var)
+        self.dense = dense  # None: by network size (DENSE_BUSES); True/False forces a solver (checks)
         p = self.params
         self.e_mag = p.voltage_ll / np.sqrt(3.0)
         self.omega_nominal = 2 * np.pi * p.frequency
@@ -59,18 +65,25 @@ class AcPlant(MicrogridPlant):
         self._record(0.0)
 
     # --- network -------------------------------------------------------------
-    def network(self) -> ReducedNetwork:
-        """The Kron-reduced network of the present configuration (cached; events invalidate it)."""
+    def _network_inputs(self) -> tuple:
+        """(bus ids, source buses, source admittances, lines, shunts) of the present configuration (S)."""
+        p = self.params
+        z_c = p.coupling_resistance + 1j * self.omega_nominal * p.coupling_inductance
+        y_src = np.where(self.connected, 1.0 / z_c, 0.0).astype(complex)
+        lines = [(ln.a, ln.b, 1.0 / (ln.resistance + 1j * self.omega_nominal * ln.inductance)) for ln in p.lines]
+        shunts = {bus: (pw - 1j * q) / p.voltage_ll ** 2 for bus, (pw, q) in self.loads.items()}
+        return p.bus_ids, [p.der_bus[i] for i in self.ids], y_src, lines, shunts
+
+    def network(self) -> ReducedNetwork | FactorizedNetwork:
+        """The network of the present configuration, dense (Kron-reduced) up to ``DENSE_BUSES`` buses and
+        sparse-factorized beyond (cached per configuration; events invalidate it)."""
         if self._network is not None:
             return self._network
-        key = (tuple(self.connected), tuple(sorted(self.loads.items())))
+        key = (self.connected.tobytes(), tuple(sorted(self.loads.items())))
         if key not in self._network_cache:
-            p = self.params
-            z_c = p.coupling_resistance + 1j * self.omega_nominal * p.coupling_inductance
-            y_src = np.where(self.connected, 1.0 / z_c, 0.0).astype(complex)
-            lines = [(ln.a, ln.b, 1.0 / (ln.resistance + 1j * self.omega_nominal * ln.inductance)) for ln in p.lines]
-            shunts = {bus: (pw - 1j * q) / p.voltage_ll ** 2 for bus, (pw, q) in self.loads.items()}
-            self._network_cache[key] = kron_reduce(p.bus_ids, [p.der_bus[i] for i in self.ids], y_src, lines, shunts)
+            inputs = self._network_inputs()
+            dense = len(self.params.bus_ids) <= DENSE_BUSES if self.dense is None else self.dense
+            self._network_cache[key] = kron_reduce(*inputs) if dense else factorize_network(*inputs)
         self._network = self._network_cache[key]
         return self._network
 
@@ -81,7 +94,7 @@ class AcPlant(MicrogridPlant):
     def active_power(self, delta: np.ndarray) -> np.ndarray:
         """Three-phase active power injected by each DER (W) at angles ``delta`` (rad)."""
         e = self.emf(delta)
-        return 3.0 * np.real(e * np.conj(self.network().y_red @ e))
+        return 3.0 * np.real(e * np.conj(self.network().source_currents(e)))
 
     def power_balance(self) -> dict:
         """Injections, load consumption and losses at the present state (W), for checks."""
@@ -90,7 +103,7 @@ class AcPlant(MicrogridPlant):
         net = self.network()
         v_bus = net.bus_voltages(e)
         bus_index = {b: k for k, b in enumerate(p.bus_ids)}
-        injected = float(np.sum(3.0 * np.real(e * np.conj(net.y_red @ e))))
+        injected = float(np.sum(3.0 * np.real(e * np.conj(net.source_currents(e)))))
         loads = sum(3.0 * abs(v_bus[bus_index[b]]) ** 2 * pw / p.voltage_ll ** 2 for b, (pw, _q) in self.loads.items())
         losses = 0.0
         for ln in p.lines:
@@ -104,19 +117,11 @@ class AcPlant(MicrogridPlant):
 
     def _droop_equilibrium(self) -> tuple[np.ndarray, np.ndarray]:
         """Angles (rad) and powers (W) where every connected DER runs at one frequency."""
-        live = np.flatnonzero(self.connected)
-
-        def residual(x):
-            """Droop mismatch n_i P_i - x_last (Hz) of the connected DERs for angles x[:-1] (rad)."""
-            delta = np.zeros(self.n)
-            delta[live[1:]] = x[:-1]
-            return (self.droop * self.active_power(delta) / 1e3)[live] - x[-1]
-
-        sol = root(residual, np.zeros(len(live)), tol=1e-13)
-        if not sol.success:
-            raise RuntimeError(f"no droop equilibrium found for {self.params.source}: {sol.message}")
-        delta = np.zeros(self.n)
-        delta[live[1:]] = sol.x[:-1]
+        try:
+            delta = droop_equilibrium(factorize_network(*self._network_inputs()), self.e_mag, self.droop / 1e3,
+                                      self.connected)
+        except RuntimeError as exc:
+            raise RuntimeError(f"{self.params.source}: {exc}") from None
         return delta, self.active_power(delta)
 
     # --- MicrogridPlant physics --------------------------------------------------
