@@ -4,6 +4,12 @@ Per step k: the plant measures; every connected DER prepares its twin pair;
 each connected DER steps with the pairs of the neighbours the plant listed;
 the plant advances with the commands. The ROS engine moves the same objects'
 inputs and outputs between processes in the same order.
+
+Two paths do this. The **batched** path (:mod:`qsdc_ros.engine.batched`, the
+default) steps all DERs at once as arrays; the **per-DER** path below steps one
+controller object per DER, exactly as the ROS DER nodes do. They give the same
+trajectories bit for bit (tests). The per-DER path is taken when the batched one
+cannot reproduce it (:func:`per_der_reason`) or when asked for (``path="per-der"``).
 """
 
 from __future__ import annotations
@@ -17,8 +23,20 @@ from .result import RunResult, TelemetryLog
 
 ProgressFn = Callable[[int, int], None]
 
+PATHS = ("auto", "batched", "per-der")
 
-def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None = None, channel=None) -> RunResult:
+
+def per_der_reason(scenario: Scenario, controller: str, channel=None) -> str | None:
+    """Why this run needs the per-DER path, or None when the batched path reproduces it."""
+    if channel is not None:
+        return "an attacker acts on each channel packet"
+    if scenario.settings.get("integrator") == "exact" and controller in ("qsdc", "qdc", "qsdc-keyed"):
+        return "the exact Lindblad integrator is not batched"
+    return None
+
+
+def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None = None, channel=None,
+               path: str = "auto") -> RunResult:
     """Run ``scenario`` with ``controller`` in this process.
 
     Parameters
@@ -32,18 +50,33 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     channel : callable, optional
         ``channel(step, source, destination, payload) -> payload``: what the link does
         to a packet (an attacker such as :class:`~qsdc_ros.security.intercept_resend.InterceptResend`);
-        the identity when omitted.
+        the identity when omitted. Runs on the per-DER path.
+    path : {"auto", "batched", "per-der"}
+        ``auto``: batched unless :func:`per_der_reason` gives a reason; ``batched`` refuses
+        (ValueError) what it cannot reproduce; ``per-der`` always steps one controller per DER.
 
     Returns
     -------
     RunResult
+        With ``engine_path`` saying which path ran (and why, for per-DER).
     """
+    if path not in PATHS:
+        raise ValueError(f"unknown in-process path {path!r}; choose one of {PATHS}")
     check_controller(scenario, controller)
+    reason = per_der_reason(scenario, controller, channel)
+    if path == "batched" and reason:
+        raise ValueError(f"the batched path cannot run this: {reason}")
+    if path != "per-der" and reason is None:
+        from .batched import run_batched
+
+        return run_batched(scenario, controller, progress)
+    started = time.perf_counter()
     plant = build_plant(scenario, controller)
     controllers = {i: build_controller(scenario, controller, i, plant) for i in plant.ids}
     telemetry = TelemetryLog(plant.ids)
     dt, n_steps = scenario.settings["dt"], scenario.n_steps
     every = max(1, n_steps // 20)
+    setup = time.perf_counter() - started
     started = time.perf_counter()
     for step in range(n_steps):
         measurements = plant.measurements(step)
@@ -63,4 +96,5 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     wall = time.perf_counter() - started
     warnings = [w for c in controllers.values() for w in getattr(c, "warnings", [])]
     return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=wall,
-                     warnings=warnings, events=plant.fired_events())
+                     warnings=warnings, events=plant.fired_events(),
+                     engine_path=f"per-der ({reason or 'asked for'})", setup_s=setup)
