@@ -257,6 +257,32 @@ def cmd_compare(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    from .engine.sweep import size_setting, sweep
+    from .scenario import load_scenario
+
+    overrides = _parse_sets(args.set)
+    if args.seed is not None:
+        overrides["seed"] = str(args.seed)
+    base = load_scenario(args.scenario, overrides)
+    try:
+        setting = size_setting(base)
+        sizes = [int(x) for x in args.sizes.split(",") if x.strip()]
+    except ValueError as exc:
+        print(f"qsdc: error: {exc}" if "family" in str(exc) else f"qsdc: error: --sizes: expected whole numbers "
+              f"separated by commas, got {args.sizes!r}", file=sys.stderr)
+        return EXIT_USAGE
+    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()] if args.controllers else \
+        [base.controllers[0]]
+    progress = None if args.quiet else (lambda c, n: print(f"{base.name}: {c}, {setting} = {n}", file=sys.stderr))
+    result = sweep(args.scenario, sizes, controllers, overrides, progress)
+    outdir = Path(args.out) if args.out else Path("runs") / f"{base.name}-sweep"
+    files = result.write(outdir) + result.plot(outdir)
+    print(result.markdown())
+    print(f"wrote {', '.join(str(f) for f in files)}")
+    return 0
+
+
 def _headline(metrics: dict) -> dict:
     """The scalar metrics, for one printed line."""
     out = {}
@@ -271,6 +297,8 @@ def _headline(metrics: dict) -> dict:
 def cmd_bench(args) -> int:
     from . import bench
 
+    args.t_end_given = args.t_end is not None
+    args.t_end = args.t_end if args.t_end is not None else 10.0
     if args.what == "quantum":
         result = bench.bench_quantum()
         print(f"4-qubit local register, one step of dt = {result['dt_s'] * 1e3:g} ms:")
@@ -295,6 +323,26 @@ def cmd_bench(args) -> int:
         for label, key in (("CPU per step, run  ", "cpu_s_per_step"), ("CPU per step, floor", "floor_cpu_s_per_step")):
             parts = ", ".join(f"{role} {v * 1e3:.1f} ms" for role, v in result[key].items())
             print(f"  {label} : {parts}")
+    elif args.what == "scale":
+        result = bench.bench_scale(t_end=args.t_end)
+        print(f"ac-ring in process, {result['controller']}, {args.t_end:g} s simulated per size, "
+              f"each size in a fresh process:")
+        print(f"  {'M':>4} {'DERs':>5} {'step (ms)':>10} {'RTF':>7} {'set-up (s)':>11} {'peak RSS (MB)':>14}")
+        for m, r in result["inproc"].items():
+            print(f"  {m:>4} {r['ders']:>5} {r['step_s'] * 1e3:10.3f} {r['rtf']:7.2f} {r['setup_s']:11.2f} "
+                  f"{r['rss_mb']:14.0f}")
+        a, b = result["exponent_between"]
+        print(f"  cost ~ DERs^{result['exponent']:.2f} between {a} and {b} DERs")
+        print("  ROS: " + "; ".join(f"M = {m}: {r['todo']}" if r.get("rtf") is None else f"M = {m}: RTF {r['rtf']:.2f}"
+                                    for m, r in result["ros"].items()))
+    elif args.what == "memory":
+        result = bench.bench_memory(args.microgrids, args.t_end if args.t_end_given else 300.0)
+        print(f"ac-ring, M = {result['microgrids']} ({result['ders']} DERs), {result['t_end_s']:g} s simulated in "
+              f"process ({result['rtf']:.2f}x real time), resident memory sampled during the steps:")
+        print(f"  after set-up {result['rss_start_mb']:.0f} MB, at the end {result['rss_end_mb']:.0f} MB, largest "
+              f"{result['rss_max_steps_mb']:.0f} MB: growth {result['growth_mb']:+.1f} MB "
+              f"({result['growth_mb_per_sim_s'] * 1e3:+.2f} kB per simulated s)")
+        print(f"  peak of the process, metrics over the streamed rows included: {result['rss_mb']:.0f} MB")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
         print(f"wrote {args.json}")
@@ -419,6 +467,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_compare)
 
+    p = sub.add_parser(
+        "sweep", help="run a scenario family (phase-ring, ac-ring) over its sizes; table and plot",
+        description="Run the family SCENARIO in process at each size of --sizes (phase-ring: nodes N; ac-ring: "
+                    "microgrids M) and write DIR/sweep.json, DIR/sweep.md and DIR/sweep.png: for phase-ring the "
+                    "measured convergence rate against N next to the paper's Appendix B bound, for ac-ring the "
+                    "final frequency deviation and the restore time after the load step against M.")
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--sizes", required=True, help="comma-separated sizes, e.g. 3,10,30,100,300,1000,1500")
+    p.add_argument("--controllers", help="comma-separated (default: the scenario's first)")
+    p.add_argument("--seed", type=int, help="seed (same as --set seed=N)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-sweep)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=cmd_sweep)
+
     _add_node_parsers(sub)
 
     p = sub.add_parser("demo", help="the main job: ac-step-load with QSDC as a multi-process ROS run",
@@ -483,9 +546,16 @@ def build_parser() -> argparse.ArgumentParser:
                        description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"
                                    "grid: 60 s of ac-step-load with QSDC in process; wall time and real-time factor.\n"
                                    "ros: 15-DER ac-step-load as a multi-process ROS run at dt = 10 ms, against\n"
-                                   "     a skeleton of the same processes and messages with no computation.",
+                                   "     a skeleton of the same processes and messages with no computation.\n"
+                                   "scale: ac-ring in process at M = 5, 50, 500 (15, 150, 1500 DERs), each in a fresh\n"
+                                   "     process: step time, real-time factor, set-up time, peak RSS, cost exponent.\n"
+                                   "memory: a long in-process ac-ring run (default M = 500, 300 s simulated) in a\n"
+                                   "     fresh process: resident memory sampled during the steps, and its peak.",
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("what", choices=["quantum", "grid", "ros"])
+    p.add_argument("what", choices=["quantum", "grid", "ros", "scale", "memory"])
+    p.add_argument("--t-end", type=float, help="scale: simulated seconds per size (default 10); "
+                                               "memory: simulated seconds (default 300)")
+    p.add_argument("--microgrids", type=int, default=500, help="memory: M of the ac-ring run (default 500)")
     p.add_argument("--executor", choices=["events", "single"], default="events", help="ros: executor of the nodes")
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     p.set_defaults(func=cmd_bench)
