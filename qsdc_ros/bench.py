@@ -128,3 +128,108 @@ def bench_ros(t_end: float = 10.0, dt: float = 0.01, executor: str = "events") -
             "rtf": dt / real["step_s"], "step_s": real["step_s"], "messages_per_step": real["messages_per_step"],
             "floor_step_s": floor["step_s"], "ratio_to_floor": floor["step_s"] / real["step_s"],
             "cpu_s_per_step": real["cpu_s_per_step"], "floor_cpu_s_per_step": floor["cpu_s_per_step"]}
+
+
+SCALE_MICROGRIDS = (5, 50, 500)
+
+
+def scale_worker(microgrids: int, t_end: float, controller: str = "qsdc", samples: int = 20) -> dict:
+    """One ac-ring size in this process (``qsdc bench scale`` runs it in a fresh subprocess per size).
+
+    Returns
+    -------
+    dict
+        ``ders``; ``import_s`` (importing the engine, s); ``setup_s`` (s from loading the scenario to the first
+        step: scenario, plant and its droop equilibrium, controllers); ``step_s`` (wall s per control step);
+        ``rtf`` (simulated s per wall s); ``rss_mb`` (peak resident set of the process, MB, metrics included);
+        ``rss_trace`` ([simulated s, resident MB] sampled during the steps); ``engine_path``.
+    """
+    import resource
+
+    started = time.perf_counter()
+    from .engine import run_inproc
+    from .scenario import load_scenario
+
+    imported = time.perf_counter()
+    scenario = load_scenario("ac-ring", {"microgrids": str(microgrids), "t_end": str(t_end)})
+    loaded = time.perf_counter()
+    dt = scenario.settings["dt"]
+    trace = []
+
+    def on_progress(done, total):
+        trace.append([done * dt, _rss_mb()])
+
+    result = run_inproc(scenario, controller, on_progress)
+    step_s = result.wall_s / scenario.n_steps
+    return {"microgrids": microgrids, "ders": 3 * microgrids, "controller": controller, "t_end_s": t_end,
+            "dt_s": dt, "import_s": imported - started, "setup_s": (loaded - imported) + result.setup_s,
+            "step_s": step_s, "rtf": dt / step_s, "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+            "rss_trace": trace, "engine_path": result.engine_path}
+
+
+def _rss_mb() -> float:
+    """Resident set size of this process now (MB), from /proc/self/statm."""
+    import os
+
+    with open("/proc/self/statm") as fh:
+        return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2 ** 20
+
+
+def _in_subprocess(fn: str, *args) -> dict:
+    """Run ``qsdc_ros.bench.<fn>(*args)`` in a fresh Python process; its dict (through JSON on stdout)."""
+    import json
+    import subprocess
+    import sys
+
+    code = f"import json, sys; from qsdc_ros import bench; print(json.dumps(bench.{fn}(*{args!r})))"
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def bench_scale_ros(microgrids: int) -> dict:
+    """TODO (ROS composition, not done here): the ROS real-time factor of ac-ring with ``microgrids``.
+
+    To be filled in once several DER nodes can share one process (DER composition): a composed ROS
+    run of ``ac-ring --set microgrids=M`` with eavesdropper and recorder, timed as :func:`bench_ros`
+    times the 15-DER run (``rtf`` = simulated s per wall s between the plant's first and last step).
+    Until then it returns ``{"rtf": None, "todo": ...}`` and nothing is measured.
+    """
+    return {"rtf": None, "todo": "needs DER composition (several DER nodes per process); see bench.bench_scale_ros"}
+
+
+def bench_scale(t_end: float = 10.0, microgrids=SCALE_MICROGRIDS, controller: str = "qsdc") -> dict:
+    """In-process cost of ac-ring at M = 5, 50, 500 (15, 150, 1500 DERs), each M in a fresh subprocess.
+
+    Returns
+    -------
+    dict
+        ``{"inproc": {"5": {"step_s", "rtf", "setup_s", "rss_mb", ...}, "50": ..., "500": ...},
+        "ros": {"5": {"rtf": ...}, "50": {"rtf": ...}}, "exponent": ...}``: ``exponent`` is the fitted
+        exponent a of step time ~ DERs^a between the two largest sizes; ``ros`` comes from
+        :func:`bench_scale_ros` (a TODO hook).
+    """
+    inproc = {str(m): _in_subprocess("scale_worker", m, t_end, controller) for m in microgrids}
+    big, bigger = (inproc[str(m)] for m in sorted(microgrids)[-2:])
+    exponent = float(np.log(bigger["step_s"] / big["step_s"]) / np.log(bigger["ders"] / big["ders"]))
+    ros = {str(m): bench_scale_ros(m) for m in sorted(microgrids)[:2]}
+    return {"scenario": "ac-ring", "controller": controller, "t_end_s": t_end, "inproc": inproc, "ros": ros,
+            "exponent": exponent, "exponent_between": [big["ders"], bigger["ders"]]}
+
+
+def bench_memory(microgrids: int = 500, t_end: float = 300.0, controller: str = "qsdc") -> dict:
+    """Memory of a long in-process ac-ring run (fresh subprocess): is it flat while the rows stream to disk?
+
+    Returns
+    -------
+    dict
+        :func:`scale_worker`'s figures plus ``rss_start_mb`` and ``rss_end_mb`` (resident MB at the first and
+        last sample of the steps), ``rss_max_steps_mb`` (largest sample during the steps), ``growth_mb``
+        (end - start) and ``growth_mb_per_sim_s`` (least-squares slope of the samples, MB per simulated s).
+    """
+    out = _in_subprocess("scale_worker", microgrids, t_end, controller)
+    trace = np.array(out["rss_trace"])
+    slope = float(np.polyfit(trace[:, 0], trace[:, 1], 1)[0]) if len(trace) > 1 else 0.0
+    out.update(rss_start_mb=float(trace[0, 1]), rss_end_mb=float(trace[-1, 1]),
+               rss_max_steps_mb=float(trace[:, 1].max()), growth_mb=float(trace[-1, 1] - trace[0, 1]),
+               growth_mb_per_sim_s=slope)
+    return out
