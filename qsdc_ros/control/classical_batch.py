@@ -25,7 +25,7 @@ class DapiBatch:
     """
 
     telemetry = None
-    warnings: list[str] = []
+    warnings: tuple = ()
 
     def __init__(self, omega0: np.ndarray, gain: float, nominal: float):
         if gain <= 0:
@@ -45,7 +45,7 @@ class DroopBatch:
     """No secondary control: u_i = 0 for every DER."""
 
     telemetry = None
-    warnings: list[str] = []
+    warnings: tuple = ()
 
     def __init__(self, n: int):
         self.n = n

@@ -9,37 +9,30 @@ memory stays flat however long the run.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from ..control.neighbour_table import NeighbourTable
 from ..scenario.loader import Scenario
 from .factory import build_batch, build_plant
 from .result import RunResult, TelemetryLog
+from .steps import TimedSteps
 
 
 def run_batched(scenario: Scenario, controller: str, progress=None) -> RunResult:
     """Run ``scenario`` with ``controller``, all DERs batched; as :func:`~qsdc_ros.engine.inproc.run_inproc`."""
-    started = time.perf_counter()
+    steps = TimedSteps(scenario.n_steps, progress)
     plant = build_plant(scenario, controller)
     batch = build_batch(scenario, controller, plant)
     table = NeighbourTable(plant.ids, {i: plant.neighbours_of(i) for i in plant.ids})
     telemetry = TelemetryLog(plant.ids)
-    dt, n_steps = scenario.settings["dt"], scenario.n_steps
-    every = max(1, n_steps // 20)
-    setup = time.perf_counter() - started
-    started = time.perf_counter()
-    for step in range(n_steps):
+    dt = scenario.settings["dt"]
+    for step in steps:
         readings = plant.read(step)
         table.update(readings.connected)
         secondary, phase = batch.step(readings, table, dt)
         if batch.telemetry is not None and np.any(readings.connected):
             telemetry.add_step(step, batch.telemetry)
         plant.apply(step, secondary, phase, readings.connected)
-        if progress and (step % every == 0 or step == n_steps - 1):
-            progress(step + 1, n_steps)
-    wall = time.perf_counter() - started
-    return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=wall,
+    return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=steps.wall_s,
                      warnings=list(batch.warnings), events=plant.fired_events(), engine_path="batched",
-                     setup_s=setup)
+                     setup_s=steps.setup_s)

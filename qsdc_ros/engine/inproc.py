@@ -14,14 +14,10 @@ cannot reproduce it (:func:`per_der_reason`) or when asked for (``path="per-der"
 
 from __future__ import annotations
 
-import time
-from typing import Callable
-
 from ..scenario.loader import Scenario
 from .factory import build_controller, build_plant, check_controller
 from .result import RunResult, TelemetryLog
-
-ProgressFn = Callable[[int, int], None]
+from .steps import ProgressFn, TimedSteps
 
 PATHS = ("auto", "batched", "per-der")
 
@@ -70,15 +66,12 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         from .batched import run_batched
 
         return run_batched(scenario, controller, progress)
-    started = time.perf_counter()
+    steps = TimedSteps(scenario.n_steps, progress)
     plant = build_plant(scenario, controller)
     controllers = {i: build_controller(scenario, controller, i, plant) for i in plant.ids}
     telemetry = TelemetryLog(plant.ids)
-    dt, n_steps = scenario.settings["dt"], scenario.n_steps
-    every = max(1, n_steps // 20)
-    setup = time.perf_counter() - started
-    started = time.perf_counter()
-    for step in range(n_steps):
+    dt = scenario.settings["dt"]
+    for step in steps:
         measurements = plant.measurements(step)
         live = [i for i in plant.ids if measurements[i].connected]
         outgoing = {i: controllers[i].outgoing(step) for i in live}
@@ -91,10 +84,7 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
             commands[i] = controllers[i].update(measurements[i], received, dt)
             telemetry.add(controllers[i].telemetry)
         plant.advance(step, commands)
-        if progress and (step % every == 0 or step == n_steps - 1):
-            progress(step + 1, n_steps)
-    wall = time.perf_counter() - started
     warnings = [w for c in controllers.values() for w in getattr(c, "warnings", [])]
-    return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=wall,
+    return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=steps.wall_s,
                      warnings=warnings, events=plant.fired_events(),
-                     engine_path=f"per-der ({reason or 'asked for'})", setup_s=setup)
+                     engine_path=f"per-der ({reason or 'asked for'})", setup_s=steps.setup_s)

@@ -30,7 +30,8 @@ from .network import FactorizedNetwork, ReducedNetwork, factorize_network, kron_
 
 SUBSTEPS = 1  # RK4 steps per control step: the fastest modes (power filter omega_c = 31 1/s,
               # synchronizing ~30 1/s) give |lambda dt| ~ 0.3 at dt = 10 ms, well inside RK4's region
-DENSE_BUSES = 60  # up to this many buses a dense Y_red @ E (n^2) beats a sparse solve (~20 us of call overhead)
+DENSE_BUSES = 60  # up to here a dense Y_red @ E is as fast as a sparse solve (active_power, measured: 15 buses
+                  # 12 us dense vs 46 us factorized, 60 buses 19 vs 25 us, 240 buses 126 vs 79 us)
 
 
 class AcPlant(MicrogridPlant):

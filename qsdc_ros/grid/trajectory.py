@@ -26,7 +26,7 @@ from typing import Callable, Iterator, Mapping, Sequence
 import numpy as np
 
 HEADER_BYTES = 128                  # magic, version, length, and the dict padded with spaces
-LOAD_LIMIT_BYTES = 64 * 2 ** 20     # trajectories up to this size are read into memory once
+LOAD_LIMIT_BYTES = 16 * 2 ** 20     # trajectories up to this size are read into memory once
 CHUNK_BYTES = 8 * 2 ** 20           # larger ones are scanned in chunks of about this size
 BUFFER_BYTES = 2 ** 20              # rows a sink holds before writing them
 
@@ -142,7 +142,7 @@ class Trajectory(Mapping):
         k = self._index[name]
         if self._data is not None:
             return self._data[:, k].copy()
-        return np.concatenate([block[:, k] for _, block in self.chunks()]) if self.n_rows else np.empty(0)
+        return np.concatenate([block[:, k].copy() for _, block in self.chunks()]) if self.n_rows else np.empty(0)
 
     def __iter__(self) -> Iterator[str]:
         return iter(self.names)

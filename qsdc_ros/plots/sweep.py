@@ -27,7 +27,7 @@ def plot_sweep(sweep, path: Path) -> Path:
                       "\\mathrm{sinc}(2\\varepsilon) L)$")
         ax.set(xscale="log", xlabel="nodes N on the ring", ylabel="convergence rate of $\\|\\zeta\\|$ (1/s)",
                title=f"{sweep.scenario.name}: rate against N")
-        ax.set_ylim(bottom=0)
+        ax.axhline(0.0, color="0.7", lw=0.8)
         ax.legend(fontsize=7, loc="lower left")
     else:
         fig, axes = new_figure(1, 2, width=11.0, height=4.2)
@@ -40,7 +40,8 @@ def plot_sweep(sweep, path: Path) -> Path:
         ax_d.set(xscale="log", yscale="log", xlabel="DERs (3 per microgrid)", ylabel="final frequency deviation (Hz)",
                  title=f"{sweep.scenario.name}: largest |f_i - 60 Hz| at the end")
         ax_r.set(xscale="log", xlabel="DERs (3 per microgrid)", ylabel="restore time (s)",
-                 title="back within 0.01 Hz after the load step")
+                 title="back within 0.01 Hz after the load step (never: not drawn)")
+        ax_r.set_ylim(bottom=0)
         for ax in (ax_d, ax_r):
             ax.legend(fontsize=8)
     save(fig, path)
