@@ -109,3 +109,11 @@ def test_cli_refuses_a_ring_of_two_with_one_line(capsys):
     assert main(["run", "ac-ring", "--set", "microgrids=2"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "microgrids" in err and "at least 3" in err
+
+
+def test_unknown_id_in_a_large_ring_is_named_in_a_short_line(tmp_path):
+    text = RING.replace("events: [{type: load_step, at: 0.5 s, microgrid: 2, fraction: 10 %}]",
+                        "events: [{type: droop_change, at: 0.5 s, der: 2000, droop: 10e-3 Hz/kW}]")
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(_family(tmp_path, text), {"microgrids": "500"})
+    assert info.value.key == "events[0].der" and info.value.problem == "unknown DER id 2000; the DERs are 1-1500"

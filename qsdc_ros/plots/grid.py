@@ -102,7 +102,8 @@ def plot_communication_graph(params, path: Path) -> Path:
         for i in ids:
             ax.text(*pos[i], str(i), ha="center", va="center", fontsize=9, color="w", zorder=3)
     kind = "microgrid" if getattr(params, "der_microgrid", None) else "bus"
-    ax.set_title(f"communication graph ({len(ids)} DERs, {len(params.communication)} links; colour = {kind})")
+    ax.set_title(f"communication graph ({len(ids)} DERs, {len(params.communication)} links;\ncolour = {kind})",
+                 fontsize=10)
     ax.set_aspect("equal")
     ax.axis("off")
     save(fig, path)

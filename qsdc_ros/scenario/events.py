@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .reader import Section
+from .reader import Section, id_ranges
 
 
 @dataclass(frozen=True)
@@ -106,11 +106,11 @@ def parse_grid_event(event: Section, der_ids, bus_ids, droop_dimension: str, ac:
                 raise event.error("resistance", "a load resistance must be > 0")
         bus = event.integer("bus")
         if bus not in bus_ids:
-            raise event.error("bus", f"unknown bus {bus}; the buses are {sorted(bus_ids)}")
+            raise event.error("bus", f"unknown bus {bus}; the buses are {id_ranges(bus_ids)}")
         return LoadStep(event.quantity("at", "time"), bus, **load)
     der = event.integer("der")
     if der not in der_ids:
-        raise event.error("der", f"unknown DER id {der}; the DERs are {sorted(der_ids)}")
+        raise event.error("der", f"unknown DER id {der}; the DERs are {id_ranges(der_ids)}")
     if kind == "droop_change":
         event.unknown_keys({"type", "at", "der", "droop"})
         droop = event.quantity("droop", droop_dimension)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from .reader import Section
+from .reader import Section, id_ranges
 
 
 def parse_edges(section: Section, name: str, ids: Iterable[int]) -> tuple[tuple[int, int], ...]:
@@ -18,7 +18,7 @@ def parse_edges(section: Section, name: str, ids: Iterable[int]) -> tuple[tuple[
         i, j = edge
         for der in (i, j):
             if isinstance(der, bool) or not isinstance(der, int) or der not in known:
-                raise section.error(key, f"unknown DER id {der!r}; the DERs are {sorted(known)}")
+                raise section.error(key, f"unknown DER id {der!r}; the DERs are {id_ranges(known)}")
         if i == j:
             raise section.error(key, f"edge [{i}, {j}] joins a DER to itself")
         edges.add((min(i, j), max(i, j)))

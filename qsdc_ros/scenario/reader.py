@@ -14,6 +14,20 @@ from .quantities import QuantityError, parse_quantity
 MISSING = _MISSING = object()  # "no default": the key is required
 
 
+def id_ranges(ids: Iterable[int]) -> str:
+    """Ids for a one-line message, runs of consecutive ids shortened: [1, 2, 3, 7] -> '1-3, 7'."""
+    out, ids = [], sorted(ids)
+    start = prev = None
+    for i in ids + [None]:
+        if start is not None and i == prev + 1:
+            prev = i
+            continue
+        if start is not None:
+            out.append(str(start) if start == prev else f"{start}-{prev}")
+        start = prev = i
+    return ", ".join(out)
+
+
 class Section:
     """One mapping of a scenario or parameter file.
 
@@ -115,7 +129,7 @@ class Section:
             if isinstance(der, bool) or not isinstance(der, int):
                 raise self.error(name, f"DER id {der!r} is not a whole number")
             if der not in known:
-                raise self.error(name, f"unknown DER id {der}; the DERs are {sorted(known)}")
+                raise self.error(name, f"unknown DER id {der}; the DERs are {id_ranges(known)}")
         return list(ids)
 
     def unknown_keys(self, allowed: Iterable[str]) -> None:
