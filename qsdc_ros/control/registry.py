@@ -38,6 +38,10 @@ class ControllerKind:
         One line for ``--help``.
     build : callable
         ``build(scenario, der_id, measurement) -> controller`` with the first measurement the DER sees.
+    build_batch : callable or None
+        ``build_batch(scenario, plant) -> batch``: every DER's controller as one array-stepped object for
+        the batched in-process engine, from the plant's initial state (what each DER's first measurement
+        shows); None when the kind has no batched form.
     style : tuple of (str, str)
         Matplotlib colour and line style in comparison plots.
     benchmark_only : bool
@@ -49,6 +53,7 @@ class ControllerKind:
     secondary: bool
     summary: str
     build: Callable
+    build_batch: Callable | None = None
     style: tuple[str, str] = ("0.5", "-")
     benchmark_only: bool = False
 
@@ -58,17 +63,58 @@ def _initial_secondary(measurement: Measurement) -> float:
     return float(measurement.sharing_signal)
 
 
+def _quantum_arguments(scenario, mode: str, der_id: int, initial_secondary: float) -> dict:
+    """Keyword arguments of DER ``der_id``'s quantum controller (per DER and batched alike)."""
+    s = scenario.settings
+    common = dict(mode=mode, seed=s["seed"], shots=s["shots"], key_seed=s["key_seed"])
+    if scenario.model == "phase":
+        node = next(n for n in scenario.spec.nodes if n.der_id == der_id)
+        return dict(common, phase0=node.phase0, pinner_gain=1.0, theta0=node.theta0, check_pinner_range=False)
+    gain = scenario.spec.params.pinner_gain
+    return dict(common, phase0=gain * initial_secondary, pinner_gain=gain, theta0=None, check_pinner_range=True)
+
+
 def _build_quantum(mode: str):
     def build(scenario, der_id: int, measurement: Measurement) -> QuantumController:
-        s = scenario.settings
-        if scenario.kind == "phase":
-            node = next(n for n in scenario.spec.nodes if n.der_id == der_id)
-            return QuantumController(der_id, mode, node.phase0, s["seed"], 1.0, s["shots"], s["integrator"],
-                                     node.theta0, key_seed=s["key_seed"])
-        gain = scenario.spec.params.pinner_gain
-        return QuantumController(der_id, mode, gain * _initial_secondary(measurement), s["seed"], gain, s["shots"],
-                                 s["integrator"], check_pinner_range=True, key_seed=s["key_seed"])
+        return QuantumController(der_id, integrator=scenario.settings["integrator"],
+                                 **_quantum_arguments(scenario, mode, der_id, _initial_secondary(measurement)))
     return build
+
+
+def _initial_secondaries(plant):
+    """u_i at step 0 of every DER (the steady state each first measurement shows); 0 for the phase plant."""
+    import numpy as np
+
+    return plant.u.copy() if hasattr(plant, "u") else np.zeros(len(plant.ids))
+
+
+def _batch_quantum(mode: str):
+    def build_batch(scenario, plant):
+        import numpy as np
+
+        from .quantum_batch import QuantumBatch
+
+        u0 = _initial_secondaries(plant)
+        per_der = [_quantum_arguments(scenario, mode, i, float(u0[k])) for k, i in enumerate(plant.ids)]
+        first = per_der[0]
+        theta0 = np.array([np.nan if a["theta0"] is None else a["theta0"] for a in per_der])
+        return QuantumBatch(plant.ids, mode, np.array([a["phase0"] for a in per_der]), first["seed"],
+                            first["pinner_gain"], first["shots"], theta0, first["check_pinner_range"],
+                            first["key_seed"])
+    return build_batch
+
+
+def _batch_dapi(scenario, plant):
+    from .classical_batch import DapiBatch
+
+    params = scenario.spec.params
+    return DapiBatch(_initial_secondaries(plant), params.dapi_gain, params.frequency)
+
+
+def _batch_droop(scenario, plant):
+    from .classical_batch import DroopBatch
+
+    return DroopBatch(len(plant.ids))
 
 
 def _build_dapi(scenario, der_id: int, measurement: Measurement) -> DapiController:
@@ -114,14 +160,15 @@ def _build_floor(scenario, der_id: int, measurement: Measurement) -> FloorContro
 
 CONTROLLERS: dict[str, ControllerKind] = {k.name: k for k in (
     ControllerKind("qsdc", "quantum", True, "quantum-secure distributed control: random theta, atan2 read-out",
-                   _build_quantum("qsdc"), ("0.3", "--")),
+                   _build_quantum("qsdc"), _batch_quantum("qsdc"), ("0.3", "--")),
     ControllerKind("qdc", "quantum", True, "the earlier quantum distributed control: equator, arccos read-out",
-                   _build_quantum("qdc"), ("C2", "-")),
+                   _build_quantum("qdc"), _batch_quantum("qdc"), ("C2", "-")),
     ControllerKind("qsdc-keyed", "quantum", True, "QSDC with a secret network phase key on every channel state",
-                   _build_quantum("qsdc-keyed"), ("C4", "-.")),
+                   _build_quantum("qsdc-keyed"), _batch_quantum("qsdc-keyed"), ("C4", "-.")),
     ControllerKind("dapi", "classical", True, "classical distributed-averaging PI (Simpson-Porco et al. 2015)",
-                   _build_dapi, ("C3", "--")),
-    ControllerKind("none", None, False, "primary droop alone, no secondary control", _build_droop, ("C0", ":")),
+                   _build_dapi, _batch_dapi, ("C3", "--")),
+    ControllerKind("none", None, False, "primary droop alone, no secondary control", _build_droop, _batch_droop,
+                   ("C0", ":")),
     ControllerKind("floor", "quantum", True, "benchmark floor: QSDC's messages, no computation", _build_floor,
                    benchmark_only=True),
 )}
@@ -160,3 +207,12 @@ def build_controller(scenario, name: str, der_id: int, measurement: Measurement)
         (secondary variable = sharing term, Hz or V).
     """
     return controller_kind(name).build(scenario, der_id, measurement)
+
+
+def build_batch(scenario, name: str, plant):
+    """Every DER's controller of kind ``name`` as one batched object (:mod:`.quantum_batch`,
+    :mod:`.classical_batch`), with the parameters :func:`build_controller` gives each DER at step 0."""
+    kind = controller_kind(name)
+    if kind.build_batch is None:
+        raise ValueError(f"controller {name!r} has no batched form")
+    return kind.build_batch(scenario, plant)

@@ -1,12 +1,13 @@
-"""Building the plant and the per-DER controllers of a scenario.
+"""Building the plant of a scenario, and what the engines need to know about its DERs and graph.
 
 Both engines call these, so a ROS run and an in-process run start from
-identical objects for the same seed.
+identical objects for the same seed. Controllers come from the registry
+(:mod:`qsdc_ros.control.registry`), per DER or batched.
 """
 
 from __future__ import annotations
 
-from ..control.registry import build_controller, controller_kind
+from ..control.registry import build_batch, build_controller, controller_kind
 from ..grid.ac_plant import AcPlant
 from ..grid.base import Plant
 from ..grid.phase_target import PhaseTargetPlant
@@ -45,11 +46,11 @@ def build_plant(scenario: Scenario, controller: str) -> Plant:
     """The scenario's plant, in its initial steady state for ``controller``."""
     s = scenario.settings
     secondary = controller_kind(controller).secondary
-    if scenario.kind == "phase":
+    if scenario.model == "phase":
         return PhaseTargetPlant(scenario.spec, s["dt"], s["seed"])
-    if scenario.kind == "ac":
+    if scenario.model == "ac":
         return AcPlant(scenario.spec, s["dt"], s["seed"], secondary=secondary)
-    if scenario.kind == "dc":
+    if scenario.model == "dc":
         from ..grid.dc_plant import DcPlant
 
         return DcPlant(scenario.spec, s["dt"], s["seed"], secondary=secondary)
@@ -57,4 +58,4 @@ def build_plant(scenario: Scenario, controller: str) -> Plant:
 
 
 __all__ = ["UnsupportedController", "check_controller", "communication_edges", "der_ids", "build_plant",
-           "build_controller"]
+           "build_controller", "build_batch"]

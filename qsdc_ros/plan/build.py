@@ -136,7 +136,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         return PlanError(key, "", problem)
 
     sc = load_scenario(scenario, settings or {})
-    if sc.kind not in ("phase", "ac", "dc"):
+    if sc.model not in ("phase", "ac", "dc"):
         raise refuse(scenario, f"{sc.name} is not time-stepped; it has no ROS run")
     controller = controller or sc.controllers[0]
     check_controller(sc, controller)

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..control.registry import controller_kind
 from ..engine.factory import communication_edges
 from ..metrics import wrap_angle
 from ..security.attacks import AttackReport, LinkTraffic, run_attacks
@@ -79,7 +80,7 @@ def load_traffic(eve_path, links_text: str | None = None):
         if truth is None:  # no telemetry: the phase the packet itself carries
             truth = float(np.angle(twins[0][1, 0]))
         entry["truth"].append(truth)
-    if mode == "dapi":
+    if controller_kind(mode).link == "classical":
         return mode, {k: (np.array(v["payload"]), np.array(v["truth"])) for k, v in per_link.items()}, notes
     links = [LinkTraffic(k, np.array(v["steps"]), np.array(v["payload"]), np.array(v["truth"]))
              for k, v in sorted(per_link.items())]
@@ -111,7 +112,7 @@ def attack_recordings(paths, links_text=None, n_copies=2000, window=200, seed=0)
     for path in paths:
         mode, traffic, more = load_traffic(path, links_text)
         notes += more
-        if mode == "dapi":
+        if controller_kind(mode).link == "classical":
             errors = [np.nanmean(np.abs(values - truth)) for values, truth in traffic.values()]
             packets = min(len(v) for v, _ in traffic.values())
             report.classical[mode] = {"packets": int(packets), "mae": float(np.nanmax(errors))}

@@ -133,7 +133,7 @@ class PlantNode(PlanNode):
         self.get_logger().warning(text)
 
     def _publish_state(self, step: int) -> None:
-        row = self.plant.rows[-1]
+        row = self.plant.last_row()
         self.state_pub.publish(self.state_encoder.encode(step, row[0], row))
 
     def run(self, executor, stop, progress=None) -> RunResult | None:
