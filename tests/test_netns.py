@@ -1,4 +1,4 @@
-"""The network-namespace harness of tests/netns.py: reachability, multicast, delay, loss, partitions, cleanup,
+"""The network-namespace harness of qsdc_ros/netns.py: reachability, multicast, delay, loss, partitions, cleanup,
 and two rclpy processes on two "hosts"."""
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ from pathlib import Path
 
 import pytest
 
-import netns
-from netns import LinkShape, NetnsError, TestNetwork, reap_stale, ros_env, skip_reason
+from qsdc_ros import netns
+from qsdc_ros.netns import LinkShape, NetnsError, TestNetwork, reap_stale, ros_env, skip_reason
 
 REASON = skip_reason()
 pytestmark = pytest.mark.skipif(REASON is not None, reason=f"netns harness: {REASON}")
@@ -359,8 +359,7 @@ def test_a_constructor_failing_halfway_removes_what_it_made(monkeypatch):
 def test_a_killed_harness_leaves_empty_namespaces_that_the_next_one_removes(tmp_path):
     script = textwrap.dedent(f"""
         import json, subprocess, sys, time
-        sys.path.insert(0, {str(Path(__file__).parent)!r})
-        from netns import LinkShape, TestNetwork
+        from qsdc_ros.netns import LinkShape, TestNetwork
         net = TestNetwork(["A", "B"], links={{"B": LinkShape(delay_ms=1)}})
         sleeper = net.popen("A", ["sleep", "60"])
         print(json.dumps(dict(tag=net.tag, pids=[sleeper.pid, net._hosts["B"].relay.proc.pid])), flush=True)
