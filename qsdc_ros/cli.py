@@ -100,7 +100,7 @@ def cmd_run(args) -> int:
 #: options of qsdc run that shape a plan, with their defaults (refused together with --plan)
 PLAN_SHAPING = {"controller": None, "seed": None, "set": None, "ders_per_process": 1, "compose": None,
                 "executor": "events", "no_eavesdropper": False, "no_recorder": False, "links": None,
-                "realtime": False, "timeout": 2.0, "keystore": None, "attack": None, "intercept_resend": False}
+                "realtime": False, "timeout": 2.0, "startup_timeout": 120.0, "keystore": None, "attack": None, "intercept_resend": False}
 
 
 def _plan_from_args(args):
@@ -114,6 +114,7 @@ def _plan_from_args(args):
                       eavesdropper=not args.no_eavesdropper, links=args.links, recorder=not args.no_recorder,
                       attack=args.attack, intercept_resend=args.intercept_resend, keystore=args.keystore,
                       executor=args.executor, realtime=args.realtime, timeout=args.timeout, compose=args.compose,
+                      startup_timeout=args.startup_timeout,
                       hosts=getattr(args, "host", None), discovery=getattr(args, "discovery", None),
                       domain_id=getattr(args, "domain_id", None), output=getattr(args, "output", None))
 
@@ -187,7 +188,7 @@ def cmd_host(args) -> int:
             f"host {h}: {', '.join(n for n, hh in lost.items() if hh == h)}" for h in hosts), file=sys.stderr)
         return 1
     print(f"{me}: run {end.status} ({end.detail}); stopped its processes")
-    return 0
+    return 0 if end.status == "complete" else 130
 
 
 def cmd_collect(args) -> int:
@@ -488,6 +489,8 @@ def _add_plan_options(p) -> None:
     p.add_argument("--realtime", action="store_true", help="ros: pace the steps to the wall clock")
     p.add_argument("--timeout", type=float, default=2.0,
                    help="ros: s a DER may take to answer a step before it counts as disconnected (default 2)")
+    p.add_argument("--startup-timeout", type=float, default=120.0, metavar="S",
+                   help="ros: s the plant waits for every node to be ready before it gives up (default 120)")
     p.add_argument("--keystore", help="ros: authenticate channel packets with this keystore (qsdc keystore)")
     p.add_argument("--attack", help="ros: false data injection, forge:I>J[:PHASE] or replay:I>J[:LAG]")
     p.add_argument("--intercept-resend", action="store_true",

@@ -1,0 +1,242 @@
+"""One run plan over three "hosts" (network namespaces on a bridge): `qsdc host` per host, the run's end as data.
+
+Plant and recorder on A, DERs split over B and C (composed and not), the eavesdropper on C. Every test
+builds its own namespaces with :class:`qsdc_ros.netns.TestNetwork` (addresses in 198.18.0.0/15 only),
+which removes them, and every process it started, when the test ends, also when it fails.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from qsdc_ros.engine import run_inproc  # noqa: E402
+from qsdc_ros.engine.result import read_columns_csv  # noqa: E402
+from qsdc_ros.netns import LinkShape, TestNetwork, ros_env, skip_reason  # noqa: E402
+from qsdc_ros.plan import build_plan  # noqa: E402
+from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
+from qsdc_ros.scenario import load_scenario  # noqa: E402
+
+REASON = skip_reason()
+pytestmark = [pytest.mark.ros, pytest.mark.skipif(REASON is not None, reason=f"netns: {REASON}")]
+HOSTS = ["A", "B", "C"]
+#: wall-time limits: generous, for a loaded 2-core machine; a test waits for the event, not for the limit
+RUN_LIMIT_S, EVENT_LIMIT_S = 300.0, 120.0
+
+
+class Hosts:
+    """`qsdc host` started in each namespace of ``net`` for one plan; their exit statuses and output."""
+
+    def __init__(self, net: TestNetwork, plan_path: Path, out: Path, hosts=HOSTS):
+        self.out, self.procs, self.logs = out, {}, {}
+        env = ros_env(load_plan_domain(plan_path))
+        for host in hosts:
+            self.logs[host] = out.parent / f"{out.name}-{host}.txt"
+            log = open(self.logs[host], "w")
+            self.procs[host] = net.popen(host, [sys.executable, "-m", "qsdc_ros.cli", "host", "--plan", str(plan_path),
+                                                "--name", host, "--out", str(out)], env=env, stdout=log,
+                                         stderr=subprocess.STDOUT)
+
+    def wait(self, limit_s: float = RUN_LIMIT_S) -> dict[str, int]:
+        """Until every host's `qsdc host` has exited by itself (a failure after ``limit_s``)."""
+        deadline = time.monotonic() + limit_s
+        for host, proc in self.procs.items():
+            try:
+                proc.wait(timeout=max(1.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                pytest.fail(f"qsdc host {host} did not stop by itself within {limit_s:g} s:\n{self.text(host)}")
+        return {h: p.returncode for h, p in self.procs.items()}
+
+    def text(self, host: str) -> str:
+        return self.logs[host].read_text()
+
+
+def load_plan_domain(path: Path) -> int:
+    from qsdc_ros.plan import load_plan
+
+    return load_plan(path).ros.domain_id
+
+
+def make_plan(tmp_path, scenario, settings, **options) -> Path:
+    plan = build_plan(scenario, "qsdc", settings, **options)
+    return plan.save(tmp_path / "plan.yaml")
+
+
+def wait_for(what: str, predicate, limit_s: float = EVENT_LIMIT_S):
+    deadline = time.monotonic() + limit_s
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.1)
+    pytest.fail(f"not seen within {limit_s:g} s: {what}")
+
+
+def assert_bit_identical(out: Path, scenario, settings):
+    inproc = run_inproc(load_scenario(scenario, settings), "qsdc")
+    ros = read_columns_csv(out / "trajectories.csv")
+    assert list(ros) == list(inproc.columns)
+    for name, values in inproc.columns.items():
+        np.testing.assert_array_equal(ros[name], values, err_msg=name)
+    return inproc
+
+
+def assert_recordings_complete(out: Path, steps: int, links: int):
+    eve, run = Recording(out / "eve.mcap"), Recording(out / "run.mcap")
+    assert eve.complete and run.complete
+    assert len(eve.topics()) == links and all(eve.count(t) == steps for t in eve.topics())
+    assert run.count("/qsdc/plant/state") == steps + 1 and run.count("/clock") == steps
+
+
+def plant_log(out: Path) -> str:
+    return (out / "logs" / "plant.log").read_text()
+
+
+@pytest.mark.parametrize("scenario, settings, options", [
+    ("three-node", {"t_end": "1"}, dict(hosts=["A=plant,recorder", "B=der1-2", "C=der3,eavesdropper"],
+                                        ders_per_process=2)),
+    ("short-ac", {}, dict(hosts=["A=plant,recorder", "B=der1-8", "C=der9-15,eavesdropper"], ders_per_process=4,
+                          compose=["c1=der9-11", "c2=der12"])),
+], ids=["three-node", "ac-step-load-short"])
+def test_three_hosts_give_the_inproc_trajectories_bit_for_bit(tmp_path, scenario, settings, options,
+                                                              short_ac_step_load):
+    scenario = str(short_ac_step_load) if scenario == "short-ac" else scenario
+    plan = make_plan(tmp_path, scenario, settings, **options)
+    out = tmp_path / "run"
+    with TestNetwork(HOSTS) as net:
+        codes = Hosts(net, plan, out).wait()
+    assert codes == {"A": 0, "B": 0, "C": 0}
+    sc = load_scenario(scenario, settings)
+    assert_bit_identical(out, scenario, settings)
+    links = 2 * len(sc.spec.params.communication if hasattr(sc.spec, "params") else sc.spec.edges)
+    assert_recordings_complete(out, sc.n_steps, links)
+    assert "did not answer" not in plant_log(out)
+    assert {p.name for p in (out / "logs").glob("pids-*.txt")} == {"pids-A.txt", "pids-B.txt", "pids-C.txt"}
+
+
+@pytest.mark.parametrize("delay_ms, loss, exact, t_end", [(5, 0.01, True, 2), (20, 0.05, False, 1)])
+def test_delay_and_loss_between_the_hosts(tmp_path, delay_ms, loss, exact, t_end):
+    settings = {"t_end": str(t_end)}
+    plan = make_plan(tmp_path, "three-node", settings, hosts=["A=plant,recorder", "B=der1-2", "C=der3,eavesdropper"])
+    out = tmp_path / "run"
+    # every pair of hosts crosses two host links: half the delay and loss on each gives delay_ms and loss between
+    shape = LinkShape(delay_ms=delay_ms / 2, loss=1 - (1 - loss) ** 0.5, seed=7)
+    with TestNetwork(HOSTS, links={h: shape for h in HOSTS}) as net:
+        started = time.monotonic()
+        codes = Hosts(net, plan, out).wait()
+        wall = time.monotonic() - started
+        dropped = sum(net.shape(h).to_switch.dropped + net.shape(h).to_host.dropped for h in HOSTS)
+    assert codes == {"A": 0, "B": 0, "C": 0}
+    assert dropped > 0, "the relays dropped nothing: the loss was not exercised"
+    print(f"three hosts, {delay_ms} ms and {loss:.0%} loss between every two: {wall:.1f} s wall "
+          f"(start-up included), {dropped} frames dropped")
+    if exact:  # the retransmissions of reliable QoS hide the loss completely
+        assert "did not answer" not in plant_log(out)
+        assert_bit_identical(out, "three-node", settings)
+        assert_recordings_complete(out, 100 * t_end, 6)
+    else:  # the run completes; what it cost is in the README
+        assert len(read_columns_csv(out / "trajectories.csv")["t"]) == 100 * t_end + 1
+
+
+class StateLines:
+    """The plant state rows a watcher process in one host prints (every 10th step), read as they come."""
+
+    def __init__(self, net: TestNetwork, host: str, domain_id: int, limit_s: float = 600.0):
+        import json
+        import threading
+
+        self.rows: list[dict] = []
+        script = Path(__file__).resolve().parent / "ros_state_watcher.py"
+        self.proc = net.popen(host, [sys.executable, str(script), str(domain_id), str(limit_s)],
+                              env=ros_env(domain_id), stdout=subprocess.PIPE, text=True)
+        self._thread = threading.Thread(target=lambda: [self.rows.append(json.loads(line)) for line in
+                                                        self.proc.stdout], daemon=True)
+        self._thread.start()
+
+    def latest(self) -> dict:
+        return self.rows[-1] if self.rows else {}
+
+
+def test_a_partition_of_host_c_is_ridden_through_and_its_ders_rejoin(tmp_path):
+    from conftest import compressed_scenario
+
+    # ac-step-load with its events out of the way: the only disturbance is the partition
+    scenario = compressed_scenario(tmp_path / "quiet.yaml", "ac-step-load", (1000.0, 1001.0, 1002.0), "600 s")
+    plan = make_plan(tmp_path, str(scenario), {}, hosts=["A=plant,recorder", "B=der1-8", "C=der9-15,eavesdropper"],
+                     ders_per_process=4)
+    out = tmp_path / "run"
+    c_ders, others = range(9, 16), range(1, 9)
+    log = lambda: (out / "logs" / "plant.log").read_text() if (out / "logs" / "plant.log").exists() else ""  # noqa
+    cut_off = lambda r: r and all(r[f"connected_{i}"] == 0.0 for i in c_ders)  # noqa: E731
+    holding = lambda r: cut_off(r) and all(abs(r[f"f_{i}"] - 60.0) < 0.01 for i in others)  # noqa: E731
+    with TestNetwork(HOSTS) as net:
+        hosts = Hosts(net, plan, out)
+        state = StateLines(net, "A", load_plan_domain(plan))
+        wait_for("the lockstep under way", lambda: state.latest().get("step", 0) >= 300, RUN_LIMIT_S)
+        net.set_link("C", up=False)
+        down = time.monotonic()
+        wait_for("C's DERs counted as disconnected", lambda: cut_off(state.latest()))
+        # the link stays down 3 s at least, and until the others have restored 60 Hz without C (losing seven
+        # of fifteen DERs dips the frequency by ~0.1 Hz first, and the lockstep waits 2 s per silent DER)
+        held = wait_for("the others holding 60 Hz within 0.01 Hz", lambda: holding(state.latest()) and state.latest())
+        time.sleep(max(0.0, 3.0 - (time.monotonic() - down)))
+        net.set_link("C", up=True)
+        up = time.time()
+        wait_for("C's DERs answering again", lambda: all(f"DER {i} answers again" in log() for i in c_ders))
+        rejoined = [float(m.group(1)) for i in c_ders
+                    for m in [re.search(rf"\[(\d+\.\d+)\] \[qsdc_plant\]: DER {i} answers again", log())]]
+        hosts.procs["A"].terminate()  # stop the run: the plant writes the steps done so far, every host stops
+        codes = hosts.wait()
+        state.proc.terminate()
+    assert max(rejoined) - up < 2.0, f"C's DERs answered {max(rejoined) - up:.2f} s after the link returned"
+    assert codes["B"] == codes["C"] == 130, (hosts.text("B"), hosts.text("C"))  # a stopped run, nobody lost
+    cols = read_columns_csv(out / "trajectories.csv")
+    assert all(np.all(cols[f"connected_{i}"] == 1.0) for i in others)
+    row = int(held["step"])
+    assert all(cols[f"connected_{i}"][row] == 0.0 for i in c_ders)
+    assert all(abs(cols[f"f_{i}"][row] - 60.0) < 0.01 for i in others)  # the recorded run agrees with what we saw
+    for name in ("run", "eve"):  # nothing that reached a recorder is lost: every file closed, every count written
+        assert Recording(out / f"{name}.mcap").complete
+        written = int(re.search(r"recorded (\d+) messages", (out / "logs" / f"{'recorder' if name == 'run' else 'eavesdropper'}.log").read_text()).group(1))
+        assert written == len(Recording(out / f"{name}.mcap").messages)
+
+
+def test_a_host_lost_for_good_is_reported_and_leaves_no_process(tmp_path):
+    plan = make_plan(tmp_path, "ac-step-load", {"t_end": "5"},
+                     hosts=["A=plant,recorder", "B=der1-8", "C=der9-15,eavesdropper"], ders_per_process=8)
+    out = tmp_path / "run"
+    log = lambda: (out / "logs" / "plant.log").read_text() if (out / "logs" / "plant.log").exists() else ""  # noqa
+    with TestNetwork(HOSTS) as net:
+        hosts = Hosts(net, plan, out)
+        wait_for("the lockstep under way", lambda: re.search(r"progress \d+", log()), RUN_LIMIT_S)
+        killed = net.kill_host("B")  # `qsdc host B` and everything it started
+        assert hosts.procs["B"].pid in killed
+        codes = hosts.wait()  # the run completes without B
+        pids = [int(line.split()[1]) for f in (out / "logs").glob("pids-*.txt") for line in f.read_text().splitlines()]
+        assert pids and all(not Path(f"/proc/{pid}").exists() or "zombie" in Path(f"/proc/{pid}/status").read_text()
+                            for pid in pids)
+    assert codes["A"] == codes["C"] == 1
+    assert all(f"DER {i} did not answer" in log() for i in range(1, 9))
+    assert len(read_columns_csv(out / "trajectories.csv")["t"]) == 501  # the run completed
+    for host in ("A", "C"):
+        assert "host B: der1, der2, der3, der4, der5, der6, der7, der8" in hosts.text(host), hosts.text(host)
+
+
+def test_a_host_that_never_comes_is_named(tmp_path):
+    plan = make_plan(tmp_path, "three-node", {"t_end": "1"}, hosts=["A=plant,recorder", "B=der1-2",
+                                                                      "C=der3,eavesdropper"], startup_timeout=8.0)
+    out = tmp_path / "run"
+    with TestNetwork(HOSTS) as net:
+        hosts = Hosts(net, plan, out, hosts=["A", "C"])  # B never starts
+        codes = hosts.wait()
+    assert codes == {"A": 1, "C": 1}
+    for host in ("A", "C"):
+        assert "never ready: host B: der1, der2" in hosts.text(host), hosts.text(host)
