@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
@@ -272,4 +273,75 @@ def bench_memory(microgrids: int = 500, t_end: float = 300.0, controller: str = 
     out.update(rss_start_mb=float(trace[0, 1]), rss_end_mb=float(trace[-1, 1]),
                rss_max_steps_mb=float(trace[:, 1].max()), growth_mb=float(trace[-1, 1] - trace[0, 1]),
                growth_mb_per_sim_s=slope)
+    return out
+
+
+def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: float = 0.0) -> dict:
+    """Real-time factor of a multi-host plan, its hosts emulated on this machine in network namespaces.
+
+    Every host of the plan becomes a namespace of :class:`qsdc_ros.netns.TestNetwork` (root only) running
+    ``qsdc host`` for its share; with ``delay_ms`` / ``loss`` every pair of hosts is ``delay_ms`` (ms) and
+    ``loss`` apart (half of each on every host's link). The step time is the plant's lockstep wall time
+    (``summary.json``'s ``wall_s``, start-up excluded) over the steps; CPU per role from /proc of every
+    process of the run (the PIDs are the machine's).
+
+    Returns
+    -------
+    dict
+        ``hosts``, ``delay_ms``, ``loss``, ``rtf``, ``step_s`` (s), ``wall_s`` (s, the whole run with start-up),
+        ``disconnects`` (the plant's "did not answer" events) and ``cpu_s_per_step`` by role.
+    """
+    import json
+    import subprocess
+    import sys
+    import tempfile
+    from dataclasses import replace
+    from pathlib import Path
+
+    from .netns import LinkShape, TestNetwork, ros_env, skip_reason
+    from .plan import load_plan
+    from .ros.isolation import free_domain
+
+    reason = skip_reason()
+    if reason:
+        raise RuntimeError(f"cannot emulate hosts here: {reason}")
+    plan = load_plan(plan_path)
+    with tempfile.TemporaryDirectory(prefix="qsdc-bench-hosts-") as tmp, free_domain() as domain_id:
+        plan = replace(plan, settings={**plan.settings, "t_end": str(t_end)}).with_ros(domain_id=domain_id)
+        path, out = plan.save(Path(tmp) / "plan.yaml"), Path(tmp) / "run"
+        hosts = list(plan.hosts)
+        shape = LinkShape(delay_ms=delay_ms / 2, loss=1 - (1 - loss) ** 0.5, seed=1) if delay_ms or loss else None
+        with TestNetwork(hosts, links={h: shape for h in hosts} if shape else None) as net:
+            started = time.perf_counter()
+            procs = {h: net.popen(h, [sys.executable, "-m", "qsdc_ros.cli", "host", "--plan", str(path), "--name", h,
+                                      "--out", str(out), "--quiet"], env=ros_env(domain_id),
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for h in hosts}
+            cpu, last = {}, {}
+            while any(p.poll() is None for p in procs.values()):
+                last.update(_cpu_of_pid_files(out / "logs"))  # the latest reading of each before it goes
+                time.sleep(0.5)
+            wall = time.perf_counter() - started
+        summary = json.loads((out / "summary.json").read_text())
+        steps = round(t_end / summary["dt"])
+        for process, seconds in last.items():
+            label = _roles(plan, process)
+            cpu[label] = cpu.get(label, 0.0) + seconds / steps
+        disconnects = (out / "logs" / "plant.log").read_text().count("did not answer")
+    return {"hosts": len(hosts), "processes": len(plan.processes), "delay_ms": delay_ms, "loss": loss,
+            "t_end_s": t_end, "rtf": t_end / summary["wall_s"], "step_s": summary["wall_s"] / steps, "wall_s": wall,
+            "disconnects": disconnects, "cpu_s_per_step": cpu, "exit": {h: p.returncode for h, p in procs.items()}}
+
+
+def _cpu_of_pid_files(logs) -> dict[str, float]:
+    """User + system CPU time (s) of every process named in ``logs/pids*.txt`` that still runs (from /proc)."""
+    tick = os.sysconf("SC_CLK_TCK")
+    out = {}
+    for f in logs.glob("pids*.txt"):
+        for line in f.read_text().splitlines():
+            name, pid = line.split()
+            try:
+                fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+                out[name] = (int(fields[11]) + int(fields[12])) / tick
+            except (OSError, IndexError, ValueError):
+                pass
     return out

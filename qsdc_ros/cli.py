@@ -376,6 +376,12 @@ def _headline(metrics: dict) -> dict:
     return out
 
 
+def _load_plan_quietly(path):
+    from .plan import load_plan
+
+    return load_plan(path)
+
+
 def cmd_bench(args) -> int:
     from . import bench
 
@@ -394,6 +400,14 @@ def cmd_bench(args) -> int:
               f"{result['sim_s']:g} s simulated in {result['steps']} steps:")
         print(f"  wall time          : {result['wall_s']:.2f} s ({result['step_us']:.0f} us per step)")
         print(f"  real-time factor   : {result['rtf']:.1f}x faster than real time")
+    elif args.what == "ros" and args.plan and len(_load_plan_quietly(args.plan).hosts) > 1:
+        result = bench.bench_hosts(args.plan, args.t_end, args.delay, args.loss)
+        print(f"{args.plan}: {result['hosts']} hosts emulated in network namespaces, {result['processes']} processes, "
+              f"{result['delay_ms']:g} ms and {result['loss']:.1%} loss between every two hosts:")
+        print(f"  step                : {result['step_s'] * 1e3:.2f} ms  (real-time factor {result['rtf']:.2f}); "
+              f"{result['disconnects']} 'did not answer' events; {result['wall_s']:.1f} s in all with start-up")
+        parts = ", ".join(f"{role} {v * 1e3:.2f} ms" for role, v in result["cpu_s_per_step"].items())
+        print(f"  CPU per step (start-up included): {parts}")
     elif args.what == "ros":
         result = bench.bench_ros(ders_per_process=args.ders_per_process, scenario=args.scenario,
                                  plan_path=args.plan, t_end=args.t_end, executor=args.executor, compose=args.compose)
@@ -692,7 +706,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--compose", action="append", metavar="NAME=NODES",
                    help="ros: one process for NODES, e.g. lockstep=plant,der1-15 (as qsdc plan --compose)")
     p.add_argument("--scenario", default="ac-step-load", help="ros: the scenario (default ac-step-load)")
-    p.add_argument("--plan", help="ros: measure this plan file instead (its t_end is replaced by --t-end)")
+    p.add_argument("--plan", help="ros: measure this plan file instead (its t_end is replaced by --t-end); a plan "
+                                  "over several hosts runs them in network namespaces on this machine (root)")
+    p.add_argument("--delay", type=float, default=0.0, metavar="MS",
+                   help="ros, several hosts: one-way delay between every two hosts (ms)")
+    p.add_argument("--loss", type=float, default=0.0, metavar="P",
+                   help="ros, several hosts: probability that a frame between two hosts is lost")
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     p.set_defaults(func=cmd_bench)
     return parser
