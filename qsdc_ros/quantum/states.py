@@ -67,3 +67,10 @@ def depolarize(rho: np.ndarray, purity: float) -> np.ndarray:
 def rz(angle: float) -> np.ndarray:
     """Rotation about z by ``angle`` (rad): diag(e^{-i a/2}, e^{i a/2})."""
     return np.diag([np.exp(-0.5j * angle), np.exp(0.5j * angle)])
+
+
+def rotate_phase(rho: np.ndarray, angle: float) -> np.ndarray:
+    """Rz(angle) rho Rz(angle)^H (advances the phase by ``angle``, rad) without matrix products."""
+    (r00, r01), (r10, r11) = rho.tolist()
+    turn = cmath.exp(1j * angle)
+    return np.array([[r00, r01 * turn.conjugate()], [r10 * turn, r11]])
