@@ -1,0 +1,110 @@
+"""The in-process driver of BB84: an exchange on every directed link of a scenario, and its report.
+
+Each exchange is the pair of state machines of :mod:`qsdc_ros.security.bb84`;
+the driver only carries their messages (qubits through an optional
+eavesdropper, classical messages unchanged -- she may read them, the tags stop
+her from changing them). Their classical messages are authenticated with the
+link's pre-shared key (a keystore file's, or derived from ``key_seed``); the
+final keys become the :class:`~qsdc_ros.security.link_keys.LinkKeys` of the
+run, and a link whose exchange aborted is refused.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field
+
+from .bb84 import Bb84Alice, Bb84Bob, Bb84Config, Bb84Result
+from .bb84_messages import QubitBatch
+from .link_keys import LinkKeys
+
+
+def exchange_link(link: tuple[int, int], config: Bb84Config, seed: int, auth_key: bytes,
+                  eve=None) -> Bb84Result:
+    """Run BB84 on ``link`` to its end; the result as both ends agree on it.
+
+    Parameters
+    ----------
+    link : (int, int)
+        (sender, receiver).
+    config : Bb84Config
+    seed : int
+        Run seed of both parties' generators.
+    auth_key : bytes
+        The link's pre-shared authentication key.
+    eve : callable, optional
+        ``eve(QubitBatch) -> QubitBatch``: what the quantum channel does to the qubits.
+    """
+    alice, bob = Bb84Alice(link, config, seed, auth_key), Bb84Bob(link, config, seed, auth_key)
+    queue = deque((bob, m) for m in alice.start())
+    while queue:
+        party, msg = queue.popleft()
+        if eve is not None and isinstance(msg, QubitBatch):
+            msg = eve(msg)
+        other = alice if party is bob else bob
+        queue.extend((other, reply) for reply in party.receive(msg))
+    a, b = alice.result, bob.result
+    if a.status != b.status or a.key != b.key:
+        a.status, a.key = "aborted", None
+        a.reason = f"the two ends disagree (sender {a.status}, receiver {b.status}: {a.reason or b.reason})"
+    return a
+
+
+@dataclass
+class KeyExchangeReport:
+    """The exchanges of a scenario, by directed link ``"i>j"``."""
+
+    results: dict[str, Bb84Result] = field(default_factory=dict)
+    origin: str = "bb84"
+
+    def link_keys(self) -> LinkKeys:
+        """The final keys as link secrets; aborted links refused, with their reason."""
+        secrets, refused = {}, {}
+        for r in self.results.values():
+            if r.status == "ok":
+                secrets[r.link] = r.key
+            else:
+                refused[r.link] = f"BB84 aborted: {r.reason}"
+        return LinkKeys(secrets, refused, self.origin)
+
+    def as_json(self) -> dict:
+        """``{"links": {"i>j": {"qber", "sifted_bits", "final_bits", "status", ...}}}`` (``keys.json``)."""
+        return {"links": {name: r.as_dict() for name, r in self.results.items()}}
+
+    def table(self) -> str:
+        """A markdown table: link, QBER, sifted, disclosed and final bits, status."""
+        lines = ["| link | QBER | sifted bits | sample bits | disclosed bits | final bits | status |",
+                 "|---|---|---|---|---|---|---|"]
+        for name, r in self.results.items():
+            lines.append(f"| {name} | {r.qber:.4f} | {r.sifted_bits} | {r.sample_bits} | {r.leaked_bits} | "
+                         f"{r.final_bits} | {r.status} |")
+        return "\n".join(lines) + "\n"
+
+
+def exchange_keys(scenario, eve=None, keystore=None, progress=None) -> KeyExchangeReport:
+    """BB84 on every directed link of ``scenario``'s communication graph, in process.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Its settings give the seed, ``bb84_qubits`` and ``channel_noise``.
+    eve : callable, optional
+        What the quantum channel does to each :class:`QubitBatch` (e.g.
+        :class:`~qsdc_ros.security.intercept_resend.Bb84InterceptResend`).
+    keystore : Keystore, optional
+        Pre-shared authentication keys; derived from ``key_seed`` when omitted.
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each link.
+    """
+    from ..engine.factory import communication_edges, pre_shared_link_keys
+
+    s = scenario.settings
+    auth = LinkKeys.from_keystore(keystore) if keystore is not None else pre_shared_link_keys(scenario)
+    config = Bb84Config(qubits=s["bb84_qubits"], channel_noise=s["channel_noise"])
+    links = sorted({link for i, j in communication_edges(scenario) for link in ((i, j), (j, i))})
+    report = KeyExchangeReport()
+    for k, link in enumerate(links):
+        report.results[f"{link[0]}>{link[1]}"] = exchange_link(link, config, s["seed"], auth.auth_key(*link), eve)
+        if progress:
+            progress(k + 1, len(links))
+    return report
