@@ -29,3 +29,25 @@ def ros_domain():
     with free_domain() as domain_id:
         env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
         yield domain_id, env
+
+
+@pytest.fixture(scope="session")
+def inproc_run():
+    """``inproc_run(scenario, controller, **settings)``: an in-process run with its channel traffic captured,
+    computed once per session for each (scenario, controller, settings)."""
+    from qsdc_ros.engine import run_inproc
+    from qsdc_ros.scenario import load_scenario
+    from qsdc_ros.security.capture import TrafficCapture
+
+    cache = {}
+
+    def run(scenario: str, controller: str, **settings):
+        key = (scenario, controller, tuple(sorted(settings.items())))
+        if key not in cache:
+            capture = TrafficCapture()
+            result = run_inproc(load_scenario(scenario, {k: str(v) for k, v in settings.items()}), controller,
+                                channel=capture)
+            cache[key] = (result, capture)
+        return cache[key]
+
+    return run

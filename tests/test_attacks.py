@@ -8,19 +8,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from qsdc_ros.control.phase_key import network_phase_key
 from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.security.attacks import LinkTraffic, measure_copies, run_attacks
+from qsdc_ros.security.link_keys import LinkKeys
 
 BAGS = Path(__file__).resolve().parent.parent / "bags"
 
 
 def synthetic(phi: float, packets: int, theta: str, key_seed: int | None = None, seed: int = 0) -> LinkTraffic:
     rng = np.random.default_rng(seed)
+    stream = LinkKeys.pre_shared(key_seed, [(1, 2)]).stream(1, 2) if key_seed is not None else None
     copies, truth = [], []
     for step in range(packets):
         th = rng.uniform(0, np.pi) if theta == "random" else np.pi / 2
-        shown = phi + (network_phase_key(key_seed, step) if key_seed is not None else 0.0)
+        shown = phi + (stream.draw(step).phase_key if stream is not None else 0.0)
         rho = qubit_state(th, shown)
         copies.append([rho, rho])
         truth.append(phi)
@@ -47,29 +48,14 @@ def test_random_theta_does_not_hide_phi_from_the_tomographic_attacker(phi):
     assert maes[-1] < maes[0] / 5  # error falls with the number of copies (~1/sqrt(N))
 
 
-def test_the_network_key_hides_phi_from_every_attacker():
-    report = run_attacks("qsdc-keyed", [synthetic(0.2, 1000, "random", key_seed=99)], n_copies=2000)
+def test_the_link_key_hides_phi_from_every_attacker():
+    """On each link the estimate is a uniformly random angle: |error| has mean pi/2 and standard deviation
+    pi/sqrt(12) = 0.91, so the mean over 32 links is 1.57 +- 0.16 and stays above 1.0 (3.6 sigma)."""
+    links = [synthetic(0.2, 400, "random", key_seed=k) for k in range(32)]
+    report = run_attacks("qsdc-keyed", links, n_copies=800, window_copies=200)
     r = report.results["qsdc-keyed"]
     assert r["tomographic"]["mae_rad"] > 1.0 and r["tracking"]["mae_rad"] > 1.0
     assert r["paper"]["mae_rad"] == pytest.approx(np.pi / 2 - 0.2, abs=0.1)  # a constant pi/2 answer
-
-
-def test_network_key_is_uniform_and_deterministic():
-    keys = np.array([network_phase_key(5, s) for s in range(20000)])
-    assert keys.min() >= 0 and keys.max() < 2 * np.pi
-    assert np.histogram(keys, bins=8, range=(0, 2 * np.pi))[0].min() > 2200
-    assert network_phase_key(5, 17) == network_phase_key(5, 17) != network_phase_key(6, 17)
-
-
-def test_keyed_mode_controls_like_qsdc():
-    from qsdc_ros.engine import run_inproc
-    from qsdc_ros.scenario import load_scenario
-
-    scenario = load_scenario("ac-step-load")
-    keyed, plain = run_inproc(scenario, "qsdc-keyed"), run_inproc(scenario, "qsdc")
-    assert keyed.metrics["final_freq_dev_hz"] < 0.01 and keyed.metrics["final_sharing_spread"] < 0.01
-    for name in plain.columns:
-        np.testing.assert_allclose(keyed.columns[name], plain.columns[name], atol=1e-9, equal_nan=True)
 
 
 ros = pytest.importorskip("rclpy")
@@ -80,8 +66,9 @@ def recordings(tmp_path_factory):
     from qsdc_ros.ros.launcher import run_ros
 
     root = tmp_path_factory.mktemp("attack-recordings")
+    # qsdc-keyed (per-link keys) is attacked on in-process traffic (tests/test_keyed_controller.py) until the
+    # ROS DER node sends one pair per link
     runs = {"qdc": ("three-node", {"t_end": "6"}, [1, 2, 3]),
-            "qsdc-keyed": ("three-node", {"t_end": "6"}, [1, 2, 3]),
             "dapi": (str(BAGS / "ac-step-load-short.yaml"), {"t_end": "1"}, list(range(1, 16)))}
     paths = {"qsdc": BAGS / "ac-step-load-short-qsdc" / "eve.mcap"}
     for mode, (scenario, settings, ids) in runs.items():
@@ -97,20 +84,14 @@ def test_attack_command_on_recorded_runs_of_every_mode(recordings, tmp_path):
     out = tmp_path / "attack"
     assert main(["attack", *map(str, recordings.values()), "--out", str(out)]) == 0
     modes = json.loads((out / "attack.json").read_text())["modes"]
-    assert set(modes) == {"qsdc", "qdc", "qsdc-keyed", "dapi"}
+    assert set(modes) == {"qsdc", "qdc", "dapi"}
     for mode, attackers in modes.items():
         assert {"paper", "tomographic", "tracking"} <= set(attackers)
     assert modes["qsdc"]["tomographic"]["copies"] >= 1000 and modes["qsdc"]["tomographic"]["mae_rad"] < 0.1
     assert modes["qsdc"]["paper"]["mae_rad"] > 0.2
     assert modes["qdc"]["paper"]["copies"] >= 1000
     assert modes["qdc"]["paper"]["mae_rad"] < 0.1 and modes["qdc"]["tomographic"]["mae_rad"] < 0.1
-    assert modes["qsdc-keyed"]["tomographic"]["mae_rad"] >= 1.0
-    assert modes["qsdc-keyed"]["tracking"]["mae_rad"] >= 1.0
-    # the paper's attacker answers ~pi/2 whatever phi is: its error is |pi/2 - phi*| = 0.52 rad here
-    assert modes["qsdc-keyed"]["paper"]["mae_rad"] == pytest.approx(np.pi / 2 - np.pi / 3, abs=0.1)
     assert modes["dapi"]["read"]["mae_rad"] == 0.0
-    # what the key does not hide: phase differences between nodes at the same step
-    assert modes["qsdc-keyed"]["difference"]["mae_rad"] < 0.3
     assert (out / "error_vs_copies.png").is_file() and (out / "tracking.png").is_file()
 
 

@@ -29,9 +29,9 @@ def test_forwarded_states_are_unbiased_collapsed_and_detectable():
     assert swap_test_failure(rho, rho) == pytest.approx(0.0, abs=1e-12)  # honest twins pass
 
 
-def test_intercept_resend_wrecks_control_and_only_on_the_chosen_links():
+def test_intercept_resend_wrecks_control_and_only_on_the_chosen_links(inproc_run):
     scenario = load_scenario("ac-step-load")
-    clean = run_inproc(scenario, "qsdc").metrics
+    clean = inproc_run("ac-step-load", "qsdc")[0].metrics
     eve = InterceptResend(seed=1)
     attacked = run_inproc(scenario, "qsdc", channel=eve).metrics
     assert clean["final_freq_dev_hz"] < 0.01 and attacked["final_freq_dev_hz"] > 0.05

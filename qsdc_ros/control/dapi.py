@@ -32,7 +32,7 @@ class DapiController:
         self.der_id, self.omega, self.gain, self.nominal = der_id, float(omega0), gain, nominal
         self.telemetry = None
 
-    def outgoing(self, step: int) -> float:
+    def outgoing(self, step: int, destination: int | None = None) -> float:
         """Omega_i (Hz), sent to every neighbour."""
         return self.omega
 
@@ -49,7 +49,8 @@ class DroopOnly:
         self.der_id = der_id
         self.telemetry = None
 
-    def outgoing(self, step: int) -> None:
+    def outgoing(self, step: int, destination: int | None = None) -> None:
+        """Nothing: droop alone sends nothing."""
         return None
 
     def update(self, measurement: Measurement, received: Mapping, dt: float) -> Command:

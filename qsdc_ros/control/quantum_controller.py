@@ -14,12 +14,17 @@ neighbours:
 
 The pair the DER sends at the next step is prepared from that phi with a fresh
 theta (QSDC) or theta = pi/2 (QDC).
+
+The keyed mode (qsdc-keyed) prepares one pair per outgoing link i>j, at
+phi_i + k_ij(t) or, on the link's check steps, a check pair; the receiving
+controller takes the key off, measures check pairs, runs the link's
+sequential test and leaves alarmed links out (:mod:`qsdc_ros.control.links`).
+Every mode passes what it receives through the channel-noise model first.
 """
 
 from __future__ import annotations
 
 import logging
-import math
 from typing import Mapping
 
 import numpy as np
@@ -27,8 +32,10 @@ import numpy as np
 from ..quantum.measurement import measure_expectation, readout_qdc, readout_qsdc
 from ..quantum.register import LocalRegister
 from ..quantum.states import depolarize, qubit_state
-from .phase_key import network_phase_key
-from .signals import Command, Measurement, Telemetry, TwinPair
+from ..security.link_keys import LinkKeys
+from ..security.sequential_test import CusumDesign
+from .links import IncomingLink, link_pair
+from .signals import Alarm, Command, Measurement, Telemetry, TwinPair, identical_twins
 
 MODES = ("qsdc", "qdc", "qsdc-keyed")
 
@@ -49,8 +56,8 @@ class QuantumController:
         1-based DER id.
     mode : {"qsdc", "qdc", "qsdc-keyed"}
         QSDC draws theta uniformly in (0, pi) each step and reads atan2; QDC uses
-        theta = pi/2 and arccos; qsdc-keyed is QSDC with every phase on the channel
-        shifted by the secret network key k_t (:mod:`qsdc_ros.control.phase_key`).
+        theta = pi/2 and arccos; qsdc-keyed is QSDC with a secret phase key per
+        directed link and optional check pairs.
     phase0 : float
         Initial phase phi_i(0) (rad).
     seed : int
@@ -67,29 +74,58 @@ class QuantumController:
         Warn once (logged, and kept in :attr:`warnings`) when the pinner leaves
         [0, pi/2), the range the gain k or c was chosen for (microgrid scenarios;
         0 is allowed: a DER that just rejoined carries no current yet).
+    link_keys : LinkKeys, optional
+        Secrets of this DER's links (keyed mode, required there).
+    check_fraction : float
+        Fraction f of steps per link that are check steps (keyed mode only).
+    channel_noise : float
+        Depolarizing probability p per received qubit (dimensionless).
+    cusum : CusumDesign, optional
+        The sequential test of every incoming link (required when f > 0).
+    neighbours : sequence of int
+        The DER's neighbours in the communication graph (keyed mode with check pairs): on a
+        step where one of its outgoing links sends a check pair, the DER prepares its own qubit
+        and its data pairs with that check state's theta, so that an eavesdropper on several of
+        its links cannot spot the check by a theta that differs from the other links'.
+
+    Attributes
+    ----------
+    alarms : list of Alarm
+        Every alarm this DER raised, in order; it stops using those links.
     """
 
     def __init__(self, der_id: int, mode: str, phase0: float, seed: int, pinner_gain: float = 1.0,
                  shots: int = 0, integrator: str = "first-order", theta0: float | None = None,
-                 check_pinner_range: bool = False, key_seed: int | None = None):
+                 check_pinner_range: bool = False, link_keys: LinkKeys | None = None,
+                 check_fraction: float = 0.0, channel_noise: float = 0.0, cusum: CusumDesign | None = None,
+                 neighbours=()):
         if mode not in MODES:
             raise ValueError(f"unknown quantum controller mode {mode!r}; choose one of {MODES}")
         if pinner_gain <= 0:
             raise ValueError(f"pinner_gain must be > 0, got {pinner_gain}")
+        if mode == "qsdc-keyed" and link_keys is None:
+            raise ValueError("the keyed mode needs link_keys (the secrets of this DER's links)")
+        if check_fraction and mode != "qsdc-keyed":
+            raise ValueError("check pairs need the keyed mode (qsdc-keyed): without a phase key on the link a "
+                             "check state could be told from data")
+        if check_fraction and cusum is None:
+            raise ValueError("check pairs need a sequential test design (cusum)")
         self.der_id, self.mode, self.phase = der_id, mode, float(phase0)
         self.pinner_gain, self.shots, self.integrator = pinner_gain, shots, integrator
+        self.seed = seed
         self.rng = der_rng(seed, der_id)
         self._theta0 = theta0
-        self._prepared: tuple[int, TwinPair] | None = None
+        self._prepared: tuple[int, float, float, TwinPair] | None = None
+        self._sent: dict[int, TwinPair | None] = {}
         self.telemetry: Telemetry | None = None
         self.warnings: list[str] = []
         self.check_pinner_range = check_pinner_range
-        if mode == "qsdc-keyed" and key_seed is None:
-            raise ValueError("the keyed mode needs a key_seed (the pre-shared secret)")
-        self.key_seed = key_seed
-
-    def _key(self, step: int) -> float:
-        return network_phase_key(self.key_seed, step) if self.mode == "qsdc-keyed" else 0.0
+        self.link_keys, self.check_fraction, self.channel_noise, self.cusum = \
+            link_keys, check_fraction, channel_noise, cusum
+        self.neighbours = tuple(sorted(neighbours))
+        self._streams = {}
+        self._incoming: dict[int, IncomingLink] = {}
+        self.alarms: list[Alarm] = []
 
     def _draw_theta(self) -> float:
         if self.mode == "qdc":
@@ -102,30 +138,94 @@ class QuantumController:
             theta = self.rng.uniform(0.0, np.pi)
         return theta
 
-    def outgoing(self, step: int) -> TwinPair:
-        """The twin pair this DER sends to every neighbour at ``step`` (prepared once per step)."""
+    def _own(self, step: int) -> tuple[float, float, TwinPair]:
+        """(theta, phase, own pair) of ``step``: prepared once per step, from the phase before the step (rad)."""
         if self._prepared is None or self._prepared[0] != step:
-            state = qubit_state(self._draw_theta(), self.phase + self._key(step))
-            state.flags.writeable = False  # both twins share one read-only array
-            self._prepared = (step, TwinPair(state, state))
-        return self._prepared[1]
+            theta = self._draw_theta()
+            if self.check_fraction:
+                theta = self._check_theta(step, theta)
+            self._prepared = (step, theta, self.phase, identical_twins(qubit_state(theta, self.phase)))
+            self._sent = {}
+        return self._prepared[1:]
+
+    def outgoing(self, step: int, destination: int | None = None) -> TwinPair | None:
+        """The twin pair this DER sends to neighbour ``destination`` at ``step``.
+
+        QSDC and QDC send one pair to every neighbour (``destination`` may be
+        omitted). The keyed mode prepares one per link and needs ``destination``;
+        it returns None for a link without a key (refused): send nothing on it.
+        """
+        theta, phase, own = self._own(step)
+        if self.mode != "qsdc-keyed":
+            return own
+        if destination is None:
+            raise ValueError("the keyed mode prepares one pair per link: call outgoing(step, destination)")
+        if destination not in self._sent:
+            if not self.link_keys.usable(self.der_id, destination):
+                self._sent[destination] = None
+            else:
+                self._sent[destination] = link_pair(self._stream(self.der_id, destination), step, theta, phase)
+        return self._sent[destination]
+
+    def _check_theta(self, step: int, theta: float) -> float:
+        """The theta of the first outgoing check pair of ``step`` (in neighbour order), else ``theta`` (rad)."""
+        for j in self.neighbours:
+            if self.link_keys.usable(self.der_id, j):
+                draw = self._stream(self.der_id, j).draw(step)
+                if draw.check:
+                    return draw.theta_c
+        return theta
+
+    def _stream(self, source: int, destination: int):
+        if (source, destination) not in self._streams:
+            self._streams[(source, destination)] = self.link_keys.stream(source, destination, self.check_fraction)
+        return self._streams[(source, destination)]
+
+    def incoming(self, source: int) -> IncomingLink:
+        """This DER's end of link ``source``>``der_id`` (created on first use)."""
+        link = self._incoming.get(source)
+        if link is None:
+            stream = refused = None
+            if self.mode == "qsdc-keyed":
+                if self.link_keys.usable(source, self.der_id):
+                    stream = self._stream(source, self.der_id)
+                else:
+                    refused = self.link_keys.refused.get((source, self.der_id), "no key")
+            link = IncomingLink(source, self.der_id, self.seed, stream, self.channel_noise,
+                                self.cusum if self.check_fraction else None, refused)
+            self._incoming[source] = link
+        return link
+
+    def listens_to(self, source: int) -> bool:
+        """False for a link this DER does not use (refused, or stopped after an alarm): do not wait for it."""
+        return self.incoming(source).listening
 
     def update(self, measurement: Measurement, received: Mapping[int, TwinPair], dt: float) -> Command:
-        """Run one control step; ``received`` maps neighbour id -> its pair for this step.
+        """Run one control step; ``received`` maps neighbour id -> its pair for this step, as it arrived.
 
-        Only the neighbours listed in ``measurement.neighbors`` are used, in that order.
+        Only the neighbours listed in ``measurement.neighbors`` are used, in that
+        order, except links this DER does not listen to, and links whose pair of
+        this step is a check pair (measured here, then left out).
         """
-        own = self.outgoing(measurement.step)
+        _, _, own = self._own(measurement.step)
         pinner = self.pinner_gain * measurement.sharing_signal
         if self.check_pinner_range and not self.warnings and not 0.0 <= pinner < 0.5 * np.pi:
             self.warnings.append(f"DER {self.der_id}: pinner {pinner:.3f} rad left (0, pi/2) at t = "
                                  f"{measurement.t:.3f} s: outside the range the gain {self.pinner_gain:g} was chosen for")
             log.warning(self.warnings[-1])
         rotation = pinner - self.phase
-        missing = [j for j in measurement.neighbors if j not in received]
+        links = [self.incoming(j) for j in measurement.neighbors]
+        missing = [link.source for link in links if link.listening and link.source not in received]
         if missing:
             raise KeyError(f"DER {self.der_id} step {measurement.step}: no pair from neighbours {missing}")
-        pairs = [received[j] for j in measurement.neighbors]
+        pairs = []
+        for link in links:
+            pair = link.accept(measurement.step, received[link.source]) if link.listening else None
+            if link.raised:
+                link.raised = False
+                self._alarm(link, measurement)
+            if pair is not None:
+                pairs.append(pair)
         rho_x = LocalRegister(own.first, [p.first for p in pairs]).evolve(rotation, dt, self.integrator)
         if own.second is own.first and all(p.second is p.first for p in pairs):
             rho_y = rho_x  # identical twin registers evolve identically (in-process: shared arrays)
@@ -136,13 +236,15 @@ class QuantumController:
             rho_y = depolarize(rho_y, measurement.mixing_purity)
         ex = measure_expectation(rho_x, 0, self.shots, self.rng)
         ey = measure_expectation(rho_y, 1, self.shots, self.rng)
-        if self.mode == "qdc":
-            self.phase = readout_qdc(ex, ey)
-        elif self.mode == "qsdc":
-            self.phase = readout_qsdc(ex, ey)
-        else:  # keyed: the register held phi + k everywhere; take the key off again
-            self.phase = math.remainder(readout_qsdc(ex, ey) - self._key(measurement.step), 2.0 * math.pi)
+        self.phase = readout_qdc(ex, ey) if self.mode == "qdc" else readout_qsdc(ex, ey)
         (r00, _), (r10, r11) = rho_x.tolist()
         self.telemetry = Telemetry(measurement.step, self.der_id, self.phase, pinner,
                                    (2.0 * r10.real, 2.0 * r10.imag, (r00 - r11).real))
         return Command(measurement.step, self.der_id, self.phase / self.pinner_gain, self.phase)
+
+    def _alarm(self, link: IncomingLink, measurement: Measurement) -> None:
+        monitor = link.monitor
+        alarm = Alarm(link.source, self.der_id, measurement.step, measurement.t, monitor.copies, monitor.failures)
+        self.alarms.append(alarm)
+        log.warning(f"DER {self.der_id}: eavesdropper alarm on link {alarm.link} at t = {alarm.t:.2f} s "
+                    f"({alarm.failures} of {alarm.checks} checked copies failed); no longer using the link")

@@ -24,6 +24,12 @@ class TwinPair:
     second: np.ndarray
 
 
+def identical_twins(state: np.ndarray) -> TwinPair:
+    """Two twins sharing one density matrix (made read-only), as a DER prepares them."""
+    state.flags.writeable = False
+    return TwinPair(state, state)
+
+
 @dataclass(slots=True)
 class Measurement:
     """Plant -> DER at step ``step`` (time ``t`` = step * dt, s); see ``qsdc_msgs/Measurement``."""
@@ -59,3 +65,29 @@ class Telemetry:
     phase: float
     pinner: float
     bloch: tuple[float, float, float]
+
+
+@dataclass(slots=True)
+class Alarm:
+    """A receiver's sequential test fired on link ``source``>``der``: it stops using that link.
+
+    ``step`` and ``t`` (s) are of the check that raised it; ``checks`` and ``failures``
+    count the checked copies of the link so far.
+    """
+
+    source: int
+    der: int
+    step: int
+    t: float
+    checks: int
+    failures: int
+
+    @property
+    def link(self) -> str:
+        """The directed link as ``"i>j"``."""
+        return f"{self.source}>{self.der}"
+
+    def as_dict(self) -> dict:
+        """The ``summary.json`` entry: link, t (s), der (the receiver), step, checks, failures."""
+        return {"link": self.link, "t": self.t, "der": self.der, "step": self.step, "checks": self.checks,
+                "failures": self.failures}

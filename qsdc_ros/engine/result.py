@@ -60,13 +60,17 @@ class RunResult:
         Telemetry columns (``step``, then ``<field>_<id>``).
     wall_s : float
         Wall-clock time of the run (s).
+    alarms : list of dict, optional
+        Eavesdropper alarms, ``{"link": "i>j", "t": s, "der": receiver, ...}``, in order.
     """
 
     def __init__(self, scenario: Scenario, engine: str, controller: str, columns: dict, telemetry: dict,
-                 wall_s: float = float("nan"), warnings: list | None = None, events: list | None = None):
+                 wall_s: float = float("nan"), warnings: list | None = None, events: list | None = None,
+                 alarms: list | None = None):
         self.scenario, self.engine, self.controller = scenario, engine, controller
         self.columns, self.telemetry, self.wall_s = columns, telemetry, wall_s
         self.warnings, self.events = list(warnings or []), list(events or [])
+        self.alarms = list(alarms or [])
         self.metrics = metrics.compute(scenario, columns)
 
     @property
@@ -76,7 +80,7 @@ class RunResult:
 
     def summary(self) -> dict:
         """What ``summary.json`` holds: scenario, engine, controller, settings (dt and t_end in s), wall time (s),
-        warnings, fired events and metrics."""
+        warnings, fired events, eavesdropper alarms (t in s) and metrics."""
         s = self.scenario.settings
         return {
             "scenario": self.scenario.name,
@@ -91,6 +95,7 @@ class RunResult:
             "wall_s": self.wall_s,
             "warnings": self.warnings,
             "events": [{"t": t, "event": e} for t, e in self.events],
+            "alarms": self.alarms,
             "metrics": self.metrics,
         }
 

@@ -15,6 +15,7 @@ from typing import Any, Callable, Mapping
 
 import yaml
 
+from ..quantum.register import INTEGRATORS
 from .errors import ScenarioError
 from .quantities import QuantityError, parse_quantity
 from .reader import MISSING, Section
@@ -22,7 +23,10 @@ from .reader import MISSING, Section
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 
 CONTROLLERS = ("qsdc", "qdc", "qsdc-keyed", "dapi", "none")
-INTEGRATORS = ("first-order", "exact")
+LINK_KEY_SOURCES = ("pre-shared", "bb84")
+
+#: setting kinds that take one of a few words
+CHOICES = {"integrator": INTEGRATORS, "link_keys": LINK_KEY_SOURCES}
 
 #: settings every time-stepped scenario has: name -> (dimension or type, help)
 COMMON_SETTINGS: dict[str, tuple[str, str]] = {
@@ -31,11 +35,17 @@ COMMON_SETTINGS: dict[str, tuple[str, str]] = {
     "shots": ("count", "measurement shots per twin and step; 0 = exact expectations"),
     "seed": ("integer", "seed of every random stream of the run"),
     "integrator": ("integrator", "Lindblad step: first-order (the paper's) or exact"),
-    "key_seed": ("integer", "pre-shared secret of the qsdc-keyed network phase key"),
+    "key_seed": ("integer", "pre-shared secret from which the per-link keys of qsdc-keyed derive"),
+    "link_keys": ("link_keys", "where qsdc-keyed's link keys come from: pre-shared (key_seed) or bb84 (an "
+                               "in-process BB84 exchange per directed link before the run)"),
+    "bb84_qubits": ("count", "qubits each BB84 exchange sends per directed link"),
+    "check_fraction": ("fraction", "fraction of steps per link that are check pairs, in [0, 1) (qsdc-keyed)"),
+    "channel_noise": ("probability", "depolarizing probability per transmitted qubit, in [0, 1]"),
 }
 
 #: settings a scenario file may leave out
-SETTING_DEFAULTS = {"key_seed": 20261213}
+SETTING_DEFAULTS = {"key_seed": 20261213, "link_keys": "pre-shared", "bb84_qubits": 32768,
+                    "check_fraction": 0.0, "channel_noise": 0.0}
 
 #: kind -> (extra settings, spec parser)
 KINDS: dict[str, tuple[dict[str, tuple[str, str]], Callable[[Section], Any]]] = {}
@@ -76,12 +86,17 @@ def _parse_setting(kind: str, value: Any, source: str, key: str, from_cli: bool)
             if kind == "count" and value < 0:
                 raise QuantityError(f"must be >= 0, got {value}")
             return value
-        if kind == "integrator":
-            if value not in INTEGRATORS:
-                raise QuantityError(f"{value!r} is not one of {', '.join(INTEGRATORS)}")
+        if kind in CHOICES:
+            if value not in CHOICES[kind]:
+                raise QuantityError(f"{value!r} is not one of {', '.join(CHOICES[kind])}")
             return value
-        if kind == "dimensionless":
-            return parse_quantity(value, kind)
+        if kind in ("dimensionless", "fraction", "probability"):
+            out = parse_quantity(value, "dimensionless")
+            if kind == "fraction" and not 0.0 <= out < 1.0:
+                raise QuantityError(f"must lie in [0, 1), got {value!r}")
+            if kind == "probability" and not 0.0 <= out <= 1.0:
+                raise QuantityError(f"must lie in [0, 1], got {value!r}")
+            return out
         out = parse_quantity(value, kind, bare_ok=from_cli)
         if not math.isfinite(out):
             raise QuantityError(f"must be finite, got {value!r}")

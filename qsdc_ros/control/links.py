@@ -1,0 +1,94 @@
+"""The two ends of a directed link i>j as the DERs handle them: keyed pairs, check pairs, noise, the test.
+
+Sender i (:func:`link_pair`): on a data step the twins are prepared at
+phi_i + k_ij(t); on a check step (chosen by the link's key stream) they are
+two copies of the check state (theta_c, phi_c) instead.
+
+Receiver j (:class:`IncomingLink`): what arrives first crosses the channel
+model (depolarizing, probability p per qubit); on a check step both copies are
+measured against the check state, the outcomes go to the link's CUSUM and
+the pair is not used; on a data step Rz(-k_ij) takes the key off both copies.
+After an alarm, or when the link has no key (refused), the receiver leaves
+the link out.
+"""
+
+from __future__ import annotations
+
+from ..quantum.channel import depolarizing
+from ..quantum.states import qubit_state, rotate_phase
+from ..security.check_pairs import measure_check_pair
+from ..security.link_keys import LinkKeyStream
+from ..security.sequential_test import CusumDesign, CusumMonitor
+from .signals import TwinPair, identical_twins
+
+
+def link_pair(stream: LinkKeyStream, step: int, theta: float, phase: float) -> TwinPair:
+    """The pair the sender puts on a keyed link at ``step``: its state (theta, phase + k) or the check pair (rad)."""
+    draw = stream.draw(step)
+    if draw.check:
+        return identical_twins(qubit_state(draw.theta_c, draw.phi_c))
+    return identical_twins(qubit_state(theta, phase + draw.phase_key))
+
+
+class IncomingLink:
+    """Link ``source``>``destination`` at its receiver.
+
+    Parameters
+    ----------
+    source, destination : int
+        DER ids of the sender and of the receiver (this DER).
+    seed : int
+        Run seed; with (step, source, destination) it decides the check outcomes.
+    stream : LinkKeyStream, optional
+        The link's key stream (keyed mode); None for the unkeyed modes (noise only).
+    channel_noise : float
+        Depolarizing probability p per received qubit (dimensionless).
+    design : CusumDesign, optional
+        The sequential test, when the stream has check steps.
+    refused : str, optional
+        Why the link has no key; it is then never used.
+    """
+
+    __slots__ = ("source", "destination", "seed", "stream", "noise", "monitor", "refused", "raised")
+
+    def __init__(self, source: int, destination: int, seed: int, stream: LinkKeyStream | None = None,
+                 channel_noise: float = 0.0, design: CusumDesign | None = None, refused: str | None = None):
+        self.source, self.destination, self.seed = source, destination, seed
+        self.stream, self.noise, self.refused = stream, channel_noise, refused
+        self.monitor = CusumMonitor(design) if design is not None and stream is not None else None
+        self.raised = False  # set by the copy that raised the alarm, cleared by the controller
+
+    @property
+    def listening(self) -> bool:
+        """False once the link is refused or alarmed: its packets are no longer needed nor used."""
+        return self.refused is None and not (self.monitor is not None and self.monitor.alarmed)
+
+    def through_channel(self, pair: TwinPair) -> TwinPair:
+        """``pair`` as it leaves the channel model (depolarized with probability p per qubit)."""
+        if not self.noise:
+            return pair
+        first = depolarizing(pair.first, self.noise)
+        return TwinPair(first, first if pair.second is pair.first else depolarizing(pair.second, self.noise))
+
+    def check(self, step: int, pair: TwinPair) -> tuple[bool, bool]:
+        """(first failed, second failed): both received copies measured against the check state of ``step``."""
+        draw = self.stream.draw(step)
+        return measure_check_pair(pair.first, pair.second, draw.theta_c, draw.phi_c, self.seed, step,
+                                  self.source, self.destination)
+
+    def accept(self, step: int, pair: TwinPair) -> TwinPair | None:
+        """The copies to evolve with (key taken off), or None on a check step or when not listening."""
+        if not self.listening:
+            return None
+        pair = self.through_channel(pair)
+        if self.stream is None:
+            return pair
+        draw = self.stream.draw(step)
+        if draw.check:
+            for failed in self.check(step, pair):
+                if self.monitor is not None and self.monitor.observe(failed):
+                    self.raised = True
+            return None
+        first = rotate_phase(pair.first, -draw.phase_key)
+        second = first if pair.second is pair.first else rotate_phase(pair.second, -draw.phase_key)
+        return TwinPair(first, second)
