@@ -245,3 +245,20 @@ def run_attacks(mode: str, links: list[LinkTraffic], n_copies: int = 2000, windo
             maes.append(float(np.mean(errs)))
         report.scaling[mode][attacker] = (grid, maes)
     return report
+
+
+def write_attack_report(report: AttackReport, outdir, notes=()) -> list:
+    """Write ``attack.json`` (modes, notes, per-link errors), ``attack.md`` and the attack plots into ``outdir``."""
+    import json
+    from pathlib import Path
+
+    from ..plots.attack import plot_attack
+
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    js, md = outdir / "attack.json", outdir / "attack.md"
+    js.write_text(json.dumps({**report.summary(), "notes": list(notes),
+                              "per_link": {m: {a: r["per_link"] for a, r in att.items()}
+                                           for m, att in report.results.items()}}, indent=2) + "\n")
+    md.write_text(report.markdown() + ("\n" + "\n".join(f"- {n}" for n in notes) + "\n" if notes else ""))
+    return [js, md] + plot_attack(report, outdir)
