@@ -77,12 +77,19 @@ def cmd_run(args) -> int:
     print(f"{scenario.name} ({controller}): wrote {len(files)} files to {outdir}/")
     for path in files:
         print(f"  {path}")
+    _print_alarms(getattr(result, "alarms", []))
     print("metrics: " + json.dumps(_headline(result.summary()["metrics"])))
     return 0
 
 
+def _print_alarms(alarms) -> None:
+    for a in alarms:
+        print(f"alarm: DER {a['der']} stopped using link {a['link']} at t = {a['t']:.2f} s "
+              f"({a['failures']} of {a['checks']} checked copies failed)")
+
+
 def _run_ros(args, scenario) -> int:
-    from .engine.factory import check_controller, communication_edges, der_ids
+    from .engine.factory import KEYED, check_controller, communication_edges, der_ids
     from .ros.launcher import LaunchError, run_ros
     from .scenario.graph import parse_links
 
@@ -90,6 +97,10 @@ def _run_ros(args, scenario) -> int:
     check_controller(scenario, controller)
     if scenario.kind not in ("phase", "ac", "dc"):
         raise SystemExit(f"qsdc: error: {scenario.name} is not time-stepped; it has no ROS run")
+    if controller == KEYED:  # until the DER node sends outgoing(step, destination) on each link
+        print(f"qsdc: error: {KEYED} (per-link keys, check pairs, BB84 keys) runs in process only for now: the ROS "
+              f"DER node does not yet send one pair per link; use --engine inproc", file=sys.stderr)
+        return EXIT_USAGE
     try:  # refused here, before any process starts
         parse_links(args.links, communication_edges(scenario))
     except ValueError as exc:
@@ -174,6 +185,11 @@ def cmd_demo(args) -> int:
 
 
 def cmd_attack(args) -> int:
+    if args.inproc:
+        return _attack_inproc(args)
+    if not args.bags:
+        print("qsdc: error: give eve.mcap recordings, or --inproc SCENARIO", file=sys.stderr)
+        return EXIT_USAGE
     from .ros.attack_io import NotAnEavesdropperRecording, attack_recordings, write_report
 
     try:
@@ -186,6 +202,33 @@ def cmd_attack(args) -> int:
     print(report.markdown())
     for note in notes:
         print(f"note: {note}")
+    print(f"wrote {', '.join(str(f) for f in files)}")
+    return 0
+
+
+def _attack_inproc(args) -> int:
+    from .engine.factory import QUANTUM_MODES, check_controller, communication_edges
+    from .scenario import load_scenario
+    from .scenario.graph import parse_links
+    from .security.attacks import write_attack_report
+    from .security.capture import attack_inproc
+
+    scenario = load_scenario(args.inproc, _parse_sets(args.set))
+    controller = args.controller or scenario.controllers[0]
+    check_controller(scenario, controller)
+    if controller not in QUANTUM_MODES:
+        print(f"qsdc: error: --inproc attacks quantum links; {controller} has none", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        links = parse_links(args.links, communication_edges(scenario))
+    except ValueError as exc:
+        print(f"qsdc: error: --links: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    report, _ = attack_inproc(scenario, controller, links, args.copies, args.window, args.seed)
+    outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-{controller}-attack"
+    notes = [f"traffic captured in process ({scenario.name}, {controller}, seed {scenario.settings['seed']})"]
+    files = write_attack_report(report, outdir, notes)
+    print(report.markdown())
     print(f"wrote {', '.join(str(f) for f in files)}")
     return 0
 
@@ -203,41 +246,115 @@ def cmd_keystore(args) -> int:
 
 def cmd_intercept(args) -> int:
     from .engine import run_inproc
+    from .engine.factory import QUANTUM_MODES, check_controller, communication_edges
     from .scenario.graph import parse_links
-    from .security.intercept_resend import InterceptResend
+    from .security.intercept_resend import ATTACKERS
 
     scenario = _load_scenario(args)
     controller = args.controller or scenario.controllers[0]
-    from .engine.factory import check_controller, communication_edges
-
     check_controller(scenario, controller)
-    if controller not in ("qsdc", "qdc", "qsdc-keyed"):
+    if controller not in QUANTUM_MODES:
         raise SystemExit(f"qsdc: error: intercept-resend needs a quantum controller, not {controller}")
     try:
         links = parse_links(args.links, communication_edges(scenario))
+        eve = ATTACKERS[args.attacker](links, seed=scenario.settings["seed"], fraction=args.fraction)
     except ValueError as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    eve = InterceptResend(links, seed=scenario.settings["seed"])
-    clean = run_inproc(scenario, controller)
-    attacked = run_inproc(scenario, controller, channel=eve)
+    def progress(label):
+        return None if args.quiet else Progress(f"{scenario.name} {controller} {label}")
+
+    clean = run_inproc(scenario, controller, progress("clean"))
+    attacked = run_inproc(scenario, controller, progress(f"with Eve ({args.attacker})"), channel=eve)
     outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-{controller}-intercept"
+    attacked.write(outdir)
+    attacked.plot(outdir)
     clean.write(outdir / "clean")
-    attacked.write(outdir / "intercepted")
-    attacked.plot(outdir / "intercepted")
     detection = eve.summary(scenario.n_steps)
     keys = [k for k in ("final_freq_dev_hz", "final_sharing_spread", "final_voltage_dev", "final_phase_error")
             if k in clean.metrics]
     table = {"metrics": {k: {"clean": clean.metrics[k], "intercept-resend": attacked.metrics[k]} for k in keys},
-             "detection": detection, "links": "all" if links is None else [f"{i}>{j}" for i, j in links]}
+             "attack": detection, "alarms": attacked.alarms,
+             "links": "all" if links is None else [f"{i}>{j}" for i, j in links]}
     (outdir / "intercept.json").write_text(json.dumps(table, indent=2) + "\n")
-    print(f"| metric | clean | intercept-resend |\n|---|---|---|")
+    print(f"| metric | clean | intercept-resend ({args.attacker}) |\n|---|---|---|")
     for k in keys:
         print(f"| {k} | {clean.metrics[k]:.4g} | {attacked.metrics[k]:.4g} |")
-    print(f"\nEve intercepted {detection['pairs_intercepted']} pairs; a swap test on the twins of a forwarded pair "
-          f"fails with probability {detection['swap_test_failure_per_pair']:.3f} (0 for honest twins), so the DERs "
-          f"notice within one step with probability {detection['detected_within_one_step']:.3f}.")
-    print(f"wrote {outdir}/intercept.json and the two runs")
+    print(f"\nEve ({args.attacker}) intercepted {detection['pairs_intercepted']} pairs "
+          f"({args.fraction:g} of the packets on {table['links'] if links else 'every link'}).")
+    if attacked.alarms:
+        _print_alarms(attacked.alarms)
+    elif scenario.settings["check_fraction"]:
+        print("no alarm: the check pairs did not reveal her")
+    else:
+        print("no alarm: no check pairs (run with --controller qsdc-keyed --set check_fraction=0.1)")
+    print(f"wrote {outdir}/summary.json (the attacked run, with its alarms), {outdir}/intercept.json, "
+          f"plots, and the clean run in {outdir}/clean/")
+    return 0
+
+
+def cmd_keys(args) -> int:
+    from .engine.factory import communication_edges
+    from .scenario.graph import parse_links
+    from .security.intercept_resend import Bb84InterceptResend
+    from .security.key_exchange import exchange_keys
+    from .security.keystore import Keystore
+
+    scenario = _load_scenario(args)
+    if scenario.kind not in ("phase", "ac", "dc"):
+        print(f"qsdc: error: {scenario.name} has no communication graph, so no links to make keys for",
+              file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        attacked = parse_links(args.intercept_resend, communication_edges(scenario)) if args.intercept_resend \
+            else None
+    except ValueError as exc:
+        print(f"qsdc: error: --intercept-resend: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    eve = Bb84InterceptResend(attacked, seed=scenario.settings["seed"]) if attacked else None
+    keystore = Keystore.load(args.keystore) if args.keystore else None
+    progress = None if args.quiet else Progress(f"{scenario.name} BB84")
+    report = exchange_keys(scenario, eve, keystore, progress)
+    outdir = Path(args.out)
+    outdir.mkdir(parents=True, exist_ok=True)
+    (outdir / "keys.json").write_text(json.dumps(report.as_json(), indent=2) + "\n")
+    print(report.table())
+    for name, r in report.results.items():
+        if r.status != "ok":
+            print(f"link {name} refuses to start: {r.reason}")
+    ok = sum(r.status == "ok" for r in report.results.values())
+    print(f"{ok} of {len(report.results)} links have a key; wrote {outdir / 'keys.json'} (no key material in it)")
+    return 0
+
+
+def cmd_detect(args) -> int:
+    from .plots.detection import plot_detection
+    from .scenario.quantities import QuantityError, parse_quantity
+    from .security.detection import detection_report
+
+    try:
+        fractions = [float(x) for x in args.fractions.split(",") if x.strip()]
+        dt = parse_quantity(args.dt, "time", bare_ok=True)
+        if not fractions or not all(0.0 < f < 1.0 for f in fractions):
+            raise ValueError(f"check fractions must lie in (0, 1), got {args.fractions!r}")
+        if not 0.0 <= args.noise < 1.0 or dt <= 0:
+            raise ValueError("--noise must lie in [0, 1) and --dt be > 0")
+    except (ValueError, QuantityError) as exc:
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    progress = None if args.quiet else Progress("detect")
+    report = detection_report(fractions, args.noise, dt, args.trials, args.hours, args.pairs, args.seed, progress)
+    outdir = Path(args.out)
+    outdir.mkdir(parents=True, exist_ok=True)
+    (outdir / "detect.md").write_text(report.markdown())
+    rows = [{**r, "delay_s": {a: {k: v for k, v in d.items() if k != "times"} for a, d in r["delay_s"].items()}}
+            for r in report.rows]
+    (outdir / "detect.json").write_text(json.dumps({"channel_noise": report.channel_noise, "dt": report.dt,
+                                                     "rows": rows, "failure_rates": report.failures},
+                                                    indent=2) + "\n")
+    files = plot_detection(report, outdir)
+    print(report.markdown())
+    print(f"wrote {outdir / 'detect.md'}, {outdir / 'detect.json'}, {', '.join(map(str, files))}")
     return 0
 
 
@@ -365,7 +482,9 @@ def build_parser() -> argparse.ArgumentParser:
                "  qsdc run three-node --set t_end=20 --set dt='5 ms'\n"
                "  qsdc compare ac-step-load --controllers qsdc,dapi,none\n"
                "  qsdc run ac-step-load --engine ros --out runs/ac\n"
-               "  qsdc attack runs/ac/eve.mcap\n  qsdc plot runs/ac/run.mcap\n  qsdc bench quantum --json bench.json",
+               "  qsdc attack runs/ac/eve.mcap\n  qsdc plot runs/ac/run.mcap\n  qsdc bench quantum --json bench.json\n"
+               "  qsdc intercept ac-step-load --controller qsdc-keyed --links 1>2 --set check_fraction=0.1\n"
+               "  qsdc keys ac-step-load --intercept-resend 1>2 --out runs/keys\n  qsdc detect",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"qsdc {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -383,7 +502,11 @@ def build_parser() -> argparse.ArgumentParser:
                "  shots          shots per twin measurement, 0 = exact expectations\n"
                "  seed           seed of all random streams\n"
                "  integrator     first-order (the paper's step, needs K*dt <= 1) or exact\n"
-               "  key_seed       pre-shared secret of the qsdc-keyed network phase key\n"
+               "  key_seed       pre-shared secret the per-link keys of qsdc-keyed derive from\n"
+               "  link_keys      pre-shared (from key_seed) or bb84 (a BB84 exchange per link before the run)\n"
+               "  bb84_qubits    qubits per BB84 exchange and directed link (default 32768)\n"
+               "  check_fraction fraction of steps per link sent as check pairs, [0, 1) (qsdc-keyed)\n"
+               "  channel_noise  depolarizing probability per transmitted qubit, [0, 1] (default 0)\n"
                "eve-single-qubit takes: phase (rad), shots, trials, seed.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenario", metavar="SCENARIO")
@@ -444,7 +567,11 @@ def build_parser() -> argparse.ArgumentParser:
                                    "one-axis attacker, a tomographic (sigma_x and sigma_y) attacker and a "
                                    "sliding-window tracking attacker; each copy is measured once. True phases for "
                                    "scoring come from the run.mcap beside each file. DAPI links are simply read.")
-    p.add_argument("bags", nargs="+", metavar="BAG.mcap", help="one or more eve.mcap files (one mode each)")
+    p.add_argument("bags", nargs="*", metavar="BAG.mcap", help="one or more eve.mcap files (one mode each)")
+    p.add_argument("--inproc", metavar="SCENARIO",
+                   help="instead of recordings: run SCENARIO in process, capture its channel traffic, attack that")
+    p.add_argument("--controller", choices=["qsdc", "qdc", "qsdc-keyed"], help="--inproc: the controller")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="--inproc: override a setting")
     p.add_argument("--links", help="only these links, e.g. 1-2,3>4 (default all)")
     p.add_argument("--copies", type=int, default=2000, help="copies per link for the headline numbers (default 2000)")
     p.add_argument("--window", type=int, default=200, help="copies per window of the tracking attacker (default 200)")
@@ -452,18 +579,66 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", help="output folder (default: attack/ beside the first BAG)")
     p.set_defaults(func=cmd_attack)
 
-    p = sub.add_parser("intercept", help="intercept-resend: what Eve measuring and forwarding does to control",
-                       description="Run SCENARIO in process twice, clean and with Eve measuring every copy on the "
-                                   "chosen links once (sigma_x on the first twin, sigma_y on the second) and "
-                                   "forwarding the collapsed states; compare control and report how surely a swap "
-                                   "test on received twins would reveal her.")
+    p = sub.add_parser("intercept", help="intercept-resend in process: what it does to control, and the alarms",
+                       description="Run SCENARIO in process twice, clean and with Eve on the chosen links: "
+                                   "'measure' measures each copy once (sigma_x on the first twin, sigma_y on the "
+                                   "second) and forwards the collapsed states; 'estimate' measures both copies "
+                                   "with the optimal two-copy measurement and forwards two copies of her "
+                                   "estimate (a swap test cannot see her). With --controller qsdc-keyed and "
+                                   "--set check_fraction=F the receivers' check pairs and sequential tests "
+                                   "catch her: DIR/summary.json (the attacked run) lists the alarms.",
+                       epilog="Example: qsdc intercept ac-step-load --controller qsdc-keyed --links 1>2 "
+                              "--attacker estimate --set check_fraction=0.1")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--controller", choices=["qsdc", "qdc", "qsdc-keyed"])
     p.add_argument("--links", help="links she sits on, e.g. 1-2,3>4 (default all)")
+    p.add_argument("--fraction", type=float, default=1.0, help="share of those links' packets she takes (default 1)")
+    p.add_argument("--attacker", choices=["measure", "estimate"], default="measure",
+                   help="measure: collapse each copy (default); estimate: resend two copies of her best estimate")
     p.add_argument("--seed", type=int)
     p.add_argument("--set", action="append", metavar="KEY=VALUE")
-    p.add_argument("--out", metavar="DIR")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-CONTROLLER-intercept)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_intercept)
+
+    p = sub.add_parser("keys", help="BB84 key exchange on every link, alone: QBER, key lengths, refusals",
+                       description="Run a BB84 exchange on every directed link of SCENARIO's communication graph "
+                                   "in process (random bases from each side's seeded generator, sifting and "
+                                   "error estimation over an authenticated classical exchange, abort above 11 % "
+                                   "QBER, error correction, Toeplitz privacy amplification) and write "
+                                   "DIR/keys.json: per link qber, sifted_bits, final_bits, status (ok or "
+                                   "aborted). Exit status 0 either way; a link that refuses to start says why.",
+                       epilog="Example: qsdc keys ac-step-load --intercept-resend 1>2 --set channel_noise=0.01 "
+                              "--out runs/keys")
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--intercept-resend", metavar="LINKS",
+                   help="Eve measures the exchange's qubits on these links (1-2,3>4 or all) in random bases")
+    p.add_argument("--keystore", metavar="FILE",
+                   help="pre-shared keys that authenticate the classical messages (default: derived from key_seed)")
+    p.add_argument("--seed", type=int, help="seed (same as --set seed=N)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting (channel_noise, "
+                                                                         "bb84_qubits, seed, ...)")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=cmd_keys)
+
+    p = sub.add_parser("detect", help="check pairs: false alarms and detection delay against the check fraction",
+                       description="For each check fraction f, one directed link through the DERs' own code "
+                                   "(keyed pairs, check pairs, depolarizing noise, the receiver's CUSUM): false "
+                                   "alarms in --hours honest link-hours and the exact rate, and the time to the "
+                                   "alarm against both intercept-resend attackers over --trials runs, measured "
+                                   "and exact; also the attackers' measured check failure rates against the "
+                                   "bound 7/32. Writes DIR/detect.md, detect.json, detect.png.")
+    p.add_argument("--fractions", default="0.02,0.05,0.1,0.2,0.5", help="check fractions (default 0.02,...,0.5)")
+    p.add_argument("--noise", type=float, default=0.01, help="depolarizing probability per qubit (default 0.01)")
+    p.add_argument("--dt", default="10 ms", help="control step (default 10 ms)")
+    p.add_argument("--trials", type=int, default=200, help="attacked runs per f and attacker (default 200)")
+    p.add_argument("--hours", type=float, default=2.0, help="honest link-hours per f (default 2)")
+    p.add_argument("--pairs", type=int, default=20000, help="check pairs for the failure rates (default 20000)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", default="runs/detect", metavar="DIR", help="output folder (default runs/detect)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=cmd_detect)
 
     p = sub.add_parser("keystore", help="make a keystore of fresh per-link keys for packet authentication",
                        description="Write a YAML keystore with a fresh random HMAC-SHA256 key for every directed "

@@ -50,6 +50,16 @@ def test_scenarios_lists_one_line_each(capsys):
     (["run", "three-node", "--set", "dt=0.5"], "K*dt <= 1"),
     (["run", "three-node", "--set", "dt=fast"], "dt"),
     (["run", "three-node", "--engine", "ros", "--links", "1-9"], "no link 1>9"),
+    (["run", "three-node", "--set", "check_fraction=0.1"], "need --controller qsdc-keyed"),
+    (["run", "three-node", "--set", "check_fraction=1"], "must lie in [0, 1)"),
+    (["run", "three-node", "--set", "channel_noise=-0.1"], "must lie in [0, 1]"),
+    (["run", "three-node", "--set", "link_keys=qkd"], "pre-shared, bb84"),
+    (["run", "three-node", "--controller", "qsdc-keyed", "--engine", "ros"], "runs in process only"),
+    (["intercept", "three-node", "--links", "1>2", "--fraction", "2"], "fraction"),
+    (["keys", "eve-single-qubit", "--out", "/tmp/x"], "no communication graph"),
+    (["keys", "three-node", "--intercept-resend", "1>5", "--out", "/tmp/x"], "no link 1>5"),
+    (["detect", "--fractions", "0,0.1"], "must lie in (0, 1)"),
+    (["attack"], "--inproc SCENARIO"),
 ])
 def test_errors_exit_2_with_one_line(argv, words, capsys):
     assert main(argv) == 2
@@ -58,7 +68,8 @@ def test_errors_exit_2_with_one_line(argv, words, capsys):
 
 
 def test_help_of_every_subcommand():
-    for argv in (["--help"], ["run", "--help"], ["scenarios", "--help"], ["bench", "--help"]):
+    for argv in (["--help"], ["run", "--help"], ["scenarios", "--help"], ["bench", "--help"], ["intercept", "--help"],
+                 ["keys", "--help"], ["detect", "--help"]):
         proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", *argv], capture_output=True, text=True)
         assert proc.returncode == 0 and "usage: qsdc" in proc.stdout
 
@@ -102,3 +113,46 @@ def test_compare_defaults_to_the_controllers_the_scenario_lists(tmp_path):
 def test_compare_refuses_a_controller_the_scenario_lacks(capsys):
     assert main(["compare", "dc-microgrid", "--controllers", "qsdc,dapi"]) == 2
     assert "does not apply" in capsys.readouterr().err
+
+
+def test_intercept_writes_the_attacked_summary_with_its_alarms(tmp_path, capsys):
+    out = tmp_path / "ic"
+    assert main(["intercept", "three-node", "--controller", "qsdc-keyed", "--links", "1>2", "--attacker", "estimate",
+                 "--set", "check_fraction=0.1", "--set", "t_end=2", "--out", str(out), "-q"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert [(a["link"], a["der"]) for a in summary["alarms"]] == [("1>2", 2)] and summary["alarms"][0]["t"] < 1
+    assert json.loads((out / "clean" / "summary.json").read_text())["alarms"] == []
+    report = json.loads((out / "intercept.json").read_text())
+    assert report["attack"]["attacker"] == "estimate" and report["attack"]["pairs_intercepted"] == 200
+    assert "alarm: DER 2 stopped using link 1>2" in capsys.readouterr().out
+
+
+def test_keys_reports_every_link_and_why_one_refuses(tmp_path, capsys):
+    out = tmp_path / "keys"
+    assert main(["keys", "three-node", "--intercept-resend", "1>2", "--set", "bb84_qubits=8192", "--out", str(out),
+                 "-q"]) == 0
+    links = json.loads((out / "keys.json").read_text())["links"]
+    assert set(links) == {"1>2", "2>1", "1>3", "3>1", "2>3", "3>2"}
+    assert links["1>2"]["status"] == "aborted" and all(v["status"] == "ok" for k, v in links.items() if k != "1>2")
+    assert {"qber", "sifted_bits", "final_bits", "status"} <= set(links["2>1"]) and links["2>1"]["qber"] == 0.0
+    printed = capsys.readouterr().out
+    assert "link 1>2 refuses to start: QBER" in printed and "| 1>2 |" in printed
+
+
+def test_detect_writes_table_json_and_plot(tmp_path):
+    out = tmp_path / "detect"
+    assert main(["detect", "--fractions", "0.2,0.5", "--trials", "5", "--hours", "0.01", "--pairs", "200",
+                 "--out", str(out), "-q"]) == 0
+    table = json.loads((out / "detect.json").read_text())
+    assert [r["check_fraction"] for r in table["rows"]] == [0.2, 0.5]
+    assert set(table["failure_rates"]) == {"measure", "estimate"}
+    assert (out / "detect.png").stat().st_size > 10_000 and "| 0.2 |" in (out / "detect.md").read_text()
+
+
+def test_attack_inproc_captures_and_attacks_keyed_traffic(tmp_path):
+    out = tmp_path / "att"
+    assert main(["attack", "--inproc", "three-node", "--controller", "qsdc-keyed", "--set", "t_end=3",
+                 "--out", str(out)]) == 0
+    modes = json.loads((out / "attack.json").read_text())["modes"]
+    assert modes["qsdc-keyed"]["tomographic"]["mae_rad"] > 1.0
+    assert (out / "tracking.png").is_file()
