@@ -67,11 +67,15 @@ def test_errors_exit_2_with_one_line(argv, words, capsys):
     assert err.startswith("qsdc: error:") and words in err and "Traceback" not in err
 
 
-def test_help_of_every_subcommand():
-    for argv in (["--help"], ["run", "--help"], ["scenarios", "--help"], ["bench", "--help"], ["intercept", "--help"],
-                 ["keys", "--help"], ["detect", "--help"]):
+def test_help_of_every_subcommand(capsys):
+    for argv in (["--help"], ["run", "--help"], ["scenarios", "--help"], ["bench", "--help"]):
         proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", *argv], capture_output=True, text=True)
         assert proc.returncode == 0 and "usage: qsdc" in proc.stdout
+    for command, words in (("intercept", "--attacker"), ("keys", "keys.json"), ("detect", "7/32"),
+                           ("attack", "--inproc"), ("run", "check_fraction")):
+        with pytest.raises(SystemExit) as stop:
+            main([command, "--help"])
+        assert stop.value.code == 0 and words in capsys.readouterr().out
 
 
 def test_grid_run_columns_and_plots(tmp_path):
@@ -145,7 +149,7 @@ def test_detect_writes_table_json_and_plot(tmp_path):
                  "--out", str(out), "-q"]) == 0
     table = json.loads((out / "detect.json").read_text())
     assert [r["check_fraction"] for r in table["rows"]] == [0.2, 0.5]
-    assert set(table["failure_rates"]) == {"measure", "estimate"}
+    assert set(table["failure_rates"]) == {"honest", "measure", "estimate"}
     assert (out / "detect.png").stat().st_size > 10_000 and "| 0.2 |" in (out / "detect.md").read_text()
 
 

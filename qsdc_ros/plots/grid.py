@@ -6,7 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .style import new_figure, plt, save
+from ..control.quantum_controller import MODES as QUANTUM_MODES
+from .style import mark_alarms, new_figure, plt, save
 
 LABELS = {
     "ac": {"value": ("f", "frequency (Hz)"), "share": ("nP", "$n_i P_i$ (Hz)"), "u": "secondary $u_2$ (Hz)"},
@@ -29,7 +30,7 @@ def plot_grid_run(result, outdir: Path) -> list[Path]:
     ids = result.scenario.spec.params.ids
     lab = LABELS[kind]
     t = result.t
-    quantum = result.controller in ("qsdc", "qdc")
+    quantum = result.controller in QUANTUM_MODES
     fig, axes = new_figure(2, 2, width=12.0, height=7.0)
     (ax_v, ax_s), (ax_u, ax_b) = axes
     for i in ids:
@@ -47,6 +48,7 @@ def plot_grid_run(result, outdir: Path) -> list[Path]:
     ax_u.set(xlabel="t (s)", ylabel=lab["u"], title=f"(c) controller output at DER {der}")
     for ax in (ax_v, ax_s, ax_u):
         _event_lines(ax, result)
+        mark_alarms(ax, result)
     if quantum and len(result.telemetry["step"]):
         dt = result.scenario.settings["dt"]
         tt = result.telemetry["step"] * dt

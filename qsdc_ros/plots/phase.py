@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .style import new_figure, plt, save
+from .style import mark_alarms, new_figure, plt, save
 
 
 def plot_phase_run(result, outdir: Path) -> list[Path]:
@@ -22,6 +22,7 @@ def plot_phase_run(result, outdir: Path) -> list[Path]:
     ax.set(xlabel="t (s)", ylabel="phase (rad)",
            title=f"{result.scenario.name}: {result.controller.upper()}")
     ax.legend(loc="best", fontsize=8)
+    mark_alarms(ax, result)
     for i in ids:
         err = np.abs(result.columns[f"phi_{i}"] - target)
         ax_err.semilogy(t, np.maximum(err, 1e-16), label=f"node {i}")

@@ -21,3 +21,11 @@ def save(fig, path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def mark_alarms(ax, result) -> None:
+    """A red dashed line at each eavesdropper alarm of ``result`` (t in s), labelled with its link."""
+    for alarm in getattr(result, "alarms", []):
+        ax.axvline(alarm["t"], color="C3", lw=1.0, ls="--")
+        ax.annotate(f"alarm {alarm['link']}", (alarm["t"], 1.0), xycoords=("data", "axes fraction"),
+                    xytext=(3, -10), textcoords="offset points", color="C3", fontsize=7)

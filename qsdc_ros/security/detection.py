@@ -115,8 +115,9 @@ class DetectionReport:
             lines += ["", "| attacker | failed copies (measured) | bound / analytic | failed pairs (measured) |",
                       "|---|---|---|---|"]
             for a, r in self.failures.items():
-                lines.append(f"| {a} | {r['copy']:.4f} +- {r['copy_se']:.4f} | "
-                             f"{attack_failure(a, self.channel_noise):.4f} | {r['pair']:.4f} +- {r['pair_se']:.4f} |")
+                expected = self.channel_noise / 2 if a == "honest" else attack_failure(a, self.channel_noise)
+                lines.append(f"| {a} | {r['copy']:.4f} +- {r['copy_se']:.4f} | {expected:.4f} | "
+                             f"{r['pair']:.4f} +- {r['pair_se']:.4f} |")
         return "\n".join(lines) + "\n"
 
 
@@ -139,10 +140,11 @@ def detection_report(fractions, channel_noise: float = 0.01, dt: float = 0.01, t
     link_hours : float
         Honest link-hours simulated per f (as one-hour links with different keys).
     failure_pairs : int
-        Check pairs for the measured failure rates of each attacker.
+        Check pairs for the measured failure rates of an honest link and of each attacker.
     """
     report = DetectionReport(channel_noise, dt)
-    report.failures = {a: failure_rates(a, failure_pairs, seed, channel_noise) for a in ATTACK_FAILURE}
+    report.failures = {a or "honest": failure_rates(a, failure_pairs, seed, channel_noise)
+                       for a in (None, *ATTACK_FAILURE)}
     hour_steps = int(round(3600.0 / dt))
     total = len(fractions) * (math.ceil(link_hours) + 2 * trials)
     done = 0
