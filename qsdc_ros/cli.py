@@ -473,6 +473,8 @@ def _add_node_parsers(sub) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from .scenario.loader import COMMON_SETTINGS, SETTING_DEFAULTS
+
     parser = argparse.ArgumentParser(
         prog="qsdc",
         description="Quantum-secure distributed control (QSDC) of microgrids: run the paper's scenarios in "
@@ -498,15 +500,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="Run SCENARIO (a name from `qsdc scenarios` or a .yaml path) in process and write "
                     "DIR/summary.json, DIR/trajectories.csv (t, then phi_<id> ...), DIR/telemetry.csv and PNG plots.",
         epilog="Settings for --set (bare numbers are in s or rad; units allowed, e.g. dt='5 ms'):\n"
-               "  dt, t_end      control step and duration (s)\n"
-               "  shots          shots per twin measurement, 0 = exact expectations\n"
-               "  seed           seed of all random streams\n"
-               "  integrator     first-order (the paper's step, needs K*dt <= 1) or exact\n"
-               "  key_seed       pre-shared secret the per-link keys of qsdc-keyed derive from\n"
-               "  link_keys      pre-shared (from key_seed) or bb84 (a BB84 exchange per link before the run)\n"
-               "  bb84_qubits    qubits per BB84 exchange and directed link (default 32768)\n"
-               "  check_fraction fraction of steps per link sent as check pairs, [0, 1) (qsdc-keyed)\n"
-               "  channel_noise  depolarizing probability per transmitted qubit, [0, 1] (default 0)\n"
+               + "".join(f"  {name:<15}{text}" + (f" (default {SETTING_DEFAULTS[name]})" if name in SETTING_DEFAULTS
+                                                    else "") + "\n" for name, (_, text) in COMMON_SETTINGS.items()) +
                "eve-single-qubit takes: phase (rad), shots, trials, seed.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenario", metavar="SCENARIO")

@@ -36,8 +36,7 @@ COMMON_SETTINGS: dict[str, tuple[str, str]] = {
     "seed": ("integer", "seed of every random stream of the run"),
     "integrator": ("integrator", "Lindblad step: first-order (the paper's) or exact"),
     "key_seed": ("integer", "pre-shared secret from which the per-link keys of qsdc-keyed derive"),
-    "link_keys": ("link_keys", "where qsdc-keyed's link keys come from: pre-shared (key_seed) or bb84 (an "
-                               "in-process BB84 exchange per directed link before the run)"),
+    "link_keys": ("link_keys", "qsdc-keyed's link keys: pre-shared (from key_seed) or bb84 (exchanged first)"),
     "bb84_qubits": ("count", "qubits each BB84 exchange sends per directed link"),
     "check_fraction": ("fraction", "fraction of steps per link that are check pairs, in [0, 1) (qsdc-keyed)"),
     "channel_noise": ("probability", "depolarizing probability per transmitted qubit, in [0, 1]"),
