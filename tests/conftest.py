@@ -65,3 +65,25 @@ def short_ac_step_load_inproc(short_ac_step_load):
     from qsdc_ros.scenario import load_scenario
 
     return run_inproc(load_scenario(str(short_ac_step_load)), "qsdc")
+
+
+@pytest.fixture(scope="session")
+def inproc_run():
+    """``inproc_run(scenario, controller, **settings)``: an in-process run with its channel traffic captured,
+    computed once per session for each (scenario, controller, settings)."""
+    from qsdc_ros.engine import run_inproc
+    from qsdc_ros.scenario import load_scenario
+    from qsdc_ros.security.capture import TrafficCapture
+
+    cache = {}
+
+    def run(scenario: str, controller: str, **settings):
+        key = (scenario, controller, tuple(sorted(settings.items())))
+        if key not in cache:
+            capture = TrafficCapture()
+            result = run_inproc(load_scenario(scenario, {k: str(v) for k, v in settings.items()}), controller,
+                                channel=capture)
+            cache[key] = (result, capture)
+        return cache[key]
+
+    return run

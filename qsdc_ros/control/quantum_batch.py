@@ -24,11 +24,12 @@ import numpy as np
 
 from ..quantum.register import check_first_order_step
 from .neighbour_table import NeighbourTable
-from .phase_key import network_phase_key
-from .quantum_controller import MODES, der_rng
+from .quantum_controller import der_rng
 
 log = logging.getLogger(__name__)
 
+#: the modes this batch steps (qsdc-keyed's per-link keys and check pairs run per DER)
+BATCHED_MODES = ("qsdc", "qdc")
 THETA_BLOCK = 256  # theta values drawn per DER at once (exact expectations: the stream holds nothing else)
 
 
@@ -70,7 +71,8 @@ class QuantumBatch:
     ----------
     ids : list of int
         DER ids, in plant order.
-    mode : {"qsdc", "qdc", "qsdc-keyed"}
+    mode : {"qsdc", "qdc"}
+        The per-link keys and check pairs of qsdc-keyed are not batched (that mode runs per DER).
     phase0 : numpy.ndarray
         Initial phase of each DER (rad).
     seed : int
@@ -83,19 +85,15 @@ class QuantumBatch:
         Polar angle (rad) of each DER's first pair, NaN where it is drawn.
     check_pinner_range : bool
         Warn once per DER when its pinner leaves [0, pi/2).
-    key_seed : int, optional
-        The keyed mode's pre-shared secret.
     """
 
     def __init__(self, ids, mode: str, phase0: np.ndarray, seed: int, pinner_gain: float = 1.0, shots: int = 0,
-                 theta0: np.ndarray | None = None, check_pinner_range: bool = False, key_seed: int | None = None):
-        if mode not in MODES:
-            raise ValueError(f"unknown quantum controller mode {mode!r}; choose one of {MODES}")
+                 theta0: np.ndarray | None = None, check_pinner_range: bool = False):
+        if mode not in BATCHED_MODES:
+            raise ValueError(f"quantum mode {mode!r} is not batched; batched are {BATCHED_MODES}")
         if pinner_gain <= 0:
             raise ValueError(f"pinner_gain must be > 0, got {pinner_gain}")
-        if mode == "qsdc-keyed" and key_seed is None:
-            raise ValueError("the keyed mode needs a key_seed (the pre-shared secret)")
-        self.ids, self.mode, self.key_seed = list(ids), mode, key_seed
+        self.ids, self.mode = list(ids), mode
         self.phase = np.array(phase0, dtype=float)
         self.pinner_gain, self.shots = pinner_gain, shots
         n = len(self.ids)
@@ -143,10 +141,9 @@ class QuantumBatch:
         """
         step, t, sharing, purity = readings.step, readings.t, readings.sharing, readings.purity
         live = np.flatnonzero(readings.connected)
-        key = network_phase_key(self.key_seed, step) if self.mode == "qsdc-keyed" else 0.0
         # own twins: cos(theta/2)|0> + e^{i phi} sin(theta/2)|1>, kept as rho_00, rho_11 and rho_10 = re + i im
         theta = self._theta(live)
-        prepared = self.phase + key
+        prepared = self.phase
         st, z = np.sin(theta), np.cos(theta)
         half_st = 0.5 * st
         a10r, a10i = half_st * np.cos(prepared), half_st * np.sin(prepared)
@@ -181,7 +178,7 @@ class QuantumBatch:
         ey = np.minimum(1.0, np.maximum(-1.0, 2.0 * r10i))
         if self.shots:
             ex, ey = self._sample(live, ex, ey)
-        self.phase[live] = self._readout(ex[live], ey[live], key)
+        self.phase[live] = self._readout(ex[live], ey[live])
         tel = self.telemetry
         tel[:] = np.nan
         tel[0, live], tel[1, live] = self.phase[live], pinner[live]
@@ -198,13 +195,10 @@ class QuantumBatch:
             ey[k] = (2.0 * rng.binomial(shots, 0.5 * (1.0 + ey[k])) - shots) / shots
         return ex, ey
 
-    def _readout(self, ex: np.ndarray, ey: np.ndarray, key: float) -> list[float]:
+    def _readout(self, ex: np.ndarray, ey: np.ndarray) -> list[float]:
         if self.mode == "qdc":
             return [math.acos(min(1.0, max(-1.0, x))) for x in ex.tolist()]
-        phases = [math.atan2(y, x) for x, y in zip(ex.tolist(), ey.tolist())]
-        if self.mode == "qsdc-keyed":  # the register held phi + k everywhere; take the key off again
-            return [math.remainder(p - key, 2.0 * math.pi) for p in phases]
-        return phases
+        return [math.atan2(y, x) for x, y in zip(ex.tolist(), ey.tolist())]
 
     def _warn(self, live: np.ndarray, pinner: np.ndarray, t: float) -> None:
         bad = live[~self._warned[live] & ~((pinner[live] >= 0.0) & (pinner[live] < 0.5 * np.pi))]

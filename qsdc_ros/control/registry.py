@@ -42,6 +42,9 @@ class ControllerKind:
         ``build_batch(scenario, plant) -> batch``: every DER's controller as one array-stepped object for
         the batched in-process engine, from the plant's initial state (what each DER's first measurement
         shows); None when the kind has no batched form.
+    keyed : bool
+        Its links carry per-link phase keys (and, with ``check_fraction``, check pairs); link secrets come
+        from the scenario's ``key_seed``, a keystore or a BB84 exchange.
     style : tuple of (str, str)
         Matplotlib colour and line style in comparison plots.
     benchmark_only : bool
@@ -56,6 +59,7 @@ class ControllerKind:
     build_batch: Callable | None = None
     style: tuple[str, str] = ("0.5", "-")
     benchmark_only: bool = False
+    keyed: bool = False
 
 
 def _initial_secondary(measurement: Measurement) -> float:
@@ -66,7 +70,7 @@ def _initial_secondary(measurement: Measurement) -> float:
 def _quantum_arguments(scenario, mode: str, der_id: int, initial_secondary: float) -> dict:
     """Keyword arguments of DER ``der_id``'s quantum controller (per DER and batched alike)."""
     s = scenario.settings
-    common = dict(mode=mode, seed=s["seed"], shots=s["shots"], key_seed=s["key_seed"])
+    common = dict(mode=mode, seed=s["seed"], shots=s["shots"])
     if scenario.model == "phase":
         node = next(n for n in scenario.spec.nodes if n.der_id == der_id)
         return dict(common, phase0=node.phase0, pinner_gain=1.0, theta0=node.theta0, check_pinner_range=False)
@@ -74,10 +78,33 @@ def _quantum_arguments(scenario, mode: str, der_id: int, initial_secondary: floa
     return dict(common, phase0=gain * initial_secondary, pinner_gain=gain, theta0=None, check_pinner_range=True)
 
 
-def _build_quantum(mode: str):
-    def build(scenario, der_id: int, measurement: Measurement) -> QuantumController:
+def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
+    """What a DER's quantum controller needs of the channel's security: channel noise (every quantum mode);
+    link secrets, check fraction, the sequential test and the DER's neighbours (keyed mode)."""
+    from ..engine.factory import communication_edges
+    from ..scenario.graph import neighbours
+    from ..security.link_keys import LinkKeys
+    from ..security.sequential_test import design_cusum
+
+    s = scenario.settings
+    out = {"channel_noise": s["channel_noise"]}
+    if keyed:
+        if link_keys is None:
+            if s["link_keys"] == "bb84":
+                raise ValueError("BB84 link keys come out of the key exchange: run it first "
+                                 "(qsdc_ros.security.key_exchange.exchange_keys) and pass its link_keys")
+            link_keys = LinkKeys.pre_shared(s["key_seed"], communication_edges(scenario))
+        out.update(link_keys=link_keys, check_fraction=s["check_fraction"],
+                   cusum=design_cusum(s["channel_noise"], s["check_fraction"], s["dt"]) if s["check_fraction"]
+                   else None, neighbours=neighbours(communication_edges(scenario), der_id))
+    return out
+
+
+def _build_quantum(mode: str, keyed: bool = False):
+    def build(scenario, der_id: int, measurement: Measurement, link_keys=None) -> QuantumController:
         return QuantumController(der_id, integrator=scenario.settings["integrator"],
-                                 **_quantum_arguments(scenario, mode, der_id, _initial_secondary(measurement)))
+                                 **_quantum_arguments(scenario, mode, der_id, _initial_secondary(measurement)),
+                                 **_security_arguments(scenario, keyed, der_id, link_keys))
     return build
 
 
@@ -99,8 +126,7 @@ def _batch_quantum(mode: str):
         first = per_der[0]
         theta0 = np.array([np.nan if a["theta0"] is None else a["theta0"] for a in per_der])
         return QuantumBatch(plant.ids, mode, np.array([a["phase0"] for a in per_der]), first["seed"],
-                            first["pinner_gain"], first["shots"], theta0, first["check_pinner_range"],
-                            first["key_seed"])
+                            first["pinner_gain"], first["shots"], theta0, first["check_pinner_range"])
     return build_batch
 
 
@@ -117,12 +143,12 @@ def _batch_droop(scenario, plant):
     return DroopBatch(len(plant.ids))
 
 
-def _build_dapi(scenario, der_id: int, measurement: Measurement) -> DapiController:
+def _build_dapi(scenario, der_id: int, measurement: Measurement, link_keys=None) -> DapiController:
     params = scenario.spec.params
     return DapiController(der_id, _initial_secondary(measurement), params.dapi_gain, params.frequency)
 
 
-def _build_droop(scenario, der_id: int, measurement: Measurement) -> DroopOnly:
+def _build_droop(scenario, der_id: int, measurement: Measurement, link_keys=None) -> DroopOnly:
     return DroopOnly(der_id)
 
 
@@ -144,8 +170,8 @@ class FloorController:
         self.telemetry = Telemetry(0, der_id, 0.0, 0.0, (1.0, 0.0, 0.0))
         self.warnings: list[str] = []
 
-    def outgoing(self, step: int):
-        """The same pair every step."""
+    def outgoing(self, step: int, destination: int | None = None):
+        """The same pair every step, for every destination."""
         return self._pair
 
     def update(self, measurement: Measurement, received, dt: float) -> Command:
@@ -154,7 +180,7 @@ class FloorController:
         return Command(measurement.step, self.der_id, self.secondary, 0.0)
 
 
-def _build_floor(scenario, der_id: int, measurement: Measurement) -> FloorController:
+def _build_floor(scenario, der_id: int, measurement: Measurement, link_keys=None) -> FloorController:
     return FloorController(der_id, _initial_secondary(measurement))
 
 
@@ -163,8 +189,9 @@ CONTROLLERS: dict[str, ControllerKind] = {k.name: k for k in (
                    _build_quantum("qsdc"), _batch_quantum("qsdc"), ("0.3", "--")),
     ControllerKind("qdc", "quantum", True, "the earlier quantum distributed control: equator, arccos read-out",
                    _build_quantum("qdc"), _batch_quantum("qdc"), ("C2", "-")),
-    ControllerKind("qsdc-keyed", "quantum", True, "QSDC with a secret network phase key on every channel state",
-                   _build_quantum("qsdc-keyed"), _batch_quantum("qsdc-keyed"), ("C4", "-.")),
+    ControllerKind("qsdc-keyed", "quantum", True, "QSDC with a secret phase key per link, and optional check pairs "
+                   "that detect an eavesdropper", _build_quantum("qsdc-keyed", keyed=True), None, ("C4", "-."),
+                   keyed=True),
     ControllerKind("dapi", "classical", True, "classical distributed-averaging PI (Simpson-Porco et al. 2015)",
                    _build_dapi, _batch_dapi, ("C3", "--")),
     ControllerKind("none", None, False, "primary droop alone, no secondary control", _build_droop, _batch_droop,
@@ -192,7 +219,7 @@ def controller_kind(name: str) -> ControllerKind:
         raise ValueError(f"unknown controller {name!r}; known: {', '.join(names(True))}") from None
 
 
-def build_controller(scenario, name: str, der_id: int, measurement: Measurement):
+def build_controller(scenario, name: str, der_id: int, measurement: Measurement, link_keys=None):
     """The controller of DER ``der_id``, from the first (connected) measurement that DER sees.
 
     Parameters
@@ -205,8 +232,11 @@ def build_controller(scenario, name: str, der_id: int, measurement: Measurement)
     measurement : Measurement
         The DER's first measurement; microgrid controllers start in the steady state it shows
         (secondary variable = sharing term, Hz or V).
+    link_keys : LinkKeys, optional
+        Secrets of the links (keyed mode): a BB84 exchange's or a keystore's; the ``key_seed`` ones when
+        omitted.
     """
-    return controller_kind(name).build(scenario, der_id, measurement)
+    return controller_kind(name).build(scenario, der_id, measurement, link_keys)
 
 
 def build_batch(scenario, name: str, plant):

@@ -19,15 +19,26 @@ class UnsupportedController(ValueError):
 
 
 def check_controller(scenario: Scenario, controller: str) -> None:
-    """Raise UnsupportedController, naming the ones that apply, when ``scenario`` does not list ``controller``."""
+    """Raise UnsupportedController, naming the ones that apply, when ``scenario`` does not list ``controller``,
+    or when the security settings need a keyed controller and it is not one."""
     try:
-        if controller_kind(controller).benchmark_only:
-            return
+        kind = controller_kind(controller)
     except ValueError as exc:
         raise UnsupportedController(str(exc)) from None
+    if kind.benchmark_only:
+        return
     if controller not in scenario.controllers:
         raise UnsupportedController(
             f"controller {controller!r} does not apply to {scenario.name}; it runs with: {', '.join(scenario.controllers)}")
+    s = scenario.settings
+    keyed = [n for n in scenario.controllers if controller_kind(n).keyed] or ["a keyed controller"]
+    if s.get("check_fraction") and not kind.keyed:
+        raise UnsupportedController(
+            f"check pairs (check_fraction = {s['check_fraction']:g}) need --controller {keyed[0]}: without a phase "
+            f"key on the link an eavesdropper could tell a check state from data")
+    if s.get("link_keys") == "bb84" and not kind.keyed:
+        raise UnsupportedController(f"BB84 link keys (link_keys = bb84) feed the per-link keys of {keyed[0]}, "
+                                    f"not {controller}")
 
 
 def communication_edges(scenario: Scenario) -> tuple[tuple[int, int], ...]:

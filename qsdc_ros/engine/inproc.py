@@ -1,9 +1,9 @@
 """The centralized in-process engine: every DER and the plant in one lockstep loop.
 
-Per step k: the plant measures; every connected DER prepares its twin pair;
-each connected DER steps with the pairs of the neighbours the plant listed;
-the plant advances with the commands. The ROS engine moves the same objects'
-inputs and outputs between processes in the same order.
+Per step k: the plant measures; every connected DER prepares its twin pair
+for each neighbour; each connected DER steps with the pairs of the neighbours
+the plant listed; the plant advances with the commands. The ROS engine moves
+the same objects' inputs and outputs between processes in the same order.
 
 Two paths do this. The **batched** path (:mod:`qsdc_ros.engine.batched`, the
 default) steps all DERs at once as arrays; the **per-DER** path below steps one
@@ -14,8 +14,9 @@ cannot reproduce it (:func:`per_der_reason`) or when asked for (``path="per-der"
 
 from __future__ import annotations
 
-from ..scenario.loader import Scenario
 from ..control.registry import controller_kind
+from ..scenario.loader import Scenario
+from ..security.link_keys import LinkKeys
 from .factory import build_controller, build_plant, check_controller
 from .result import RunResult, TelemetryLog
 from .steps import ProgressFn, TimedSteps
@@ -25,15 +26,20 @@ PATHS = ("auto", "batched", "per-der")
 
 def per_der_reason(scenario: Scenario, controller: str, channel=None) -> str | None:
     """Why this run needs the per-DER path, or None when the batched path reproduces it."""
+    kind, s = controller_kind(controller), scenario.settings
     if channel is not None:
         return "an attacker acts on each channel packet"
-    if scenario.settings.get("integrator") == "exact" and controller_kind(controller).link == "quantum":
+    if kind.keyed:
+        return "per-link keys and check pairs are not batched"
+    if kind.link == "quantum" and s.get("channel_noise"):
+        return "channel noise is not batched"
+    if s.get("integrator") == "exact" and kind.link == "quantum":
         return "the exact Lindblad integrator is not batched"
     return None
 
 
 def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None = None, channel=None,
-               path: str = "auto") -> RunResult:
+               path: str = "auto", link_keys: LinkKeys | None = None) -> RunResult:
     """Run ``scenario`` with ``controller`` in this process.
 
     Parameters
@@ -51,11 +57,14 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     path : {"auto", "batched", "per-der"}
         ``auto``: batched unless :func:`per_der_reason` gives a reason; ``batched`` refuses
         (ValueError) what it cannot reproduce; ``per-der`` always steps one controller per DER.
+    link_keys : LinkKeys, optional
+        Secrets of the links for the keyed mode; by default the ``key_seed`` ones,
+        or with ``link_keys = bb84`` the outcome of an in-process BB84 exchange.
 
     Returns
     -------
     RunResult
-        With ``engine_path`` saying which path ran (and why, for per-DER).
+        With ``engine_path`` saying which path ran (and why, for per-DER) and the eavesdropping ``alarms``.
     """
     if path not in PATHS:
         raise ValueError(f"unknown in-process path {path!r}; choose one of {PATHS}")
@@ -69,6 +78,9 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         return run_batched(scenario, controller, progress)
     steps = TimedSteps(scenario.n_steps, progress)
     plant = build_plant(scenario, controller)
+    notes = []
+    if controller_kind(controller).keyed and link_keys is None and scenario.settings["link_keys"] == "bb84":
+        link_keys, notes = bb84_link_keys(scenario)
     controllers = {}  # built at each DER's first connected step, as a DER node does
     telemetry = TelemetryLog(plant.ids)
     dt = scenario.settings["dt"]
@@ -77,18 +89,35 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         live = [i for i in plant.ids if measurements[i].connected]
         for i in live:
             if i not in controllers:
-                controllers[i] = build_controller(scenario, controller, i, measurements[i])
-        outgoing = {i: controllers[i].outgoing(step) for i in live}
+                controllers[i] = build_controller(scenario, controller, i, measurements[i], link_keys)
         commands = {}
         for i in live:
-            if channel is None:
-                received = {j: outgoing[j] for j in measurements[i].neighbors}
-            else:
-                received = {j: channel(step, j, i, outgoing[j]) for j in measurements[i].neighbors}
+            received = _deliver(controllers, step, i, measurements[i].neighbors, channel)
             commands[i] = controllers[i].update(measurements[i], received, dt)
             telemetry.add(controllers[i].telemetry)
         plant.advance(step, commands)
-    warnings = [w for c in controllers.values() for w in getattr(c, "warnings", [])]
+    warnings = notes + [w for c in controllers.values() for w in getattr(c, "warnings", [])]
+    alarms = sorted((a for c in controllers.values() for a in getattr(c, "alarms", [])), key=lambda a: a.step)
     return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=steps.wall_s,
-                     warnings=warnings, events=plant.fired_events(),
+                     warnings=warnings, events=plant.fired_events(), alarms=[a.as_dict() for a in alarms],
                      engine_path=f"per-der ({reason or 'asked for'})", setup_s=steps.setup_s)
+
+
+def _deliver(controllers, step: int, receiver: int, neighbours, channel) -> dict:
+    """What reaches ``receiver`` at ``step``: each neighbour's pair for it, through ``channel``; nothing on a
+    link the sender has no pair for (a refused keyed link, droop alone)."""
+    received = {}
+    for j in neighbours:
+        payload = controllers[j].outgoing(step, receiver)
+        if payload is not None:
+            received[j] = payload if channel is None else channel(step, j, receiver, payload)
+    return received
+
+
+def bb84_link_keys(scenario: Scenario) -> tuple[LinkKeys, list[str]]:
+    """The keys of an in-process BB84 exchange on every directed link, and a line for each link it refused."""
+    from ..security.key_exchange import exchange_keys
+
+    report = exchange_keys(scenario)
+    return report.link_keys(), [f"link {link} refused: {r.reason}" for link, r in report.results.items()
+                                if r.status != "ok"]

@@ -125,15 +125,18 @@ class RunResult:
         Wall-clock time of the run (s).
     engine_path : str, optional
         Which in-process path stepped the DERs (``batched``, or ``per-der`` with the reason).
+    alarms : list of dict, optional
+        Eavesdropper alarms, ``{"link": "i>j", "t": s, "der": receiver, ...}``, in order.
     """
 
     def __init__(self, scenario: Scenario, engine: str, controller: str, columns, telemetry,
                  wall_s: float = float("nan"), warnings: list | None = None, events: list | None = None,
-                 engine_path: str | None = None, setup_s: float = float("nan")):
+                 engine_path: str | None = None, setup_s: float = float("nan"), alarms: list | None = None):
         self.scenario, self.engine, self.controller = scenario, engine, controller
         self.columns, self.telemetry = Trajectory.from_columns(columns), Trajectory.from_columns(telemetry)
         self.wall_s, self.engine_path, self.setup_s = wall_s, engine_path, setup_s
         self.warnings, self.events = list(warnings or []), list(events or [])
+        self.alarms = list(alarms or [])
         self.metrics = metrics.compute(scenario, columns)
 
     @property
@@ -143,7 +146,8 @@ class RunResult:
 
     def summary(self) -> dict:
         """What ``summary.json`` holds: scenario, engine, controller, settings (dt and t_end in s), wall time of
-        the steps and set-up time before them (s), the in-process path, warnings, fired events and metrics."""
+        the steps and set-up time before them (s), the in-process path, warnings, fired events, eavesdropper
+        alarms (t in s) and metrics."""
         s = self.scenario.settings
         return {
             "scenario": self.scenario.name,
@@ -160,6 +164,7 @@ class RunResult:
             "engine_path": self.engine_path,
             "warnings": self.warnings,
             "events": [{"t": t, "event": e} for t, e in self.events],
+            "alarms": self.alarms,
             "metrics": self.metrics,
         }
 

@@ -12,7 +12,7 @@ from ..engine.factory import check_controller, communication_edges, der_ids
 from ..scenario.graph import parse_links
 from ..scenario.loader import load_scenario
 from . import topics as names
-from .model import (ATTACKS, DISCOVERY, EXECUTORS, HostSpec, Link, LockstepSettings, NodeSpec, PlanError,
+from .model import (ATTACKS, DISCOVERY, EXECUTORS, INTERCEPT_ATTACKERS, HostSpec, Link, LockstepSettings, NodeSpec, PlanError,
                     ProcessSpec, RosSettings, RunPlan, TopicSpec)
 
 #: message types of the fixed topics
@@ -84,6 +84,7 @@ def _expand(pattern: str, present: list[str], ids: list[int]) -> list[str]:
 def build_plan(scenario: str, controller: str | None = None, settings: dict[str, str] | None = None, *,
                ders_per_process: int = 1, eavesdropper: bool = True, links: str | None = None,
                recorder: bool = True, attack: str | None = None, intercept_resend: bool = False,
+               attacker: str = "measure", intercept_links: str | None = None, fraction: float = 1.0,
                keystore: str | None = None, executor: str = "events", realtime: bool = False,
                timeout: float = 2.0, neighbour_timeout: float = 1.0, startup_timeout: float = 120.0,
                compose: list[str] | None = None, hosts: list[str] | None = None, discovery: str | None = None,
@@ -106,7 +107,9 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
     attack : str, optional
         ``forge:I>J[:PHASE]`` or ``replay:I>J[:LAG]``: a forger node on that link.
     intercept_resend : bool
-        The eavesdropper measures every copy and forwards the collapsed pair (all links).
+        The eavesdropper taps every link and forwards each packet on the topic its receiver reads: measured
+        and resent by ``attacker`` (``measure`` or ``estimate``) on ``intercept_links`` (default all) for a
+        ``fraction`` of the packets, untouched otherwise.
     keystore : str, optional
         Path of the per-link HMAC keys; every DER signs and checks its packets.
     executor : {"events", "single"}
@@ -166,6 +169,14 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             raise refuse("--intercept-resend", "intercept-resend needs the eavesdropper on every link")
         if attack_spec:
             raise refuse("--intercept-resend", "choose one attack: intercept-resend or a forger")
+        if attacker not in INTERCEPT_ATTACKERS:
+            raise refuse("--attacker", f"{attacker!r} is not one of {', '.join(INTERCEPT_ATTACKERS)}")
+        if not 0 < fraction <= 1:
+            raise refuse("--fraction", f"the attacked share of packets lies in (0, 1], got {fraction}")
+        try:
+            attacked = tuple(Link(i, j) for i, j in parse_links(intercept_links, edges) or ())
+        except ValueError as exc:
+            raise refuse("--intercept-links", str(exc)) from None
 
     # --- nodes -----------------------------------------------------------------------
     der_name = {i: f"der{i}" for i in ids}
@@ -240,7 +251,8 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             spec["der_id"] = int(node[3:])
         if role in FILES:
             spec["file"] = FILES[role]
-            spec["intercept_resend"] = intercept_resend and role == "eavesdropper"
+            if intercept_resend and role == "eavesdropper":
+                spec.update(intercept_resend=True, attacker=attacker, links=attacked, fraction=float(fraction))
         if role == "forger":
             spec.update(attack=attack_spec.kind, link=attack_spec.link, value=attack_spec.value)
         nodes[node] = NodeSpec(**spec)
@@ -259,6 +271,9 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
                              ("plant",)),
                    # read by the host agents (qsdc host), which are not nodes of the plan
                    TopicSpec(names.RUN_END, READY, "latched", "run_end", ("plant",), ())]
+    if kind.keyed:  # check pairs can raise eavesdropping alarms: the plant puts them in the summary
+        topic_list.append(TopicSpec(names.ALARMS, READY, "lockstep", "alarm", tuple(der_name[i] for i in ids),
+                                    ("plant", *rec)))
     if kind.link:
         link_type = names.LINK_TYPES[kind.link]
         for i, j in directed:

@@ -27,10 +27,11 @@ STOP_STAGE = {"forger": 0, "der": 1, "plant": 1, "eavesdropper": 2, "recorder": 
 #: the QoS a topic's writers offer (ros/qos.py holds the profiles; recorders read keep-all)
 QOS_NAMES = ("lockstep", "latched")
 #: what a topic carries, for the nodes that use it
-TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end")
+TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end", "alarm")
 DISCOVERY = ("localhost", "subnet", "peers")
 EXECUTORS = ("events", "single")
 ATTACKS = ("forge", "replay")
+INTERCEPT_ATTACKERS = ("measure", "estimate")
 
 
 class PlanError(ScenarioError):
@@ -79,7 +80,15 @@ class NodeSpec:
     file : str, optional
         The MCAP file a recorder writes, relative to the run's output folder.
     intercept_resend : bool
-        Eavesdropper: measure every tapped copy and forward the collapsed pair.
+        Eavesdropper: forward every tapped packet on the topic its receiver reads, measured and resent on the
+        attacked links (``links``, default all) for a ``fraction`` of the packets, by ``attacker``.
+    attacker : {"measure", "estimate"}, optional
+        Eavesdropper with intercept-resend: one-copy measurements per twin, or the optimal two-copy estimate
+        resent as identical twins.
+    links : tuple of Link
+        Eavesdropper with intercept-resend: the links she attacks (empty: all she taps).
+    fraction : float
+        Eavesdropper with intercept-resend: the share of packets she takes on those links (0, 1].
     attack : str, optional
         Forger: ``forge`` or ``replay``.
     link : Link, optional
@@ -94,6 +103,9 @@ class NodeSpec:
     der_id: int | None = None
     file: str | None = None
     intercept_resend: bool = False
+    attacker: str | None = None
+    links: tuple = ()
+    fraction: float = 1.0
     attack: str | None = None
     link: Link | None = None
     value: float | None = None
@@ -278,7 +290,11 @@ class RunPlan:
             if n.file is not None:
                 out["file"] = n.file
             if n.intercept_resend:
-                out["intercept_resend"] = True
+                out.update(intercept_resend=True, attacker=n.attacker or "measure")
+                if n.links:
+                    out["links"] = [str(link) for link in n.links]
+                if n.fraction != 1.0:
+                    out["fraction"] = n.fraction
             if n.attack is not None:
                 out.update(attack=n.attack, link=str(n.link))
                 if n.value is not None:
@@ -461,7 +477,8 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
     nodes = {}
     for name in nodes_s.data:
         n = _section(nodes_s.data[name], source, nodes_s.key(name))
-        n.unknown_keys({"role", "der_id", "file", "intercept_resend", "attack", "link", "value"})
+        n.unknown_keys({"role", "der_id", "file", "intercept_resend", "attacker", "links", "fraction", "attack", "link",
+                        "value"})
         role = _choice(n, "role", ROLES)
         if name not in home:
             raise PlanError(source, n.key("role"), f"node {name} is in no process")
@@ -474,6 +491,20 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
         if role in ("eavesdropper", "recorder"):
             spec["file"] = str(n.raw("file"))
             spec["intercept_resend"] = bool(n.raw("intercept_resend", False))
+            if spec["intercept_resend"]:
+                spec["attacker"] = _choice(n, "attacker", INTERCEPT_ATTACKERS, "measure")
+                links = n.raw("links", []) or []
+                if not isinstance(links, list):
+                    raise PlanError(source, n.key("links"), f"expected a list of links I>J, got {links!r}")
+                try:
+                    spec["links"] = tuple(Link.parse(x) for x in links)
+                except ValueError as exc:
+                    raise PlanError(source, n.key("links"), str(exc)) from None
+                fraction = n.raw("fraction", 1.0)
+                if isinstance(fraction, bool) or not isinstance(fraction, (int, float)) or not 0 < fraction <= 1:
+                    raise PlanError(source, n.key("fraction"), f"the attacked share of packets lies in (0, 1], got "
+                                                               f"{fraction!r}")
+                spec["fraction"] = float(fraction)
         if role == "forger":
             spec.update(attack=_choice(n, "attack", ATTACKS), link=_link(n, "link"), value=n.raw("value", None))
         nodes[str(name)] = NodeSpec(**spec)

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..control.registry import controller_kind
 from .envelope import LINES_UP_TO, draw_envelope, envelope
-from .style import new_figure, plt, save
+from .style import mark_alarms, new_figure, plt, save
 
 LABELS = {
     "ac": {"value": ("f", "frequency (Hz)"), "share": ("nP", "$n_i P_i$ (Hz)"), "u": "secondary $u_2$ (Hz)"},
@@ -59,6 +59,7 @@ def plot_grid_run(result, outdir: Path) -> list[Path]:
     ax_u.set(xlabel="t (s)", ylabel=lab["u"], title=f"(c) controller output at DER {der}")
     for ax in (ax_v, ax_s, ax_u):
         _event_lines(ax, result)
+        mark_alarms(ax, result)
     if quantum and len(result.telemetry["step"]):
         dt = result.scenario.settings["dt"]
         tt = result.telemetry["step"] * dt

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from .envelope import LINES_UP_TO, draw_envelope, envelope
-from .style import new_figure, plt, save
+from .style import mark_alarms, new_figure, plt, save
 
 #: nodes drawn on the Bloch sphere at most (evenly spread over the ids)
 BLOCH_NODES = 12
@@ -40,6 +40,7 @@ def plot_phase_run(result, outdir: Path) -> list[Path]:
     ax.set(xlabel="t (s)", ylabel="phase (rad)",
            title=f"{result.scenario.name}: {result.controller.upper()}")
     ax.legend(loc="best", fontsize=8)
+    mark_alarms(ax, result)
     first = abs(float(wrap_angle(result.columns.row(0)[result.columns.index(names[:1])][0] - target)))
     ax_err.semilogy(t, first * np.exp(-t) + 1e-16, "k:", lw=1, label="$e^{-t}$")
     bound = result.metrics.get("convergence", {}).get("bound_rate")

@@ -17,12 +17,14 @@ controller, register and random stream.
 
 from __future__ import annotations
 
+import json
 import math
 import time
 from collections import Counter, defaultdict
 
 from qsdc_msgs.msg import Command as CommandMsg
 from qsdc_msgs.msg import Measurement as MeasurementMsg
+from std_msgs.msg import String
 
 from ..control.registry import build_controller, controller_kind
 from ..control.signals import Command, Measurement
@@ -65,11 +67,19 @@ class DerNode(PlanNode):
         self.controller = None  # built at the first connected measurement
         self.dt = self.scenario.settings["dt"]
         self.neighbour_timeout = plan.lockstep.neighbour_timeout
-        self.keystore = None
+        self.keystore = self.link_keys = None
         if plan.keystore:
             from ..security.keystore import Keystore
 
             self.keystore = Keystore.load(plan.keystore)
+            if self.kind.keyed:  # the keystore's link secrets key the links too
+                from ..security.link_keys import LinkKeys
+
+                self.link_keys = LinkKeys.from_keystore(self.keystore)
+        if self.kind.keyed and self.scenario.settings["link_keys"] == "bb84":
+            raise ValueError("link_keys = bb84 runs in process only so far (the exchange does not travel over "
+                             "ROS topics yet); use --engine inproc, or pre-shared link keys")
+        self.alarms_reported = 0
 
         # state of the lockstep
         self.measurement: Measurement | None = None
@@ -85,6 +95,8 @@ class DerNode(PlanNode):
         for topic in plan.writes(name):
             if topic.kind == "command":
                 self.command_pub = self.publisher(topic, CommandMsg)
+            elif topic.kind == "alarm":
+                self.alarm_pub = self.publisher(topic, String)
             elif topic.kind == "link":
                 self.link_pubs[topic.link.destination] = self.publisher(topic, self.link_codec.msg_type)
         for topic in plan.reads(name):
@@ -185,7 +197,7 @@ class DerNode(PlanNode):
             self._answer(Command(m.step, self.der_id, math.nan, math.nan), m.t, None)
             return
         if self.controller is None:
-            self.controller = build_controller(self.scenario, self.controller_name, self.der_id, m)
+            self.controller = build_controller(self.scenario, self.controller_name, self.der_id, m, self.link_keys)
         self.measurement, self.measurement_since = m, time.monotonic()
         if self.link_codec is not None:
             self._send_links(m)
@@ -193,14 +205,18 @@ class DerNode(PlanNode):
 
     def _send_links(self, m: Measurement) -> None:
         link, me = self.link_codec, self.der_id
-        prepared = link.prepare(self.controller.outgoing(m.step))  # once; only the destination differs
+        prepared = {}  # a payload shared by several links is packed once; only the destination differs
         for j in m.neighbors:
             pub = self.link_pubs.get(j)
-            if pub is None:
+            payload = self.controller.outgoing(m.step, j)
+            if pub is None or payload is None:  # None: a keyed link without a key sends nothing
                 continue
-            tag = b"" if self.keystore is None else codec.tag_of(link.fields(prepared, me, j, m.step, m.t),
+            parts = prepared.get(id(payload))
+            if parts is None:
+                parts = prepared[id(payload)] = link.prepare(payload)
+            tag = b"" if self.keystore is None else codec.tag_of(link.fields(parts, me, j, m.step, m.t),
                                                                  self.keystore)
-            pub.publish(link.encode(prepared, me, j, m.step, m.t, tag))
+            pub.publish(link.encode(parts, me, j, m.step, m.t, tag))
             self.published[j] += 1
 
     def report(self) -> None:
@@ -215,10 +231,22 @@ class DerNode(PlanNode):
         if m is None:
             return
         received = self.inbox.get(m.step, {})
-        if any(j not in received for j in m.neighbors):
+        listens = getattr(self.controller, "listens_to", None)  # a keyed link refused or alarmed: not waited for
+        if any(j not in received and (listens is None or listens(j)) for j in m.neighbors):
             return
-        command = self.controller.update(m, {j: received[j] for j in m.neighbors}, self.dt)
+        command = self.controller.update(m, {j: received[j] for j in m.neighbors if j in received}, self.dt)
+        self._report_alarms()
         self._answer(command, m.t, self.controller.telemetry)
+
+    def _report_alarms(self) -> None:
+        """Log and publish the eavesdropping alarms the last step raised (the plant puts them in the summary)."""
+        alarms = getattr(self.controller, "alarms", ())
+        for alarm in alarms[self.alarms_reported:]:
+            self.get_logger().error(f"eavesdropper alarm on link {alarm.link} at t = {alarm.t:.2f} s "
+                                    f"({alarm.failures} of {alarm.checks} checked copies failed); no longer "
+                                    f"using the link")
+            self.alarm_pub.publish(String(data=json.dumps(alarm.as_dict())))
+        self.alarms_reported = len(alarms)
 
     def _answer(self, command: Command, t: float, telemetry) -> None:
         self.command_pub.publish(wire.encode_command(command, t, telemetry, sum(self.rejected.values())))

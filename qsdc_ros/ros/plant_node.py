@@ -10,6 +10,7 @@ the end writes the same output folder as the in-process engine.
 
 from __future__ import annotations
 
+import json
 import sys
 import time
 
@@ -66,7 +67,8 @@ class PlantNode(PlanNode):
                 self.state_pub = self.publisher(topic, PlantState)
             elif topic.kind == "run_end":
                 self.run_end_pub = self.publisher(topic, String)
-        callbacks = {"command": (CommandMsg, self.on_command, True), "ready": (String, self.on_announcement, False)}
+        callbacks = {"command": (CommandMsg, self.on_command, True), "ready": (String, self.on_announcement, False),
+                     "alarm": (String, self.on_alarm, False)}
         for topic in plan.reads(name):
             msg_type, callback, raw = callbacks[topic.kind]
             self.subscription(topic, callback, raw=raw, msg_type=msg_type)
@@ -78,6 +80,7 @@ class PlantNode(PlanNode):
         self.notes: list[str] = []
         self.names = self.plant.column_names()
         self.end = None  # RunEnd, once announced
+        self.alarms: list[tuple] = []  # (step, der, arrival, alarm): in the in-process engine's order once sorted
         self.state_encoder = wire.PlantStateEncoder(self.names)
 
     def by_host(self, names) -> str:
@@ -111,6 +114,16 @@ class PlantNode(PlanNode):
 
     def on_announcement(self, msg: String) -> None:
         self.announced.add(msg.data)
+
+    def on_alarm(self, msg: String) -> None:
+        """A DER's eavesdropping alarm (JSON, as ``Alarm.as_dict``), kept for the summary."""
+        try:
+            alarm = json.loads(msg.data)
+            step = int(alarm["step"])
+            alarm["t"] = step * self.scenario.settings["dt"]  # the step's time as the plant computes it (the stamp
+            self.alarms.append((step, int(alarm["der"]), len(self.alarms), alarm))  # rounds it to ns)
+        except (ValueError, KeyError, TypeError) as exc:
+            self._note(f"unreadable alarm ignored: {exc}")
 
     def on_command(self, data: bytes) -> None:
         try:
@@ -193,6 +206,7 @@ class PlantNode(PlanNode):
             self.announce_end("complete", f"{n_steps} steps", lost)
             spin_until(executor, lambda: False, 0.2, stop)  # let the last commands' echoes settle
         return RunResult(self.scenario, "ros", self.controller, self.plant.columns(), self.telemetry.columns(),
+                         alarms=[a for *_, a in sorted(self.alarms, key=lambda a: a[:3])],
                          wall_s=wall, warnings=self.notes, events=self.plant.fired_events())
 
 

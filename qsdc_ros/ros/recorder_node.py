@@ -72,9 +72,12 @@ class RecorderNode(PlanNode):
         that the plan has this node write."""
         from qsdc_msgs.msg import ChannelPacket
 
-        from ..security.intercept_resend import InterceptResend
+        from ..security.intercept_resend import ATTACKERS
 
-        self.interceptor = InterceptResend(seed=self.scenario.settings["seed"])
+        spec = self.spec
+        links = {(link.source, link.destination) for link in spec.links} or None
+        self.interceptor = ATTACKERS[spec.attacker or "measure"](links, seed=self.scenario.settings["seed"],
+                                                                 fraction=spec.fraction)
         out = {t.link: t for t in plan.writes(self.plan_name) if t.kind == "link"}
         self.forward_pubs = {t.name: self.publisher(out[t.link], ChannelPacket) for t in tapped}
 
@@ -101,6 +104,9 @@ class RecorderNode(PlanNode):
             self.forward_pubs[topic].publish(data)
             return
         out = self.interceptor(int(msg.step), int(msg.source_der), int(msg.destination_der), pair)
+        if out is pair:  # not taken: forwarded as it came (its tag, if any, intact)
+            self.forward_pubs[topic].publish(data)
+            return
         self.forward_pubs[topic].publish(codec.encode_channel_packet(out, msg.source_der, msg.destination_der,
                                                                      msg.step, codec.seconds_of(msg.stamp)))
 
