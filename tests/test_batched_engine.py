@@ -54,7 +54,6 @@ def test_full_runs_equal_the_per_der_path(both_paths, name):
     ("ac-step-load", "none", {"t_end": 11}),
     ("dc-microgrid", "qdc", {"t_end": 21}),
     ("three-node", "qsdc", {"t_end": 2, "shots": 100}),  # shots: theta and binomials interleave per DER
-    ("three-node", "qsdc-keyed", {"t_end": 2}),
     ("two-node-mixed", "qsdc", {}),
     ("phase-ring", "qsdc", {"nodes": 40, "t_end": 2}),
 ])
@@ -83,6 +82,19 @@ def test_what_is_not_batched_runs_per_der_and_says_why():
                           channel=InterceptResend(links=None, seed=1))
     assert attacked.engine_path == "per-der (an attacker acts on each channel packet)"
     assert run_inproc(load_scenario("three-node", {"t_end": "0.2"}), "qsdc").engine_path == "batched"
+    short = load_scenario("three-node", {"t_end": "0.2"})
+    assert run_inproc(short, "qsdc-keyed").engine_path == "per-der (per-link keys and check pairs are not batched)"
+    noisy = load_scenario("three-node", {"t_end": "0.2", "channel_noise": "0.01"})
+    assert run_inproc(noisy, "qsdc").engine_path == "per-der (channel noise is not batched)"
+
+
+def test_a_sender_sends_its_state_from_before_the_step_on_every_link():
+    """DAPI has no per-step cache: an engine that let a DER update before its neighbours read it would
+    mix old and new states (the batched path and a ROS run never do)."""
+    batched, per_der = (run_inproc(load_scenario("ac-step-load", {"t_end": "0.5"}), "dapi", path=p)
+                        for p in ("batched", "per-der"))
+    for name in batched.columns:
+        np.testing.assert_array_equal(batched.columns[name], per_der.columns[name], err_msg=name)
 
 
 def test_theta_streams_draw_what_each_der_would_draw():

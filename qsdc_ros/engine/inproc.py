@@ -90,9 +90,10 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         for i in live:
             if i not in controllers:
                 controllers[i] = build_controller(scenario, controller, i, measurements[i], link_keys)
+        sent = _outgoing(controllers, step, {i: measurements[i].neighbors for i in live})  # all before any update
         commands = {}
         for i in live:
-            received = _deliver(controllers, step, i, measurements[i].neighbors, channel)
+            received = _deliver(sent, step, i, measurements[i].neighbors, channel)
             commands[i] = controllers[i].update(measurements[i], received, dt)
             telemetry.add(controllers[i].telemetry)
         plant.advance(step, commands)
@@ -103,12 +104,18 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
                      engine_path=f"per-der ({reason or 'asked for'})", setup_s=steps.setup_s)
 
 
-def _deliver(controllers, step: int, receiver: int, neighbours, channel) -> dict:
-    """What reaches ``receiver`` at ``step``: each neighbour's pair for it, through ``channel``; nothing on a
-    link the sender has no pair for (a refused keyed link, droop alone)."""
+def _outgoing(controllers, step: int, neighbours: dict) -> dict:
+    """What each sender sends each receiver at ``step``, {(sender, receiver): payload}, taken from the senders'
+    states before the step (a DER sends before it updates, as over ROS)."""
+    return {(j, i): controllers[j].outgoing(step, i) for i, senders in neighbours.items() for j in senders}
+
+
+def _deliver(sent: dict, step: int, receiver: int, neighbours, channel) -> dict:
+    """What reaches ``receiver`` at ``step``: each neighbour's payload for it, through ``channel``; nothing on a
+    link the sender has no payload for (a refused keyed link, droop alone)."""
     received = {}
     for j in neighbours:
-        payload = controllers[j].outgoing(step, receiver)
+        payload = sent[j, receiver]
         if payload is not None:
             received[j] = payload if channel is None else channel(step, j, receiver, payload)
     return received
