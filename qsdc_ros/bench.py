@@ -227,15 +227,34 @@ def _in_subprocess(fn: str, *args) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def bench_scale_ros(microgrids: int) -> dict:
-    """TODO (ROS composition, not done here): the ROS real-time factor of ac-ring with ``microgrids``.
+#: DER nodes per process of the composed ROS runs of ``qsdc bench scale`` (two cores: a few processes)
+SCALE_DERS_PER_PROCESS = 50
 
-    To be filled in once several DER nodes can share one process (DER composition): a composed ROS
-    run of ``ac-ring --set microgrids=M`` with eavesdropper and recorder, timed as :func:`bench_ros`
-    times the 15-DER run (``rtf`` = simulated s per wall s between the plant's first and last step).
-    Until then it returns ``{"rtf": None, "todo": ...}`` and nothing is measured.
+
+def bench_scale_ros(microgrids: int, t_end: float = 2.0) -> dict:
+    """The ROS real-time factor of ac-ring with ``microgrids`` (3 DERs each), composed, eavesdropper and recorder
+    on: at most :data:`SCALE_DERS_PER_PROCESS` DER nodes per process, timed as :func:`bench_ros` times its run
+    (simulated s per wall s between the plant's first and last step).
+
+    Returns
+    -------
+    dict
+        ``ders``, ``processes``, ``rtf``, ``step_s`` (s), ``messages_per_step`` and ``cpu_s_per_step`` by role.
     """
-    return {"rtf": None, "todo": "needs DER composition (several DER nodes per process); see bench.bench_scale_ros"}
+    from .plan import build_plan
+
+    plan = build_plan("ac-ring", "qsdc", {"microgrids": str(microgrids), "t_end": str(t_end)},
+                      ders_per_process=SCALE_DERS_PER_PROCESS)
+    run = _ros_pass(plan)
+    return {"ders": len(plan.ders()), "processes": len(plan.processes), "t_end_s": t_end,
+            "rtf": plan_scenario_dt(plan) / run["step_s"], **run}
+
+
+def plan_scenario_dt(plan) -> float:
+    """The control step of a plan's scenario (s)."""
+    from .ros.process import plan_scenario
+
+    return plan_scenario(plan).settings["dt"]
 
 
 def bench_scale(t_end: float = 10.0, microgrids=SCALE_MICROGRIDS, controller: str = "qsdc") -> dict:
@@ -246,8 +265,8 @@ def bench_scale(t_end: float = 10.0, microgrids=SCALE_MICROGRIDS, controller: st
     dict
         ``{"inproc": {"5": {"step_s", "rtf", "setup_s", "rss_mb", ...}, "50": ..., "500": ...},
         "ros": {"5": {"rtf": ...}, "50": {"rtf": ...}}, "exponent": ...}``: ``exponent`` is the fitted
-        exponent a of step time ~ DERs^a between the two largest sizes; ``ros`` comes from
-        :func:`bench_scale_ros` (a TODO hook).
+        exponent a of step time ~ DERs^a between the two largest sizes; ``ros`` from :func:`bench_scale_ros`
+        (composed ROS runs at the two smallest sizes).
     """
     inproc = {str(m): _in_subprocess("scale_worker", m, t_end, controller) for m in microgrids}
     big, bigger = (inproc[str(m)] for m in sorted(microgrids)[-2:])

@@ -548,8 +548,9 @@ def cmd_bench(args) -> int:
                   f"{r['rss_mb']:14.0f}")
         a, b = result["exponent_between"]
         print(f"  cost ~ DERs^{result['exponent']:.2f} between {a} and {b} DERs")
-        print("  ROS: " + "; ".join(f"M = {m}: {r['todo']}" if r.get("rtf") is None else f"M = {m}: RTF {r['rtf']:.2f}"
-                                    for m, r in result["ros"].items()))
+        print("  ROS, composed, eavesdropper and recorder on: " + "; ".join(
+            f"M = {m} ({r['ders']} DERs, {r['processes']} processes): RTF {r['rtf']:.2f}"
+            for m, r in result["ros"].items()))
     elif args.what == "memory":
         result = bench.bench_memory(args.microgrids, args.t_end if args.t_end_given else 300.0)
         print(f"ac-ring, M = {result['microgrids']} ({result['ders']} DERs), {result['t_end_s']:g} s simulated in "

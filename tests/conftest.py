@@ -47,7 +47,7 @@ def compressed_scenario(path, name: str, times: tuple[float, ...], t_end: str):
         event["at"] = f"{at} s"
     data["name"], data["settings"]["t_end"] = f"{name}-short", t_end
     path.write_text(yaml.safe_dump(data, sort_keys=False))
-    assert [e.at for e in load_scenario(str(path)).spec.events] == list(times)
+    assert sorted({e.at for e in load_scenario(str(path)).spec.events}) == sorted(set(times))
     return path
 
 

@@ -150,3 +150,18 @@ def test_a_killed_process_of_five_ders_is_ridden_through_and_its_ders_rejoin_aft
     cols = read_columns_csv(out / "trajectories.csv")  # what the plant did until it was stopped
     assert all(np.all(cols[f"connected_{i}"] == 1.0) for i in others)
     assert all(np.any(cols[f"connected_{i}"] == 0.0) and cols[f"connected_{i}"][-1] == 1.0 for i in victims)
+
+
+@pytest.mark.parametrize("microgrids, per_process", [(5, 15), (50, 50)])
+def test_the_ring_family_over_ros_is_bit_identical_to_the_batched_engine(tmp_path, microgrids, per_process):
+    from conftest import compressed_scenario
+
+    path = compressed_scenario(tmp_path / "ring.yaml", "ac-ring", (0.2,), "0.4 s")  # the load step inside the run
+    settings = {"microgrids": str(microgrids)}
+    out = tmp_path / "ring"
+    run_scenario(str(path), "qsdc", settings, out, ders_per_process=per_process)
+    inproc = run_inproc(load_scenario(str(path), settings), "qsdc")
+    assert inproc.engine_path == "batched" and inproc.events and all(t == 0.2 for t, _ in inproc.events)
+    assert_bit_identical(out, inproc)
+    eve = Recording(out / "eve.mcap")
+    assert eve.complete and all(eve.count(t) == 40 for t in eve.topics())
