@@ -295,6 +295,75 @@ def bench_memory(microgrids: int = 500, t_end: float = 300.0, controller: str = 
     return out
 
 
+def _rss_mb(pid: int) -> float | None:
+    """Resident set of process ``pid`` (MB), None once it has gone."""
+    try:
+        for line in open(f"/proc/{pid}/status"):
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        return None
+    return None
+
+
+def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, ders_per_process: int = 15,
+                     every_s: float = 2.0) -> dict:
+    """Resident memory of every process of a long ROS run (eavesdropper and recorder on), sampled every
+    ``every_s`` s of wall time while the lockstep runs.
+
+    Returns
+    -------
+    dict
+        Per process: ``start_mb`` (the first sample after 5 % of the steps: set-up and first chunks done),
+        ``end_mb`` (the last sample before the run's end), ``max_mb`` and ``growth_mb`` (end - start); and
+        ``rtf``, ``steps``, the recordings' message counts (``recorded``, complete files only).
+    """
+    import tempfile
+    import threading
+    from pathlib import Path
+
+    from .plan import build_plan
+    from .ros.launcher import RosRun
+    from .ros.mcap_io import Recording
+
+    plan = build_plan(scenario, None, {"t_end": str(t_end)}, ders_per_process=ders_per_process)
+    with tempfile.TemporaryDirectory(prefix="qsdc-bench-memory-") as tmp:
+        out = Path(tmp)
+        run = RosRun(plan, out)
+        samples: dict[str, list[tuple[float, float]]] = {}
+        progress = {"done": 0, "total": 1}
+        stop = threading.Event()
+
+        def sample():
+            while not stop.wait(every_s):
+                frac = progress["done"] / progress["total"]
+                if 0.05 <= frac < 1.0:
+                    for name, proc in list(run.children.items()):
+                        rss = _rss_mb(proc.pid)
+                        if rss is not None:
+                            samples.setdefault(name, []).append((frac, rss))
+
+        sampler = threading.Thread(target=sample, daemon=True)
+        sampler.start()
+        started = time.perf_counter()
+        try:
+            run.run(lambda done, total: progress.update(done=done, total=total))
+        finally:
+            stop.set()
+            sampler.join()
+        wall = time.perf_counter() - started
+        recorded = {}
+        for node in plan.nodes.values():
+            if node.file:
+                rec = Recording(out / node.file)
+                recorded[node.file] = {"messages": len(rec.messages), "complete": rec.complete}
+    per_process = {name: {"start_mb": pts[0][1], "end_mb": pts[-1][1], "max_mb": max(r for _, r in pts),
+                          "growth_mb": pts[-1][1] - pts[0][1], "samples": len(pts)}
+                   for name, pts in samples.items() if pts}
+    return {"scenario": scenario, "t_end_s": t_end, "ders_per_process": ders_per_process, "wall_s": wall,
+            "processes": per_process, "recorded": recorded}
+
+
 def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: float = 0.0) -> dict:
     """Real-time factor of a multi-host plan, its hosts emulated on this machine in network namespaces.
 

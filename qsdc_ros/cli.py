@@ -551,6 +551,16 @@ def cmd_bench(args) -> int:
         print("  ROS, composed, eavesdropper and recorder on: " + "; ".join(
             f"M = {m} ({r['ders']} DERs, {r['processes']} processes): RTF {r['rtf']:.2f}"
             for m, r in result["ros"].items()))
+    elif args.what == "memory" and args.ros:
+        result = bench.bench_memory_ros(args.scenario if args.scenario != "ac-step-load" else "ac-plug-and-play",
+                                        args.t_end if args.t_end_given else 300.0, max(args.ders_per_process, 1))
+        print(f"{result['scenario']} as a ROS run, {result['t_end_s']:g} s simulated in {result['wall_s']:.0f} s, "
+              f"resident memory of every process from 5 % of the steps to the end:")
+        for name, r in result["processes"].items():
+            print(f"  {name:<14} {r['start_mb']:7.1f} MB -> {r['end_mb']:7.1f} MB (largest {r['max_mb']:.1f}): "
+                  f"{r['growth_mb']:+.1f} MB")
+        for name, r in result["recorded"].items():
+            print(f"  {name}: {r['messages']} messages, {'complete' if r['complete'] else 'NOT closed'}")
     elif args.what == "memory":
         result = bench.bench_memory(args.microgrids, args.t_end if args.t_end_given else 300.0)
         print(f"ac-ring, M = {result['microgrids']} ({result['ders']} DERs), {result['t_end_s']:g} s simulated in "
@@ -876,6 +886,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--t-end", type=float, help="ros: simulated seconds per run (default 10); scale: per size "
                                                "(default 10); memory: simulated seconds (default 300)")
     p.add_argument("--microgrids", type=int, default=500, help="memory: M of the ac-ring run (default 500)")
+    p.add_argument("--ros", action="store_true",
+                   help="memory: a long ROS run instead (default ac-plug-and-play, 300 s, all DERs in one process "
+                        "unless --ders-per-process): every process's resident memory")
     p.add_argument("--executor", choices=["events", "single"], default="events", help="ros: executor of the nodes")
     p.add_argument("--ders-per-process", type=int, default=1, metavar="N",
                    help="ros: DER nodes composed into one process (default 1; 15 puts all of ac-step-load's in one)")

@@ -31,7 +31,6 @@ from ..control.signals import Command, Measurement
 from ..engine.factory import der_ids
 from ..plan.model import RunPlan
 from . import codec, wire
-from .node_main import wait_for_acks
 from .plan_node import PlanNode
 
 #: how far ahead of the current step a packet may be before it is refused (steps)
@@ -120,12 +119,6 @@ class DerNode(PlanNode):
 
     def last_activity(self) -> float:
         return self.last_packet
-
-    def finish(self, executor, timeout_s: float = 1.0) -> None:
-        """After the packets already queued were handled (so the rejection counts are complete): wait (at most
-        ``timeout_s`` s) until every reader has acknowledged what we sent."""
-        for topic in wait_for_acks(self.lockstep_publishers(), timeout_s):
-            self.get_logger().warning(f"not every reader acknowledged {topic} before shutdown")
 
     def on_timer(self) -> None:
         self.check_ready()

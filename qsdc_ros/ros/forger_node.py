@@ -27,7 +27,6 @@ from ..control.signals import TwinPair
 from ..plan.model import RunPlan
 from ..quantum.states import qubit_state
 from . import codec
-from .node_main import wait_for_acks
 from .plan_node import PlanNode
 
 KINDS = ("forge", "replay")
@@ -87,11 +86,6 @@ class ForgerNode(PlanNode):
             relabelled = deserialize_message(old, ChannelPacket)
             relabelled.step = step + 1                         # the same old states as the next step
             self._publish(serialize_message(relabelled))
-
-    def finish(self, executor, timeout_s: float = 2.0) -> None:
-        """Before shutting down: wait until the receiver has acknowledged every packet we injected."""
-        if wait_for_acks([self.pub], timeout_s):
-            self.get_logger().warning("not every injected packet was acknowledged before shutdown")
 
     def report(self) -> None:
         self.get_logger().info(f"{self.kind}: published {self.published} packets on {self.topic}")

@@ -14,7 +14,7 @@ from std_msgs.msg import String
 
 from ..plan.model import RunPlan, TopicSpec
 from .mcap_io import message_class
-from .node_main import LIGHT_NODE, unmatched
+from .node_main import LIGHT_NODE, unmatched, wait_for_acks
 from .qos import LATCHED, PROFILES, RECORDING
 
 
@@ -89,8 +89,12 @@ class PlanNode(Node):
         writers on other hosts have not finished yet)."""
         return False
 
-    def finish(self, executor) -> None:
-        """After draining, before the node goes: e.g. wait until readers acknowledged what it sent."""
+    def finish(self, executor, timeout_s: float) -> None:
+        """After draining, before the node goes: wait (at most ``timeout_s`` s) until every reader has
+        acknowledged what this node sent; a reader still behind (a recorder on a loaded host) would lose the
+        samples of a writer that left."""
+        for topic in wait_for_acks(self.lockstep_publishers(), timeout_s):
+            self.get_logger().warning(f"not every reader acknowledged {topic} before shutdown")
 
     def report(self) -> None:
         """Log what the node did (counts tests and users read)."""

@@ -24,7 +24,7 @@ from ..engine.factory import build_plant, check_controller
 from ..engine.result import RunResult, TelemetryLog
 from ..plan.model import RunPlan
 from . import wire
-from .node_main import spin_until, wait_for_acks
+from .node_main import spin_until
 from .plan_node import PlanNode
 
 
@@ -102,11 +102,6 @@ class PlantNode(PlanNode):
 
         self.end = RunEnd(self.plan.run_id, status, detail, tuple(lost))
         self.run_end_pub.publish(String(data=self.end.dumps()))
-
-    def finish(self, executor) -> None:
-        """Before the plant goes: every host agent must have read the run's end (it stops that host)."""
-        if wait_for_acks([self.run_end_pub], 2.0):
-            self.get_logger().warning("not every host acknowledged the end of the run")
 
     def all_ready(self) -> bool:
         """Every expected node announced ready and every publisher of ours has its readers."""

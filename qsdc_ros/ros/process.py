@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 from pathlib import Path
 
 from ..engine.factory import UnsupportedController
@@ -25,6 +26,9 @@ from .node_main import StopFlag, init_context, make_executor, shutdown, spin_unt
 EXIT_CONFIG = 2
 EXIT_TIMEOUT = 3
 EXIT_INTERRUPTED = 130
+#: how long (s) a stage of a process waits for its readers' acknowledgements on the way out (the launcher
+#: sends SIGKILL 10 s after SIGINT)
+ACK_LIMIT_S = 6.0
 #: printed on stdout by the process hosting the plant, then the run's end as JSON (plan/run_end.py)
 RUN_END_PREFIX = "qsdc: run end: "
 
@@ -151,8 +155,9 @@ def finish(executor, nodes) -> None:
                                 busy=lambda: any(n.busy() for n in group)):
             for n in group:
                 n.get_logger().warning(f"still receiving after {limit:g} s of shutdown; going anyway")
+        deadline = time.monotonic() + ACK_LIMIT_S  # one budget for the stage, however many nodes it has
         for n in group:
-            n.finish(executor)
+            n.finish(executor, max(0.0, deadline - time.monotonic()))
             n.report()
 
 
