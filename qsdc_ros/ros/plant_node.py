@@ -74,6 +74,7 @@ class PlantNode(PlanNode):
             self.subscription(topic, callback, raw=raw, msg_type=msg_type)
         self.announced: set[str] = set()
         self.commands: dict[int, object] = {}
+        self.pending: set[int] = set()  # DERs the step still waits for
         self.step = -1
         self.answering = {i: True for i in self.ids}
         self.telemetry = TelemetryLog(self.ids)
@@ -135,6 +136,7 @@ class PlantNode(PlanNode):
             self._note(f"DER {der} answers again at step {self.step}; it rejoins")
         if command.step == self.step:
             self.commands[der] = command
+            self.pending.discard(der)
 
     def _note(self, text: str) -> None:
         self.notes.append(text)
@@ -168,7 +170,8 @@ class PlantNode(PlanNode):
             for i, m in measurements.items():
                 self.measurement_pubs[i].publish(wire.encode_measurement(m))
             waiting = [i for i in self.ids if self.answering[i]]
-            spin_until(executor, lambda: all(i in self.commands for i in waiting), self.timeout, stop, slice_s=0.02)
+            self.pending = set(waiting)  # on_command takes each DER out as it answers: an O(1) test per callback
+            spin_until(executor, lambda: not self.pending, self.timeout, stop, slice_s=0.02)
             if stop.stopped:
                 self._note(f"stopped at step {step} of {n_steps} (t = {step * dt:g} s): the outputs hold the steps "
                            f"done so far")
