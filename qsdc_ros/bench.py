@@ -422,14 +422,13 @@ def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: flo
 
 def _cpu_of_pid_files(logs) -> dict[str, float]:
     """User + system CPU time (s) of every process named in ``logs/pids*.txt`` that still runs (from /proc)."""
-    tick = os.sysconf("SC_CLK_TCK")
+    from .ros.launcher import cpu_seconds_of
+
     out = {}
     for f in logs.glob("pids*.txt"):
         for line in f.read_text().splitlines():
             name, pid = line.split()
-            try:
-                fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
-                out[name] = (int(fields[11]) + int(fields[12])) / tick
-            except (OSError, IndexError, ValueError):
-                pass
+            seconds = cpu_seconds_of(int(pid))
+            if seconds is not None:
+                out[name] = seconds
     return out

@@ -36,6 +36,15 @@ class LaunchError(RuntimeError):
     """A process of the run failed; the message names it and quotes its log."""
 
 
+def cpu_seconds_of(pid: int) -> float | None:
+    """User + system CPU time (s) of process ``pid`` so far (from /proc); None once it has gone."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
+
+
 def _die_with_parent() -> None:  # runs in the child between fork and exec
     try:
         libc = ctypes.CDLL("libc.so.6", use_errno=True)
@@ -138,15 +147,8 @@ class RosRun:
 
     def cpu_seconds(self) -> dict[str, float]:
         """User + system CPU time (s) of each child still running (from /proc), for profiles."""
-        tick = os.sysconf("SC_CLK_TCK")
-        out = {}
-        for name, proc in self.children.items():
-            try:
-                fields = Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
-                out[name] = (int(fields[11]) + int(fields[12])) / tick
-            except (OSError, IndexError, ValueError):
-                pass
-        return out
+        out = {name: cpu_seconds_of(proc.pid) for name, proc in self.children.items()}
+        return {name: s for name, s in out.items() if s is not None}
 
     def stop(self, names=None) -> None:
         """SIGINT, then SIGKILL after a grace period, for ``names`` (default: all still running).
