@@ -105,7 +105,7 @@ def _ros_pass(plan) -> dict:
         steps = s1 - s0
         n_steps = plan_scenario(plan).n_steps
         files = [out / n.file for n in plan.nodes.values() if n.file]
-        messages = sum(len(Recording(f).messages) for f in files if f.is_file())
+        messages = sum(len(Recording(f).messages) for f in files if f.exists())
         cpu: dict[str, float] = {}
         for process in plan.processes:
             label = _roles(plan, process)

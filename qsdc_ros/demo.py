@@ -44,7 +44,7 @@ def ros_demo(outdir: Path, progress_factory) -> int:
     diff = max(float(np.nanmax(np.abs(ros_cols[k] - v))) for k, v in inproc.columns.items())
     from .ros.mcap_io import Recording
 
-    eve = Recording(ros_dir / "eve.mcap")
+    eve = Recording(ros_dir / "eve")
     rows = [
         ("final frequency deviation", f"{m['final_freq_dev_hz']:.2e} Hz", "< 0.01 Hz"),
         ("final sharing spread of n_i P_i", f"{m['final_sharing_spread']:.2e}", "< 0.01"),

@@ -77,7 +77,7 @@ class NodeSpec:
     der_id : int, optional
         The DER (role ``der``).
     file : str, optional
-        The MCAP file a recorder writes, relative to the run's output folder.
+        The recording a recorder writes (a rosbag2 bag directory), relative to the run's output folder.
     intercept_resend : bool
         Eavesdropper: measure every tapped copy and forward the collapsed pair.
     attack : str, optional

@@ -1,7 +1,7 @@
 """``qsdc attack``: the attackers of :mod:`qsdc_ros.security.attacks` on recorded channel traffic.
 
-Reads the eavesdropper's MCAP (``eve.mcap``) and, for scoring, the true phases
-from the run recorder's ``run.mcap`` beside it (the commands' telemetry: the phase each DER
+Reads the eavesdropper's recording (the bag directory ``eve``, or an ``.mcap`` file) and, for scoring, the
+true phases from the run recorder's recording ``run`` beside it (the commands' telemetry: the phase each DER
 prepared its step-k pair from is its phase after step k-1).
 """
 
@@ -17,6 +17,7 @@ from ..engine.factory import communication_edges
 from ..metrics import wrap_angle
 from ..security.attacks import AttackReport, LinkTraffic, run_attacks
 from ..scenario.graph import parse_links
+from .bag_dir import sibling
 from .mcap_io import Recording
 from .replot import scenario_of
 
@@ -26,14 +27,14 @@ class NotAnEavesdropperRecording(ValueError):
 
 
 def _truth_tables(run_path: Path, scenario, controller: str):
-    """{der: {step: phase after that step}} and the initial phases, from the commands in run.mcap."""
+    """{der: {step: phase after that step}} and the initial phases, from the commands in the run recording."""
     from ..engine.factory import build_controller, build_plant
 
     plant = build_plant(scenario, controller)
     first = plant.measurements(0)
     initial = {i: getattr(build_controller(scenario, controller, i, first[i]), "phase", None) for i in plant.ids}
     phases, secondaries = {i: {} for i in plant.ids}, {i: {} for i in plant.ids}
-    if run_path.is_file():
+    if run_path.exists():
         for topic, msg in Recording(run_path).decoded():
             if topic.endswith("/command"):
                 secondaries[int(msg.der_id)][int(msg.step)] = msg.secondary
@@ -53,8 +54,8 @@ def load_traffic(eve_path, links_text: str | None = None):
     meta = recording.metadata
     mode = meta.get("controller", "unknown")
     scenario = scenario_of(meta)
-    run_path = eve_path.with_name("run.mcap")
-    notes = [] if run_path.is_file() else [f"no {run_path.name} beside {eve_path.name}: true phases taken from "
+    run_path = sibling(eve_path, "run")
+    notes = [] if run_path.exists() else [f"no {run_path.name} beside {eve_path.name}: true phases taken from "
                                            f"the packets themselves (wrong for the keyed mode)"]
     initial, phases, secondaries = _truth_tables(run_path, scenario, mode)
     chosen = None
@@ -92,7 +93,8 @@ def attack_recordings(paths, links_text=None, n_copies=2000, window=200, seed=0)
     Parameters
     ----------
     paths : list of path-like
-        ``eve.mcap`` files; the true phases come from the ``run.mcap`` beside each.
+        Eavesdropper recordings (bag directories ``eve`` or ``.mcap`` files); the true phases come from the
+        run recording beside each.
     links_text : str, optional
         Links to attack ("1-2,3>4"); all recorded links by default.
     n_copies : int

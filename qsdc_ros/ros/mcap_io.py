@@ -154,58 +154,77 @@ class NotAnMcapFile(ValueError):
 
 
 class Recording:
-    """The messages of an MCAP file, with a flag saying whether it was complete.
+    """The messages of a recording (a rosbag2 bag directory or an MCAP file), with a flag saying whether it was
+    complete.
 
     Attributes
     ----------
+    path : pathlib.Path
+        What was given: the bag directory or the file.
+    files : list of pathlib.Path
+        The MCAP files read, in order.
     complete : bool
-        False when the file had no footer (its writer was killed); the messages are
+        False when a file had no footer (its writer was killed); the messages are
         then those of every complete chunk.
     metadata : dict
         The ``qsdc_run`` metadata record, if any.
     """
 
     def __init__(self, path):
+        from .bag_dir import bag_files
+
         self.path = Path(path)
-        with open(self.path, "rb") as fh:  # FileNotFoundError and the like pass through as they are
-            if fh.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
-                raise NotAnMcapFile(f"{self.path} is not an MCAP file (it does not start with the MCAP magic bytes)")
+        self.files = bag_files(self.path)  # FileNotFoundError and the like pass through as they are
+        for file in self.files:
+            with open(file, "rb") as fh:
+                if fh.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
+                    raise NotAnMcapFile(f"{file} is not an MCAP file (it does not start with the MCAP magic bytes)")
         self.schemas: dict[int, Schema] = {}
         self.channels: dict[int, Channel] = {}
         self.metadata: dict[str, str] = {}
         self.messages: list[tuple[Channel, Message]] = []
         self.complete = True
+        for file in self.files:
+            self._read(file)
+
+    def _read(self, file: Path) -> None:
+        schemas, channels, messages = {}, {}, []
         try:
-            with open(self.path, "rb") as fh:
+            with open(file, "rb") as fh:
                 reader = make_reader(fh)
                 for schema, channel, message in reader.iter_messages(log_time_order=False):
-                    self.schemas[schema.id] = schema
-                    self.channels[channel.id] = channel
-                    self.messages.append((channel, message))
+                    schemas[schema.id] = schema
+                    channels[channel.id] = channel
+                    messages.append((channel, message))
                 for record in reader.iter_metadata():
                     if record.name == "qsdc_run":
-                        self.metadata = dict(record.metadata)
+                        self.metadata = self.metadata or dict(record.metadata)
         except (McapError, EOFError, ValueError, AssertionError, OSError) as exc:
             if isinstance(exc, FileNotFoundError):
                 raise
-            self._recover()
+            schemas, channels, messages = self._recover(file)
+        # ids are per file; a bag of several files keeps the first file's (rosbag2 writes one schema set per file)
+        self.schemas.update({k: v for k, v in schemas.items() if k not in self.schemas})
+        self.channels.update({k: v for k, v in channels.items() if k not in self.channels})
+        self.messages += messages
 
-    def _recover(self) -> None:
+    def _recover(self, file: Path):
         self.complete = False
-        self.schemas, self.channels, self.messages = {}, {}, []
-        with open(self.path, "rb") as fh:
+        schemas, channels, messages = {}, {}, []
+        with open(file, "rb") as fh:
             try:
                 for record in StreamReader(fh, skip_magic=False).records:
                     if isinstance(record, Schema):
-                        self.schemas[record.id] = record
+                        schemas[record.id] = record
                     elif isinstance(record, Channel):
-                        self.channels[record.id] = record
+                        channels[record.id] = record
                     elif isinstance(record, Message):
-                        self.messages.append((self.channels[record.channel_id], record))
+                        messages.append((channels[record.channel_id], record))
                     elif isinstance(record, Metadata) and record.name == "qsdc_run":
-                        self.metadata = dict(record.metadata)
+                        self.metadata = self.metadata or dict(record.metadata)
             except (McapError, EOFError, ValueError, AssertionError, KeyError):
                 pass  # the truncated tail
+        return schemas, channels, messages
 
     def topics(self) -> dict[str, str]:
         """topic -> type name."""

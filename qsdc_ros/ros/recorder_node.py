@@ -1,8 +1,9 @@
-"""Recording topics to MCAP: the eavesdropper (channel links) and the run recorder (everything else).
+"""Recording topics: the eavesdropper (channel links) and the run recorder (everything else).
 
 Both subscribe raw (the CDR bytes as published, never deserialized) and write
-them as rosbag2 does, so Foxglove and ``rosbags`` open the files. The file is
-flushed every ``flush_period`` seconds: a killed recorder leaves a file
+them as rosbag2 does, a bag directory (``metadata.yaml`` and ``<name>_0.mcap``),
+so ``ros2 bag``, Foxglove and ``rosbags`` open them. The bag is
+flushed every ``flush_period`` seconds: a killed recorder leaves a bag
 readable up to its last flush; on SIGINT or SIGTERM it first records what is
 still queued (``finish``), then closes the file cleanly. Subscriptions keep
 all samples (``RECORDING`` QoS), so a recorder that falls behind catches up
@@ -16,7 +17,7 @@ import time
 from pathlib import Path
 
 from ..plan.model import RunPlan
-from .mcap_io import RosbagMcapWriter
+from .bag_dir import BagWriter
 from .plan_node import PlanNode
 from .qos import LOCKSTEP, qos_yaml
 
@@ -34,7 +35,7 @@ class RecorderNode(PlanNode):
     name : str
         The recorder's node in the plan (``eavesdropper`` or ``recorder``).
     path : path-like
-        MCAP file to write.
+        The bag directory to write (a rosbag2 bag: ``metadata.yaml`` and ``<name>_0.mcap``).
     scenario : Scenario, optional
         The plan's scenario, already loaded.
     flush_period : float
@@ -47,8 +48,7 @@ class RecorderNode(PlanNode):
 
         self.scenario = scenario or plan_scenario(plan)
         wanted = sorted(plan.reads(name), key=lambda t: t.name)
-        self.writer = RosbagMcapWriter(path, [(t.name, t.type) for t in wanted], qos_yaml(LOCKSTEP),
-                                       self.metadata())
+        self.writer = BagWriter(path, [(t.name, t.type) for t in wanted], qos_yaml(LOCKSTEP), self.metadata())
         self.subscriptions_by_topic = {
             t.name: self.subscription(t, lambda data, topic=t.name: self.on_data(topic, data), raw=True,
                                       keep_all=True) for t in wanted}
@@ -126,5 +126,5 @@ class RecorderNode(PlanNode):
         self.recorded_at_stop = sum(self.writer.counts.values())
 
     def close(self) -> None:
-        """Finish the MCAP file (summary and footer)."""
+        """Finish the MCAP file (summary and footer) and the bag's metadata."""
         self.writer.close()

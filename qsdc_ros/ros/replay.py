@@ -16,7 +16,7 @@ def replay(path, rate: float = 1.0, topics=None, wait_s: float = 1.0, progress=N
     Parameters
     ----------
     path : path-like
-        An MCAP recording (eve.mcap, run.mcap, or a sample in bags/).
+        A recording: a bag directory (``eve``, ``run``, a sample in bags/) or an MCAP file.
     rate : float
         Speed factor on the recorded timing; 0 publishes as fast as possible.
     topics : list of str, optional

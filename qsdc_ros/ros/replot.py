@@ -37,11 +37,11 @@ def scenario_of(meta: dict):
 
 
 def result_from_recording(path) -> RunResult:
-    """The RunResult of the run a recorder's MCAP holds (``run.mcap``)."""
+    """The RunResult of the run a run recorder's recording holds (the bag directory ``run`` or its MCAP)."""
     recording = Recording(path)
     if topic_names.PLANT_STATE not in recording.topics():
         raise NotARunRecording(f"{path} has no {topic_names.PLANT_STATE}; give the run recorder's file "
-                               f"(run.mcap), not the eavesdropper's")
+                               f"(run), not the eavesdropper's")
     meta = recording.metadata
     scenario = scenario_of(meta)
     from ..engine.factory import der_ids

@@ -1,0 +1,123 @@
+"""Recordings as rosbag2 bag directories: what the writer lays out, what survives a killed writer, what reads them."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+import yaml
+
+pytest.importorskip("rclpy")
+from rclpy.serialization import serialize_message  # noqa: E402
+
+from qsdc_ros.control.signals import TwinPair  # noqa: E402
+from qsdc_ros.quantum.states import qubit_state  # noqa: E402
+from qsdc_ros.ros import codec  # noqa: E402
+from qsdc_ros.ros.bag_dir import BagWriter, NotARecording, bag_files, bag_root, sibling  # noqa: E402
+from qsdc_ros.ros.mcap_io import Recording, RosbagMcapWriter  # noqa: E402
+from qsdc_ros.ros.qos import LOCKSTEP, qos_yaml  # noqa: E402
+
+LINKS = ["/qsdc/channel/der1_to_der2", "/qsdc/channel/der2_to_der1"]
+TYPE = "qsdc_msgs/msg/ChannelPacket"
+
+
+def packet(step: int) -> bytes:
+    rho = qubit_state(1.0, 0.1 * step)
+    return serialize_message(codec.encode_channel_packet(TwinPair(rho, rho), 1, 2, step, 0.01 * step))
+
+
+def write(bag, steps: int, start_ns: int = 1_000_000_000, close: bool = True) -> BagWriter:
+    writer = BagWriter(bag, [(t, TYPE) for t in LINKS], qos_yaml(LOCKSTEP), {"role": "test"})
+    for step in range(steps):
+        for k, topic in enumerate(LINKS):
+            writer.add(topic, packet(step), start_ns + 10_000_000 * step + k)
+    if close:
+        writer.close()
+    return writer
+
+
+def test_a_bag_is_a_directory_of_metadata_and_one_mcap_that_rosbags_counts(tmp_path):
+    from rosbags.rosbag2 import Reader
+
+    bag = tmp_path / "eve"
+    write(bag, 25)
+    assert {p.name for p in bag.iterdir()} == {"metadata.yaml", "eve_0.mcap"}
+    text = (bag / "metadata.yaml").read_text()
+    assert "&id" not in text  # every topic carries its QoS list, as rosbag2 writes it, no YAML aliases
+    info = yaml.safe_load(text)["rosbag2_bagfile_information"]
+    assert info["message_count"] == 50 and info["starting_time"]["nanoseconds_since_epoch"] == 1_000_000_000
+    assert info["duration"]["nanoseconds"] == 24 * 10_000_000 + 1
+    with Reader(bag) as reader:
+        assert reader.message_count == 50 == sum(1 for _ in reader.messages())
+        assert {c.topic: c.msgcount for c in reader.connections} == {t: 25 for t in LINKS}
+        assert {c.msgtype for c in reader.connections} == {TYPE}
+        assert all(c.ext.offered_qos_profiles[0].depth == LOCKSTEP.depth for c in reader.connections)
+    # the MCAP inside is the file a bare recording was: same channels, same bytes
+    assert Recording(bag / "eve_0.mcap").count(LINKS[0]) == 25
+
+
+def test_a_killed_writer_leaves_a_bag_whose_metadata_counts_what_was_flushed(tmp_path):
+    from rosbags.rosbag2 import Reader
+
+    bag = tmp_path / "run"
+    writer = write(bag, 10, close=False)
+    writer.flush()
+    for step in range(10, 15):  # after the last flush: lost with the process
+        writer.add(LINKS[0], packet(step), 2_000_000_000 + step)
+    killed = tmp_path / "killed"
+    shutil.copytree(bag, killed)  # the directory as a SIGKILL would leave it
+    (killed / "run_0.mcap").rename(killed / "killed_0.mcap")
+    meta = yaml.safe_load((killed / "metadata.yaml").read_text())
+    meta["rosbag2_bagfile_information"]["relative_file_paths"] = ["killed_0.mcap"]
+    (killed / "metadata.yaml").write_text(yaml.safe_dump(meta))
+    recording = Recording(killed)
+    assert not recording.complete and recording.count(LINKS[0]) == 10
+    assert meta["rosbag2_bagfile_information"]["message_count"] == 20
+    writer.close()
+    with Reader(bag) as reader:
+        assert reader.message_count == 25
+
+
+def test_writing_a_bag_again_replaces_the_old_one(tmp_path):
+    bag = tmp_path / "eve"
+    write(bag, 30)
+    (bag / "notes.txt").write_text("mine")
+    write(bag, 5)
+    assert Recording(bag).count(LINKS[0]) == 5
+    assert {p.name for p in bag.iterdir()} == {"metadata.yaml", "eve_0.mcap", "notes.txt"}
+
+
+def test_every_reader_takes_the_directory_a_file_in_it_or_a_bare_file(tmp_path):
+    bag = tmp_path / "out" / "eve"
+    write(bag, 3)
+    bare = tmp_path / "old" / "eve.mcap"  # the layout of older runs
+    bare.parent.mkdir()
+    writer = RosbagMcapWriter(bare, [(LINKS[0], TYPE)], qos_yaml(LOCKSTEP))
+    writer.add(LINKS[0], packet(0), 1)
+    writer.close()
+    assert bag_files(bag) == [bag / "eve_0.mcap"] and bag_files(bare) == [bare]
+    assert bag_root(bag / "eve_0.mcap") == bag and bag_root(bare) == bare
+    assert Recording(bag).count(LINKS[1]) == Recording(bag / "eve_0.mcap").count(LINKS[1]) == 3
+    (tmp_path / "out" / "run").mkdir()
+    assert sibling(bag, "run") == tmp_path / "out" / "run"
+    assert sibling(bag / "eve_0.mcap", "run") == tmp_path / "out" / "run"
+    (tmp_path / "old" / "run.mcap").write_bytes(b"")
+    assert sibling(bare, "run") == tmp_path / "old" / "run.mcap"
+
+
+def test_what_is_not_a_recording_gets_one_clear_line(tmp_path, capsys):
+    from qsdc_ros.cli import main
+
+    empty = tmp_path / "photos"
+    empty.mkdir()
+    with pytest.raises(NotARecording, match="photos is a directory but not a recording"):
+        Recording(empty)
+    with pytest.raises(FileNotFoundError, match="no recording at .*nowhere"):
+        Recording(tmp_path / "nowhere")
+    for command in (["plot", str(empty)], ["attack", str(empty)], ["replay", str(empty)], ["health", str(empty)]):
+        assert main(command) == 2, command
+        err = capsys.readouterr().err
+        assert err.startswith("qsdc: error: ") and "is a directory but not a recording" in err and \
+            err.count("\n") == 1, err
+    assert main(["plot", str(tmp_path / "nowhere")]) == 2
+    assert "no recording at" in capsys.readouterr().err
