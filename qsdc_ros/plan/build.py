@@ -18,7 +18,8 @@ from .model import (ATTACKS, DISCOVERY, EXECUTORS, HostSpec, Link, LockstepSetti
 #: message types of the fixed topics
 MEASUREMENT, COMMAND = "qsdc_msgs/msg/Measurement", "qsdc_msgs/msg/Command"
 CLOCK, STATE, READY = "rosgraph_msgs/msg/Clock", "qsdc_msgs/msg/PlantState", "std_msgs/msg/String"
-FILES = {"eavesdropper": "eve.mcap", "recorder": "run.mcap"}
+#: the recording (a rosbag2 bag directory, relative to the output folder) each recorder role writes
+FILES = {"eavesdropper": "eve", "recorder": "run"}
 
 
 @dataclass(frozen=True)
