@@ -148,7 +148,7 @@ def _run_plan(args, plan) -> int:
               file=sys.stderr)
     summary = json.loads((outdir / "summary.json").read_text())
     print(f"{summary['scenario']} ({plan.controller}, ros): results in {outdir}/")
-    for name in ("plan.yaml", "summary.json", "trajectories.csv", "eve.mcap", "run.mcap"):
+    for name in ("plan.yaml", "summary.json", "trajectories.csv", "eve", "run"):
         if (outdir / name).exists():
             print(f"  {outdir / name}")
     print("metrics: " + json.dumps(_headline(summary["metrics"])))
@@ -198,8 +198,8 @@ def cmd_collect(args) -> int:
     except ValueError as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    print(f"collected {len(files)} files into {args.out}/ (qsdc plot {args.out}/run.mcap, "
-          f"qsdc attack {args.out}/eve.mcap)")
+    print(f"collected {len(files)} files into {args.out}/ (qsdc plot {args.out}/run, "
+          f"qsdc attack {args.out}/eve)")
     return 0
 
 
@@ -232,7 +232,10 @@ def cmd_plot(args) -> int:
     except (NotARunRecording, ValueError, OSError, KeyError) as exc:  # ValueError: not an MCAP file
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    outdir = Path(args.out) if args.out else Path(args.bag).with_suffix("")
+    from .ros.bag_dir import bag_root
+
+    root = bag_root(args.bag)
+    outdir = Path(args.out) if args.out else root.with_name(f"{root.name.removesuffix('.mcap')}-plot")
     files = result.write(outdir) + result.plot(outdir)
     print(f"redrew {result.scenario.name} ({result.controller}) from {args.bag}: {len(files)} files in {outdir}/")
     print("metrics: " + json.dumps(_headline(result.metrics)))
@@ -262,7 +265,9 @@ def cmd_attack(args) -> int:
     except (NotAnEavesdropperRecording, FileNotFoundError, ValueError) as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    outdir = Path(args.out) if args.out else Path(args.bags[0]).parent / "attack"
+    from .ros.bag_dir import bag_root
+
+    outdir = Path(args.out) if args.out else bag_root(args.bags[0]).parent / "attack"
     files = write_report(report, outdir, notes)
     print(report.markdown())
     for note in notes:
@@ -408,8 +413,8 @@ def _add_node_parsers(sub) -> None:
     common.add_argument("--out", metavar="DIR", help="the run's output folder (plant results, MCAP files)")
     for name, what in (("der", "one DER node: its controller and quantum register"),
                        ("plant", "the plant node: model, events, lockstep, /clock; writes the run's outputs"),
-                       ("eavesdropper", "taps the plan's channel links and records them to DIR/eve.mcap"),
-                       ("recorder", "records measurements, commands, telemetry, plant state, /clock to DIR/run.mcap"),
+                       ("eavesdropper", "taps the plan's channel links and records them to the bag DIR/eve"),
+                       ("recorder", "records measurements, commands, plant state, /clock, /diagnostics to DIR/run"),
                        ("forger", "false data injection on the link the plan names: forged or replayed packets")):
         p = sub.add_parser(name, parents=[common], help=f"(ROS) {what}",
                            description=f"{what[0].upper()}{what[1:]}. Without a plan, a DER or the plant uses the "
@@ -435,7 +440,7 @@ def _add_plan_options(p) -> None:
     p.add_argument("--executor", choices=["events", "single"], default="events",
                    help="ros: rclpy executor of every process (default events)")
     p.add_argument("--no-eavesdropper", action="store_true", help="ros: do not tap the links")
-    p.add_argument("--no-recorder", action="store_true", help="ros: no run recorder (run.mcap)")
+    p.add_argument("--no-recorder", action="store_true", help="ros: no run recorder (the bag DIR/run)")
     p.add_argument("--links", help="ros: links the eavesdropper taps, e.g. 1-2,3>4 (default all)")
     p.add_argument("--realtime", action="store_true", help="ros: pace the steps to the wall clock")
     p.add_argument("--timeout", type=float, default=2.0,
@@ -456,7 +461,7 @@ def build_parser() -> argparse.ArgumentParser:
                "  qsdc run three-node --set t_end=20 --set dt='5 ms'\n"
                "  qsdc compare ac-step-load --controllers qsdc,dapi,none\n"
                "  qsdc run ac-step-load --engine ros --out runs/ac\n"
-               "  qsdc attack runs/ac/eve.mcap\n  qsdc plot runs/ac/run.mcap\n  qsdc bench quantum --json bench.json",
+               "  qsdc attack runs/ac/eve\n  qsdc plot runs/ac/run\n  qsdc bench quantum --json bench.json",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"qsdc {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -557,20 +562,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_demo)
 
     p = sub.add_parser("replay", help="republish a recording's messages on their topics",
-                       description="Republish the messages of BAG (an MCAP file) into the current ROS domain "
-                                   "(ROS_DOMAIN_ID) with their original relative timing.")
-    p.add_argument("bag", metavar="BAG.mcap")
+                       description="Republish the messages of BAG (a bag directory such as DIR/run, or an MCAP "
+                                   "file) into the current ROS domain (ROS_DOMAIN_ID) with their original relative "
+                                   "timing.")
+    p.add_argument("bag", metavar="BAG", help="a bag directory or an .mcap file")
     p.add_argument("--rate", type=float, default=1.0, help="speed factor; 0 = as fast as possible (default 1)")
     p.add_argument("--topics", nargs="+", help="only these topics")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_replay)
 
     p = sub.add_parser("attack", help="run the eavesdropping attacks on recorded channel traffic",
-                       description="Attack the channel links of eavesdropper recordings (eve.mcap): the paper's "
+                       description="Attack the channel links of eavesdropper recordings (DIR/eve): the paper's "
                                    "one-axis attacker, a tomographic (sigma_x and sigma_y) attacker and a "
                                    "sliding-window tracking attacker; each copy is measured once. True phases for "
-                                   "scoring come from the run.mcap beside each file. DAPI links are simply read.")
-    p.add_argument("bags", nargs="+", metavar="BAG.mcap", help="one or more eve.mcap files (one mode each)")
+                                   "scoring come from the run recording (DIR/run) beside each. DAPI links are simply "
+                                   "read.")
+    p.add_argument("bags", nargs="+", metavar="BAG", help="one or more eavesdropper recordings, bag directories or "
+                                                         ".mcap files (one mode each)")
     p.add_argument("--links", help="only these links, e.g. 1-2,3>4 (default all)")
     p.add_argument("--copies", type=int, default=2000, help="copies per link for the headline numbers (default 2000)")
     p.add_argument("--window", type=int, default=200, help="copies per window of the tracking attacker (default 200)")
@@ -600,9 +608,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plot", help="redraw a run's plots (and CSV, metrics) from its recording",
                        description="Rebuild trajectories, telemetry, metrics and plots of a ROS run from the run "
-                                   "recorder's MCAP (run.mcap).")
-    p.add_argument("bag", metavar="BAG.mcap")
-    p.add_argument("--out", metavar="DIR", help="output folder (default: next to BAG, named after it)")
+                                   "recorder's recording (the bag directory DIR/run, or its .mcap file).")
+    p.add_argument("bag", metavar="BAG", help="the run recorder's bag directory (DIR/run) or an .mcap file")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: BAG-plot beside BAG)")
     p.set_defaults(func=cmd_plot)
 
     p = sub.add_parser("bench", help="measure speed (not a test)",
