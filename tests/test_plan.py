@@ -24,8 +24,11 @@ def test_every_link_of_the_graph_is_a_topic_written_by_its_sender_and_read_by_it
         assert topic.writers == (f"der{i}",) and set(topic.readers) == {f"der{j}", "eavesdropper"}
         assert topic.type == "qsdc_msgs/msg/ChannelPacket" and topic.name == f"/qsdc/channel/der{i}_to_der{j}"
     # the recorder reads everything but the links; the plant reads every command and the readiness topic
-    assert {t.kind for t in plan.reads("recorder")} == {"measurement", "command", "clock", "state"}
-    assert len(plan.reads("recorder")) == 15 * 2 + 2
+    assert {t.kind for t in plan.reads("recorder")} == {"measurement", "command", "clock", "state", "diagnostics"}
+    assert len(plan.reads("recorder")) == 15 * 2 + 3
+    # every node reports its health on /diagnostics, and the recorder records it
+    (diagnostics,) = [t for t in plan.topics.values() if t.kind == "diagnostics"]
+    assert set(diagnostics.writers) == set(plan.nodes) and diagnostics.readers == ("recorder",)
     assert sorted(t.kind for t in plan.reads("plant")) == ["command"] * 15 + ["ready"]
     assert set(plan.announcers()) == {f"der{i}" for i in range(1, 16)} | {"eavesdropper", "recorder"}
 

@@ -27,7 +27,10 @@ STOP_STAGE = {"forger": 0, "der": 1, "plant": 1, "eavesdropper": 2, "recorder": 
 #: the QoS a topic's writers offer (ros/qos.py holds the profiles; recorders read keep-all)
 QOS_NAMES = ("lockstep", "latched")
 #: what a topic carries, for the nodes that use it
-TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end")
+TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end", "diagnostics")
+#: topics no node's readiness waits for: a late reader still gets what matters, the latched announcements or
+#: the next periodic status
+UNGATED_KINDS = ("ready", "diagnostics")
 DISCOVERY = ("localhost", "subnet", "peers")
 EXECUTORS = ("events", "single")
 ATTACKS = ("forge", "replay")

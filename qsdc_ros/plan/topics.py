@@ -6,6 +6,7 @@ READY = "/qsdc/ready"            # std_msgs/String: "<node>@<run id>" once the n
 RUN_END = "/qsdc/run_end"        # std_msgs/String: "<run id> complete" or "<run id> failed: why" (every host stops)
 CLOCK = "/clock"                 # rosgraph_msgs/Clock: simulated time of the step
 PLANT_STATE = "/qsdc/plant/state"  # qsdc_msgs/PlantState: one trajectory row per step
+DIAGNOSTICS = "/diagnostics"     # diagnostic_msgs/DiagnosticArray: each node's health, once a second
 
 CHANNEL_PREFIX = "/qsdc/channel"
 CLASSICAL_PREFIX = "/qsdc/classical"

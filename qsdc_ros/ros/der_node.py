@@ -29,11 +29,14 @@ from ..control.signals import Command, Measurement
 from ..engine.factory import der_ids
 from ..plan.model import RunPlan
 from . import codec, wire
+from .diagnostics import ERROR, OK, WARN, Changes, Status
 from .node_main import wait_for_acks
 from .plan_node import PlanNode
 
 #: how far ahead of the current step a packet may be before it is refused (steps)
 MAX_LEAD_STEPS = 1000
+#: rejection reasons that mean someone is injecting packets (only with a keystore): an ERROR on /diagnostics
+AUTHENTICATION_REASONS = ("bad_tag", "missing_tag")
 
 
 class DerNode(PlanNode):
@@ -80,6 +83,8 @@ class DerNode(PlanNode):
         self.last_packet = 0.0  # time.monotonic() of the latest link callback
         self.published = Counter()
         self.early_measurement = None
+        self.missed = Counter()  # neighbour id -> steps taken without its packet
+        self.new_rejections, self.new_misses = Changes(), Changes()
 
         self.link_pubs, self.link_subs, self.link_topics = {}, {}, {}
         for topic in plan.writes(name):
@@ -119,6 +124,7 @@ class DerNode(PlanNode):
         self.check_ready()
         if self.measurement is not None and time.monotonic() - self.measurement_since > self.neighbour_timeout:
             missing = [j for j in self.measurement.neighbors if j not in self.inbox[self.measurement.step]]
+            self.missed.update(missing)
             self.get_logger().warning(f"step {self.measurement.step}: no packet from DER(s) {missing} within "
                                       f"{self.neighbour_timeout:g} s; stepping without them")
             m = self.measurement
@@ -208,6 +214,27 @@ class DerNode(PlanNode):
         for j, count in sorted(self.published.items()):
             self.get_logger().info(f"published {count} packets on {self.link_pubs[j].topic_name}")
         self.get_logger().info(f"rejected {sum(self.rejected.values())} packets: {dict(self.rejected)}")
+
+    def status(self) -> Status:
+        """Steps answered, neighbours missed and packets rejected (by reason); WARN for a rejection or a missed
+        neighbour in the last period, ERROR for a packet that failed authentication."""
+        rejected, missed = self.new_rejections(self.rejected), self.new_misses(self.missed)
+        total = sum(self.rejected.values())
+        level, parts = OK, [f"answered {self.answered_step + 1} steps"]
+        if missed:
+            level = WARN
+            parts.append("stepped without DER(s) " + ", ".join(f"{j} ({n}x)" for j, n in sorted(missed.items())))
+        if rejected:
+            level = ERROR if any(r in rejected for r in AUTHENTICATION_REASONS) else max(level, WARN)
+            parts.append(f"rejected {sum(rejected.values())} packets (" +
+                         ", ".join(f"{r} {n}" for r, n in sorted(rejected.items())) + ")")
+        elif total:
+            parts.append(f"{total} packets rejected earlier")
+        values = {"steps_answered": self.answered_step + 1, "neighbours": self.graph_neighbours,
+                  "neighbours_missing": sorted(missed), "neighbour_steps_missed": sum(self.missed.values()),
+                  "packets_published": sum(self.published.values()), "rejected_packets": total,
+                  **{f"rejected_{r}": n for r, n in sorted(self.rejected.items())}}
+        return Status(level, "; ".join(parts), values)
 
     # --- the step -----------------------------------------------------------------
     def try_step(self) -> None:

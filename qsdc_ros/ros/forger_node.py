@@ -27,6 +27,7 @@ from ..control.signals import TwinPair
 from ..plan.model import RunPlan
 from ..quantum.states import qubit_state
 from . import codec
+from .diagnostics import Status
 from .node_main import wait_for_acks
 from .plan_node import PlanNode
 
@@ -92,6 +93,12 @@ class ForgerNode(PlanNode):
         """Before shutting down: wait until the receiver has acknowledged every packet we injected."""
         if wait_for_acks([self.pub], timeout_s):
             self.get_logger().warning("not every injected packet was acknowledged before shutdown")
+
+    def status(self) -> Status:
+        """What the attacker has injected (its health is that it runs: OK)."""
+        return Status(message=f"{self.kind} on {self.source}>{self.destination}: published {self.published} "
+                              f"packets on {self.topic}", values={"attack": self.kind, "link": f"{self.source}>"
+                              f"{self.destination}", "packets_published": self.published})
 
     def report(self) -> None:
         self.get_logger().info(f"{self.kind}: published {self.published} packets on {self.topic}")

@@ -4,7 +4,12 @@ Readiness is counted on both sides of every topic: a publisher is matched once
 it has every reader node the plan lists, a subscription once it has every
 writer node. A DDS reader drops data from a writer it has not discovered yet,
 and the writer resends only after its next heartbeat, seconds later, so a node
-that announced ready too early could miss a step.
+that announced ready too early could miss a step. Topics of the kinds
+``UNGATED_KINDS`` (the latched announcements, the periodic ``/diagnostics``)
+are left out of readiness: a late reader still gets what matters.
+
+A node the plan lists as a writer of the diagnostics topic publishes its
+:meth:`PlanNode.status` there once a second (:mod:`.diagnostics`).
 """
 
 from __future__ import annotations
@@ -12,7 +17,8 @@ from __future__ import annotations
 from rclpy.node import Node
 from std_msgs.msg import String
 
-from ..plan.model import RunPlan, TopicSpec
+from ..plan.model import UNGATED_KINDS, RunPlan, TopicSpec
+from .diagnostics import Diagnostics, Status
 from .mcap_io import message_class
 from .node_main import LIGHT_NODE, unmatched
 from .qos import LATCHED, PROFILES, RECORDING
@@ -38,11 +44,17 @@ class PlanNode(Node):
         self.ready = False
         ready = [t for t in plan.writes(name) if t.kind == "ready"]
         self._ready_pub = self.create_publisher(String, ready[0].name, LATCHED) if ready else None
+        self.diagnostics = None
+        diagnostics = [t for t in plan.writes(name) if t.kind == "diagnostics"]
+        if diagnostics:
+            from diagnostic_msgs.msg import DiagnosticArray
+
+            self.diagnostics = Diagnostics(self, self.publisher(diagnostics[0], DiagnosticArray))
 
     def publisher(self, topic: TopicSpec, msg_type=None):
         """A publisher of ``topic`` with its plan QoS; readiness waits for every reader node the plan lists."""
         pub = self.create_publisher(msg_type or message_class(topic.type), topic.name, PROFILES[topic.qos])
-        if topic.kind != "ready":  # latched: a late reader still gets it
+        if topic.kind not in UNGATED_KINDS:
             self._expected_readers.append((pub, len(topic.readers)))
         return pub
 
@@ -53,7 +65,7 @@ class PlanNode(Node):
         """
         qos = RECORDING if keep_all else PROFILES[topic.qos]
         sub = self.create_subscription(msg_type or message_class(topic.type), topic.name, callback, qos, raw=raw)
-        if topic.kind != "ready":
+        if topic.kind not in UNGATED_KINDS:
             self._expected_writers.append((sub, len(topic.writers)))
         return sub
 
@@ -94,3 +106,19 @@ class PlanNode(Node):
 
     def report(self) -> None:
         """Log what the node did (counts tests and users read)."""
+
+    # --- /diagnostics ---------------------------------------------------------------------
+    def status(self) -> Status:
+        """The node's health over the last period (see :mod:`.diagnostics` for what the levels mean)."""
+        return Status(message="running")
+
+    def starting(self) -> str | None:
+        """What the node still waits for before it can work, as a phrase (None once it works)."""
+        if self.ready:
+            return None
+        return "waiting for " + ("; ".join(self.unmatched()) or "its readiness check")
+
+    def publish_diagnostics(self, final: bool = False) -> None:
+        """Publish the node's status now (``final``: its last, once its work is done)."""
+        if self.diagnostics is not None:
+            self.diagnostics.publish(final)

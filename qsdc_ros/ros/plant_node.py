@@ -23,6 +23,7 @@ from ..engine.factory import build_plant, check_controller
 from ..engine.result import RunResult, TelemetryLog
 from ..plan.model import RunPlan
 from . import wire
+from .diagnostics import ERROR, OK, WARN, Status
 from .node_main import spin_until, wait_for_acks
 from .plan_node import PlanNode
 
@@ -79,6 +80,7 @@ class PlantNode(PlanNode):
         self.names = self.plant.column_names()
         self.end = None  # RunEnd, once announced
         self.state_encoder = wire.PlantStateEncoder(self.names)
+        self._last_look = (time.monotonic(), 0)  # (when, steps done) at the last status: the step rate
 
     def by_host(self, names) -> str:
         """``host B: der1, der2; host C: der9`` (node names grouped by the host the plan puts them on)."""
@@ -87,10 +89,10 @@ class PlantNode(PlanNode):
             hosts.setdefault(self.plan.host_of(name), []).append(name)
         return "; ".join(f"host {h}: {', '.join(n)}" for h, n in hosts.items())
 
-    def missing(self) -> str:
+    def missing(self, label: str = "never ready") -> str:
         """What the plant still waits for before the first step: nodes by host, then unmatched topics."""
         silent = [t.split("@")[0] for t in sorted(self.expect - self.announced)]
-        parts = ([f"never ready: {self.by_host(silent)}"] if silent else []) + self.unmatched()
+        parts = ([f"{label}: {self.by_host(silent)}"] if silent else []) + self.unmatched()
         return "; ".join(parts)
 
     def announce_end(self, status: str, detail: str, lost=()) -> None:
@@ -104,6 +106,31 @@ class PlantNode(PlanNode):
         """Before the plant goes: every host agent must have read the run's end (it stops that host)."""
         if wait_for_acks([self.run_end_pub], 2.0):
             self.get_logger().warning("not every host acknowledged the end of the run")
+
+    def starting(self) -> str | None:
+        """What the plant still waits for before the first step (None once it steps)."""
+        return None if self.step >= 0 or self.end is not None else (self.missing("waiting for") or "about to step")
+
+    def status(self) -> Status:
+        """Steps per second and real-time factor over the last period, DERs not answering: WARN while any DER
+        is counted as disconnected for not answering, ERROR when none answers."""
+        now = time.monotonic()
+        done = self.step + 1 if self.end is not None and self.end.status == "complete" else max(self.step, 0)
+        then, before = self._last_look
+        self._last_look = (now, done)
+        rate = (done - before) / max(now - then, 1e-9)
+        rtf = rate * self.scenario.settings["dt"]
+        lost = [i for i in self.ids if not self.answering[i]]
+        total = self.scenario.n_steps
+        level = ERROR if len(lost) == len(self.ids) else WARN if lost else OK
+        if self.end is not None:
+            head = f"run {self.end.status}: {self.end.detail}"
+        else:
+            head = f"{done} of {total} steps done: {rate:.0f} steps/s (real-time factor {rtf:.2f})"
+        message = head + (f"; not answering: DER(s) {', '.join(map(str, lost))}" if lost else "")
+        return Status(level, message, {"steps_done": done, "steps": total, "steps_per_s": rate,
+                                       "real_time_factor": rtf, "ders": len(self.ids),
+                                       "ders_not_answering": lost})
 
     def all_ready(self) -> bool:
         """Every expected node announced ready and every publisher of ours has its readers."""

@@ -16,8 +16,9 @@ import json
 import time
 from pathlib import Path
 
-from ..plan.model import RunPlan
+from ..plan.model import STOP_STAGE, RunPlan
 from .bag_dir import BagWriter
+from .diagnostics import ERROR, OK, WARN, Status
 from .plan_node import PlanNode
 from .qos import LOCKSTEP, qos_yaml
 
@@ -52,6 +53,12 @@ class RecorderNode(PlanNode):
         self.subscriptions_by_topic = {
             t.name: self.subscription(t, lambda data, topic=t.name: self.on_data(topic, data), raw=True,
                                       keep_all=True) for t in wanted}
+        # what draining on shutdown waits for: topics whose writers all stop before us (not /diagnostics, which
+        # we and the other recorders write too)
+        stage = STOP_STAGE[self.spec.role]
+        self.awaited = [self.subscriptions_by_topic[t.name] for t in wanted
+                        if all(STOP_STAGE[plan.node(w).role] < stage for w in t.writers)]
+        self._written_before = 0
         self.interceptor, self.forward_pubs = None, {}
         if self.spec.intercept_resend:
             self._enable_intercept_resend(plan, wanted)
@@ -113,7 +120,33 @@ class RecorderNode(PlanNode):
     def busy(self) -> bool:
         """A writer is still matched: it may still deliver (on another host, a DER finishing its last step).
         Writers that finish wait for our acknowledgements and then leave, so this ends."""
-        return any(sub.get_publisher_count() > 0 for sub in self.subscriptions_by_topic.values())
+        return any(sub.get_publisher_count() > 0 for sub in self.awaited)
+
+    #: seconds behind its input at which a recorder warns (WARN); at DRAIN_LIMIT_S it may not finish (ERROR)
+    BEHIND_S = 1.0
+
+    def status(self) -> Status:
+        """Messages written and the backlog: WARN once ``BEHIND_S`` behind, ERROR once so far behind that the
+        drain on shutdown (``DRAIN_LIMIT_S``) may not record everything."""
+        total = sum(self.writer.counts.values())
+        elapsed = self.diagnostics.period_s + self.diagnostics.lateness_s
+        rate = (total - self._written_before) / elapsed
+        self._written_before = total
+        behind = self.diagnostics.lateness_s
+        level = ERROR if behind >= self.DRAIN_LIMIT_S else WARN if behind >= self.BEHIND_S else OK
+        message = f"wrote {total} messages on {len(self.writer.counts)} topics ({rate:.0f}/s) to "
+        message += str(self.writer.directory)
+        if level != OK:
+            message += f"; {behind:.1f} s behind its input"
+        return Status(level, message, {"messages_written": total, "messages_per_s": rate,
+                                       "topics": len(self.writer.counts), "backlog_s": behind,
+                                       "backlog_messages": round(behind * rate), "bag": str(self.writer.directory)})
+
+    def finish(self, executor) -> None:
+        """Record our own final status (published just now) before the bag is closed."""
+        from .node_main import spin_until_quiet
+
+        spin_until_quiet(executor, self.last_activity, self.QUIET_S, 1.0)
 
     def report(self) -> None:
         total = sum(self.writer.counts.values())

@@ -1,0 +1,122 @@
+"""/diagnostics levels that mean something: a DER node fed bad packets, a silent neighbour, a forged tag.
+
+DER 1 of three-node runs in this process (own Context and domain); the test
+plays the plant and the neighbours and listens on /diagnostics. Each test waits
+for the status it checks, with a generous deadline.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg  # noqa: E402
+from qsdc_ros.control.registry import build_controller  # noqa: E402
+from qsdc_ros.engine.factory import build_plant, communication_edges  # noqa: E402
+from qsdc_ros.plan import build_plan, topics  # noqa: E402
+from qsdc_ros.ros import codec  # noqa: E402
+from qsdc_ros.ros.der_node import DerNode  # noqa: E402
+from qsdc_ros.ros.diagnostics import ERROR, OK, WARN, level_of  # noqa: E402
+from qsdc_ros.ros.node_main import init_context, spin_until  # noqa: E402
+from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
+from qsdc_ros.scenario import load_scenario  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+DEADLINE_S = 30.0
+
+
+def step_zero():
+    """DER 1's step-0 measurement and the pairs DERs 2 and 3 send it, as the in-process engine has them."""
+    scenario = load_scenario("three-node")
+    plant = build_plant(scenario, "qsdc")
+    meas = plant.measurements(0)
+    pairs = {i: build_controller(scenario, "qsdc", i, meas[i]).outgoing(0) for i in plant.ids}
+    return meas[1], pairs
+
+
+@pytest.fixture
+def der1(ros_domain, tmp_path):
+    """A factory: DER 1 of a plan (``keystore``: with packet authentication), the stand-ins around it, and the
+    /diagnostics statuses it publishes."""
+    made = []
+
+    def make(keystore=None):
+        domain_id, _env = ros_domain
+        ctx = init_context(domain_id=domain_id)
+        der = DerNode(ctx, build_plan("three-node", "qsdc", eavesdropper=False, recorder=False, keystore=keystore),
+                      "der1")
+        driver = rclpy.create_node("test_driver", context=ctx)
+        statuses = []
+        driver.create_subscription(DiagnosticArray, topics.DIAGNOSTICS,
+                                   lambda msg: statuses.extend(s for s in msg.status if s.name == "der1"), LOCKSTEP)
+        driver.create_subscription(CommandMsg, topics.command_topic(1), lambda msg: None, LOCKSTEP)
+        for j in (2, 3):  # stand-ins for the neighbours' subscriptions to DER 1's links
+            driver.create_subscription(ChannelPacket, topics.channel_topic(1, j), lambda msg: None, LOCKSTEP)
+        pubs = {"meas": driver.create_publisher(MeasurementMsg, topics.measurement_topic(1), LOCKSTEP),
+                2: driver.create_publisher(ChannelPacket, topics.channel_topic(2, 1), LOCKSTEP),
+                3: driver.create_publisher(ChannelPacket, topics.channel_topic(3, 1), LOCKSTEP)}
+        executor = SingleThreadedExecutor(context=ctx)
+        executor.add_node(der)
+        executor.add_node(driver)
+        made.append((ctx, executor, der, driver))
+        assert spin_until(executor, lambda: der.ready and all(p.get_subscription_count() >= 1
+                                                             for p in pubs.values()), DEADLINE_S)
+        return der, pubs, statuses, executor
+
+    yield make
+    for ctx, executor, der, driver in made:
+        executor.shutdown()
+        der.destroy_node()
+        driver.destroy_node()
+        rclpy.shutdown(context=ctx)
+
+
+def values(status) -> dict[str, str]:
+    return {kv.key: kv.value for kv in status.values}
+
+
+def wait_for_status(executor, statuses, accept):
+    """The first status ``accept`` takes, spinning until it comes (at most DEADLINE_S)."""
+    found = []
+    spin_until(executor, lambda: found or found.extend(s for s in statuses if accept(s)) or found, DEADLINE_S)
+    assert found, "no such status; the DER said: " + " | ".join(s.message for s in statuses[-5:])
+    return found[0]
+
+
+def test_malformed_packets_and_a_silent_neighbour_make_the_der_warn_then_it_recovers(der1):
+    der, pubs, statuses, executor = der1()
+    first = wait_for_status(executor, statuses, lambda s: True)
+    assert level_of(first) == OK and values(first)["steps_answered"] == "0"
+    meas, pairs = step_zero()
+    pubs[2].publish(b"\x00\x01\x00\x00 not a channel packet")  # raw bytes on the link: undecodable
+    pubs[2].publish(b"")
+    pubs["meas"].publish(codec.encode_measurement(meas))
+    pubs[2].publish(codec.encode_channel_packet(pairs[2], 2, 1, 0, 0.0))  # DER 3 stays silent
+    warned = wait_for_status(executor, statuses, lambda s: level_of(s) == WARN and "3" in
+                             values(s)["neighbours_missing"].split(","))
+    v = values(warned)
+    assert v["steps_answered"] == "1"  # it stepped without DER 3 after the neighbour timeout
+    assert v["neighbours_missing"] == "3" and int(v["neighbour_steps_missed"]) == 1
+    assert int(v["rejected_undecodable"]) == 2 == int(v["rejected_packets"])
+    assert "stepped without DER(s) 3 (1x)" in warned.message or "rejected 2 packets (undecodable 2)" in \
+        warned.message
+    # a period with no new fault: back to OK, the totals kept
+    recovered = wait_for_status(executor, statuses, lambda s: level_of(s) == OK and s is not first)
+    assert values(recovered)["rejected_packets"] == "2" and values(recovered)["neighbours_missing"] == ""
+    assert "2 packets rejected earlier" in recovered.message
+
+
+def test_a_packet_failing_authentication_is_an_error(der1, tmp_path):
+    from qsdc_ros.security.keystore import Keystore
+
+    path = tmp_path / "keys.yaml"
+    Keystore.generate(communication_edges(load_scenario("three-node"))).save(path)
+    der, pubs, statuses, executor = der1(keystore=str(path))
+    _meas, pairs = step_zero()
+    pubs[2].publish(codec.encode_channel_packet(pairs[2], 2, 1, 0, 0.0))  # no tag: a forger's packet
+    error = wait_for_status(executor, statuses, lambda s: level_of(s) == ERROR)
+    assert values(error)["rejected_missing_tag"] == "1" and "missing_tag 1" in error.message
