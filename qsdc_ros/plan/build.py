@@ -18,6 +18,7 @@ from .model import (ATTACKS, DISCOVERY, EXECUTORS, HostSpec, Link, LockstepSetti
 #: message types of the fixed topics
 MEASUREMENT, COMMAND = "qsdc_msgs/msg/Measurement", "qsdc_msgs/msg/Command"
 CLOCK, STATE, READY = "rosgraph_msgs/msg/Clock", "qsdc_msgs/msg/PlantState", "std_msgs/msg/String"
+DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 #: the recording (a rosbag2 bag directory, relative to the output folder) each recorder role writes
 FILES = {"eavesdropper": "eve", "recorder": "run"}
 
@@ -259,7 +260,10 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
                    TopicSpec(names.READY, READY, "latched", "ready", tuple(n for n in present if n != "plant"),
                              ("plant",)),
                    # read by the host agents (qsdc host), which are not nodes of the plan
-                   TopicSpec(names.RUN_END, READY, "latched", "run_end", ("plant",), ())]
+                   TopicSpec(names.RUN_END, READY, "latched", "run_end", ("plant",), ()),
+                   # every node's health once a second, recorded in the run's bag
+                   TopicSpec(names.DIAGNOSTICS, DIAGNOSTIC_ARRAY, "lockstep", "diagnostics", tuple(present),
+                             tuple(rec))]
     if kind.link:
         link_type = names.LINK_TYPES[kind.link]
         for i, j in directed:
