@@ -152,6 +152,7 @@ def finish(executor, nodes) -> None:
             for n in group:
                 n.get_logger().warning(f"still receiving after {limit:g} s of shutdown; going anyway")
         for n in group:
+            n.publish_diagnostics(final=True)  # its complete counts, before it waits for acknowledgements
             n.finish(executor)
             n.report()
 
