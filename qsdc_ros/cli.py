@@ -242,6 +242,19 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def cmd_health(args) -> int:
+    from .ros.health import NoDiagnostics, read_health, report
+
+    try:
+        nodes, missing = read_health(args.run)
+    except (NoDiagnostics, ValueError, OSError) as exc:  # ValueError: not an MCAP file or bag
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    text, healthy = report(nodes, missing)
+    print(text)
+    return 0 if healthy else 1
+
+
 def cmd_demo(args) -> int:
     from . import demo
 
@@ -612,6 +625,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("bag", metavar="BAG", help="the run recorder's bag directory (DIR/run) or an .mcap file")
     p.add_argument("--out", metavar="DIR", help="output folder (default: BAG-plot beside BAG)")
     p.set_defaults(func=cmd_plot)
+
+    p = sub.add_parser("health", help="summarise what every node of a ROS run reported on /diagnostics",
+                       description="Read the /diagnostics statuses a ROS run recorded (every node publishes one a "
+                                   "second: OK, WARN or ERROR and why) and print, per node, where it ran, its worst "
+                                   "and its final level, its last status and its first problem. Exit status 0 when "
+                                   "every node ended OK or WARN, 1 when one ended in ERROR, fell silent (STALE) or "
+                                   "never reported.")
+    p.add_argument("run", metavar="RUN", help="a run's output folder, its recorder's bag (DIR/run) or an .mcap file")
+    p.set_defaults(func=cmd_health)
 
     p = sub.add_parser("bench", help="measure speed (not a test)",
                        description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"
