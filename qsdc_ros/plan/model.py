@@ -11,6 +11,7 @@ hosts are the same code with a different plan.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -89,6 +90,8 @@ class NodeSpec:
         Forger: the attacked link.
     value : float, optional
         Forger: the forged phase (rad) or the replay lag (steps).
+    foxglove : str, optional
+        Recorder: ``HOST:PORT`` where it also serves what it records to Foxglove, live.
     """
 
     name: str
@@ -100,6 +103,23 @@ class NodeSpec:
     attack: str | None = None
     link: Link | None = None
     value: float | None = None
+    foxglove: str | None = None
+
+
+#: where ``--foxglove`` serves when given no address
+FOXGLOVE_DEFAULT = "127.0.0.1:8765"
+
+
+def parse_foxglove(text) -> str:
+    """``8765``, ``0.0.0.0:8765`` or ``localhost:8765`` -> ``HOST:PORT`` (host 127.0.0.1 by default);
+    ValueError naming the form otherwise."""
+    text = str(text).strip()
+    host, _, port = text.rpartition(":")
+    host = host or FOXGLOVE_DEFAULT.split(":")[0]
+    if not port.isdigit() or not 0 <= int(port) <= 65535 or not re.fullmatch(r"[A-Za-z0-9.\-]+", host):
+        raise ValueError(f"the live view address is [HOST:]PORT with a port 0-65535, e.g. 8765 or 0.0.0.0:8765; "
+                         f"got {text!r}")
+    return f"{host}:{int(port)}"
 
 
 @dataclass(frozen=True)
@@ -282,6 +302,8 @@ class RunPlan:
                 out["file"] = n.file
             if n.intercept_resend:
                 out["intercept_resend"] = True
+            if n.foxglove is not None:
+                out["foxglove"] = n.foxglove
             if n.attack is not None:
                 out.update(attack=n.attack, link=str(n.link))
                 if n.value is not None:
@@ -464,7 +486,7 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
     nodes = {}
     for name in nodes_s.data:
         n = _section(nodes_s.data[name], source, nodes_s.key(name))
-        n.unknown_keys({"role", "der_id", "file", "intercept_resend", "attack", "link", "value"})
+        n.unknown_keys({"role", "der_id", "file", "intercept_resend", "attack", "link", "value", "foxglove"})
         role = _choice(n, "role", ROLES)
         if name not in home:
             raise PlanError(source, n.key("role"), f"node {name} is in no process")
@@ -477,6 +499,11 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
         if role in ("eavesdropper", "recorder"):
             spec["file"] = str(n.raw("file"))
             spec["intercept_resend"] = bool(n.raw("intercept_resend", False))
+        if role == "recorder" and n.has("foxglove"):
+            try:
+                spec["foxglove"] = parse_foxglove(n.raw("foxglove"))
+            except ValueError as exc:
+                raise PlanError(source, n.key("foxglove"), str(exc)) from None
         if role == "forger":
             spec.update(attack=_choice(n, "attack", ATTACKS), link=_link(n, "link"), value=n.raw("value", None))
         nodes[str(name)] = NodeSpec(**spec)

@@ -27,7 +27,8 @@ class RecorderNode(PlanNode):
     """Writes every topic the plan has ``name`` read to ``path``; announces ready once all are matched.
 
     An eavesdropper is a recorder whose topics are the tapped links; with ``intercept_resend`` in its plan
-    entry it also forwards a collapsed copy of each packet on the topic its receiver reads instead.
+    entry it also forwards a collapsed copy of each packet on the topic its receiver reads instead. With
+    ``foxglove`` in its plan entry a recorder also serves what it records live (:mod:`.live_view`).
 
     Parameters
     ----------
@@ -60,6 +61,12 @@ class RecorderNode(PlanNode):
                         if all(STOP_STAGE[plan.node(w).role] < stage for w in t.writers)]
         self._written_before = 0
         self.interceptor, self.forward_pubs = None, {}
+        self.live = None
+        if self.spec.foxglove:
+            from .live_view import LiveView
+
+            self.live = LiveView(self.spec.foxglove, [(t.name, t.type) for t in wanted])
+            self.get_logger().info(f"live view on {self.live.url} (Foxglove: Open connection, Foxglove WebSocket)")
         if self.spec.intercept_resend:
             self._enable_intercept_resend(plan, wanted)
         self.last_data = time.monotonic()
@@ -69,8 +76,11 @@ class RecorderNode(PlanNode):
 
     def on_data(self, topic: str, data: bytes) -> None:
         """Write one raw message of ``topic``; with intercept-resend also forward Eve's collapsed copy."""
-        self.writer.add(topic, data, time.time_ns())
+        now = time.time_ns()
+        self.writer.add(topic, data, now)
         self.last_data = time.monotonic()
+        if self.live is not None:
+            self.live.log(topic, data, now)
         if self.interceptor is not None:
             self.forward(topic, data)
 
@@ -159,5 +169,7 @@ class RecorderNode(PlanNode):
         self.recorded_at_stop = sum(self.writer.counts.values())
 
     def close(self) -> None:
-        """Finish the MCAP file (summary and footer) and the bag's metadata."""
+        """Finish the MCAP file (summary and footer) and the bag's metadata; stop serving the live view."""
         self.writer.close()
+        if self.live is not None:
+            self.live.close()
