@@ -13,7 +13,7 @@ from ..scenario.graph import parse_links
 from ..scenario.loader import load_scenario
 from . import topics as names
 from .model import (ATTACKS, DISCOVERY, EXECUTORS, HostSpec, Link, LockstepSettings, NodeSpec, PlanError,
-                    ProcessSpec, RosSettings, RunPlan, TopicSpec)
+                    ProcessSpec, RosSettings, RunPlan, TopicSpec, parse_foxglove)
 
 #: message types of the fixed topics
 MEASUREMENT, COMMAND = "qsdc_msgs/msg/Measurement", "qsdc_msgs/msg/Command"
@@ -90,7 +90,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
                timeout: float = 2.0, neighbour_timeout: float = 1.0, startup_timeout: float = 120.0,
                compose: list[str] | None = None, hosts: list[str] | None = None, discovery: str | None = None,
                domain_id: int | None = None,
-               run_id: str | None = None, output: str | None = None) -> RunPlan:
+               run_id: str | None = None, output: str | None = None, foxglove: str | None = None) -> RunPlan:
     """The plan of a ROS run of ``scenario``.
 
     Parameters
@@ -128,6 +128,8 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         here (a random id 1-100), since every host must use the same.
     run_id : str, optional
         Default: fresh random hex.
+    foxglove : str, optional
+        ``[HOST:]PORT``: the recorder also serves what it records live to Foxglove (a WebSocket server there).
 
     Raises
     ------
@@ -168,6 +170,13 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             raise refuse("--intercept-resend", "intercept-resend needs the eavesdropper on every link")
         if attack_spec:
             raise refuse("--intercept-resend", "choose one attack: intercept-resend or a forger")
+    if foxglove is not None:
+        if not recorder:
+            raise refuse("--foxglove", "the live view is served by the run recorder; drop --no-recorder")
+        try:
+            foxglove = parse_foxglove(foxglove)
+        except ValueError as exc:
+            raise refuse("--foxglove", str(exc)) from None
 
     # --- nodes -----------------------------------------------------------------------
     der_name = {i: f"der{i}" for i in ids}
@@ -245,6 +254,8 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             spec["intercept_resend"] = intercept_resend and role == "eavesdropper"
         if role == "forger":
             spec.update(attack=attack_spec.kind, link=attack_spec.link, value=attack_spec.value)
+        if role == "recorder" and foxglove is not None:
+            spec["foxglove"] = foxglove
         nodes[node] = NodeSpec(**spec)
 
     # --- topics --------------------------------------------------------------------------
