@@ -100,7 +100,8 @@ def cmd_run(args) -> int:
 #: options of qsdc run that shape a plan, with their defaults (refused together with --plan)
 PLAN_SHAPING = {"controller": None, "seed": None, "set": None, "ders_per_process": 1, "compose": None,
                 "executor": "events", "no_eavesdropper": False, "no_recorder": False, "links": None,
-                "realtime": False, "timeout": 2.0, "keystore": None, "attack": None, "intercept_resend": False}
+                "realtime": False, "timeout": 2.0, "keystore": None, "attack": None, "intercept_resend": False,
+                "foxglove": None}
 
 
 def _plan_from_args(args):
@@ -115,7 +116,8 @@ def _plan_from_args(args):
                       attack=args.attack, intercept_resend=args.intercept_resend, keystore=args.keystore,
                       executor=args.executor, realtime=args.realtime, timeout=args.timeout, compose=args.compose,
                       hosts=getattr(args, "host", None), discovery=getattr(args, "discovery", None),
-                      domain_id=getattr(args, "domain_id", None), output=getattr(args, "output", None))
+                      domain_id=getattr(args, "domain_id", None), output=getattr(args, "output", None),
+                      foxglove=args.foxglove)
 
 
 def cmd_plan(args) -> int:
@@ -138,6 +140,17 @@ def _run_plan(args, plan) -> int:
     shape = f"{ders} DERs in {sum(1 for p in plan.processes if all(n.startswith('der') for n in plan.process(p).nodes))} " \
             f"processes"
     progress = None if args.quiet else Progress(f"{Path(plan.scenario).stem} {plan.controller} (ros, {shape})")
+    live = [n.foxglove for n in plan.by_role("recorder") if n.foxglove]
+    if live:
+        from .ros.live_view import check_address
+
+        try:
+            check_address(live[0])
+        except ValueError as exc:
+            print(f"qsdc: error: {exc}", file=sys.stderr)
+            return EXIT_USAGE
+        print(f"live view: ws://{live[0]} (Foxglove: Open connection > Foxglove WebSocket; layout: "
+              f"foxglove/qsdc-layout.json)", file=sys.stderr, flush=True)
     try:
         end = run_ros(plan, outdir, progress)
     except LaunchError as exc:
@@ -462,6 +475,9 @@ def _add_plan_options(p) -> None:
     p.add_argument("--attack", help="ros: false data injection, forge:I>J[:PHASE] or replay:I>J[:LAG]")
     p.add_argument("--intercept-resend", action="store_true",
                    help="ros: the eavesdropper measures every copy and forwards the collapsed states")
+    p.add_argument("--foxglove", nargs="?", const="8765", metavar="[HOST:]PORT",
+                   help="ros: serve the run live to Foxglove over WebSocket (default port 8765 on 127.0.0.1; "
+                        "0.0.0.0:PORT for other machines): what the recorder records, as it records it")
 
 
 def build_parser() -> argparse.ArgumentParser:
