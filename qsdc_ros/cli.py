@@ -268,6 +268,28 @@ def cmd_health(args) -> int:
     return 0 if healthy else 1
 
 
+def cmd_layout(args) -> int:
+    from .engine.factory import der_ids
+    from .ros.foxglove_layout import layout_text
+
+    scenario = _load_scenario(args)
+    if scenario.kind not in ("phase", "ac", "dc"):
+        print(f"qsdc: error: {scenario.name} has no DERs and no ROS run to show", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        text = layout_text(der_ids(scenario), args.bloch_der)
+    except ValueError as exc:
+        print(f"qsdc: error: --bloch-der: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    if not args.out:
+        sys.stdout.write(text)
+        return 0
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(text)
+    print(f"wrote {args.out}: Foxglove layout for {scenario.name} (Layouts > Import from file)")
+    return 0
+
+
 def cmd_demo(args) -> int:
     from . import demo
 
@@ -650,6 +672,19 @@ def build_parser() -> argparse.ArgumentParser:
                                    "never reported.")
     p.add_argument("run", metavar="RUN", help="a run's output folder, its recorder's bag (DIR/run) or an .mcap file")
     p.set_defaults(func=cmd_health)
+
+    p = sub.add_parser("layout", help="write a Foxglove layout for a scenario's runs (recorded or live)",
+                       description="Write a Foxglove layout (the format the app imports: Layouts > Import from file) "
+                                   "with plots of every DER's frequency f_i, sharing n_i P_i and phase phi_i, the "
+                                   "Bloch vector of one DER, and the diagnostics summary and detail panels. It reads "
+                                   "the topics of the run recorder, so it shows a recording (DIR/run) and a live "
+                                   "run (--foxglove) alike. foxglove/qsdc-layout.json is this for ac-step-load.")
+    p.add_argument("scenario", metavar="SCENARIO", nargs="?", default="ac-step-load",
+                   help="its DERs are plotted (default ac-step-load)")
+    p.add_argument("--bloch-der", type=int, metavar="ID",
+                   help="the DER whose Bloch vector is plotted (default the first)")
+    p.add_argument("--out", metavar="FILE", help="layout file to write (default: print it)")
+    p.set_defaults(func=cmd_layout, set=None, seed=None)
 
     p = sub.add_parser("bench", help="measure speed (not a test)",
                        description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"
