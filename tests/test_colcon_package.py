@@ -1,0 +1,58 @@
+"""The ROS package: manifests colcon and catkin_pkg accept, one entry point per node, and a real colcon build.
+
+The build test is ``scripts/colcon-check --quick``: a fresh colcon workspace of
+this repository built against the pip-installed ROS 2 of .venv, sourced, and
+its installed entry points run (``--help`` of each, a three-node run of one
+process per node). The full check (qsdc_msgs built by colcon too, and the
+launcher) is ``scripts/colcon-check``, whose result the README quotes.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_both_manifests_are_valid_ros_packages():
+    catkin_pkg = pytest.importorskip("catkin_pkg.package")
+    python = catkin_pkg.parse_package(ROOT / "package.xml")
+    msgs = catkin_pkg.parse_package(ROOT / "msg_defs" / "qsdc_msgs" / "package.xml")
+    assert (python.name, python.package_format, python.get_build_type()) == ("qsdc_ros", 3, "ament_python")
+    assert (msgs.name, msgs.get_build_type()) == ("qsdc_msgs", "ament_cmake")
+    assert {"rclpy", "qsdc_msgs", "diagnostic_msgs"} <= {d.name for d in python.exec_depends}
+    assert (ROOT / "resource" / "qsdc_ros").is_file()  # the ament index marker setup.py installs
+
+
+def test_every_node_role_has_its_console_entry_point():
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+
+    from qsdc_ros.plan.model import ROLES
+
+    scripts = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
+    for role in (*ROLES, "process"):
+        assert scripts[f"qsdc_{role}"] == f"qsdc_ros.console:{role}", role
+    for name in scripts:
+        assert shutil.which(name, path=str(Path(sys.executable).parent)), f"{name} not installed in the venv"
+
+
+@pytest.mark.ros
+def test_a_fresh_colcon_workspace_builds_and_its_entry_points_run(tmp_path, ros_domain):
+    if shutil.which("colcon", path=str(Path(sys.executable).parent)) is None:
+        pytest.skip("colcon is not installed in this venv (scripts/setup installs it)")
+    domain_id, env = ros_domain
+    done = subprocess.run([str(ROOT / "scripts" / "colcon-check"), "--quick", str(tmp_path / "ws")], env=env,
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stdout + done.stderr
+    out = done.stdout
+    assert "colcon-check: colcon build: qsdc_ros in" in out
+    assert f"imports {tmp_path / 'ws' / 'install' / 'qsdc_ros'}" in out
+    assert "7 entry points in install/qsdc_ros/lib/qsdc_ros answer --help" in out
+    assert f"qsdc_der x3 + qsdc_plant (ROS domain {domain_id}): three-node, 100 steps" in out
+    summary = (tmp_path / "ws" / "nodes" / "summary.json").read_text()
+    assert '"scenario": "three-node"' in summary
