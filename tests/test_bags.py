@@ -1,4 +1,5 @@
-"""The committed sample recordings: readable by our reader and by rosbags, and faithful to the run."""
+"""The committed sample recordings (rosbag2 bag directories): readable by our reader and by rosbags, faithful to
+the run, with every node's /diagnostics."""
 
 from __future__ import annotations
 
@@ -26,17 +27,39 @@ def test_samples_are_small():
 @pytest.mark.parametrize("sample", sorted(SAMPLES))
 def test_sample_is_complete_and_counts_match(sample):
     _scenario, steps, links = SAMPLES[sample]
-    eve, run = Recording(BAGS / sample / "eve.mcap"), Recording(BAGS / sample / "run.mcap")
+    eve, run = Recording(BAGS / sample / "eve"), Recording(BAGS / sample / "run")
     assert eve.complete and run.complete
     assert len(eve.topics()) == links and all(eve.count(t) == steps for t in eve.topics())
     assert run.count("/qsdc/plant/state") == steps + 1 and run.count("/clock") == steps
 
 
 @pytest.mark.parametrize("sample", sorted(SAMPLES))
+def test_rosbag2_reader_opens_the_bags_with_the_counts_of_their_mcap(sample):
+    from rosbags.rosbag2 import Reader
+
+    for bag in ("eve", "run"):
+        recording = Recording(BAGS / sample / bag)
+        with Reader(BAGS / sample / bag) as reader:
+            assert reader.message_count == len(recording.messages)
+            assert {c.topic: c.msgcount for c in reader.connections} == {t: recording.count(t)
+                                                                          for t in recording.topics()}
+
+
+@pytest.mark.parametrize("sample", sorted(SAMPLES))
+def test_every_node_of_the_sample_reported_and_ended_ok(sample, capsys):
+    from qsdc_ros.cli import main
+    from qsdc_ros.plan import load_plan
+
+    assert main(["health", str(BAGS / sample)]) == 0
+    nodes = load_plan(BAGS / sample / "plan.yaml").nodes
+    assert f"{len(nodes)} nodes reported on /diagnostics; at the end: {len(nodes)} OK" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("sample", sorted(SAMPLES))
 def test_rosbags_opens_the_sample(sample):
     from rosbags.highlevel import AnyReader
 
-    with AnyReader([BAGS / sample / "eve.mcap"]) as reader:
+    with AnyReader([BAGS / sample / "eve"]) as reader:
         conn = reader.connections[0]
         _c, _t, raw = next(reader.messages(connections=[conn]))
         msg = reader.deserialize(raw, conn.msgtype)
@@ -47,7 +70,7 @@ def test_rosbags_opens_the_sample(sample):
 @pytest.mark.parametrize("sample", sorted(SAMPLES))
 def test_replot_equals_the_inproc_run(sample):
     scenario_name, _steps, _links = SAMPLES[sample]
-    result = result_from_recording(BAGS / sample / "run.mcap")
+    result = result_from_recording(BAGS / sample / "run")
     inproc = run_inproc(load_scenario(scenario_name), "qsdc")
     for name, values in inproc.columns.items():
         np.testing.assert_allclose(result.columns[name], values, atol=1e-9, rtol=0, equal_nan=True, err_msg=name)
