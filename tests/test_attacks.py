@@ -83,10 +83,10 @@ def recordings(tmp_path_factory):
     runs = {"qdc": ("three-node", {"t_end": "6"}, [1, 2, 3]),
             "qsdc-keyed": ("three-node", {"t_end": "6"}, [1, 2, 3]),
             "dapi": (str(BAGS / "ac-step-load-short.yaml"), {"t_end": "1"}, list(range(1, 16)))}
-    paths = {"qsdc": BAGS / "ac-step-load-short-qsdc" / "eve.mcap"}
+    paths = {"qsdc": BAGS / "ac-step-load-short-qsdc" / "eve"}
     for mode, (scenario, settings, ids) in runs.items():
         run_scenario(scenario, mode, settings, root / mode)
-        paths[mode] = root / mode / "eve.mcap"
+        paths[mode] = root / mode / "eve"
     return paths
 
 
@@ -117,5 +117,5 @@ def test_attack_command_on_recorded_runs_of_every_mode(recordings, tmp_path):
 def test_attack_refuses_a_run_recording(capsys):
     from qsdc_ros.cli import main
 
-    assert main(["attack", str(BAGS / "three-node-qsdc" / "run.mcap")]) == 2
+    assert main(["attack", str(BAGS / "three-node-qsdc" / "run")]) == 2
     assert "not an eavesdropper's recording" in capsys.readouterr().err

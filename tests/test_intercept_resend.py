@@ -57,6 +57,6 @@ def test_ros_eavesdropper_intercept_resend_mode(tmp_path):
         np.testing.assert_allclose(cols[name], values, atol=1e-9, rtol=0, err_msg=name)
     clean = run_inproc(scenario, "qsdc").metrics["final_phase_error"]
     assert attacked.metrics["final_phase_error"] > 5 * clean
-    eve = Recording(tmp_path / "ir" / "eve.mcap")
+    eve = Recording(tmp_path / "ir" / "eve")
     assert eve.metadata["intercept_resend"] == "True"
     assert all(eve.count(t) == 200 for t in eve.topics())  # she still records every original packet

@@ -42,7 +42,7 @@ def test_composed_ac_step_load_is_bit_identical_to_inproc(per_process, short_ac_
     assert len(short_ac_step_load_inproc.events) == 3
     plan_processes = (out / "plan.yaml").read_text().count("ders")
     assert plan_processes >= 1
-    eve, run = Recording(out / "eve.mcap"), Recording(out / "run.mcap")
+    eve, run = Recording(out / "eve"), Recording(out / "run")
     steps = load_scenario(str(short_ac_step_load)).n_steps
     assert eve.complete and len(eve.topics()) == 40 and all(eve.count(t) == steps for t in eve.topics())
     assert run.complete and run.count(topics.PLANT_STATE) == steps + 1
@@ -66,9 +66,9 @@ def test_the_whole_run_in_one_process_is_bit_identical_and_records_everything(tm
     out, settings = tmp_path / "all-in-one", {"t_end": "1"}
     run_scenario("three-node", "qsdc", settings, out, compose=["everything=plant,der1-3,eavesdropper,recorder"])
     assert_bit_identical(out, run_inproc(load_scenario("three-node", settings), "qsdc"))
-    eve = Recording(out / "eve.mcap")
+    eve = Recording(out / "eve")
     assert eve.complete and len(eve.topics()) == 6 and all(eve.count(t) == 100 for t in eve.topics())
-    assert Recording(out / "run.mcap").count(topics.PLANT_STATE) == 101
+    assert Recording(out / "run").count(topics.PLANT_STATE) == 101
 
 
 class PlantStateWatcher:

@@ -18,7 +18,7 @@ from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
 from qsdc_ros.ros.replay import replay  # noqa: E402
 
 pytestmark = pytest.mark.ros
-BAG = Path(__file__).resolve().parent.parent / "bags" / "three-node-qsdc" / "eve.mcap"
+BAG = Path(__file__).resolve().parent.parent / "bags" / "three-node-qsdc" / "eve"
 TOPIC = "/qsdc/channel/der1_to_der2"
 
 

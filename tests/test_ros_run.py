@@ -53,7 +53,7 @@ def test_three_der_processes_match_the_inproc_run(three_node_run):
 
 
 def test_every_published_packet_is_recorded(three_node_run):
-    eve = Recording(three_node_run / "eve.mcap")
+    eve = Recording(three_node_run / "eve")
     assert eve.complete and eve.metadata["scenario"] == "three-node"
     links = sorted(eve.topics())
     assert len(links) == 6
@@ -81,7 +81,7 @@ def test_rosbags_decodes_the_channel_and_matrices_equal_what_was_sent(three_node
                 for i in plant.ids}
         plant.advance(step, cmds)
     seen = 0
-    with AnyReader([three_node_run / "eve.mcap"]) as reader:
+    with AnyReader([three_node_run / "eve"]) as reader:
         for connection, _t, raw in reader.messages(connections=reader.connections):
             msg = reader.deserialize(raw, connection.msgtype)
             assert connection.msgtype == "qsdc_msgs/msg/ChannelPacket"
@@ -115,7 +115,7 @@ def test_shortened_ac_step_load_ros_matches_inproc(tmp_path):
     inproc = run_inproc(scenario, "qsdc")
     assert_same_trajectories(out, inproc)
     assert len(inproc.events) == 3
-    run = Recording(out / "run.mcap")
+    run = Recording(out / "run")
     assert run.complete and run.count("/qsdc/plant/state") == scenario.n_steps + 1
 
 
@@ -145,7 +145,7 @@ def test_interrupted_launcher_leaves_no_process_and_a_closed_mcap(tmp_path):
     assert len(pids) == 6
     for pid in pids:
         assert not Path(f"/proc/{pid}").exists() or "zombie" in Path(f"/proc/{pid}/status").read_text(), pid
-    for name in ("eve.mcap", "run.mcap"):
+    for name in ("eve", "run"):
         rec = Recording(out / name)
         assert rec.complete, f"{name} was not closed cleanly"
         assert len(rec.messages) > 0
