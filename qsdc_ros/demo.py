@@ -1,6 +1,6 @@
 """``qsdc demo``: the main job, as ``./scripts/demo`` runs it.
 
-Default: ac-step-load with QSDC as a multi-process ROS run (15 DER processes,
+Default: ac-step-load with QSDC as a multi-process ROS run (15 DER nodes in three processes,
 the plant, the eavesdropper and the recorder), the same run in process for
 comparison, a short results table, and where the plots and recordings are.
 ``--paper``: every scenario of the paper in process, with the baselines.
@@ -31,10 +31,12 @@ def ros_demo(outdir: Path, progress_factory) -> int:
 
     scenario = load_scenario("ac-step-load")
     ros_dir, in_dir = outdir / "ac-step-load-qsdc-ros", outdir / "ac-step-load-qsdc-inproc"
-    print(f"ac-step-load with QSDC as a multi-process ROS run: 15 DER processes, plant, eavesdropper, recorder "
-          f"({scenario.n_steps} lockstep steps of {scenario.settings['dt'] * 1e3:g} ms; about two minutes)")
-    run_ros(build_plan("ac-step-load", "qsdc", ders_per_process=DEMO_DERS_PER_PROCESS), ros_dir,
-            progress_factory("ros run"))
+    plan = build_plan("ac-step-load", "qsdc", ders_per_process=DEMO_DERS_PER_PROCESS)
+    der_processes = len({plan.node(n).process for n in plan.ders().values()})
+    print(f"ac-step-load with QSDC as a multi-process ROS run: {len(plan.ders())} DER nodes in {der_processes} "
+          f"processes, plant, eavesdropper, recorder ({scenario.n_steps} lockstep steps of "
+          f"{scenario.settings['dt'] * 1e3:g} ms; about two minutes)")
+    run_ros(plan, ros_dir, progress_factory("ros run"))
     inproc = run_inproc(scenario, "qsdc", progress_factory("in-process run"))
     inproc.write(in_dir)
     inproc.plot(in_dir)
@@ -42,6 +44,7 @@ def ros_demo(outdir: Path, progress_factory) -> int:
     m = ros_summary["metrics"]
     ros_cols = read_columns_csv(ros_dir / "trajectories.csv")
     diff = max(float(np.nanmax(np.abs(ros_cols[k] - v))) for k, v in inproc.columns.items())
+    from .ros.health import summary_line
     from .ros.mcap_io import Recording
 
     eve = Recording(ros_dir / "eve")
@@ -62,10 +65,21 @@ def ros_demo(outdir: Path, progress_factory) -> int:
         print(f"{name:<{width}}  {value}" + (f"   (goal {goal})" if goal else ""))
     print()
     print("Plots:      " + "  ".join(str(p) for p in sorted(ros_dir.glob("*.png"))))
-    print("Recordings: " + "  ".join(str(ros_dir / f) for f in ("eve.mcap", "run.mcap")))
+    print("Recordings: " + "  ".join(str(ros_dir / f) for f in ("eve", "run")) + "   (rosbag2 bag directories)")
     print("Numbers:    " + str(ros_dir / "summary.json") + "  " + str(ros_dir / "trajectories.csv"))
-    print("Next:       qsdc plot " + str(ros_dir / "run.mcap") + "   (redraw from the recording)")
+    print("Health:     " + summary_line(ros_dir) + " (once a second, recorded in run)")
+    for k, (command, why) in enumerate(next_commands(ros_dir)):
+        print(f"{'Next:' if k == 0 else '':<12}{command}     ({why})")
+    print(f"{'':<12}Foxglove: open {ros_dir / 'run' / 'run_0.mcap'} with the layout foxglove/qsdc-layout.json")
     return 0 if diff <= 1e-9 else 1
+
+
+def next_commands(ros_dir: Path) -> list[tuple[str, str]]:
+    """The commands the demo suggests after its ROS run in ``ros_dir``, as a person types them from the checkout
+    (``./qsdc`` is the venv's ``qsdc``), each with what it does."""
+    return [(f"./qsdc plot {ros_dir / 'run'}", "redraw the run from its recording"),
+            (f"./qsdc health {ros_dir}", "what each node reported"),
+            (f"./qsdc attack {ros_dir / 'eve'}", "the eavesdropper's attacks on what it recorded")]
 
 
 def paper_demo(outdir: Path) -> int:
