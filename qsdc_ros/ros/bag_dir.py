@@ -32,7 +32,7 @@ STORAGE = "mcap"
 ROS_DISTRO = "jazzy"
 
 
-class _PlainDumper(yaml.SafeDumper):
+class _PlainDumper(getattr(yaml, "CSafeDumper", yaml.SafeDumper)):  # libyaml's: 6x faster, once a second
     """Writes a shared QoS list out for every topic, as rosbag2 does, instead of YAML anchors and aliases."""
 
     def ignore_aliases(self, data) -> bool:
