@@ -102,10 +102,17 @@ class PlantNode(PlanNode):
         self.end = RunEnd(self.plan.run_id, status, detail, tuple(lost))
         self.run_end_pub.publish(String(data=self.end.dumps()))
 
+    #: how long the plant waits on its way out for its readers to acknowledge what it sent (s): longer than
+    #: a reliable writer's heartbeat period (3 s), after which a sample lost on its way is sent again
+    ACK_WAIT_S = 5.0
+
     def finish(self, executor) -> None:
-        """Before the plant goes: every host agent must have read the run's end (it stops that host)."""
-        if wait_for_acks([self.run_end_pub], 2.0):
-            self.get_logger().warning("not every host acknowledged the end of the run")
+        """Before the plant goes: every host agent must have read the run's end (it stops that host), and every
+        reader (the recorder) what the plant sent (a sample lost on the way is resent at the next heartbeat;
+        once the plant's process is gone it is lost for good)."""
+        late = wait_for_acks(self.lockstep_publishers(), self.ACK_WAIT_S)  # /qsdc/run_end among them
+        if late:
+            self.get_logger().warning(f"not every reader acknowledged {', '.join(late)} before shutdown")
 
     def starting(self) -> str | None:
         """What the plant still waits for before the first step (None once it steps)."""
