@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..plan import topics as names
+from ..plan.build import FILES
 from .bag_dir import bag_root
 from .diagnostics import ERROR, LEVEL_NAMES, OK, PERIOD_S, STALE, WARN, level_of
 from .mcap_io import Recording
@@ -70,6 +71,8 @@ def recording_of(path) -> tuple[Path, Path | None]:
         if not recorders:
             raise NoDiagnostics(f"the run in {path} had no recorder (--no-recorder): nothing recorded /diagnostics")
         return path / recorders[0], path / "plan.yaml"
+    if path.is_dir() and not (path / "metadata.yaml").is_file() and (path / FILES["recorder"]).is_dir():
+        path = path / FILES["recorder"]  # a run folder without its plan (copied by hand, say)
     plan = bag_root(path).parent / "plan.yaml"
     return path, plan if plan.is_file() else None
 

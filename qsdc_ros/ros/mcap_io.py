@@ -1,4 +1,5 @@
-"""MCAP recordings written as rosbag2 (Jazzy) writes them, and read back tolerantly.
+"""MCAP recordings written as rosbag2 (Jazzy) writes them, and read back tolerantly (a bag directory of
+:mod:`.bag_dir` or a bare file).
 
 Conventions (../shared/ROS_WHEELS.md): header profile ``ros2``; one schema per
 type, encoding ``ros2msg``, name ``pkg/msg/Type``, data = the type's ``.msg``
