@@ -79,12 +79,17 @@ def values(status) -> dict[str, str]:
     return {kv.key: kv.value for kv in status.values}
 
 
-def wait_for_status(executor, statuses, accept):
-    """The first status ``accept`` takes, spinning until it comes (at most DEADLINE_S)."""
-    found = []
-    spin_until(executor, lambda: found or found.extend(s for s in statuses if accept(s)) or found, DEADLINE_S)
-    assert found, "no such status; the DER said: " + " | ".join(s.message for s in statuses[-5:])
-    return found[0]
+def wait_for_status(executor, statuses, accept, after=None):
+    """The first status ``accept`` takes (published after status ``after``, if given), spinning until it comes
+    (at most DEADLINE_S)."""
+    def first():
+        start = 0 if after is None else next(k for k, s in enumerate(statuses) if s is after) + 1
+        return next((s for s in statuses[start:] if accept(s)), None)
+
+    spin_until(executor, lambda: first() is not None, DEADLINE_S)
+    found = first()
+    assert found is not None, "no such status; the DER said: " + " | ".join(s.message for s in statuses[-5:])
+    return found
 
 
 def test_malformed_packets_and_a_silent_neighbour_make_the_der_warn_then_it_recovers(der1):
@@ -97,7 +102,7 @@ def test_malformed_packets_and_a_silent_neighbour_make_the_der_warn_then_it_reco
     pubs["meas"].publish(codec.encode_measurement(meas))
     pubs[2].publish(codec.encode_channel_packet(pairs[2], 2, 1, 0, 0.0))  # DER 3 stays silent
     warned = wait_for_status(executor, statuses, lambda s: level_of(s) == WARN and "3" in
-                             values(s)["neighbours_missing"].split(","))
+                             values(s)["neighbours_missing"].split(","), after=first)
     v = values(warned)
     assert v["steps_answered"] == "1"  # it stepped without DER 3 after the neighbour timeout
     assert v["neighbours_missing"] == "3" and int(v["neighbour_steps_missed"]) == 1
@@ -105,7 +110,7 @@ def test_malformed_packets_and_a_silent_neighbour_make_the_der_warn_then_it_reco
     assert "stepped without DER(s) 3 (1x)" in warned.message or "rejected 2 packets (undecodable 2)" in \
         warned.message
     # a period with no new fault: back to OK, the totals kept
-    recovered = wait_for_status(executor, statuses, lambda s: level_of(s) == OK and s is not first)
+    recovered = wait_for_status(executor, statuses, lambda s: level_of(s) == OK, after=warned)
     assert values(recovered)["rejected_packets"] == "2" and values(recovered)["neighbours_missing"] == ""
     assert "2 packets rejected earlier" in recovered.message
 
