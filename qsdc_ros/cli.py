@@ -107,8 +107,9 @@ def _print_alarms(alarms) -> None:
 #: options of qsdc run that shape a plan, with their defaults (refused together with --plan)
 PLAN_SHAPING = {"controller": None, "seed": None, "set": None, "ders_per_process": 1, "compose": None,
                 "executor": "events", "no_eavesdropper": False, "no_recorder": False, "links": None,
-                "realtime": False, "timeout": 2.0, "startup_timeout": 120.0, "keystore": None, "attack": None, "intercept_resend": False,
-                "attacker": "measure", "intercept_links": None, "fraction": 1.0}
+                "realtime": False, "timeout": 2.0, "startup_timeout": 120.0, "keystore": None, "attack": None,
+                "intercept_resend": False, "attacker": "measure", "intercept_links": None, "fraction": 1.0,
+                "foxglove": None}
 
 
 def _plan_from_args(args):
@@ -125,7 +126,8 @@ def _plan_from_args(args):
                       executor=args.executor, realtime=args.realtime, timeout=args.timeout, compose=args.compose,
                       startup_timeout=args.startup_timeout,
                       hosts=getattr(args, "host", None), discovery=getattr(args, "discovery", None),
-                      domain_id=getattr(args, "domain_id", None), output=getattr(args, "output", None))
+                      domain_id=getattr(args, "domain_id", None), output=getattr(args, "output", None),
+                      foxglove=args.foxglove)
 
 
 def cmd_plan(args) -> int:
@@ -148,6 +150,17 @@ def _run_plan(args, plan) -> int:
     shape = f"{ders} DERs in {sum(1 for p in plan.processes if all(n.startswith('der') for n in plan.process(p).nodes))} " \
             f"processes"
     progress = None if args.quiet else Progress(f"{Path(plan.scenario).stem} {plan.controller} (ros, {shape})")
+    live = [n.foxglove for n in plan.by_role("recorder") if n.foxglove]
+    if live:
+        from .ros.live_view import check_address
+
+        try:
+            check_address(live[0])
+        except ValueError as exc:
+            print(f"qsdc: error: {exc}", file=sys.stderr)
+            return EXIT_USAGE
+        print(f"live view: ws://{live[0]} (Foxglove: Open connection > Foxglove WebSocket; layout: "
+              f"foxglove/qsdc-layout.json)", file=sys.stderr, flush=True)
     try:
         end = run_ros(plan, outdir, progress)
     except LaunchError as exc:
@@ -158,7 +171,7 @@ def _run_plan(args, plan) -> int:
               file=sys.stderr)
     summary = json.loads((outdir / "summary.json").read_text())
     print(f"{summary['scenario']} ({plan.controller}, ros): results in {outdir}/")
-    for name in ("plan.yaml", "summary.json", "trajectories.csv", "eve.mcap", "run.mcap"):
+    for name in ("plan.yaml", "summary.json", "trajectories.csv", "eve", "run"):
         if (outdir / name).exists():
             print(f"  {outdir / name}")
     print("metrics: " + json.dumps(_headline(summary["metrics"])))
@@ -208,8 +221,8 @@ def cmd_collect(args) -> int:
     except ValueError as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    print(f"collected {len(files)} files into {args.out}/ (qsdc plot {args.out}/run.mcap, "
-          f"qsdc attack {args.out}/eve.mcap)")
+    print(f"collected {len(files)} files into {args.out}/ (qsdc plot {args.out}/run, "
+          f"qsdc attack {args.out}/eve)")
     return 0
 
 
@@ -242,10 +255,48 @@ def cmd_plot(args) -> int:
     except (NotARunRecording, ValueError, OSError, KeyError) as exc:  # ValueError: not an MCAP file
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    outdir = Path(args.out) if args.out else Path(args.bag).with_suffix("")
+    from .ros.bag_dir import bag_root
+
+    root = bag_root(args.bag)
+    outdir = Path(args.out) if args.out else root.with_name(f"{root.name.removesuffix('.mcap')}-plot")
     files = result.write(outdir) + result.plot(outdir)
     print(f"redrew {result.scenario.name} ({result.controller}) from {args.bag}: {len(files)} files in {outdir}/")
     print("metrics: " + json.dumps(_headline(result.metrics)))
+    return 0
+
+
+def cmd_health(args) -> int:
+    from .ros.health import NoDiagnostics, read_health, report
+
+    try:
+        nodes, missing = read_health(args.run)
+    except (NoDiagnostics, ValueError, OSError) as exc:  # ValueError: not an MCAP file or bag
+        print(f"qsdc: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    text, healthy = report(nodes, missing)
+    print(text)
+    return 0 if healthy else 1
+
+
+def cmd_layout(args) -> int:
+    from .engine.factory import der_ids
+    from .ros.foxglove_layout import layout_text
+
+    scenario = _load_scenario(args)
+    if scenario.kind not in ("phase", "ac", "dc"):
+        print(f"qsdc: error: {scenario.name} has no DERs and no ROS run to show", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        text = layout_text(der_ids(scenario), args.bloch_der)
+    except ValueError as exc:
+        print(f"qsdc: error: --bloch-der: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    if not args.out:
+        sys.stdout.write(text)
+        return 0
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(text)
+    print(f"wrote {args.out}: Foxglove layout for {scenario.name} (Layouts > Import from file)")
     return 0
 
 
@@ -277,7 +328,9 @@ def cmd_attack(args) -> int:
     except (NotAnEavesdropperRecording, FileNotFoundError, ValueError) as exc:
         print(f"qsdc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    outdir = Path(args.out) if args.out else Path(args.bags[0]).parent / "attack"
+    from .ros.bag_dir import bag_root
+
+    outdir = Path(args.out) if args.out else bag_root(args.bags[0]).parent / "attack"
     files = write_report(report, outdir, notes)
     print(report.markdown())
     for note in notes:
@@ -597,8 +650,8 @@ def _add_node_parsers(sub) -> None:
     common.add_argument("--out", metavar="DIR", help="the run's output folder (plant results, MCAP files)")
     for name, what in (("der", "one DER node: its controller and quantum register"),
                        ("plant", "the plant node: model, events, lockstep, /clock; writes the run's outputs"),
-                       ("eavesdropper", "taps the plan's channel links and records them to DIR/eve.mcap"),
-                       ("recorder", "records measurements, commands, telemetry, plant state, /clock to DIR/run.mcap"),
+                       ("eavesdropper", "taps the plan's channel links and records them to the bag DIR/eve"),
+                       ("recorder", "records measurements, commands, plant state, /clock, /diagnostics to DIR/run"),
                        ("forger", "false data injection on the link the plan names: forged or replayed packets")):
         p = sub.add_parser(name, parents=[common], help=f"(ROS) {what}",
                            description=f"{what[0].upper()}{what[1:]}. Without a plan, a DER or the plant uses the "
@@ -624,7 +677,7 @@ def _add_plan_options(p) -> None:
     p.add_argument("--executor", choices=["events", "single"], default="events",
                    help="ros: rclpy executor of every process (default events)")
     p.add_argument("--no-eavesdropper", action="store_true", help="ros: do not tap the links")
-    p.add_argument("--no-recorder", action="store_true", help="ros: no run recorder (run.mcap)")
+    p.add_argument("--no-recorder", action="store_true", help="ros: no run recorder (the bag DIR/run)")
     p.add_argument("--links", help="ros: links the eavesdropper taps, e.g. 1-2,3>4 (default all)")
     p.add_argument("--realtime", action="store_true", help="ros: pace the steps to the wall clock")
     p.add_argument("--timeout", type=float, default=2.0,
@@ -642,6 +695,9 @@ def _add_plan_options(p) -> None:
                                                               "(default all)")
     p.add_argument("--fraction", type=float, default=1.0, metavar="Q",
                    help="ros, --intercept-resend: share of those links' packets she takes (default 1)")
+    p.add_argument("--foxglove", nargs="?", const="8765", metavar="[HOST:]PORT",
+                   help="ros: serve the run live to Foxglove over WebSocket (default port 8765 on 127.0.0.1; "
+                        "0.0.0.0:PORT for other machines): what the recorder records, as it records it")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -656,7 +712,7 @@ def build_parser() -> argparse.ArgumentParser:
                "  qsdc run three-node --set t_end=20 --set dt='5 ms'\n"
                "  qsdc compare ac-step-load --controllers qsdc,dapi,none\n"
                "  qsdc run ac-step-load --engine ros --out runs/ac\n"
-               "  qsdc attack runs/ac/eve.mcap\n  qsdc plot runs/ac/run.mcap\n  qsdc bench quantum --json bench.json\n"
+               "  qsdc attack runs/ac/eve\n  qsdc plot runs/ac/run\n  qsdc bench quantum --json bench.json\n"
                "  qsdc intercept ac-step-load --controller qsdc-keyed --links 1>2 --set check_fraction=0.1\n"
                "  qsdc keys ac-step-load --intercept-resend 1>2 --out runs/keys\n  qsdc detect",
         formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -771,20 +827,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_demo)
 
     p = sub.add_parser("replay", help="republish a recording's messages on their topics",
-                       description="Republish the messages of BAG (an MCAP file) into the current ROS domain "
-                                   "(ROS_DOMAIN_ID) with their original relative timing.")
-    p.add_argument("bag", metavar="BAG.mcap")
+                       description="Republish the messages of BAG (a bag directory such as DIR/run, or an MCAP "
+                                   "file) into the current ROS domain (ROS_DOMAIN_ID) with their original relative "
+                                   "timing.")
+    p.add_argument("bag", metavar="BAG", help="a bag directory or an .mcap file")
     p.add_argument("--rate", type=float, default=1.0, help="speed factor; 0 = as fast as possible (default 1)")
     p.add_argument("--topics", nargs="+", help="only these topics")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_replay)
 
     p = sub.add_parser("attack", help="run the eavesdropping attacks on recorded channel traffic",
-                       description="Attack the channel links of eavesdropper recordings (eve.mcap): the paper's "
+                       description="Attack the channel links of eavesdropper recordings (DIR/eve): the paper's "
                                    "one-axis attacker, a tomographic (sigma_x and sigma_y) attacker and a "
                                    "sliding-window tracking attacker; each copy is measured once. True phases for "
-                                   "scoring come from the run.mcap beside each file. DAPI links are simply read.")
-    p.add_argument("bags", nargs="*", metavar="BAG.mcap", help="one or more eve.mcap files (one mode each)")
+                                   "scoring come from the run recording (DIR/run) beside each. DAPI links are simply "
+                                   "read.")
+    p.add_argument("bags", nargs="*", metavar="BAG", help="one or more eavesdropper recordings, bag directories or "
+                                                         ".mcap files (one mode each)")
     p.add_argument("--inproc", metavar="SCENARIO",
                    help="instead of recordings: run SCENARIO in process, capture its channel traffic, attack that")
     p.add_argument("--controller", choices=_controller_choices(quantum_only=True), help="--inproc: the controller")
@@ -866,10 +925,32 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plot", help="redraw a run's plots (and CSV, metrics) from its recording",
                        description="Rebuild trajectories, telemetry, metrics and plots of a ROS run from the run "
-                                   "recorder's MCAP (run.mcap).")
-    p.add_argument("bag", metavar="BAG.mcap")
-    p.add_argument("--out", metavar="DIR", help="output folder (default: next to BAG, named after it)")
+                                   "recorder's recording (the bag directory DIR/run, or its .mcap file).")
+    p.add_argument("bag", metavar="BAG", help="the run recorder's bag directory (DIR/run) or an .mcap file")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: BAG-plot beside BAG)")
     p.set_defaults(func=cmd_plot)
+
+    p = sub.add_parser("health", help="summarise what every node of a ROS run reported on /diagnostics",
+                       description="Read the /diagnostics statuses a ROS run recorded (every node publishes one a "
+                                   "second: OK, WARN or ERROR and why) and print, per node, where it ran, its worst "
+                                   "and its final level, its last status and its first problem. Exit status 0 when "
+                                   "every node ended OK or WARN, 1 when one ended in ERROR, fell silent (STALE) or "
+                                   "never reported.")
+    p.add_argument("run", metavar="RUN", help="a run's output folder, its recorder's bag (DIR/run) or an .mcap file")
+    p.set_defaults(func=cmd_health)
+
+    p = sub.add_parser("layout", help="write a Foxglove layout for a scenario's runs (recorded or live)",
+                       description="Write a Foxglove layout (the format the app imports: Layouts > Import from file) "
+                                   "with plots of every DER's frequency f_i, sharing n_i P_i and phase phi_i, the "
+                                   "Bloch vector of one DER, and the diagnostics summary and detail panels. It reads "
+                                   "the topics of the run recorder, so it shows a recording (DIR/run) and a live "
+                                   "run (--foxglove) alike. foxglove/qsdc-layout.json is this for ac-step-load.")
+    p.add_argument("scenario", metavar="SCENARIO", nargs="?", default="ac-step-load",
+                   help="its DERs are plotted (default ac-step-load)")
+    p.add_argument("--bloch-der", type=int, metavar="ID",
+                   help="the DER whose Bloch vector is plotted (default the first)")
+    p.add_argument("--out", metavar="FILE", help="layout file to write (default: print it)")
+    p.set_defaults(func=cmd_layout, set=None, seed=None)
 
     p = sub.add_parser("bench", help="measure speed (not a test)",
                        description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"

@@ -90,7 +90,7 @@ def assert_bit_identical(out: Path, scenario, settings):
 
 
 def assert_recordings_complete(out: Path, steps: int, links: int):
-    eve, run = Recording(out / "eve.mcap"), Recording(out / "run.mcap")
+    eve, run = Recording(out / "eve"), Recording(out / "run")
     assert eve.complete and run.complete
     assert len(eve.topics()) == links and all(eve.count(t) == steps for t in eve.topics())
     assert run.count("/qsdc/plant/state") == steps + 1 and run.count("/clock") == steps
@@ -204,9 +204,9 @@ def test_a_partition_of_host_c_is_ridden_through_and_its_ders_rejoin(tmp_path):
     assert all(cols[f"connected_{i}"][row] == 0.0 for i in c_ders)
     assert all(abs(cols[f"f_{i}"][row] - 60.0) < 0.01 for i in others)  # the recorded run agrees with what we saw
     for name in ("run", "eve"):  # nothing that reached a recorder is lost: every file closed, every count written
-        assert Recording(out / f"{name}.mcap").complete
+        assert Recording(out / name).complete
         written = int(re.search(r"recorded (\d+) messages", (out / "logs" / f"{'recorder' if name == 'run' else 'eavesdropper'}.log").read_text()).group(1))
-        assert written == len(Recording(out / f"{name}.mcap").messages)
+        assert written == len(Recording(out / name).messages)
 
 
 def test_a_host_lost_for_good_is_reported_and_leaves_no_process(tmp_path):

@@ -47,7 +47,7 @@ def test_per_link_keys_leave_an_eavesdropper_guessing_on_the_ros_recording(tmp_p
     plain = run_inproc(load_scenario("three-node", settings), "qsdc")  # the keys change nothing of the control
     for name, values in plain.columns.items():
         np.testing.assert_allclose(ros[name], values, atol=1e-12, rtol=0, err_msg=name)
-    assert main(["attack", str(run / "eve.mcap"), "--out", str(tmp_path / "attack")]) == 0
+    assert main(["attack", str(run / "eve"), "--out", str(tmp_path / "attack")]) == 0
     attackers = json.loads((tmp_path / "attack" / "attack.json").read_text())["modes"][KEYED]
     for name in ("tomographic", "tracking", "difference"):
         assert attackers[name]["mae_rad"] >= 1.0, (name, attackers[name])

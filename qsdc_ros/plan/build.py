@@ -12,13 +12,15 @@ from ..engine.factory import check_controller, communication_edges, der_ids
 from ..scenario.graph import parse_links
 from ..scenario.loader import load_scenario
 from . import topics as names
-from .model import (ATTACKS, DISCOVERY, EXECUTORS, INTERCEPT_ATTACKERS, HostSpec, Link, LockstepSettings, NodeSpec, PlanError,
-                    ProcessSpec, RosSettings, RunPlan, TopicSpec)
+from .model import (ATTACKS, DISCOVERY, EXECUTORS, INTERCEPT_ATTACKERS, HostSpec, Link, LockstepSettings, NodeSpec,
+                    PlanError, ProcessSpec, RosSettings, RunPlan, TopicSpec, parse_foxglove)
 
 #: message types of the fixed topics
 MEASUREMENT, COMMAND = "qsdc_msgs/msg/Measurement", "qsdc_msgs/msg/Command"
 CLOCK, STATE, READY = "rosgraph_msgs/msg/Clock", "qsdc_msgs/msg/PlantState", "std_msgs/msg/String"
-FILES = {"eavesdropper": "eve.mcap", "recorder": "run.mcap"}
+DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
+#: the recording (a rosbag2 bag directory, relative to the output folder) each recorder role writes
+FILES = {"eavesdropper": "eve", "recorder": "run"}
 
 
 @dataclass(frozen=True)
@@ -89,7 +91,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
                timeout: float = 2.0, neighbour_timeout: float = 1.0, startup_timeout: float = 120.0,
                compose: list[str] | None = None, hosts: list[str] | None = None, discovery: str | None = None,
                domain_id: int | None = None,
-               run_id: str | None = None, output: str | None = None) -> RunPlan:
+               run_id: str | None = None, output: str | None = None, foxglove: str | None = None) -> RunPlan:
     """The plan of a ROS run of ``scenario``.
 
     Parameters
@@ -129,6 +131,8 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         here (a random id 1-100), since every host must use the same.
     run_id : str, optional
         Default: fresh random hex.
+    foxglove : str, optional
+        ``[HOST:]PORT``: the recorder also serves what it records live to Foxglove (a WebSocket server there).
 
     Raises
     ------
@@ -177,6 +181,13 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             attacked = tuple(Link(i, j) for i, j in parse_links(intercept_links, edges) or ())
         except ValueError as exc:
             raise refuse("--intercept-links", str(exc)) from None
+    if foxglove is not None:
+        if not recorder:
+            raise refuse("--foxglove", "the live view is served by the run recorder; drop --no-recorder")
+        try:
+            foxglove = parse_foxglove(foxglove)
+        except ValueError as exc:
+            raise refuse("--foxglove", str(exc)) from None
 
     # --- nodes -----------------------------------------------------------------------
     der_name = {i: f"der{i}" for i in ids}
@@ -255,6 +266,8 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
                 spec.update(intercept_resend=True, attacker=attacker, links=attacked, fraction=float(fraction))
         if role == "forger":
             spec.update(attack=attack_spec.kind, link=attack_spec.link, value=attack_spec.value)
+        if role == "recorder" and foxglove is not None:
+            spec["foxglove"] = foxglove
         nodes[node] = NodeSpec(**spec)
 
     # --- topics --------------------------------------------------------------------------
@@ -270,7 +283,10 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
                    TopicSpec(names.READY, READY, "latched", "ready", tuple(n for n in present if n != "plant"),
                              ("plant",)),
                    # read by the host agents (qsdc host), which are not nodes of the plan
-                   TopicSpec(names.RUN_END, READY, "latched", "run_end", ("plant",), ())]
+                   TopicSpec(names.RUN_END, READY, "latched", "run_end", ("plant",), ()),
+                   # every node's health once a second, recorded in the run's bag
+                   TopicSpec(names.DIAGNOSTICS, DIAGNOSTIC_ARRAY, "lockstep", "diagnostics", tuple(present),
+                             tuple(rec))]
     if kind.keyed:  # check pairs can raise eavesdropping alarms: the plant puts them in the summary
         topic_list.append(TopicSpec(names.ALARMS, READY, "lockstep", "alarm", tuple(der_name[i] for i in ids),
                                     ("plant", *rec)))

@@ -11,6 +11,7 @@ hosts are the same code with a different plan.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -27,7 +28,10 @@ STOP_STAGE = {"forger": 0, "der": 1, "plant": 1, "eavesdropper": 2, "recorder": 
 #: the QoS a topic's writers offer (ros/qos.py holds the profiles; recorders read keep-all)
 QOS_NAMES = ("lockstep", "latched")
 #: what a topic carries, for the nodes that use it
-TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end", "alarm")
+TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end", "alarm", "diagnostics")
+#: topics no node's readiness waits for: a late reader still gets what matters, the latched announcements or
+#: the next periodic status
+UNGATED_KINDS = ("ready", "diagnostics")
 DISCOVERY = ("localhost", "subnet", "peers")
 EXECUTORS = ("events", "single")
 ATTACKS = ("forge", "replay")
@@ -78,7 +82,7 @@ class NodeSpec:
     der_id : int, optional
         The DER (role ``der``).
     file : str, optional
-        The MCAP file a recorder writes, relative to the run's output folder.
+        The recording a recorder writes (a rosbag2 bag directory), relative to the run's output folder.
     intercept_resend : bool
         Eavesdropper: forward every tapped packet on the topic its receiver reads, measured and resent on the
         attacked links (``links``, default all) for a ``fraction`` of the packets, by ``attacker``.
@@ -95,6 +99,8 @@ class NodeSpec:
         Forger: the attacked link.
     value : float, optional
         Forger: the forged phase (rad) or the replay lag (steps).
+    foxglove : str, optional
+        Recorder: ``HOST:PORT`` where it also serves what it records to Foxglove, live.
     """
 
     name: str
@@ -109,6 +115,23 @@ class NodeSpec:
     attack: str | None = None
     link: Link | None = None
     value: float | None = None
+    foxglove: str | None = None
+
+
+#: where ``--foxglove`` serves when given no address
+FOXGLOVE_DEFAULT = "127.0.0.1:8765"
+
+
+def parse_foxglove(text) -> str:
+    """``8765``, ``0.0.0.0:8765`` or ``localhost:8765`` -> ``HOST:PORT`` (host 127.0.0.1 by default);
+    ValueError naming the form otherwise."""
+    text = str(text).strip()
+    host, _, port = text.rpartition(":")
+    host = host or FOXGLOVE_DEFAULT.split(":")[0]
+    if not port.isdigit() or not 0 <= int(port) <= 65535 or not re.fullmatch(r"[A-Za-z0-9.\-]+", host):
+        raise ValueError(f"the live view address is [HOST:]PORT with a port 0-65535, e.g. 8765 or 0.0.0.0:8765; "
+                         f"got {text!r}")
+    return f"{host}:{int(port)}"
 
 
 @dataclass(frozen=True)
@@ -295,6 +318,8 @@ class RunPlan:
                     out["links"] = [str(link) for link in n.links]
                 if n.fraction != 1.0:
                     out["fraction"] = n.fraction
+            if n.foxglove is not None:
+                out["foxglove"] = n.foxglove
             if n.attack is not None:
                 out.update(attack=n.attack, link=str(n.link))
                 if n.value is not None:
@@ -478,7 +503,7 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
     for name in nodes_s.data:
         n = _section(nodes_s.data[name], source, nodes_s.key(name))
         n.unknown_keys({"role", "der_id", "file", "intercept_resend", "attacker", "links", "fraction", "attack", "link",
-                        "value"})
+                        "value", "foxglove"})
         role = _choice(n, "role", ROLES)
         if name not in home:
             raise PlanError(source, n.key("role"), f"node {name} is in no process")
@@ -505,6 +530,11 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
                     raise PlanError(source, n.key("fraction"), f"the attacked share of packets lies in (0, 1], got "
                                                                f"{fraction!r}")
                 spec["fraction"] = float(fraction)
+        if role == "recorder" and n.has("foxglove"):
+            try:
+                spec["foxglove"] = parse_foxglove(n.raw("foxglove"))
+            except ValueError as exc:
+                raise PlanError(source, n.key("foxglove"), str(exc)) from None
         if role == "forger":
             spec.update(attack=_choice(n, "attack", ATTACKS), link=_link(n, "link"), value=n.raw("value", None))
         nodes[str(name)] = NodeSpec(**spec)

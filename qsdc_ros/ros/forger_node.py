@@ -27,6 +27,7 @@ from ..control.signals import TwinPair
 from ..plan.model import RunPlan
 from ..quantum.states import qubit_state
 from . import codec
+from .diagnostics import Status
 from .plan_node import PlanNode
 
 KINDS = ("forge", "replay")
@@ -86,6 +87,12 @@ class ForgerNode(PlanNode):
             relabelled = deserialize_message(old, ChannelPacket)
             relabelled.step = step + 1                         # the same old states as the next step
             self._publish(serialize_message(relabelled))
+
+    def status(self) -> Status:
+        """What the attacker has injected (its health is that it runs: OK)."""
+        return Status(message=f"{self.kind} on {self.source}>{self.destination}: published {self.published} "
+                              f"packets on {self.topic}", values={"attack": self.kind, "link": f"{self.source}>"
+                              f"{self.destination}", "packets_published": self.published})
 
     def report(self) -> None:
         self.get_logger().info(f"{self.kind}: published {self.published} packets on {self.topic}")

@@ -157,6 +157,7 @@ def finish(executor, nodes) -> None:
                 n.get_logger().warning(f"still receiving after {limit:g} s of shutdown; going anyway")
         deadline = time.monotonic() + ACK_LIMIT_S  # one budget for the stage, however many nodes it has
         for n in group:
+            n.publish_diagnostics(final=True)  # its complete counts, before it waits for acknowledgements
             n.finish(executor, max(0.0, deadline - time.monotonic()))
             n.report()
 

@@ -1,8 +1,9 @@
-"""Recording topics to MCAP: the eavesdropper (channel links) and the run recorder (everything else).
+"""Recording topics: the eavesdropper (channel links) and the run recorder (everything else).
 
 Both subscribe raw (the CDR bytes as published, never deserialized) and write
-them as rosbag2 does, so Foxglove and ``rosbags`` open the files. The file is
-flushed every ``flush_period`` seconds: a killed recorder leaves a file
+them as rosbag2 does, a bag directory (``metadata.yaml`` and ``<name>_0.mcap``),
+so ``ros2 bag``, Foxglove and ``rosbags`` open them. The bag is
+flushed every ``flush_period`` seconds: a killed recorder leaves a bag
 readable up to its last flush; on SIGINT or SIGTERM it first records what is
 still queued (``finish``), then closes the file cleanly. Subscriptions keep
 all samples (``RECORDING`` QoS), so a recorder that falls behind catches up
@@ -15,8 +16,9 @@ import json
 import time
 from pathlib import Path
 
-from ..plan.model import RunPlan
-from .mcap_io import RosbagMcapWriter
+from ..plan.model import STOP_STAGE, RunPlan
+from .bag_dir import BagWriter
+from .diagnostics import ERROR, OK, WARN, Status
 from .plan_node import PlanNode
 from .qos import LOCKSTEP, qos_yaml
 
@@ -25,7 +27,8 @@ class RecorderNode(PlanNode):
     """Writes every topic the plan has ``name`` read to ``path``; announces ready once all are matched.
 
     An eavesdropper is a recorder whose topics are the tapped links; with ``intercept_resend`` in its plan
-    entry it also forwards a collapsed copy of each packet on the topic its receiver reads instead.
+    entry it also forwards a collapsed copy of each packet on the topic its receiver reads instead. With
+    ``foxglove`` in its plan entry a recorder also serves what it records live (:mod:`.live_view`).
 
     Parameters
     ----------
@@ -34,7 +37,7 @@ class RecorderNode(PlanNode):
     name : str
         The recorder's node in the plan (``eavesdropper`` or ``recorder``).
     path : path-like
-        MCAP file to write.
+        The bag directory to write (a rosbag2 bag: ``metadata.yaml`` and ``<name>_0.mcap``).
     scenario : Scenario, optional
         The plan's scenario, already loaded.
     flush_period : float
@@ -47,12 +50,23 @@ class RecorderNode(PlanNode):
 
         self.scenario = scenario or plan_scenario(plan)
         wanted = sorted(plan.reads(name), key=lambda t: t.name)
-        self.writer = RosbagMcapWriter(path, [(t.name, t.type) for t in wanted], qos_yaml(LOCKSTEP),
-                                       self.metadata())
+        self.writer = BagWriter(path, [(t.name, t.type) for t in wanted], qos_yaml(LOCKSTEP), self.metadata())
         self.subscriptions_by_topic = {
             t.name: self.subscription(t, lambda data, topic=t.name: self.on_data(topic, data), raw=True,
                                       keep_all=True) for t in wanted}
+        # what draining on shutdown waits for: topics whose writers all stop before us (not /diagnostics, which
+        # we and the other recorders write too)
+        stage = STOP_STAGE[self.spec.role]
+        self.awaited = [self.subscriptions_by_topic[t.name] for t in wanted
+                        if all(STOP_STAGE[plan.node(w).role] < stage for w in t.writers)]
+        self._written_before = 0
         self.interceptor, self.forward_pubs = None, {}
+        self.live = None
+        if self.spec.foxglove:
+            from .live_view import LiveView
+
+            self.live = LiveView(self.spec.foxglove, [(t.name, t.type) for t in wanted])
+            self.get_logger().info(f"live view on {self.live.url} (Foxglove: Open connection, Foxglove WebSocket)")
         if self.spec.intercept_resend:
             self._enable_intercept_resend(plan, wanted)
         self.last_data = time.monotonic()
@@ -62,8 +76,11 @@ class RecorderNode(PlanNode):
 
     def on_data(self, topic: str, data: bytes) -> None:
         """Write one raw message of ``topic``; with intercept-resend also forward Eve's collapsed copy."""
-        self.writer.add(topic, data, time.time_ns())
+        now = time.time_ns()
+        self.writer.add(topic, data, now)
         self.last_data = time.monotonic()
+        if self.live is not None:
+            self.live.log(topic, data, now)
         if self.interceptor is not None:
             self.forward(topic, data)
 
@@ -119,7 +136,35 @@ class RecorderNode(PlanNode):
     def busy(self) -> bool:
         """A writer is still matched: it may still deliver (on another host, a DER finishing its last step).
         Writers that finish wait for our acknowledgements and then leave, so this ends."""
-        return any(sub.get_publisher_count() > 0 for sub in self.subscriptions_by_topic.values())
+        return any(sub.get_publisher_count() > 0 for sub in self.awaited)
+
+    #: seconds behind its input at which a recorder warns (WARN); at DRAIN_LIMIT_S it may not finish (ERROR)
+    BEHIND_S = 1.0
+
+    def status(self) -> Status:
+        """Messages written and the backlog: WARN once ``BEHIND_S`` behind, ERROR once so far behind that the
+        drain on shutdown (``DRAIN_LIMIT_S``) may not record everything."""
+        total = sum(self.writer.counts.values())
+        elapsed = self.diagnostics.period_s + self.diagnostics.lateness_s
+        rate = (total - self._written_before) / elapsed
+        self._written_before = total
+        behind = self.diagnostics.lateness_s
+        level = ERROR if behind >= self.DRAIN_LIMIT_S else WARN if behind >= self.BEHIND_S else OK
+        message = f"wrote {total} messages on {len(self.writer.counts)} topics ({rate:.0f}/s) to "
+        message += str(self.writer.directory)
+        if level != OK:
+            message += f"; {behind:.1f} s behind its input"
+        return Status(level, message, {"messages_written": total, "messages_per_s": rate,
+                                       "topics": len(self.writer.counts), "backlog_s": behind,
+                                       "backlog_messages": round(behind * rate), "bag": str(self.writer.directory)})
+
+    def finish(self, executor, timeout_s: float) -> None:
+        """Record our own final status (published just now) before the bag is closed; then, as every node,
+        wait for the acknowledgements of what we sent (an intercepting eavesdropper's forwarded packets)."""
+        from .node_main import spin_until_quiet
+
+        spin_until_quiet(executor, self.last_activity, self.QUIET_S, 1.0)
+        super().finish(executor, timeout_s)
 
     def report(self) -> None:
         total = sum(self.writer.counts.values())
@@ -132,5 +177,7 @@ class RecorderNode(PlanNode):
         self.recorded_at_stop = sum(self.writer.counts.values())
 
     def close(self) -> None:
-        """Finish the MCAP file (summary and footer)."""
+        """Finish the MCAP file (summary and footer) and the bag's metadata; stop serving the live view."""
         self.writer.close()
+        if self.live is not None:
+            self.live.close()
