@@ -208,14 +208,6 @@ def scale_worker(microgrids: int, t_end: float, controller: str = "qsdc", sample
             "rss_trace": trace, "engine_path": result.engine_path}
 
 
-def _rss_mb() -> float:
-    """Resident set size of this process now (MB), from /proc/self/statm."""
-    import os
-
-    with open("/proc/self/statm") as fh:
-        return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2 ** 20
-
-
 def _in_subprocess(fn: str, *args) -> dict:
     """Run ``qsdc_ros.bench.<fn>(*args)`` in a fresh Python process; its dict (through JSON on stdout)."""
     import json
@@ -257,8 +249,10 @@ def plan_scenario_dt(plan) -> float:
     return plan_scenario(plan).settings["dt"]
 
 
-def bench_scale(t_end: float = 10.0, microgrids=SCALE_MICROGRIDS, controller: str = "qsdc") -> dict:
-    """In-process cost of ac-ring at M = 5, 50, 500 (15, 150, 1500 DERs), each M in a fresh subprocess.
+def bench_scale(t_end: float = 10.0, microgrids=SCALE_MICROGRIDS, controller: str = "qsdc",
+                ros_t_end: float = 2.0) -> dict:
+    """In-process cost of ac-ring at M = 5, 50, 500 (15, 150, 1500 DERs), each M in a fresh subprocess, for
+    ``t_end`` simulated s; ROS runs of ``ros_t_end`` simulated s at the two smallest sizes.
 
     Returns
     -------
@@ -271,7 +265,7 @@ def bench_scale(t_end: float = 10.0, microgrids=SCALE_MICROGRIDS, controller: st
     inproc = {str(m): _in_subprocess("scale_worker", m, t_end, controller) for m in microgrids}
     big, bigger = (inproc[str(m)] for m in sorted(microgrids)[-2:])
     exponent = float(np.log(bigger["step_s"] / big["step_s"]) / np.log(bigger["ders"] / big["ders"]))
-    ros = {str(m): bench_scale_ros(m) for m in sorted(microgrids)[:2]}
+    ros = {str(m): bench_scale_ros(m, ros_t_end) for m in sorted(microgrids)[:2]}
     return {"scenario": "ac-ring", "controller": controller, "t_end_s": t_end, "inproc": inproc, "ros": ros,
             "exponent": exponent, "exponent_between": [big["ders"], bigger["ders"]]}
 
@@ -295,8 +289,8 @@ def bench_memory(microgrids: int = 500, t_end: float = 300.0, controller: str = 
     return out
 
 
-def _rss_mb(pid: int) -> float | None:
-    """Resident set of process ``pid`` (MB), None once it has gone."""
+def _rss_mb(pid: int | str = "self") -> float | None:
+    """Resident set of process ``pid`` (MB; this process by default), None once it has gone."""
     try:
         for line in open(f"/proc/{pid}/status"):
             if line.startswith("VmRSS:"):

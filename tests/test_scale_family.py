@@ -106,10 +106,11 @@ def test_sweep_refuses_a_scenario_that_is_no_family(capsys):
 
 
 def test_bench_scale_json_shape():
-    out = bench.bench_scale(t_end=0.05, microgrids=(3, 4))
+    out = bench.bench_scale(t_end=0.05, microgrids=(3, 4), ros_t_end=0.3)
     assert set(out["inproc"]) == {"3", "4"} and set(out["ros"]) == {"3", "4"}
     for r in out["inproc"].values():
         assert {"step_s", "rtf", "setup_s", "rss_mb"} <= set(r) and r["engine_path"] == "batched"
         assert r["rtf"] == pytest.approx(r["dt_s"] / r["step_s"])
-    assert all(r["rtf"] is None and "todo" in r for r in out["ros"].values())  # the hook measures nothing yet
+    for m, r in out["ros"].items():  # composed ROS runs of 9 and 12 DERs
+        assert r["ders"] == 3 * int(m) and r["rtf"] > 0 and r["step_s"] > 0
     assert isinstance(out["exponent"], float) and out["exponent_between"] == [9, 12]
