@@ -301,9 +301,10 @@ def _rss_mb(pid: int | str = "self") -> float | None:
 
 
 def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, ders_per_process: int = 15,
-                     every_s: float = 2.0) -> dict:
+                     every_s: float = 2.0, progress=None) -> dict:
     """Resident memory of every process of a long ROS run (eavesdropper and recorder on), sampled every
-    ``every_s`` s of wall time while the lockstep runs.
+    ``every_s`` s of wall time while the lockstep runs; ``progress(done, total)`` is called with the plant's
+    steps.
 
     Returns
     -------
@@ -325,7 +326,7 @@ def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, d
         out = Path(tmp)
         run = RosRun(plan, out)
         samples: dict[str, list[tuple[float, float]]] = {}
-        progress = {"done": 0, "total": 1}
+        on_progress, progress = progress, {"done": 0, "total": 1}
         stop = threading.Event()
 
         def sample():
@@ -341,7 +342,12 @@ def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, d
         sampler.start()
         started = time.perf_counter()
         try:
-            run.run(lambda done, total: progress.update(done=done, total=total))
+            def on_step(done: int, total: int) -> None:
+                progress.update(done=done, total=total)
+                if on_progress is not None:
+                    on_progress(done, total)
+
+            run.run(on_step)
         finally:
             stop.set()
             sampler.join()

@@ -606,7 +606,8 @@ def cmd_bench(args) -> int:
             for m, r in result["ros"].items()))
     elif args.what == "memory" and args.ros:
         result = bench.bench_memory_ros(args.scenario if args.scenario != "ac-step-load" else "ac-plug-and-play",
-                                        args.t_end if args.t_end_given else 300.0, max(args.ders_per_process, 1))
+                                        args.t_end if args.t_end_given else 300.0, max(args.ders_per_process, 1),
+                                        progress=Progress("bench memory --ros"))
         print(f"{result['scenario']} as a ROS run, {result['t_end_s']:g} s simulated in {result['wall_s']:.0f} s, "
               f"resident memory of every process from 5 % of the steps to the end:")
         for name, r in result["processes"].items():
