@@ -4,8 +4,11 @@ from __future__ import annotations
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-#: lockstep traffic: nothing may be lost, and a step never has more than a few messages per topic
-LOCKSTEP = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
+#: lockstep traffic: nothing may be lost. A reliable writer drops a sample for good once ``depth`` newer ones
+#: overwrote it before every reader acknowledged it, and on one host a reader that missed a sample (a full
+#: shared-memory port) asks again only at the next heartbeat, 3 s by default: at 100-200 steps/s a depth of 100
+#: lost 25 of 1.18 million eavesdropper packets in a 300 s run, so the writers keep 10 s of steps.
+LOCKSTEP = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
 #: what recorders subscribe with: a recorder that falls behind queues instead of overwriting (KEEP_LAST
 #: would drop the oldest unread samples of a link once it lags by ``depth`` steps)
