@@ -357,11 +357,45 @@ def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, d
             if node.file:
                 rec = Recording(out / node.file)
                 recorded[node.file] = {"messages": len(rec.messages), "complete": rec.complete}
+                if node.role == "eavesdropper":
+                    recorded[node.file].update(_packets_against_inproc(rec, plan))
+        log = out / "logs" / "plant.log"
+        disconnects = log.read_text().count("did not answer") if log.exists() else None
     per_process = {name: {"start_mb": pts[0][1], "end_mb": pts[-1][1], "max_mb": max(r for _, r in pts),
                           "growth_mb": pts[-1][1] - pts[0][1], "samples": len(pts)}
                    for name, pts in samples.items() if pts}
     return {"scenario": scenario, "t_end_s": t_end, "ders_per_process": ders_per_process, "wall_s": wall,
-            "processes": per_process, "recorded": recorded}
+            "processes": per_process, "recorded": recorded, "disconnects": disconnects}
+
+
+def _packets_against_inproc(recording, plan) -> dict:
+    """The eavesdropper's channel packets against every packet the in-process run of the plan sends.
+
+    Returns
+    -------
+    dict
+        ``expected`` (packets of the in-process run), ``missing`` and ``extra`` ((link, step) pairs the
+        recording lacks or has beyond it) and ``missing_examples`` (up to five ``"i>j@step"``).
+    """
+    from .engine import run_inproc
+    from .ros.process import plan_scenario
+    from .ros.wire import decode_channel
+
+    sent: set[tuple[int, int, int]] = set()
+
+    def channel(step, source, destination, payload):
+        sent.add((source, destination, step))
+        return payload
+
+    run_inproc(plan_scenario(plan), plan.controller, channel=channel)
+    seen = set()
+    for topic, message in recording.iter():
+        if topic.startswith("/qsdc/channel/"):
+            packet = decode_channel(message.data)
+            seen.add((packet.source_der, packet.destination_der, packet.step))
+    missing = sorted(sent - seen)
+    return {"expected": len(sent), "missing": len(missing), "extra": len(seen - sent),
+            "missing_examples": [f"{i}>{j}@{k}" for i, j, k in missing[:5]]}
 
 
 def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: float = 0.0) -> dict:
