@@ -14,7 +14,7 @@ from qsdc_ros.plan import build_plan, topics  # noqa: E402
 from qsdc_ros.ros import codec  # noqa: E402
 from qsdc_ros.ros.process import finish  # noqa: E402
 from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
-from qsdc_ros.ros.node_main import init_context, spin_until  # noqa: E402
+from qsdc_ros.ros.node_main import BUSY_IDLE_S, init_context, spin_until  # noqa: E402
 from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
 from qsdc_ros.ros.recorder_node import RecorderNode  # noqa: E402
 from qsdc_ros.quantum.states import qubit_state  # noqa: E402
@@ -47,7 +47,7 @@ def test_a_recorder_that_falls_behind_loses_nothing(ros_domain, tmp_path):
         sender.destroy_node()  # the writers leave first, as in a run's stop order
         started = time.monotonic()
         finish(executor, [recorder])  # what a SIGINT does before the file is closed
-        assert time.monotonic() - started < recorder.DRAIN_LIMIT_S, "waited for a writer that had left"
+        assert time.monotonic() - started < BUSY_IDLE_S, "waited for a writer that had left"
         recorder.close()
     finally:
         executor.shutdown()

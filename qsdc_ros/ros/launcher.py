@@ -24,12 +24,14 @@ import threading
 import time
 from pathlib import Path
 
-from ..plan.model import RunPlan
+from ..plan.model import STOP_STAGE, RunPlan
 from ..plan.run_end import RunEnd
 from .isolation import free_domain
 from .process import RUN_END_PREFIX
 
 STOP_GRACE_S = 10.0
+#: the recorders' stage: they drain their backlog (at most RecorderNode.DRAIN_LIMIT_S) and close the bag
+RECORDER_GRACE_S = 90.0
 
 
 class LaunchError(RuntimeError):
@@ -160,17 +162,19 @@ class RosRun:
         if names is not None:
             self._signal_and_wait(names)
             return
+        last = max(STOP_STAGE.values())
         for stage in sorted({self.plan.stop_stage(p) for p in self.children}):
-            self._signal_and_wait([p for p in self.children if self.plan.stop_stage(p) == stage])
+            self._signal_and_wait([p for p in self.children if self.plan.stop_stage(p) == stage],
+                                  RECORDER_GRACE_S if stage == last else STOP_GRACE_S)
 
-    def _signal_and_wait(self, names) -> None:
+    def _signal_and_wait(self, names, grace_s: float = STOP_GRACE_S) -> None:
         procs = [(n, p) for n, p in self.children.items() if n in names and p.poll() is None]
         for _, proc in procs:
             try:
                 proc.send_signal(signal.SIGINT)
             except ProcessLookupError:
                 pass
-        deadline = time.monotonic() + STOP_GRACE_S
+        deadline = time.monotonic() + grace_s
         for _, proc in procs:
             try:
                 proc.wait(timeout=max(0.1, deadline - time.monotonic()))

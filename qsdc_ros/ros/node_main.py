@@ -62,20 +62,29 @@ def spin_until(executor, done: Callable[[], bool], timeout: float | None = None,
     return True
 
 
+#: how long (s) a node on its way out waits for a matched writer that sends nothing more
+BUSY_IDLE_S = 8.0
+
+
 def spin_until_quiet(executor, last_activity: Callable[[], float], quiet_s: float = 0.3,
-                     limit_s: float = 8.0, busy: Callable[[], bool] = lambda: False) -> bool:
+                     limit_s: float = 8.0, busy: Callable[[], bool] = lambda: False,
+                     busy_idle_s: float = BUSY_IDLE_S) -> bool:
     """Spin until no callback ran for ``quiet_s`` s and ``busy()`` is false, at most ``limit_s`` s; False if
-    still busy then.
+    still receiving then.
 
     ``last_activity()`` is the ``time.monotonic()`` of the node's latest callback. Nodes call this while
     shutting down, so what already arrived is handled (recorded, counted) before they report and close.
+    ``busy()`` (a writer still matched, which may still deliver) holds the node at most ``busy_idle_s`` s
+    after its latest callback: a writer killed without leaving stays matched until its lease expires.
     """
     start = time.monotonic()
-    while time.monotonic() - max(start, last_activity()) < quiet_s or busy():
+    while True:
+        idle = time.monotonic() - max(start, last_activity())
+        if idle >= quiet_s and (idle >= busy_idle_s or not busy()):
+            return True
         if time.monotonic() - start > limit_s:
             return False
         executor.spin_once(timeout_sec=0.05)
-    return True
 
 
 def unmatched(readers=(), writers=()) -> list[str]:

@@ -127,8 +127,9 @@ class RecorderNode(PlanNode):
         self.forward_pubs[topic].publish(codec.encode_channel_packet(out, msg.source_der, msg.destination_der,
                                                                      msg.step, codec.seconds_of(msg.stamp)))
 
-    #: record the backlog until no message came for 0.3 s, at most 8 s (the launcher's grace before SIGKILL is 10 s)
-    QUIET_S, DRAIN_LIMIT_S = 0.3, 8.0
+    #: record the backlog until no message came for 0.3 s, at most 60 s (a loaded 150-DER eavesdropper was still
+    #: recording after 8 s); the launcher gives the recorders' stage more than that before SIGKILL
+    QUIET_S, DRAIN_LIMIT_S = 0.3, 60.0
 
     def last_activity(self) -> float:
         return self.last_data
@@ -138,18 +139,18 @@ class RecorderNode(PlanNode):
         Writers that finish wait for our acknowledgements and then leave, so this ends."""
         return any(sub.get_publisher_count() > 0 for sub in self.awaited)
 
-    #: seconds behind its input at which a recorder warns (WARN); at DRAIN_LIMIT_S it may not finish (ERROR)
-    BEHIND_S = 1.0
+    #: seconds behind its input at which a recorder warns (WARN), and reports an ERROR
+    BEHIND_S, BEHIND_ERROR_S = 1.0, 8.0
 
     def status(self) -> Status:
-        """Messages written and the backlog: WARN once ``BEHIND_S`` behind, ERROR once so far behind that the
-        drain on shutdown (``DRAIN_LIMIT_S``) may not record everything."""
+        """Messages written and the backlog: WARN once ``BEHIND_S`` behind, ERROR once ``BEHIND_ERROR_S`` behind
+        (the run outpaces the recorder for good)."""
         total = sum(self.writer.counts.values())
         elapsed = self.diagnostics.period_s + self.diagnostics.lateness_s
         rate = (total - self._written_before) / elapsed
         self._written_before = total
         behind = self.diagnostics.lateness_s
-        level = ERROR if behind >= self.DRAIN_LIMIT_S else WARN if behind >= self.BEHIND_S else OK
+        level = ERROR if behind >= self.BEHIND_ERROR_S else WARN if behind >= self.BEHIND_S else OK
         message = f"wrote {total} messages on {len(self.writer.counts)} topics ({rate:.0f}/s) to "
         message += str(self.writer.directory)
         if level != OK:
