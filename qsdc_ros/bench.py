@@ -311,7 +311,9 @@ def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, d
     dict
         Per process: ``start_mb`` (the first sample after 5 % of the steps: set-up and first chunks done),
         ``end_mb`` (the last sample before the run's end), ``max_mb`` and ``growth_mb`` (end - start); and
-        ``rtf``, ``steps``, the recordings' message counts (``recorded``, complete files only).
+        ``wall_s``, the recordings' message counts (``recorded``: messages, and whether the file was closed),
+        ``packets`` (the eavesdropper's channel packets against the DERs' own counts, see
+        :func:`_packets_against_published`) and ``disconnects`` (the plant's "did not answer" events).
     """
     import tempfile
     import threading
@@ -352,50 +354,46 @@ def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, d
             stop.set()
             sampler.join()
         wall = time.perf_counter() - started
-        recorded = {}
+        recorded, recordings = {}, {}
         for node in plan.nodes.values():
             if node.file:
-                rec = Recording(out / node.file)
+                rec = recordings[node.role] = Recording(out / node.file)
                 recorded[node.file] = {"messages": len(rec.messages), "complete": rec.complete}
-                if node.role == "eavesdropper":
-                    recorded[node.file].update(_packets_against_inproc(rec, plan))
+        packets = _packets_against_published(recordings["eavesdropper"], recordings["recorder"])
         log = out / "logs" / "plant.log"
         disconnects = log.read_text().count("did not answer") if log.exists() else None
     per_process = {name: {"start_mb": pts[0][1], "end_mb": pts[-1][1], "max_mb": max(r for _, r in pts),
                           "growth_mb": pts[-1][1] - pts[0][1], "samples": len(pts)}
                    for name, pts in samples.items() if pts}
     return {"scenario": scenario, "t_end_s": t_end, "ders_per_process": ders_per_process, "wall_s": wall,
-            "processes": per_process, "recorded": recorded, "disconnects": disconnects}
+            "processes": per_process, "recorded": recorded, "packets": packets, "disconnects": disconnects}
 
 
-def _packets_against_inproc(recording, plan) -> dict:
-    """The eavesdropper's channel packets against every packet the in-process run of the plan sends.
+def _packets_against_published(eve, run) -> dict:
+    """The eavesdropper's channel packets against what the DERs say they published.
+
+    Parameters
+    ----------
+    eve, run : Recording
+        The eavesdropper's recording (every link tapped) and the run recorder's (with /diagnostics, whose
+        final status of each DER carries its ``packets_published``).
 
     Returns
     -------
     dict
-        ``expected`` (packets of the in-process run), ``missing`` and ``extra`` ((link, step) pairs the
-        recording lacks or has beyond it) and ``missing_examples`` (up to five ``"i>j@step"``).
+        ``published`` (the DERs' final counts, summed), ``recorded`` (channel packets in ``eve``) and
+        ``ders_reporting`` (DERs whose final status was recorded).
     """
-    from .engine import run_inproc
-    from .ros.process import plan_scenario
-    from .ros.wire import decode_channel
+    from .plan import topics
 
-    sent: set[tuple[int, int, int]] = set()
-
-    def channel(step, source, destination, payload):
-        sent.add((source, destination, step))
-        return payload
-
-    run_inproc(plan_scenario(plan), plan.controller, channel=channel)
-    seen = set()
-    for topic, message in recording.iter():
-        if topic.startswith("/qsdc/channel/"):
-            packet = decode_channel(message.data)
-            seen.add((packet.source_der, packet.destination_der, packet.step))
-    missing = sorted(sent - seen)
-    return {"expected": len(sent), "missing": len(missing), "extra": len(seen - sent),
-            "missing_examples": [f"{i}>{j}@{k}" for i, j, k in missing[:5]]}
+    final = {}
+    for _topic, msg in run.decoded([topics.DIAGNOSTICS]):
+        for status in msg.status:
+            values = {kv.key: kv.value for kv in status.values}
+            if "final" in values and "packets_published" in values:
+                final[status.name] = int(values["packets_published"])
+    recorded = sum(eve.count(t) for t in eve.topics() if t.startswith(topics.CHANNEL_PREFIX + "/"))
+    return {"published": sum(final.values()), "recorded": recorded, "ders_reporting": len(final)}
 
 
 def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: float = 0.0) -> dict:

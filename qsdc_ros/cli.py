@@ -615,10 +615,9 @@ def cmd_bench(args) -> int:
                   f"{r['growth_mb']:+.1f} MB")
         for name, r in result["recorded"].items():
             print(f"  {name}: {r['messages']} messages, {'complete' if r['complete'] else 'NOT closed'}")
-            if "expected" in r:
-                print(f"    channel packets against the in-process run: {r['expected']} sent, {r['missing']} missing"
-                      + (f" (e.g. {', '.join(r['missing_examples'])})" if r["missing"] else "")
-                      + f", {r['extra']} extra")
+        p = result["packets"]
+        print(f"  channel packets: the {p['ders_reporting']} DERs published {p['published']}, the eavesdropper "
+              f"recorded {p['recorded']}" + ("" if p["published"] == p["recorded"] else "  <- NOT equal"))
         print(f"  'did not answer' events of the plant: {result['disconnects']}")
     elif args.what == "memory":
         result = bench.bench_memory(args.microgrids, args.t_end if args.t_end_given else 300.0)
