@@ -94,10 +94,12 @@ def test_plan_writes_a_plan_that_run_refuses_to_reshape(tmp_path, capsys):
 
 
 def test_help_of_every_subcommand(capsys):
-    for argv in (["--help"], ["run", "--help"], ["scenarios", "--help"], ["bench", "--help"], ["plan", "--help"],
-                 ["process", "--help"], ["der", "--help"], ["host", "--help"]):
-        proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", *argv], capture_output=True, text=True)
-        assert proc.returncode == 0 and "usage: qsdc" in proc.stdout
+    proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", "--help"], capture_output=True, text=True)
+    assert proc.returncode == 0 and "usage: qsdc" in proc.stdout  # the module runs as a program
+    for command in ("run", "scenarios", "bench", "plan", "process", "der", "host"):
+        with pytest.raises(SystemExit) as stop:
+            main([command, "--help"])
+        assert stop.value.code == 0 and f"usage: qsdc {command}" in capsys.readouterr().out
     for command, words in (("intercept", "--attacker"), ("keys", "keys.json"), ("detect", "7/32"),
                            ("attack", "--inproc"), ("run", "check_fraction")):
         with pytest.raises(SystemExit) as stop:

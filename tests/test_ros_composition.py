@@ -22,6 +22,7 @@ from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
 from qsdc_ros.ros.node_main import init_context  # noqa: E402
 from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
 from qsdc_ros.scenario import load_scenario  # noqa: E402
+from qsdc_ros.security.capture import TrafficCapture  # noqa: E402
 
 pytestmark = pytest.mark.ros
 
@@ -156,12 +157,18 @@ def test_a_killed_process_of_five_ders_is_ridden_through_and_its_ders_rejoin_aft
 def test_the_ring_family_over_ros_is_bit_identical_to_the_batched_engine(tmp_path, microgrids, per_process):
     from conftest import compressed_scenario
 
-    path = compressed_scenario(tmp_path / "ring.yaml", "ac-ring", (0.2,), "0.4 s")  # the load step inside the run
+    path = compressed_scenario(tmp_path / "ring.yaml", "ac-ring", (0.2,), "0.3 s")  # the load step inside the run
     settings = {"microgrids": str(microgrids)}
     out = tmp_path / "ring"
-    run_scenario(str(path), "qsdc", settings, out, ders_per_process=per_process)
+    # patient timeouts: on a loaded host a 150-DER step took over a second, and a neighbour left out after 1 s
+    # would change the trajectories this test compares
+    run_scenario(str(path), "qsdc", settings, out, ders_per_process=per_process, timeout=30.0,
+                 neighbour_timeout=15.0)
     inproc = run_inproc(load_scenario(str(path), settings), "qsdc")
     assert inproc.engine_path == "batched" and inproc.events and all(t == 0.2 for t, _ in inproc.events)
     assert_bit_identical(out, inproc)
     eve = Recording(out / "eve")
-    assert eve.complete and all(eve.count(t) == 40 for t in eve.topics())
+    sent = TrafficCapture()  # what the per-DER path sends on every link
+    run_inproc(load_scenario(str(path), settings), "qsdc", channel=sent)
+    assert eve.complete and {t: eve.count(t) for t in eve.topics()} == {
+        topics.channel_topic(i, j): len(packets) for (i, j), packets in sent.packets.items()}
