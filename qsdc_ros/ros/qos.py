@@ -6,8 +6,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 #: lockstep traffic: nothing may be lost. A reliable writer drops a sample for good once ``depth`` newer ones
 #: overwrote it before every reader acknowledged it, and on one host a reader that missed a sample (a full
-#: shared-memory port) asks again only at the next heartbeat, 3 s by default: at 100-200 steps/s a depth of 100
-#: lost 25 of 1.18 million eavesdropper packets in a 300 s run, so the writers keep 10 s of steps.
+#: shared-memory port) asks again only at the next heartbeat, 3 s by default, when at 100-200 steps/s a depth
+#: of 100 may already be overwritten: the writers keep 1000 samples (5-10 s of steps).
 LOCKSTEP = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
 #: what recorders subscribe with: a recorder that falls behind queues instead of overwriting (KEEP_LAST
