@@ -1,13 +1,30 @@
-"""Shared fixtures: seeded random states, an isolated ROS domain per test."""
+"""Shared fixtures: seeded random states, an isolated ROS domain per test, in-process runs computed once per
+session; and the skip of the tests that need ROS where rclpy or the qsdc_msgs interfaces are missing."""
 
 from __future__ import annotations
 
+import importlib.util
 import os
 
 import numpy as np
 import pytest
 
 from qsdc_ros.quantum.states import qubit_state
+
+#: rclpy (the ROS 2 wheels) and the qsdc_msgs interfaces built by ./scripts/setup
+ROS_MISSING = next((f"no {name} (./scripts/setup installs it)" for name in ("rclpy", "qsdc_msgs")
+                    if importlib.util.find_spec(name) is None), None)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Tests marked ``ros`` or ``requires_ros`` are skipped, one by one, where ROS is missing; the other tests of
+    their module still run."""
+    if ROS_MISSING is None:
+        return
+    skip = pytest.mark.skip(reason=ROS_MISSING)
+    for item in items:
+        if item.get_closest_marker("ros") or item.get_closest_marker("requires_ros"):
+            item.add_marker(skip)
 
 
 def random_qubit(rng: np.random.Generator, mixed: bool) -> np.ndarray:

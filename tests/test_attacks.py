@@ -58,9 +58,6 @@ def test_the_link_key_hides_phi_from_every_attacker():
     assert r["paper"]["mae_rad"] == pytest.approx(np.pi / 2 - 0.2, abs=0.1)  # a constant pi/2 answer
 
 
-ros = pytest.importorskip("rclpy")
-
-
 @pytest.fixture(scope="module")
 def recordings(tmp_path_factory):
     from qsdc_ros.ros.launcher import run_scenario
@@ -95,6 +92,7 @@ def test_attack_command_on_recorded_runs_of_every_mode(recordings, tmp_path):
     assert (out / "error_vs_copies.png").is_file() and (out / "tracking.png").is_file()
 
 
+@pytest.mark.requires_ros  # qsdc attack reads recordings with the message classes
 def test_attack_refuses_a_run_recording(capsys):
     from qsdc_ros.cli import main
 

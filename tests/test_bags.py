@@ -8,12 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("rclpy")
-
-from qsdc_ros.engine import run_inproc  # noqa: E402
-from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
-from qsdc_ros.ros.replot import result_from_recording  # noqa: E402
-from qsdc_ros.scenario import load_scenario  # noqa: E402
+from qsdc_ros.engine import run_inproc
+from qsdc_ros.ros.mcap_io import Recording
+from qsdc_ros.scenario import load_scenario
 
 BAGS = Path(__file__).resolve().parent.parent / "bags"
 SAMPLES = {"three-node-qsdc": ("three-node", 1000, 6), "ac-step-load-short-qsdc": (str(BAGS / "ac-step-load-short.yaml"),
@@ -45,6 +42,7 @@ def test_rosbag2_reader_opens_the_bags_with_the_counts_of_their_mcap(sample):
                                                                           for t in recording.topics()}
 
 
+@pytest.mark.requires_ros  # the /diagnostics messages are read with rclpy's deserialization
 @pytest.mark.parametrize("sample", sorted(SAMPLES))
 def test_every_node_of_the_sample_reported_and_ended_ok(sample, capsys):
     from qsdc_ros.cli import main
@@ -67,8 +65,11 @@ def test_rosbags_opens_the_sample(sample):
         assert np.trace(rho).real == pytest.approx(1.0) and np.allclose(rho, rho.conj().T)
 
 
+@pytest.mark.requires_ros  # the recorded messages are read with rclpy's deserialization
 @pytest.mark.parametrize("sample", sorted(SAMPLES))
 def test_replot_equals_the_inproc_run(sample):
+    from qsdc_ros.ros.replot import result_from_recording
+
     scenario_name, _steps, _links = SAMPLES[sample]
     result = result_from_recording(BAGS / sample / "run")
     inproc = run_inproc(load_scenario(scenario_name), "qsdc")

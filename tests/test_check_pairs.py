@@ -119,3 +119,14 @@ def test_link_keys_name_why_a_link_has_none():
     tags = keys.tag_keystore()
     assert isinstance(tags, Keystore) and tags.key(1, 2) != keys.secret(1, 2) and len(tags.key(1, 2)) == 32
     assert keys.auth_key(1, 2) not in (tags.key(1, 2), keys.secret(1, 2))
+
+
+def test_broken_keystore_files_are_named(tmp_path):
+    from qsdc_ros.scenario import ScenarioError
+
+    bad = tmp_path / "k.yaml"
+    for text, key in (("links: {}", "links"), ('links: {"1>2": zz}', "links.1>2"), ('links: {"1>2": abcd}', "links.1>2")):
+        bad.write_text(text)
+        with pytest.raises(ScenarioError) as info:
+            Keystore.load(bad)
+        assert info.value.key == key and str(bad) in str(info.value)
