@@ -86,21 +86,32 @@ def short_ac_step_load_inproc(short_ac_step_load):
 
 @pytest.fixture(scope="session")
 def inproc_run():
-    """``inproc_run(scenario, controller, **settings)``: an in-process run with its channel traffic captured,
-    computed once per session for each (scenario, controller, settings)."""
+    """``inproc_run(scenario, controller, traffic=True, **settings)``: ``(RunResult, TrafficCapture)`` of an
+    in-process run, computed once per session for each (scenario, controller, settings).
+
+    With ``traffic`` (the default) the channel traffic is captured (the per-DER path, as over ROS); with
+    ``traffic=False`` the capture is None and the run takes the engine's default path, unless the captured run is
+    already at hand (the two give the same trajectories bit for bit: tests/test_batched_engine.py). A run that
+    several modules need (the 30 s ac-step-load QSDC run) is asked for with the default, so whichever test comes
+    first computes it for all."""
     from qsdc_ros.engine import run_inproc
     from qsdc_ros.scenario import load_scenario
     from qsdc_ros.security.capture import TrafficCapture
 
-    cache = {}
+    captured, plain = {}, {}
 
-    def run(scenario: str, controller: str, **settings):
+    def run(scenario: str, controller: str, traffic: bool = True, **settings):
         key = (scenario, controller, tuple(sorted(settings.items())))
-        if key not in cache:
+        if key in captured:
+            return captured[key]
+        loaded = lambda: load_scenario(scenario, {k: str(v) for k, v in settings.items()})  # noqa: E731
+        if traffic:
             capture = TrafficCapture()
-            result = run_inproc(load_scenario(scenario, {k: str(v) for k, v in settings.items()}), controller,
-                                channel=capture)
-            cache[key] = (result, capture)
-        return cache[key]
+            captured[key] = (run_inproc(loaded(), controller, channel=capture), capture)
+            return captured[key]
+        if key not in plain:
+            plain[key] = (run_inproc(loaded(), controller), None)
+        return plain[key]
 
     return run
+

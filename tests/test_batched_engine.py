@@ -40,8 +40,11 @@ def both_paths():
 
 
 @pytest.mark.parametrize("name", ["ac-step-load", "ac-ring"])
-def test_full_runs_equal_the_per_der_path(both_paths, name):
-    batched, per_der = both_paths(name, "qsdc")
+def test_full_runs_equal_the_per_der_path(inproc_run, name):
+    # the session's per-DER run (its traffic capture hands every pair on unchanged): the 30 s ac-step-load QSDC
+    # run is computed once for this, the attack and the intercept-resend tests
+    per_der, _traffic = inproc_run(name, "qsdc")
+    batched = run_inproc(load_scenario(name), "qsdc", path="batched")
     assert_same_run(batched, per_der)
     assert batched.metrics == per_der.metrics
 

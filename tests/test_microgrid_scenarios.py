@@ -6,14 +6,14 @@ from qsdc_ros.engine import run_inproc
 from qsdc_ros.scenario import load_scenario
 
 
-@pytest.fixture(scope="module")
-def runs():
-    cache = {}
+@pytest.fixture
+def runs(inproc_run):
+    """``runs(name, controller)``: the metrics of the full in-process run, from the session's runs (the 30 s
+    ac-step-load QSDC run is the one the attack and intercept-resend tests use too)."""
+    shared = {("ac-step-load", "qsdc")}
 
     def run(name, controller):
-        if (name, controller) not in cache:
-            cache[name, controller] = run_inproc(load_scenario(name), controller).metrics
-        return cache[name, controller]
+        return inproc_run(name, controller, traffic=(name, controller) in shared)[0].metrics
 
     return run
 
