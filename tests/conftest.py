@@ -115,3 +115,38 @@ def inproc_run():
 
     return run
 
+
+class StepZero:
+    """Step 0 of three-node's QSDC run as the in-process engine ran it (the per-DER path, as over ROS)."""
+
+    def __init__(self):
+        from qsdc_ros.engine import run_inproc
+        from qsdc_ros.engine.factory import build_plant
+        from qsdc_ros.engine.result import TelemetryLog
+        from qsdc_ros.scenario import load_scenario
+
+        scenario = load_scenario("three-node", {"t_end": "0.01"})  # one step
+        self.sent = {}  # (source, destination) -> the TwinPair the engine delivered on that link
+
+        def channel(step, source, destination, pair):
+            assert step == 0
+            self.sent[source, destination] = pair
+            return pair
+
+        self.result = run_inproc(scenario, "qsdc", channel=channel)
+        self.measurements = build_plant(scenario, "qsdc").measurements(0)  # the plant's readings: inputs only
+        row = list(self.result.telemetry["step"]).index(0)
+        #: DER id -> {field: value} of its telemetry after step 0 (phase and pinner in rad, own-qubit Bloch vector)
+        self.telemetry = {i: {f: float(self.result.telemetry[f"{f}_{i}"][row]) for f in TelemetryLog.FIELDS}
+                          for i in scenario.spec.ids}
+
+    def pairs_to(self, receiver: int) -> dict:
+        """Sender -> the pair it sent ``receiver`` at step 0."""
+        return {s: pair for (s, r), pair in self.sent.items() if r == receiver}
+
+
+@pytest.fixture(scope="session")
+def three_node_step_zero() -> StepZero:
+    """:class:`StepZero`: what a DER node fed three-node's step 0 must answer, from the in-process engine's own
+    output (its channel hook and telemetry), not from a second copy of its loop."""
+    return StepZero()

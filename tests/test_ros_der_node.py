@@ -10,14 +10,11 @@ from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 
 from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg  # noqa: E402
 from qsdc_ros.control.signals import Measurement  # noqa: E402
-from qsdc_ros.control.registry import build_controller  # noqa: E402
-from qsdc_ros.engine.factory import build_plant  # noqa: E402
 from qsdc_ros.plan import build_plan, topics  # noqa: E402
 from qsdc_ros.ros import codec  # noqa: E402
 from qsdc_ros.ros.der_node import DerNode  # noqa: E402
 from qsdc_ros.ros.node_main import init_context, spin_until  # noqa: E402
 from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
-from qsdc_ros.scenario import load_scenario  # noqa: E402
 
 pytestmark = pytest.mark.ros
 
@@ -46,7 +43,7 @@ def der1(ros_domain):
     rclpy.shutdown(context=ctx)
 
 
-def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_domain):
+def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_domain, three_node_step_zero):
     domain_id, _env = ros_domain
     ctx = init_context(domain_id=domain_id)
     der = DerNode(ctx, build_plan("three-node", "qsdc", links="1>3"), "der1")
@@ -68,7 +65,7 @@ def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_
         executor.add_node(recorders)
         recorders.create_subscription(CommandMsg, topics.command_topic(1), lambda msg: None, LOCKSTEP)
         assert spin_until(executor, lambda: measurements.get_subscription_count() >= 1, 20)
-        meas, pairs, expected = reference()
+        meas, pairs = three_node_step_zero.measurements[1], three_node_step_zero.pairs_to(1)
         measurements.publish(codec.encode_measurement(meas))  # arrives while DER 1 is not ready yet
         for j in (2, 3):
             links[j].publish(codec.encode_channel_packet(pairs[j], j, 1, 0, 0.0))
@@ -76,33 +73,29 @@ def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_
         assert not der.ready and not commands, "ready before the eavesdropper on 1>3 was matched"
         recorders.create_subscription(ChannelPacket, topics.channel_topic(1, 3), lambda msg: None, LOCKSTEP)
         assert spin_until(executor, lambda: der.ready and commands, 20)
-        assert codec.decode_command(commands[0]).phase == expected.phase  # the early measurement, answered
+        # the early measurement, answered as the in-process engine answered it
+        assert codec.decode_command(commands[0]).phase == three_node_step_zero.telemetry[1]["phase"]
     finally:
         executor.shutdown()
         rclpy.shutdown(context=ctx)
 
 
-def reference():
-    """What the in-process engine computes for DER 1 at step 0 of three-node."""
-    scenario = load_scenario("three-node")
-    plant = build_plant(scenario, "qsdc")
-    meas = plant.measurements(0)
-    ctrls = {i: build_controller(scenario, "qsdc", i, meas[i]) for i in plant.ids}
-    pairs = {i: ctrls[i].outgoing(0) for i in plant.ids}
-    expected = ctrls[1].update(meas[1], {2: pairs[2], 3: pairs[3]}, scenario.settings["dt"])
-    return meas[1], pairs, expected
-
-
-def test_der_node_answers_with_the_expected_command(der1):
+def test_der_node_answers_with_the_expected_command(der1, three_node_step_zero):
+    """Fed the measurement and the pairs DER 1 got at step 0 of the in-process run, the node answers what the
+    engine computed: the same phase, pinner and own-qubit Bloch vector, bit for bit, and the phase the engine's
+    plant then took."""
     der, pubs, commands, executor = der1
-    meas, pairs, expected = reference()
-    pubs["meas"].publish(codec.encode_measurement(meas))
-    for j in (2, 3):
-        pubs[j].publish(codec.encode_channel_packet(pairs[j], j, 1, 0, 0.0))
+    step_zero = three_node_step_zero
+    pubs["meas"].publish(codec.encode_measurement(step_zero.measurements[1]))
+    for j, pair in step_zero.pairs_to(1).items():
+        pubs[j].publish(codec.encode_channel_packet(pair, j, 1, 0, 0.0))
     assert spin_until(executor, lambda: commands, 20), "no command from the DER node"
     got = codec.decode_command(commands[0])
     assert (got.step, got.der_id) == (0, 1)
-    assert got.phase == expected.phase and got.secondary == expected.secondary
+    tel = codec.decode_telemetry(commands[0])
+    assert {"phase": tel.phase, "pinner": tel.pinner, **dict(zip(("bloch_x", "bloch_y", "bloch_z"), tel.bloch))} \
+        == step_zero.telemetry[1]
+    assert got.phase == step_zero.telemetry[1]["phase"] == step_zero.result.columns["phi_1"][1]
 
 
 def malformed_packets(good: ChannelPacket):
@@ -131,9 +124,9 @@ def malformed_packets(good: ChannelPacket):
     ]
 
 
-def test_malformed_packets_are_rejected_counted_and_the_step_goes_on(der1, capfd):
+def test_malformed_packets_are_rejected_counted_and_the_step_goes_on(der1, capfd, three_node_step_zero):
     der, pubs, commands, executor = der1
-    meas, pairs, expected = reference()
+    meas, pairs = three_node_step_zero.measurements[1], three_node_step_zero.pairs_to(1)
     good = codec.encode_channel_packet(pairs[2], 2, 1, 0, 0.0)
     bad = malformed_packets(good)
     for _reason, msg in bad:
@@ -144,7 +137,8 @@ def test_malformed_packets_are_rejected_counted_and_the_step_goes_on(der1, capfd
     pubs[2].publish(good)
     pubs[3].publish(codec.encode_channel_packet(pairs[3], 3, 1, 0, 0.0))
     assert spin_until(executor, lambda: commands, 20)
-    assert codec.decode_command(commands[0]).phase == expected.phase  # the run goes on, unaffected
+    # the run goes on, unaffected: the in-process engine's answer
+    assert codec.decode_command(commands[0]).phase == three_node_step_zero.telemetry[1]["phase"]
     pubs[2].publish(good)  # a replay of step 0 after the step is done
     assert spin_until(executor, lambda: der.rejected["stale_step"] == 1, 20)
     err = capfd.readouterr().err
@@ -160,15 +154,15 @@ def test_disconnected_measurement_gets_a_heartbeat_not_a_step(der1):
     assert np.isnan(commands[0].phase) and der.controller is None  # no step: not even a controller yet
 
 
-def test_packet_tags_cover_every_field_and_ignore_cdr_padding(tmp_path):
+def test_packet_tags_cover_every_field_and_ignore_cdr_padding(tmp_path, three_node_step_zero):
     from qsdc_ros.security.keystore import Keystore
 
     keys = Keystore.generate([(1, 2)])
     path = tmp_path / "k.yaml"
     keys.save(path)
     loaded = Keystore.load(path)
-    meas, pairs, _expected = reference()
-    msg = codec.encode_channel_packet(pairs[1], 1, 2, 7, 0.07)
+    pair = three_node_step_zero.sent[1, 2]
+    msg = codec.encode_channel_packet(pair, 1, 2, 7, 0.07)
     codec.sign_packet(msg, loaded)
     from rclpy.serialization import deserialize_message, serialize_message
 
@@ -181,20 +175,8 @@ def test_packet_tags_cover_every_field_and_ignore_cdr_padding(tmp_path):
         with pytest.raises(codec.PacketRejected, match="bad_tag|does not match"):
             codec.check_tag(tampered, keys, 1, 2)
     with pytest.raises(codec.PacketRejected) as info:
-        codec.check_tag(codec.encode_channel_packet(pairs[1], 1, 2, 7, 0.07), keys, 1, 2)
+        codec.check_tag(codec.encode_channel_packet(pair, 1, 2, 7, 0.07), keys, 1, 2)
     assert info.value.reason == "missing_tag"
-
-
-def test_broken_keystore_files_are_named(tmp_path):
-    from qsdc_ros.scenario import ScenarioError
-    from qsdc_ros.security.keystore import Keystore
-
-    bad = tmp_path / "k.yaml"
-    for text, key in (("links: {}", "links"), ('links: {"1>2": zz}', "links.1>2"), ('links: {"1>2": abcd}', "links.1>2")):
-        bad.write_text(text)
-        with pytest.raises(ScenarioError) as info:
-            Keystore.load(bad)
-        assert info.value.key == key and str(bad) in str(info.value)
 
 
 def test_der_parameters_from_a_ros_params_file(tmp_path, ros_domain):

@@ -14,8 +14,7 @@ from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg  # noqa: E402
-from qsdc_ros.control.registry import build_controller  # noqa: E402
-from qsdc_ros.engine.factory import build_plant, communication_edges  # noqa: E402
+from qsdc_ros.engine.factory import communication_edges  # noqa: E402
 from qsdc_ros.plan import build_plan, topics  # noqa: E402
 from qsdc_ros.ros import codec  # noqa: E402
 from qsdc_ros.ros.der_node import DerNode  # noqa: E402
@@ -27,15 +26,6 @@ from qsdc_ros.scenario import load_scenario  # noqa: E402
 pytestmark = pytest.mark.ros
 
 DEADLINE_S = 30.0
-
-
-def step_zero():
-    """DER 1's step-0 measurement and the pairs DERs 2 and 3 send it, as the in-process engine has them."""
-    scenario = load_scenario("three-node")
-    plant = build_plant(scenario, "qsdc")
-    meas = plant.measurements(0)
-    pairs = {i: build_controller(scenario, "qsdc", i, meas[i]).outgoing(0) for i in plant.ids}
-    return meas[1], pairs
 
 
 @pytest.fixture
@@ -92,11 +82,11 @@ def wait_for_status(executor, statuses, accept, after=None):
     return found
 
 
-def test_malformed_packets_and_a_silent_neighbour_make_the_der_warn_then_it_recovers(der1):
+def test_malformed_packets_and_a_silent_neighbour_make_the_der_warn_then_it_recovers(der1, three_node_step_zero):
     der, pubs, statuses, executor = der1()
     first = wait_for_status(executor, statuses, lambda s: True)
     assert level_of(first) == OK and values(first)["steps_answered"] == "0"
-    meas, pairs = step_zero()
+    meas, pairs = three_node_step_zero.measurements[1], three_node_step_zero.pairs_to(1)
     pubs[2].publish(b"\x00\x01\x00\x00 not a channel packet")  # raw bytes on the link: undecodable
     pubs[2].publish(b"")
     pubs["meas"].publish(codec.encode_measurement(meas))
@@ -115,13 +105,13 @@ def test_malformed_packets_and_a_silent_neighbour_make_the_der_warn_then_it_reco
     assert "2 packets rejected earlier" in recovered.message
 
 
-def test_a_packet_failing_authentication_is_an_error(der1, tmp_path):
+def test_a_packet_failing_authentication_is_an_error(der1, tmp_path, three_node_step_zero):
     from qsdc_ros.security.keystore import Keystore
 
     path = tmp_path / "keys.yaml"
     Keystore.generate(communication_edges(load_scenario("three-node"))).save(path)
     der, pubs, statuses, executor = der1(keystore=str(path))
-    _meas, pairs = step_zero()
-    pubs[2].publish(codec.encode_channel_packet(pairs[2], 2, 1, 0, 0.0))  # no tag: a forger's packet
+    pair = three_node_step_zero.sent[2, 1]
+    pubs[2].publish(codec.encode_channel_packet(pair, 2, 1, 0, 0.0))  # no tag: a forger's packet
     error = wait_for_status(executor, statuses, lambda s: level_of(s) == ERROR)
     assert values(error)["rejected_missing_tag"] == "1" and "missing_tag 1" in error.message
