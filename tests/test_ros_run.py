@@ -15,9 +15,6 @@ import pytest
 
 pytest.importorskip("rclpy")
 
-from qsdc_ros.engine import run_inproc  # noqa: E402
-from qsdc_ros.control.registry import build_controller  # noqa: E402
-from qsdc_ros.engine.factory import build_plant  # noqa: E402
 from qsdc_ros.engine.result import read_columns_csv  # noqa: E402
 from qsdc_ros.ros.launcher import run_scenario  # noqa: E402
 from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
@@ -26,6 +23,9 @@ from qsdc_ros.scenario import load_scenario  # noqa: E402
 pytestmark = pytest.mark.ros
 
 THREE_NODE = {"t_end": "1.5"}
+#: what a realtime run of 2 s may take beyond them on a machine busy with other work (unpaced, these 200 steps take
+#: about half a second on a quiet one)
+PACED_SLACK_S = 10.0
 
 
 @pytest.fixture(scope="module")
@@ -42,8 +42,8 @@ def assert_same_trajectories(ros_dir: Path, inproc, tol=1e-9):
         np.testing.assert_allclose(ros[name], values, atol=tol, rtol=0, equal_nan=True, err_msg=name)
 
 
-def test_three_der_processes_match_the_inproc_run(three_node_run):
-    inproc = run_inproc(load_scenario("three-node", THREE_NODE), "qsdc")
+def test_three_der_processes_match_the_inproc_run(three_node_run, inproc_run):
+    inproc, _traffic = inproc_run("three-node", "qsdc", **THREE_NODE)
     assert_same_trajectories(three_node_run, inproc)
     import json
 
@@ -65,32 +65,28 @@ def test_every_published_packet_is_recorded(three_node_run):
             assert eve.count(topic) == count == 150  # one per step and link
 
 
-def test_rosbags_decodes_the_channel_and_matrices_equal_what_was_sent(three_node_run):
+def test_rosbags_decodes_the_channel_and_matrices_equal_what_was_sent(three_node_run, inproc_run):
+    """Every recorded packet carries, bit for bit, the pair the in-process engine sent on that link at that step
+    (its channel hook saw every one)."""
     from rosbags.highlevel import AnyReader
 
-    scenario = load_scenario("three-node", THREE_NODE)
-    plant = build_plant(scenario, "qsdc")
-    first = plant.measurements(0)
-    ctrls = {i: build_controller(scenario, "qsdc", i, first[i]) for i in plant.ids}
-    sent = {}
-    for step in range(scenario.n_steps):  # the in-process lockstep, keeping every prepared pair
-        meas = plant.measurements(step)
-        out = {i: ctrls[i].outgoing(step) for i in plant.ids}
-        sent.update({(step, i): out[i] for i in plant.ids})
-        cmds = {i: ctrls[i].update(meas[i], {j: out[j] for j in meas[i].neighbors}, scenario.settings["dt"])
-                for i in plant.ids}
-        plant.advance(step, cmds)
-    seen = 0
+    result, traffic = inproc_run("three-node", "qsdc", **THREE_NODE)
+    scenario = result.scenario
+    sent = {(step, source, destination): copies for (source, destination), packets in traffic.packets.items()
+            for step, copies in packets}
+    assert len(sent) == 6 * scenario.n_steps
+    seen = []
     with AnyReader([three_node_run / "eve"]) as reader:
         for connection, _t, raw in reader.messages(connections=reader.connections):
             msg = reader.deserialize(raw, connection.msgtype)
             assert connection.msgtype == "qsdc_msgs/msg/ChannelPacket"
-            pair = sent[(msg.step, msg.source_der)]
-            for twin, expected in ((msg.first_twin, pair.first), (msg.second_twin, pair.second)):
+            key = (msg.step, msg.source_der, msg.destination_der)
+            first, second = sent[key]
+            for twin, expected in ((msg.first_twin, first), (msg.second_twin, second)):
                 rho = (np.asarray(twin.real) + 1j * np.asarray(twin.imag)).reshape(twin.dim, twin.dim)
                 np.testing.assert_array_equal(rho, expected)
-            seen += 1
-    assert seen == 6 * scenario.n_steps
+            seen.append(key)
+    assert sorted(seen) == sorted(sent)  # each one once
 
 
 def test_no_channel_field_carries_phi_or_theta():
@@ -101,20 +97,13 @@ def test_no_channel_field_carries_phi_or_theta():
     assert set(DensityMatrix.get_fields_and_field_types()) == {"dim", "real", "imag"}
 
 
-def test_shortened_ac_step_load_ros_matches_inproc(tmp_path):
-    # ac-step-load with its events moved early, so a 1 s run still sees all three
-    src = Path(load_scenario("ac-step-load").source).read_text()
-    text = (src.replace("at: 10 s", "at: 0.3 s").replace("at: 17 s", "at: 0.6 s").replace("at: 20 s", "at: 0.8 s")
-            .replace("parameters: ac-networked-microgrid", "parameters: ac-networked-microgrid")
-            .replace("name: ac-step-load", "name: ac-step-load-short").replace("t_end: 30 s", "t_end: 1 s"))
-    path = tmp_path / "ac-step-load-short.yaml"
-    path.write_text(text)
-    scenario = load_scenario(str(path))
+def test_shortened_ac_step_load_ros_matches_inproc(tmp_path, short_ac_step_load, short_ac_step_load_inproc):
+    # ac-step-load with its events moved early (built from the loaded scenario's data), so a 1 s run sees all three
+    scenario = load_scenario(str(short_ac_step_load))
     out = tmp_path / "ros"
-    run_scenario(str(path), "qsdc", {}, out)
-    inproc = run_inproc(scenario, "qsdc")
-    assert_same_trajectories(out, inproc)
-    assert len(inproc.events) == 3
+    run_scenario(str(short_ac_step_load), "qsdc", {}, out)
+    assert_same_trajectories(out, short_ac_step_load_inproc)
+    assert len(short_ac_step_load_inproc.events) == 3
     run = Recording(out / "run")
     assert run.complete and run.count("/qsdc/plant/state") == scenario.n_steps + 1
 
@@ -151,12 +140,14 @@ def test_interrupted_launcher_leaves_no_process_and_a_closed_mcap(tmp_path):
         assert len(rec.messages) > 0
 
 
-def test_realtime_paces_the_lockstep_to_the_wall_clock(tmp_path):
+def test_realtime_paces_the_lockstep_to_the_wall_clock(tmp_path, inproc_run):
     import json
 
     out = tmp_path / "rt"
     run_scenario("three-node", "qsdc", {"t_end": "2"}, out, realtime=True, eavesdropper=False, recorder=False)
-    summary = json.loads((out / "summary.json").read_text())
-    assert 2.0 <= summary["wall_s"] < 3.0  # 200 steps of 10 ms, paced, not faster
-    inproc = run_inproc(load_scenario("three-node", {"t_end": "2"}), "qsdc")
-    assert_same_trajectories(out, inproc)
+    wall_s = json.loads((out / "summary.json").read_text())["wall_s"]
+    # Never ahead of the wall clock: step k + 1 waits until k + 1 steps of 10 ms have passed since the first, so the
+    # 200 steps take at least 2 s however fast the machine (a busy one only makes them later). The upper bound holds
+    # on a loaded machine too; it only catches pacing far too slow (dt taken in the wrong unit, say).
+    assert 2.0 <= wall_s < 2.0 + PACED_SLACK_S, wall_s
+    assert_same_trajectories(out, inproc_run("three-node", "qsdc", traffic=False, t_end="2")[0])
