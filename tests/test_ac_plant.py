@@ -82,9 +82,10 @@ def test_pinner_outside_range_warns_once(step_load, tmp_path):
     shutil.copy(step_load.spec.params.source, params)
     params.write_text(params.read_text().replace("pinner_gain: 3 rad/Hz", "pinner_gain: 5.5 rad/Hz"))
     scen = tmp_path / "s.yaml"
-    scen.write_text(open(step_load.source).read().replace("parameters: ac-networked-microgrid", "parameters: p.yaml")
-                    .replace("t_end: 30 s", "t_end: 11 s"))
-    result = run_inproc(load_scenario(str(scen)), "qsdc")
+    scen.write_text(open(step_load.source).read().replace("parameters: ac-networked-microgrid", "parameters: p.yaml"))
+    scenario = load_scenario(str(scen), {"t_end": "11"})  # through the step at 10 s
+    assert scenario.spec.params.pinner_gain == 5.5
+    result = run_inproc(scenario, "qsdc")
     assert result.warnings, "k = 5.5 rad/Hz puts k n_i P_i above pi/2 after the step: a warning is due"
     assert len({w.split(":")[0] for w in result.warnings}) == len(result.warnings)  # once per DER
     assert "left (0, pi/2)" in result.warnings[0] and "t = 10." in result.warnings[0]
