@@ -13,6 +13,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Command.msg"
   "msg/ClassicalPacket.msg"
   "msg/PlantState.msg"
+  "msg/QubitBatch.msg"
+  "msg/KeyExchangeMessage.msg"
   DEPENDENCIES builtin_interfaces
 )
 

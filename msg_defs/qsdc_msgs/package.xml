@@ -3,7 +3,7 @@
 <package format="3">
   <name>qsdc_msgs</name>
   <version>0.1.0</version>
-  <description>Interfaces of qsdc_ros: density matrices, quantum-channel packets, plant measurements and DER commands, classical DAPI packets, DER telemetry.</description>
+  <description>Interfaces of qsdc_ros: density matrices, quantum-channel packets, plant measurements and DER commands, classical DAPI packets, DER telemetry, BB84 qubit batches and key-exchange messages.</description>
   <maintainer email="maintainers@qsdc-ros.org">qsdc_ros maintainers</maintainer>
   <license>Apache-2.0</license>
 
