@@ -129,3 +129,91 @@ def test_keys_of_a_scenario_feed_a_run_that_controls_like_qsdc():
     plain = run_inproc(load_scenario("three-node", {"t_end": "2"}), "qsdc")
     for name in plain.columns:
         np.testing.assert_allclose(clean_keys.columns[name], plain.columns[name], atol=1e-12, rtol=0)
+
+
+def _der_exchanges(scenario, eve=None, order_seed=0):
+    """Every DER's DerKeyExchange of ``scenario``, their messages carried in a shuffled order (as a transport
+    with per-link order only may deliver them); the DERs by id."""
+    from qsdc_ros.engine.factory import communication_edges
+    from qsdc_ros.scenario.graph import neighbours
+    from qsdc_ros.security.der_exchange import DerKeyExchange
+    from qsdc_ros.security.link_keys import LinkKeys
+
+    s, edges = scenario.settings, communication_edges(scenario)
+    auth = LinkKeys.pre_shared(s["key_seed"], edges)
+    config = Bb84Config(qubits=s["bb84_qubits"], channel_noise=s["channel_noise"])
+    ids = sorted({i for e in edges for i in e})
+    ders = {i: DerKeyExchange(i, neighbours(edges, i), neighbours(edges, i), config, s["seed"], auth) for i in ids}
+    channels = {}  # (from, to) -> FIFO: each directed pair keeps its order, pairs interleave at random
+    rng = np.random.default_rng(order_seed)
+    for i, der in ders.items():
+        for j, m in der.poll(0.0):
+            channels.setdefault((i, j), deque()).append(m)
+    while any(channels.values()):
+        busy = [k for k, q in channels.items() if q]
+        i, j = busy[rng.integers(len(busy))]
+        m = channels[i, j].popleft()
+        if isinstance(m, QubitBatch):
+            replies = ders[j].on_batch(i, eve(m) if eve else m)
+        else:
+            replies = ders[j].on_message(i, m)
+        for k, reply in replies + ders[j].poll(0.0):
+            channels.setdefault((j, k), deque()).append(reply)
+    return ders
+
+
+@pytest.mark.parametrize("attacked", [False, True])
+def test_der_exchanges_in_any_order_give_the_in_process_keys(attacked):
+    scenario = load_scenario("three-node", {"bb84_qubits": "4096"})
+    eve = (lambda: Bb84InterceptResend({(1, 2)}, seed=scenario.settings["seed"])) if attacked else (lambda: None)
+    report = exchange_keys(scenario, eve())
+    ders = _der_exchanges(scenario, eve(), order_seed=7)
+    assert all(d.done for d in ders.values())
+    expected = report.link_keys()
+    for i, der in ders.items():
+        keys = der.link_keys()
+        for link, r in der.results().items():
+            assert r.as_dict() == report.results[f"{link[0]}>{link[1]}"].as_dict()
+            assert keys.secrets.get(link) == expected.secrets.get(link)
+            assert keys.refused.get(link) == expected.refused.get(link)
+    assert ("QBER" in expected.refused.get((1, 2), "")) == attacked and len(expected.secrets) == 6 - attacked
+
+
+def test_der_exchange_refuses_what_it_cannot_use_and_goes_on():
+    from qsdc_ros.security.der_exchange import HELLO, DerKeyExchange, ExchangeRejected
+    from qsdc_ros.security.link_keys import LinkKeys
+
+    config = Bb84Config(qubits=2048, batch=1024)
+    auth = LinkKeys({(1, 2): b"a" * 32, (2, 1): b"b" * 32})
+    bob = DerKeyExchange(2, [], [1], config, 5, auth)
+    (hello,) = [m for _, m in bob.poll(0.0)]
+    assert hello.kind == HELLO and bob.poll(0.1) == []  # repeated only every HELLO_PERIOD_S
+    good = Bb84Alice((1, 2), config, 5, auth.auth_key(1, 2)).start()[0]
+    nan = good.states.copy()
+    nan[3, 0, 0] = np.nan
+    skew = good.states.copy()
+    skew[0, 0, 1] += 0.5
+    cases = [(3, good, "wrong_link"), (1, QubitBatch((1, 3), 0, good.states), "wrong_link"),
+             (1, QubitBatch((1, 2), 512, good.states), "out_of_range"),
+             (1, QubitBatch((1, 2), 0, good.states[:10]), "out_of_range"),
+             (1, QubitBatch((1, 2), 0, nan), "not_finite"), (1, QubitBatch((1, 2), 0, skew), "not_hermitian"),
+             (1, QubitBatch((1, 2), 0, 2 * good.states), "trace")]
+    for source, batch, reason in cases:
+        with pytest.raises(ExchangeRejected) as exc:
+            bob.on_batch(source, batch)
+        assert exc.value.reason == reason, (reason, str(exc.value))
+    forged = ClassicalMessage((1, 2), "alice", 0, "sift", {}).sign(b"x" * 32)
+    for message, reason in [(forged, "bad_tag"), (ClassicalMessage((1, 2), "bob", 0, "sift", {}), "wrong_sender"),
+                            (ClassicalMessage((1, 2), "alice", 0, "gossip", {}).sign(auth.auth_key(1, 2)),
+                             "unknown_kind"),
+                            (ClassicalMessage((1, 2), "alice", 4, "sift", {}).sign(auth.auth_key(1, 2)),
+                             "out_of_order")]:
+        with pytest.raises(ExchangeRejected) as exc:
+            bob.on_message(1, message)
+        assert exc.value.reason == reason
+    assert bob.on_batch(1, good) == [] and not bob.done  # the exchange goes on
+    with pytest.raises(ExchangeRejected, match="second batch"):
+        bob.on_batch(1, good)
+    assert bob.poll(1.0) == []  # no more hellos once the sender's qubits came
+    bob.poll(100.0)  # past the timeout
+    assert bob.done and "did not end within 60 s" in bob.results()[(1, 2)].reason

@@ -109,3 +109,53 @@ def _qubit_from_parts(re: list, im: list, atol: float) -> np.ndarray:
     if lowest < -atol:
         raise DensityMatrixError("not_positive", f"density matrix has a negative eigenvalue {lowest:.3g}")
     return np.array([[complex(re[0], im[0]), complex(re[1], im[1])], [complex(re[2], im[2]), complex(re[3], im[3])]])
+
+
+def validate_qubit_batch(states, atol: float = DEFAULT_ATOL) -> np.ndarray:
+    """Check a stack of qubit density matrices at once and return it as complex128 of shape (n, 2, 2).
+
+    The checks of :func:`validate_density_matrix`, vectorized (a BB84 batch holds thousands of qubits).
+
+    Parameters
+    ----------
+    states : array_like
+        Candidate matrices, shape (n, 2, 2).
+    atol : float
+        Absolute tolerance (dimensionless), as for :func:`validate_density_matrix`.
+
+    Raises
+    ------
+    DensityMatrixError
+        With ``defect`` as for :func:`validate_density_matrix`; the message names the first bad qubit.
+    """
+    arr = np.asarray(states)
+    if arr.ndim != 3 or arr.shape[1:] != (2, 2):
+        raise DensityMatrixError("shape", f"qubit batch has shape {arr.shape}, expected (n, 2, 2)")
+    try:
+        arr = arr.astype(complex)
+    except (TypeError, ValueError) as exc:
+        raise DensityMatrixError("not_finite", f"qubit batch entries are not numbers: {exc}") from None
+
+    def first(bad: np.ndarray) -> int:
+        return int(np.flatnonzero(bad)[0])
+
+    bad = ~np.isfinite(arr).all(axis=(1, 2))
+    if bad.any():
+        raise DensityMatrixError("not_finite", f"qubit {first(bad)} of the batch has NaN or infinite entries")
+    asym = np.abs(arr - arr.conj().transpose(0, 2, 1)).max(axis=(1, 2))
+    if (asym > atol).any():
+        k = first(asym > atol)
+        raise DensityMatrixError("not_hermitian", f"qubit {k} of the batch is not Hermitian (max |rho - rho^H| = "
+                                                  f"{asym[k]:.3g})")
+    trace = arr[:, 0, 0] + arr[:, 1, 1]
+    bad = np.abs(trace - 1.0) > atol
+    if bad.any():
+        k = first(bad)
+        raise DensityMatrixError("trace", f"qubit {k} of the batch has trace {trace[k].real:.12g}, expected 1")
+    a, d, b = arr[:, 0, 0].real, arr[:, 1, 1].real, 0.5 * (arr[:, 0, 1] + arr[:, 1, 0].conj())
+    lowest = 0.5 * (a + d) - np.sqrt((0.5 * (a - d)) ** 2 + np.abs(b) ** 2)
+    bad = lowest < -atol
+    if bad.any():
+        k = first(bad)
+        raise DensityMatrixError("not_positive", f"qubit {k} of the batch has a negative eigenvalue {lowest[k]:.3g}")
+    return arr

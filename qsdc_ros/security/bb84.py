@@ -138,6 +138,16 @@ class _Party:
         """True once the exchange ended here, with a key or aborted."""
         return self.result.status != "running"
 
+    @property
+    def expected_seq(self) -> int:
+        """Sequence number of the next classical message this end accepts from the other."""
+        return self._seq_in
+
+    def abort(self, reason: str) -> None:
+        """End the exchange here without a key (a transport gave up on it: the other end went silent, say)."""
+        if not self.done:
+            self._abort(reason)
+
     def _send(self, kind: str, **payload) -> ClassicalMessage:
         msg = ClassicalMessage(self.link, self.role, self._seq_out, kind, payload).sign(self.auth_key)
         self._seq_out += 1

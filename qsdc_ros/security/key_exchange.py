@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 from .bb84 import Bb84Alice, Bb84Bob, Bb84Config, Bb84Result
 from .bb84_messages import QubitBatch
+from .der_exchange import refusal
 from .link_keys import LinkKeys
 
 
@@ -45,9 +46,30 @@ def exchange_link(link: tuple[int, int], config: Bb84Config, seed: int, auth_key
         queue.extend((other, reply) for reply in party.receive(msg))
     a, b = alice.result, bob.result
     if a.status != b.status or a.key != b.key:
+        a.reason = disagreement(a.status, b.status, a.reason or b.reason)
         a.status, a.key = "aborted", None
-        a.reason = f"the two ends disagree (sender {a.status}, receiver {b.status}: {a.reason or b.reason})"
     return a
+
+
+def disagreement(sender_status: str, receiver_status: str, reason: str) -> str:
+    """Why a link whose two ends did not reach the same outcome is refused."""
+    return f"the two ends disagree (sender {sender_status}, receiver {receiver_status}: {reason})"
+
+
+def settle(sender: dict, receiver: dict) -> dict:
+    """A link's ``keys.json`` entry from both ends' :meth:`Bb84Result.as_dict` (a transport's reports): the
+    sender's, or aborted when the two ends' statuses differ."""
+    out = {k: v for k, v in sender.items() if k != "end"}
+    if sender["status"] != receiver["status"]:
+        out["reason"] = disagreement(sender["status"], receiver["status"],
+                                     sender.get("reason") or receiver.get("reason", ""))
+        out["status"] = "aborted"
+    return out
+
+
+def refused_line(link: str, reason: str) -> str:
+    """The run's note for link ``"i>j"`` whose exchange aborted (a warning in ``summary.json``)."""
+    return f"link {link} refused: {reason}"
 
 
 @dataclass
@@ -64,7 +86,7 @@ class KeyExchangeReport:
             if r.status == "ok":
                 secrets[r.link] = r.key
             else:
-                refused[r.link] = f"BB84 aborted: {r.reason}"
+                refused[r.link] = refusal(r.reason)
         return LinkKeys(secrets, refused, self.origin)
 
     def as_json(self) -> dict:
