@@ -49,6 +49,28 @@ def test_tapped_links_attacks_and_intercept_resend_change_exactly_the_links_they
         assert forwarded.name.startswith("/qsdc/intercepted/")
 
 
+def test_bb84_link_keys_add_the_exchange_topics_of_every_link():
+    plan = build_plan("ac-step-load", "qsdc-keyed", {"link_keys": "bb84"})
+    for kind, type_name, prefix in (("bb84_qubits", "QubitBatch", "/qsdc/bb84/qubits/"),
+                                    ("bb84_classical", "KeyExchangeMessage", "/qsdc/bb84/classical/")):
+        by_link = {(t.link.source, t.link.destination): t for t in plan.topics.values() if t.kind == kind}
+        assert set(by_link) == directed("ac-step-load") and len(by_link) == 40
+        for (i, j), topic in by_link.items():
+            assert topic.type == f"qsdc_msgs/msg/{type_name}" and topic.name == f"{prefix}der{i}_to_der{j}"
+            assert topic.writers == (f"der{i}",) and set(topic.readers) == {f"der{j}", "eavesdropper", "recorder"}
+    (results,) = [t for t in plan.topics.values() if t.kind == "bb84_result"]
+    assert len(results.writers) == 15 and results.readers == ("plant", "recorder")
+    assert "bb84_result" in {t.kind for t in plan.reads("plant")}
+    assert plan_from_dict(yaml.safe_load(plan.dumps())).topics == plan.topics  # the YAML form keeps them
+    assert not [t for t in build_plan("ac-step-load", "qsdc-keyed").topics.values() if t.kind.startswith("bb84")]
+    ir = build_plan("three-node", "qsdc-keyed", {"link_keys": "bb84"}, intercept_resend=True)
+    for i, j in directed("three-node"):
+        sent, forwarded = sorted((t for t in ir.topics.values() if t.kind == "bb84_qubits" and t.link == Link(i, j)),
+                                 key=lambda t: t.writers != (f"der{i}",))
+        assert sent.readers == ("eavesdropper", "recorder") and forwarded.writers == ("eavesdropper",)
+        assert forwarded.name == f"/qsdc/intercepted/bb84/der{i}_to_der{j}" and forwarded.readers[0] == f"der{j}"
+
+
 @pytest.mark.parametrize("controller", [n for n in names() if controller_kind(n).link != "quantum"])
 def test_controllers_without_quantum_links(controller):
     plan = build_plan("ac-step-load", controller)

@@ -305,6 +305,8 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             writers = (src, "forger") if attacked else (src,)
             readers = (dst,) + (("eavesdropper",) if (i, j) in tapped else ()) + (("forger",) if attacked else ())
             topic_list.append(TopicSpec(topic, link_type, "lockstep", "link", writers, readers, link=link))
+    if kind.keyed and sc.settings["link_keys"] == "bb84":
+        topic_list += bb84_topics(directed, der_name, tapped, rec, intercept_resend)
     return RunPlan(
         run_id=run_id or secrets.token_hex(4), scenario=scenario, controller=controller,
         settings={k: str(v) for k, v in (settings or {}).items()},
@@ -312,3 +314,28 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         lockstep=LockstepSettings(timeout, neighbour_timeout, startup_timeout, realtime),
         hosts=host_specs, processes=processes, nodes=nodes, topics={t.name: t for t in topic_list},
         keystore=keystore, output=output)
+
+
+def bb84_topics(directed, der_name: dict, tapped: set, rec: list, intercept_resend: bool) -> list[TopicSpec]:
+    """The topics of the BB84 exchanges before a run with ``link_keys = bb84``: per directed link i>j its qubits
+    (DER i -> DER j; through the eavesdropper with ``intercept_resend``) and the classical messages DER i sends
+    DER j, and the results every DER reports to the plant. The eavesdropper taps both on the links she taps; the
+    run recorder records all of it."""
+    out = []
+    for i, j in directed:
+        link, src, dst = Link(i, j), der_name[i], der_name[j]
+        tap = ("eavesdropper",) if (i, j) in tapped else ()
+        qubits = names.bb84_qubits_topic(i, j)
+        if intercept_resend:
+            out += [TopicSpec(qubits, names.QUBIT_BATCH, "lockstep", "bb84_qubits", (src,), ("eavesdropper", *rec),
+                              link=link),
+                    TopicSpec(names.bb84_qubits_topic(i, j, intercepted=True), names.QUBIT_BATCH, "lockstep",
+                              "bb84_qubits", ("eavesdropper",), (dst, *rec), link=link)]
+        else:
+            out.append(TopicSpec(qubits, names.QUBIT_BATCH, "lockstep", "bb84_qubits", (src,), (dst, *tap, *rec),
+                                 link=link))
+        out.append(TopicSpec(names.bb84_classical_topic(i, j), names.KEY_EXCHANGE_MESSAGE, "lockstep",
+                             "bb84_classical", (src,), (dst, *tap, *rec), link=link))
+    out.append(TopicSpec(names.BB84_RESULTS, READY, "lockstep", "bb84_result", tuple(der_name.values()),
+                         ("plant", *rec)))
+    return out

@@ -28,7 +28,10 @@ STOP_STAGE = {"forger": 0, "der": 1, "plant": 1, "eavesdropper": 2, "recorder": 
 #: the QoS a topic's writers offer (ros/qos.py holds the profiles; recorders read keep-all)
 QOS_NAMES = ("lockstep", "latched")
 #: what a topic carries, for the nodes that use it
-TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end", "alarm", "diagnostics")
+#: (``bb84_qubits``: a link's BB84 qubits; ``bb84_classical``: the exchange messages one DER sends another, ``link``
+#: naming that direction; ``bb84_result``: each DER's outcome of its exchanges, for the plant)
+TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end", "alarm", "diagnostics",
+               "bb84_qubits", "bb84_classical", "bb84_result")
 #: topics no node's readiness waits for: a late reader still gets what matters, the latched announcements or
 #: the next periodic status
 UNGATED_KINDS = ("ready", "diagnostics")
@@ -85,7 +88,9 @@ class NodeSpec:
         The recording a recorder writes (a rosbag2 bag directory), relative to the run's output folder.
     intercept_resend : bool
         Eavesdropper: forward every tapped packet on the topic its receiver reads, measured and resent on the
-        attacked links (``links``, default all) for a ``fraction`` of the packets, by ``attacker``.
+        attacked links (``links``, default all) for a ``fraction`` of the packets, by ``attacker``. With BB84
+        link keys she also measures every qubit of the attacked links' exchanges in a random basis and resends
+        it as found (``fraction`` and ``attacker`` apply to the control packets only).
     attacker : {"measure", "estimate"}, optional
         Eavesdropper with intercept-resend: one-copy measurements per twin, or the optimal two-copy estimate
         resent as identical twins.

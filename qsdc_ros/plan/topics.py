@@ -14,6 +14,15 @@ CLASSICAL_PREFIX = "/qsdc/classical"
 #: where an intercept-resend eavesdropper forwards the states she collapsed, and the receivers then listen
 INTERCEPTED_PREFIX = "/qsdc/intercepted"
 
+#: BB84 link keys (``link_keys = bb84``): the exchange's qubits on each directed link, its classical messages
+#: from one DER to another, and each DER's outcome of its exchanges (std_msgs/String, JSON) for the plant
+BB84_QUBITS_PREFIX = "/qsdc/bb84/qubits"
+BB84_CLASSICAL_PREFIX = "/qsdc/bb84/classical"
+BB84_RESULTS = "/qsdc/bb84/results"
+#: where an intercept-resend eavesdropper forwards the BB84 qubits she measured, and the receivers then listen
+BB84_INTERCEPTED_PREFIX = "/qsdc/intercepted/bb84"
+QUBIT_BATCH, KEY_EXCHANGE_MESSAGE = "qsdc_msgs/msg/QubitBatch", "qsdc_msgs/msg/KeyExchangeMessage"
+
 #: message type of each link kind of the controller registry
 LINK_TYPES = {"quantum": "qsdc_msgs/msg/ChannelPacket", "classical": "qsdc_msgs/msg/ClassicalPacket"}
 LINK_PREFIXES = {"quantum": CHANNEL_PREFIX, "classical": CLASSICAL_PREFIX}
@@ -42,3 +51,15 @@ def measurement_topic(der_id: int) -> str:
 def command_topic(der_id: int) -> str:
     """DER ``der_id`` -> plant and recorder (qsdc_msgs/Command, with the DER's telemetry of the step)."""
     return f"/qsdc/der{der_id}/command"
+
+
+def bb84_qubits_topic(source: int, destination: int, intercepted: bool = False) -> str:
+    """The BB84 qubits of link ``source`` > ``destination`` (qsdc_msgs/QubitBatch); ``intercepted``: the topic an
+    intercept-resend eavesdropper forwards them on."""
+    return channel_topic(source, destination, BB84_INTERCEPTED_PREFIX if intercepted else BB84_QUBITS_PREFIX)
+
+
+def bb84_classical_topic(source: int, destination: int) -> str:
+    """Every BB84 classical message DER ``source`` sends DER ``destination`` (qsdc_msgs/KeyExchangeMessage): as the
+    sender of link source>destination and as the receiver of link destination>source."""
+    return channel_topic(source, destination, BB84_CLASSICAL_PREFIX)
