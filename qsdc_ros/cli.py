@@ -93,9 +93,17 @@ def cmd_run(args) -> int:
     print(f"{scenario.name} ({controller}): wrote {len(files)} files to {outdir}/")
     for path in files:
         print(f"  {path}")
+    _print_refusals(getattr(result, "warnings", []))
     _print_alarms(getattr(result, "alarms", []))
     print("metrics: " + json.dumps(_headline(result.summary()["metrics"])))
     return 0
+
+
+def _print_refusals(warnings) -> None:
+    """The run's notes on links refused by their BB84 exchange (``link I>J refused: why``)."""
+    for line in warnings:
+        if line.startswith("link ") and " refused: " in line:
+            print(line)
 
 
 def _print_alarms(alarms) -> None:
@@ -171,9 +179,11 @@ def _run_plan(args, plan) -> int:
               file=sys.stderr)
     summary = json.loads((outdir / "summary.json").read_text())
     print(f"{summary['scenario']} ({plan.controller}, ros): results in {outdir}/")
-    for name in ("plan.yaml", "summary.json", "trajectories.csv", "eve", "run"):
+    for name in ("plan.yaml", "summary.json", "trajectories.csv", "keys.json", "eve", "run"):
         if (outdir / name).exists():
             print(f"  {outdir / name}")
+    _print_refusals(summary["warnings"])
+    _print_alarms(summary["alarms"])
     print("metrics: " + json.dumps(_headline(summary["metrics"])))
     return 0
 
@@ -378,6 +388,7 @@ def cmd_keystore(args) -> int:
 
 
 def cmd_intercept(args) -> int:
+    from .control.registry import controller_kind
     from .engine import run_inproc
     from .engine.factory import check_controller, communication_edges
     from .scenario.graph import parse_links
@@ -397,8 +408,14 @@ def cmd_intercept(args) -> int:
     def progress(label):
         return None if args.quiet else Progress(f"{scenario.name} {controller} {label}")
 
+    exchange_eve = None
+    if controller_kind(controller).keyed and scenario.settings["link_keys"] == "bb84":
+        from .security.intercept_resend import Bb84InterceptResend
+
+        exchange_eve = Bb84InterceptResend(links, seed=scenario.settings["seed"])
     clean = run_inproc(scenario, controller, progress("clean"))
-    attacked = run_inproc(scenario, controller, progress(f"with Eve ({args.attacker})"), channel=eve)
+    attacked = run_inproc(scenario, controller, progress(f"with Eve ({args.attacker})"), channel=eve,
+                          key_exchange_eve=exchange_eve)
     outdir = Path(args.out) if args.out else Path("runs") / f"{scenario.name}-{controller}-intercept"
     attacked.write(outdir)
     attacked.plot(outdir)
@@ -415,6 +432,7 @@ def cmd_intercept(args) -> int:
         print(f"| {k} | {clean.metrics[k]:.4g} | {attacked.metrics[k]:.4g} |")
     print(f"\nEve ({args.attacker}) intercepted {detection['pairs_intercepted']} pairs "
           f"({args.fraction:g} of the packets on {table['links'] if links else 'every link'}).")
+    _print_refusals(attacked.warnings)
     if attacked.alarms:
         _print_alarms(attacked.alarms)
     elif scenario.settings["check_fraction"]:
@@ -687,7 +705,8 @@ def _add_plan_options(p) -> None:
     p.add_argument("--keystore", help="ros: authenticate channel packets with this keystore (qsdc keystore)")
     p.add_argument("--attack", help="ros: false data injection, forge:I>J[:PHASE] or replay:I>J[:LAG]")
     p.add_argument("--intercept-resend", action="store_true",
-                   help="ros: the eavesdropper forwards every packet, measured and resent on the attacked links")
+                   help="ros: the eavesdropper forwards every packet, measured and resent on the attacked links "
+                        "(with --set link_keys=bb84 also their BB84 qubits, each measured in a random basis)")
     p.add_argument("--attacker", choices=["measure", "estimate"], default="measure",
                    help="ros, --intercept-resend: one measurement per twin, or the optimal two-copy estimate "
                         "resent as identical twins (default measure)")
@@ -862,7 +881,9 @@ def build_parser() -> argparse.ArgumentParser:
                                    "with the optimal two-copy measurement and forwards two copies of her "
                                    "estimate (a swap test cannot see her). With --controller qsdc-keyed and "
                                    "--set check_fraction=F the receivers' check pairs and sequential tests "
-                                   "catch her: DIR/summary.json (the attacked run) lists the alarms.",
+                                   "catch her: DIR/summary.json (the attacked run) lists the alarms. With "
+                                   "--set link_keys=bb84 she also intercept-resends the BB84 exchange of those "
+                                   "links before the run (as qsdc keys --intercept-resend): they are refused.",
                        epilog="Example: qsdc intercept ac-step-load --controller qsdc-keyed --links 1>2 "
                               "--attacker estimate --set check_fraction=0.1")
     p.add_argument("scenario", metavar="SCENARIO")
@@ -883,7 +904,10 @@ def build_parser() -> argparse.ArgumentParser:
                                    "error estimation over an authenticated classical exchange, abort above 11 % "
                                    "QBER, error correction, Toeplitz privacy amplification) and write "
                                    "DIR/keys.json: per link qber, sifted_bits, final_bits, status (ok or "
-                                   "aborted). Exit status 0 either way; a link that refuses to start says why.",
+                                   "aborted). Exit status 0 either way; a link that refuses to start says why. "
+                                   "A run with --controller qsdc-keyed --set link_keys=bb84 runs the same "
+                                   "exchange first (with --engine ros over the DERs' channel topics) and writes "
+                                   "its keys.json too.",
                        epilog="Example: qsdc keys ac-step-load --intercept-resend 1>2 --set channel_noise=0.01 "
                               "--out runs/keys")
     p.add_argument("scenario", metavar="SCENARIO")

@@ -39,7 +39,7 @@ def per_der_reason(scenario: Scenario, controller: str, channel=None) -> str | N
 
 
 def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None = None, channel=None,
-               path: str = "auto", link_keys: LinkKeys | None = None) -> RunResult:
+               path: str = "auto", link_keys: LinkKeys | None = None, key_exchange_eve=None) -> RunResult:
     """Run ``scenario`` with ``controller`` in this process.
 
     Parameters
@@ -60,11 +60,15 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     link_keys : LinkKeys, optional
         Secrets of the links for the keyed mode; by default the ``key_seed`` ones,
         or with ``link_keys = bb84`` the outcome of an in-process BB84 exchange.
+    key_exchange_eve : callable, optional
+        With ``link_keys = bb84``: what the quantum channel does to the exchange's qubits
+        (:class:`~qsdc_ros.security.intercept_resend.Bb84InterceptResend`), as ``qsdc keys --intercept-resend``.
 
     Returns
     -------
     RunResult
-        With ``engine_path`` saying which path ran (and why, for per-DER) and the eavesdropping ``alarms``.
+        With ``engine_path`` saying which path ran (and why, for per-DER), the eavesdropping ``alarms`` and,
+        with ``link_keys = bb84``, the exchange's ``keys.json`` (``key_exchange``).
     """
     if path not in PATHS:
         raise ValueError(f"unknown in-process path {path!r}; choose one of {PATHS}")
@@ -78,9 +82,9 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         return run_batched(scenario, controller, progress)
     steps = TimedSteps(scenario.n_steps, progress)
     plant = build_plant(scenario, controller)
-    notes = []
+    notes, key_exchange = [], None
     if controller_kind(controller).keyed and link_keys is None and scenario.settings["link_keys"] == "bb84":
-        link_keys, notes = bb84_link_keys(scenario)
+        link_keys, notes, key_exchange = bb84_link_keys(scenario, key_exchange_eve)
     controllers = {}  # built at each DER's first connected step, as a DER node does
     telemetry = TelemetryLog(plant.ids)
     dt = scenario.settings["dt"]
@@ -101,7 +105,8 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     alarms = sorted((a for c in controllers.values() for a in getattr(c, "alarms", [])), key=lambda a: a.step)
     return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=steps.wall_s,
                      warnings=warnings, events=plant.fired_events(), alarms=[a.as_dict() for a in alarms],
-                     engine_path=f"per-der ({reason or 'asked for'})", setup_s=steps.setup_s)
+                     engine_path=f"per-der ({reason or 'asked for'})", setup_s=steps.setup_s,
+                     key_exchange=key_exchange)
 
 
 def _outgoing(controllers, step: int, neighbours: dict) -> dict:
@@ -121,10 +126,11 @@ def _deliver(sent: dict, step: int, receiver: int, neighbours, channel) -> dict:
     return received
 
 
-def bb84_link_keys(scenario: Scenario) -> tuple[LinkKeys, list[str]]:
-    """The keys of an in-process BB84 exchange on every directed link, and a line for each link it refused."""
-    from ..security.key_exchange import exchange_keys
+def bb84_link_keys(scenario: Scenario, eve=None) -> tuple[LinkKeys, list[str], dict]:
+    """The keys of an in-process BB84 exchange on every directed link (through ``eve``, if given), a line for
+    each link it refused, and the exchange's ``keys.json``."""
+    from ..security.key_exchange import exchange_keys, refused_line
 
-    report = exchange_keys(scenario)
-    return report.link_keys(), [f"link {link} refused: {r.reason}" for link, r in report.results.items()
-                                if r.status != "ok"]
+    report = exchange_keys(scenario, eve)
+    return report.link_keys(), [refused_line(link, r.reason) for link, r in report.results.items()
+                                if r.status != "ok"], report.as_json()

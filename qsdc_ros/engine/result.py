@@ -127,16 +127,20 @@ class RunResult:
         Which in-process path stepped the DERs (``batched``, or ``per-der`` with the reason).
     alarms : list of dict, optional
         Eavesdropper alarms, ``{"link": "i>j", "t": s, "der": receiver, ...}``, in order.
+    key_exchange : dict, optional
+        The BB84 exchange before the run (``link_keys = bb84``), shaped as ``qsdc keys`` writes ``keys.json``.
     """
 
     def __init__(self, scenario: Scenario, engine: str, controller: str, columns, telemetry,
                  wall_s: float = float("nan"), warnings: list | None = None, events: list | None = None,
-                 engine_path: str | None = None, setup_s: float = float("nan"), alarms: list | None = None):
+                 engine_path: str | None = None, setup_s: float = float("nan"), alarms: list | None = None,
+                 key_exchange: dict | None = None):
         self.scenario, self.engine, self.controller = scenario, engine, controller
         self.columns, self.telemetry = Trajectory.from_columns(columns), Trajectory.from_columns(telemetry)
         self.wall_s, self.engine_path, self.setup_s = wall_s, engine_path, setup_s
         self.warnings, self.events = list(warnings or []), list(events or [])
         self.alarms = list(alarms or [])
+        self.key_exchange = key_exchange
         self.metrics = metrics.compute(scenario, columns)
 
     @property
@@ -169,13 +173,17 @@ class RunResult:
         }
 
     def write(self, outdir: Path) -> list[Path]:
-        """Write ``summary.json``, ``trajectories.csv`` and ``telemetry.csv`` into ``outdir``."""
+        """Write ``summary.json``, ``trajectories.csv`` and ``telemetry.csv`` into ``outdir`` (and ``keys.json``
+        after a BB84 exchange)."""
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
         paths = [outdir / "summary.json", outdir / "trajectories.csv", outdir / "telemetry.csv"]
         paths[0].write_text(json.dumps(self.summary(), indent=2, default=_json_default) + "\n")
         write_columns_csv(paths[1], self.columns)
         write_columns_csv(paths[2], self.telemetry)
+        if self.key_exchange is not None:
+            paths.append(outdir / "keys.json")
+            paths[-1].write_text(json.dumps(self.key_exchange, indent=2) + "\n")
         return paths
 
     def plot(self, outdir: Path) -> list[Path]:
