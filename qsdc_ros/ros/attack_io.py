@@ -33,7 +33,13 @@ def _truth_tables(run_path: Path, scenario, controller: str):
 
     plant = build_plant(scenario, controller)
     first = plant.measurements(0)
-    initial = {i: getattr(build_controller(scenario, controller, i, first[i]), "phase", None) for i in plant.ids}
+    keys = None
+    if controller_kind(controller).keyed:  # the initial phases do not depend on the keys (BB84 ones included)
+        from ..security.link_keys import LinkKeys
+
+        keys = LinkKeys.pre_shared(scenario.settings["key_seed"], communication_edges(scenario))
+    initial = {i: getattr(build_controller(scenario, controller, i, first[i], keys), "phase", None)
+               for i in plant.ids}
     phases, secondaries = {i: {} for i in plant.ids}, {i: {} for i in plant.ids}
     if run_path.exists():
         for topic, msg in Recording(run_path).decoded():
@@ -49,7 +55,9 @@ def load_traffic(eve_path, links_text: str | None = None):
     eve_path = Path(eve_path)
     recording = Recording(eve_path)
     types = recording.topics()
-    if not types or not all(t.startswith(("/qsdc/channel/", "/qsdc/classical/")) for t in types):
+    link_topics = [t for t in types if t.startswith(("/qsdc/channel/", "/qsdc/classical/"))]
+    # besides the links, an eavesdropper's recording holds at most what she saw of BB84 exchanges
+    if not link_topics or not all(t in link_topics or t.startswith("/qsdc/bb84/") for t in types):
         raise NotAnEavesdropperRecording(f"{eve_path} is not an eavesdropper's recording (no channel links); "
                                          f"it has {', '.join(sorted(types)) or 'no topics'}")
     meta = recording.metadata
@@ -63,7 +71,7 @@ def load_traffic(eve_path, links_text: str | None = None):
     if links_text:
         chosen = {f"{i}>{j}" for i, j in parse_links(links_text, communication_edges(scenario))}
     per_link: dict[str, dict] = {}
-    for topic, msg in recording.decoded():
+    for topic, msg in recording.decoded(link_topics):
         link = f"{msg.source_der}>{msg.destination_der}"
         if chosen is not None and link not in chosen:
             continue

@@ -9,7 +9,10 @@ used. A neighbour that stays silent for the plan's ``neighbour_timeout`` is
 left out of that step, so a killed DER cannot stall the others. The
 controller is built from the first connected measurement (at step 0 that is
 the steady state the in-process engine starts from), so a DER never builds
-the plant.
+the plant. With ``link_keys = bb84`` (the keyed controller) the DER first runs
+the BB84 exchanges of its links over the plan's exchange topics
+(:mod:`.der_keys`), once its topics are matched and before it announces ready:
+the controller is built with their final keys.
 
 Several DER nodes may share a process and an executor; each keeps its own
 controller, register and random stream.
@@ -69,18 +72,16 @@ class DerNode(PlanNode):
         self.controller = None  # built at the first connected measurement
         self.dt = self.scenario.settings["dt"]
         self.neighbour_timeout = plan.lockstep.neighbour_timeout
-        self.keystore = self.link_keys = None
+        self.keystore = self.link_keys = self.keys = None
+        bb84 = self.kind.keyed and self.scenario.settings["link_keys"] == "bb84"
         if plan.keystore:
             from ..security.keystore import Keystore
 
             self.keystore = Keystore.load(plan.keystore)
-            if self.kind.keyed:  # the keystore's link secrets key the links too
+            if self.kind.keyed and not bb84:  # the keystore's link secrets key the links too
                 from ..security.link_keys import LinkKeys
 
                 self.link_keys = LinkKeys.from_keystore(self.keystore)
-        if self.kind.keyed and self.scenario.settings["link_keys"] == "bb84":
-            raise ValueError("link_keys = bb84 runs in process only so far (the exchange does not travel over "
-                             "ROS topics yet); use --engine inproc, or pre-shared link keys")
         self.alarms_reported = 0
 
         # state of the lockstep
@@ -113,11 +114,30 @@ class DerNode(PlanNode):
                 self.link_subs[j] = self.subscription(topic, lambda data, j=j: self.on_link_bytes(j, data),
                                                       raw=True, msg_type=self.link_codec.msg_type)
         self.graph_neighbours = sorted(self.link_pubs)
+        if bb84:  # the keystore (if any) authenticates the exchanges, whose final keys then key the links
+            from .der_keys import DerKeys
+
+            self.keys = DerKeys(self, plan, name, self.scenario, self.keystore)
         self.create_timer(0.05, self.on_timer)
         self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
                                f"neighbours {self.graph_neighbours})")
 
     # --- readiness ------------------------------------------------------------
+    def prepared(self) -> bool:
+        """The BB84 exchanges (``link_keys = bb84``), once the topics are matched: True once they have ended and
+        the link keys are set."""
+        if self.keys is None:
+            return True
+        if not self.keys.poll():
+            return False
+        self.link_keys = self.keys.link_keys
+        return True
+
+    def starting(self) -> str | None:
+        if not self.ready and self.keys is not None and not self.unmatched():
+            return self.keys.starting()
+        return super().starting()
+
     def on_ready(self) -> None:
         if self.early_measurement is not None:  # it came before we were ready: answer it now
             self.on_measurement(self.early_measurement)

@@ -5,7 +5,10 @@ step-k command of every DER it counts as answering, then advances the model.
 A DER silent for ``timeout`` seconds counts as disconnected from then on
 (plug-and-play, never a deadlock) until it answers again. It publishes
 ``/clock`` and one trajectory row per step on ``/qsdc/plant/state``, and at
-the end writes the same output folder as the in-process engine.
+the end writes the same output folder as the in-process engine. With BB84
+link keys it also waits, before the first step, for both ends' outcome of every
+link's exchange: a refused link becomes a note of the run (as in process) and
+the outcomes its ``keys.json``.
 """
 
 from __future__ import annotations
@@ -69,7 +72,7 @@ class PlantNode(PlanNode):
             elif topic.kind == "run_end":
                 self.run_end_pub = self.publisher(topic, String)
         callbacks = {"command": (CommandMsg, self.on_command, True), "ready": (String, self.on_announcement, False),
-                     "alarm": (String, self.on_alarm, False)}
+                     "alarm": (String, self.on_alarm, False), "bb84_result": (String, self.on_key_result, False)}
         for topic in plan.reads(name):
             msg_type, callback, raw = callbacks[topic.kind]
             self.subscription(topic, callback, raw=raw, msg_type=msg_type)
@@ -84,6 +87,11 @@ class PlantNode(PlanNode):
         self.end = None  # RunEnd, once announced
         self.alarms: list[tuple] = []  # (step, der, arrival, alarm): in the in-process engine's order once sorted
         self.state_encoder = wire.PlantStateEncoder(self.names)
+        #: links with a BB84 exchange ("i>j", in link order), each end's outcome of it, and the settled keys.json
+        exchanged = {t.link for t in plan.topics.values() if t.kind == "bb84_qubits"}
+        self.exchanged = [str(link) for link in sorted(exchanged, key=lambda k: (k.source, k.destination))]
+        self.key_ends: dict[tuple[str, str], dict] = {}
+        self.key_exchange: dict | None = None
         self._last_look = (time.monotonic(), 0)  # (when, steps done) at the last status: the step rate
 
     def by_host(self, names) -> str:
@@ -97,6 +105,9 @@ class PlantNode(PlanNode):
         """What the plant still waits for before the first step: nodes by host, then unmatched topics."""
         silent = [t.split("@")[0] for t in sorted(self.expect - self.announced)]
         parts = ([f"{label}: {self.by_host(silent)}"] if silent else []) + self.unmatched()
+        unsettled = [link for link in self.exchanged if not self._settled(link)]
+        if unsettled:
+            parts.append(f"BB84 outcomes of link(s) {', '.join(unsettled)}")
         return "; ".join(parts)
 
     def announce_end(self, status: str, detail: str, lost=()) -> None:
@@ -133,7 +144,35 @@ class PlantNode(PlanNode):
 
     def all_ready(self) -> bool:
         """Every expected node announced ready and every publisher of ours has its readers."""
-        return self.expect <= self.announced and not self.unmatched()
+        return self.expect <= self.announced and not self.unmatched() and all(map(self._settled, self.exchanged))
+
+    def _settled(self, link: str) -> bool:
+        return (link, "sender") in self.key_ends and (link, "receiver") in self.key_ends
+
+    def on_key_result(self, msg: String) -> None:
+        """A DER's outcomes of its BB84 exchanges (JSON, as ``DerKeyExchange.report``), kept for ``keys.json``."""
+        try:
+            report = json.loads(msg.data)
+            for link, entry in report["links"].items():
+                if link not in self.exchanged or entry["end"] not in ("sender", "receiver") \
+                        or not isinstance(entry["status"], str):
+                    raise ValueError(f"no exchange {entry.get('end')!r} end of link {link!r} in this run")
+                self.key_ends[link, entry["end"]] = dict(entry)
+        except (ValueError, KeyError, TypeError, AttributeError) as exc:
+            self._note(f"unreadable BB84 outcome ignored: {exc}")
+
+    def _settle_keys(self) -> None:
+        """Both ends' outcomes -> the run's keys.json, and a note for each refused link (in link order)."""
+        from ..security.key_exchange import refused_line, settle
+
+        if not self.exchanged:
+            return
+        links = {link: settle(self.key_ends[link, "sender"], self.key_ends[link, "receiver"])
+                 for link in self.exchanged}
+        self.key_exchange = {"links": links}
+        for link, entry in links.items():
+            if entry["status"] != "ok":
+                self._note(refused_line(link, entry.get("reason", "")))
 
     def on_announcement(self, msg: String) -> None:
         self.announced.add(msg.data)
@@ -186,6 +225,7 @@ class PlantNode(PlanNode):
                 raise TimeoutError(problem)
             self.announce_end("stopped", "stopped before the first step")
             return None
+        self._settle_keys()
         n_steps, dt = self.scenario.n_steps, self.scenario.settings["dt"]
         started = time.perf_counter()
         self._publish_state(0)
@@ -232,7 +272,8 @@ class PlantNode(PlanNode):
             spin_until(executor, lambda: False, 0.2, stop)  # let the last commands' echoes settle
         return RunResult(self.scenario, "ros", self.controller, self.plant.columns(), self.telemetry.columns(),
                          alarms=[a for *_, a in sorted(self.alarms, key=lambda a: a[:3])],
-                         wall_s=wall, warnings=self.notes, events=self.plant.fired_events())
+                         wall_s=wall, warnings=self.notes, events=self.plant.fired_events(),
+                         key_exchange=self.key_exchange)
 
 
 def print_progress(done: int, total: int) -> None:

@@ -27,7 +27,9 @@ class RecorderNode(PlanNode):
     """Writes every topic the plan has ``name`` read to ``path``; announces ready once all are matched.
 
     An eavesdropper is a recorder whose topics are the tapped links; with ``intercept_resend`` in its plan
-    entry it also forwards a collapsed copy of each packet on the topic its receiver reads instead. With
+    entry it also forwards a collapsed copy of each packet on the topic its receiver reads instead, and, with
+    BB84 link keys, each qubit of the attacked links' exchanges measured in a random basis and resent as found
+    (:class:`~qsdc_ros.security.intercept_resend.Bb84InterceptResend`, as ``qsdc keys --intercept-resend``). With
     ``foxglove`` in its plan entry a recorder also serves what it records live (:mod:`.live_view`).
 
     Parameters
@@ -61,6 +63,7 @@ class RecorderNode(PlanNode):
                         if all(STOP_STAGE[plan.node(w).role] < stage for w in t.writers)]
         self._written_before = 0
         self.interceptor, self.forward_pubs = None, {}
+        self.held: list[tuple[str, bytes]] = []  # what came to forward before her publishers had their readers
         self.live = None
         if self.spec.foxglove:
             from .live_view import LiveView
@@ -81,22 +84,39 @@ class RecorderNode(PlanNode):
         self.last_data = time.monotonic()
         if self.live is not None:
             self.live.log(topic, data, now)
-        if self.interceptor is not None:
+        if topic in self.forward_pubs:
+            if self.ready:
+                self.forward(topic, data)
+            else:  # a BB84 exchange may start before she is ready; its receiver would miss what she sent now
+                self.held.append((topic, data))
+
+    def on_ready(self) -> None:
+        """Forward what she held back while her publishers were not matched yet."""
+        held, self.held = self.held, []
+        for topic, data in held:
             self.forward(topic, data)
 
     def _enable_intercept_resend(self, plan: RunPlan, tapped) -> None:
-        """Measure every tapped copy once and forward the collapsed pair on the topic of the same link
-        that the plan has this node write."""
+        """Measure every tapped copy (and BB84 qubit) once and forward what she found on the topic of the same
+        link and kind that the plan has this node write."""
         from qsdc_msgs.msg import ChannelPacket
+        from qsdc_msgs.msg import QubitBatch as QubitBatchMsg
 
-        from ..security.intercept_resend import ATTACKERS
+        from ..security.intercept_resend import ATTACKERS, Bb84InterceptResend
 
         spec = self.spec
         links = {(link.source, link.destination) for link in spec.links} or None
-        self.interceptor = ATTACKERS[spec.attacker or "measure"](links, seed=self.scenario.settings["seed"],
-                                                                 fraction=spec.fraction)
-        out = {t.link: t for t in plan.writes(self.plan_name) if t.kind == "link"}
-        self.forward_pubs = {t.name: self.publisher(out[t.link], ChannelPacket) for t in tapped}
+        seed = self.scenario.settings["seed"]
+        self.interceptor = ATTACKERS[spec.attacker or "measure"](links, seed=seed, fraction=spec.fraction)
+        self.exchange_interceptor = Bb84InterceptResend(links, seed=seed)
+        types = {"link": ChannelPacket, "bb84_qubits": QubitBatchMsg}
+        out = {(t.kind, t.link): t for t in plan.writes(self.plan_name) if t.kind in types}
+        self.forward_kinds = {}
+        for t in tapped:  # the classical exchange messages she only reads (their tags stop her changing them)
+            target = out.get((t.kind, t.link))
+            if target is not None:
+                self.forward_kinds[t.name] = t.kind
+                self.forward_pubs[t.name] = self.publisher(target, types[t.kind])
 
     def metadata(self) -> dict[str, str]:
         """What the file's ``qsdc_run`` record says about the run: enough for ``qsdc plot`` and ``qsdc attack``
@@ -108,7 +128,11 @@ class RecorderNode(PlanNode):
                 "intercept_resend": str(self.spec.intercept_resend), "run_id": plan.run_id}
 
     def forward(self, topic: str, data: bytes) -> None:
-        """Measure a tapped packet's twins and publish the collapsed pair on the intercepted topic."""
+        """Measure a tapped packet's twins (or a BB84 batch's qubits) and publish what she found on the
+        intercepted topic; what she cannot read goes on unchanged."""
+        if self.forward_kinds[topic] == "bb84_qubits":
+            self._forward_qubits(topic, data)
+            return
         from qsdc_msgs.msg import ChannelPacket
         from rclpy.serialization import deserialize_message
 
@@ -126,6 +150,18 @@ class RecorderNode(PlanNode):
             return
         self.forward_pubs[topic].publish(codec.encode_channel_packet(out, msg.source_der, msg.destination_der,
                                                                      msg.step, codec.seconds_of(msg.stamp)))
+
+    def _forward_qubits(self, topic: str, data: bytes) -> None:
+        from . import bb84_codec
+        from ..security.der_exchange import ExchangeRejected
+
+        try:
+            batch = bb84_codec.read_batch(data)
+        except ExchangeRejected:
+            self.forward_pubs[topic].publish(data)
+            return
+        out = self.exchange_interceptor(batch)
+        self.forward_pubs[topic].publish(data if out is batch else bb84_codec.encode_batch(out))
 
     #: record the backlog until no message came for 0.3 s, at most 8 s (the launcher's grace before SIGKILL is 10 s)
     QUIET_S, DRAIN_LIMIT_S = 0.3, 8.0
