@@ -57,10 +57,13 @@ class RecorderNode(PlanNode):
             t.name: self.subscription(t, lambda data, topic=t.name: self.on_data(topic, data), raw=True,
                                       keep_all=True) for t in wanted}
         # what draining on shutdown waits for: topics whose writers all stop before us (not /diagnostics, which
-        # we and the other recorders write too)
+        # we and the other recorders write too), each with how many of its writers share our process (they
+        # finished before we drain, but stay matched until the process ends)
         stage = STOP_STAGE[self.spec.role]
-        self.awaited = [self.subscriptions_by_topic[t.name] for t in wanted
-                        if all(STOP_STAGE[plan.node(w).role] < stage for w in t.writers)]
+        ours = {n for p in plan.processes.values() if name in p.nodes for n in p.nodes}
+        self.awaited = [(self.subscriptions_by_topic[t.name], len(ours.intersection(t.writers))) for t in wanted
+                        if all(STOP_STAGE[plan.node(w).role] < stage for w in t.writers)
+                        and not ours.issuperset(t.writers)]
         self._written_before = 0
         self.interceptor, self.forward_pubs = None, {}
         self.held: list[tuple[str, bytes]] = []  # what came to forward before her publishers had their readers
@@ -173,7 +176,7 @@ class RecorderNode(PlanNode):
     def busy(self) -> bool:
         """A writer is still matched: it may still deliver (on another host, a DER finishing its last step).
         Writers that finish wait for our acknowledgements and then leave, so this ends."""
-        return any(sub.get_publisher_count() > 0 for sub in self.awaited)
+        return any(sub.get_publisher_count() > local for sub, local in self.awaited)
 
     #: seconds behind its input at which a recorder warns (WARN), and reports an ERROR
     BEHIND_S, BEHIND_ERROR_S = 1.0, 8.0
