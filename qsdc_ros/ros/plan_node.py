@@ -111,7 +111,10 @@ class PlanNode(Node):
         """After draining, before the node goes: wait (at most ``timeout_s`` s) until every reader has
         acknowledged what this node sent; a reader still behind (a recorder on a loaded host) would lose the
         samples of a writer that left."""
-        for topic in wait_for_acks(self.lockstep_publishers(), timeout_s):
+        publishers = self.lockstep_publishers()
+        if self.diagnostics is not None:  # its final status, published just before (a test missed it once)
+            publishers = publishers + [self.diagnostics.publisher]
+        for topic in wait_for_acks(publishers, timeout_s):
             self.get_logger().warning(f"not every reader acknowledged {topic} before shutdown")
 
     def report(self) -> None:
