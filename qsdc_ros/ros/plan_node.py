@@ -104,8 +104,12 @@ class PlanNode(Node):
     def finish(self, executor, timeout_s: float) -> None:
         """After draining, before the node goes: wait (at most ``timeout_s`` s) until every reader has
         acknowledged what this node sent; a reader still behind (a recorder on a loaded host) would lose the
-        samples of a writer that left."""
-        for topic in wait_for_acks(self.lockstep_publishers(), timeout_s):
+        samples of a writer that left. The /diagnostics publisher too: the final status goes out just before
+        this, and a node that left without its acknowledgement lost it on a loaded machine."""
+        publishers = self.lockstep_publishers()
+        if self.diagnostics is not None:
+            publishers = publishers + [self.diagnostics.publisher]
+        for topic in wait_for_acks(publishers, timeout_s):
             self.get_logger().warning(f"not every reader acknowledged {topic} before shutdown")
 
     def report(self) -> None:
