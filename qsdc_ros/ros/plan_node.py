@@ -78,19 +78,13 @@ class PlanNode(Node):
         return [pub for pub, _ in self._expected_readers]
 
     def check_ready(self) -> bool:
-        """Announce ready on /qsdc/ready once every endpoint is matched and :meth:`prepared` says so; True once
-        announced."""
-        if not self.ready and not self.unmatched() and self.prepared():
+        """Announce ready on /qsdc/ready once every endpoint is matched; True once announced."""
+        if not self.ready and not self.unmatched():
             self.ready = True
             if self._ready_pub is not None:
                 self._ready_pub.publish(String(data=self.plan.ready_token(self.plan_name)))
             self.on_ready()
         return self.ready
-
-    def prepared(self) -> bool:
-        """Called (now and then) once every endpoint is matched, until it returns True: what the node must do
-        before it announces ready (a DER's BB84 exchanges); True when there is nothing left to do."""
-        return True
 
     def on_ready(self) -> None:
         """Called once, right after the node announced ready."""
@@ -110,9 +104,10 @@ class PlanNode(Node):
     def finish(self, executor, timeout_s: float) -> None:
         """After draining, before the node goes: wait (at most ``timeout_s`` s) until every reader has
         acknowledged what this node sent; a reader still behind (a recorder on a loaded host) would lose the
-        samples of a writer that left."""
+        samples of a writer that left. The /diagnostics publisher too: the final status goes out just before
+        this, and a node that left without its acknowledgement lost it on a loaded machine."""
         publishers = self.lockstep_publishers()
-        if self.diagnostics is not None:  # its final status, published just before (a test missed it once)
+        if self.diagnostics is not None:
             publishers = publishers + [self.diagnostics.publisher]
         for topic in wait_for_acks(publishers, timeout_s):
             self.get_logger().warning(f"not every reader acknowledged {topic} before shutdown")
