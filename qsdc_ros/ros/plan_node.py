@@ -78,13 +78,19 @@ class PlanNode(Node):
         return [pub for pub, _ in self._expected_readers]
 
     def check_ready(self) -> bool:
-        """Announce ready on /qsdc/ready once every endpoint is matched; True once announced."""
-        if not self.ready and not self.unmatched():
+        """Announce ready on /qsdc/ready once every endpoint is matched and :meth:`prepared` says so; True once
+        announced."""
+        if not self.ready and not self.unmatched() and self.prepared():
             self.ready = True
             if self._ready_pub is not None:
                 self._ready_pub.publish(String(data=self.plan.ready_token(self.plan_name)))
             self.on_ready()
         return self.ready
+
+    def prepared(self) -> bool:
+        """Called (now and then) once every endpoint is matched, until it returns True: what the node must do
+        before it announces ready (a DER's BB84 exchanges); True when there is nothing left to do."""
+        return True
 
     def on_ready(self) -> None:
         """Called once, right after the node announced ready."""
