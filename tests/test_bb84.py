@@ -143,11 +143,21 @@ def _der_exchanges(scenario, eve=None, order_seed=0):
     auth = LinkKeys.pre_shared(s["key_seed"], edges)
     config = Bb84Config(qubits=s["bb84_qubits"], channel_noise=s["channel_noise"])
     ids = sorted({i for e in edges for i in e})
-    ders = {i: DerKeyExchange(i, neighbours(edges, i), neighbours(edges, i), config, s["seed"], auth) for i in ids}
+    def make(i, session="first"):
+        return DerKeyExchange(i, neighbours(edges, i), neighbours(edges, i), config, s["seed"], auth,
+                              session=session)
+
+    ders = {i: make(i) for i in ids}
+    _carry(ders, np.random.default_rng(order_seed), eve)
+    return ders, make
+
+
+def _carry(ders, rng, eve=None, now=0.0):
+    """Poll every DER once at time ``now`` (s), then carry their messages (and what they answer) until none is
+    left."""
     channels = {}  # (from, to) -> FIFO: each directed pair keeps its order, pairs interleave at random
-    rng = np.random.default_rng(order_seed)
     for i, der in ders.items():
-        for j, m in der.poll(0.0):
+        for j, m in der.poll(now):
             channels.setdefault((i, j), deque()).append(m)
     while any(channels.values()):
         busy = [k for k, q in channels.items() if q]
@@ -157,9 +167,8 @@ def _der_exchanges(scenario, eve=None, order_seed=0):
             replies = ders[j].on_batch(i, eve(m) if eve else m)
         else:
             replies = ders[j].on_message(i, m)
-        for k, reply in replies + ders[j].poll(0.0):
+        for k, reply in replies + ders[j].poll(now):
             channels.setdefault((j, k), deque()).append(reply)
-    return ders
 
 
 @pytest.mark.parametrize("attacked", [False, True])
@@ -167,7 +176,7 @@ def test_der_exchanges_in_any_order_give_the_in_process_keys(attacked):
     scenario = load_scenario("three-node", {"bb84_qubits": "4096"})
     eve = (lambda: Bb84InterceptResend({(1, 2)}, seed=scenario.settings["seed"])) if attacked else (lambda: None)
     report = exchange_keys(scenario, eve())
-    ders = _der_exchanges(scenario, eve(), order_seed=7)
+    ders, _ = _der_exchanges(scenario, eve(), order_seed=7)
     assert all(d.done for d in ders.values())
     expected = report.link_keys()
     for i, der in ders.items():
@@ -177,6 +186,25 @@ def test_der_exchanges_in_any_order_give_the_in_process_keys(attacked):
             assert keys.secrets.get(link) == expected.secrets.get(link)
             assert keys.refused.get(link) == expected.refused.get(link)
     assert ("QBER" in expected.refused.get((1, 2), "")) == attacked and len(expected.secrets) == 6 - attacked
+
+
+def test_a_restarted_der_asks_again_and_both_ends_get_back_the_keys_in_use():
+    scenario = load_scenario("three-node", {"bb84_qubits": "4096"})
+    ders, make = _der_exchanges(scenario, order_seed=3)
+    before = {i: d.link_keys().secrets for i, d in ders.items()}
+    for i, j in [(3, 1), (1, 2), (2, 3)]:  # a hello of a session seen before (late, or replayed): nothing again
+        assert ders[j].on_message(i, ders[i]._hello(j)) == []
+    assert all(d.poll(10.0) == [] and d.take_renewed() == [] for d in ders.values())
+    rng = np.random.default_rng(4)
+    ders[3] = make(3, session="after restart")
+    assert not ders[3].done
+    _carry(ders, rng, now=20.0)
+    assert ders[3].done and ders[3].link_keys().secrets == before[3]
+    for i in (1, 2):  # each ran both of its links with DER 3 again: the same keys; its link with the other: not
+        renewed = dict(ders[i].take_renewed())
+        assert sorted(renewed) == sorted([(i, 3), (3, i)])
+        assert all(r.status == "ok" and r.key == before[i][link] for link, r in renewed.items())
+        assert ders[i].link_keys().secrets == before[i] and ders[i].take_renewed() == []
 
 
 def test_der_exchange_refuses_what_it_cannot_use_and_goes_on():

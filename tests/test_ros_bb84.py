@@ -10,6 +10,7 @@ recorder).
 from __future__ import annotations
 
 import json
+import threading
 
 import numpy as np
 import pytest
@@ -22,6 +23,7 @@ from qsdc_ros.ros.launcher import run_scenario  # noqa: E402
 from qsdc_ros.scenario import load_scenario  # noqa: E402
 from qsdc_ros.security.intercept_resend import ATTACKERS, Bb84InterceptResend  # noqa: E402
 from qsdc_ros.security.key_exchange import exchange_keys  # noqa: E402
+from qsdc_ros.security.keystore import Keystore  # noqa: E402
 
 pytestmark = pytest.mark.ros
 KEYED = "qsdc-keyed"
@@ -30,9 +32,12 @@ SETTINGS = {"t_end": "1", "link_keys": "bb84", "bb84_qubits": "4096", "check_fra
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """The clean and the attacked (intercept-resend on 1>2) ROS runs: their output folders."""
+    """The clean (with packet tags: a keystore authenticates the exchanges) and the attacked (intercept-resend on
+    1>2) ROS runs: their output folders."""
     base = tmp_path_factory.mktemp("bb84")
-    run_scenario("three-node", KEYED, SETTINGS, base / "clean", compose=["lockstep=plant,der1-3"])
+    Keystore.generate([(1, 2), (2, 3), (1, 3)]).save(base / "keys.yaml")
+    run_scenario("three-node", KEYED, SETTINGS, base / "clean", compose=["lockstep=plant,der1-3"],
+                 keystore=str(base / "keys.yaml"))
     run_scenario("three-node", KEYED, SETTINGS, base / "attacked", intercept_resend=True, intercept_links="1>2",
                  recorder=False)
     return base / "clean", base / "attacked"
@@ -59,6 +64,23 @@ def test_bb84_keys_over_ros_give_the_in_process_run_bit_for_bit(runs):
     assert not [w for w in json.loads((clean / "summary.json").read_text())["warnings"] if "refused" in w]
     log = (clean / "logs" / "lockstep.log").read_text()
     assert "BB84 on link 1>2: QBER 0.0000" in log and "BB84 on link 2>1: QBER 0.0000" in log
+
+
+def test_with_a_keystore_the_packet_tags_are_keyed_by_the_bb84_keys_not_the_keystore(runs):
+    from qsdc_ros.plan.topics import channel_topic
+    from qsdc_ros.ros import codec
+    from qsdc_ros.ros.mcap_io import Recording
+
+    clean, _ = runs
+    keystore = Keystore.load(clean.parent / "keys.yaml")
+    tag_keys = exchange_keys(load_scenario("three-node", SETTINGS), keystore=keystore).link_keys().tag_keystore()
+    packets = [m for _, m in Recording(clean / "eve").decoded([channel_topic(1, 2), channel_topic(3, 1)])]
+    assert len(packets) > 100
+    for msg in packets:
+        codec.check_tag(msg, tag_keys, msg.source_der, msg.destination_der)  # PacketRejected if not
+        with pytest.raises(codec.PacketRejected, match="does not match"):
+            codec.check_tag(msg, keystore, msg.source_der, msg.destination_der)
+    assert "rejected packet" not in (clean / "logs" / "lockstep.log").read_text()
 
 
 def test_intercept_resend_on_the_exchange_refuses_that_link_over_ros_as_in_process(runs):
@@ -155,3 +177,57 @@ def test_malformed_exchange_packets_are_rejected_and_counted(der2, capfd):
     err = capfd.readouterr().err
     assert "rejected packet on /qsdc/bb84/qubits/der1_to_der2: not_finite" in err
     assert "rejected packet on /qsdc/bb84/classical/der1_to_der2: bad_tag" in err
+
+
+def wait_for_text(path, text: str, timeout_s: float, after: int = 0) -> int:
+    """Until ``text`` appears in the file at ``path`` past character ``after`` (a generous deadline of wall time,
+    then a failure); where it ends."""
+    import time
+
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        content = path.read_text() if path.exists() else ""
+        at = content.find(text, after)
+        if at >= 0:
+            return at + len(text)
+        time.sleep(0.1)
+    pytest.fail(f"not seen in {path.name} within {timeout_s:g} s: {text!r}")
+
+
+def test_a_restarted_der_asks_for_its_keys_again_and_rejoins_with_the_ones_in_use(tmp_path):
+    from plant_watcher import PlantStateWatcher
+    from qsdc_ros.plan import build_plan
+    from qsdc_ros.ros.isolation import free_domain
+    from qsdc_ros.ros.launcher import RosRun
+
+    out = tmp_path / "restart"
+    # long enough never to end first: the test stops the run once it has seen what it checks
+    plan = build_plan("three-node", KEYED, {**SETTINGS, "t_end": "600"}, eavesdropper=False, recorder=False)
+    run = RosRun(plan, out)
+    logs = out / "logs"
+    with free_domain() as domain_id:
+        watcher = PlantStateWatcher(domain_id)
+        try:
+            run.start(domain_id)
+            waiter = threading.Thread(target=run.wait, daemon=True)
+            waiter.start()
+            watcher.wait_for("the lockstep under way", lambda r: r["step"] >= 100, 180)
+            run.children[run.process_of_der(3)].kill()  # SIGKILL: its keys are gone with it
+            wait_for_text(logs / "plant.log", "DER 3 did not answer", 120)
+            run.restart_der(3)
+            wait_for_text(logs / "plant.log", "DER 3 answers again", 180)
+            back = watcher.latest["step"]
+            watcher.wait_for("300 steps with DER 3 back", lambda r: r["step"] >= back + 300, 180)
+        finally:
+            watcher.close()
+            run.stop()
+    for i in (1, 2):  # each neighbour ran both of its links with DER 3 again, at DER 3's request
+        log = (logs / f"der{i}.log").read_text()
+        for link in (f"{i}>3", f"3>{i}"):
+            assert f"BB84 again on link {link} at a restarted neighbour's request: the same key" in log
+        assert "BB84 again on link 1>2" not in log and "BB84 again on link 2>1" not in log
+    assert (logs / "der3.log").read_text().count("BB84 on link 3>1: QBER") == 2  # before and after the restart
+    cols = read_columns_csv(out / "trajectories.csv")
+    # the same keys: DER 3's packets decode (a wrong phase key would scatter its phase) and its checks pass
+    assert abs(cols["phi_3"][-1] - cols["phi_1"][-1]) < 0.01 and abs(cols["phi_2"][-1] - cols["phi_1"][-1]) < 0.01
+    assert json.loads((out / "summary.json").read_text())["alarms"] == []

@@ -4,25 +4,20 @@ from __future__ import annotations
 
 import re
 import threading
-import time
 
 import numpy as np
 import pytest
 
 rclpy = pytest.importorskip("rclpy")
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
-from rclpy.serialization import deserialize_message  # noqa: E402
 
-from qsdc_msgs.msg import PlantState  # noqa: E402
 from qsdc_ros.engine import run_inproc  # noqa: E402
 from qsdc_ros.engine.result import read_columns_csv  # noqa: E402
 from qsdc_ros.plan import build_plan, topics  # noqa: E402
 from qsdc_ros.ros.launcher import RosRun, run_scenario  # noqa: E402
 from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
-from qsdc_ros.ros.node_main import init_context  # noqa: E402
-from qsdc_ros.ros.qos import LOCKSTEP  # noqa: E402
 from qsdc_ros.scenario import load_scenario  # noqa: E402
 from qsdc_ros.security.capture import TrafficCapture  # noqa: E402
+from plant_watcher import PlantStateWatcher  # noqa: E402
 
 pytestmark = pytest.mark.ros
 
@@ -70,46 +65,6 @@ def test_the_whole_run_in_one_process_is_bit_identical_and_records_everything(tm
     eve = Recording(out / "eve")
     assert eve.complete and len(eve.topics()) == 6 and all(eve.count(t) == 100 for t in eve.topics())
     assert Recording(out / "run").count(topics.PLANT_STATE) == 101
-
-
-class PlantStateWatcher:
-    """Follows /qsdc/plant/state of a run from this process (its own context in the run's domain)."""
-
-    def __init__(self, domain_id: int):
-        self.ctx = init_context(domain_id=domain_id)
-        self.node = rclpy.create_node("state_watcher", context=self.ctx)
-        self.latest: dict[str, float] = {}
-        self.node.create_subscription(PlantState, topics.PLANT_STATE, self._on_state, LOCKSTEP, raw=True)
-        self.executor = SingleThreadedExecutor(context=self.ctx)
-        self.executor.add_node(self.node)
-        self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._spin, daemon=True)
-        self._thread.start()
-
-    def _on_state(self, data: bytes) -> None:
-        msg = deserialize_message(data, PlantState)
-        self.latest = dict(zip(msg.names, msg.values), step=msg.step)
-
-    def _spin(self) -> None:
-        while not self._stop.is_set():
-            self.executor.spin_once(timeout_sec=0.05)
-
-    def wait_for(self, what: str, predicate, timeout_s: float) -> dict:
-        """Until ``predicate(latest row)`` holds (a generous ``timeout_s`` of wall time, then a failure)."""
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            row = self.latest
-            if row and predicate(row):
-                return row
-            time.sleep(0.05)
-        pytest.fail(f"not seen within {timeout_s:g} s: {what}; last row at step {self.latest.get('step')}")
-
-    def close(self) -> None:
-        self._stop.set()
-        self._thread.join()
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.ctx)
 
 
 def test_a_killed_process_of_five_ders_is_ridden_through_and_its_ders_rejoin_after_restart(tmp_path):

@@ -199,10 +199,15 @@ def sign_packet(msg, keystore) -> None:
 
 
 def check_tag(msg, keystore, source: int, destination: int) -> None:
-    """Raise PacketRejected (``missing_tag`` / ``bad_tag``) unless the tag is right for the link it came on."""
+    """Raise PacketRejected (``missing_tag`` / ``bad_tag``, ``no_key`` on a link without a key) unless the tag is
+    right for the link it came on."""
     if len(msg.auth_tag) == 0:
         raise PacketRejected("missing_tag", "packet has no authentication tag")
-    if not keystore.verify(source, destination, _signed_bytes(msg), bytes(msg.auth_tag)):
+    try:
+        good = keystore.verify(source, destination, _signed_bytes(msg), bytes(msg.auth_tag))
+    except KeyError as exc:  # a link without a key (its BB84 exchange aborted): nothing on it is genuine
+        raise PacketRejected("no_key", exc.args[0]) from None
+    if not good:
         raise PacketRejected("bad_tag", "authentication tag does not match the packet")
 
 

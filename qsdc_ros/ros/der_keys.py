@@ -11,11 +11,16 @@ outcomes on ``/qsdc/bb84/results`` (JSON, no key material) for the plant's
 ``keys.json`` and notes, and its controller is built with the final keys; a
 link whose exchange aborted is refused. What arrives malformed is rejected with
 its reason and counted with the DER's other rejected packets, never raised.
+
+During the run a DER answers a restarted neighbour's request (its hellos carry a
+session token new with every process): it runs both exchanges with it again and
+logs how they ended; the same seed gives the same keys, which it keeps using.
 """
 
 from __future__ import annotations
 
 import json
+import secrets
 import time
 
 from qsdc_msgs.msg import KeyExchangeMessage
@@ -73,7 +78,8 @@ class DerKeys:
             raise ValueError(f"the plan gives {name} no bb84_result topic to report its exchanges on")
         self.exchange = DerKeyExchange(node.der_id, self.qubit_pubs, senders,
                                        Bb84Config(qubits=s["bb84_qubits"], channel_noise=s["channel_noise"]),
-                                       s["seed"], auth, timeout_s=0.5 * plan.lockstep.startup_timeout)
+                                       s["seed"], auth, timeout_s=0.5 * plan.lockstep.startup_timeout,
+                                       session=secrets.token_hex(8))
         self.link_keys: LinkKeys | None = None  # once every exchange ended
         self.sent = 0
 
@@ -97,10 +103,12 @@ class DerKeys:
     # --- the exchange ---------------------------------------------------------------------------
     def poll(self) -> bool:
         """Drive the exchanges (the node's topics are matched, so it may send); True once all have ended and the
-        outcome is published (``link_keys`` is then set)."""
-        if self.link_keys is not None:
-            return True
+        outcome is published (``link_keys`` is then set). Once ready, the node calls it on to answer restarted
+        neighbours."""
         self._send(self.exchange.poll(time.monotonic()))
+        if self.link_keys is not None:
+            self._renewed()
+            return True
         if not self.exchange.done:
             return False
         self.link_keys = self.exchange.link_keys()
@@ -113,6 +121,20 @@ class DerKeys:
                 log.error(f"link {i}>{j} refuses to start: {r.reason}")
         self.result_pub.publish(String(data=json.dumps(self.exchange.report())))
         return True
+
+    def _renewed(self) -> None:
+        """Log how the exchanges a restarted neighbour asked for ended; the keys in use stay as they are."""
+        log = self.node.get_logger()
+        for (i, j), r in self.exchange.take_renewed():
+            if r.status != "ok":
+                log.error(f"BB84 again on link {i}>{j} at a restarted neighbour's request: aborted ({r.reason}); "
+                          f"the link keeps its key")
+            elif self.link_keys.secrets.get((i, j)) == r.key:
+                log.info(f"BB84 again on link {i}>{j} at a restarted neighbour's request: the same key "
+                         f"(QBER {r.qber:.4f})")
+            else:
+                log.error(f"BB84 again on link {i}>{j} at a restarted neighbour's request gave another key; the "
+                          f"link keeps the one in use")
 
     def starting(self) -> str:
         """What the exchange still waits for, as a phrase."""

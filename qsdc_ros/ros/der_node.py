@@ -40,7 +40,7 @@ from .plan_node import PlanNode
 #: how far ahead of the current step a packet may be before it is refused (steps)
 MAX_LEAD_STEPS = 1000
 #: rejection reasons that mean someone is injecting packets (only with a keystore): an ERROR on /diagnostics
-AUTHENTICATION_REASONS = ("bad_tag", "missing_tag")
+AUTHENTICATION_REASONS = ("bad_tag", "missing_tag", "no_key")
 
 
 class DerNode(PlanNode):
@@ -73,11 +73,12 @@ class DerNode(PlanNode):
         self.dt = self.scenario.settings["dt"]
         self.neighbour_timeout = plan.lockstep.neighbour_timeout
         self.keystore = self.link_keys = self.keys = None
+        self.tag_keys = None  # what signs and checks the packet tags: the keystore's keys, or the BB84 keys
         bb84 = self.kind.keyed and self.scenario.settings["link_keys"] == "bb84"
         if plan.keystore:
             from ..security.keystore import Keystore
 
-            self.keystore = Keystore.load(plan.keystore)
+            self.keystore = self.tag_keys = Keystore.load(plan.keystore)
             if self.kind.keyed and not bb84:  # the keystore's link secrets key the links too
                 from ..security.link_keys import LinkKeys
 
@@ -131,6 +132,8 @@ class DerNode(PlanNode):
         if not self.keys.poll():
             return False
         self.link_keys = self.keys.link_keys
+        if self.keystore is not None:  # with authentication on, the packet tags are keyed by the BB84 keys too
+            self.tag_keys = self.link_keys.tag_keystore()
         return True
 
     def starting(self) -> str | None:
@@ -147,6 +150,8 @@ class DerNode(PlanNode):
 
     def on_timer(self) -> None:
         self.check_ready()
+        if self.ready and self.keys is not None:
+            self.keys.poll()  # exchanges again with a neighbour that restarted
         if self.measurement is not None and time.monotonic() - self.measurement_since > self.neighbour_timeout:
             missing = [j for j in self.measurement.neighbors if j not in self.inbox[self.measurement.step]]
             self.missed.update(missing)
@@ -178,8 +183,8 @@ class DerNode(PlanNode):
         """A decoded packet (a message, or its fields as :mod:`wire` reads them) from DER ``source``."""
         topic = self.link_topics[source]
         try:
-            if self.keystore is not None:
-                codec.check_tag(msg, self.keystore, source, self.der_id)
+            if self.tag_keys is not None:
+                codec.check_tag(msg, self.tag_keys, source, self.der_id)
             payload = self.link_codec.check(msg, source, self.der_id)
         except codec.PacketRejected as exc:
             self.reject(topic, exc.reason, str(exc))
@@ -233,8 +238,8 @@ class DerNode(PlanNode):
             parts = prepared.get(id(payload))
             if parts is None:
                 parts = prepared[id(payload)] = link.prepare(payload)
-            tag = b"" if self.keystore is None else codec.tag_of(link.fields(parts, me, j, m.step, m.t),
-                                                                 self.keystore)
+            tag = b"" if self.tag_keys is None else codec.tag_of(link.fields(parts, me, j, m.step, m.t),
+                                                                 self.tag_keys)
             pub.publish(link.encode(parts, me, j, m.step, m.t, tag))
             self.published[j] += 1
 

@@ -17,6 +17,14 @@ hello, once its own transport may send. A hello comes from a receiver that
 hears the sender already, so nothing the sender sends is lost to a reader that
 has not discovered it yet.
 
+On request: a hello carries the receiver's ``session`` (a token of its
+process). A hello of a session not seen before, on a link whose exchange has
+run, is a neighbour that restarted and lost its keys: the sender runs that
+link's exchange again, and its receiver's end of the opposite link too. With
+the same seed the exchanges give the same keys, so the restarted DER rejoins
+with the keys its neighbours still use (:meth:`DerKeyExchange.take_renewed`
+says how each renewal ended).
+
 The outcomes are those of the in-process driver
 (:func:`~qsdc_ros.security.key_exchange.exchange_link`) for the same seed: the
 state machines are the same, and the receiver's (and an eavesdropper's)
@@ -73,12 +81,16 @@ class DerKeyExchange:
     auth : LinkKeys
         Pre-shared secrets; ``auth.auth_key(i, j)`` authenticates the classical messages of link i>j.
     timeout_s : float
-        An exchange that has not ended this many seconds (s) after the first poll that may send aborts.
+        An exchange that has not ended this many seconds (s) after the first poll that may send (or after a
+        renewal) aborts.
+    session : str
+        What this DER's hellos carry: a token of its process, new when it restarts.
     """
 
     def __init__(self, der_id: int, receivers: Iterable[int], senders: Iterable[int], config: Bb84Config,
-                 seed: int, auth: LinkKeys, timeout_s: float = 60.0):
+                 seed: int, auth: LinkKeys, timeout_s: float = 60.0, session: str = ""):
         self.der_id, self.config, self.timeout_s = der_id, config, float(timeout_s)
+        self.seed, self.session = seed, str(session)
         self.alices = {j: Bb84Alice((der_id, j), config, seed, auth.auth_key(der_id, j)) for j in sorted(receivers)}
         self.bobs = {j: Bb84Bob((j, der_id), config, seed, auth.auth_key(j, der_id)) for j in sorted(senders)}
         self.hello_from: set[int] = set()  # receivers that asked to start
@@ -86,6 +98,8 @@ class DerKeyExchange:
         self.batches: dict[int, set[int]] = {j: set() for j in self.bobs}  # first qubit of each batch received
         self.started_at: float | None = None
         self.last_hello = -math.inf
+        self.sessions: dict[int, set[str]] = {}  # by receiver: the sessions its hellos carried
+        self.renewing: dict[int, float | None] = {}  # by neighbour: since when its links' exchanges run again
 
     # --- state ------------------------------------------------------------------------
     @property
@@ -136,6 +150,9 @@ class DerKeyExchange:
             return []
         if self.started_at is None:
             self.started_at = now
+        for j, since in self.renewing.items():
+            if since is None:
+                self.renewing[j] = now
         out: list[tuple[int, object]] = []
         for j in sorted(self.hello_from - self.started):
             self.started.add(j)
@@ -144,11 +161,33 @@ class DerKeyExchange:
         if waiting and now - self.last_hello >= HELLO_PERIOD_S:
             self.last_hello = now
             out += [(j, self._hello(j)) for j in waiting]
-        if now - self.started_at > self.timeout_s:
-            for p in self.parties:
-                peer = p.link[1] if p.role == "alice" else p.link[0]
+        for p in self.parties:
+            peer = p.link[1] if p.role == "alice" else p.link[0]
+            if now - self.renewing.get(peer, self.started_at) > self.timeout_s:
                 p.abort(f"the exchange did not end within {self.timeout_s:g} s (no answer from DER {peer})")
         return out
+
+    def take_renewed(self) -> list[tuple[tuple[int, int], Bb84Result]]:
+        """The exchanges run again at a neighbour's request that have ended since the last call: (link, outcome)
+        for both links with that neighbour."""
+        ended = [j for j in self.renewing
+                 if all(p.done for p in (self.alices.get(j), self.bobs.get(j)) if p is not None)]
+        out = []
+        for j in ended:
+            del self.renewing[j]
+            out += [(p.link, p.result) for p in (self.alices.get(j), self.bobs.get(j)) if p is not None]
+        return out
+
+    def _renew(self, peer: int) -> None:
+        """Run the exchanges with DER ``peer`` again (both directions): it restarted and asked to."""
+        old = self.alices[peer]
+        self.alices[peer] = Bb84Alice(old.link, self.config, self.seed, old.auth_key)
+        self.started.discard(peer)
+        bob = self.bobs.get(peer)
+        if bob is not None:
+            self.bobs[peer] = Bb84Bob(bob.link, self.config, self.seed, bob.auth_key)
+            self.batches[peer] = set()
+        self.renewing[peer] = None
 
     def on_batch(self, source: int, batch: QubitBatch) -> list[tuple[int, object]]:
         """Qubits that came in on the quantum channel from DER ``source``; the replies.
@@ -209,7 +248,12 @@ class DerKeyExchange:
                                               f"authentication")
         if msg.kind == HELLO:
             if party.role == "alice":
-                self.hello_from.add(peer)  # repeats are harmless: a sender starts once
+                session = str(msg.payload.get("session", "")) if isinstance(msg.payload, dict) else ""
+                seen = self.sessions.setdefault(peer, set())
+                if seen and session not in seen and peer in self.started:  # it restarted: its keys are gone
+                    self._renew(peer)
+                seen.add(session)
+                self.hello_from.add(peer)  # repeats are harmless: a sender starts once per session
                 return []
             raise ExchangeRejected("wrong_sender", f"a hello from the sender of link {link[0]}>{link[1]}")
         if party.done:
@@ -228,4 +272,4 @@ class DerKeyExchange:
 
     def _hello(self, sender: int) -> ClassicalMessage:
         bob = self.bobs[sender]
-        return ClassicalMessage(bob.link, "bob", 0, HELLO, {}).sign(bob.auth_key)
+        return ClassicalMessage(bob.link, "bob", 0, HELLO, {"session": self.session}).sign(bob.auth_key)

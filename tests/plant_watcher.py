@@ -1,0 +1,57 @@
+"""A test's view of a running plant: /qsdc/plant/state followed from the test's process, and a wait for a row
+that shows what the test checks (a rejoin, a disconnect), with a generous deadline."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.serialization import deserialize_message
+
+from qsdc_msgs.msg import PlantState
+from qsdc_ros.plan import topics
+from qsdc_ros.ros.node_main import init_context
+from qsdc_ros.ros.qos import LOCKSTEP
+
+
+class PlantStateWatcher:
+    """Follows /qsdc/plant/state of a run from this process (its own context in the run's domain)."""
+
+    def __init__(self, domain_id: int):
+        self.ctx = init_context(domain_id=domain_id)
+        self.node = rclpy.create_node("state_watcher", context=self.ctx)
+        self.latest: dict[str, float] = {}
+        self.node.create_subscription(PlantState, topics.PLANT_STATE, self._on_state, LOCKSTEP, raw=True)
+        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _on_state(self, data: bytes) -> None:
+        msg = deserialize_message(data, PlantState)
+        self.latest = dict(zip(msg.names, msg.values), step=msg.step)
+
+    def _spin(self) -> None:
+        while not self._stop.is_set():
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def wait_for(self, what: str, predicate, timeout_s: float) -> dict:
+        """Until ``predicate(latest row)`` holds (a generous ``timeout_s`` of wall time, then a failure)."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            row = self.latest
+            if row and predicate(row):
+                return row
+            time.sleep(0.05)
+        pytest.fail(f"not seen within {timeout_s:g} s: {what}; last row at step {self.latest.get('step')}")
+
+    def close(self) -> None:
+        self._stop.set()
+        self._thread.join()
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.ctx)
