@@ -3,6 +3,7 @@ that shows what the test checks (a rejoin, a disconnect), with a generous deadli
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
 
@@ -55,3 +56,22 @@ class PlantStateWatcher:
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.shutdown(context=self.ctx)
+
+
+@contextlib.contextmanager
+def watched_run(plan, out):
+    """A :class:`~qsdc_ros.ros.launcher.RosRun` of ``plan`` started in a free domain (its wait on a thread),
+    and a :class:`PlantStateWatcher` on it: ``(run, watcher)`` for the block; both stopped after it."""
+    from qsdc_ros.ros.isolation import free_domain
+    from qsdc_ros.ros.launcher import RosRun
+
+    run = RosRun(plan, out)
+    with free_domain() as domain_id:
+        watcher = PlantStateWatcher(domain_id)
+        try:
+            run.start(domain_id)
+            threading.Thread(target=run.wait, daemon=True).start()
+            yield run, watcher
+        finally:
+            watcher.close()
+            run.stop()

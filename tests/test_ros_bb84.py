@@ -10,7 +10,6 @@ recorder).
 from __future__ import annotations
 
 import json
-import threading
 
 import numpy as np
 import pytest
@@ -195,32 +194,21 @@ def wait_for_text(path, text: str, timeout_s: float, after: int = 0) -> int:
 
 
 def test_a_restarted_der_asks_for_its_keys_again_and_rejoins_with_the_ones_in_use(tmp_path):
-    from plant_watcher import PlantStateWatcher
+    from plant_watcher import watched_run
     from qsdc_ros.plan import build_plan
-    from qsdc_ros.ros.isolation import free_domain
-    from qsdc_ros.ros.launcher import RosRun
 
     out = tmp_path / "restart"
     # long enough never to end first: the test stops the run once it has seen what it checks
     plan = build_plan("three-node", KEYED, {**SETTINGS, "t_end": "600"}, eavesdropper=False, recorder=False)
-    run = RosRun(plan, out)
     logs = out / "logs"
-    with free_domain() as domain_id:
-        watcher = PlantStateWatcher(domain_id)
-        try:
-            run.start(domain_id)
-            waiter = threading.Thread(target=run.wait, daemon=True)
-            waiter.start()
-            watcher.wait_for("the lockstep under way", lambda r: r["step"] >= 100, 180)
-            run.children[run.process_of_der(3)].kill()  # SIGKILL: its keys are gone with it
-            wait_for_text(logs / "plant.log", "DER 3 did not answer", 120)
-            run.restart_der(3)
-            wait_for_text(logs / "plant.log", "DER 3 answers again", 180)
-            back = watcher.latest["step"]
-            watcher.wait_for("300 steps with DER 3 back", lambda r: r["step"] >= back + 300, 180)
-        finally:
-            watcher.close()
-            run.stop()
+    with watched_run(plan, out) as (run, watcher):
+        watcher.wait_for("the lockstep under way", lambda r: r["step"] >= 100, 180)
+        run.children[run.process_of_der(3)].kill()  # SIGKILL: its keys are gone with it
+        wait_for_text(logs / "plant.log", "DER 3 did not answer", 120)
+        run.restart_der(3)
+        wait_for_text(logs / "plant.log", "DER 3 answers again", 180)
+        back = watcher.latest["step"]
+        watcher.wait_for("300 steps with DER 3 back", lambda r: r["step"] >= back + 300, 180)
     for i in (1, 2):  # each neighbour ran both of its links with DER 3 again, at DER 3's request
         log = (logs / f"der{i}.log").read_text()
         for link in (f"{i}>3", f"3>{i}"):

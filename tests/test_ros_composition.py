@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-import threading
 
 import numpy as np
 import pytest
@@ -13,11 +12,11 @@ rclpy = pytest.importorskip("rclpy")
 from qsdc_ros.engine import run_inproc  # noqa: E402
 from qsdc_ros.engine.result import read_columns_csv  # noqa: E402
 from qsdc_ros.plan import build_plan, topics  # noqa: E402
-from qsdc_ros.ros.launcher import RosRun, run_scenario  # noqa: E402
+from qsdc_ros.ros.launcher import run_scenario  # noqa: E402
 from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
 from qsdc_ros.scenario import load_scenario  # noqa: E402
 from qsdc_ros.security.capture import TrafficCapture  # noqa: E402
-from plant_watcher import PlantStateWatcher  # noqa: E402
+from plant_watcher import watched_run  # noqa: E402
 
 pytestmark = pytest.mark.ros
 
@@ -68,35 +67,24 @@ def test_the_whole_run_in_one_process_is_bit_identical_and_records_everything(tm
 
 
 def test_a_killed_process_of_five_ders_is_ridden_through_and_its_ders_rejoin_after_restart(tmp_path):
-    from qsdc_ros.ros.isolation import free_domain
-
     out = tmp_path / "kill"
     # long enough never to end first: the test stops the run once it has seen what it checks
     plan = build_plan("ac-step-load", "qsdc", {"t_end": "600"}, ders_per_process=5, eavesdropper=False,
                       recorder=False)
-    run = RosRun(plan, out)
     victims, others = range(6, 11), [i for i in range(1, 16) if not 6 <= i <= 10]
     connected = lambda row, ids: all(row[f"connected_{i}"] == 1.0 for i in ids)  # noqa: E731
     gone = lambda row, ids: all(row[f"connected_{i}"] == 0.0 for i in ids)  # noqa: E731
     restored = lambda row, ids: all(abs(row[f"f_{i}"] - 60.0) < 0.01 for i in ids)  # noqa: E731
-    with free_domain() as domain_id:
-        watcher = PlantStateWatcher(domain_id)
-        try:
-            run.start(domain_id)
-            waiter = threading.Thread(target=run.wait, daemon=True)
-            waiter.start()
-            watcher.wait_for("the lockstep under way", lambda r: r["step"] >= 200, 180)
-            assert run.process_of_der(6) == "ders6-10"
-            run.children["ders6-10"].kill()  # SIGKILL, no goodbye
-            watcher.wait_for("DERs 6-10 counted as disconnected", lambda r: gone(r, victims), 120)
-            out_row = watcher.wait_for("the other ten restoring 60 Hz without them",
-                                       lambda r: gone(r, victims) and connected(r, others) and restored(r, others), 120)
-            run.restart("ders6-10")
-            watcher.wait_for("DERs 6-10 back", lambda r: connected(r, range(1, 16)), 180)
-            back_row = watcher.wait_for("all fifteen at 60 Hz", lambda r: restored(r, range(1, 16)), 120)
-        finally:
-            watcher.close()
-            run.stop()
+    with watched_run(plan, out) as (run, watcher):
+        watcher.wait_for("the lockstep under way", lambda r: r["step"] >= 200, 180)
+        assert run.process_of_der(6) == "ders6-10"
+        run.children["ders6-10"].kill()  # SIGKILL, no goodbye
+        watcher.wait_for("DERs 6-10 counted as disconnected", lambda r: gone(r, victims), 120)
+        out_row = watcher.wait_for("the other ten restoring 60 Hz without them",
+                                   lambda r: gone(r, victims) and connected(r, others) and restored(r, others), 120)
+        run.restart("ders6-10")
+        watcher.wait_for("DERs 6-10 back", lambda r: connected(r, range(1, 16)), 180)
+        back_row = watcher.wait_for("all fifteen at 60 Hz", lambda r: restored(r, range(1, 16)), 120)
     assert out_row["step"] < back_row["step"]
     plant_log = (out / "logs" / "plant.log").read_text()
     for der in victims:
