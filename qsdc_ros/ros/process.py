@@ -155,9 +155,12 @@ def finish(executor, nodes) -> None:
                                 busy=lambda: any(n.busy() for n in group)):
             for n in group:
                 n.get_logger().warning(f"still receiving after {limit:g} s of shutdown; going anyway")
+        # every node's complete counts first: a final status may wait a writer's heartbeat period (3 s) for its
+        # acknowledgement, and so those waits overlap instead of adding up node after node
+        for n in group:
+            n.publish_diagnostics(final=True)
         deadline = time.monotonic() + ACK_LIMIT_S  # one budget for the stage, however many nodes it has
         for n in group:
-            n.publish_diagnostics(final=True)  # its complete counts, before it waits for acknowledgements
             n.finish(executor, max(0.0, deadline - time.monotonic()))
             n.report()
 
