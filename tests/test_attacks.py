@@ -63,13 +63,12 @@ def recordings(tmp_path_factory):
     from qsdc_ros.ros.launcher import run_scenario
 
     root = tmp_path_factory.mktemp("attack-recordings")
-    # qsdc-keyed (per-link keys) is attacked on in-process traffic (tests/test_keyed_controller.py) until the
-    # ROS DER node sends one pair per link
+    # qsdc-keyed's ROS recording is attacked in tests/test_ros_security.py
     runs = {"qdc": ("three-node", {"t_end": "6"}, [1, 2, 3]),
             "dapi": (str(BAGS / "ac-step-load-short.yaml"), {"t_end": "1"}, list(range(1, 16)))}
     paths = {"qsdc": BAGS / "ac-step-load-short-qsdc" / "eve"}
     for mode, (scenario, settings, ids) in runs.items():
-        run_scenario(scenario, mode, settings, root / mode)
+        run_scenario(scenario, mode, settings, root / mode, ders_per_process=len(ids))  # the DERs in one process
         paths[mode] = root / mode / "eve"
     return paths
 

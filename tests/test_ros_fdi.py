@@ -15,6 +15,7 @@ from qsdc_ros.security.keystore import Keystore  # noqa: E402
 
 pytestmark = pytest.mark.ros
 SETTINGS = {"t_end": "3"}
+COMPOSED = "network=plant,der1-3,recorder"
 
 
 @pytest.fixture(scope="module")
@@ -25,8 +26,8 @@ def runs(tmp_path_factory):
     plan = {"clean": {}, "clean-auth": {"keystore": keys}, "forge": {"attack": "forge:1>2:0.3"},
             "forge-auth": {"attack": "forge:1>2:0.3", "keystore": keys},
             "replay": {"attack": "replay:1>2:50"}, "replay-auth": {"attack": "replay:1>2:50", "keystore": keys}}
-    for name, options in plan.items():
-        run_scenario("three-node", "qsdc", SETTINGS, root / name, eavesdropper=False,
+    for name, options in plan.items():  # the attacked network in one process (half the time), the forger apart
+        run_scenario("three-node", "qsdc", SETTINGS, root / name, eavesdropper=False, compose=[COMPOSED],
                      **{k: str(v) for k, v in options.items()})
     return root
 
@@ -61,9 +62,9 @@ def test_replayed_packets_perturb_unprotected_qsdc(runs):
 def test_authentication_rejects_every_injected_packet_and_the_run_is_clean(runs, attack):
     assert max_difference(trajectories(runs, "clean"), trajectories(runs, f"{attack}-auth")) <= 1e-9
     forger = (runs / f"{attack}-auth" / "logs" / "forger.log").read_text()
-    der2 = (runs / f"{attack}-auth" / "logs" / "der2.log").read_text()
+    network = (runs / f"{attack}-auth" / "logs" / "network.log").read_text()
     published = counts(forger, r"published (\d+) packets")
-    rejected = re.search(r"rejected (\d+) packets: (\{.*\})", der2)
+    rejected = re.search(r"\[qsdc_der2\]: rejected (\d+) packets: (\{.*\})", network)
     assert published > 100 and int(rejected.group(1)) == published
     reasons = set(re.findall(r"'(\w+)'", rejected.group(2)))
     assert reasons <= {"missing_tag", "bad_tag", "stale_step"}
