@@ -86,17 +86,17 @@ class DerKeys:
     # --- inputs -----------------------------------------------------------------------------
     def on_qubits(self, source: int, topic: str, data: bytes) -> None:
         """A qubit batch as it came off the wire from DER ``source``'s link."""
-        self.node.last_packet = time.monotonic()
-        try:
-            self._send(self.exchange.on_batch(source, bb84_codec.read_batch(data)))
-        except ExchangeRejected as exc:
-            self.node.reject(topic, exc.reason, str(exc))
+        self._take(topic, lambda: self.exchange.on_batch(source, bb84_codec.read_batch(data)))
 
     def on_message(self, peer: int, topic: str, data: bytes) -> None:
         """A classical message as it came off the wire from DER ``peer``."""
+        self._take(topic, lambda: self.exchange.on_message(peer, bb84_codec.read_message(data)))
+
+    def _take(self, topic: str, handle) -> None:
+        """Decode and hand over what came on ``topic`` (``handle()``); send the replies, or count the rejection."""
         self.node.last_packet = time.monotonic()
         try:
-            self._send(self.exchange.on_message(peer, bb84_codec.read_message(data)))
+            self._send(handle())
         except ExchangeRejected as exc:
             self.node.reject(topic, exc.reason, str(exc))
 
