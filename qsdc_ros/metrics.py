@@ -100,19 +100,20 @@ def segments(events, t_end: float) -> list[tuple[float, float, list[str]]]:
 
 
 def restore_time(t: np.ndarray, deviation: np.ndarray, band: float, start: float, end: float) -> float | None:
-    """Time after ``start`` (s) from which ``deviation`` stays below ``band`` until ``end``; None if it never does."""
+    """Time after ``start`` (s) from which ``deviation`` stays below ``band`` until ``end``; None if it never does
+    (a NaN deviation, no DER connected, is not below the band)."""
     window = (t >= start - 1e-9) & (t <= end + 1e-9)
     tw, dw = t[window], deviation[window]
-    if len(tw) == 0 or dw[-1] >= band:
+    if len(tw) == 0 or not dw[-1] < band:
         return None
     outside = np.flatnonzero(dw >= band)
     return 0.0 if len(outside) == 0 else float(tw[outside[-1] + 1] - start)
 
 
 def spread(values: np.ndarray) -> float:
-    """(max - min) / mean of the finite entries."""
+    """(max - min) / mean of the finite entries; NaN when there are none (no DER connected)."""
     v = values[np.isfinite(values)]
-    return float((v.max() - v.min()) / v.mean())
+    return float((v.max() - v.min()) / v.mean()) if len(v) else float("nan")
 
 
 def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
@@ -172,10 +173,12 @@ def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
     if ac:
         out["final_freq_dev_hz"] = float(np.nanmax(np.abs(last[value_index] - nominal)))
         low = traj.reduce(value_names, lambda b: np.nanmin(b, axis=1))[after0]
-        k = int(np.argmin(low))
-        out["freq_nadir_hz"] = float(low[k])
-        out["freq_nadir_dev_hz"] = float(nominal - low[k])
-        out["freq_nadir_time_s"] = float(t[after0][k])
+        if np.isfinite(low).any():  # rows with no DER connected are NaN and no nadir
+            k = int(np.nanargmin(low))
+            out["freq_nadir_hz"], out["freq_nadir_time_s"] = float(low[k]), float(t[after0][k])
+        else:
+            out["freq_nadir_hz"] = out["freq_nadir_time_s"] = float("nan")
+        out["freq_nadir_dev_hz"] = float(nominal - out["freq_nadir_hz"])
         out["final_sharing_hz"] = float(np.nanmean(last[share_index]))
         droops = [s for s in segs if any(w.startswith("droop") for w in s[2])]
         out["sharing_change_at_droop_events"] = []
@@ -191,7 +194,8 @@ def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
         out["final_voltage_dev"] = float(abs(np.nanmean(last[value_index]) - nominal) / nominal)
         out["final_bus_voltage_dev"] = float(np.max(np.abs(bus - nominal)) / nominal)
         out["final_mean_voltage_v"] = float(np.nanmean(last[value_index]))
-        out["voltage_nadir_v"] = float(np.min(mean_value[after0]))
+        out["voltage_nadir_v"] = float(np.nanmin(mean_value[after0])) if np.isfinite(mean_value[after0]).any() \
+            else float("nan")
         out["droop_to_resistance"] = {str(i): params.droop[i] / params.resistance[i] for i in ids}
     return out
 

@@ -1,5 +1,5 @@
-"""A test's view of a running plant: /qsdc/plant/state followed from the test's process, and a wait for a row
-that shows what the test checks (a rejoin, a disconnect), with a generous deadline."""
+"""A test's view of a running plant: /qsdc/plant/state followed from the test's process, and waits for what the
+test checks (a rejoin, a disconnect, a log line), each with a generous deadline."""
 
 from __future__ import annotations
 
@@ -16,6 +16,18 @@ from qsdc_msgs.msg import PlantState
 from qsdc_ros.plan import topics
 from qsdc_ros.ros.node_main import init_context
 from qsdc_ros.ros.qos import LOCKSTEP
+
+
+def wait_for(what: str, predicate, limit_s: float, detail=lambda: ""):
+    """Until ``predicate()`` returns something true (returned), at most ``limit_s`` s of wall time; then a failure
+    naming ``what`` (and ``detail()``)."""
+    deadline = time.monotonic() + limit_s
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.05)
+    pytest.fail(f"not seen within {limit_s:g} s: {what}{detail()}")
 
 
 class PlantStateWatcher:
@@ -42,13 +54,11 @@ class PlantStateWatcher:
 
     def wait_for(self, what: str, predicate, timeout_s: float) -> dict:
         """Until ``predicate(latest row)`` holds (a generous ``timeout_s`` of wall time, then a failure)."""
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
+        def hit():
             row = self.latest
-            if row and predicate(row):
-                return row
-            time.sleep(0.05)
-        pytest.fail(f"not seen within {timeout_s:g} s: {what}; last row at step {self.latest.get('step')}")
+            return row if row and predicate(row) else None
+
+        return wait_for(what, hit, timeout_s, lambda: f"; last row at step {self.latest.get('step')}")
 
     def close(self) -> None:
         self._stop.set()

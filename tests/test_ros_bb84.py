@@ -178,35 +178,21 @@ def test_malformed_exchange_packets_are_rejected_and_counted(der2, capfd):
     assert "rejected packet on /qsdc/bb84/classical/der1_to_der2: bad_tag" in err
 
 
-def wait_for_text(path, text: str, timeout_s: float, after: int = 0) -> int:
-    """Until ``text`` appears in the file at ``path`` past character ``after`` (a generous deadline of wall time,
-    then a failure); where it ends."""
-    import time
-
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        content = path.read_text() if path.exists() else ""
-        at = content.find(text, after)
-        if at >= 0:
-            return at + len(text)
-        time.sleep(0.1)
-    pytest.fail(f"not seen in {path.name} within {timeout_s:g} s: {text!r}")
-
-
 def test_a_restarted_der_asks_for_its_keys_again_and_rejoins_with_the_ones_in_use(tmp_path):
-    from plant_watcher import watched_run
+    from plant_watcher import wait_for, watched_run
     from qsdc_ros.plan import build_plan
 
     out = tmp_path / "restart"
     # long enough never to end first: the test stops the run once it has seen what it checks
     plan = build_plan("three-node", KEYED, {**SETTINGS, "t_end": "600"}, eavesdropper=False, recorder=False)
     logs = out / "logs"
+    plant_log = lambda: (logs / "plant.log").read_text() if (logs / "plant.log").exists() else ""  # noqa: E731
     with watched_run(plan, out) as (run, watcher):
         watcher.wait_for("the lockstep under way", lambda r: r["step"] >= 100, 180)
         run.children[run.process_of_der(3)].kill()  # SIGKILL: its keys are gone with it
-        wait_for_text(logs / "plant.log", "DER 3 did not answer", 120)
+        wait_for("DER 3 counted as disconnected", lambda: "DER 3 did not answer" in plant_log(), 120)
         run.restart_der(3)
-        wait_for_text(logs / "plant.log", "DER 3 answers again", 180)
+        wait_for("DER 3 answering again", lambda: "DER 3 answers again" in plant_log(), 180)
         back = watcher.latest["step"]
         watcher.wait_for("300 steps with DER 3 back", lambda r: r["step"] >= back + 300, 180)
     for i in (1, 2):  # each neighbour ran both of its links with DER 3 again, at DER 3's request

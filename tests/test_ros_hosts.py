@@ -24,6 +24,7 @@ from qsdc_ros.netns import LinkShape, TestNetwork, ros_env, skip_reason  # noqa:
 from qsdc_ros.plan import build_plan  # noqa: E402
 from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
 from qsdc_ros.scenario import load_scenario  # noqa: E402
+from plant_watcher import wait_for  # noqa: E402
 
 REASON = skip_reason()
 pytestmark = [pytest.mark.ros, pytest.mark.skipif(REASON is not None, reason=f"netns: {REASON}")]
@@ -68,16 +69,6 @@ def load_plan_domain(path: Path) -> int:
 def make_plan(tmp_path, scenario, settings, **options) -> Path:
     plan = build_plan(scenario, "qsdc", settings, **options)
     return plan.save(tmp_path / "plan.yaml")
-
-
-def wait_for(what: str, predicate, limit_s: float = EVENT_LIMIT_S):
-    deadline = time.monotonic() + limit_s
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    pytest.fail(f"not seen within {limit_s:g} s: {what}")
 
 
 def assert_bit_identical(out: Path, scenario, settings):
@@ -183,14 +174,16 @@ def test_a_partition_of_host_c_is_ridden_through_and_its_ders_rejoin(tmp_path):
         wait_for("the lockstep under way", lambda: state.latest().get("step", 0) >= 300, RUN_LIMIT_S)
         net.set_link("C", up=False)
         down = time.monotonic()
-        wait_for("C's DERs counted as disconnected", lambda: cut_off(state.latest()))
+        wait_for("C's DERs counted as disconnected", lambda: cut_off(state.latest()), EVENT_LIMIT_S)
         # the link stays down 3 s at least, and until the others have restored 60 Hz without C (losing seven
         # of fifteen DERs dips the frequency by ~0.1 Hz first, and the lockstep waits 2 s per silent DER)
-        held = wait_for("the others holding 60 Hz within 0.01 Hz", lambda: holding(state.latest()) and state.latest())
+        held = wait_for("the others holding 60 Hz within 0.01 Hz", lambda: holding(state.latest()) and state.latest(),
+                        EVENT_LIMIT_S)
         time.sleep(max(0.0, 3.0 - (time.monotonic() - down)))
         net.set_link("C", up=True)
         up = time.time()
-        wait_for("C's DERs answering again", lambda: all(f"DER {i} answers again" in log() for i in c_ders))
+        wait_for("C's DERs answering again", lambda: all(f"DER {i} answers again" in log() for i in c_ders),
+                 EVENT_LIMIT_S)
         rejoined = [float(m.group(1)) for i in c_ders
                     for m in [re.search(rf"\[(\d+\.\d+)\] \[qsdc_plant\]: DER {i} answers again", log())]]
         hosts.procs["A"].terminate()  # stop the run: the plant writes the steps done so far, every host stops

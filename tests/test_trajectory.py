@@ -64,6 +64,22 @@ def test_metrics_and_csv_from_chunks_equal_those_in_memory(monkeypatch, tmp_path
     np.testing.assert_array_equal(back["f_3"], in_memory["f_3"])
 
 
+def test_metrics_of_a_run_whose_ders_all_went_silent_are_nan_not_an_error():
+    """A plant whose DERs all stopped answering (a host cut off) records NaN for them; its outputs must still be
+    written (a plant once failed on `zero-size array` here and wrote nothing)."""
+    scenario = load_scenario("ac-step-load", {"t_end": "14"})  # the 40 kW step at 10 s
+    clean = run_inproc(scenario, "qsdc")
+    columns = {name: np.array(clean.columns[name], dtype=float) for name in clean.columns}
+    silent = columns["t"] > 12.0
+    for name in columns:
+        if name.split("_")[0] in ("f", "nP", "phi", "u"):
+            columns[name][silent] = np.nan
+    m = metrics.compute(scenario, columns)
+    assert np.isnan(m["final_sharing_spread"]) and np.isnan(m["final_freq_dev_hz"])
+    assert clean.metrics["restore_time_s"][0] is not None and m["restore_time_s"][0] is None  # silent at the end
+    assert m["freq_nadir_hz"] == clean.metrics["freq_nadir_hz"] < 60.0  # the nadir came before the silence
+
+
 def test_plant_rows_view_and_last_row():
     from qsdc_ros.engine.factory import build_plant
 
