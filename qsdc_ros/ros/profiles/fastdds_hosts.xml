@@ -12,6 +12,10 @@
   * maxInitialPeersRange 32 (default 4): with static peers (ROS_STATIC_PEERS, for
     networks without multicast) Fast DDS probes only the first N participants of
     each peer host; a host running more than four ROS processes was never found.
+  * non_blocking_send on UDP (default off): a blocking send_to can stall the
+    sending thread, and with it the node, while a peer host is unreachable
+    (eProsima/Fast-DDS#4848); a datagram the socket cannot take now counts as
+    lost, and reliable QoS resends it.
   * Transports: shared memory (between the processes of one host) and UDPv4 with
     the wider peer range; shared memory never crosses hosts or network namespaces.
 -->
@@ -26,6 +30,7 @@
         <transport_id>qsdc_udp</transport_id>
         <type>UDPv4</type>
         <maxInitialPeersRange>32</maxInitialPeersRange>
+        <non_blocking_send>true</non_blocking_send>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="qsdc_participant" is_default_profile="true">
