@@ -17,6 +17,8 @@ kernel). Traffic between two shaped hosts crosses two relays, so its delay adds 
 ``set_link(host, up=False)`` partitions a host: its switch port is put into the bridge state *disabled*,
 which drops every frame in both directions while the host keeps its carrier (a real cable cut further
 away, not an unplugged NIC: no link-down event reaches the processes); ``up=True`` joins it again.
+``set_link(host, up=False, forget=True)`` also flushes the other hosts' ARP entries for it, as a partition
+longer than their ARP cache would: their datagrams for it then wait in the kernel's neighbour queue at once.
 
 Examples
 --------
@@ -837,16 +839,26 @@ class TestNetwork:
         return json.loads(_ip("-n", ns, "-s", "-j", "link", "show", "dev", dev))[0]["stats64"]
 
     # --- changing the network ---------------------------------------------------------------------
-    def set_link(self, host: str, up: bool) -> None:
+    def set_link(self, host: str, up: bool, forget: bool = False) -> None:
         """Partition ``host`` from every other host (``up=False``: all frames dropped both ways at its switch
         port, the host keeps its carrier) or join it again (``up=True``). Frames already inside a relay
-        still arrive."""
+        still arrive.
+
+        ``forget=True`` (with ``up=False``) also makes every other host forget ``host``'s MAC address, as
+        it would after a partition longer than its ARP cache keeps an entry (15-45 s): their next
+        datagrams for ``host`` wait in the kernel's neighbour queue while it resolves the address, 3 s per
+        attempt, and count against the sending sockets' buffers meanwhile. Without it, when that happens
+        depends on how old each entry was at the cut."""
         h = self._host(host)
         _run(["bridge", "-n", self._switch_ns, "link", "set", "dev", h.port, "state", "3" if up else "0"])
         state = json.loads(_run(["bridge", "-n", self._switch_ns, "-j", "link", "show", "dev", h.port]))[0]["state"]
         if state != ("forwarding" if up else "disabled"):  # (`ip link ... bridge_slave state` was ignored silently)
             raise NetnsError(f"switch port of {host!r} is {state!r} after set_link(up={up})")
         h.up = bool(up)
+        if forget and not up:
+            for other in self._hosts.values():
+                if other is not h:
+                    _ip("-n", other.ns, "neigh", "flush", "to", h.address)
 
     def set_shape(self, host: str, shape: LinkShape) -> None:
         """Change the delay and loss of a shaped host's link while it runs (the seed stays the first one;

@@ -499,3 +499,46 @@ def test_two_rclpy_processes_on_two_hosts_talk_across_the_relay(tmp_path):
         assert status.to_switch.forwarded > 20 and status.to_host.forwarded > 20
         alone_out, alone_err = alone.communicate(timeout=30)
         assert json.loads(alone_out.strip().splitlines()[-1])["matched"] is False, alone_err[-2000:]
+
+
+def _refused_sends(sock: socket.socket, to_cut, to_other, count: int = 300, size: int = 8000) -> tuple[int, int]:
+    """Blocking sends with a 0.2 s limit (SO_SNDTIMEO): two datagrams of ``size`` bytes (six IP fragments, as
+    Fast DDS sends several samples packed together) to the cut-off host for one to the other, until one to
+    each timed out; how many to each did."""
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDTIMEO, struct.pack("ll", 0, 200_000))
+    refused = [0, 0]
+    for k in range(count):
+        try:
+            sock.sendto(b"x" * size, to_other if k % 3 == 0 else to_cut)
+        except BlockingIOError:
+            refused[k % 3 == 0] += 1
+            if all(refused):
+                break
+    return refused[0], refused[1]
+
+
+def test_datagrams_for_a_forgotten_host_fill_the_sending_socket_unless_its_buffer_is_large():
+    # The mechanism behind the 4 MiB UDP buffers of the multi-host Fast DDS profile
+    # (qsdc_ros/ros/profiles/fastdds_hosts.xml): while the kernel resolves a cut-off host's address, the
+    # datagrams for it wait in the neighbour queue (unres_qlen_bytes, 212992 bytes), charged to the socket
+    # that sent them; a socket with the default buffer of the same size then blocks for every host.
+    if int(Path("/proc/sys/net/core/wmem_max").read_text()) < 4 * 2 ** 20:
+        pytest.skip("net.core.wmem_max is below 4 MiB: a socket cannot get the buffer this test compares")
+    with TestNetwork(["A", "B", "C"]) as net:
+        port = 40008
+        a, b, c = bound(net, "A", port), bound(net, "B", port), bound(net, "C", port)
+        large = bound(net, "A", port + 1)
+        large.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, 4 * 2 ** 20)
+        to_b, to_c = (net.address("B"), port), (net.address("C"), port)
+        assert first_answer(a, c, to_c, 10.0) is not None and first_answer(a, b, to_b, 10.0) is not None
+        net.set_link("C", up=False, forget=True)
+        neigh = subprocess.run(["ip", "-n", net._hosts["A"].ns, "neigh", "show", "to", net.address("C")],
+                               capture_output=True, text=True, check=True).stdout
+        assert "lladdr" not in neigh, f"A still knows C's address: {neigh}"
+
+        to_cut, to_other = _refused_sends(a, to_c, to_b)
+        assert to_cut > 0 and to_other > 0, "the default buffer never filled"  # B is reachable all the while
+        assert _refused_sends(large, to_c, to_b) == (0, 0)  # the queue drops its oldest before 4 MiB fill
+        drain(b)
+        large.sendto(b"for B", to_b)
+        assert select.select([b], [], [], 5.0)[0] and b.recvfrom(100)[0] == b"for B"

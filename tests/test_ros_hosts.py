@@ -25,6 +25,7 @@ from qsdc_ros.plan import build_plan  # noqa: E402
 from qsdc_ros.ros.mcap_io import Recording  # noqa: E402
 from qsdc_ros.scenario import load_scenario  # noqa: E402
 from plant_watcher import wait_for  # noqa: E402
+from process_stacks import stack_report  # noqa: E402
 
 REASON = skip_reason()
 pytestmark = [pytest.mark.ros, pytest.mark.skipif(REASON is not None, reason=f"netns: {REASON}")]
@@ -53,7 +54,8 @@ class Hosts:
             try:
                 proc.wait(timeout=max(1.0, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
-                pytest.fail(f"qsdc host {host} did not stop by itself within {limit_s:g} s:\n{self.text(host)}")
+                pytest.fail(f"qsdc host {host} did not stop by itself within {limit_s:g} s:\n{self.text(host)}"
+                            + stack_report(self.out / "logs", self.out.parent / "stacks"))
         return {h: p.returncode for h, p in self.procs.items()}
 
     def text(self, host: str) -> str:
@@ -137,6 +139,15 @@ def test_delay_and_loss_between_the_hosts(tmp_path, delay_ms, loss, exact, t_end
         assert len(read_columns_csv(out / "trajectories.csv")["t"]) == 100 * t_end + 1
 
 
+def udp_buffers(net: TestNetwork, host: str, pids) -> list[tuple[int, int]]:
+    """(receive, send) buffer sizes in bytes, as the kernel reports them (twice what was asked), of every UDP
+    socket that the processes ``pids`` hold in ``host``'s namespace."""
+    out = subprocess.run(["ip", "netns", "exec", net._hosts[host].ns, "ss", "-u", "-a", "-n", "-m", "-p"],
+                         capture_output=True, text=True, check=True).stdout
+    found = re.findall(r"pid=(\d+),.*?\n?\s*skmem:\(r\d+,rb(\d+),t\d+,tb(\d+)", out)
+    return [(int(rb), int(tb)) for pid, rb, tb in found if int(pid) in pids]
+
+
 class StateLines:
     """The plant state rows a watcher process in one host prints (every 10th step), read as they come."""
 
@@ -167,23 +178,33 @@ def test_a_partition_of_host_c_is_ridden_through_and_its_ders_rejoin(tmp_path):
     c_ders, others = range(9, 16), range(1, 9)
     log = lambda: (out / "logs" / "plant.log").read_text() if (out / "logs" / "plant.log").exists() else ""  # noqa
     cut_off = lambda r: r and all(r[f"connected_{i}"] == 0.0 for i in c_ders)  # noqa: E731
+    stacks = lambda: stack_report(out / "logs", tmp_path / "stacks")  # noqa: E731  (where a stuck process is)
     holding = lambda r: cut_off(r) and all(abs(r[f"f_{i}"] - 60.0) < 0.01 for i in others)  # noqa: E731
     with TestNetwork(HOSTS) as net:
         hosts = Hosts(net, plan, out)
         state = StateLines(net, "A", load_plan_domain(plan))
-        wait_for("the lockstep under way", lambda: state.latest().get("step", 0) >= 300, RUN_LIMIT_S)
-        net.set_link("C", up=False)
+        wait_for("the lockstep under way", lambda: state.latest().get("step", 0) >= 300, RUN_LIMIT_S, stacks)
+        # B's DER processes got the profile's 4 MiB UDP buffers: each socket Fast DDS receives on has the
+        # receive buffer, each it sends from the send buffer (the kernel reports twice the size asked for)
+        b_pids = {int(line.split()[1]) for line in (out / "logs" / "pids-B.txt").read_text().splitlines()}
+        big, buffers = 2 * 4 * 2 ** 20, udp_buffers(net, "B", b_pids)
+        assert all(max(rb, tb) >= big for rb, tb in buffers) and {rb >= big for rb, _ in buffers} == {True, False}, \
+            buffers
+        # A and B forget C's MAC address at once (as after a partition longer than their ARP cache): their
+        # datagrams for C wait in the neighbour queue from the start, charged to the sockets they share with
+        # the traffic between A and B (what the profile's 4 MiB send buffers are for)
+        net.set_link("C", up=False, forget=True)
         down = time.monotonic()
-        wait_for("C's DERs counted as disconnected", lambda: cut_off(state.latest()), EVENT_LIMIT_S)
+        wait_for("C's DERs counted as disconnected", lambda: cut_off(state.latest()), EVENT_LIMIT_S, stacks)
         # the link stays down 3 s at least, and until the others have restored 60 Hz without C (losing seven
         # of fifteen DERs dips the frequency by ~0.1 Hz first, and the lockstep waits 2 s per silent DER)
         held = wait_for("the others holding 60 Hz within 0.01 Hz", lambda: holding(state.latest()) and state.latest(),
-                        EVENT_LIMIT_S)
+                        EVENT_LIMIT_S, stacks)
         time.sleep(max(0.0, 3.0 - (time.monotonic() - down)))
         net.set_link("C", up=True)
         up = time.time()
         wait_for("C's DERs answering again", lambda: all(f"DER {i} answers again" in log() for i in c_ders),
-                 EVENT_LIMIT_S)
+                 EVENT_LIMIT_S, stacks)
         rejoined = [float(m.group(1)) for i in c_ders
                     for m in [re.search(rf"\[(\d+\.\d+)\] \[qsdc_plant\]: DER {i} answers again", log())]]
         hosts.procs["A"].terminate()  # stop the run: the plant writes the steps done so far, every host stops

@@ -12,10 +12,20 @@
   * maxInitialPeersRange 32 (default 4): with static peers (ROS_STATIC_PEERS, for
     networks without multicast) Fast DDS probes only the first N participants of
     each peer host; a host running more than four ROS processes was never found.
-  * non_blocking_send on UDP (default off): a blocking send_to can stall the
-    sending thread, and with it the node, while a peer host is unreachable
-    (eProsima/Fast-DDS#4848); a datagram the socket cannot take now counts as
-    lost, and reliable QoS resends it.
+  * sendBufferSize / receiveBufferSize 4 MiB on UDP (default: the system's,
+    212992 bytes here). Fast DDS sends to every host through one UDP socket, and
+    while the kernel resolves the MAC address of a host that is cut off, the
+    datagrams for it wait in the neighbour queue (up to 212992 bytes by default,
+    net.ipv4.neigh.*.unres_qlen_bytes) and count against that socket's send
+    buffer: with the default buffer the socket was full, every send to every other
+    host blocked until the address resolution failed (3 s), and the lockstep of
+    the hosts still connected went at one step per 3 s (measured: stalls of 2-3.4 s
+    in 8 of 21 partitions of 45 s; none with 4 MiB; README). The larger receive
+    buffer ended the drops of datagrams arriving in bursts (UDP RcvbufErrors: a few
+    hundred per run on the plant's host before, none after; reliable QoS resent
+    them, so trajectories were right either way). The kernel caps both at
+    net.core.wmem_max / rmem_max (4 MiB here): raise those on
+    hosts where they are lower.
   * Transports: shared memory (between the processes of one host) and UDPv4 with
     the wider peer range; shared memory never crosses hosts or network namespaces.
 -->
@@ -30,7 +40,8 @@
         <transport_id>qsdc_udp</transport_id>
         <type>UDPv4</type>
         <maxInitialPeersRange>32</maxInitialPeersRange>
-        <non_blocking_send>true</non_blocking_send>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="qsdc_participant" is_default_profile="true">
