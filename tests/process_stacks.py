@@ -53,8 +53,8 @@ def stack_report(logs: Path, dest: Path) -> str:
         for thread in re.split(r"\n(?=Thread )", text):
             title = re.match(r"Thread \d+ \(Thread 0x[0-9a-f]+ \(LWP \d+\) \"([^\"]*)\"\)", thread)
             frames = re.findall(r"^#\d+\s+(?:0x[0-9a-f]+ in )?(\S+)", thread, re.M)
-            inner = next((f for f in frames if not re.match(r"(__|epoll|futex|pthread_cond|syscall|recv|poll|"
-                                                            r"clock_nanosleep|std::)", f)), frames[0] if frames else "?")
+            waits = r"(__|epoll|futex|pthread_cond|syscall|recv|poll|clock_nanosleep|std::)"
+            inner = next((f for f in frames if not re.match(waits, f)), frames[0] if frames else "?")
             if title:
                 tops.append(f"{title.group(1)}: {inner}")
         lines.append(f"{name} (pid {pid}): " + ("; ".join(tops) if tops else text[:200]))
