@@ -19,8 +19,8 @@
     net.ipv4.neigh.*.unres_qlen_bytes) and count against that socket's send
     buffer: with the default buffer the socket was full, every send to every other
     host blocked until the address resolution failed (3 s), and the lockstep of
-    the hosts still connected went at one step per 3 s (measured: stalls of 2-3.4 s
-    in 8 of 21 partitions of 45 s; none with 4 MiB; README). The larger receive
+    the hosts still connected went at one step per 3 s (measured: stalls of 2-4.3 s
+    in 8 of 23 partitions of 30-45 s; none with 4 MiB; README). The larger receive
     buffer ended the drops of datagrams arriving in bursts (UDP RcvbufErrors: a few
     hundred per run on the plant's host before, none after; reliable QoS resent
     them, so trajectories were right either way). The kernel caps both at
