@@ -146,6 +146,29 @@ def test_malformed_packets_are_rejected_counted_and_the_step_goes_on(der1, capfd
         assert f"rejected packet on /qsdc/channel/der2_to_der1: {reason}" in err
 
 
+
+def test_a_flood_of_bad_packets_is_counted_in_full_and_logged_sparingly(der1, capfd, three_node_step_zero,
+                                                                        monkeypatch):
+    from qsdc_ros.ros import der_node
+
+    der, pubs, _commands, executor = der1
+    good = codec.encode_channel_packet(three_node_step_zero.pairs_to(1)[2], 2, 1, 0, 0.0)
+    (_, nan), (_, short) = malformed_packets(good)[:2]
+    monkeypatch.setattr(der_node, "REJECTION_LOG_PERIOD_S", 3600.0)  # within one period, whatever the clock
+    for _ in range(40):
+        pubs[2].publish(nan)
+    pubs[2].publish(short)
+    assert spin_until(executor, lambda: sum(der.rejected.values()) == 41, 20)
+    assert dict(der.rejected) == {"not_finite": 40, "size": 1}
+    err = capfd.readouterr().err
+    assert err.count("rejected packet on /qsdc/channel/der2_to_der1: not_finite") == 1
+    assert err.count("rejected packet on /qsdc/channel/der2_to_der1: size") == 1  # each reason has its own line
+    monkeypatch.setattr(der_node, "REJECTION_LOG_PERIOD_S", 0.0)  # the period is over
+    pubs[2].publish(nan)
+    assert spin_until(executor, lambda: der.rejected["not_finite"] == 41, 20)
+    err = capfd.readouterr().err
+    assert "not_finite" in err and "(rejected so far: 42; 39 more like it since the last line)" in err, err
+
 def test_disconnected_measurement_gets_a_heartbeat_not_a_step(der1):
     der, pubs, commands, executor = der1
     m = Measurement(0, 0.0, 1, False, (), 1.0)

@@ -41,6 +41,9 @@ from .plan_node import PlanNode
 MAX_LEAD_STEPS = 1000
 #: rejection reasons that mean someone is injecting packets (only with a keystore): an ERROR on /diagnostics
 AUTHENTICATION_REASONS = ("bad_tag", "missing_tag", "no_key")
+#: a flood of bad packets is counted in full but logged at most once per this period (s) per topic and reason:
+#: one log call costs ~1.5 ms in rclpy (it reads the caller's source line), more than handling the packet
+REJECTION_LOG_PERIOD_S = 5.0
 
 
 class DerNode(PlanNode):
@@ -91,6 +94,7 @@ class DerNode(PlanNode):
         self.answered_step = -1
         self.inbox: dict[int, dict[int, object]] = defaultdict(dict)
         self.rejected = Counter()
+        self._rejection_lines: dict[tuple[str, str], tuple[float, int]] = {}  # (topic, reason) -> (logged, held)
         self.last_packet = 0.0  # time.monotonic() of the latest link callback
         self.published = Counter()
         self.early_measurement = None
@@ -165,9 +169,18 @@ class DerNode(PlanNode):
 
     # --- inputs -----------------------------------------------------------------
     def reject(self, topic: str, reason: str, detail: str) -> None:
+        """Count a refused packet; log it unless the same topic and reason was logged less than
+        :data:`REJECTION_LOG_PERIOD_S` ago (the next line then says how many were not logged)."""
         self.rejected[reason] += 1
+        now = time.monotonic()
+        logged, held = self._rejection_lines.get((topic, reason), (-math.inf, 0))
+        if now - logged < REJECTION_LOG_PERIOD_S:
+            self._rejection_lines[topic, reason] = (logged, held + 1)
+            return
+        self._rejection_lines[topic, reason] = (now, 0)
+        unlogged = f"; {held} more like it since the last line" if held else ""
         self.get_logger().warning(f"rejected packet on {topic}: {reason}: {detail} "
-                                  f"(rejected so far: {sum(self.rejected.values())})")
+                                  f"(rejected so far: {sum(self.rejected.values())}{unlogged})")
 
     def on_link_bytes(self, source: int, data: bytes) -> None:
         """A packet as it came off the wire; undecodable bytes are rejected, never raised."""
