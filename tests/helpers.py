@@ -106,6 +106,51 @@ def ros_run(scenario: str, controller: str | None, settings: dict, out: Path, **
     return out
 
 
+def ros_runs(runs: list[tuple]) -> list[Path]:
+    """Several ROS runs at once, each as :func:`ros_run` would run it: ``runs`` holds ``(scenario, controller,
+    settings, out, options)`` tuples; returns the ``out`` folders. Each run has a free ROS domain of its own; the
+    processes are started one run after the other from this thread (their parent-death signal is bound to it),
+    then every run is awaited and stopped on a thread of its own, so that the runs' start-up and shutdown waits
+    overlap. Raises the first run's error, after stopping every run."""
+    import contextlib
+
+    from qsdc_ros.plan import build_plan
+    from qsdc_ros.ros.isolation import free_domain
+    from qsdc_ros.ros.launcher import RosRun
+
+    launched = [RosRun(build_plan(scenario, controller, settings, **{**PATIENT, **options}), out)
+                for scenario, controller, settings, out, options in runs]
+    errors: list[BaseException | None] = [None] * len(launched)
+
+    def finish(k: int) -> None:
+        try:
+            launched[k].wait()
+        except BaseException as exc:  # noqa: BLE001 - raised below, in the test's thread
+            errors[k] = exc
+        finally:
+            launched[k].stop()
+
+    with contextlib.ExitStack() as domains:
+        started = []
+        try:
+            for run in launched:
+                run.start(domains.enter_context(free_domain()))
+                started.append(run)
+            threads = [threading.Thread(target=finish, args=(k,), daemon=True) for k in range(len(launched))]
+            for thread in threads:
+                thread.start()
+            for thread in threads:
+                thread.join()
+        finally:
+            for run in started:  # after a failure or a timeout here; a no-op for runs already stopped
+                run.stop()
+                run.close()
+    for error in errors:
+        if error is not None:
+            raise error
+    return [out for *_, out, _options in runs]
+
+
 def silences(out: Path) -> list[str]:
     """What a ROS run's outputs say of DERs left out: the plant's "did not answer" / "not answering" notes
     (summary.json) and the DERs' "stepping without them" lines (logs/*.log)."""

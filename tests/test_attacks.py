@@ -60,18 +60,18 @@ def test_the_link_key_hides_phi_from_every_attacker():
 
 @pytest.fixture(scope="module")
 def recordings(tmp_path_factory):
-    from qsdc_ros.ros.launcher import run_scenario
+    from helpers import ros_runs
 
     root = tmp_path_factory.mktemp("attack-recordings")
     # qsdc-keyed's ROS recording is attacked in tests/test_ros_security.py
     runs = {"qdc": ("three-node", {"t_end": "6"}, [1, 2, 3]),
             "dapi": (str(BAGS / "ac-step-load-short.yaml"), {"t_end": "1"}, list(range(1, 16)))}
     paths = {"qsdc": BAGS / "ac-step-load-short-qsdc" / "eve"}
-    for mode, (scenario, settings, ids) in runs.items():
-        # the whole run in one process (`qsdc attack` takes the true values from the run recording)
-        run_scenario(scenario, mode, settings, root / mode,
-                     compose=[f"network=plant,der1-{len(ids)},eavesdropper,recorder"])
-        paths[mode] = root / mode / "eve"
+    # each run in one process (`qsdc attack` takes the true values from the run recording), both at once
+    outs = ros_runs([(scenario, mode, settings, root / mode,
+                      dict(compose=[f"network=plant,der1-{len(ids)},eavesdropper,recorder"]))
+                     for mode, (scenario, settings, ids) in runs.items()])
+    paths.update({mode: out / "eve" for mode, out in zip(runs, outs)})
     return paths
 
 

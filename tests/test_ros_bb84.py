@@ -16,7 +16,7 @@ import pytest
 
 import rclpy
 
-from helpers import assert_bit_identical, ros_run
+from helpers import assert_bit_identical, ros_runs
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.scenario import load_scenario
@@ -35,10 +35,10 @@ def runs(tmp_path_factory):
     1>2) ROS runs: their output folders."""
     base = tmp_path_factory.mktemp("bb84")
     Keystore.generate([(1, 2), (2, 3), (1, 3)]).save(base / "keys.yaml")
-    ros_run("three-node", KEYED, SETTINGS, base / "clean", compose=["lockstep=plant,der1-3,eavesdropper,recorder"],
-            keystore=str(base / "keys.yaml"))
-    ros_run("three-node", KEYED, SETTINGS, base / "attacked", intercept_resend=True, intercept_links="1>2",
-            recorder=False)
+    ros_runs([("three-node", KEYED, SETTINGS, base / "clean",
+               dict(compose=["lockstep=plant,der1-3,eavesdropper,recorder"], keystore=str(base / "keys.yaml"))),
+              ("three-node", KEYED, SETTINGS, base / "attacked",
+               dict(intercept_resend=True, intercept_links="1>2", recorder=False))])  # both at once
     return base / "clean", base / "attacked"
 
 

@@ -7,7 +7,7 @@ import re
 import numpy as np
 import pytest
 
-from helpers import assert_nobody_silent, assert_same_columns, ros_run
+from helpers import assert_nobody_silent, assert_same_columns, ros_runs
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.security.keystore import Keystore
 
@@ -28,9 +28,16 @@ def runs(tmp_path_factory):
     plan = {"clean-auth": {"keystore": keys}, "forge": {"attack": "forge:1>2:0.3"},
             "forge-auth": {"attack": "forge:1>2:0.3", "keystore": keys},
             "replay": {"attack": "replay:1>2:50"}, "replay-auth": {"attack": "replay:1>2:50", "keystore": keys}}
-    for name, options in plan.items():  # the attacked network in one process (half the time), the forger apart
-        ros_run("three-node", "qsdc", SETTINGS, root / name, eavesdropper=False, recorder=False, compose=[COMPOSED],
-                **{k: str(v) for k, v in options.items()})
+    # the attacked network in one process (half the time), the forger apart. The runs with authentication at once;
+    # those without one at a time: what a forged or replayed packet does there depends on its reaching DER 2
+    # before DER 1's own (the forger sends it ahead, on hearing DER 1's previous one), a race that runs competing
+    # for the cores can make the forger lose (measured: five runs at once left phi_2 within 0.03 rad of pi/3)
+    runs = [("three-node", "qsdc", SETTINGS, root / name,
+             dict(eavesdropper=False, recorder=False, compose=[COMPOSED], **{k: str(v) for k, v in options.items()}))
+            for name, options in plan.items()]
+    for run in [r for r in runs if not r[3].name.endswith("-auth")]:
+        ros_runs([run])
+    ros_runs([r for r in runs if r[3].name.endswith("-auth")])
     return root
 
 

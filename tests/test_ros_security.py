@@ -9,7 +9,7 @@ import re
 import numpy as np
 import pytest
 
-from helpers import assert_bit_identical, assert_nobody_silent, ros_run
+from helpers import assert_bit_identical, assert_nobody_silent, ros_run, ros_runs
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.scenario import load_scenario
@@ -19,14 +19,26 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 KEYED = "qsdc-keyed"
 
 
+CHECKED = {"t_end": "3", "check_fraction": "0.1"}
+
+
+@pytest.fixture(scope="module")
+def attacked(tmp_path_factory):
+    """attacker -> the output folder of its intercept-resend run on link 1>2 (both runs at once). Plant, DERs and
+    the attacker (the eavesdropper) in one process: what is checked does not depend on the layout (a process per
+    node: the attacked BB84 run of tests/test_ros_bb84.py)."""
+    root = tmp_path_factory.mktemp("check-pairs")
+    outs = ros_runs([("three-node", KEYED, CHECKED, root / attacker,
+                      dict(intercept_resend=True, attacker=attacker, intercept_links="1>2",
+                           compose=["network=plant,der1-3,eavesdropper"], recorder=False))
+                     for attacker in sorted(ATTACKERS)])
+    return dict(zip(sorted(ATTACKERS), outs))
+
+
 @pytest.mark.parametrize("attacker", sorted(ATTACKERS))
-def test_check_pairs_catch_intercept_resend_over_ros_as_in_process(tmp_path, attacker):
-    settings = {"t_end": "3", "check_fraction": "0.1"}
-    # plant, DERs and the attacker (the eavesdropper) in one process: what is checked does not depend on the
-    # layout (a process per node: the attacked BB84 run of tests/test_ros_bb84.py)
-    out = ros_run("three-node", KEYED, settings, tmp_path / attacker, intercept_resend=True, attacker=attacker,
-                  intercept_links="1>2", compose=["network=plant,der1-3,eavesdropper"], recorder=False)
-    scenario = load_scenario("three-node", settings)
+def test_check_pairs_catch_intercept_resend_over_ros_as_in_process(attacked, attacker):
+    out = attacked[attacker]
+    scenario = load_scenario("three-node", CHECKED)
     inproc = run_inproc(scenario, KEYED, channel=ATTACKERS[attacker]({(1, 2)}, seed=scenario.settings["seed"]))
     assert_bit_identical(out, inproc)
     alarms = json.loads((out / "summary.json").read_text())["alarms"]
