@@ -15,11 +15,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from helpers import (LIVE_T_END, PATIENT, LiveRun, StepZero, compressed_scenario,  # noqa: F401 (see below)
-                     ros_run, run_live)
+from helpers import LIVE_T_END, PATIENT, LiveRun, StepZero, compressed_scenario, ros_runs, run_live
 
-# compressed_scenario is imported here only for tests/test_ros_hosts.py, which still says `from conftest import
-# compressed_scenario`; once it imports it from helpers, drop it from the import above.
+# (tests/test_ros_hosts.py still says `from conftest import compressed_scenario`, which this import serves until
+# it imports it from helpers)
 
 
 def _ros_missing() -> str | None:
@@ -193,17 +192,66 @@ def three_node_live_run(tmp_path_factory) -> LiveRun:
 
 
 #: how the session's ROS run of the short ac-step-load lays out its 15 DERs: four to a process, so that some links
-#: stay inside a process and others cross between processes (one DER per process: the three-node run of
-#: tests/test_ros_run.py; everything in one process: tests/test_ros_composition.py)
+#: stay inside a process and others cross between processes (one DER per process: the three-node live run;
+#: everything in one process: the three-node run of tests/test_ros_composition.py)
 SHORT_AC_DERS_PER_PROCESS = 4
 
 
 @pytest.fixture(scope="session")
-def short_ac_step_load_ros(tmp_path_factory, short_ac_step_load):
+def ring_scenario(tmp_path_factory):
+    """ac-ring with its load step at 0.2 s and t_end 0.3 s (the step inside a short run)."""
+    return compressed_scenario(tmp_path_factory.mktemp("scenarios") / "ac-ring-short.yaml", "ac-ring", (0.2,),
+                               "0.3 s")
+
+
+@pytest.fixture(scope="session")
+def composed_ros_runs(request, tmp_path_factory, short_ac_step_load, ring_scenario):
+    """Fixture name -> output folder (or the exception it failed with) of the session's composed ROS runs, those
+    that a collected test asks for, run at once (helpers.ros_runs: their start-up and shutdown waits overlap).
+    Each with the patient timeouts; the nodes whose layout the tests do not check share a process."""
+    root = tmp_path_factory.mktemp("composed-ros")
+    runs = {
+        # 15 DERs, four to a process; plant, eavesdropper and recorder in one more
+        "short_ac_step_load_ros": (str(short_ac_step_load), "qsdc", {}, root / "short-ac",
+                                   dict(ders_per_process=SHORT_AC_DERS_PER_PROCESS,
+                                        compose=["core=plant,eavesdropper,recorder"])),
+        # three-node, plant, DERs and both recorders in one process
+        "three_node_all_in_one": ("three-node", "qsdc", {"t_end": "1"}, root / "all-in-one",
+                                  dict(compose=["everything=plant,der1-3,eavesdropper,recorder"])),
+        # ac-ring of 50 microgrids: 150 DERs, 50 to a process; plant and eavesdropper in one more; no run recorder
+        "ring_150_ros": (str(ring_scenario), "qsdc", {"microgrids": "50"}, root / "ring",
+                         dict(ders_per_process=50, compose=["core=plant,eavesdropper"], recorder=False)),
+    }
+    asked = {name for item in request.session.items for name in getattr(item, "fixturenames", ())}
+    chosen = [name for name in runs if name in asked] or list(runs)
+    return dict(zip(chosen, ros_runs([runs[name] for name in chosen], return_errors=True)))
+
+
+def _composed(runs: dict, name: str) -> Path:
+    out = runs[name]
+    if isinstance(out, BaseException):
+        raise out
+    return out
+
+
+@pytest.fixture(scope="session")
+def short_ac_step_load_ros(composed_ros_runs) -> Path:
     """The output folder of the session's ROS run of :func:`short_ac_step_load` (QSDC, eavesdropper and recorder,
-    :data:`SHORT_AC_DERS_PER_PROCESS` DERs to a process, the patient timeouts of helpers.PATIENT)."""
-    out = tmp_path_factory.mktemp("short-ac-ros") / "run"
-    return ros_run(str(short_ac_step_load), "qsdc", {}, out, ders_per_process=SHORT_AC_DERS_PER_PROCESS)
+    :data:`SHORT_AC_DERS_PER_PROCESS` DERs to a process). Checked by tests/test_ros_run.py (trajectories) and
+    tests/test_ros_composition.py (layout, recordings)."""
+    return _composed(composed_ros_runs, "short_ac_step_load_ros")
+
+
+@pytest.fixture(scope="session")
+def three_node_all_in_one(composed_ros_runs) -> Path:
+    """The output folder of three-node (QSDC, t_end 1 s) with every node in one process."""
+    return _composed(composed_ros_runs, "three_node_all_in_one")
+
+
+@pytest.fixture(scope="session")
+def ring_150_ros(composed_ros_runs) -> Path:
+    """The output folder of :func:`ring_scenario` at 50 microgrids (150 DERs) over ROS (no run recorder)."""
+    return _composed(composed_ros_runs, "ring_150_ros")
 
 
 @pytest.fixture(scope="session")

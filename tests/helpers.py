@@ -27,8 +27,9 @@ from qsdc_ros.quantum.states import qubit_state
 #: Lockstep timeouts of the ROS runs whose trajectories a test compares with the in-process engine's (s). A DER
 #: the plant waits for in vain (``timeout``), or a neighbour a DER steps without (``neighbour_timeout``), changes
 #: the trajectories; on a loaded machine a step can take over a second, so these are far beyond any step and a
-#: run only ever reaches them when something is broken (which :func:`assert_nobody_silent` then names).
-PATIENT = {"timeout": 30.0, "neighbour_timeout": 15.0}
+#: run only ever reaches them when something is broken (which :func:`assert_nobody_silent` then names). The
+#: start-up limit leaves room for several runs starting at once (:func:`ros_runs`) on a busy machine.
+PATIENT = {"timeout": 30.0, "neighbour_timeout": 15.0, "startup_timeout": 300.0}
 
 
 def random_qubit(rng: np.random.Generator, mixed: bool) -> np.ndarray:
@@ -106,12 +107,13 @@ def ros_run(scenario: str, controller: str | None, settings: dict, out: Path, **
     return out
 
 
-def ros_runs(runs: list[tuple]) -> list[Path]:
+def ros_runs(runs: list[tuple], return_errors: bool = False) -> list:
     """Several ROS runs at once, each as :func:`ros_run` would run it: ``runs`` holds ``(scenario, controller,
     settings, out, options)`` tuples; returns the ``out`` folders. Each run has a free ROS domain of its own; the
     processes are started one run after the other from this thread (their parent-death signal is bound to it),
     then every run is awaited and stopped on a thread of its own, so that the runs' start-up and shutdown waits
-    overlap. Raises the first run's error, after stopping every run."""
+    overlap. Raises the first run's error, after stopping every run (with ``return_errors``: a failed run's
+    exception takes the place of its folder in the list)."""
     import contextlib
 
     from qsdc_ros.plan import build_plan
@@ -145,10 +147,13 @@ def ros_runs(runs: list[tuple]) -> list[Path]:
             for run in started:  # after a failure or a timeout here; a no-op for runs already stopped
                 run.stop()
                 run.close()
+    outs = [out for *_, out, _options in runs]
+    if return_errors:
+        return [error if error is not None else out for error, out in zip(errors, outs)]
     for error in errors:
         if error is not None:
             raise error
-    return [out for *_, out, _options in runs]
+    return outs
 
 
 def silences(out: Path) -> list[str]:

@@ -31,8 +31,11 @@ def test_forwarded_states_are_unbiased_collapsed_and_detectable():
 
 @pytest.mark.slow
 def test_intercept_resend_wrecks_control_and_only_on_the_chosen_links(inproc_run):
-    scenario = load_scenario("ac-step-load")
-    clean = inproc_run("ac-step-load", "qsdc")[0].metrics
+    # the first 9.9 s: settled from the start (clean: at 60 Hz, sharing equal) and before the load step at 10 s;
+    # the attacked run is far from both by then (measured: 0.21 Hz off, sharing spread 1.7)
+    settings = {"t_end": "9.9"}
+    scenario = load_scenario("ac-step-load", settings)
+    clean = inproc_run("ac-step-load", "qsdc", traffic=False, **settings)[0].metrics
     eve = InterceptResend(seed=1)
     attacked = run_inproc(scenario, "qsdc", channel=eve).metrics
     assert clean["final_freq_dev_hz"] < 0.01 and attacked["final_freq_dev_hz"] > 0.05

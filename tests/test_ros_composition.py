@@ -7,7 +7,7 @@ import re
 import numpy as np
 import pytest
 
-from helpers import assert_bit_identical, compressed_scenario, ros_run
+from helpers import assert_bit_identical
 from plant_watcher import watched_run
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.plan import build_plan, load_plan, topics
@@ -32,26 +32,17 @@ def test_composed_short_ac_step_load_records_every_packet_and_state(short_ac_ste
     assert run.complete and run.count(topics.PLANT_STATE) == steps + 1
 
 
-THREE_NODE = {"t_end": "1"}
-
-
-@pytest.fixture(scope="module")
-def all_in_one(tmp_path_factory):
-    """three-node with plant, DERs, eavesdropper and recorder composed into one process: its output folder."""
-    return ros_run("three-node", "qsdc", THREE_NODE, tmp_path_factory.mktemp("all-in-one") / "run",
-                   compose=["everything=plant,der1-3,eavesdropper,recorder"])
-
-
-def test_the_whole_run_in_one_process_is_bit_identical_and_records_everything(all_in_one, inproc_run):
-    assert_bit_identical(all_in_one, inproc_run("three-node", "qsdc", traffic=False, **THREE_NODE)[0])
-    eve = Recording(all_in_one / "eve")
+def test_the_whole_run_in_one_process_is_bit_identical_and_records_everything(three_node_all_in_one, inproc_run):
+    assert_bit_identical(three_node_all_in_one, inproc_run("three-node", "qsdc", traffic=False, t_end=1)[0])
+    eve = Recording(three_node_all_in_one / "eve")
     assert eve.complete and len(eve.topics()) == 6 and all(eve.count(t) == 100 for t in eve.topics())
-    assert Recording(all_in_one / "run").count(topics.PLANT_STATE) == 101
+    assert Recording(three_node_all_in_one / "run").count(topics.PLANT_STATE) == 101
 
 
-def test_ders_in_one_process_are_nodes_with_their_own_registers(all_in_one):
-    assert sorted(p.name for p in (all_in_one / "logs").glob("*.log")) == ["everything.log"]
-    log = (all_in_one / "logs" / "everything.log").read_text()
+def test_ders_in_one_process_are_nodes_with_their_own_registers(three_node_all_in_one):
+    logs = three_node_all_in_one / "logs"
+    assert sorted(p.name for p in logs.glob("*.log")) == ["everything.log"]
+    log = (logs / "everything.log").read_text()
     for der in (1, 2, 3):  # each node logs its own links under its own name
         published = re.findall(rf"\[qsdc_der{der}\]: published (\d+) packets on (\S+)", log)
         assert len(published) == 2 and all(int(n) == 100 for n, _ in published)
@@ -88,17 +79,13 @@ def test_a_killed_process_of_five_ders_is_ridden_through_and_its_ders_rejoin_aft
     assert all(np.any(cols[f"connected_{i}"] == 0.0) and cols[f"connected_{i}"][-1] == 1.0 for i in victims)
 
 
-def test_the_150_der_ring_over_ros_is_bit_identical_to_the_batched_engine(tmp_path, inproc_run):
+def test_the_150_der_ring_over_ros_is_bit_identical_to_the_batched_engine(ring_150_ros, ring_scenario, inproc_run):
     """ac-ring of 50 microgrids (150 DER nodes, 50 to a process) with its load step inside a 0.3 s run. (The
     ring of 5 is ac-step-load's network, whose composed run is above.)"""
-    path = compressed_scenario(tmp_path / "ring.yaml", "ac-ring", (0.2,), "0.3 s")
-    settings = {"microgrids": "50"}
-    # no run recorder: this test reads the eavesdropper's recording only (the run recorder of a composed run: above)
-    out = ros_run(str(path), "qsdc", settings, tmp_path / "ring", ders_per_process=50, recorder=False)
-    inproc = inproc_run(str(path), "qsdc", traffic=False, path="batched", **settings)[0]
+    inproc = inproc_run(str(ring_scenario), "qsdc", traffic=False, path="batched", microgrids=50)[0]
     assert inproc.engine_path == "batched" and inproc.events and all(t == 0.2 for t, _ in inproc.events)
-    assert_bit_identical(out, inproc)
-    eve = Recording(out / "eve")  # every link, both ways, one packet a step (nobody disconnects)
+    assert_bit_identical(ring_150_ros, inproc)
+    eve = Recording(ring_150_ros / "eve")  # every link, both ways, one packet a step (nobody disconnects)
     links = inproc.scenario.spec.params.communication
     assert eve.complete and {t: eve.count(t) for t in eve.topics()} == {
         topics.channel_topic(a, b): inproc.scenario.n_steps for i, j in links for a, b in ((i, j), (j, i))}
