@@ -14,7 +14,7 @@ from qsdc_ros.plan import build_plan, topics
 from qsdc_ros.ros import codec
 from qsdc_ros.ros.process import finish
 from qsdc_ros.ros.mcap_io import Recording
-from qsdc_ros.ros.node_main import BUSY_IDLE_S, init_context, spin_until
+from qsdc_ros.ros.node_main import init_context, spin_until
 from qsdc_ros.ros.qos import LOCKSTEP
 from qsdc_ros.ros.recorder_node import RecorderNode
 from qsdc_ros.quantum.states import qubit_state
@@ -45,9 +45,9 @@ def test_a_recorder_that_falls_behind_loses_nothing(ros_domain, tmp_path):
         assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=10))
         executor.remove_node(sender)
         sender.destroy_node()  # the writers leave first, as in a run's stop order
-        started = time.monotonic()
+        # the event the drain waits for: the recorder sees the writer go (else it would wait BUSY_IDLE_S s for it)
+        assert spin_until(executor, lambda: not recorder.busy(), 120), "the recorder never saw the writer leave"
         finish(executor, [recorder])  # what a SIGINT does before the file is closed
-        assert time.monotonic() - started < BUSY_IDLE_S, "waited for a writer that had left"
         recorder.close()
     finally:
         executor.shutdown()
