@@ -93,9 +93,12 @@ def test_interrupted_launcher_leaves_no_process_and_a_closed_mcap(tmp_path):
     out = tmp_path / "interrupted"
     plant_log = out / "logs" / "plant.log"
     with open(tmp_path / "launcher.txt", "w") as output:
+        # started with SIGINT ignored, as a shell starts a background job (``qsdc run ... &``): the launcher must
+        # still stop on it
         launcher = subprocess.Popen([sys.executable, "-m", "qsdc_ros.cli", "run", "three-node", "--engine", "ros",
                                      "--out", str(out), "--set", "t_end=600"], stdout=output,
-                                    stderr=subprocess.STDOUT, text=True)
+                                    stderr=subprocess.STDOUT, text=True,
+                                    preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
     try:
         wait_for("the lockstep under way (the plant's progress)",
                  lambda: plant_log.exists() and "progress" in plant_log.read_text(), 90,

@@ -317,11 +317,17 @@ def run_ros(plan: RunPlan, outdir, progress=None, host: str | None = None) -> Ru
         On Ctrl-C or SIGTERM, after stopping everything cleanly.
     """
     run = RosRun(plan, outdir, host)
-    previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
+    if threading.current_thread() is not threading.main_thread():  # signal handlers are the main thread's
+        return run.run(progress)
+    # SIGINT too: a process started in the background by a shell (``qsdc run ... &``, a CI script) inherits
+    # SIGINT ignored, and Python then never raises KeyboardInterrupt: the run would go on to its end
+    previous = {sig: signal.signal(sig, handler) for sig, handler in
+                ((signal.SIGTERM, _terminate_as_interrupt), (signal.SIGINT, signal.default_int_handler))}
     try:
         return run.run(progress)
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def run_scenario(scenario: str, controller: str | None, settings: dict, outdir, progress=None, **plan_options) -> RunEnd:
