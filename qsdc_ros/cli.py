@@ -11,7 +11,7 @@ import warnings
 from pathlib import Path
 
 from . import __version__
-from .scenario.errors import one_line
+from .spec.errors import one_line
 
 EXIT_USAGE = 2
 
@@ -143,7 +143,7 @@ def cmd_run(args) -> int:
         return EXIT_USAGE
     scenario = _load_scenario(args)
     if scenario.kind == "eve":
-        from .security.eve_single_qubit import run_eve_experiment
+        from .eve.single_qubit import run_eve_experiment
 
         s = scenario.settings
         result = run_eve_experiment(s["phase"], s["shots"], s["trials"], s["seed"])
@@ -421,10 +421,10 @@ def cmd_attack(args) -> int:
 
 def _attack_inproc(args) -> int:
     from .engine.factory import check_controller, communication_edges
+    from .eve.attacks import write_attack_report
+    from .eve.capture import attack_inproc
     from .scenario import load_scenario
-    from .scenario.graph import parse_links
-    from .security.attacks import write_attack_report
-    from .security.capture import attack_inproc
+    from .spec.graph import parse_links
 
     scenario = load_scenario(args.inproc, _parse_sets(args.set))
     if not _has_links(scenario):
@@ -463,8 +463,8 @@ def cmd_intercept(args) -> int:
     from .control.registry import controller_kind
     from .engine import run_inproc
     from .engine.factory import check_controller, communication_edges
-    from .scenario.graph import parse_links
-    from .security.intercept_resend import ATTACKERS
+    from .eve.intercept_resend import ATTACKERS
+    from .spec.graph import parse_links
 
     scenario = _load_scenario(args)
     if not _has_links(scenario):
@@ -483,7 +483,7 @@ def cmd_intercept(args) -> int:
 
     exchange_eve = None
     if controller_kind(controller).keyed and scenario.settings["link_keys"] == "bb84":
-        from .security.intercept_resend import Bb84InterceptResend
+        from .eve.intercept_resend import Bb84InterceptResend
 
         exchange_eve = Bb84InterceptResend(links, seed=scenario.settings["seed"])
     clean = run_inproc(scenario, controller, progress("clean"))
@@ -519,10 +519,10 @@ def cmd_intercept(args) -> int:
 
 def cmd_keys(args) -> int:
     from .engine.factory import communication_edges
-    from .scenario.graph import parse_links
-    from .security.intercept_resend import Bb84InterceptResend
+    from .eve.intercept_resend import Bb84InterceptResend
     from .security.key_exchange import exchange_keys
     from .security.keystore import Keystore
+    from .spec.graph import parse_links
 
     scenario = _load_scenario(args)
     if not _has_links(scenario):
@@ -549,9 +549,9 @@ def cmd_keys(args) -> int:
 
 
 def cmd_detect(args) -> int:
+    from .eve.detection import detection_report
     from .plots.detection import plot_detection
-    from .scenario.quantities import QuantityError, parse_quantity
-    from .security.detection import detection_report
+    from .spec.quantities import QuantityError, parse_quantity
 
     try:
         fractions = [float(x) for x in args.fractions.split(",") if x.strip()]

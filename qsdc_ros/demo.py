@@ -86,8 +86,8 @@ def paper_demo(outdir: Path) -> int:
     """``qsdc demo --paper``: every paper scenario in process (comparisons for the microgrids); exit status."""
     from .engine import run_inproc
     from .engine.compare import compare
+    from .eve.single_qubit import run_eve_experiment
     from .scenario import load_scenario
-    from .security.eve_single_qubit import run_eve_experiment
 
     for name in ("three-node", "two-node-mixed"):
         for controller in ("qsdc", "qdc"):

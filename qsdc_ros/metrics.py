@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .grid.trajectory import Trajectory
-from .scenario.events import Connection, DroopChange, LoadStep, MixingEvent
+from .spec.events import Connection, DroopChange, LoadStep, MixingEvent
 
 #: AC restoration band: every connected DER within this of the nominal frequency (Hz)
 AC_RESTORE_BAND_HZ = 0.01

@@ -264,8 +264,8 @@ def inproc_run():
     modules need (the 30 s ac-step-load QSDC run) is asked for with the default, so whichever test comes first
     computes it for all."""
     from qsdc_ros.engine import run_inproc
+    from qsdc_ros.eve.capture import TrafficCapture
     from qsdc_ros.scenario import load_scenario
-    from qsdc_ros.security.capture import TrafficCapture
 
     captured, plain = {}, {}
 

@@ -20,7 +20,7 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, settings, strategies as st
 
-from qsdc_ros.scenario.quantities import UNITS
+from qsdc_ros.spec.quantities import UNITS
 
 #: cases each fuzz test must have run; hypothesis may stop short of max_examples, so each test counts its own
 CASES = 2000
@@ -52,7 +52,7 @@ def assert_one_line(message: str) -> None:
 def has_key(doc, key: str) -> bool:
     """True when the parsed YAML document ``doc`` has the key path ``key``, as the scenario reader names keys in
     messages: ``a.b`` inside a mapping, ``a[3]`` inside a list, ``""`` for the document itself."""
-    from qsdc_ros.scenario.errors import one_line
+    from qsdc_ros.spec.errors import one_line
 
     if key == "":
         return True

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from qsdc_ros.eve.attacks import LinkTraffic, measure_copies, run_attacks
 from qsdc_ros.quantum.states import qubit_state
-from qsdc_ros.security.attacks import LinkTraffic, measure_copies, run_attacks
 from qsdc_ros.security.link_keys import LinkKeys
 
 BAGS = Path(__file__).resolve().parent.parent / "bags"

@@ -6,8 +6,8 @@ import pytest
 from qsdc_ros.control.quantum_batch import ThetaStreams
 from qsdc_ros.control.quantum_controller import der_rng
 from qsdc_ros.engine import run_inproc
+from qsdc_ros.eve.intercept_resend import InterceptResend
 from qsdc_ros.scenario import load_scenario
-from qsdc_ros.security.intercept_resend import InterceptResend
 
 TOLERANCE = 1e-12  # the required agreement; the two paths are in fact bit-identical (equal arrays)
 

@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 from qsdc_ros.engine import run_inproc
+from qsdc_ros.eve.intercept_resend import Bb84InterceptResend
 from qsdc_ros.scenario import load_scenario
 from qsdc_ros.security.bb84 import Bb84Alice, Bb84Bob, Bb84Config, final_length
 from qsdc_ros.security.bb84_messages import ClassicalMessage, QubitBatch
-from qsdc_ros.security.intercept_resend import Bb84InterceptResend
 from qsdc_ros.security.key_exchange import exchange_keys, exchange_link
 from qsdc_ros.security.reconciliation import Cascade, block_parities, permutation
 from qsdc_ros.security.toeplitz import toeplitz_hash
@@ -135,9 +135,9 @@ def _der_exchanges(scenario, eve=None, order_seed=0):
     """Every DER's DerKeyExchange of ``scenario``, their messages carried in a shuffled order (as a transport
     with per-link order only may deliver them); the DERs by id."""
     from qsdc_ros.engine.factory import communication_edges
-    from qsdc_ros.scenario.graph import neighbours
     from qsdc_ros.security.der_exchange import DerKeyExchange
     from qsdc_ros.security.link_keys import LinkKeys
+    from qsdc_ros.spec.graph import neighbours
 
     s, edges = scenario.settings, communication_edges(scenario)
     auth = LinkKeys.pre_shared(s["key_seed"], edges)

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from qsdc_ros.control.links import IncomingLink, link_pair
-from qsdc_ros.security.detection import attack_failure, failure_rates
+from qsdc_ros.eve.detection import attack_failure, failure_rates
+from qsdc_ros.eve.intercept_resend import EstimateResend, InterceptResend
 from qsdc_ros.security.estimation import CHECK_FAILURE_BOUND
-from qsdc_ros.security.intercept_resend import EstimateResend, InterceptResend
 from qsdc_ros.security.keystore import Keystore
 from qsdc_ros.security.link_keys import LinkKeys
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from qsdc_ros.engine import run_inproc
+from qsdc_ros.eve.detection import alarm_step, detection_report
+from qsdc_ros.eve.intercept_resend import ATTACKERS
 from qsdc_ros.scenario import load_scenario
-from qsdc_ros.security.detection import alarm_step, detection_report
-from qsdc_ros.security.intercept_resend import ATTACKERS
 
 
 def attacked(attacker: str, fraction: float = 1.0, **settings):

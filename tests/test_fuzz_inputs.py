@@ -28,8 +28,8 @@ from qsdc_ros.cli import UsageError, build_parser, main
 from qsdc_ros.plan import PlanError, build_plan, check_plan, load_plan
 from qsdc_ros.scenario import ScenarioError, load_scenario
 from qsdc_ros.scenario.loader import COMMON_SETTINGS, KINDS, MAX_STEPS, SCENARIO_DIR
-from qsdc_ros.scenario.params import PARAMS_DIR
 from qsdc_ros.security.keystore import Keystore
+from qsdc_ros.spec.params import PARAMS_DIR
 
 BUILTIN = {p.stem: yaml.safe_load(p.read_text()) for p in sorted(SCENARIO_DIR.glob("*.yaml"))}
 PARAMS = {p.stem: yaml.safe_load(p.read_text()) for p in sorted(PARAMS_DIR.glob("*.yaml"))}

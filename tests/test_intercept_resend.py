@@ -7,9 +7,9 @@ import pytest
 
 from qsdc_ros.control.signals import TwinPair
 from qsdc_ros.engine import run_inproc
+from qsdc_ros.eve.intercept_resend import InterceptResend, swap_test_failure
 from qsdc_ros.quantum.states import bloch_vector, qubit_state
 from qsdc_ros.scenario import load_scenario
-from qsdc_ros.security.intercept_resend import InterceptResend, swap_test_failure
 
 
 def test_forwarded_states_are_unbiased_collapsed_and_detectable():

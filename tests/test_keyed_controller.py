@@ -7,9 +7,9 @@ import pytest
 
 from qsdc_ros.control.quantum_controller import QuantumController
 from qsdc_ros.control.signals import Measurement, TwinPair
+from qsdc_ros.eve.attacks import run_attacks
 from qsdc_ros.quantum.register import LocalRegister
 from qsdc_ros.quantum.states import bloch_vector, depolarize, qubit_state
-from qsdc_ros.security.attacks import run_attacks
 from qsdc_ros.security.link_keys import LinkKeys
 
 

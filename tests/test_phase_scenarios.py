@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from qsdc_ros.engine import run_inproc
+from qsdc_ros.eve.single_qubit import run_eve_experiment
 from qsdc_ros.scenario import load_scenario
-from qsdc_ros.security.eve_single_qubit import run_eve_experiment
 
 
 @pytest.mark.parametrize("controller", ["qsdc", "qdc"])

@@ -19,8 +19,8 @@ import rclpy
 from helpers import assert_bit_identical, ros_runs
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.engine.result import read_columns_csv
+from qsdc_ros.eve.intercept_resend import ATTACKERS, Bb84InterceptResend
 from qsdc_ros.scenario import load_scenario
-from qsdc_ros.security.intercept_resend import ATTACKERS, Bb84InterceptResend
 from qsdc_ros.security.key_exchange import exchange_keys
 from qsdc_ros.security.keystore import Keystore
 

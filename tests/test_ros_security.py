@@ -12,8 +12,8 @@ import pytest
 from helpers import assert_bit_identical, assert_nobody_silent, ros_run, ros_runs
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.engine.result import read_columns_csv
+from qsdc_ros.eve.intercept_resend import ATTACKERS
 from qsdc_ros.scenario import load_scenario
-from qsdc_ros.security.intercept_resend import ATTACKERS
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 KEYED = "qsdc-keyed"

@@ -5,7 +5,7 @@ import textwrap
 import pytest
 
 from qsdc_ros.scenario import ScenarioError, available_scenarios, load_scenario
-from qsdc_ros.scenario.quantities import QuantityError, parse_quantity
+from qsdc_ros.spec.quantities import QuantityError, parse_quantity
 
 GOOD = """
 name: tiny

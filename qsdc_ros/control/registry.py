@@ -82,9 +82,9 @@ def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
     """What a DER's quantum controller needs of the channel's security: channel noise (every quantum mode);
     link secrets, check fraction, the sequential test and the DER's neighbours (keyed mode)."""
     from ..engine.factory import communication_edges
-    from ..scenario.graph import neighbours
     from ..security.link_keys import LinkKeys
     from ..security.sequential_test import design_cusum
+    from ..spec.graph import neighbours
 
     s = scenario.settings
     out = {"channel_noise": s["channel_noise"]}

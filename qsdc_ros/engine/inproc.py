@@ -52,7 +52,7 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         Called as ``progress(step, n_steps)`` now and then.
     channel : callable, optional
         ``channel(step, source, destination, payload) -> payload``: what the link does
-        to a packet (an attacker such as :class:`~qsdc_ros.security.intercept_resend.InterceptResend`);
+        to a packet (an attacker such as :class:`~qsdc_ros.eve.intercept_resend.InterceptResend`);
         the identity when omitted. Runs on the per-DER path.
     path : {"auto", "batched", "per-der"}
         ``auto``: batched unless :func:`per_der_reason` gives a reason; ``batched`` refuses
@@ -62,7 +62,7 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         or with ``link_keys = bb84`` the outcome of an in-process BB84 exchange.
     key_exchange_eve : callable, optional
         With ``link_keys = bb84``: what the quantum channel does to the exchange's qubits
-        (:class:`~qsdc_ros.security.intercept_resend.Bb84InterceptResend`), as ``qsdc keys --intercept-resend``.
+        (:class:`~qsdc_ros.eve.intercept_resend.Bb84InterceptResend`), as ``qsdc keys --intercept-resend``.
 
     Returns
     -------

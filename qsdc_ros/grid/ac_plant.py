@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..scenario.ac_spec import AcSpec
-from ..scenario.errors import ScenarioError
-from ..scenario.events import LoadStep
+from ..spec.ac import AcSpec
+from ..spec.errors import ScenarioError
+from ..spec.events import LoadStep
 from .ac_equilibrium import droop_equilibrium
 from .microgrid import MicrogridPlant
 from .network import FactorizedNetwork, ReducedNetwork, factorize_network, kron_reduce

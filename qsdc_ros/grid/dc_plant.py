@@ -20,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-from ..scenario.dc_spec import DcSpec, parallel
-from ..scenario.events import LoadStep
+from ..spec.dc import DcSpec, parallel
+from ..spec.events import LoadStep
 from .microgrid import MicrogridPlant
 from .network import ReducedNetwork, kron_reduce
 

@@ -6,7 +6,7 @@ from typing import Iterable
 
 import numpy as np
 
-from ..scenario.events import MixingEvent
+from ..spec.events import MixingEvent
 
 
 class EventQueue:

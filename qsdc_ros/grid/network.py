@@ -26,16 +26,6 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-from ..scenario.graph import is_connected
-
-
-def check_electrically_connected(section, bus_ids, branches) -> None:
-    """Refuse a parameter file whose buses do not form one network."""
-    if not is_connected(bus_ids, branches):
-        missing = "" if section.has("lines") else "missing key; "
-        raise section.error("lines", f"{missing}the buses do not form one connected network")
-
-
 @dataclass
 class ReducedNetwork:
     """Y_red (sources x sources) and the map from source voltages to bus voltages."""

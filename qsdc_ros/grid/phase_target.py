@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..scenario.graph import neighbour_lists
-from ..scenario.phase_spec import PhaseSpec
+from ..spec.graph import neighbour_lists
+from ..spec.phase import PhaseSpec
 from .base import Plant, Readings
 from .events import MixingSchedule, plant_rng
 

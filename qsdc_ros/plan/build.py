@@ -9,10 +9,10 @@ from dataclasses import dataclass
 
 from ..control.registry import controller_kind
 from ..engine.factory import UnsupportedController, build_plant, check_controller, communication_edges, der_ids
-from ..scenario.errors import ScenarioError
-from ..scenario.graph import parse_links
 from ..scenario.loader import load_scenario
-from ..scenario.reader import id_ranges
+from ..spec.errors import ScenarioError
+from ..spec.graph import parse_links
+from ..spec.reader import id_ranges
 from . import topics as names
 from .model import (ATTACKS, DISCOVERY, EXECUTORS, INTERCEPT_ATTACKERS, HostSpec, Link, LockstepSettings, NodeSpec,
                     PlanError, ProcessSpec, RosSettings, RunPlan, TopicSpec, parse_foxglove)

@@ -19,8 +19,8 @@ from typing import Any
 
 import yaml
 
-from ..scenario.errors import ScenarioError
-from ..scenario.reader import MISSING, Section, load_yaml
+from ..spec.errors import ScenarioError
+from ..spec.reader import MISSING, Section, load_yaml
 
 VERSION = 1
 ROLES = ("der", "plant", "eavesdropper", "recorder", "forger")

@@ -1,4 +1,4 @@
-"""``qsdc attack``: the attackers of :mod:`qsdc_ros.security.attacks` on recorded channel traffic.
+"""``qsdc attack``: the attackers of :mod:`qsdc_ros.eve.attacks` on recorded channel traffic.
 
 Reads the eavesdropper's recording (the bag directory ``eve``, or an ``.mcap`` file) and, for scoring, the
 true phases from the run recorder's recording ``run`` beside it (the commands' telemetry: the phase each DER
@@ -15,9 +15,9 @@ import numpy as np
 
 from ..control.registry import controller_kind
 from ..engine.factory import communication_edges
+from ..eve.attacks import AttackReport, LinkTraffic, run_attacks
 from ..metrics import wrap_angle
-from ..security.attacks import AttackReport, LinkTraffic, run_attacks
-from ..scenario.graph import parse_links
+from ..spec.graph import parse_links
 from .bag_dir import sibling
 from .mcap_io import Recording
 from .replot import scenario_of

@@ -23,8 +23,8 @@ from pathlib import Path
 
 import yaml
 
-from ..scenario.errors import ScenarioError, one_line
-from ..scenario.reader import load_yaml
+from ..spec.errors import ScenarioError, one_line
+from ..spec.reader import load_yaml
 from .mcap_io import NoRecording, NotARecording, RosbagMcapWriter, type_hash
 
 METADATA = "metadata.yaml"

@@ -29,7 +29,7 @@ from mcap.records import Channel, Chunk, ChunkIndex, Footer, Message, Metadata, 
 from mcap.stream_reader import StreamReader, breakup_chunk
 from mcap.writer import CompressionType, Writer
 
-from ..scenario.errors import one_line
+from ..spec.errors import one_line
 
 _SEPARATOR = "=" * 80
 _PRIMITIVE = re.compile(r"^(bool|byte|char|u?int(8|16|32|64)|float(32|64)|string|wstring|octet|double|float|"

@@ -12,7 +12,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
 from ..plan.model import EXECUTORS
-from ..scenario.errors import one_line
+from ..spec.errors import one_line
 
 #: node options that keep discovery light: no parameter services, no /rosout publisher
 LIGHT_NODE = {"start_parameter_services": False, "enable_rosout": False}

@@ -68,7 +68,7 @@ class RecorderNode(PlanNode):
     An eavesdropper is a recorder whose topics are the tapped links; with ``intercept_resend`` in its plan
     entry it also forwards a collapsed copy of each packet on the topic its receiver reads instead, and, with
     BB84 link keys, each qubit of the attacked links' exchanges measured in a random basis and resent as found
-    (:class:`~qsdc_ros.security.intercept_resend.Bb84InterceptResend`, as ``qsdc keys --intercept-resend``). With
+    (:class:`~qsdc_ros.eve.intercept_resend.Bb84InterceptResend`, as ``qsdc keys --intercept-resend``). With
     ``foxglove`` in its plan entry a recorder also serves what it records live (:mod:`.live_view`).
 
     Parameters
@@ -174,7 +174,7 @@ class RecorderNode(PlanNode):
         from qsdc_msgs.msg import ChannelPacket
         from qsdc_msgs.msg import QubitBatch as QubitBatchMsg
 
-        from ..security.intercept_resend import ATTACKERS, Bb84InterceptResend
+        from ..eve.intercept_resend import ATTACKERS, Bb84InterceptResend
 
         spec = self.spec
         links = {(link.source, link.destination) for link in spec.links} or None

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 
 from ..engine.result import RunResult, TelemetryLog
-from ..scenario.loader import SCENARIO_DIR, load_scenario
 from ..plan import topics as topic_names
-from ..scenario.errors import one_line
+from ..scenario.loader import SCENARIO_DIR, load_scenario
+from ..spec.errors import one_line
 from .codec import decode_telemetry
 from .mcap_io import NotARecording, Recording
 

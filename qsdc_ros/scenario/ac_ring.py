@@ -17,12 +17,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .ac_spec import AcLine, AcParameters, AcSpec, parse_ac_parameters
-from .errors import ScenarioError
-from .events import LoadStep, parse_grid_event, sort_events
+from ..spec.ac import AcLine, AcParameters, AcSpec, parse_ac_parameters
+from ..spec.errors import ScenarioError
+from ..spec.events import LoadStep, parse_grid_event, sort_events
+from ..spec.params import GRID_SCENARIO_KEYS, read_yaml, resolve_params
+from ..spec.reader import Section
 from .loader import MAX_DERS
-from .params import GRID_SCENARIO_KEYS, read_yaml, resolve_params
-from .reader import Section
 
 #: microgrids of the ring: at least 3, and at most MAX_DERS (the DER count, checked after, is the real bound)
 RING_SETTINGS = {"microgrids": ("ring_size", "microgrids in the ring (at least 3); M = 5 is the paper's network",

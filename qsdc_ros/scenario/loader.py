@@ -16,9 +16,9 @@ from typing import Any, Callable, Mapping
 import yaml
 
 from ..quantum.register import INTEGRATORS
-from .errors import ScenarioError
-from .quantities import QuantityError, parse_quantity
-from .reader import MISSING, Section, load_yaml
+from ..spec.errors import ScenarioError
+from ..spec.quantities import QuantityError, parse_quantity
+from ..spec.reader import MISSING, Section, load_yaml
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 

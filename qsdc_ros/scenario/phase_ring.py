@@ -9,10 +9,10 @@ template itself.
 
 from __future__ import annotations
 
-from .events import parse_mixing_event
-from .phase_spec import PhaseNode, PhaseSpec
+from ..spec.events import parse_mixing_event
+from ..spec.phase import PhaseNode, PhaseSpec
+from ..spec.reader import Section, load_yaml
 from .loader import MAX_DERS
-from .reader import Section, load_yaml
 
 RING_SETTINGS = {"nodes": ("ring_size", "quantum nodes on the ring (at least 3)", (3, MAX_DERS))}
 
@@ -24,7 +24,7 @@ def ring_edges(n: int) -> tuple[tuple[int, int], ...]:
 
 def parse_phase_ring_spec(top: Section, settings: dict) -> PhaseSpec:
     """A ``phase-ring`` scenario: ``template`` (a phase scenario), N = ``settings["nodes"]``, mixing ``events``."""
-    from .errors import ScenarioError
+    from ..spec.errors import ScenarioError
     from .loader import load_scenario, resolve_scenario_path
 
     top.unknown_keys({"name", "title", "paper", "kind", "controllers", "settings", "template", "events"})

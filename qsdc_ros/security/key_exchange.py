@@ -112,7 +112,7 @@ def exchange_keys(scenario, eve=None, keystore=None, progress=None) -> KeyExchan
         Its settings give the seed, ``bb84_qubits`` and ``channel_noise``.
     eve : callable, optional
         What the quantum channel does to each :class:`QubitBatch` (e.g.
-        :class:`~qsdc_ros.security.intercept_resend.Bb84InterceptResend`).
+        :class:`~qsdc_ros.eve.intercept_resend.Bb84InterceptResend`).
     keystore : Keystore, optional
         Pre-shared authentication keys; derived from ``key_seed`` when omitted.
     progress : callable, optional

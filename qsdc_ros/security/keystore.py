@@ -20,8 +20,8 @@ import re
 import secrets
 from pathlib import Path
 
-from ..scenario.errors import ScenarioError
-from ..scenario.reader import load_yaml
+from ..spec.errors import ScenarioError
+from ..spec.reader import load_yaml
 
 TAG_BYTES = 32
 

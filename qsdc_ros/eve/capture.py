@@ -3,7 +3,7 @@
 :class:`TrafficCapture` is a ``channel`` hook of
 :func:`~qsdc_ros.engine.inproc.run_inproc` that forwards every packet untouched
 and keeps a copy; :meth:`TrafficCapture.traffic` turns the copies into the
-:class:`~qsdc_ros.security.attacks.LinkTraffic` the attackers read, scored
+:class:`~qsdc_ros.eve.attacks.LinkTraffic` the attackers read, scored
 against the phase each packet was prepared from (the sender's phase after the
 previous step, from the run's telemetry), as ``qsdc attack`` does for ROS
 recordings.

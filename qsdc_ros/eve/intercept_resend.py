@@ -32,9 +32,9 @@ import numpy as np
 
 from ..control.signals import TwinPair, identical_twins
 from ..quantum.states import bloch_vector, qubit_state
-from .bb84 import BASIS_STATES, probability_of_zero
-from .bb84_messages import QubitBatch
-from .estimation import optimal_povm
+from ..security.bb84 import BASIS_STATES, probability_of_zero
+from ..security.bb84_messages import QubitBatch
+from ..security.estimation import optimal_povm
 
 
 def swap_test_failure(first: np.ndarray, second: np.ndarray) -> float:

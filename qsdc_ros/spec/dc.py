@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .graph import check_connected, parse_edges
+from .graph import check_connected, check_electrically_connected, parse_edges
 from .params import der_sections, parse_grid_spec
 from .reader import Section
 
@@ -77,7 +77,6 @@ def parse_dc_parameters(p: Section) -> DcParameters:
                           p.quantity("filter_cutoff", "angular_frequency", above=0.0),
                           p.quantity("pinner_gain", "gain_dc", above=0.0), p.quantity("dapi_gain", "time", above=0.0),
                           der_bus, droop, resistance, tuple(lines), loads, comm)
-    from ..grid.network import check_electrically_connected
     check_electrically_connected(p, params.bus_ids, [(a, b) for a, b, _ in lines])
     return params
 

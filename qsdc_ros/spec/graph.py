@@ -64,6 +64,13 @@ def check_connected(section: Section, name: str, ids, edges) -> None:
                                   f"other")
 
 
+def check_electrically_connected(section: Section, bus_ids, branches) -> None:
+    """Refuse (ScenarioError at key ``lines``) a parameter file whose buses do not form one network."""
+    if not is_connected(bus_ids, branches):
+        missing = "" if section.has("lines") else "missing key; "
+        raise section.error("lines", f"{missing}the buses do not form one connected network")
+
+
 def parse_links(text: str | None, edges) -> list[tuple[int, int]] | None:
     """``"1-2,3>4"`` -> directed links [(1,2),(2,1),(3,4)]; ``"all"`` -> every directed link; None for
     an empty text (callers read that as "all" or "none", as they document). Unknown links are refused."""

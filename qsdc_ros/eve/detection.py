@@ -2,7 +2,7 @@
 
 Everything runs one directed link through the code the DERs run -- the
 sender's :func:`~qsdc_ros.control.links.link_pair`, the attacker of
-:mod:`qsdc_ros.security.intercept_resend`, the receiver's
+:mod:`qsdc_ros.eve.intercept_resend`, the receiver's
 :class:`~qsdc_ros.control.links.IncomingLink` with its CUSUM -- without a
 plant. Only check steps can move the test, and the attacker decides packet by
 packet from a hash, so the simulation skips the data steps: it asks the key
@@ -17,10 +17,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..control.links import IncomingLink, link_pair
-from .estimation import CHECK_FAILURE_BOUND
+from ..security.estimation import CHECK_FAILURE_BOUND
+from ..security.link_keys import LinkKeys
+from ..security.sequential_test import FALSE_ALARMS_PER_LINK_HOUR, design_cusum
 from .intercept_resend import ATTACKERS
-from .link_keys import LinkKeys
-from .sequential_test import FALSE_ALARMS_PER_LINK_HOUR, design_cusum
 
 #: per-copy check failure of each attacker over the data distribution, noiseless: measure (1 - E[x^2])/2, estimate 7/32
 ATTACK_FAILURE = {"measure": 3.0 / 8.0, "estimate": CHECK_FAILURE_BOUND}

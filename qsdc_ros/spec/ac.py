@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .graph import check_connected, parse_edges
+from .graph import check_connected, check_electrically_connected, parse_edges
 from .params import der_sections, parse_grid_spec
 from .reader import Section
 
@@ -105,7 +105,6 @@ def parse_ac_parameters(p: Section) -> AcParameters:
         pinner_gain=p.quantity("pinner_gain", "gain_ac", above=0.0),
         dapi_gain=p.quantity("dapi_gain", "time", above=0.0),
         der_bus=der_bus, der_microgrid=der_mg, droop=droop, lines=tuple(lines), loads=loads, communication=comm)
-    from ..grid.network import check_electrically_connected
     check_electrically_connected(p, params.bus_ids, [(ln.a, ln.b) for ln in params.lines])
     return params
 
