@@ -362,14 +362,13 @@ def cmd_health(args) -> int:
 
 
 def cmd_layout(args) -> int:
-    from .engine.factory import der_ids
     from .ros.foxglove_layout import layout_text
 
     scenario = _load_scenario(args)
     if not _has_links(scenario):
         return _usage_error(f"{scenario.name} has no DERs and no ROS run to show")
     try:
-        text = layout_text(der_ids(scenario), args.bloch_der)
+        text = layout_text(scenario.der_ids, args.bloch_der)
     except ValueError as exc:
         return _usage_error(f"--bloch-der: {exc}")
     if not args.out:
@@ -420,7 +419,7 @@ def cmd_attack(args) -> int:
 
 
 def _attack_inproc(args) -> int:
-    from .engine.factory import check_controller, communication_edges
+    from .engine.factory import check_controller
     from .eve.attacks import write_attack_report
     from .eve.capture import attack_inproc
     from .scenario import load_scenario
@@ -434,7 +433,7 @@ def _attack_inproc(args) -> int:
     if controller not in _controller_choices(quantum_only=True):
         return _usage_error(f"--inproc attacks quantum links; {controller} has none")
     try:
-        links = parse_links(args.links, communication_edges(scenario))
+        links = parse_links(args.links, scenario.communication_edges)
     except ValueError as exc:
         return _usage_error(f"--links: {exc}")
     report, _ = attack_inproc(scenario, controller, links, args.copies, args.window, args.seed)
@@ -447,13 +446,12 @@ def _attack_inproc(args) -> int:
 
 
 def cmd_keystore(args) -> int:
-    from .engine.factory import communication_edges
     from .security.keystore import Keystore
 
     scenario = _load_scenario(args)
     if not _has_links(scenario):
         return _usage_error(f"{scenario.name} has no communication graph, so no links to make keys for")
-    edges = communication_edges(scenario)
+    edges = scenario.communication_edges
     Keystore.generate(edges).save(args.out)
     print(f"wrote {args.out}: {2 * len(edges)} link keys for {scenario.name} (keep it secret)")
     return 0
@@ -462,7 +460,7 @@ def cmd_keystore(args) -> int:
 def cmd_intercept(args) -> int:
     from .control.registry import controller_kind
     from .engine import run_inproc
-    from .engine.factory import check_controller, communication_edges
+    from .engine.factory import check_controller
     from .eve.intercept_resend import ATTACKERS
     from .spec.graph import parse_links
 
@@ -474,7 +472,7 @@ def cmd_intercept(args) -> int:
     if controller not in _controller_choices(quantum_only=True):
         return _usage_error(f"intercept-resend needs a quantum controller, not {controller}")
     try:
-        links = parse_links(args.links, communication_edges(scenario))
+        links = parse_links(args.links, scenario.communication_edges)
         eve = ATTACKERS[args.attacker](links, seed=scenario.settings["seed"], fraction=args.fraction)
     except ValueError as exc:
         return _usage_error(exc)
@@ -518,7 +516,6 @@ def cmd_intercept(args) -> int:
 
 
 def cmd_keys(args) -> int:
-    from .engine.factory import communication_edges
     from .eve.intercept_resend import Bb84InterceptResend
     from .security.key_exchange import exchange_keys
     from .security.keystore import Keystore
@@ -528,7 +525,7 @@ def cmd_keys(args) -> int:
     if not _has_links(scenario):
         return _usage_error(f"{scenario.name} has no communication graph, so no links to make keys for")
     try:
-        attacked = parse_links(args.intercept_resend, communication_edges(scenario)) if args.intercept_resend \
+        attacked = parse_links(args.intercept_resend, scenario.communication_edges) if args.intercept_resend \
             else None
     except ValueError as exc:
         return _usage_error(f"--intercept-resend: {exc}")

@@ -134,12 +134,11 @@ def test_keys_of_a_scenario_feed_a_run_that_controls_like_qsdc():
 def _der_exchanges(scenario, eve=None, order_seed=0):
     """Every DER's DerKeyExchange of ``scenario``, their messages carried in a shuffled order (as a transport
     with per-link order only may deliver them); the DERs by id."""
-    from qsdc_ros.engine.factory import communication_edges
     from qsdc_ros.security.der_exchange import DerKeyExchange
     from qsdc_ros.security.link_keys import LinkKeys
     from qsdc_ros.spec.graph import neighbours
 
-    s, edges = scenario.settings, communication_edges(scenario)
+    s, edges = scenario.settings, scenario.communication_edges
     auth = LinkKeys.pre_shared(s["key_seed"], edges)
     config = Bb84Config(qubits=s["bb84_qubits"], channel_noise=s["channel_noise"])
     ids = sorted({i for e in edges for i in e})

@@ -7,7 +7,6 @@ from pathlib import Path
 
 import pytest
 
-from qsdc_ros.engine.factory import der_ids
 from qsdc_ros.plan import build_plan
 from qsdc_ros.ros.foxglove_layout import layout, layout_text, message_paths
 from qsdc_ros.scenario import load_scenario
@@ -20,7 +19,7 @@ def panels_of(tree) -> list[str]:
 
 
 def test_the_shipped_layout_is_the_one_made_for_ac_step_load():
-    assert SHIPPED.read_text() == layout_text(der_ids(load_scenario("ac-step-load")))
+    assert SHIPPED.read_text() == layout_text(load_scenario("ac-step-load").der_ids)
 
 
 @pytest.mark.ros  # the message classes need the ROS wheels

@@ -6,13 +6,12 @@ import pytest
 import yaml
 
 from qsdc_ros.control.registry import CONTROLLERS, controller_kind, names
-from qsdc_ros.engine.factory import communication_edges
 from qsdc_ros.plan import Link, PlanError, build_plan, load_plan, plan_from_dict
 from qsdc_ros.scenario import load_scenario
 
 
 def directed(scenario: str) -> set[tuple[int, int]]:
-    edges = communication_edges(load_scenario(scenario))
+    edges = load_scenario(scenario).communication_edges
     return {(i, j) for i, j in edges} | {(j, i) for i, j in edges}
 
 

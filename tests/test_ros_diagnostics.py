@@ -14,7 +14,6 @@ from rclpy.executors import SingleThreadedExecutor
 
 from diagnostic_msgs.msg import DiagnosticArray
 from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg
-from qsdc_ros.engine.factory import communication_edges
 from qsdc_ros.plan import build_plan, topics
 from qsdc_ros.ros import codec
 from qsdc_ros.ros.der_node import DerNode
@@ -109,7 +108,7 @@ def test_a_packet_failing_authentication_is_an_error(der1, tmp_path, three_node_
     from qsdc_ros.security.keystore import Keystore
 
     path = tmp_path / "keys.yaml"
-    Keystore.generate(communication_edges(load_scenario("three-node"))).save(path)
+    Keystore.generate(load_scenario("three-node").communication_edges).save(path)
     der, pubs, statuses, executor = der1(keystore=str(path))
     pair = three_node_step_zero.sent[2, 1]
     pubs[2].publish(codec.encode_channel_packet(pair, 2, 1, 0, 0.0))  # no tag: a forger's packet

@@ -81,7 +81,6 @@ def _quantum_arguments(scenario, mode: str, der_id: int, initial_secondary: floa
 def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
     """What a DER's quantum controller needs of the channel's security: channel noise (every quantum mode);
     link secrets, check fraction, the sequential test and the DER's neighbours (keyed mode)."""
-    from ..engine.factory import communication_edges
     from ..security.link_keys import LinkKeys
     from ..security.sequential_test import design_cusum
     from ..spec.graph import neighbours
@@ -93,10 +92,10 @@ def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
             if s["link_keys"] == "bb84":
                 raise ValueError("BB84 link keys come out of the key exchange: run it first "
                                  "(qsdc_ros.security.key_exchange.exchange_keys) and pass its link_keys")
-            link_keys = LinkKeys.pre_shared(s["key_seed"], communication_edges(scenario))
+            link_keys = LinkKeys.pre_shared(s["key_seed"], scenario.communication_edges)
         out.update(link_keys=link_keys, check_fraction=s["check_fraction"],
                    cusum=design_cusum(s["channel_noise"], s["check_fraction"], s["dt"]) if s["check_fraction"]
-                   else None, neighbours=neighbours(communication_edges(scenario), der_id))
+                   else None, neighbours=neighbours(scenario.communication_edges, der_id))
     return out
 
 

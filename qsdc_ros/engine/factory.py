@@ -1,4 +1,4 @@
-"""Building the plant of a scenario, and what the engines need to know about its DERs and graph.
+"""Building the plant and the controllers of a scenario, and checking that a controller applies to it.
 
 Both engines call these, so a ROS run and an in-process run start from
 identical objects for the same seed. Controllers come from the registry
@@ -41,18 +41,6 @@ def check_controller(scenario: Scenario, controller: str) -> None:
                                     f"not {controller}")
 
 
-def communication_edges(scenario: Scenario) -> tuple[tuple[int, int], ...]:
-    """The scenario's communication graph: undirected (i, j) DER pairs."""
-    spec = scenario.spec
-    return spec.params.communication if hasattr(spec, "params") else spec.edges
-
-
-def der_ids(scenario: Scenario) -> list[int]:
-    """The scenario's DER ids, 1-based."""
-    spec = scenario.spec
-    return spec.params.ids if hasattr(spec, "params") else spec.ids
-
-
 def build_plant(scenario: Scenario, controller: str) -> Plant:
     """The scenario's plant, in its initial steady state for ``controller``."""
     s = scenario.settings
@@ -68,5 +56,4 @@ def build_plant(scenario: Scenario, controller: str) -> Plant:
     raise ValueError(f"scenario kind {scenario.kind!r} has no time-stepped plant")
 
 
-__all__ = ["UnsupportedController", "check_controller", "communication_edges", "der_ids", "build_plant",
-           "build_controller", "build_batch"]
+__all__ = ["UnsupportedController", "check_controller", "build_plant", "build_controller", "build_batch"]

@@ -8,7 +8,7 @@ import secrets
 from dataclasses import dataclass
 
 from ..control.registry import controller_kind
-from ..engine.factory import UnsupportedController, build_plant, check_controller, communication_edges, der_ids
+from ..engine.factory import UnsupportedController, build_plant, check_controller
 from ..scenario.loader import load_scenario
 from ..spec.errors import ScenarioError
 from ..spec.graph import parse_links
@@ -157,7 +157,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         raise refuse("--ders-per-process", f"must be >= 1, got {ders_per_process}")
     if executor not in EXECUTORS:
         raise refuse("--executor", f"{executor!r} is not one of {', '.join(EXECUTORS)}")
-    ids, edges = der_ids(sc), communication_edges(sc)
+    ids, edges = sc.der_ids, sc.communication_edges
     directed = sorted({(i, j) for i, j in edges} | {(j, i) for i, j in edges})
     try:
         tapped = set(parse_links(links, edges) or directed) if eavesdropper and kind.link else set()
@@ -404,7 +404,7 @@ def check_plan(plan: RunPlan):
         raise PlanError(source, "controller", str(exc)) from None
     except ScenarioError as exc:
         raise PlanError(source, "scenario", str(exc)) from None
-    ids = der_ids(sc)
+    ids = sc.der_ids
     planned = sorted(plan.ders())
     if planned != ids:
         missing, extra = sorted(set(ids) - set(planned)), sorted(set(planned) - set(ids))
@@ -412,7 +412,7 @@ def check_plan(plan: RunPlan):
                                          + (f"none for {id_ranges(missing)}" if missing else "")
                                          + ("; " if missing and extra else "")
                                          + (f"{id_ranges(extra)} not in it" if extra else ""))
-    edges = communication_edges(sc)
+    edges = sc.communication_edges
     directed = {(i, j) for i, j in edges} | {(j, i) for i, j in edges}
     for topic in plan.topics.values():
         where = f"topics.{topic.name}"

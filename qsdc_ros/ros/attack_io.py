@@ -14,7 +14,6 @@ from pathlib import Path
 import numpy as np
 
 from ..control.registry import controller_kind
-from ..engine.factory import communication_edges
 from ..eve.attacks import AttackReport, LinkTraffic, run_attacks
 from ..metrics import wrap_angle
 from ..spec.graph import parse_links
@@ -37,7 +36,7 @@ def _truth_tables(run_path: Path, scenario, controller: str):
     if controller_kind(controller).keyed:  # the initial phases do not depend on the keys (BB84 ones included)
         from ..security.link_keys import LinkKeys
 
-        keys = LinkKeys.pre_shared(scenario.settings["key_seed"], communication_edges(scenario))
+        keys = LinkKeys.pre_shared(scenario.settings["key_seed"], scenario.communication_edges)
     initial = {i: getattr(build_controller(scenario, controller, i, first[i], keys), "phase", None)
                for i in plant.ids}
     phases, secondaries = {i: {} for i in plant.ids}, {i: {} for i in plant.ids}
@@ -69,7 +68,7 @@ def load_traffic(eve_path, links_text: str | None = None):
     initial, phases, secondaries = _truth_tables(run_path, scenario, mode)
     chosen = None
     if links_text:
-        chosen = {f"{i}>{j}" for i, j in parse_links(links_text, communication_edges(scenario))}
+        chosen = {f"{i}>{j}" for i, j in parse_links(links_text, scenario.communication_edges)}
     per_link: dict[str, dict] = {}
     for topic, msg in recording.decoded(link_topics):
         link = f"{msg.source_der}>{msg.destination_der}"

@@ -27,7 +27,6 @@ from qsdc_msgs.msg import KeyExchangeMessage
 from qsdc_msgs.msg import QubitBatch as QubitBatchMsg
 from std_msgs.msg import String
 
-from ..engine.factory import communication_edges
 from ..security.bb84 import Bb84Config
 from ..security.bb84_messages import QubitBatch
 from ..security.der_exchange import DerKeyExchange, ExchangeRejected
@@ -55,7 +54,7 @@ class DerKeys:
         self.node = node
         s = scenario.settings
         auth = LinkKeys.from_keystore(keystore) if keystore is not None else \
-            LinkKeys.pre_shared(s["key_seed"], communication_edges(scenario))
+            LinkKeys.pre_shared(s["key_seed"], scenario.communication_edges)
         self.qubit_pubs, self.message_pubs, self.result_pub = {}, {}, None
         for topic in plan.writes(name):
             if topic.kind == "bb84_qubits":

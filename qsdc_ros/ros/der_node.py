@@ -31,7 +31,6 @@ from std_msgs.msg import String
 
 from ..control.registry import build_controller, controller_kind
 from ..control.signals import Command, Measurement
-from ..engine.factory import der_ids
 from ..plan.model import RunPlan
 from . import codec, wire
 from .diagnostics import ERROR, OK, WARN, Changes, Status, published_key
@@ -66,9 +65,9 @@ class DerNode(PlanNode):
 
         self.der_id = self.spec.der_id
         self.scenario = scenario or plan_scenario(plan)
-        if self.der_id not in der_ids(self.scenario):
+        if self.der_id not in self.scenario.der_ids:
             raise ValueError(f"unknown DER id {self.der_id} in {self.scenario.name}; the DERs are "
-                             f"{der_ids(self.scenario)}")
+                             f"{self.scenario.der_ids}")
         self.controller_name = plan.controller
         self.kind = controller_kind(plan.controller)
         self.link_codec = codec.LINK_CODECS.get(self.kind.link)

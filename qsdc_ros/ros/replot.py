@@ -59,10 +59,9 @@ def result_from_recording(path) -> RunResult:
                                f"(run), not the eavesdropper's")
     meta = recording.metadata
     scenario = scenario_of(meta, path)
-    from ..engine.factory import der_ids
 
     rows, names = {}, None
-    telemetry = TelemetryLog(der_ids(scenario))
+    telemetry = TelemetryLog(scenario.der_ids)
     for topic, msg in recording.decoded():
         if topic == topic_names.PLANT_STATE:
             names = list(msg.names)

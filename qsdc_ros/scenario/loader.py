@@ -105,6 +105,18 @@ class Scenario:
         """Number of control steps, round(t_end / dt) (1 to :data:`MAX_STEPS`, as the loader checks)."""
         return int(round(self.settings["t_end"] / self.settings["dt"]))
 
+    @property
+    def der_ids(self) -> list[int]:
+        """The DER ids, 1-based."""
+        spec = self.spec
+        return spec.params.ids if hasattr(spec, "params") else spec.ids
+
+    @property
+    def communication_edges(self) -> tuple[tuple[int, int], ...]:
+        """The communication graph: undirected (i, j) DER pairs."""
+        spec = self.spec
+        return spec.params.communication if hasattr(spec, "params") else spec.edges
+
 
 #: the lowest value of each kind of whole-number setting, unless its spec says otherwise (None: no bound)
 LOWEST = {"count": 0, "integer": None, "ring_size": 3}
