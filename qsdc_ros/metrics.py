@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .control.convergence_bound import appendix_b_rate
 from .grid.trajectory import Trajectory
 from .spec.events import Connection, DroopChange, LoadStep, MixingEvent
 
@@ -54,8 +55,6 @@ def convergence_metrics(traj: Trajectory, ids, target: float, edges) -> dict:
         -d ln||zeta|| / dt over one step, 1/s), both over t <= T, where T is the end of the run or the first
         time ||zeta|| falls below ``RATE_FLOOR`` ||zeta(0)||; ``rate_window_s`` T.
     """
-    from .control.convergence_bound import appendix_b_rate
-
     t = traj["t"]
     norm = traj.reduce([f"phi_{i}" for i in ids], lambda b: np.sqrt(np.sum(wrap_angle(b - target) ** 2, axis=1)))
     eps = float(np.max(np.abs(wrap_angle(traj.row(0)[traj.index([f"phi_{i}" for i in ids])] - target))))

@@ -13,9 +13,17 @@ import math
 from dataclasses import dataclass
 from typing import Callable
 
+import numpy as np
+
+from ..quantum.states import qubit_state
+from ..security.link_keys import LinkKeys
+from ..security.sequential_test import design_cusum
+from ..spec.graph import neighbours
+from .classical_batch import DapiBatch, DroopBatch
 from .dapi import DapiController, DroopOnly
+from .quantum_batch import QuantumBatch
 from .quantum_controller import QuantumController
-from .signals import Command, Measurement
+from .signals import Command, Measurement, Telemetry, TwinPair
 
 #: what a link carries: twin qubits as density matrices, a classical number, or nothing
 LINK_KINDS = ("quantum", "classical", None)
@@ -81,10 +89,6 @@ def _quantum_arguments(scenario, mode: str, der_id: int, initial_secondary: floa
 def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
     """What a DER's quantum controller needs of the channel's security: channel noise (every quantum mode);
     link secrets, check fraction, the sequential test and the DER's neighbours (keyed mode)."""
-    from ..security.link_keys import LinkKeys
-    from ..security.sequential_test import design_cusum
-    from ..spec.graph import neighbours
-
     s = scenario.settings
     out = {"channel_noise": s["channel_noise"]}
     if keyed:
@@ -109,17 +113,11 @@ def _build_quantum(mode: str, keyed: bool = False):
 
 def _initial_secondaries(plant):
     """u_i at step 0 of every DER (the steady state each first measurement shows); 0 for the phase plant."""
-    import numpy as np
-
     return plant.u.copy() if hasattr(plant, "u") else np.zeros(len(plant.ids))
 
 
 def _batch_quantum(mode: str):
     def build_batch(scenario, plant):
-        import numpy as np
-
-        from .quantum_batch import QuantumBatch
-
         u0 = _initial_secondaries(plant)
         per_der = [_quantum_arguments(scenario, mode, i, float(u0[k])) for k, i in enumerate(plant.ids)]
         first = per_der[0]
@@ -130,15 +128,11 @@ def _batch_quantum(mode: str):
 
 
 def _batch_dapi(scenario, plant):
-    from .classical_batch import DapiBatch
-
     params = scenario.spec.params
     return DapiBatch(_initial_secondaries(plant), params.dapi_gain, params.frequency)
 
 
 def _batch_droop(scenario, plant):
-    from .classical_batch import DroopBatch
-
     return DroopBatch(len(plant.ids))
 
 
@@ -160,9 +154,6 @@ class FloorController:
     """
 
     def __init__(self, der_id: int, secondary: float):
-        from ..quantum.states import qubit_state
-        from .signals import Telemetry, TwinPair
-
         state = qubit_state(0.5 * math.pi, 0.0)
         self.der_id, self.secondary = der_id, secondary
         self._pair = TwinPair(state, state)

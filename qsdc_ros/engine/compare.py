@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from ..scenario.loader import Scenario
-from .factory import check_controller
+from .factory import UnsupportedController, check_controller
 from .inproc import run_inproc
 
 #: the metrics shown side by side, per scenario kind
@@ -74,8 +74,6 @@ class Comparison:
 def compare(scenario: Scenario, controllers: list[str], progress_factory=None) -> Comparison:
     """Run ``scenario`` once per controller (same seed) and collect the results."""
     if scenario.kind == "eve":
-        from .factory import UnsupportedController
-
         raise UnsupportedController(f"{scenario.name} is not time-stepped; run it with `qsdc run {scenario.name}`")
     for c in controllers:
         check_controller(scenario, c)

@@ -10,6 +10,7 @@ from __future__ import annotations
 from ..control.registry import build_batch, build_controller, controller_kind
 from ..grid.ac_plant import AcPlant
 from ..grid.base import Plant
+from ..grid.dc_plant import DcPlant
 from ..grid.phase_target import PhaseTargetPlant
 from ..scenario.loader import Scenario
 
@@ -50,8 +51,6 @@ def build_plant(scenario: Scenario, controller: str) -> Plant:
     if scenario.model == "ac":
         return AcPlant(scenario.spec, s["dt"], s["seed"], secondary=secondary)
     if scenario.model == "dc":
-        from ..grid.dc_plant import DcPlant
-
         return DcPlant(scenario.spec, s["dt"], s["seed"], secondary=secondary)
     raise ValueError(f"scenario kind {scenario.kind!r} has no time-stepped plant")
 

@@ -16,7 +16,9 @@ from __future__ import annotations
 
 from ..control.registry import controller_kind
 from ..scenario.loader import Scenario
+from ..security.key_exchange import exchange_keys, refused_line
 from ..security.link_keys import LinkKeys
+from .batched import run_batched
 from .factory import build_controller, build_plant, check_controller
 from .result import RunResult, TelemetryLog
 from .steps import ProgressFn, TimedSteps
@@ -77,8 +79,6 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     if path == "batched" and reason:
         raise ValueError(f"the batched path cannot run this: {reason}")
     if path != "per-der" and reason is None:
-        from .batched import run_batched
-
         return run_batched(scenario, controller, progress)
     steps = TimedSteps(scenario.n_steps, progress)
     plant = build_plant(scenario, controller)
@@ -129,8 +129,6 @@ def _deliver(sent: dict, step: int, receiver: int, neighbours, channel) -> dict:
 def bb84_link_keys(scenario: Scenario, eve=None) -> tuple[LinkKeys, list[str], dict]:
     """The keys of an in-process BB84 exchange on every directed link (through ``eve``, if given), a line for
     each link it refused, and the exchange's ``keys.json``."""
-    from ..security.key_exchange import exchange_keys, refused_line
-
     report = exchange_keys(scenario, eve)
     return report.link_keys(), [refused_line(link, r.reason) for link, r in report.results.items()
                                 if r.status != "ok"], report.as_json()

@@ -18,8 +18,10 @@ the run's telemetry), never seen by the attackers.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -249,9 +251,6 @@ def run_attacks(mode: str, links: list[LinkTraffic], n_copies: int = 2000, windo
 
 def write_attack_report(report: AttackReport, outdir, notes=()) -> list:
     """Write ``attack.json`` (modes, notes, per-link errors), ``attack.md`` and the attack plots into ``outdir``."""
-    import json
-    from pathlib import Path
-
     from ..plots.attack import plot_attack
 
     outdir = Path(outdir)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..control.signals import TwinPair
+from ..engine.inproc import run_inproc
 from .attacks import AttackReport, LinkTraffic, run_attacks
 
 
@@ -62,8 +63,6 @@ def attack_inproc(scenario, controller: str, links=None, n_copies: int = 2000, w
     (AttackReport, RunResult)
         The attackers' errors (as ``qsdc attack`` on a recording) and the run itself.
     """
-    from ..engine.inproc import run_inproc
-
     capture = TrafficCapture(links)
     result = run_inproc(scenario, controller, channel=capture)
     return run_attacks(controller, capture.traffic(result.telemetry), n_copies, window, seed), result

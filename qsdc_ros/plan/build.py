@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from ..control.registry import controller_kind
 from ..engine.factory import UnsupportedController, build_plant, check_controller
 from ..scenario.loader import load_scenario
+from ..security.keystore import Keystore
 from ..spec.errors import ScenarioError
 from ..spec.graph import parse_links
 from ..spec.reader import id_ranges
@@ -358,8 +359,6 @@ def bb84_topics(directed, der_name: dict, tapped: set, rec: list, intercept_rese
 
 def _check_keystore(path: str, links, source: str, key: str) -> None:
     """Refuse (PlanError at ``source`` and ``key``) a keystore that does not load or lacks a key of ``links``."""
-    from ..security.keystore import Keystore
-
     try:
         keystore = Keystore.load(path)
     except ScenarioError as exc:

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.ticker import NullFormatter
 
+from ..security.sequential_test import FALSE_ALARMS_PER_LINK_HOUR
 from .style import new_figure, save
 
 
@@ -20,8 +21,6 @@ def _fraction_axis(ax, f) -> None:
 def plot_detection(report, outdir: Path) -> list[Path]:
     """``detect.png``: (a) time to the alarm (s) against f for both attackers, measured median with the
     5-95 % range and the exact expectation; (b) exact false alarms per link-hour against f, with the target."""
-    from ..security.sequential_test import FALSE_ALARMS_PER_LINK_HOUR
-
     f = np.array([r["check_fraction"] for r in report.rows])
     fig, axes = new_figure(1, 2, width=11.0, height=4.0)
     ax = axes[0][0]

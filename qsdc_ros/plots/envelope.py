@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 #: up to this many DERs a panel draws one line each; beyond, percentile envelopes
@@ -13,8 +15,6 @@ PERCENTILES = (0.0, 5.0, 50.0, 95.0, 100.0)
 def envelope(columns, names) -> np.ndarray:
     """Percentiles (:data:`PERCENTILES`) across the columns ``names`` at every row, shape (rows, 5); NaN
     entries (disconnected DERs) are left out. Computed chunk by chunk from a Trajectory."""
-    import warnings
-
     def percentiles(block):
         with warnings.catch_warnings():  # rows where every DER is NaN give NaN
             warnings.simplefilter("ignore", RuntimeWarning)

@@ -5,8 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from matplotlib.collections import LineCollection
 
 from ..control.registry import controller_kind
+from ..metrics import event_time
 from .envelope import LINES_UP_TO, draw_envelope, envelope
 from .style import mark_alarms, new_figure, plt, save
 
@@ -17,8 +19,6 @@ LABELS = {
 
 
 def _event_lines(ax, result) -> None:
-    from ..metrics import event_time
-
     for event in result.scenario.spec.events:
         ax.axvline(event_time(event), color="0.6", lw=0.8, ls=":")
 
@@ -63,8 +63,6 @@ def plot_grid_run(result, outdir: Path) -> list[Path]:
     if quantum and len(result.telemetry["step"]):
         dt = result.scenario.settings["dt"]
         tt = result.telemetry["step"] * dt
-        from ..metrics import event_time
-
         centre = event_time(result.scenario.spec.events[0]) if result.scenario.spec.events else tt[len(tt) // 2]
         window = (tt >= centre - 0.3) & (tt <= centre + 0.3)
         bloch = result.telemetry.reduce([f"bloch_{a}_{der}" for a in "xyz"], lambda block: block)
@@ -85,8 +83,6 @@ def plot_grid_run(result, outdir: Path) -> list[Path]:
 def plot_communication_graph(params, path: Path) -> Path:
     """The communication graph on a circle, coloured by microgrid (AC) or bus (DC); numbered nodes up to
     ``LINES_UP_TO`` DERs, small unnumbered ones beyond."""
-    from matplotlib.collections import LineCollection
-
     ids = params.ids
     group = getattr(params, "der_microgrid", None) or params.der_bus
     angle = {i: 2 * np.pi * k / len(ids) for k, i in enumerate(ids)}

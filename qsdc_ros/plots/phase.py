@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..metrics import wrap_angle
 from .envelope import LINES_UP_TO, draw_envelope, envelope
 from .style import mark_alarms, new_figure, plt, save
 
@@ -16,8 +17,6 @@ BLOCH_NODES = 12
 def plot_phase_run(result, outdir: Path) -> list[Path]:
     """``phases.png`` (phi_i in rad against t in s, with the target; beyond ``LINES_UP_TO`` nodes, percentile
     envelopes and the largest and RMS errors with the Appendix B bound) and the Bloch-sphere figure; the paths."""
-    from ..metrics import wrap_angle
-
     ids = result.scenario.spec.ids
     target = result.scenario.spec.target_phase
     t = result.t

@@ -15,6 +15,7 @@ from typing import Any, Callable, Mapping
 
 import yaml
 
+from ..control.registry import names as controller_names
 from ..quantum.register import INTEGRATORS
 from ..spec.errors import ScenarioError
 from ..spec.quantities import QuantityError, parse_quantity
@@ -22,7 +23,6 @@ from ..spec.reader import MISSING, Section, load_yaml
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 
-INTEGRATORS = ("first-order", "exact")
 LINK_KEY_SOURCES = ("pre-shared", "bb84")
 
 #: setting kinds that take one of a few words
@@ -202,9 +202,6 @@ def load_scenario(name_or_path: str, overrides: Mapping[str, str] | None = None)
     ScenarioError
         Naming the file and the key, for every defect found.
     """
-    # make sure the built-in kinds are registered
-    from . import kinds  # noqa: F401
-
     path = resolve_scenario_path(name_or_path)
     source = str(path)
     data = load_yaml(path, "scenario file")
@@ -267,8 +264,6 @@ def _check_steps(settings: dict, culprit, blame_dt: bool) -> None:
 
 def _controllers(top: Section) -> tuple[str, ...]:
     """The ``controllers`` list of a scenario file: at least one, each a registered controller."""
-    from ..control.registry import names as controller_names
-
     known = controller_names()
     value = top.raw("controllers")
     if not isinstance(value, list) or not value:

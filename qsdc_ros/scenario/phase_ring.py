@@ -9,10 +9,11 @@ template itself.
 
 from __future__ import annotations
 
+from ..spec.errors import ScenarioError
 from ..spec.events import parse_mixing_event
 from ..spec.phase import PhaseNode, PhaseSpec
 from ..spec.reader import Section, load_yaml
-from .loader import MAX_DERS
+from .loader import MAX_DERS, load_scenario, resolve_scenario_path
 
 RING_SETTINGS = {"nodes": ("ring_size", "quantum nodes on the ring (at least 3)", (3, MAX_DERS))}
 
@@ -24,9 +25,6 @@ def ring_edges(n: int) -> tuple[tuple[int, int], ...]:
 
 def parse_phase_ring_spec(top: Section, settings: dict) -> PhaseSpec:
     """A ``phase-ring`` scenario: ``template`` (a phase scenario), N = ``settings["nodes"]``, mixing ``events``."""
-    from ..spec.errors import ScenarioError
-    from .loader import load_scenario, resolve_scenario_path
-
     top.unknown_keys({"name", "title", "paper", "kind", "controllers", "settings", "template", "events"})
     try:
         path = resolve_scenario_path(top.text("template"))

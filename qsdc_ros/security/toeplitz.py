@@ -11,7 +11,6 @@ integer sums stay far below 2^52).
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import fftconvolve
 
 
 def toeplitz_hash(seed: np.ndarray, bits: np.ndarray, length: int) -> np.ndarray:
@@ -36,5 +35,8 @@ def toeplitz_hash(seed: np.ndarray, bits: np.ndarray, length: int) -> np.ndarray
         raise ValueError(f"a {length} x {n} Toeplitz matrix needs {length + n - 1} seed bits, got {len(seed)}")
     if length == 0 or n == 0:
         return np.zeros(length, dtype=np.uint8)
+    # scipy.signal takes about a second to import: only a BB84 exchange hashes, so only it pays for that
+    from scipy.signal import fftconvolve
+
     counts = fftconvolve(np.asarray(seed, dtype=float), np.asarray(bits, dtype=float))[n - 1:n - 1 + length]
     return (np.rint(counts).astype(np.int64) & 1).astype(np.uint8)

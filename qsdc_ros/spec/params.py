@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .events import parse_grid_events
 from .reader import Section, load_yaml
 
 PARAMS_DIR = Path(__file__).resolve().parent.parent / "params"
@@ -44,8 +45,6 @@ def der_sections(p: Section):
 
 def parse_grid_spec(top: Section, parse_parameters, spec_class, droop_dimension: str, ac: bool):
     """An AC or DC scenario: its parameter file (through ``parse_parameters``) and its events."""
-    from .events import parse_grid_events
-
     top.unknown_keys(GRID_SCENARIO_KEYS)
     params = parse_parameters(read_yaml(resolve_params(top)))
     return spec_class(params, parse_grid_events(top, params.ids, params.bus_ids, droop_dimension, ac=ac))
