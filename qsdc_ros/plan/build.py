@@ -17,6 +17,7 @@ from ..spec.reader import id_ranges
 from . import topics as names
 from .model import (ATTACKS, DISCOVERY, EXECUTORS, INTERCEPT_ATTACKERS, HostSpec, Link, LockstepSettings, NodeSpec,
                     PlanError, ProcessSpec, RosSettings, RunPlan, TopicSpec, parse_foxglove)
+from .options import DEFAULTS, PlanOptions
 
 #: message types of the fixed topics
 MEASUREMENT, COMMAND = "qsdc_msgs/msg/Measurement", "qsdc_msgs/msg/Command"
@@ -89,15 +90,8 @@ def _expand(pattern: str, present: list[str], ids: list[int]) -> list[str]:
     return [pattern]
 
 
-def build_plan(scenario: str, controller: str | None = None, settings: dict[str, str] | None = None, *,
-               ders_per_process: int = 1, eavesdropper: bool = True, links: str | None = None,
-               recorder: bool = True, attack: str | None = None, intercept_resend: bool = False,
-               attacker: str = "measure", intercept_links: str | None = None, fraction: float = 1.0,
-               keystore: str | None = None, executor: str = "events", realtime: bool = False,
-               timeout: float = 2.0, neighbour_timeout: float = 1.0, startup_timeout: float = 120.0,
-               compose: list[str] | None = None, hosts: list[str] | None = None, discovery: str | None = None,
-               domain_id: int | None = None,
-               run_id: str | None = None, output: str | None = None, foxglove: str | None = None) -> RunPlan:
+def build_plan(scenario: str, controller: str | None = None, settings: dict[str, str] | None = None,
+               options: PlanOptions = DEFAULTS, **changes) -> RunPlan:
     """The plan of a ROS run of ``scenario``.
 
     Parameters
@@ -108,43 +102,20 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         A registered controller (default: the scenario's first).
     settings : dict of str to str
         ``--set`` values.
-    ders_per_process : int
-        DER nodes composed into one process (1: a process per DER), per host in DER id order.
-    eavesdropper, recorder : bool
-        Tap the links (default all, or ``links``, e.g. ``"1-2,3>4"``) / record everything else.
-    attack : str, optional
-        ``forge:I>J[:PHASE]`` or ``replay:I>J[:LAG]``: a forger node on that link.
-    intercept_resend : bool
-        The eavesdropper taps every link and forwards each packet on the topic its receiver reads: measured
-        and resent by ``attacker`` (``measure`` or ``estimate``) on ``intercept_links`` (default all) for a
-        ``fraction`` of the packets, untouched otherwise.
-    keystore : str, optional
-        Path of the per-link HMAC keys; every DER signs and checks its packets.
-    executor : {"events", "single"}
-    realtime : bool
-        Pace the lockstep to the wall clock.
-    timeout, neighbour_timeout, startup_timeout : float
-        The plant's answer timeout, a DER's neighbour timeout, the start-up limit (s).
-    compose : list of str, optional
-        ``NAME=NODES`` per process that composes the nodes named (e.g. ``lockstep=plant,der1-15``); the DERs
-        not named are grouped by ``ders_per_process``, every other node not named gets a process of its own.
-    hosts : list of str, optional
-        ``NAME[@ADDRESS]=NODES`` per host (nodes not named go to the first host); one host ``local`` by default.
-    discovery : str, optional
-        ``localhost``, ``subnet`` or ``peers:ADDR;ADDR``; default ``localhost`` for one host, ``subnet`` for more.
-    domain_id : int, optional
-        ROS domain; None lets ``qsdc run`` pick a free one on this host. A plan for several hosts gets one
-        here (a random id 1-100), since every host must use the same.
-    run_id : str, optional
-        Default: fresh random hex.
-    foxglove : str, optional
-        ``[HOST:]PORT``: the recorder also serves what it records live to Foxglove (a WebSocket server there).
+    options : PlanOptions
+        Processes, hosts, attacks and timing (default: :data:`~qsdc_ros.plan.options.DEFAULTS`).
+    **changes
+        Fields of :class:`~qsdc_ros.plan.options.PlanOptions` to change in ``options``, e.g.
+        ``ders_per_process=5``; an unknown name is a TypeError.
 
     Raises
     ------
     PlanError
         For any option that does not fit the scenario (unknown link or node, bad host list, ...).
     """
+    o = options.with_changes(**changes) if changes else options
+    domain_id, foxglove = o.domain_id, o.foxglove  # replaced below: a domain for several hosts, the address parsed
+
     def refuse(key: str, problem: str):
         return PlanError(key, "", problem)
 
@@ -154,43 +125,43 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
     controller = controller or sc.controllers[0]
     check_controller(sc, controller)
     kind = controller_kind(controller)
-    if ders_per_process < 1:
-        raise refuse("--ders-per-process", f"must be >= 1, got {ders_per_process}")
-    if executor not in EXECUTORS:
-        raise refuse("--executor", f"{executor!r} is not one of {', '.join(EXECUTORS)}")
+    if o.ders_per_process < 1:
+        raise refuse("--ders-per-process", f"must be >= 1, got {o.ders_per_process}")
+    if o.executor not in EXECUTORS:
+        raise refuse("--executor", f"{o.executor!r} is not one of {', '.join(EXECUTORS)}")
     ids, edges = sc.der_ids, sc.communication_edges
     directed = sorted({(i, j) for i, j in edges} | {(j, i) for i, j in edges})
     try:
-        tapped = set(parse_links(links, edges) or directed) if eavesdropper and kind.link else set()
+        tapped = set(parse_links(o.links, edges) or directed) if o.eavesdropper and kind.link else set()
     except ValueError as exc:
         raise refuse("--links", str(exc)) from None
     try:
-        attack_spec = Attack.parse(attack) if attack else None
+        attack_spec = Attack.parse(o.attack) if o.attack else None
     except ValueError as exc:
         raise refuse("--attack", str(exc)) from None
     if attack_spec and (attack_spec.link.source, attack_spec.link.destination) not in directed:
         raise refuse("--attack", f"no link {attack_spec.link} in the communication graph")
     if attack_spec and kind.link != "quantum":
         raise refuse("--attack", f"the forger injects channel packets; {controller} has no quantum links")
-    if intercept_resend:
+    if o.intercept_resend:
         if kind.link != "quantum":
             raise refuse("--intercept-resend", f"intercept-resend needs quantum links; {controller} has none")
-        if not eavesdropper or links:
+        if not o.eavesdropper or o.links:
             raise refuse("--intercept-resend", "intercept-resend needs the eavesdropper on every link")
         if attack_spec:
             raise refuse("--intercept-resend", "choose one attack: intercept-resend or a forger")
-        if attacker not in INTERCEPT_ATTACKERS:
-            raise refuse("--attacker", f"{attacker!r} is not one of {', '.join(INTERCEPT_ATTACKERS)}")
-        if not 0 < fraction <= 1:
-            raise refuse("--fraction", f"the attacked share of packets lies in (0, 1], got {fraction}")
+        if o.attacker not in INTERCEPT_ATTACKERS:
+            raise refuse("--attacker", f"{o.attacker!r} is not one of {', '.join(INTERCEPT_ATTACKERS)}")
+        if not 0 < o.fraction <= 1:
+            raise refuse("--fraction", f"the attacked share of packets lies in (0, 1], got {o.fraction}")
         try:
-            attacked = tuple(Link(i, j) for i, j in parse_links(intercept_links, edges) or ())
+            attacked = tuple(Link(i, j) for i, j in parse_links(o.intercept_links, edges) or ())
         except ValueError as exc:
             raise refuse("--intercept-links", str(exc)) from None
-    if keystore is not None:
-        _check_keystore(keystore, directed if kind.link else [], "--keystore", "")
+    if o.keystore is not None:
+        _check_keystore(o.keystore, directed if kind.link else [], "--keystore", "")
     if foxglove is not None:
-        if not recorder:
+        if not o.recorder:
             raise refuse("--foxglove", "the live view is served by the run recorder; drop --no-recorder")
         try:
             foxglove = parse_foxglove(foxglove)
@@ -202,7 +173,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
     roles = {"plant": "plant", **{der_name[i]: "der" for i in ids}}
     if tapped:
         roles["eavesdropper"] = "eavesdropper"
-    if recorder:
+    if o.recorder:
         roles["recorder"] = "recorder"
     if attack_spec:
         roles["forger"] = "forger"
@@ -210,7 +181,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
 
     # --- hosts and processes ----------------------------------------------------------
     host_specs, home = {}, {}
-    for text in hosts or ["local="]:
+    for text in o.hosts or ["local="]:
         try:
             name, address, patterns = parse_host(text)
             if name in host_specs:
@@ -226,7 +197,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
     if len(host_specs) > 1 and domain_id is None:
         domain_id = random.SystemRandom().randrange(1, 101)
     try:
-        mode, peers = parse_discovery(discovery or ("localhost" if len(host_specs) == 1 else "subnet"))
+        mode, peers = parse_discovery(o.discovery or ("localhost" if len(host_specs) == 1 else "subnet"))
     except ValueError as exc:
         raise refuse("--discovery", str(exc)) from None
     if mode == "localhost" and len(host_specs) > 1:
@@ -237,7 +208,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
     for node in present:
         home.setdefault(node, first_host)
     processes, grouped = {}, {}
-    for text in compose or []:
+    for text in o.compose or []:
         try:
             pname, _, patterns = parse_host(text)
             members = tuple(n for pattern in patterns for n in _expand(pattern, present, ids))
@@ -257,8 +228,8 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             if roles[node] != "der" and home[node] == host and node not in grouped:
                 processes[node] = ProcessSpec(node, host, (node,))
         on_host = [der_name[i] for i in ids if home[der_name[i]] == host and der_name[i] not in grouped]
-        for k in range(0, len(on_host), ders_per_process):
-            group = tuple(on_host[k:k + ders_per_process])
+        for k in range(0, len(on_host), o.ders_per_process):
+            group = tuple(on_host[k:k + o.ders_per_process])
             pname = group[0] if len(group) == 1 else f"ders{group[0][3:]}-{group[-1][3:]}"
             processes[pname] = ProcessSpec(pname, host, group)
     process_of = {n: p.name for p in processes.values() for n in p.nodes}
@@ -270,8 +241,8 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             spec["der_id"] = int(node[3:])
         if role in FILES:
             spec["file"] = FILES[role]
-            if intercept_resend and role == "eavesdropper":
-                spec.update(intercept_resend=True, attacker=attacker, links=attacked, fraction=float(fraction))
+            if o.intercept_resend and role == "eavesdropper":
+                spec.update(intercept_resend=True, attacker=o.attacker, links=attacked, fraction=float(o.fraction))
         if role == "forger":
             spec.update(attack=attack_spec.kind, link=attack_spec.link, value=attack_spec.value)
         if role == "recorder" and foxglove is not None:
@@ -279,7 +250,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         nodes[node] = NodeSpec(**spec)
 
     # --- topics --------------------------------------------------------------------------
-    rec = ["recorder"] if recorder else []
+    rec = ["recorder"] if o.recorder else []
     topic_list = []
     for i in ids:
         d = der_name[i]
@@ -306,7 +277,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         for i, j in directed:
             link, src, dst = Link(i, j), der_name[i], der_name[j]
             topic = names.link_topic(kind.link, i, j)
-            if intercept_resend:
+            if o.intercept_resend:
                 topic_list += [
                     TopicSpec(topic, link_type, "lockstep", "link", (src,), ("eavesdropper",), link=link),
                     TopicSpec(names.channel_topic(i, j, names.INTERCEPTED_PREFIX), link_type, "lockstep", "link",
@@ -317,14 +288,14 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             readers = (dst,) + (("eavesdropper",) if (i, j) in tapped else ()) + (("forger",) if attacked else ())
             topic_list.append(TopicSpec(topic, link_type, "lockstep", "link", writers, readers, link=link))
     if kind.keyed and sc.settings["link_keys"] == "bb84":
-        topic_list += bb84_topics(directed, der_name, tapped, rec, intercept_resend)
+        topic_list += bb84_topics(directed, der_name, tapped, rec, o.intercept_resend)
     return RunPlan(
-        run_id=run_id or secrets.token_hex(4), scenario=scenario, controller=controller,
+        run_id=o.run_id or secrets.token_hex(4), scenario=scenario, controller=controller,
         settings={k: str(v) for k, v in (settings or {}).items()},
-        ros=RosSettings(domain_id, mode, peers, executor),
-        lockstep=LockstepSettings(timeout, neighbour_timeout, startup_timeout, realtime),
+        ros=RosSettings(domain_id, mode, peers, o.executor),
+        lockstep=LockstepSettings(o.timeout, o.neighbour_timeout, o.startup_timeout, o.realtime),
         hosts=host_specs, processes=processes, nodes=nodes, topics={t.name: t for t in topic_list},
-        keystore=keystore, output=output)
+        keystore=o.keystore, output=o.output)
 
 
 def run_end_readers(processes: dict) -> tuple[str, ...]:

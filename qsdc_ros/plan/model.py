@@ -21,6 +21,7 @@ import yaml
 
 from ..spec.errors import ScenarioError
 from ..spec.reader import MISSING, Section, load_yaml
+from .options import DEFAULTS
 
 VERSION = 1
 ROLES = ("der", "plant", "eavesdropper", "recorder", "forger")
@@ -190,17 +191,18 @@ class RosSettings:
     domain_id: int | None = None
     discovery: str = "localhost"
     peers: tuple[str, ...] = ()
-    executor: str = "events"
+    executor: str = DEFAULTS.executor
 
 
 @dataclass(frozen=True)
 class LockstepSettings:
-    """Timing of the lockstep (s): a DER's answer timeout at the plant, a neighbour's at a DER, start-up."""
+    """Timing of the lockstep (s): a DER's answer timeout at the plant, a neighbour's at a DER, start-up
+    (the fields of :class:`~qsdc_ros.plan.options.PlanOptions` of the same names, and their defaults)."""
 
-    timeout: float = 2.0
-    neighbour_timeout: float = 1.0
-    startup_timeout: float = 120.0
-    realtime: bool = False
+    timeout: float = DEFAULTS.timeout
+    neighbour_timeout: float = DEFAULTS.neighbour_timeout
+    startup_timeout: float = DEFAULTS.startup_timeout
+    realtime: bool = DEFAULTS.realtime
 
 
 @dataclass(frozen=True)
@@ -483,17 +485,17 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
     if not isinstance(peers, list) or not all(isinstance(p, str) for p in peers):
         raise PlanError(source, "ros.peers", f"expected a list of addresses, got {peers!r}")
     ros = RosSettings(domain_id, _choice(ros_s, "discovery", DISCOVERY, "localhost"), tuple(peers),
-                      _choice(ros_s, "executor", EXECUTORS, "events"))
+                      _choice(ros_s, "executor", EXECUTORS, DEFAULTS.executor))
     if ros.discovery == "peers" and not ros.peers:
         raise PlanError(source, "ros.peers", "discovery 'peers' needs the peers' addresses")
 
     ls = _section(top.raw("lockstep", {}) or {}, source, "lockstep")
     ls.unknown_keys({"timeout", "neighbour_timeout", "startup_timeout", "realtime"})
-    realtime = ls.raw("realtime", False)
+    realtime = ls.raw("realtime", DEFAULTS.realtime)
     if not isinstance(realtime, bool):
         raise PlanError(source, "lockstep.realtime", f"expected true or false, got {realtime!r}")
-    lockstep = LockstepSettings(_number(ls, "timeout", 2.0), _number(ls, "neighbour_timeout", 1.0),
-                                _number(ls, "startup_timeout", 120.0), realtime)
+    lockstep = LockstepSettings(*(_number(ls, key, getattr(DEFAULTS, key))
+                                  for key in ("timeout", "neighbour_timeout", "startup_timeout")), realtime)
 
     hosts_s = _section(top.raw("hosts"), source, "hosts")
     hosts = {}
