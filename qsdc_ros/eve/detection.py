@@ -11,8 +11,10 @@ stream which steps are checks and sends only those.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -119,6 +121,28 @@ class DetectionReport:
                 lines.append(f"| {a} | {r['copy']:.4f} +- {r['copy_se']:.4f} | {expected:.4f} | "
                              f"{r['pair']:.4f} +- {r['pair_se']:.4f} |")
         return "\n".join(lines) + "\n"
+
+    def as_json(self) -> dict:
+        """``detect.json``: the noise, the step, the rows (without the attacked runs' alarm times) and the
+        measured failure rates."""
+        rows = [{**r, "delay_s": {a: {k: v for k, v in d.items() if k != "times"} for a, d in r["delay_s"].items()}}
+                for r in self.rows]
+        return {"channel_noise": self.channel_noise, "dt": self.dt, "rows": rows, "failure_rates": self.failures}
+
+    def write(self, outdir) -> list[Path]:
+        """``detect.md`` and ``detect.json`` in ``outdir``; the paths."""
+        outdir = Path(outdir)
+        outdir.mkdir(parents=True, exist_ok=True)
+        md, js = outdir / "detect.md", outdir / "detect.json"
+        md.write_text(self.markdown())
+        js.write_text(json.dumps(self.as_json(), indent=2) + "\n")
+        return [md, js]
+
+    def plot(self, outdir) -> list[Path]:
+        """``detect.png`` in ``outdir``; the paths."""
+        from ..plots.detection import plot_detection
+
+        return plot_detection(self, Path(outdir))
 
 
 def detection_report(fractions, channel_noise: float = 0.01, dt: float = 0.01, trials: int = 200,

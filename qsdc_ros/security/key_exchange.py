@@ -11,8 +11,10 @@ run, and a link whose exchange aborted is refused.
 
 from __future__ import annotations
 
+import json
 from collections import deque
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from .bb84 import Bb84Alice, Bb84Bob, Bb84Config, Bb84Result
 from .bb84_messages import QubitBatch
@@ -92,6 +94,14 @@ class KeyExchangeReport:
     def as_json(self) -> dict:
         """``{"links": {"i>j": {"qber", "sifted_bits", "final_bits", "status", ...}}}`` (``keys.json``)."""
         return {"links": {name: r.as_dict() for name, r in self.results.items()}}
+
+    def write(self, outdir) -> Path:
+        """``keys.json`` in ``outdir`` (no key material in it); its path."""
+        outdir = Path(outdir)
+        outdir.mkdir(parents=True, exist_ok=True)
+        path = outdir / "keys.json"
+        path.write_text(json.dumps(self.as_json(), indent=2) + "\n")
+        return path
 
     def table(self) -> str:
         """A markdown table: link, QBER, sifted, disclosed and final bits, status."""
