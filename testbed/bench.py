@@ -1,14 +1,38 @@
-"""Benchmarks (``qsdc bench ...``): timings measured here, never asserted by tests."""
+"""The benchmarks ``qsdc bench ...`` runs: timings measured here, never asserted by tests.
+
+Each ``bench_*`` function returns a :class:`~testbed.results.BenchResult` (its figures and their table). The ROS
+layer is imported by the benchmarks that start ROS runs (it brings rclpy); ``qutip`` by :func:`bench_quantum`.
+"""
 
 from __future__ import annotations
 
+import json
 import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
 import time
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
-from .quantum.register import LocalRegister
-from .quantum.states import qubit_state
+from qsdc_ros.control.registry import controller_kind
+from qsdc_ros.engine import run_inproc
+from qsdc_ros.plan import build_plan, load_plan, topics
+from qsdc_ros.quantum.register import LocalRegister
+from qsdc_ros.quantum.states import qubit_state
+from qsdc_ros.scenario import load_scenario
+
+from .netns import LinkShape, NetnsError, TestNetwork, measure_relay, measure_rtt, ros_env, skip_reason
+from .results import (GridBench, HostsBench, MemoryBench, NetnsBench, QuantumBench, RosBench, RosMemoryBench,
+                      ScaleBench)
+from .scale_worker import rss_mb
+
+#: the source tree this package lives in: the fresh processes of the benchmarks import it from there
+SOURCE_TREE = Path(__file__).resolve().parent.parent
 
 
 def _time_per_call(fn, min_seconds: float = 0.5, min_calls: int = 5) -> float:
@@ -31,7 +55,7 @@ def _time_per_call(fn, min_seconds: float = 0.5, min_calls: int = 5) -> float:
     return float(np.median(samples))
 
 
-def bench_quantum(dt: float = 0.01, seed: int = 0) -> dict:
+def bench_quantum(dt: float = 0.01, seed: int = 0) -> QuantumBench:
     """Time one step of a 4-qubit local register: fast path vs ``qutip.mesolve``.
 
     The register is one own qubit and three neighbour copies (random pure states);
@@ -40,7 +64,7 @@ def bench_quantum(dt: float = 0.01, seed: int = 0) -> dict:
 
     Returns
     -------
-    dict
+    QuantumBench
         ``fast_step_s`` (first-order fast path, s), ``fast_exact_step_s`` (exact fast path, s),
         ``mesolve_step_s`` (s), ``ratio`` = mesolve / fast first-order, and ``ratio_exact``.
     """
@@ -59,21 +83,18 @@ def bench_quantum(dt: float = 0.01, seed: int = 0) -> dict:
     options = {"progress_bar": False, "store_final_state": True}
     slow = _time_per_call(lambda: qutip.mesolve(hamiltonian, rho0, [0.0, dt], c_ops, options=options),
                           min_seconds=1.0, min_calls=2)
-    return {"register_qubits": 4, "dt_s": dt, "fast_step_s": fast, "fast_exact_step_s": fast_exact,
-            "mesolve_step_s": slow, "ratio": slow / fast, "ratio_exact": slow / fast_exact}
+    return QuantumBench({"register_qubits": 4, "dt_s": dt, "fast_step_s": fast, "fast_exact_step_s": fast_exact,
+                         "mesolve_step_s": slow, "ratio": slow / fast, "ratio_exact": slow / fast_exact})
 
 
-def bench_grid(t_end: float = 60.0, controller: str = "qsdc", scenario_name: str = "ac-step-load") -> dict:
+def bench_grid(t_end: float = 60.0, controller: str = "qsdc", scenario_name: str = "ac-step-load") -> GridBench:
     """Wall time of an in-process run of ``scenario_name`` (default: 60 s of ac-step-load, QSDC,
     exact expectations) and its real-time factor (simulated s per wall s)."""
-    from .engine import run_inproc
-    from .scenario import load_scenario
-
     scenario = load_scenario(scenario_name, {"t_end": str(t_end), "shots": "0"})
     result = run_inproc(scenario, controller)
-    return {"scenario": scenario_name, "controller": controller, "steps": scenario.n_steps,
-            "sim_s": t_end, "wall_s": result.wall_s, "rtf": t_end / result.wall_s,
-            "step_us": 1e6 * result.wall_s / scenario.n_steps}
+    return GridBench({"scenario": scenario_name, "controller": controller, "steps": scenario.n_steps,
+                      "sim_s": t_end, "wall_s": result.wall_s, "rtf": t_end / result.wall_s,
+                      "step_us": 1e6 * result.wall_s / scenario.n_steps})
 
 
 def _roles(plan, process: str) -> str:
@@ -83,12 +104,9 @@ def _roles(plan, process: str) -> str:
 
 
 def _ros_pass(plan) -> dict:
-    import tempfile
-    from pathlib import Path
-
-    from .ros.launcher import RosRun
-    from .ros.mcap_io import Recording
-    from .ros.process import plan_scenario
+    from qsdc_ros.ros.launcher import RosRun
+    from qsdc_ros.ros.mcap_io import Recording
+    from qsdc_ros.ros.process import plan_scenario
 
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-") as tmp:
         out = Path(tmp)
@@ -115,7 +133,7 @@ def _ros_pass(plan) -> dict:
 
 
 def bench_ros(ders_per_process: int = 1, scenario: str = "ac-step-load", plan_path=None, t_end: float = 10.0,
-              dt: float = 0.01, executor: str = "events", compose=None) -> dict:
+              dt: float = 0.01, executor: str = "events", compose=None) -> RosBench:
     """Real-time factor of a ROS run (default: 15-DER ac-step-load, QSDC, eavesdropper and recorder on), and
     its floor.
 
@@ -140,16 +158,11 @@ def bench_ros(ders_per_process: int = 1, scenario: str = "ac-step-load", plan_pa
 
     Returns
     -------
-    dict
+    RosBench
         ``rtf`` (simulated s per wall s), ``step_s`` (s), ``messages_per_step`` (recorded), ``floor_step_s``
         (s), ``ratio_to_floor`` = floor_step_s / step_s, and the CPU seconds per step by role of both runs
         (``cpu_s_per_step``, ``floor_cpu_s_per_step``).
     """
-    from dataclasses import replace
-
-    from .control.registry import controller_kind
-    from .plan import build_plan, load_plan
-
     timing = {"t_end": str(t_end), "dt": str(dt)}
     if plan_path:
         plan = load_plan(plan_path)
@@ -168,54 +181,19 @@ def bench_ros(ders_per_process: int = 1, scenario: str = "ac-step-load", plan_pa
         floor = _ros_pass(replace(plan, controller="floor"))
         out.update(floor_step_s=floor["step_s"], ratio_to_floor=floor["step_s"] / real["step_s"],
                    floor_cpu_s_per_step=floor["cpu_s_per_step"])
-    return out
+    return RosBench(out)
 
 
 SCALE_MICROGRIDS = (5, 50, 500)
 
 
-def scale_worker(microgrids: int, t_end: float, controller: str = "qsdc", samples: int = 20) -> dict:
-    """One ac-ring size in this process (``qsdc bench scale`` runs it in a fresh subprocess per size).
-
-    Returns
-    -------
-    dict
-        ``ders``; ``import_s`` (importing the engine, s); ``setup_s`` (s from loading the scenario to the first
-        step: scenario, plant and its droop equilibrium, controllers); ``step_s`` (wall s per control step);
-        ``rtf`` (simulated s per wall s); ``rss_mb`` (peak resident set of the process, MB, metrics included);
-        ``rss_trace`` ([simulated s, resident MB] sampled during the steps); ``engine_path``.
-    """
-    import resource
-
-    started = time.perf_counter()
-    from .engine import run_inproc
-    from .scenario import load_scenario
-
-    imported = time.perf_counter()
-    scenario = load_scenario("ac-ring", {"microgrids": str(microgrids), "t_end": str(t_end)})
-    loaded = time.perf_counter()
-    dt = scenario.settings["dt"]
-    trace = []
-
-    def on_progress(done, total):
-        trace.append([done * dt, _rss_mb()])
-
-    result = run_inproc(scenario, controller, on_progress)
-    step_s = result.wall_s / scenario.n_steps
-    return {"microgrids": microgrids, "ders": 3 * microgrids, "controller": controller, "t_end_s": t_end,
-            "dt_s": dt, "import_s": imported - started, "setup_s": (loaded - imported) + result.setup_s,
-            "step_s": step_s, "rtf": dt / step_s, "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-            "rss_trace": trace, "engine_path": result.engine_path}
-
-
-def _in_subprocess(fn: str, *args) -> dict:
-    """Run ``qsdc_ros.bench.<fn>(*args)`` in a fresh Python process; its dict (through JSON on stdout)."""
-    import json
-    import subprocess
-    import sys
-
-    code = f"import json, sys; from qsdc_ros import bench; print(json.dumps(bench.{fn}(*{args!r})))"
-    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+def _scale_worker(*args) -> dict:
+    """:func:`testbed.scale_worker.scale_worker` ``(*args)`` in a fresh Python process that imports this source
+    tree; its dict (through JSON on stdout)."""
+    code = f"import json; from testbed.scale_worker import scale_worker; print(json.dumps(scale_worker(*{args!r})))"
+    path = [str(SOURCE_TREE), *filter(None, [os.environ.get("PYTHONPATH")])]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(path)}
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True, env=env)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -233,8 +211,6 @@ def bench_scale_ros(microgrids: int, t_end: float = 2.0) -> dict:
     dict
         ``ders``, ``processes``, ``rtf``, ``step_s`` (s), ``messages_per_step`` and ``cpu_s_per_step`` by role.
     """
-    from .plan import build_plan
-
     plan = build_plan("ac-ring", "qsdc", {"microgrids": str(microgrids), "t_end": str(t_end)},
                       ders_per_process=SCALE_DERS_PER_PROCESS)
     run = _ros_pass(plan)
@@ -244,84 +220,69 @@ def bench_scale_ros(microgrids: int, t_end: float = 2.0) -> dict:
 
 def plan_scenario_dt(plan) -> float:
     """The control step of a plan's scenario (s)."""
-    from .ros.process import plan_scenario
+    from qsdc_ros.ros.process import plan_scenario
 
     return plan_scenario(plan).settings["dt"]
 
 
 def bench_scale(t_end: float = 10.0, microgrids=SCALE_MICROGRIDS, controller: str = "qsdc",
-                ros_t_end: float = 2.0) -> dict:
+                ros_t_end: float = 2.0) -> ScaleBench:
     """In-process cost of ac-ring at M = 5, 50, 500 (15, 150, 1500 DERs), each M in a fresh subprocess, for
     ``t_end`` simulated s; ROS runs of ``ros_t_end`` simulated s at the two smallest sizes.
 
     Returns
     -------
-    dict
+    ScaleBench
         ``{"inproc": {"5": {"step_s", "rtf", "setup_s", "rss_mb", ...}, "50": ..., "500": ...},
         "ros": {"5": {"rtf": ...}, "50": {"rtf": ...}}, "exponent": ...}``: ``exponent`` is the fitted
         exponent a of step time ~ DERs^a between the two largest sizes; ``ros`` from :func:`bench_scale_ros`
         (composed ROS runs at the two smallest sizes).
     """
-    inproc = {str(m): _in_subprocess("scale_worker", m, t_end, controller) for m in microgrids}
+    inproc = {str(m): _scale_worker(m, t_end, controller) for m in microgrids}
     big, bigger = (inproc[str(m)] for m in sorted(microgrids)[-2:])
     exponent = float(np.log(bigger["step_s"] / big["step_s"]) / np.log(bigger["ders"] / big["ders"]))
     ros = {str(m): bench_scale_ros(m, ros_t_end) for m in sorted(microgrids)[:2]}
-    return {"scenario": "ac-ring", "controller": controller, "t_end_s": t_end, "inproc": inproc, "ros": ros,
-            "exponent": exponent, "exponent_between": [big["ders"], bigger["ders"]]}
+    return ScaleBench({"scenario": "ac-ring", "controller": controller, "t_end_s": t_end, "inproc": inproc,
+                       "ros": ros, "exponent": exponent, "exponent_between": [big["ders"], bigger["ders"]]})
 
 
-def bench_memory(microgrids: int = 500, t_end: float = 300.0, controller: str = "qsdc") -> dict:
+def bench_memory(microgrids: int = 500, t_end: float = 300.0, controller: str = "qsdc") -> MemoryBench:
     """Memory of a long in-process ac-ring run (fresh subprocess): is it flat while the rows stream to disk?
 
     Returns
     -------
-    dict
-        :func:`scale_worker`'s figures plus ``rss_start_mb`` and ``rss_end_mb`` (resident MB at the first and
-        last sample of the steps), ``rss_max_steps_mb`` (largest sample during the steps), ``growth_mb``
-        (end - start) and ``growth_mb_per_sim_s`` (least-squares slope of the samples, MB per simulated s).
+    MemoryBench
+        :func:`~testbed.scale_worker.scale_worker`'s figures plus ``rss_start_mb`` and ``rss_end_mb``
+        (resident MB at the first and last sample of the steps), ``rss_max_steps_mb`` (largest sample during the
+        steps), ``growth_mb`` (end - start) and ``growth_mb_per_sim_s`` (least-squares slope of the samples, MB per
+        simulated s).
     """
-    out = _in_subprocess("scale_worker", microgrids, t_end, controller)
+    out = _scale_worker(microgrids, t_end, controller)
     trace = np.array(out["rss_trace"])
     slope = float(np.polyfit(trace[:, 0], trace[:, 1], 1)[0]) if len(trace) > 1 else 0.0
     out.update(rss_start_mb=float(trace[0, 1]), rss_end_mb=float(trace[-1, 1]),
                rss_max_steps_mb=float(trace[:, 1].max()), growth_mb=float(trace[-1, 1] - trace[0, 1]),
                growth_mb_per_sim_s=slope)
-    return out
-
-
-def _rss_mb(pid: int | str = "self") -> float | None:
-    """Resident set of process ``pid`` (MB; this process by default), None once it has gone."""
-    try:
-        for line in open(f"/proc/{pid}/status"):
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024.0
-    except OSError:
-        return None
-    return None
+    return MemoryBench(out)
 
 
 def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, ders_per_process: int = 15,
-                     every_s: float = 2.0, progress=None) -> dict:
+                     every_s: float = 2.0, progress=None) -> RosMemoryBench:
     """Resident memory of every process of a long ROS run (eavesdropper and recorder on), sampled every
     ``every_s`` s of wall time while the lockstep runs; ``progress(done, total)`` is called with the plant's
     steps.
 
     Returns
     -------
-    dict
+    RosMemoryBench
         Per process: ``start_mb`` (the first sample after 5 % of the steps: set-up and first chunks done),
         ``end_mb`` (the last sample before the run's end), ``max_mb`` and ``growth_mb`` (end - start); and
         ``wall_s``, the recordings' message counts (``recorded``: messages, and whether the file was closed),
         ``packets`` (the eavesdropper's channel packets against the DERs' own counts, see
         :func:`_packets_against_published`) and ``disconnects`` (the plant's "did not answer" events).
     """
-    import tempfile
-    import threading
-    from pathlib import Path
-
-    from .plan import build_plan
-    from .ros.launcher import RosRun
-    from .ros.mcap_io import Recording
+    from qsdc_ros.ros.launcher import RosRun
+    from qsdc_ros.ros.mcap_io import Recording
 
     plan = build_plan(scenario, None, {"t_end": str(t_end)}, ders_per_process=ders_per_process)
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-memory-") as tmp:
@@ -336,7 +297,7 @@ def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, d
                 frac = progress["done"] / progress["total"]
                 if 0.05 <= frac < 1.0:
                     for name, proc in list(run.children.items()):
-                        rss = _rss_mb(proc.pid)
+                        rss = rss_mb(proc.pid)
                         if rss is not None:
                             samples.setdefault(name, []).append((frac, rss))
 
@@ -365,8 +326,9 @@ def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, d
     per_process = {name: {"start_mb": pts[0][1], "end_mb": pts[-1][1], "max_mb": max(r for _, r in pts),
                           "growth_mb": pts[-1][1] - pts[0][1], "samples": len(pts)}
                    for name, pts in samples.items() if pts}
-    return {"scenario": scenario, "t_end_s": t_end, "ders_per_process": ders_per_process, "wall_s": wall,
-            "processes": per_process, "recorded": recorded, "packets": packets, "disconnects": disconnects}
+    return RosMemoryBench({"scenario": scenario, "t_end_s": t_end, "ders_per_process": ders_per_process,
+                           "wall_s": wall, "processes": per_process, "recorded": recorded, "packets": packets,
+                           "disconnects": disconnects})
 
 
 def _packets_against_published(eve, run) -> dict:
@@ -384,8 +346,6 @@ def _packets_against_published(eve, run) -> dict:
         ``published`` (the DERs' final counts, summed), ``recorded`` (channel packets in ``eve``) and
         ``ders_reporting`` (DERs whose final status was recorded).
     """
-    from .plan import topics
-
     final = {}
     for _topic, msg in run.decoded([topics.DIAGNOSTICS]):
         for status in msg.status:
@@ -396,10 +356,10 @@ def _packets_against_published(eve, run) -> dict:
     return {"published": sum(final.values()), "recorded": recorded, "ders_reporting": len(final)}
 
 
-def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: float = 0.0) -> dict:
+def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: float = 0.0) -> HostsBench:
     """Real-time factor of a multi-host plan, its hosts emulated on this machine in network namespaces.
 
-    Every host of the plan becomes a namespace of :class:`qsdc_ros.netns.TestNetwork` (root only) running
+    Every host of the plan becomes a namespace of :class:`testbed.netns.TestNetwork` (root only) running
     ``qsdc host`` for its share; with ``delay_ms`` / ``loss`` every pair of hosts is ``delay_ms`` (ms) and
     ``loss`` apart (half of each on every host's link). The step time is the plant's lockstep wall time
     (``summary.json``'s ``wall_s``, start-up excluded) over the steps; CPU per role from /proc of every
@@ -407,24 +367,15 @@ def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: flo
 
     Returns
     -------
-    dict
+    HostsBench
         ``hosts``, ``delay_ms``, ``loss``, ``rtf``, ``step_s`` (s), ``wall_s`` (s, the whole run with start-up),
         ``disconnects`` (the plant's "did not answer" events) and ``cpu_s_per_step`` by role.
     """
-    import json
-    import subprocess
-    import sys
-    import tempfile
-    from dataclasses import replace
-    from pathlib import Path
-
-    from .netns import LinkShape, TestNetwork, ros_env, skip_reason
-    from .plan import load_plan
-    from .ros.isolation import free_domain
+    from qsdc_ros.ros.isolation import free_domain
 
     reason = skip_reason()
     if reason:
-        raise RuntimeError(f"cannot emulate hosts here: {reason}")
+        raise NetnsError(f"cannot emulate hosts here: {reason}")
     plan = load_plan(plan_path)
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-hosts-") as tmp, free_domain() as domain_id:
         plan = replace(plan, settings={**plan.settings, "t_end": str(t_end)}).with_ros(domain_id=domain_id)
@@ -447,14 +398,15 @@ def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: flo
             label = _roles(plan, process)
             cpu[label] = cpu.get(label, 0.0) + seconds / steps
         disconnects = (out / "logs" / "plant.log").read_text().count("did not answer")
-    return {"hosts": len(hosts), "processes": len(plan.processes), "delay_ms": delay_ms, "loss": loss,
-            "t_end_s": t_end, "rtf": t_end / summary["wall_s"], "step_s": summary["wall_s"] / steps, "wall_s": wall,
-            "disconnects": disconnects, "cpu_s_per_step": cpu, "exit": {h: p.returncode for h, p in procs.items()}}
+    return HostsBench({"hosts": len(hosts), "processes": len(plan.processes), "delay_ms": delay_ms, "loss": loss,
+                       "t_end_s": t_end, "rtf": t_end / summary["wall_s"], "step_s": summary["wall_s"] / steps,
+                       "wall_s": wall, "disconnects": disconnects, "cpu_s_per_step": cpu,
+                       "exit": {h: p.returncode for h, p in procs.items()}}, plan=str(plan_path))
 
 
 def _cpu_of_pid_files(logs) -> dict[str, float]:
     """User + system CPU time (s) of every process named in ``logs/pids*.txt`` that still runs (from /proc)."""
-    from .ros.launcher import cpu_seconds_of
+    from qsdc_ros.ros.launcher import cpu_seconds_of
 
     out = {}
     for f in logs.glob("pids*.txt"):
@@ -466,23 +418,19 @@ def _cpu_of_pid_files(logs) -> dict[str, float]:
     return out
 
 
-def bench_netns(delay_ms: float = 5.0, rates_hz=(20_000, 50_000, 100_000, 200_000)) -> dict:
+def bench_netns(delay_ms: float = 5.0, rates_hz=(20_000, 50_000, 100_000, 200_000)) -> NetnsBench:
     """What the emulated network of the hosts tests costs (root only): round trips over a plain link and over a
     relay of ``delay_ms`` (ms) each way, and how many frames per second one relay forwards without loss.
 
     Returns
     -------
-    dict
+    NetnsBench
         ``plain_rtt_ms`` and ``shaped_rtt_ms`` (median and p99, ms) with the relay's ``added_ms`` (median shaped
-        RTT minus 2 x delay), and per offered rate (frames/s) what :func:`qsdc_ros.netns.measure_relay` measured.
+        RTT minus 2 x delay), and per offered rate (frames/s) what :func:`testbed.netns.measure_relay` measured.
     """
-    import statistics
-
-    from .netns import LinkShape, TestNetwork, measure_relay, measure_rtt, skip_reason
-
     reason = skip_reason()
     if reason:
-        raise RuntimeError(f"cannot emulate hosts here: {reason}")
+        raise NetnsError(f"cannot emulate hosts here: {reason}")
 
     def summary(times):
         ms = sorted(t * 1e3 for t in times if t is not None)
@@ -495,5 +443,5 @@ def bench_netns(delay_ms: float = 5.0, rates_hz=(20_000, 50_000, 100_000, 200_00
     for rate in rates_hz:
         with TestNetwork(["A", "B"], links={"B": LinkShape(delay_ms=1.0)}) as net:
             relay[rate] = measure_relay(net, "A", "B", rate_hz=rate, duration_s=1.0)
-    return {"delay_ms": delay_ms, "plain_rtt_ms": plain, "shaped_rtt_ms": shaped,
-            "added_ms": shaped["median"] - 2 * delay_ms, "relay": relay}
+    return NetnsBench({"delay_ms": delay_ms, "plain_rtt_ms": plain, "shaped_rtt_ms": shaped,
+                       "added_ms": shaped["median"] - 2 * delay_ms, "relay": relay})

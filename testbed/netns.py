@@ -43,7 +43,7 @@ devices go with them). Processes started by :meth:`popen` also get SIGKILL from 
 thread that started them dies (``PR_SET_PDEATHSIG``), and so do the relays; a harness killed outright
 leaves only empty namespaces, which the next :class:`TestNetwork` removes (:func:`reap_stale`: an instance
 holds ``flock`` on ``/run/qsdc-netns/<tag>.lock`` while it lives, so a free lock marks its namespaces
-as stale), or by hand: ``python -m qsdc_ros.netns reap``.
+as stale), or by hand: ``python -m testbed.netns reap``.
 
 Caveats for DDS
 ---------------
@@ -66,7 +66,7 @@ Caveats for DDS
   loops. It adds about 0.1-0.2 ms per direction on top of the delay (median; a loaded machine delays its
   wake-ups by milliseconds now and then: ``late`` counts the frames released over 1 ms late). The TAP
   queues hold 10 000 frames, so a relay stalled for 0.3 s at 30 000 frames/s loses nothing.
-  ``python -m qsdc_ros.netns bench`` measures it again.
+  ``python -m testbed.netns bench`` measures it again.
 * Processes of :meth:`TestNetwork.popen` enter the namespace with ``setns`` and keep the root
   namespace's ``/sys`` (``ip netns exec`` would remount it); tools that read ``/sys/class/net`` see the
   wrong devices there (netlink, ``getifaddrs`` and so Fast DDS see the right ones).

@@ -33,8 +33,8 @@ ROS_MISSING = _ros_missing()
 
 
 def _netns_missing() -> str | None:
-    """Why the network-namespace tests cannot run here (qsdc_ros.netns.skip_reason), or None."""
-    from qsdc_ros.netns import skip_reason
+    """Why the network-namespace tests cannot run here (testbed.netns.skip_reason), or None."""
+    from testbed.netns import skip_reason
 
     return skip_reason()
 

@@ -191,3 +191,52 @@ def test_attack_inproc_captures_and_attacks_keyed_traffic(tmp_path):
     modes = json.loads((out / "attack.json").read_text())["modes"]
     assert modes["qsdc-keyed"]["tomographic"]["mae_rad"] > 1.0
     assert (out / "tracking.png").is_file()
+
+
+def test_bench_without_the_source_trees_testbed_is_one_line_and_exit_2(monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "testbed", None)  # as where qsdc_ros is installed without the source tree
+    assert main(["bench", "quantum"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("qsdc: error: qsdc bench runs the benchmarks of the source tree's testbed/") and \
+        err.count("\n") == 1
+
+
+def test_every_benchmark_result_prints_its_table_and_writes_its_figures(tmp_path):
+    """The tables of ``qsdc bench``, from figures shaped as each benchmark returns them (the benchmarks
+    themselves take minutes or root)."""
+    from testbed import results
+
+    cpu = {"ders": 0.004, "plant": 0.002}
+    ros = {"scenario": "ac-step-load", "controller": "qsdc", "ders": 15, "processes": 18, "ders_per_process": 1,
+           "hosts": 1, "dt_s": 0.01, "executor": "events", "step_s": 0.02, "rtf": 0.5, "floor_step_s": 0.019,
+           "ratio_to_floor": 0.95, "messages_per_step": 72.4, "cpu_s_per_step": cpu, "floor_cpu_s_per_step": cpu}
+    size = {"ders": 15, "step_s": 0.0005, "rtf": 19.0, "setup_s": 0.1, "rss_mb": 80.0, "processes": 1}
+    cases = [
+        (results.QuantumBench({"dt_s": 0.01, "fast_step_s": 7e-6, "fast_exact_step_s": 4.7e-5,
+                               "mesolve_step_s": 0.017, "ratio": 2400.0, "ratio_exact": 370.0}), "2400.0"),
+        (results.GridBench({"scenario": "ac-step-load", "controller": "qsdc", "sim_s": 60.0, "steps": 6000,
+                            "wall_s": 2.66, "step_us": 443.0, "rtf": 22.6}), "22.6x faster"),
+        (results.RosBench(ros), "ratio floor/step 0.95"),
+        (results.HostsBench({"hosts": 3, "processes": 7, "delay_ms": 5.0, "loss": 0.01, "step_s": 0.07,
+                             "rtf": 0.14, "disconnects": 0, "wall_s": 43.0, "cpu_s_per_step": cpu}, plan="p.yaml"),
+         "p.yaml: 3 hosts"),
+        (results.ScaleBench({"controller": "qsdc", "t_end_s": 10.0, "inproc": {"5": size, "50": size},
+                             "exponent": 0.61, "exponent_between": [15, 150], "ros": {"5": size}}), "DERs^0.61"),
+        (results.MemoryBench({"microgrids": 500, "ders": 1500, "t_end_s": 300.0, "rtf": 2.26, "rss_start_mb": 72.0,
+                              "rss_end_mb": 75.1, "rss_max_steps_mb": 76.0, "growth_mb": 3.1,
+                              "growth_mb_per_sim_s": 0.01, "rss_mb": 91.0}), "growth +3.1 MB"),
+        (results.RosMemoryBench({"scenario": "ac-plug-and-play", "t_end_s": 300.0, "wall_s": 840.0,
+                                 "processes": {"plant": {"start_mb": 105.9, "end_mb": 106.6, "max_mb": 107.0,
+                                                         "growth_mb": 0.7}},
+                                 "recorded": {"run": {"messages": 10, "complete": True}},
+                                 "packets": {"ders_reporting": 15, "published": 9, "recorded": 9},
+                                 "disconnects": 0}), "recorded 9"),
+        (results.NetnsBench({"delay_ms": 5.0, "plain_rtt_ms": {"median": 0.02, "p99": 2.1},
+                             "shaped_rtt_ms": {"median": 10.4, "p99": 39.0}, "added_ms": 0.38,
+                             "relay": {20000: {"sent": 20000, "received": 20000, "lost": 0,
+                                               "cpu_us_per_frame": 6.8}}}), "relay at   20000 frames/s"),
+    ]
+    for result, words in cases:
+        assert words in result.table()
+        path = result.write_json(tmp_path / "figures.json")
+        assert json.loads(path.read_text()) == json.loads(json.dumps(result.figures))

@@ -1,4 +1,4 @@
-"""The network-namespace harness of qsdc_ros/netns.py: reachability, multicast, delay, loss, partitions, cleanup,
+"""The network-namespace harness of testbed/netns.py: reachability, multicast, delay, loss, partitions, cleanup,
 and two rclpy processes on two "hosts"."""
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ from pathlib import Path
 
 import pytest
 
-from qsdc_ros import netns
-from qsdc_ros.netns import LinkShape, NetnsError, TestNetwork, reap_stale, ros_env
+from testbed import netns
+from testbed.netns import LinkShape, NetnsError, TestNetwork, reap_stale, ros_env
 
 pytestmark = pytest.mark.netns
 
@@ -358,7 +358,7 @@ def test_a_constructor_failing_halfway_removes_what_it_made(monkeypatch):
 def test_a_killed_harness_leaves_empty_namespaces_that_the_next_one_removes(tmp_path):
     script = textwrap.dedent(f"""
         import json, subprocess, sys, time
-        from qsdc_ros.netns import LinkShape, TestNetwork
+        from testbed.netns import LinkShape, TestNetwork
         net = TestNetwork(["A", "B"], links={{"B": LinkShape(delay_ms=1)}})
         sleeper = net.popen("A", ["sleep", "60"])
         print(json.dumps(dict(tag=net.tag, pids=[sleeper.pid, net._hosts["B"].relay.proc.pid])), flush=True)

@@ -217,3 +217,31 @@ def test_one_node_of_every_process_but_the_plants_hears_the_run_end():
     assert set(end.readers) == expected and len(end.readers) == len(plan.processes) - 1
     assert {plan.node(n).process for n in end.readers} == {p for p in plan.processes if p != plan.node("plant").process}
     assert {plan.host_of(n) for n in end.readers} == {"A", "B", "C"}
+
+
+def test_one_set_of_plan_defaults_for_the_builder_the_model_and_the_command_line():
+    """PlanOptions' defaults are what build_plan applies, what a plan file without a lockstep section reads as,
+    and the defaults of qsdc run's and qsdc plan's options; build_plan refuses an option it does not know."""
+    from dataclasses import asdict
+
+    from qsdc_ros.cli import build_parser
+    from qsdc_ros.cli.plans import plan_options
+    from qsdc_ros.plan import PlanOptions
+    from qsdc_ros.plan.options import DEFAULTS
+
+    plan = build_plan("three-node", "qsdc", run_id="d1")
+    assert (plan.lockstep.timeout, plan.lockstep.neighbour_timeout, plan.lockstep.startup_timeout,
+            plan.lockstep.realtime, plan.ros.executor) == (DEFAULTS.timeout, DEFAULTS.neighbour_timeout,
+                                                          DEFAULTS.startup_timeout, DEFAULTS.realtime,
+                                                          DEFAULTS.executor)
+    data = plan.to_dict()
+    del data["lockstep"], data["ros"]["executor"]
+    assert plan_from_dict(data) == plan
+    for command in (["run", "three-node"], ["plan", "three-node"]):
+        assert plan_options(build_parser().parse_args(command)) == DEFAULTS
+    options = PlanOptions(ders_per_process=3, timeout=5.0, startup_timeout=30.0, run_id="d2")
+    assert build_plan("three-node", "qsdc", None, options) == build_plan(
+        "three-node", "qsdc", **{k: v for k, v in asdict(options).items() if v != getattr(DEFAULTS, k)})
+    assert build_plan("three-node", "qsdc", None, options, timeout=7.0).lockstep.timeout == 7.0
+    with pytest.raises(TypeError, match="unknown plan option startup"):
+        build_plan("three-node", "qsdc", startup=30.0)

@@ -1,7 +1,7 @@
 """One run plan over three "hosts" (network namespaces on a bridge): `qsdc host` per host, the run's end as data.
 
 Plant and recorder on A, DERs split over B and C (composed and not), the eavesdropper on C. Every test
-builds its own namespaces with :class:`qsdc_ros.netns.TestNetwork` (addresses in 198.18.0.0/15 only),
+builds its own namespaces with :class:`testbed.netns.TestNetwork` (addresses in 198.18.0.0/15 only),
 which removes them, and every process it started, when the test ends, also when it fails.
 """
 
@@ -18,7 +18,7 @@ import pytest
 
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.engine.result import read_columns_csv
-from qsdc_ros.netns import LinkShape, TestNetwork, ros_env
+from testbed.netns import LinkShape, TestNetwork, ros_env
 from qsdc_ros.plan import build_plan
 from qsdc_ros.ros.mcap_io import Recording
 from qsdc_ros.scenario import load_scenario

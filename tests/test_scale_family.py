@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from qsdc_ros import bench
+from testbed import bench
 from qsdc_ros.cli import main
 from qsdc_ros.control.convergence_bound import appendix_b_rate, sinc
 from qsdc_ros.engine.sweep import sweep

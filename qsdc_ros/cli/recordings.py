@@ -1,0 +1,115 @@
+"""``qsdc plot``, ``qsdc replay``, ``qsdc health`` and ``qsdc layout``: a run's recordings and their views.
+
+They read what the ROS layer writes, so they import it when they run (``replay`` brings rclpy).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..engine.factory import der_ids
+from .arguments import has_links, real, scenario_of, whole
+from .errors import UsageError
+from .output import print_metrics, progress
+
+
+def cmd_plot(args) -> int:
+    from ..ros.bag_dir import bag_root
+    from ..ros.replot import NotARunRecording, result_from_recording
+
+    try:
+        result = result_from_recording(args.bag)
+    except (NotARunRecording, ValueError, OSError, KeyError) as exc:  # ValueError: not an MCAP file
+        raise UsageError(exc) from None
+    root = bag_root(args.bag)
+    outdir = Path(args.out) if args.out else root.with_name(f"{root.name.removesuffix('.mcap')}-plot")
+    files = result.write(outdir) + result.plot(outdir)
+    print(f"redrew {result.scenario.name} ({result.controller}) from {args.bag}: {len(files)} files in {outdir}/")
+    print_metrics(result.metrics)
+    return 0
+
+
+def cmd_replay(args) -> int:
+    from ..ros.replay import replay
+
+    topics = [t for item in args.topics or [] for t in item.split(",") if t]
+    try:
+        counts = replay(args.bag, args.rate, topics or None, progress=progress(args, "replay"))
+    except (ValueError, FileNotFoundError) as exc:
+        raise UsageError(exc) from None
+    print(f"replayed {sum(counts.values())} messages on {len(counts)} topics from {args.bag}")
+    return 0
+
+
+def cmd_health(args) -> int:
+    from ..ros.health import NoDiagnostics, read_health, report
+
+    try:
+        nodes, missing = read_health(args.run)
+    except (NoDiagnostics, ValueError, OSError) as exc:  # ValueError: not an MCAP file or bag
+        raise UsageError(exc) from None
+    text, healthy = report(nodes, missing)
+    print(text)
+    return 0 if healthy else 1
+
+
+def cmd_layout(args) -> int:
+    from ..ros.foxglove_layout import layout_text
+
+    scenario = scenario_of(args)
+    if not has_links(scenario):
+        raise UsageError(f"{scenario.name} has no DERs and no ROS run to show")
+    try:
+        text = layout_text(der_ids(scenario), args.bloch_der)
+    except ValueError as exc:
+        raise UsageError(f"--bloch-der: {exc}") from None
+    if not args.out:
+        sys.stdout.write(text)
+        return 0
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(text)
+    print(f"wrote {args.out}: Foxglove layout for {scenario.name} (Layouts > Import from file)")
+    return 0
+
+
+def add_recording_parsers(sub) -> None:
+    """``qsdc plot``, ``replay``, ``health``, ``layout``."""
+    p = sub.add_parser("plot", help="redraw a run's plots (and CSV, metrics) from its recording",
+                       description="Rebuild trajectories, telemetry, metrics and plots of a ROS run from the run "
+                                   "recorder's recording (the bag directory DIR/run, or its .mcap file).")
+    p.add_argument("bag", metavar="BAG", help="the run recorder's bag directory (DIR/run) or an .mcap file")
+    p.add_argument("--out", metavar="DIR", help="output folder (default: BAG-plot beside BAG)")
+    p.set_defaults(func=cmd_plot)
+
+    p = sub.add_parser("replay", help="republish a recording's messages on their topics",
+                       description="Republish the messages of BAG (a bag directory such as DIR/run, or an MCAP "
+                                   "file) into the current ROS domain (ROS_DOMAIN_ID) with their original relative "
+                                   "timing.")
+    p.add_argument("bag", metavar="BAG", help="a bag directory or an .mcap file")
+    p.add_argument("--rate", type=real(low=0), default=1.0, help="speed factor; 0 = as fast as possible (default 1)")
+    p.add_argument("--topics", nargs="+", help="only these topics")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser("health", help="summarise what every node of a ROS run reported on /diagnostics",
+                       description="Read the /diagnostics statuses a ROS run recorded (every node publishes one a "
+                                   "second: OK, WARN or ERROR and why) and print, per node, where it ran, its worst "
+                                   "and its final level, its last status and its first problem. Exit status 0 when "
+                                   "every node ended OK or WARN, 1 when one ended in ERROR, fell silent (STALE) or "
+                                   "never reported.")
+    p.add_argument("run", metavar="RUN", help="a run's output folder, its recorder's bag (DIR/run) or an .mcap file")
+    p.set_defaults(func=cmd_health)
+
+    p = sub.add_parser("layout", help="write a Foxglove layout for a scenario's runs (recorded or live)",
+                       description="Write a Foxglove layout (the format the app imports: Layouts > Import from file) "
+                                   "with plots of every DER's frequency f_i, sharing n_i P_i and phase phi_i, the "
+                                   "Bloch vector of one DER, and the diagnostics summary and detail panels. It reads "
+                                   "the topics of the run recorder, so it shows a recording (DIR/run) and a live "
+                                   "run (--foxglove) alike. foxglove/qsdc-layout.json is this for ac-step-load.")
+    p.add_argument("scenario", metavar="SCENARIO", nargs="?", default="ac-step-load",
+                   help="its DERs are plotted (default ac-step-load)")
+    p.add_argument("--bloch-der", type=whole(1), metavar="ID",
+                   help="the DER whose Bloch vector is plotted (default the first)")
+    p.add_argument("--out", metavar="FILE", help="layout file to write (default: print it)")
+    p.set_defaults(func=cmd_layout, set=None, seed=None)
