@@ -1,10 +1,12 @@
 """The ``qsdc`` command line: small front-end modules that parse the arguments, call the library and print.
 
 - :mod:`.main`: :func:`main`, from arguments to exit status; :mod:`.errors`: how a command fails;
-- :mod:`.parser`: :func:`build_parser`, from each command group's parsers;
-- the command groups: :mod:`.runs` (scenarios, run, compare, sweep, demo), :mod:`.plans` (plan, ROS runs, host,
-  collect), :mod:`.nodes` (process and the nodes), :mod:`.recordings` (plot, replay, health, layout),
-  :mod:`.security` (attack, intercept, keys, detect, keystore), :mod:`.bench` (bench);
+- :mod:`.commands`: every command, the module that holds it and its one-line help; :mod:`.parser`:
+  :func:`build_parser`, the top level and each command's arguments from its module, imported when needed;
+- the command groups, each with its commands' arguments and functions: :mod:`.runs` (scenarios, run, compare,
+  sweep, demo), :mod:`.plans` (plan, ROS runs, host, collect), :mod:`.nodes` (process and the nodes),
+  :mod:`.recordings` (plot, replay, health, layout), :mod:`.security` (attack, intercept, keys, detect,
+  keystore), :mod:`.bench` (bench);
 - what they share: :mod:`.arguments` (types, choices, the scenario named) and :mod:`.output` (the default
   output folder, progress, the printed results).
 """

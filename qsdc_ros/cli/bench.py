@@ -60,22 +60,20 @@ def cmd_bench(args) -> int:
     return 0
 
 
-def add_bench_parser(sub) -> None:
-    """``qsdc bench``."""
-    p = sub.add_parser("bench", help="measure speed (not a test)",
-                       description="quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"
-                                   "grid: 60 s of ac-step-load with QSDC in process; wall time and real-time factor.\n"
-                                   "ros: a ROS run (default 15-DER ac-step-load, QSDC, eavesdropper and recorder,\n"
-                                   "     --ders-per-process N) against its floor: the same plan with the registry's\n"
-                                   "     'floor' controller (same nodes and messages, no DER computation).\n"
-                                   "scale: ac-ring in process at M = 5, 50, 500 (15, 150, 1500 DERs), each in a fresh\n"
-                                   "     process: step time, real-time factor, set-up time, peak RSS, cost exponent.\n"
-                                   "memory: a long in-process ac-ring run (default M = 500, 300 s simulated) in a\n"
-                                   "     fresh process: resident memory sampled during the steps, and its peak.\n"
-                                   "netns: the hosts tests' emulated network (root): round trips over a plain link\n"
-                                   "     and a 5 ms relay, and the frames per second one relay forwards.\n"
-                                   "The benchmarks are testbed/bench.py of the source tree: run them from a checkout.",
-                       formatter_class=argparse.RawDescriptionHelpFormatter)
+def _bench_arguments(p) -> None:
+    p.formatter_class = argparse.RawDescriptionHelpFormatter
+    p.description = ("quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"
+                     "grid: 60 s of ac-step-load with QSDC in process; wall time and real-time factor.\n"
+                     "ros: a ROS run (default 15-DER ac-step-load, QSDC, eavesdropper and recorder,\n"
+                     "     --ders-per-process N) against its floor: the same plan with the registry's\n"
+                     "     'floor' controller (same nodes and messages, no DER computation).\n"
+                     "scale: ac-ring in process at M = 5, 50, 500 (15, 150, 1500 DERs), each in a fresh\n"
+                     "     process: step time, real-time factor, set-up time, peak RSS, cost exponent.\n"
+                     "memory: a long in-process ac-ring run (default M = 500, 300 s simulated) in a\n"
+                     "     fresh process: resident memory sampled during the steps, and its peak.\n"
+                     "netns: the hosts tests' emulated network (root): round trips over a plain link\n"
+                     "     and a 5 ms relay, and the frames per second one relay forwards.\n"
+                     "The benchmarks are testbed/bench.py of the source tree: run them from a checkout.")
     p.add_argument("what", choices=["quantum", "grid", "ros", "scale", "memory", "netns"])
     p.add_argument("--t-end", type=real(above=0), help=f"ros: simulated seconds per run (default {T_END:g}); scale: "
                                                       f"per size (default {T_END:g}); memory: simulated seconds "
@@ -100,3 +98,7 @@ def add_bench_parser(sub) -> None:
                    help="ros, several hosts: probability that a frame between two hosts is lost")
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     p.set_defaults(func=cmd_bench)
+
+
+#: per command of this module, what gives its parser its description, arguments and function
+ARGUMENTS = {"bench": _bench_arguments}

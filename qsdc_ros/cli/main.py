@@ -10,7 +10,7 @@ from ..quantum.register import StepTooLargeError
 from ..scenario import ScenarioError
 from ..scenario.errors import one_line
 from .errors import EXIT_USAGE, CommandError, UsageError
-from .parser import build_parser
+from .parser import build_parser, command_of
 
 _python_show_warning = warnings.showwarning
 
@@ -50,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
     if "--ros-args" in argv:
         cut = argv.index("--ros-args")
         argv, ros_args = argv[:cut], argv[cut:]
-    parser = build_parser()
+    parser = build_parser(command_of(argv) or "")  # the command's arguments only (none for no command)
     try:
         args = parser.parse_args(argv)
         if not getattr(args, "func", None):

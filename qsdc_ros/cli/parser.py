@@ -1,18 +1,15 @@
-"""The parser of the ``qsdc`` command line: the top level, and each command group's parsers from its module."""
+"""The parser of the ``qsdc`` command line: the top level lists :data:`~qsdc_ros.cli.commands.COMMANDS`; each
+command's module gives its own parser its arguments."""
 
 from __future__ import annotations
 
 import argparse
 import functools
+import importlib
 
 from .. import __version__
 from .arguments import Parser
-from .bench import add_bench_parser
-from .nodes import add_node_parsers
-from .plans import add_plan_parsers
-from .recordings import add_recording_parsers
-from .runs import add_demo_parser, add_scenario_parsers
-from .security import add_security_parsers
+from .commands import COMMANDS
 
 EXAMPLES = """Examples:
   qsdc scenarios
@@ -29,10 +26,17 @@ EXAMPLES = """Examples:
   qsdc detect"""
 
 
-@functools.lru_cache(maxsize=1)
-def build_parser() -> argparse.ArgumentParser:
-    """The parser of the ``qsdc`` command line (built once per process: it takes ~30 ms, and parsing leaves it
-    unchanged). Each command's ``func`` default is the function that runs it."""
+@functools.lru_cache(maxsize=None)
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of the ``qsdc`` command line (built once per process, and parsing leaves it unchanged).
+
+    Parameters
+    ----------
+    command : str, optional
+        Only this command's arguments (the others, or all for a name that is none of them, are listed without
+        theirs): what :func:`~qsdc_ros.cli.main.main` needs, and it imports only that command's module. Default:
+        every command's.
+    """
     parser = Parser(
         prog="qsdc",
         description="Quantum-secure distributed control (QSDC) of microgrids: run the paper's scenarios in "
@@ -41,11 +45,14 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"qsdc {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    add_scenario_parsers(sub)
-    add_demo_parser(sub)
-    add_plan_parsers(sub)
-    add_node_parsers(sub)
-    add_recording_parsers(sub)
-    add_security_parsers(sub)
-    add_bench_parser(sub)
+    for name, (module, summary) in COMMANDS.items():
+        p = sub.add_parser(name, help=summary)
+        if command is None or name == command:
+            importlib.import_module(f"{__package__}.{module}").ARGUMENTS[name](p)
     return parser
+
+
+def command_of(argv: list[str]) -> str | None:
+    """The command ``argv`` names (its first word that is not an option; the top level has no option that takes
+    a value), None for none."""
+    return next((word for word in argv if not word.startswith("-")), None)

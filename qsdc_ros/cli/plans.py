@@ -187,14 +187,11 @@ def cmd_collect(args) -> int:
     return 0
 
 
-def add_plan_parsers(sub) -> None:
-    """``qsdc plan``, ``host``, ``collect``."""
-    p = sub.add_parser(
-        "plan", help="write the run plan of a ROS run: nodes, processes, hosts, topics",
-        description="Write the run plan of SCENARIO as a ROS run: every node (DERs, plant, eavesdropper, recorder, "
-                    "forger), the process and host it lives in, every topic with its writers, readers and QoS, the "
-                    "ROS domain and discovery, the run id. Edit it (e.g. regroup the processes) and run it with "
-                    "`qsdc run --plan FILE`.")
+def _plan_arguments(p) -> None:
+    p.description = ("Write the run plan of SCENARIO as a ROS run: every node (DERs, plant, eavesdropper, "
+                     "recorder, forger), the process and host it lives in, every topic with its writers, readers and "
+                     "QoS, the ROS domain and discovery, the run id. Edit it (e.g. regroup the processes) and run it "
+                     "with `qsdc run --plan FILE`.")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--controller", choices=controller_choices(), help="default: the scenario's first")
     p.add_argument("--seed", type=whole(0), help="seed (same as --set seed=N)")
@@ -212,21 +209,27 @@ def add_plan_parsers(sub) -> None:
     p.add_argument("--output", metavar="DIR", help="the run's output folder every host writes to by default")
     p.set_defaults(func=cmd_plan)
 
-    p = sub.add_parser("host", help="start one host's share of a run plan; stop when the run is done",
-                       description="Start exactly the processes the plan puts on host NAME (composition as "
-                                   "planned) in the plan's ROS domain and discovery, and stop them in stages when "
-                                   "the plant announces the end of the run. Exit 0 when the run completed with "
-                                   "every node; 1 when it failed, nodes never became ready or were lost (one line "
-                                   "says which nodes of which host), or the plant's host fell silent.")
+
+def _host_arguments(p) -> None:
+    p.description = ("Start exactly the processes the plan puts on host NAME (composition as planned) in the "
+                     "plan's ROS domain and discovery, and stop them in stages when the plant announces the end of "
+                     "the run. Exit 0 when the run completed with every node; 1 when it failed, nodes never became "
+                     "ready or were lost (one line says which nodes of which host), or the plant's host fell "
+                     "silent.")
     p.add_argument("--plan", required=True, help="the run plan (qsdc plan ... --host ... writes one)")
     p.add_argument("--name", required=True, help="this host's name in the plan")
     p.add_argument("--out", metavar="DIR", help="output folder of this host (default: the plan's output)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_host)
 
-    p = sub.add_parser("collect", help="bring the output folders of a multi-host run together",
-                       description="Copy the files of each host's output folder (summary, CSVs, plots, MCAPs, "
-                                   "logs) into one folder, after checking they belong to the same run.")
+
+def _collect_arguments(p) -> None:
+    p.description = ("Copy the files of each host's output folder (summary, CSVs, plots, MCAPs, logs) into one "
+                     "folder, after checking they belong to the same run.")
     p.add_argument("dirs", nargs="+", metavar="DIR")
     p.add_argument("--out", required=True, metavar="DIR")
     p.set_defaults(func=cmd_collect)
+
+
+#: per command of this module, what gives its parser its description, arguments and function
+ARGUMENTS = {"plan": _plan_arguments, "host": _host_arguments, "collect": _collect_arguments}

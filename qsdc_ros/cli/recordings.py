@@ -73,43 +73,47 @@ def cmd_layout(args) -> int:
     return 0
 
 
-def add_recording_parsers(sub) -> None:
-    """``qsdc plot``, ``replay``, ``health``, ``layout``."""
-    p = sub.add_parser("plot", help="redraw a run's plots (and CSV, metrics) from its recording",
-                       description="Rebuild trajectories, telemetry, metrics and plots of a ROS run from the run "
-                                   "recorder's recording (the bag directory DIR/run, or its .mcap file).")
+def _plot_arguments(p) -> None:
+    p.description = ("Rebuild trajectories, telemetry, metrics and plots of a ROS run from the run recorder's "
+                     "recording (the bag directory DIR/run, or its .mcap file).")
     p.add_argument("bag", metavar="BAG", help="the run recorder's bag directory (DIR/run) or an .mcap file")
     p.add_argument("--out", metavar="DIR", help="output folder (default: BAG-plot beside BAG)")
     p.set_defaults(func=cmd_plot)
 
-    p = sub.add_parser("replay", help="republish a recording's messages on their topics",
-                       description="Republish the messages of BAG (a bag directory such as DIR/run, or an MCAP "
-                                   "file) into the current ROS domain (ROS_DOMAIN_ID) with their original relative "
-                                   "timing.")
+
+def _replay_arguments(p) -> None:
+    p.description = ("Republish the messages of BAG (a bag directory such as DIR/run, or an MCAP file) into the "
+                     "current ROS domain (ROS_DOMAIN_ID) with their original relative timing.")
     p.add_argument("bag", metavar="BAG", help="a bag directory or an .mcap file")
     p.add_argument("--rate", type=real(low=0), default=1.0, help="speed factor; 0 = as fast as possible (default 1)")
     p.add_argument("--topics", nargs="+", help="only these topics")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_replay)
 
-    p = sub.add_parser("health", help="summarise what every node of a ROS run reported on /diagnostics",
-                       description="Read the /diagnostics statuses a ROS run recorded (every node publishes one a "
-                                   "second: OK, WARN or ERROR and why) and print, per node, where it ran, its worst "
-                                   "and its final level, its last status and its first problem. Exit status 0 when "
-                                   "every node ended OK or WARN, 1 when one ended in ERROR, fell silent (STALE) or "
-                                   "never reported.")
+
+def _health_arguments(p) -> None:
+    p.description = ("Read the /diagnostics statuses a ROS run recorded (every node publishes one a second: OK, "
+                     "WARN or ERROR and why) and print, per node, where it ran, its worst and its final level, its "
+                     "last status and its first problem. Exit status 0 when every node ended OK or WARN, 1 when one "
+                     "ended in ERROR, fell silent (STALE) or never reported.")
     p.add_argument("run", metavar="RUN", help="a run's output folder, its recorder's bag (DIR/run) or an .mcap file")
     p.set_defaults(func=cmd_health)
 
-    p = sub.add_parser("layout", help="write a Foxglove layout for a scenario's runs (recorded or live)",
-                       description="Write a Foxglove layout (the format the app imports: Layouts > Import from file) "
-                                   "with plots of every DER's frequency f_i, sharing n_i P_i and phase phi_i, the "
-                                   "Bloch vector of one DER, and the diagnostics summary and detail panels. It reads "
-                                   "the topics of the run recorder, so it shows a recording (DIR/run) and a live "
-                                   "run (--foxglove) alike. foxglove/qsdc-layout.json is this for ac-step-load.")
+
+def _layout_arguments(p) -> None:
+    p.description = ("Write a Foxglove layout (the format the app imports: Layouts > Import from file) with plots "
+                     "of every DER's frequency f_i, sharing n_i P_i and phase phi_i, the Bloch vector of one DER, "
+                     "and the diagnostics summary and detail panels. It reads the topics of the run recorder, so it "
+                     "shows a recording (DIR/run) and a live run (--foxglove) alike. foxglove/qsdc-layout.json is "
+                     "this for ac-step-load.")
     p.add_argument("scenario", metavar="SCENARIO", nargs="?", default="ac-step-load",
                    help="its DERs are plotted (default ac-step-load)")
     p.add_argument("--bloch-der", type=whole(1), metavar="ID",
                    help="the DER whose Bloch vector is plotted (default the first)")
     p.add_argument("--out", metavar="FILE", help="layout file to write (default: print it)")
     p.set_defaults(func=cmd_layout, set=None, seed=None)
+
+
+#: per command of this module, what gives its parser its description, arguments and function
+ARGUMENTS = {"plot": _plot_arguments, "replay": _replay_arguments, "health": _health_arguments,
+             "layout": _layout_arguments}

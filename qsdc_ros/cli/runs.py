@@ -121,17 +121,16 @@ def _run_epilog() -> str:
             + "eve-single-qubit takes: phase (rad), shots, trials, seed.")
 
 
-def add_scenario_parsers(sub) -> None:
-    """``qsdc scenarios``, ``run``, ``compare``, ``sweep``."""
-    p = sub.add_parser("scenarios", help="list the built-in scenarios, one line each",
-                       description="List the built-in scenarios with their paper figure.")
+def _scenarios_arguments(p) -> None:
+    p.description = "List the built-in scenarios with their paper figure."
     p.set_defaults(func=cmd_scenarios)
 
-    p = sub.add_parser(
-        "run", help="run a scenario and write summary.json, trajectories.csv and plots",
-        description="Run SCENARIO (a name from `qsdc scenarios` or a .yaml path) in process and write "
-                    "DIR/summary.json, DIR/trajectories.csv (t, then phi_<id> ...), DIR/telemetry.csv and PNG plots.",
-        epilog=_run_epilog(), formatter_class=argparse.RawDescriptionHelpFormatter)
+
+def _run_arguments(p) -> None:
+    p.description = ("Run SCENARIO (a name from `qsdc scenarios` or a .yaml path) in process and write "
+                     "DIR/summary.json, DIR/trajectories.csv (t, then phi_<id> ...), DIR/telemetry.csv and PNG "
+                     "plots.")
+    p.epilog, p.formatter_class = _run_epilog(), argparse.RawDescriptionHelpFormatter
     p.add_argument("scenario", metavar="SCENARIO", nargs="?", help="a name from `qsdc scenarios` or a .yaml path")
     p.add_argument("--plan", help="run this plan (qsdc plan writes one) as a ROS run on this host")
     p.add_argument("--controller", choices=controller_choices(),
@@ -145,10 +144,10 @@ def add_scenario_parsers(sub) -> None:
     plans.add_plan_options(p)
     p.set_defaults(func=cmd_run)
 
-    p = sub.add_parser(
-        "compare", help="run several controllers on one scenario, overlay plot and metrics table",
-        description="Run SCENARIO with each controller (same seed) and write DIR/comparison.md, "
-                    "DIR/comparison.json, DIR/comparison.png and each run in DIR/CONTROLLER/.")
+
+def _compare_arguments(p) -> None:
+    p.description = ("Run SCENARIO with each controller (same seed) and write DIR/comparison.md, "
+                     "DIR/comparison.json, DIR/comparison.png and each run in DIR/CONTROLLER/.")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--controllers", help="comma-separated, e.g. qsdc,dapi,qdc,none "
                                          "(default: every controller the scenario lists)")
@@ -158,12 +157,12 @@ def add_scenario_parsers(sub) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_compare)
 
-    p = sub.add_parser(
-        "sweep", help="run a scenario family (phase-ring, ac-ring) over its sizes; table and plot",
-        description="Run the family SCENARIO in process at each size of --sizes (phase-ring: nodes N; ac-ring: "
-                    "microgrids M) and write DIR/sweep.json, DIR/sweep.md and DIR/sweep.png: for phase-ring the "
-                    "measured convergence rate against N next to the paper's Appendix B bound, for ac-ring the "
-                    "final frequency deviation and the restore time after the load step against M.")
+
+def _sweep_arguments(p) -> None:
+    p.description = ("Run the family SCENARIO in process at each size of --sizes (phase-ring: nodes N; ac-ring: "
+                     "microgrids M) and write DIR/sweep.json, DIR/sweep.md and DIR/sweep.png: for phase-ring the "
+                     "measured convergence rate against N next to the paper's Appendix B bound, for ac-ring the "
+                     "final frequency deviation and the restore time after the load step against M.")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--sizes", required=True, help="comma-separated sizes, e.g. 3,10,30,100,300,1000,1500")
     p.add_argument("--controllers", help="comma-separated (default: the scenario's first)")
@@ -174,14 +173,17 @@ def add_scenario_parsers(sub) -> None:
     p.set_defaults(func=cmd_sweep)
 
 
-def add_demo_parser(sub) -> None:
-    """``qsdc demo``."""
+def _demo_arguments(p) -> None:
     demo_out = RUNS / "demo"
-    p = sub.add_parser("demo", help="the main job: ac-step-load with QSDC as a multi-process ROS run",
-                       description="Run ac-step-load with QSDC as a multi-process ROS run with the eavesdropper, "
-                                   "the same run in process, and print a results table and where the plots and "
-                                   "MCAP files are. --paper: every paper scenario in process instead.")
+    p.description = ("Run ac-step-load with QSDC as a multi-process ROS run with the eavesdropper, the same run "
+                     "in process, and print a results table and where the plots and MCAP files are. --paper: "
+                     "every paper scenario in process instead.")
     p.add_argument("--paper", action="store_true", help="all paper scenarios in process, with the baselines")
     p.add_argument("--out", default=str(demo_out), metavar="DIR", help=f"output folder (default {demo_out})")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_demo)
+
+
+#: per command of this module, what gives its parser its description, arguments and function
+ARGUMENTS = {"scenarios": _scenarios_arguments, "run": _run_arguments, "compare": _compare_arguments,
+             "sweep": _sweep_arguments, "demo": _demo_arguments}

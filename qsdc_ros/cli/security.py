@@ -142,14 +142,11 @@ def cmd_keystore(args) -> int:
     return 0
 
 
-def add_security_parsers(sub) -> None:
-    """``qsdc attack``, ``intercept``, ``keys``, ``detect``, ``keystore``."""
-    p = sub.add_parser("attack", help="run the eavesdropping attacks on recorded channel traffic",
-                       description="Attack the channel links of eavesdropper recordings (DIR/eve): the paper's "
-                                   "one-axis attacker, a tomographic (sigma_x and sigma_y) attacker and a "
-                                   "sliding-window tracking attacker; each copy is measured once. True phases for "
-                                   "scoring come from the run recording (DIR/run) beside each. DAPI links are simply "
-                                   "read.")
+def _attack_arguments(p) -> None:
+    p.description = ("Attack the channel links of eavesdropper recordings (DIR/eve): the paper's one-axis attacker, "
+                     "a tomographic (sigma_x and sigma_y) attacker and a sliding-window tracking attacker; each copy "
+                     "is measured once. True phases for scoring come from the run recording (DIR/run) beside each. "
+                     "DAPI links are simply read.")
     p.add_argument("bags", nargs="*", metavar="BAG", help="one or more eavesdropper recordings, bag directories or "
                                                          ".mcap files (one mode each)")
     p.add_argument("--inproc", metavar="SCENARIO",
@@ -165,18 +162,18 @@ def add_security_parsers(sub) -> None:
     p.add_argument("--out", metavar="DIR", help="output folder (default: attack/ beside the first BAG)")
     p.set_defaults(func=cmd_attack)
 
-    p = sub.add_parser("intercept", help="intercept-resend in process: what it does to control, and the alarms",
-                       description="Run SCENARIO in process twice, clean and with Eve on the chosen links: "
-                                   "'measure' measures each copy once (sigma_x on the first twin, sigma_y on the "
-                                   "second) and forwards the collapsed states; 'estimate' measures both copies "
-                                   "with the optimal two-copy measurement and forwards two copies of her "
-                                   "estimate (a swap test cannot see her). With --controller qsdc-keyed and "
-                                   "--set check_fraction=F the receivers' check pairs and sequential tests "
-                                   "catch her: DIR/summary.json (the attacked run) lists the alarms. With "
-                                   "--set link_keys=bb84 she also intercept-resends the BB84 exchange of those "
-                                   "links before the run (as qsdc keys --intercept-resend): they are refused.",
-                       epilog="Example: qsdc intercept ac-step-load --controller qsdc-keyed --links 1>2 "
-                              "--attacker estimate --set check_fraction=0.1")
+
+def _intercept_arguments(p) -> None:
+    p.description = ("Run SCENARIO in process twice, clean and with Eve on the chosen links: 'measure' measures "
+                     "each copy once (sigma_x on the first twin, sigma_y on the second) and forwards the collapsed "
+                     "states; 'estimate' measures both copies with the optimal two-copy measurement and forwards two "
+                     "copies of her estimate (a swap test cannot see her). With --controller qsdc-keyed and --set "
+                     "check_fraction=F the receivers' check pairs and sequential tests catch her: DIR/summary.json "
+                     "(the attacked run) lists the alarms. With --set link_keys=bb84 she also intercept-resends the "
+                     "BB84 exchange of those links before the run (as qsdc keys --intercept-resend): they are "
+                     "refused.")
+    p.epilog = ("Example: qsdc intercept ac-step-load --controller qsdc-keyed --links 1>2 --attacker estimate "
+                "--set check_fraction=0.1")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--controller", choices=controller_choices(quantum_only=True))
     p.add_argument("--links", help="links she sits on, e.g. 1-2,3>4 (default all)")
@@ -190,18 +187,17 @@ def add_security_parsers(sub) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_intercept)
 
-    p = sub.add_parser("keys", help="BB84 key exchange on every link, alone: QBER, key lengths, refusals",
-                       description="Run a BB84 exchange on every directed link of SCENARIO's communication graph "
-                                   "in process (random bases from each side's seeded generator, sifting and "
-                                   "error estimation over an authenticated classical exchange, abort above 11 % "
-                                   "QBER, error correction, Toeplitz privacy amplification) and write "
-                                   "DIR/keys.json: per link qber, sifted_bits, final_bits, status (ok or "
-                                   "aborted). Exit status 0 either way; a link that refuses to start says why. "
-                                   "A run with --controller qsdc-keyed --set link_keys=bb84 runs the same "
-                                   "exchange first (with --engine ros over the DERs' channel topics) and writes "
-                                   "its keys.json too.",
-                       epilog="Example: qsdc keys ac-step-load --intercept-resend 1>2 --set channel_noise=0.01 "
-                              "--out runs/keys")
+
+def _keys_arguments(p) -> None:
+    p.description = ("Run a BB84 exchange on every directed link of SCENARIO's communication graph in process "
+                     "(random bases from each side's seeded generator, sifting and error estimation over an "
+                     "authenticated classical exchange, abort above 11 % QBER, error correction, Toeplitz privacy "
+                     "amplification) and write DIR/keys.json: per link qber, sifted_bits, final_bits, status (ok or "
+                     "aborted). Exit status 0 either way; a link that refuses to start says why. A run with "
+                     "--controller qsdc-keyed --set link_keys=bb84 runs the same exchange first (with --engine ros "
+                     "over the DERs' channel topics) and writes its keys.json too.")
+    p.epilog = ("Example: qsdc keys ac-step-load --intercept-resend 1>2 --set channel_noise=0.01 "
+                "--out runs/keys")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--intercept-resend", metavar="LINKS",
                    help="Eve measures the exchange's qubits on these links (1-2,3>4 or all) in random bases")
@@ -214,14 +210,14 @@ def add_security_parsers(sub) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_keys)
 
+
+def _detect_arguments(p) -> None:
     detect_out = RUNS / "detect"
-    p = sub.add_parser("detect", help="check pairs: false alarms and detection delay against the check fraction",
-                       description="For each check fraction f, one directed link through the DERs' own code "
-                                   "(keyed pairs, check pairs, depolarizing noise, the receiver's CUSUM): false "
-                                   "alarms in --hours honest link-hours and the exact rate, and the time to the "
-                                   "alarm against both intercept-resend attackers over --trials runs, measured "
-                                   "and exact; also the attackers' measured check failure rates against the "
-                                   "bound 7/32. Writes DIR/detect.md, detect.json, detect.png.")
+    p.description = ("For each check fraction f, one directed link through the DERs' own code (keyed pairs, check "
+                     "pairs, depolarizing noise, the receiver's CUSUM): false alarms in --hours honest link-hours "
+                     "and the exact rate, and the time to the alarm against both intercept-resend attackers over "
+                     "--trials runs, measured and exact; also the attackers' measured check failure rates against "
+                     "the bound 7/32. Writes DIR/detect.md, detect.json, detect.png.")
     p.add_argument("--fractions", default="0.02,0.05,0.1,0.2,0.5", help="check fractions (default 0.02,...,0.5)")
     p.add_argument("--noise", type=real(low=0, below=1), default=0.01,
                    help="depolarizing probability per qubit (default 0.01)")
@@ -234,9 +230,15 @@ def add_security_parsers(sub) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=cmd_detect)
 
-    p = sub.add_parser("keystore", help="make a keystore of fresh per-link keys for packet authentication",
-                       description="Write a YAML keystore with a fresh random HMAC-SHA256 key for every directed "
-                                   "link of SCENARIO's communication graph.")
+
+def _keystore_arguments(p) -> None:
+    p.description = ("Write a YAML keystore with a fresh random HMAC-SHA256 key for every directed link of "
+                     "SCENARIO's communication graph.")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--out", required=True, metavar="FILE")
     p.set_defaults(func=cmd_keystore, set=None, seed=None)
+
+
+#: per command of this module, what gives its parser its description, arguments and function
+ARGUMENTS = {"attack": _attack_arguments, "intercept": _intercept_arguments, "keys": _keys_arguments,
+             "detect": _detect_arguments, "keystore": _keystore_arguments}
