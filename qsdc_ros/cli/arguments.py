@@ -51,6 +51,17 @@ def real(low: float | None = None, high: float | None = None, *, above: float | 
     return parse
 
 
+def add_settings(p, what: str = "override a setting; repeatable") -> None:
+    """``--seed N`` and ``--set KEY=VALUE`` (repeatable): the scenario's settings, read by :func:`settings_of`."""
+    p.add_argument("--seed", type=whole(0), help="seed (same as --set seed=N)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help=what)
+
+
+def add_quiet(p) -> None:
+    """``-q``/``--quiet``: no progress on stderr."""
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+
+
 def controller_choices(quantum_only: bool = False) -> list[str]:
     """The registered controllers (``quantum_only``: those with quantum links), for ``--controller``."""
     return list(quantum_names() if quantum_only else names())

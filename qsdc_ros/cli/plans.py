@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ..plan import PlanOptions, build_plan, check_plan, load_plan
 from ..plan.options import DEFAULTS
-from .arguments import controller_choices, real, settings_of, whole
+from .arguments import add_quiet, add_settings, controller_choices, real, settings_of, whole
 from .errors import RunFailed, UsageError
 from .output import Progress, output_dir, print_alarms, print_metrics, print_refusals
 
@@ -194,8 +194,7 @@ def _plan_arguments(p) -> None:
                      "with `qsdc run --plan FILE`.")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--controller", choices=controller_choices(), help="default: the scenario's first")
-    p.add_argument("--seed", type=whole(0), help="seed (same as --set seed=N)")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
+    add_settings(p)
     p.add_argument("--out", metavar="FILE", help="plan file to write (default: print it)")
     add_plan_options(p)
     p.add_argument("--host", action="append", metavar="NAME[@ADDRESS]=NODES",
@@ -219,7 +218,7 @@ def _host_arguments(p) -> None:
     p.add_argument("--plan", required=True, help="the run plan (qsdc plan ... --host ... writes one)")
     p.add_argument("--name", required=True, help="this host's name in the plan")
     p.add_argument("--out", metavar="DIR", help="output folder of this host (default: the plan's output)")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    add_quiet(p)
     p.set_defaults(func=cmd_host)
 
 

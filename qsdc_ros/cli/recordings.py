@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 from ..engine.factory import der_ids
-from .arguments import has_links, real, scenario_of, whole
+from .arguments import add_quiet, has_links, real, scenario_of, whole
 from .errors import UsageError
 from .output import print_metrics, progress
 
@@ -87,7 +87,7 @@ def _replay_arguments(p) -> None:
     p.add_argument("bag", metavar="BAG", help="a bag directory or an .mcap file")
     p.add_argument("--rate", type=real(low=0), default=1.0, help="speed factor; 0 = as fast as possible (default 1)")
     p.add_argument("--topics", nargs="+", help="only these topics")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    add_quiet(p)
     p.set_defaults(func=cmd_replay)
 
 

@@ -14,7 +14,7 @@ from ..scenario import ScenarioError, available_scenarios, load_scenario
 from ..scenario.loader import COMMON_SETTINGS, SETTING_DEFAULTS
 from ..security.eve_single_qubit import run_eve_experiment
 from . import plans
-from .arguments import controller_choices, scenario_of, settings_of, whole
+from .arguments import add_quiet, add_settings, controller_choices, scenario_of, settings_of
 from .errors import RunFailed, UsageError
 from .output import RUNS, Progress, output_dir, print_alarms, print_metrics, print_refusals, progress
 
@@ -135,10 +135,9 @@ def _run_arguments(p) -> None:
     p.add_argument("--plan", help="run this plan (qsdc plan writes one) as a ROS run on this host")
     p.add_argument("--controller", choices=controller_choices(),
                    help="secondary controller (default: the scenario's first); see `qsdc scenarios` for which apply")
-    p.add_argument("--seed", type=whole(0), help="seed (same as --set seed=N)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-CONTROLLER[-ros])")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    add_settings(p)
+    add_quiet(p)
     p.add_argument("--engine", choices=["inproc", "ros"], default="inproc",
                    help="inproc (default): one process; ros: a ROS 2 network of processes (see --ders-per-process)")
     plans.add_plan_options(p)
@@ -151,10 +150,9 @@ def _compare_arguments(p) -> None:
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--controllers", help="comma-separated, e.g. qsdc,dapi,qdc,none "
                                          "(default: every controller the scenario lists)")
-    p.add_argument("--seed", type=whole(0), help="seed (same as --set seed=N)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-compare)")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    add_settings(p)
+    add_quiet(p)
     p.set_defaults(func=cmd_compare)
 
 
@@ -166,10 +164,9 @@ def _sweep_arguments(p) -> None:
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--sizes", required=True, help="comma-separated sizes, e.g. 3,10,30,100,300,1000,1500")
     p.add_argument("--controllers", help="comma-separated (default: the scenario's first)")
-    p.add_argument("--seed", type=whole(0), help="seed (same as --set seed=N)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-sweep)")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting; repeatable")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    add_settings(p)
+    add_quiet(p)
     p.set_defaults(func=cmd_sweep)
 
 
@@ -180,7 +177,7 @@ def _demo_arguments(p) -> None:
                      "every paper scenario in process instead.")
     p.add_argument("--paper", action="store_true", help="all paper scenarios in process, with the baselines")
     p.add_argument("--out", default=str(demo_out), metavar="DIR", help=f"output folder (default {demo_out})")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    add_quiet(p)
     p.set_defaults(func=cmd_demo)
 
 

@@ -17,7 +17,7 @@ from ..security.detection import detection_report
 from ..security.intercept_resend import Bb84InterceptResend
 from ..security.key_exchange import exchange_keys
 from ..security.keystore import Keystore
-from .arguments import controller_choices, has_links, real, scenario_of, whole
+from .arguments import add_quiet, add_settings, controller_choices, has_links, real, scenario_of, whole
 from .errors import UsageError
 from .output import RUNS, Progress, output_dir, print_alarms, print_refusals, progress
 
@@ -181,10 +181,9 @@ def _intercept_arguments(p) -> None:
                    help="share of those links' packets she takes (default 1)")
     p.add_argument("--attacker", choices=["measure", "estimate"], default="measure",
                    help="measure: collapse each copy (default); estimate: resend two copies of her best estimate")
-    p.add_argument("--seed", type=whole(0))
-    p.add_argument("--set", action="append", metavar="KEY=VALUE")
+    add_settings(p)
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-CONTROLLER-intercept)")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    add_quiet(p)
     p.set_defaults(func=cmd_intercept)
 
 
@@ -203,11 +202,9 @@ def _keys_arguments(p) -> None:
                    help="Eve measures the exchange's qubits on these links (1-2,3>4 or all) in random bases")
     p.add_argument("--keystore", metavar="FILE",
                    help="pre-shared keys that authenticate the classical messages (default: derived from key_seed)")
-    p.add_argument("--seed", type=whole(0), help="seed (same as --set seed=N)")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting (channel_noise, "
-                                                                         "bb84_qubits, seed, ...)")
+    add_settings(p, "override a setting (channel_noise, bb84_qubits, seed, ...)")
     p.add_argument("--out", required=True, metavar="DIR")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    add_quiet(p)
     p.set_defaults(func=cmd_keys)
 
 
@@ -227,7 +224,7 @@ def _detect_arguments(p) -> None:
     p.add_argument("--pairs", type=whole(1), default=20000, help="check pairs for the failure rates (default 20000)")
     p.add_argument("--seed", type=whole(0), default=0)
     p.add_argument("--out", default=str(detect_out), metavar="DIR", help=f"output folder (default {detect_out})")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    add_quiet(p)
     p.set_defaults(func=cmd_detect)
 
 
