@@ -8,7 +8,7 @@ from .commands import COMMANDS
 
 
 def cmd_node(args) -> int:
-    from ..ros import entry  # the ROS layer: rclpy
+    from ..ros import entry  # rclpy
 
     if args.command == "process":
         return entry.process_main(args, args.ros_args)

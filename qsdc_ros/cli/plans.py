@@ -1,7 +1,7 @@
 """``qsdc plan``, ROS runs (``qsdc run --engine ros``, ``qsdc run --plan``), ``qsdc host`` and ``qsdc collect``.
 
 The options that shape a plan are the fields of :class:`~qsdc_ros.plan.options.PlanOptions`; their defaults
-here are its defaults. The ROS layer is imported by the commands that start a run (it brings rclpy).
+here are its defaults. The launcher is imported by the commands that start a run: it brings rclpy.
 """
 
 from __future__ import annotations
@@ -12,6 +12,8 @@ from pathlib import Path
 
 from ..plan import PlanOptions, build_plan, check_plan, load_plan
 from ..plan.options import DEFAULTS
+from ..ros.collect import collect
+from ..ros.live_view import check_address
 from .arguments import add_quiet, add_settings, controller_choices, real, settings_of, whole
 from .errors import RunFailed, UsageError
 from .output import Progress, output_dir, print_alarms, print_metrics, print_refusals
@@ -100,7 +102,7 @@ def ros_output_dir(out: str | None, plan) -> Path:
 
 def run_plan(args, plan) -> int:
     """Run ``plan`` on this host (``qsdc run --plan`` / ``--engine ros``) and print where its results are."""
-    from ..ros.launcher import LaunchError, run_ros
+    from ..ros.launcher import LaunchError, run_ros  # rclpy
 
     outdir = ros_output_dir(args.out, plan)
     der_processes = sum(1 for p in plan.processes if all(n.startswith("der") for n in plan.process(p).nodes))
@@ -108,8 +110,6 @@ def run_plan(args, plan) -> int:
     progress = None if args.quiet else Progress(f"{Path(plan.scenario).stem} {plan.controller} (ros, {shape})")
     live = [n.foxglove for n in plan.by_role("recorder") if n.foxglove]
     if live:
-        from ..ros.live_view import check_address
-
         try:
             check_address(live[0])
         except ValueError as exc:
@@ -146,7 +146,7 @@ def cmd_plan(args) -> int:
 
 
 def cmd_host(args) -> int:
-    from ..ros.launcher import LaunchError, run_ros
+    from ..ros.launcher import LaunchError, run_ros  # rclpy
 
     plan = checked_plan(args.plan)
     plan.host(args.name)
@@ -174,8 +174,6 @@ def cmd_host(args) -> int:
 
 
 def cmd_collect(args) -> int:
-    from ..ros.collect import collect
-
     try:
         files = collect([Path(d) for d in args.dirs], Path(args.out))
     except ValueError as exc:

@@ -1,6 +1,7 @@
 """``qsdc plot``, ``qsdc replay``, ``qsdc health`` and ``qsdc layout``: a run's recordings and their views.
 
-They read what the ROS layer writes, so they import it when they run (``replay`` brings rclpy).
+``plot`` reads the recorded messages with the ROS interfaces and ``replay`` publishes them (rclpy): they import
+those when they run.
 """
 
 from __future__ import annotations
@@ -9,14 +10,16 @@ import sys
 from pathlib import Path
 
 from ..engine.factory import der_ids
+from ..ros.bag_dir import bag_root
+from ..ros.foxglove_layout import layout_text
+from ..ros.health import NoDiagnostics, read_health, report
 from .arguments import add_quiet, has_links, real, scenario_of, whole
 from .errors import UsageError
 from .output import print_metrics, progress
 
 
 def cmd_plot(args) -> int:
-    from ..ros.bag_dir import bag_root
-    from ..ros.replot import NotARunRecording, result_from_recording
+    from ..ros.replot import NotARunRecording, result_from_recording  # the ROS interfaces (qsdc_msgs)
 
     try:
         result = result_from_recording(args.bag)
@@ -31,7 +34,7 @@ def cmd_plot(args) -> int:
 
 
 def cmd_replay(args) -> int:
-    from ..ros.replay import replay
+    from ..ros.replay import replay  # rclpy
 
     topics = [t for item in args.topics or [] for t in item.split(",") if t]
     try:
@@ -43,8 +46,6 @@ def cmd_replay(args) -> int:
 
 
 def cmd_health(args) -> int:
-    from ..ros.health import NoDiagnostics, read_health, report
-
     try:
         nodes, missing = read_health(args.run)
     except (NoDiagnostics, ValueError, OSError) as exc:  # ValueError: not an MCAP file or bag
@@ -55,8 +56,6 @@ def cmd_health(args) -> int:
 
 
 def cmd_layout(args) -> int:
-    from ..ros.foxglove_layout import layout_text
-
     scenario = scenario_of(args)
     if not has_links(scenario):
         raise UsageError(f"{scenario.name} has no DERs and no ROS run to show")

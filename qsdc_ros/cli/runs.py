@@ -102,7 +102,7 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_demo(args) -> int:
-    from ..ros.launcher import LaunchError  # the ROS layer (rclpy) only where a command runs it
+    from ..ros.launcher import LaunchError  # rclpy
 
     outdir = Path(args.out)
     if args.paper:

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ..engine.factory import check_controller, communication_edges
 from ..engine.intercept import check_intercept, intercept
+from ..ros.bag_dir import bag_root
 from ..scenario import load_scenario
 from ..scenario.graph import parse_links
 from ..scenario.loader import parse_assignments
@@ -27,8 +28,7 @@ def cmd_attack(args) -> int:
         return _attack_inproc(args)
     if not args.bags:
         raise UsageError("give eve.mcap recordings, or --inproc SCENARIO")
-    from ..ros.attack_io import NotAnEavesdropperRecording, attack_recordings, write_report
-    from ..ros.bag_dir import bag_root
+    from ..ros.attack_io import NotAnEavesdropperRecording, attack_recordings, write_report  # qsdc_msgs
 
     try:
         report, notes = attack_recordings(args.bags, args.links, args.copies, args.window, args.seed)
