@@ -28,6 +28,7 @@ def testbed_bench():
 
 
 def cmd_bench(args) -> int:
+    """``qsdc bench``: one benchmark of ``testbed/``; its table, and its figures as JSON with ``--json``."""
     bench = testbed_bench()
     t_end = T_END if args.t_end is None else args.t_end
     long_t_end = LONG_T_END if args.t_end is None else args.t_end

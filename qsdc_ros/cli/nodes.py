@@ -8,6 +8,7 @@ from .commands import COMMANDS
 
 
 def cmd_node(args) -> int:
+    """``qsdc process`` and the node commands: run them until the run ends (exit status 2 for a bad plan)."""
     from ..ros import entry  # rclpy
 
     if args.command == "process":

@@ -135,6 +135,7 @@ def run_plan(args, plan) -> int:
 
 
 def cmd_plan(args) -> int:
+    """``qsdc plan``: write the plan (``--out``) or print it."""
     plan = plan_from_args(args)
     if args.out:
         plan.save(args.out)
@@ -146,6 +147,7 @@ def cmd_plan(args) -> int:
 
 
 def cmd_host(args) -> int:
+    """``qsdc host``: one host's share of a plan; 0 when the run completed with every node."""
     from ..ros.launcher import LaunchError, run_ros  # rclpy
 
     plan = checked_plan(args.plan)
@@ -174,6 +176,7 @@ def cmd_host(args) -> int:
 
 
 def cmd_collect(args) -> int:
+    """``qsdc collect``: the hosts' output folders into one."""
     try:
         files = collect([Path(d) for d in args.dirs], Path(args.out))
     except ValueError as exc:

@@ -19,6 +19,7 @@ from .output import print_metrics, progress
 
 
 def cmd_plot(args) -> int:
+    """``qsdc plot``: a run rebuilt from its recording; where the files are, and the metrics."""
     from ..ros.replot import NotARunRecording, result_from_recording  # the ROS interfaces (qsdc_msgs)
 
     try:
@@ -34,6 +35,7 @@ def cmd_plot(args) -> int:
 
 
 def cmd_replay(args) -> int:
+    """``qsdc replay``: republish a recording; how many messages on how many topics."""
     from ..ros.replay import replay  # rclpy
 
     topics = [t for item in args.topics or [] for t in item.split(",") if t]
@@ -46,6 +48,7 @@ def cmd_replay(args) -> int:
 
 
 def cmd_health(args) -> int:
+    """``qsdc health``: what each node reported; 1 when one ended badly or never reported."""
     try:
         nodes, missing = read_health(args.run)
     except (NoDiagnostics, ValueError, OSError) as exc:  # ValueError: not an MCAP file or bag
@@ -56,6 +59,7 @@ def cmd_health(args) -> int:
 
 
 def cmd_layout(args) -> int:
+    """``qsdc layout``: a Foxglove layout for a scenario, written or printed."""
     scenario = scenario_of(args)
     if not has_links(scenario):
         raise UsageError(f"{scenario.name} has no DERs and no ROS run to show")

@@ -20,6 +20,7 @@ from .output import RUNS, Progress, output_dir, print_alarms, print_metrics, pri
 
 
 def cmd_scenarios(args) -> int:
+    """``qsdc scenarios``: one line per built-in scenario."""
     names = available_scenarios()
     width = max(len(n) for n in names)
     for name, title in names.items():
@@ -28,6 +29,7 @@ def cmd_scenarios(args) -> int:
 
 
 def cmd_run(args) -> int:
+    """``qsdc run``: a scenario in process, or as a ROS run (``--engine ros``, ``--plan``); the files, metrics."""
     if args.plan:
         if args.scenario:
             raise UsageError("give a SCENARIO or --plan, not both (the plan names its scenario)")
@@ -62,6 +64,7 @@ def _controllers(text: str | None, default: list[str]) -> list[str]:
 
 
 def cmd_compare(args) -> int:
+    """``qsdc compare``: several controllers on one scenario; the table, and where the files are."""
     scenario = scenario_of(args)
     controllers = _controllers(args.controllers, list(scenario.controllers))
     comparison = compare(scenario, controllers, None if args.quiet else (lambda c: Progress(f"{scenario.name} {c}")))
@@ -74,6 +77,7 @@ def cmd_compare(args) -> int:
 
 
 def cmd_sweep(args) -> int:
+    """``qsdc sweep``: a family at each size (every size checked before the first run); the table."""
     overrides = settings_of(args)
     base = load_scenario(args.scenario, overrides)
     try:
@@ -102,6 +106,7 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_demo(args) -> int:
+    """``qsdc demo``: the ROS demo, or ``--paper`` every paper scenario in process."""
     from ..ros.launcher import LaunchError  # rclpy
 
     outdir = Path(args.out)

@@ -24,6 +24,7 @@ from .output import RUNS, Progress, output_dir, print_alarms, print_refusals, pr
 
 
 def cmd_attack(args) -> int:
+    """``qsdc attack``: the attacks on eavesdropper recordings (or ``--inproc``); the table, the files."""
     if args.inproc:
         return _attack_inproc(args)
     if not args.bags:
@@ -65,6 +66,7 @@ def _attack_inproc(args) -> int:
 
 
 def cmd_intercept(args) -> int:
+    """``qsdc intercept``: clean against attacked, the alarms, where the files are."""
     scenario = scenario_of(args)
     controller = args.controller or scenario.controllers[0]
     check_intercept(scenario, controller)
@@ -93,6 +95,7 @@ def cmd_intercept(args) -> int:
 
 
 def cmd_keys(args) -> int:
+    """``qsdc keys``: BB84 on every link; the table, and why a link refuses."""
     scenario = scenario_of(args)
     if not has_links(scenario):
         raise UsageError(f"{scenario.name} has no communication graph, so no links to make keys for")
@@ -115,6 +118,7 @@ def cmd_keys(args) -> int:
 
 
 def cmd_detect(args) -> int:
+    """``qsdc detect``: false alarms and detection delays against the check fraction; the table."""
     try:
         fractions = [float(x) for x in args.fractions.split(",") if x.strip()]
         dt = parse_quantity(args.dt, "time", bare_ok=True)
@@ -133,6 +137,7 @@ def cmd_detect(args) -> int:
 
 
 def cmd_keystore(args) -> int:
+    """``qsdc keystore``: fresh per-link keys into a file."""
     scenario = scenario_of(args)
     if not has_links(scenario):
         raise UsageError(f"{scenario.name} has no communication graph, so no links to make keys for")
