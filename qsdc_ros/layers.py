@@ -40,8 +40,8 @@ LAYERS: tuple[Layer, ...] = (
           "the eavesdropper: intercept-resend, attacks on captured traffic, detection, the single-qubit experiment"),
     Layer("plan", ("qsdc_ros.plan",), "run plans: nodes, processes, hosts, topics"),
     Layer("ros", ("qsdc_ros.ros",), "the ROS 2 shell: nodes, wire formats, recordings, launcher, tools"),
-    Layer("front end", ("qsdc_ros.cli", "qsdc_ros.demo", "qsdc_ros.console", "qsdc_ros.bench", "qsdc_ros.netns"),
-          "the command line, the demo, the console entry points, benchmarks, the multi-host test network"),
+    Layer("front end", ("qsdc_ros.cli", "qsdc_ros.demo", "qsdc_ros.console"),
+          "the command line, the demo, the console entry points"),
 )
 
 #: what a function may import (a module named here, or a submodule of it), and why it waits until a call needs it
@@ -55,6 +55,7 @@ LAZY: dict[str, str] = {
     "matplotlib": "plots, only when a run draws them",
     "qutip": "about 1.5 s to import: only the Bloch-sphere plot and the benchmark's mesolve comparison",
     "scipy.signal": "about 1 s to import: only BB84's Toeplitz hashing",
+    "testbed": "the benchmarks of the source tree, not installed: only qsdc bench",
 }
 
 

@@ -51,9 +51,9 @@ ROS_FUNCTION_IMPORTS_PENDING = frozenset({
     ("qsdc_ros.ros.recorder_node", "qsdc_ros.security.der_exchange"),
     ("qsdc_ros.ros.wire", "qsdc_ros.ros.mcap_io"),
 })
-#: front-end modules whose every function-level import rule (c) leaves alone (helper B: cli.py into a cli/
-#: package, bench and netns out to testbed/; console.py's entry points move to the node modules' main())
-FRONT_END_PENDING = frozenset({"qsdc_ros.cli", "qsdc_ros.bench", "qsdc_ros.demo", "qsdc_ros.console"})
+#: front-end modules whose every function-level import rule (c) leaves alone (console.py's entry points move to
+#: the node modules' main())
+FRONT_END_PENDING = frozenset({"qsdc_ros.demo", "qsdc_ros.console"})
 
 RULE_A = "rule (a): imports only from its own layer or below, qsdc_ros/layers.py"
 RULE_B = "rule (b): no import circles"

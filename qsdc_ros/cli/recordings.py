@@ -9,7 +9,6 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..engine.factory import der_ids
 from ..ros.bag_dir import bag_root
 from ..ros.foxglove_layout import layout_text
 from ..ros.health import NoDiagnostics, read_health, report
@@ -64,7 +63,7 @@ def cmd_layout(args) -> int:
     if not has_links(scenario):
         raise UsageError(f"{scenario.name} has no DERs and no ROS run to show")
     try:
-        text = layout_text(der_ids(scenario), args.bloch_der)
+        text = layout_text(scenario.der_ids, args.bloch_der)
     except ValueError as exc:
         raise UsageError(f"--bloch-der: {exc}") from None
     if not args.out:

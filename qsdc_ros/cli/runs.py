@@ -10,9 +10,9 @@ from .. import demo
 from ..engine import run_inproc
 from ..engine.compare import compare
 from ..engine.sweep import size_setting, sweep
+from ..eve.single_qubit import run_eve_experiment
 from ..scenario import ScenarioError, available_scenarios, load_scenario
 from ..scenario.loader import COMMON_SETTINGS, SETTING_DEFAULTS
-from ..security.eve_single_qubit import run_eve_experiment
 from . import plans
 from .arguments import add_quiet, add_settings, controller_choices, scenario_of, settings_of
 from .errors import RunFailed, UsageError

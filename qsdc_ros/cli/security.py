@@ -5,19 +5,19 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..engine.factory import check_controller, communication_edges
-from ..engine.intercept import check_intercept, intercept
+from ..engine.factory import check_controller
+from ..eve.attacks import write_attack_report
+from ..eve.capture import attack_inproc
+from ..eve.detection import detection_report
+from ..eve.intercept_experiment import check_intercept, intercept
+from ..eve.intercept_resend import Bb84InterceptResend
 from ..ros.bag_dir import bag_root
 from ..scenario import load_scenario
-from ..scenario.graph import parse_links
 from ..scenario.loader import parse_assignments
-from ..scenario.quantities import QuantityError, parse_quantity
-from ..security.attacks import write_attack_report
-from ..security.capture import attack_inproc
-from ..security.detection import detection_report
-from ..security.intercept_resend import Bb84InterceptResend
 from ..security.key_exchange import exchange_keys
 from ..security.keystore import Keystore
+from ..spec.graph import parse_links
+from ..spec.quantities import QuantityError, parse_quantity
 from .arguments import add_quiet, add_settings, controller_choices, has_links, real, scenario_of, whole
 from .errors import UsageError
 from .output import RUNS, Progress, output_dir, print_alarms, print_refusals, progress
@@ -53,7 +53,7 @@ def _attack_inproc(args) -> int:
     if controller not in controller_choices(quantum_only=True):
         raise UsageError(f"--inproc attacks quantum links; {controller} has none")
     try:
-        links = parse_links(args.links, communication_edges(scenario))
+        links = parse_links(args.links, scenario.communication_edges)
     except ValueError as exc:
         raise UsageError(f"--links: {exc}") from None
     report, _ = attack_inproc(scenario, controller, links, args.copies, args.window, args.seed)
@@ -71,7 +71,7 @@ def cmd_intercept(args) -> int:
     controller = args.controller or scenario.controllers[0]
     check_intercept(scenario, controller)
     try:
-        links = parse_links(args.links, communication_edges(scenario))
+        links = parse_links(args.links, scenario.communication_edges)
     except ValueError as exc:
         raise UsageError(exc) from None
     result = intercept(scenario, controller, links, args.attacker, args.fraction,
@@ -100,7 +100,7 @@ def cmd_keys(args) -> int:
     if not has_links(scenario):
         raise UsageError(f"{scenario.name} has no communication graph, so no links to make keys for")
     try:
-        attacked = parse_links(args.intercept_resend, communication_edges(scenario)) if args.intercept_resend \
+        attacked = parse_links(args.intercept_resend, scenario.communication_edges) if args.intercept_resend \
             else None
     except ValueError as exc:
         raise UsageError(f"--intercept-resend: {exc}") from None
@@ -141,7 +141,7 @@ def cmd_keystore(args) -> int:
     scenario = scenario_of(args)
     if not has_links(scenario):
         raise UsageError(f"{scenario.name} has no communication graph, so no links to make keys for")
-    edges = communication_edges(scenario)
+    edges = scenario.communication_edges
     Keystore.generate(edges).save(args.out)
     print(f"wrote {args.out}: {2 * len(edges)} link keys for {scenario.name} (keep it secret)")
     return 0

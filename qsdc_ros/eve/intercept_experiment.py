@@ -8,11 +8,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..control.registry import controller_kind, quantum_names
+from ..engine import RunResult, run_inproc
+from ..engine.factory import UnsupportedController, check_controller
 from ..scenario.loader import Scenario
-from ..security.intercept_resend import ATTACKERS, Bb84InterceptResend
-from .factory import UnsupportedController, check_controller
-from .inproc import run_inproc
-from .result import RunResult
+from .intercept_resend import ATTACKERS, Bb84InterceptResend
 
 #: the metrics compared, clean against attacked (each scenario model has some of them)
 METRICS = ("final_freq_dev_hz", "final_sharing_spread", "final_voltage_dev", "final_phase_error")
