@@ -5,7 +5,9 @@ phi_i + k_ij(t); on a check step (chosen by the link's key stream) they are
 two copies of the check state (theta_c, phi_c) instead.
 
 Receiver j (:class:`IncomingLink`): what arrives first crosses the channel
-model (depolarizing, probability p per qubit); on a check step both copies are
+model (depolarizing, probability p per qubit) and, on a physical link, the
+link's herald (misalignment and dark counts; whether a copy arrived at all is
+the register's business, :mod:`.lossy_register`); on a check step both copies are
 measured against the check state, the outcomes go to the link's CUSUM and
 the pair is not used; on a data step Rz(-k_ij) takes the key off both copies.
 After an alarm, or when the link has no key (refused), the receiver leaves
@@ -14,6 +16,7 @@ the link out.
 
 from __future__ import annotations
 
+from ..link.arrivals import CopyArrival, received_pair
 from ..quantum.channel import depolarizing
 from ..quantum.states import qubit_state, rotate_phase
 from ..security.check_pairs import measure_check_pair
@@ -47,14 +50,17 @@ class IncomingLink:
         The sequential test, when the stream has check steps.
     refused : str, optional
         Why the link has no key; it is then never used.
+    arrival : CopyArrival, optional
+        How a copy crosses the physical link (fiber, detectors); None for the ideal channel.
     """
 
-    __slots__ = ("source", "destination", "seed", "stream", "noise", "monitor", "refused", "raised")
+    __slots__ = ("source", "destination", "seed", "stream", "noise", "monitor", "refused", "raised", "arrival")
 
     def __init__(self, source: int, destination: int, seed: int, stream: LinkKeyStream | None = None,
-                 channel_noise: float = 0.0, design: CusumDesign | None = None, refused: str | None = None):
+                 channel_noise: float = 0.0, design: CusumDesign | None = None, refused: str | None = None,
+                 arrival: CopyArrival | None = None):
         self.source, self.destination, self.seed = source, destination, seed
-        self.stream, self.noise, self.refused = stream, channel_noise, refused
+        self.stream, self.noise, self.refused, self.arrival = stream, channel_noise, refused, arrival
         self.monitor = CusumMonitor(design) if design is not None and stream is not None else None
         self.raised = False  # set by the copy that raised the alarm, cleared by the controller
 
@@ -64,11 +70,17 @@ class IncomingLink:
         return self.refused is None and not (self.monitor is not None and self.monitor.alarmed)
 
     def through_channel(self, pair: TwinPair) -> TwinPair:
-        """``pair`` as it leaves the channel model (depolarized with probability p per qubit)."""
-        if not self.noise:
-            return pair
-        first = depolarizing(pair.first, self.noise)
-        return TwinPair(first, first if pair.second is pair.first else depolarizing(pair.second, self.noise))
+        """``pair`` as it leaves the channel model (depolarized with probability p per qubit), as held given its
+        heralds on a physical link."""
+        if self.noise:
+            first = depolarizing(pair.first, self.noise)
+            pair = TwinPair(first, first if pair.second is pair.first else depolarizing(pair.second, self.noise))
+        return pair if self.arrival is None else received_pair(pair, self.arrival)
+
+    @property
+    def lossy(self) -> bool:
+        """True when a copy may not arrive (a physical link of transmittance below 1)."""
+        return self.arrival is not None and not self.arrival.certain
 
     def check(self, step: int, pair: TwinPair) -> tuple[bool, bool]:
         """(first failed, second failed): both received copies measured against the check state of ``step``."""

@@ -25,19 +25,25 @@ Every mode passes what it receives through the channel-noise model first.
 from __future__ import annotations
 
 import logging
+from collections import Counter
 from typing import Mapping
 
 import numpy as np
 
+from ..link.arrivals import CopyArrival, arrival_rng, sample_pair
 from ..quantum.measurement import measure_expectation, readout_qdc, readout_qsdc
 from ..quantum.register import LocalRegister
 from ..quantum.states import depolarize, qubit_state
 from ..security.link_keys import LinkKeys
 from ..security.sequential_test import CusumDesign
 from .links import IncomingLink, link_pair
+from .lossy_register import lossy_readout
 from .signals import Alarm, Command, Measurement, Telemetry, TwinPair, identical_twins
 
 MODES = ("qsdc", "qdc", "qsdc-keyed")
+
+#: the arrival of a copy over the ideal channel: always
+CERTAIN = CopyArrival(1.0, 1.0, 0.0)
 
 log = logging.getLogger(__name__)
 
@@ -82,6 +88,10 @@ class QuantumController:
         Depolarizing probability p per received qubit (dimensionless).
     cusum : CusumDesign, optional
         The sequential test of every incoming link (required when f > 0).
+    arrivals : mapping of int to CopyArrival, optional
+        How copies from each neighbour cross its physical link (fiber, detectors: see
+        :mod:`qsdc_ros.link.arrivals`); a neighbour not in it, and every one when omitted, over the ideal
+        channel. A copy that does not arrive is left out of the register (:mod:`.lossy_register`).
     neighbours : sequence of int
         The DER's neighbours in the communication graph (keyed mode with check pairs): on a
         step where one of its outgoing links sends a check pair, the DER prepares its own qubit
@@ -92,13 +102,15 @@ class QuantumController:
     ----------
     alarms : list of Alarm
         Every alarm this DER raised, in order; it stops using those links.
+    silent_steps : collections.Counter
+        Neighbour id -> steps in which none of its copies arrived in any repetition (with shots; lossy links).
     """
 
     def __init__(self, der_id: int, mode: str, phase0: float, seed: int, pinner_gain: float = 1.0,
                  shots: int = 0, integrator: str = "first-order", theta0: float | None = None,
                  check_pinner_range: bool = False, link_keys: LinkKeys | None = None,
                  check_fraction: float = 0.0, channel_noise: float = 0.0, cusum: CusumDesign | None = None,
-                 neighbours=()):
+                 neighbours=(), arrivals: Mapping[int, CopyArrival] | None = None):
         if mode not in MODES:
             raise ValueError(f"unknown quantum controller mode {mode!r}; choose one of {MODES}")
         if pinner_gain <= 0:
@@ -126,6 +138,8 @@ class QuantumController:
         self._streams = {}
         self._incoming: dict[int, IncomingLink] = {}
         self.alarms: list[Alarm] = []
+        self.arrivals = dict(arrivals or {})
+        self.silent_steps: Counter = Counter()
 
     def _draw_theta(self) -> float:
         if self.mode == "qdc":
@@ -192,7 +206,7 @@ class QuantumController:
                 else:
                     refused = self.link_keys.refused.get((source, self.der_id), "no key")
             link = IncomingLink(source, self.der_id, self.seed, stream, self.channel_noise,
-                                self.cusum if self.check_fraction else None, refused)
+                                self.cusum if self.check_fraction else None, refused, self.arrivals.get(source))
             self._incoming[source] = link
         return link
 
@@ -218,7 +232,7 @@ class QuantumController:
         missing = [link.source for link in links if link.listening and link.source not in received]
         if missing:
             raise KeyError(f"DER {self.der_id} step {measurement.step}: no pair from neighbours {missing}")
-        pairs = []
+        pairs, used = [], []
         for link in links:
             pair = link.accept(measurement.step, received[link.source]) if link.listening else None
             if link.raised:
@@ -226,6 +240,9 @@ class QuantumController:
                 self._alarm(link, measurement)
             if pair is not None:
                 pairs.append(pair)
+                used.append(link)
+        if any(link.lossy for link in used):
+            return self._lossy_update(measurement, own, pairs, used, rotation, dt, pinner)
         rho_x = LocalRegister(own.first, [p.first for p in pairs]).evolve(rotation, dt, self.integrator)
         if own.second is own.first and all(p.second is p.first for p in pairs):
             rho_y = rho_x  # identical twin registers evolve identically (in-process: shared arrays)
@@ -236,6 +253,24 @@ class QuantumController:
             rho_y = depolarize(rho_y, measurement.mixing_purity)
         ex = measure_expectation(rho_x, 0, self.shots, self.rng)
         ey = measure_expectation(rho_y, 1, self.shots, self.rng)
+        return self._readout(measurement, ex, ey, rho_x, pinner)
+
+    def _lossy_update(self, measurement: Measurement, own: TwinPair, pairs, used, rotation: float, dt: float,
+                      pinner: float) -> Command:
+        """The step when some copies may not have arrived (physical links)."""
+        probabilities = [link.arrival.probability if link.arrival is not None else 1.0 for link in used]
+        arrivals = None
+        if self.shots:
+            arrivals = [sample_pair(link.arrival or CERTAIN, self.shots,
+                                    arrival_rng(self.seed, link.source, self.der_id, measurement.step))
+                        for link in used]
+        out = lossy_readout(own, pairs, probabilities, arrivals, rotation, dt, self.integrator,
+                            measurement.mixing_purity, self.shots, self.rng)
+        self.silent_steps.update(used[k].source for k in out.silent)
+        return self._readout(measurement, out.ex, out.ey, out.rho_x, pinner)
+
+    def _readout(self, measurement: Measurement, ex: float, ey: float, rho_x, pinner: float) -> Command:
+        """The phase read from the expectations, the telemetry and the command."""
         self.phase = readout_qdc(ex, ey) if self.mode == "qdc" else readout_qsdc(ex, ey)
         (r00, _), (r10, r11) = rho_x.tolist()
         self.telemetry = Telemetry(measurement.step, self.der_id, self.phase, pinner,

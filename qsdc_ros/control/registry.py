@@ -15,9 +15,11 @@ from typing import Callable
 
 import numpy as np
 
+from ..link.scenario_links import incoming_arrivals
 from ..quantum.states import qubit_state
 from ..security.link_keys import LinkKeys
 from ..security.sequential_test import design_cusum
+from ..spec.errors import ScenarioError
 from ..spec.graph import neighbours
 from .classical_batch import DapiBatch, DroopBatch
 from .dapi import DapiController, DroopOnly
@@ -87,11 +89,18 @@ def _quantum_arguments(scenario, mode: str, der_id: int, initial_secondary: floa
 
 
 def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
-    """What a DER's quantum controller needs of the channel's security: channel noise (every quantum mode);
+    """What a DER's quantum controller needs of the channel: channel noise and its links' arrivals (every quantum
+    mode);
     link secrets, check fraction, the sequential test and the DER's neighbours (keyed mode)."""
     s = scenario.settings
-    out = {"channel_noise": s["channel_noise"]}
+    out = {"channel_noise": s["channel_noise"],
+           "arrivals": incoming_arrivals(s, der_id, neighbours(scenario.communication_edges, der_id))}
     if keyed:
+        if s["check_fraction"] and any(not a.certain for a in out["arrivals"].values()):
+            raise ScenarioError(*scenario.culprit("check_fraction"),
+                                "check pairs over links that lose copies are not modelled (a lost check copy "
+                                f"cannot be measured); use check_fraction=0 or link=ideal (link={s['link']}, "
+                                f"fiber_km={s['fiber_km']:g})")
         if link_keys is None:
             if s["link_keys"] == "bb84":
                 raise ValueError("BB84 link keys come out of the key exchange: run it first "

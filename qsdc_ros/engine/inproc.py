@@ -15,6 +15,7 @@ cannot reproduce it (:func:`per_der_reason`) or when asked for (``path="per-der"
 from __future__ import annotations
 
 from ..control.registry import controller_kind
+from ..link.scenario_links import lossy
 from ..scenario.loader import Scenario
 from ..security.key_exchange import exchange_keys, refused_line
 from ..security.link_keys import LinkKeys
@@ -35,6 +36,8 @@ def per_der_reason(scenario: Scenario, controller: str, channel=None) -> str | N
         return "per-link keys and check pairs are not batched"
     if kind.link == "quantum" and s.get("channel_noise"):
         return "channel noise is not batched"
+    if kind.link == "quantum" and lossy(s):
+        return "physical links (fiber, detectors) are not batched"
     if s.get("integrator") == "exact" and kind.link == "quantum":
         return "the exact Lindblad integrator is not batched"
     return None
@@ -106,7 +109,13 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=steps.wall_s,
                      warnings=warnings, events=plant.fired_events(), alarms=[a.as_dict() for a in alarms],
                      engine_path=f"per-der ({reason or 'asked for'})", setup_s=steps.setup_s,
-                     key_exchange=key_exchange)
+                     key_exchange=key_exchange, silent_copies=silent_copies(controllers))
+
+
+def silent_copies(controllers) -> dict[str, int]:
+    """``"i>j"`` -> steps in which no copy of i reached j (lossy links with shots), over every controller."""
+    return {f"{i}>{j}": n for j, c in sorted(controllers.items())
+            for i, n in sorted(getattr(c, "silent_steps", {}).items())}
 
 
 def _outgoing(controllers, step: int, neighbours: dict) -> dict:

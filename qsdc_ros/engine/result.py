@@ -129,18 +129,21 @@ class RunResult:
         Eavesdropper alarms, ``{"link": "i>j", "t": s, "der": receiver, ...}``, in order.
     key_exchange : dict, optional
         The BB84 exchange before the run (``link_keys = bb84``), shaped as ``qsdc keys`` writes ``keys.json``.
+    silent_copies : dict of str to int, optional
+        Over lossy physical links with shots: ``"i>j"`` -> steps in which none of i's copies reached j.
     """
 
     def __init__(self, scenario: Scenario, engine: str, controller: str, columns, telemetry,
                  wall_s: float = float("nan"), warnings: list | None = None, events: list | None = None,
                  engine_path: str | None = None, setup_s: float = float("nan"), alarms: list | None = None,
-                 key_exchange: dict | None = None):
+                 key_exchange: dict | None = None, silent_copies: dict | None = None):
         self.scenario, self.engine, self.controller = scenario, engine, controller
         self.columns, self.telemetry = Trajectory.from_columns(columns), Trajectory.from_columns(telemetry)
         self.wall_s, self.engine_path, self.setup_s = wall_s, engine_path, setup_s
         self.warnings, self.events = list(warnings or []), list(events or [])
         self.alarms = list(alarms or [])
         self.key_exchange = key_exchange
+        self.silent_copies = dict(silent_copies or {})
         self.metrics = metrics.compute(scenario, columns)
 
     @property
@@ -151,7 +154,7 @@ class RunResult:
     def summary(self) -> dict:
         """What ``summary.json`` holds: scenario, engine, controller, settings (dt and t_end in s), wall time of
         the steps and set-up time before them (s), the in-process path, warnings, fired events, eavesdropper
-        alarms (t in s) and metrics."""
+        alarms (t in s), the steps without any copy of a neighbour (lossy links) and metrics."""
         s = self.scenario.settings
         return {
             "scenario": self.scenario.name,
@@ -169,6 +172,7 @@ class RunResult:
             "warnings": self.warnings,
             "events": [{"t": t, "event": e} for t, e in self.events],
             "alarms": self.alarms,
+            **({"silent_copies": self.silent_copies} if self.silent_copies else {}),
             "metrics": self.metrics,
         }
 

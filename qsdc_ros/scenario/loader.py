@@ -18,6 +18,7 @@ import yaml
 from ..control.registry import names as controller_names
 from ..quantum.register import INTEGRATORS
 from ..spec.errors import ScenarioError
+from ..spec.params import PARAMS_DIR
 from ..spec.quantities import QuantityError, parse_quantity
 from ..spec.reader import MISSING, Section, load_yaml
 
@@ -49,11 +50,18 @@ COMMON_SETTINGS: dict[str, tuple] = {
     "bb84_qubits": ("count", "qubits each BB84 exchange sends per directed link", (1, 10 ** 6)),
     "check_fraction": ("fraction", "fraction of steps per link that are check pairs, in [0, 1) (qsdc-keyed)"),
     "channel_noise": ("probability", "depolarizing probability per transmitted qubit, in [0, 1]"),
+    "fiber_km": ("fiber", "fiber length of every communication link (km, e.g. 25 or '25 km'); with link=ideal "
+                          "(no loss at any length) it changes nothing"),
+    "link": ("link_profile", "hardware of every quantum link: a profile of params/link-profiles.yaml (qsdc link "
+                             "--profiles), e.g. ideal (today's channel), gys, ghz-ingaas, snspd-ull"),
 }
 
 #: settings a scenario file may leave out
 SETTING_DEFAULTS = {"key_seed": 20261213, "link_keys": "pre-shared", "bb84_qubits": 32768,
-                    "check_fraction": 0.0, "channel_noise": 0.0}
+                    "check_fraction": 0.0, "channel_noise": 0.0, "fiber_km": 0.0, "link": "ideal"}
+
+#: the longest fiber a link may have (km): 10^4 km of standard fiber lose 2000 dB, far past any key
+MAX_FIBER_KM = 1e4
 
 #: kind -> (extra settings, spec parser, plant model)
 KINDS: dict[str, tuple[dict[str, tuple], Callable[[Section, dict], Any], str]] = {}
@@ -100,6 +108,10 @@ class Scenario:
         """The plant model of the kind: ``phase``, ``ac``, ``dc`` or ``eve`` (``ac-ring`` runs on ``ac``)."""
         return KINDS[self.kind][2]
 
+    def culprit(self, name: str) -> tuple[str, str]:
+        """(source, key) of setting ``name`` for an error: its ``--set`` override, or its key in the file."""
+        return ("--set", name) if name in self.overrides else (self.source, f"settings.{name}")
+
     @property
     def n_steps(self) -> int:
         """Number of control steps, round(t_end / dt) (1 to :data:`MAX_STEPS`, as the loader checks)."""
@@ -142,6 +154,16 @@ def _parse_setting(spec: tuple, value: Any, from_cli: bool) -> Any:
         if not isinstance(value, str) or value not in CHOICES[kind]:
             raise QuantityError(f"{value!r} is not one of {', '.join(CHOICES[kind])}")
         return value
+    if kind == "link_profile":
+        names = link_profile_names()
+        if not isinstance(value, str) or value not in names:
+            raise QuantityError(f"{value!r} is not a link profile; the profiles are {', '.join(names)}")
+        return value
+    if kind == "fiber":
+        out = parse_quantity(value, "length", bare_ok=True)
+        if not 0.0 <= out <= MAX_FIBER_KM:
+            raise QuantityError(f"must lie in [0, {MAX_FIBER_KM:g}] km, got {value!r}")
+        return out
     if kind in ("dimensionless", "fraction", "probability"):
         out = parse_quantity(value, "dimensionless")
         if kind == "fraction" and not 0.0 <= out < 1.0:
@@ -150,6 +172,12 @@ def _parse_setting(spec: tuple, value: Any, from_cli: bool) -> Any:
             raise QuantityError(f"must lie in [0, 1], got {value!r}")
         return out
     return parse_quantity(value, kind, bare_ok=from_cli)
+
+
+def link_profile_names() -> tuple[str, ...]:
+    """The names of the link hardware profiles (``params/link-profiles.yaml``), in file order."""
+    data = load_yaml(PARAMS_DIR / "link-profiles.yaml", "link profile file") or {}
+    return tuple(str(name) for name in (data.get("profiles") or {}))
 
 
 def parse_assignments(items) -> dict[str, str]:

@@ -2,7 +2,7 @@
 
 Each dimension has one canonical unit, the one the core computes in:
 s, rad, Hz, W, var, V, A, Ohm, H, Hz/kW (AC droop), rad/Hz (AC pinner gain),
-rad/V (DC pinner gain), 1/s; fractions are written in % and computed as
+rad/V (DC pinner gain), 1/s, km (fiber); fractions are written in % and computed as
 fractions (10 % -> 0.1).
 """
 
@@ -29,6 +29,7 @@ UNITS: dict[str, tuple[str, float]] = {
     "rad/Hz": ("gain_ac", 1.0), "rad/V": ("gain_dc", 1.0),
     "1/s": ("rate", 1.0), "rad/s": ("angular_frequency", 1.0),
     "%": ("fraction", 0.01),
+    "km": ("length", 1.0), "m": ("length", 1e-3),
 }
 
 CANONICAL = {dim: unit for unit, (dim, factor) in UNITS.items() if factor == 1.0 and unit not in ("ohm", "V/A")}

@@ -1,0 +1,109 @@
+"""Runs over physical links: the ideal default unchanged bit for bit, loss in expectation and with shots, silence."""
+
+import numpy as np
+import pytest
+
+from qsdc_ros.control.quantum_controller import QuantumController
+from qsdc_ros.control.signals import Measurement, TwinPair, identical_twins
+from qsdc_ros.engine.inproc import run_inproc
+from qsdc_ros.link.arrivals import CopyArrival, arrival_rng, copy_arrival, sample_pair
+from qsdc_ros.link.scenario_links import link_model
+from qsdc_ros.quantum.measurement import readout_qsdc
+from qsdc_ros.quantum.register import LocalRegister
+from qsdc_ros.quantum.states import qubit_state
+from qsdc_ros.scenario.errors import ScenarioError
+from qsdc_ros.scenario.loader import load_scenario
+
+
+def _columns_equal(a, b) -> bool:
+    return list(a) == list(b) and all(np.array_equal(np.asarray(a[k]), np.asarray(b[k]), equal_nan=True) for k in a)
+
+
+@pytest.mark.parametrize("name, controller, t_end", [("three-node", "qsdc", "10"), ("ac-step-load", "qsdc", "2"),
+                                                     ("dc-microgrid", "qsdc", "2")])
+def test_the_ideal_link_at_any_length_is_todays_channel_bit_for_bit(name, controller, t_end):
+    today = run_inproc(load_scenario(name, {"t_end": t_end}), controller)
+    for sets in ({"fiber_km": "0"}, {"link": "ideal", "fiber_km": "600"}):
+        run = run_inproc(load_scenario(name, {"t_end": t_end, **sets}), controller)
+        assert run.engine_path == today.engine_path  # still batched where it was
+        assert _columns_equal(run.columns, today.columns) and _columns_equal(run.telemetry, today.telemetry)
+        assert not run.silent_copies
+
+
+def _measurement(step, neighbours):
+    return Measurement(step, 0.01 * step, 1, True, tuple(neighbours), 0.3, 1.0, 0.0, 0.0, 1.0)
+
+
+def test_exact_expectation_over_arrivals_is_the_weighted_mixture_of_registers():
+    """One QSDC step over two lossy links, against the four arrival patterns evolved and weighted by hand."""
+    arrivals = {2: CopyArrival(0.3, 0.9, 0.01), 3: CopyArrival(0.8, 1.0, 0.0)}
+    sent = {2: identical_twins(qubit_state(1.1, 0.4)), 3: identical_twins(qubit_state(0.7, -0.2))}
+    for integrator in ("first-order", "exact"):
+        c = QuantumController(1, "qsdc", 0.1, seed=5, integrator=integrator, theta0=0.9, arrivals=arrivals)
+        own = c.outgoing(0).first
+        c.update(_measurement(0, (2, 3)), sent, 0.01)
+        held = {j: arrivals[j].state(sent[j].first) for j in sent}
+        rho = sum(w * LocalRegister(own, [held[j] for j, got in zip((2, 3), pattern) if got])
+                  .evolve(0.3 - 0.1, 0.01, integrator)
+                  for pattern, w in [((True, True), 0.24), ((True, False), 0.06), ((False, True), 0.56),
+                                     ((False, False), 0.14)])
+        assert c.phase == pytest.approx(readout_qsdc(2 * rho[1, 0].real, 2 * rho[1, 0].imag), abs=1e-12)
+        assert not c.silent_steps  # exact expectations: nobody is ever silent
+
+
+def test_a_link_that_loses_everything_is_a_silent_neighbour_with_shots():
+    """Transmittance ~0 and no dark counts: with shots, every step counts the neighbour silent and the step is the
+    register without it; in expectation, the same (a missing copy acts as the own qubit)."""
+    gone = {2: CopyArrival(1e-300, 1.0, 0.0)}
+    sent = {2: identical_twins(qubit_state(1.1, 0.4))}
+    for shots in (0, 50):
+        lossy = QuantumController(1, "qsdc", 0.1, seed=5, shots=shots, theta0=0.9, arrivals=gone)
+        alone = QuantumController(1, "qsdc", 0.1, seed=5, shots=shots, theta0=0.9)
+        for step in range(5):
+            lossy.outgoing(step), alone.outgoing(step)
+            lossy.update(_measurement(step, (2,)), sent, 0.01)
+            alone.update(_measurement(step, ()), {}, 0.01)
+            assert lossy.phase == pytest.approx(alone.phase, abs=1e-12)
+        assert lossy.silent_steps == ({} if shots == 0 else {2: 5})
+
+
+def test_lossy_runs_reach_the_end_and_count_silence_as_the_arrival_streams_say():
+    """600 km of GYS fiber (transmittance ~1e-14, copies ~ dark counts): three-node runs to its end; with shots every
+    link's silent steps are exactly those in which its stream heralded no copy in any repetition."""
+    sets = {"t_end": "2", "link": "gys", "fiber_km": "600"}
+    exact = run_inproc(load_scenario("three-node", sets), "qsdc")
+    assert exact.columns["t"][-1] == pytest.approx(2.0) and exact.engine_path.startswith("per-der")
+    shots = 20
+    scenario = load_scenario("three-node", {**sets, "shots": str(shots)})
+    run = run_inproc(scenario, "qsdc")
+    assert np.all(np.isfinite(np.asarray(run.columns["t"])))
+    seed, expected = scenario.settings["seed"], {}
+    for i, j in [(1, 2), (2, 1), (2, 3), (3, 2), (1, 3), (3, 1)]:
+        arrival = copy_arrival(link_model(scenario.settings, i, j))
+        n = sum(sample_pair(arrival, shots, arrival_rng(seed, i, j, step)).silent for step in range(200))
+        if n:
+            expected[f"{i}>{j}"] = n
+    assert run.silent_copies == expected and sum(expected.values()) > 1000  # nearly every step of every link
+
+
+def test_loss_costs_accuracy_and_distance_costs_more():
+    """The three-node phase error after 10 s grows with the fiber: 0 km < 50 km < 150 km of GYS fiber."""
+    errors = []
+    for km in ("0", "50", "150"):
+        run = run_inproc(load_scenario("three-node", {"link": "gys", "fiber_km": km}), "qsdc")
+        errors.append(run.metrics["final_phase_error"])
+    assert errors[0] < errors[1] < errors[2]
+
+
+def test_check_pairs_over_lossy_links_are_refused_with_one_line():
+    scenario = load_scenario("three-node", {"link": "gys", "fiber_km": "10", "check_fraction": "0.1"})
+    with pytest.raises(ScenarioError, match="check_fraction.*check pairs over links that lose copies"):
+        run_inproc(scenario, "qsdc-keyed")
+
+
+@pytest.mark.parametrize("sets, text", [({"fiber_km": "-1"}, "fiber_km.*must lie in"),
+                                        ({"fiber_km": "3 s"}, "fiber_km"),
+                                        ({"link": "nope"}, "link.*not a link profile.*gys")])
+def test_bad_link_settings_name_the_setting(sets, text):
+    with pytest.raises(ScenarioError, match=text):
+        load_scenario("three-node", sets)
