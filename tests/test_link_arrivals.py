@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from qsdc_ros.control.links import IncomingLink
+from qsdc_ros.control.links import IncomingLink, received_pair
 from qsdc_ros.control.signals import TwinPair, identical_twins
 from qsdc_ros.link.arrivals import (arrival_patterns, arrival_rng, copy_arrival, expected_copy, pattern_counts,
-                                    received_pair, sample_pair)
+                                    sample_pair)
 from qsdc_ros.link.model import IDEAL, LinkModel
 from qsdc_ros.quantum.register import LocalRegister
 from qsdc_ros.quantum.states import qubit_state

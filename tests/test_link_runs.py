@@ -107,3 +107,26 @@ def test_check_pairs_over_lossy_links_are_refused_with_one_line():
 def test_bad_link_settings_name_the_setting(sets, text):
     with pytest.raises(ScenarioError, match=text):
         load_scenario("three-node", sets)
+
+
+def test_the_link_report_agrees_with_each_profiles_reach():
+    """Key rates fall with the fiber; a rate is positive exactly below the profile's reach (asymptotic and
+    finite-key); QSDC's heralded copies are twice the per-copy herald probability; JSON keeps every row."""
+    import json
+
+    from qsdc_ros.link.report import link_report
+
+    report = link_report(["gys", "snspd-ull"], (1.0, 50.0, 120.0, 300.0, 450.0), dt=0.01, shots=10)
+    for reach in report.reach:
+        rows = [r for r in report.rows if r.profile == reach.profile]
+        rates = [r.asymptotic_bps for r in rows]
+        assert rates == sorted(rates, reverse=True)
+        for r in rows:
+            assert (r.asymptotic_bps > 0) == (r.length_km < reach.asymptotic_km), r
+            assert (r.finite_bps > 0) == (r.length_km < reach.finite_km), r
+            assert r.copies_per_step == pytest.approx(2 * (r.transmittance + (1 - r.transmittance) *
+                                                            link_model({"link": r.profile, "fiber_km": r.length_km},
+                                                                       1, 2).dark_count))
+            assert r.photons_per_s == pytest.approx(2 * 10 / 0.01)
+    assert len(json.loads(report.to_json())["rows"]) == 10
+    assert "longest fiber with a key: gys 142.2 km" in report.table()

@@ -16,7 +16,7 @@ the link out.
 
 from __future__ import annotations
 
-from ..link.arrivals import CopyArrival, received_pair
+from ..link.arrivals import CopyArrival
 from ..quantum.channel import depolarizing
 from ..quantum.states import qubit_state, rotate_phase
 from ..security.check_pairs import measure_check_pair
@@ -31,6 +31,12 @@ def link_pair(stream: LinkKeyStream, step: int, theta: float, phase: float) -> T
     if draw.check:
         return identical_twins(qubit_state(draw.theta_c, draw.phi_c))
     return identical_twins(qubit_state(theta, phase + draw.phase_key))
+
+
+def received_pair(pair: TwinPair, arrival: CopyArrival) -> TwinPair:
+    """Both copies of ``pair`` as held given their heralds (identical twins stay one shared array)."""
+    first = arrival.state(pair.first)
+    return TwinPair(first, first if pair.second is pair.first else arrival.state(pair.second))
 
 
 class IncomingLink:

@@ -12,7 +12,7 @@
 - :mod:`.bench`: CPU cost of both paths.
 """
 
-from .arrivals import CopyArrival, copy_arrival, expected_copy, received_pair, sample_pair
+from .arrivals import CopyArrival, copy_arrival, expected_copy, sample_pair
 from .block import BlockResult, block_rng, simulate_block
 from .finite_key import FiniteKeyParameters, finite_key_rate
 from .keyrate import asymptotic_max_distance, asymptotic_rate, optimal_signal
@@ -21,5 +21,5 @@ from .profiles import LinkProfile, load_profile, load_profiles
 
 __all__ = ["BlockResult", "CopyArrival", "FiniteKeyParameters", "IDEAL", "Intensities", "LinkModel", "LinkProfile",
            "asymptotic_max_distance", "asymptotic_rate", "block_rng", "copy_arrival", "expected_copy",
-           "finite_key_rate", "load_profile", "load_profiles", "optimal_signal", "received_pair", "sample_pair",
+           "finite_key_rate", "load_profile", "load_profiles", "optimal_signal", "sample_pair",
            "simulate_block"]

@@ -47,7 +47,6 @@ from typing import Sequence
 
 import numpy as np
 
-from ..control.signals import TwinPair
 from ..quantum.channel import depolarizing, depolarizing_batch
 from .model import LinkModel
 
@@ -92,12 +91,6 @@ def copy_arrival(model: LinkModel) -> CopyArrival:
     eta, dark = model.transmittance, model.dark_count
     probability = eta + (1.0 - eta) * dark
     return CopyArrival(probability, eta / probability if probability > 0.0 else 1.0, model.misalignment)
-
-
-def received_pair(pair: TwinPair, arrival: CopyArrival) -> TwinPair:
-    """Both copies of ``pair`` as held given their heralds (identical twins stay one shared array)."""
-    first = arrival.state(pair.first)
-    return TwinPair(first, first if pair.second is pair.first else arrival.state(pair.second))
 
 
 def expected_copy(own: np.ndarray, rho: np.ndarray, arrival: CopyArrival) -> np.ndarray:
