@@ -130,3 +130,23 @@ def test_the_link_report_agrees_with_each_profiles_reach():
             assert r.photons_per_s == pytest.approx(2 * 10 / 0.01)
     assert len(json.loads(report.to_json())["rows"]) == 10
     assert "longest fiber with a key: gys 142.2 km" in report.table()
+
+
+def test_attempts_per_copy_raise_the_herald_probability_as_independent_tries():
+    model = link_model({"link": "snspd-ull", "fiber_km": 100.0}, 1, 2)
+    once = copy_arrival(model)
+    for attempts in (1, 7, 1000):
+        got = copy_arrival(model, attempts)
+        assert got.probability == pytest.approx(1 - (1 - once.probability) ** attempts, rel=1e-12)
+        assert got.photon_fraction == once.photon_fraction and got.misalignment == once.misalignment
+    with pytest.raises(ValueError, match="attempts must be >= 1"):
+        copy_arrival(model, 0)
+    with pytest.raises(ScenarioError, match="copy_attempts"):
+        load_scenario("three-node", {"copy_attempts": "0"})
+    # enough attempts make the lossy run the run over the link's noise alone (every copy heralded)
+    sets = {"t_end": "2", "link": "snspd-ull", "fiber_km": "100"}
+    many = run_inproc(load_scenario("three-node", {**sets, "copy_attempts": "100000"}), "qsdc")
+    one = run_inproc(load_scenario("three-node", sets), "qsdc")
+    noise_only = run_inproc(load_scenario("three-node", {**sets, "fiber_km": "0", "copy_attempts": "100000"}), "qsdc")
+    assert many.metrics["final_phase_error"] == pytest.approx(noise_only.metrics["final_phase_error"], rel=1e-3)
+    assert one.metrics["final_phase_error"] != pytest.approx(many.metrics["final_phase_error"], rel=1e-3)

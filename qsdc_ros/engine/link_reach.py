@@ -27,7 +27,8 @@ SHARING_SPREAD = 0.01
 
 @dataclass(frozen=True)
 class ReachRow:
-    """One run: ``profile`` over ``fiber_km`` (km) with ``shots`` (0: exact expectations).
+    """One run: ``profile`` over ``fiber_km`` (km) with ``shots`` (0: exact expectations) and ``attempts``
+    preparations of each copy per step.
 
     Attributes
     ----------
@@ -48,6 +49,7 @@ class ReachRow:
     profile: str
     fiber_km: float
     shots: int
+    attempts: int
     final_deviation: float
     sharing_spread: float
     restore_s: list
@@ -65,11 +67,11 @@ class ReachStudy:
     rows: list[ReachRow]
     deviation_unit: str
 
-    def longest(self, profile: str, shots: int) -> float | None:
-        """The longest fiber (km) of the study at which ``profile`` with ``shots`` met every criterion at that
-        length and every shorter one; None when it failed already at the shortest."""
+    def longest(self, profile: str, shots: int, attempts: int = 1) -> float | None:
+        """The longest fiber (km) of the study at which ``profile`` with ``shots`` and ``attempts`` met every
+        criterion at that length and every shorter one; None when it failed already at the shortest."""
         best = None
-        for row in sorted((r for r in self.rows if r.profile == profile and r.shots == shots),
+        for row in sorted((r for r in self.rows if (r.profile, r.shots, r.attempts) == (profile, shots, attempts)),
                           key=lambda r: r.fiber_km):
             if not row.met:
                 break
@@ -78,19 +80,20 @@ class ReachStudy:
 
     def markdown(self) -> str:
         unit = self.deviation_unit
-        lines = [f"| profile | fiber (km) | shots | final deviation ({unit}) | sharing spread | restore (s) | "
-                 f"silent steps | criteria |", "|---|---|---|---|---|---|---|---|"]
+        lines = [f"| profile | fiber (km) | shots | attempts | final deviation ({unit}) | sharing spread | "
+                 f"restore (s) | silent steps | criteria |", "|---|---|---|---|---|---|---|---|---|"]
         for r in self.rows:
             restore = ", ".join("never" if x is None else f"{x:.2f}" for x in r.restore_s)
-            lines.append(f"| {r.profile} | {r.fiber_km:g} | {r.shots or 'exact'} | {r.final_deviation:.2e} | "
+            lines.append(f"| {r.profile} | {r.fiber_km:g} | {r.shots or 'exact'} | {r.attempts} | "
+                         f"{r.final_deviation:.2e} | "
                          f"{r.sharing_spread:.2e} | {restore} | {r.silent_steps} | {'met' if r.met else 'not met'} |")
         lines.append("")
-        for profile in dict.fromkeys(r.profile for r in self.rows):
-            for shots in dict.fromkeys(r.shots for r in self.rows if r.profile == profile):
-                km = self.longest(profile, shots)
-                lines.append(f"- {profile}, {'exact expectations' if not shots else f'{shots} shots'}: "
-                             + ("criteria not met at the shortest fiber" if km is None
-                                else f"criteria met up to {km:g} km"))
+        for profile, shots, attempts in dict.fromkeys((r.profile, r.shots, r.attempts) for r in self.rows):
+            km = self.longest(profile, shots, attempts)
+            lines.append(f"- {profile}, {'exact expectations' if not shots else f'{shots} shots'}, "
+                         f"{attempts} attempt(s) per copy: "
+                         + ("criteria not met at the shortest fiber" if km is None
+                            else f"criteria met up to {km:g} km"))
         return "\n".join(lines)
 
     def as_dict(self) -> dict:
@@ -112,9 +115,10 @@ class ReachStudy:
         import matplotlib.pyplot as plt
 
         fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-        for k, (profile, shots) in enumerate(dict.fromkeys((r.profile, r.shots) for r in self.rows)):
-            rows = sorted((r for r in self.rows if (r.profile, r.shots) == (profile, shots)), key=lambda r: r.fiber_km)
-            label = f"{profile}, {'exact' if not shots else f'{shots} shots'}"
+        for k, key in enumerate(dict.fromkeys((r.profile, r.shots, r.attempts) for r in self.rows)):
+            rows = sorted((r for r in self.rows if (r.profile, r.shots, r.attempts) == key), key=lambda r: r.fiber_km)
+            profile, shots, attempts = key
+            label = f"{profile}, {'exact' if not shots else f'{shots} shots'}, {attempts} attempt(s)"
             km = [r.fiber_km for r in rows]
             axes[0].plot(km, [r.final_deviation for r in rows], "-o", color=f"C{k}", label=label)
             axes[1].plot(km, [r.sharing_spread for r in rows], "-o", color=f"C{k}", label=label)
@@ -138,10 +142,11 @@ class ReachStudy:
         return path
 
 
-def reach_row(scenario_name: str, controller: str, profile: str, fiber_km: float, shots: int,
+def reach_row(scenario_name: str, controller: str, profile: str, fiber_km: float, shots: int, attempts: int = 1,
               overrides: dict | None = None) -> ReachRow:
     """One run of the study (in process) and its verdict."""
-    settings = {**(overrides or {}), "link": profile, "fiber_km": str(fiber_km), "shots": str(shots)}
+    settings = {**(overrides or {}), "link": profile, "fiber_km": str(fiber_km), "shots": str(shots),
+                "copy_attempts": str(attempts)}
     scenario = load_scenario(scenario_name, settings)
     if scenario.model not in FINAL_DEVIATION:
         raise ValueError(f"{scenario_name} is not a microgrid scenario (kind {scenario.kind}): no grid criteria")
@@ -151,20 +156,21 @@ def reach_row(scenario_name: str, controller: str, profile: str, fiber_km: float
     deviation, spread, restore = float(m[key]), float(m["final_sharing_spread"]), list(m["restore_time_s"])
     met = deviation < goal and spread < SHARING_SPREAD and all(r is not None for r in restore) \
         and math.isfinite(deviation) and math.isfinite(spread)
-    return ReachRow(profile, float(fiber_km), int(shots), deviation, spread, restore,
+    return ReachRow(profile, float(fiber_km), int(shots), int(attempts), deviation, spread, restore,
                     sum(result.silent_copies.values()), met, result.wall_s)
 
 
 def reach_study(scenario_name: str = "ac-step-load", controller: str = "qsdc",
                 profiles: Sequence[str] = ("ghz-ingaas", "snspd-ull"),
                 distances_km: Sequence[float] = (0.0, 10.0, 25.0, 50.0, 100.0, 150.0),
-                shots: Sequence[int] = (0,), overrides: dict | None = None,
+                shots: Sequence[int] = (0,), attempts: Sequence[int] = (1,), overrides: dict | None = None,
                 progress: Callable[[int, int], None] | None = None) -> ReachStudy:
-    """Run ``scenario_name`` with ``controller`` over every profile, fiber length (km) and shot count."""
-    grid = [(p, km, n) for p in profiles for n in shots for km in distances_km]
+    """Run ``scenario_name`` with ``controller`` over every profile, shot count, attempt count and fiber length
+    (km)."""
+    grid = [(p, km, n, a) for p in profiles for n in shots for a in attempts for km in distances_km]
     rows = []
-    for k, (profile, km, n) in enumerate(grid):
-        rows.append(reach_row(scenario_name, controller, profile, km, n, overrides))
+    for k, (profile, km, n, a) in enumerate(grid):
+        rows.append(reach_row(scenario_name, controller, profile, km, n, a, overrides))
         if progress is not None:
             progress(k + 1, len(grid))
     model = load_scenario(scenario_name).model

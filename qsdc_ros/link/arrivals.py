@@ -41,6 +41,7 @@ arrives, nothing is drawn, and the state is ``depolarizing(rho, 2 e_det)`` itsel
 from __future__ import annotations
 
 import itertools
+import math
 from collections import Counter
 from dataclasses import dataclass
 from typing import Sequence
@@ -86,11 +87,20 @@ class CopyArrival:
         return depolarizing_batch(depolarizing_batch(stack, 2.0 * self.misalignment), 1.0 - self.photon_fraction)
 
 
-def copy_arrival(model: LinkModel) -> CopyArrival:
-    """The arrival of a single-photon copy on ``model`` (afterpulses do not herald a stored photon: ignored)."""
+def copy_arrival(model: LinkModel, attempts: int = 1) -> CopyArrival:
+    """The arrival of a single-photon copy on ``model`` (afterpulses do not herald a stored photon: ignored).
+
+    With ``attempts`` > 1 the sender prepares the copy that many times in the step (no feedback needed) and
+    the receiver keeps the first heralded one: P(herald) = 1 - (1 - p1)^attempts with p1 the probability per
+    attempt; the kept copy is the photon with the same fraction as one attempt's herald. Every attempt is a
+    copy of the same state on the fiber: what the fiber loses, an eavesdropper may keep.
+    """
+    if attempts < 1:
+        raise ValueError(f"attempts must be >= 1, got {attempts}")
     eta, dark = model.transmittance, model.dark_count
-    probability = eta + (1.0 - eta) * dark
-    return CopyArrival(probability, eta / probability if probability > 0.0 else 1.0, model.misalignment)
+    once = eta + (1.0 - eta) * dark
+    probability = once if attempts == 1 else -math.expm1(attempts * math.log1p(-once)) if once < 1.0 else 1.0
+    return CopyArrival(probability, eta / once if once > 0.0 else 1.0, model.misalignment)
 
 
 def expected_copy(own: np.ndarray, rho: np.ndarray, arrival: CopyArrival) -> np.ndarray:

@@ -89,6 +89,8 @@ class LinkReport:
         Repetitions per step (0: one, exact expectations need a single copy per step in principle).
     optimised : bool
         Whether the finite-key parameters were optimised per length.
+    attempts : int
+        Preparations of each QSDC copy per step (the receiver keeps the first heralded one).
     """
 
     rows: list[LinkRow]
@@ -96,12 +98,14 @@ class LinkReport:
     dt: float
     shots: int
     optimised: bool
+    attempts: int = 1
 
     def as_dict(self) -> dict:
         """Everything, JSON-ready (inf as the string "inf")."""
         def clean(d: dict) -> dict:
             return {k: ("inf" if isinstance(v, float) and math.isinf(v) else v) for k, v in d.items()}
-        return {"dt_s": self.dt, "shots": self.shots, "finite_key_optimised": self.optimised,
+        return {"dt_s": self.dt, "shots": self.shots, "copy_attempts": self.attempts,
+                "finite_key_optimised": self.optimised,
                 "rows": [clean(asdict(r)) for r in self.rows], "reach": [clean(asdict(r)) for r in self.reach]}
 
     def to_json(self) -> str:
@@ -120,7 +124,8 @@ class LinkReport:
         lines += ["", "longest fiber with a key: " + "; ".join(
             f"{r.profile} {r.asymptotic_km:.1f} km (finite-key {r.finite_km:.1f} km)" for r in self.reach)]
         lines.append(f"QSDC: 2 copies per pair, 1 pair per link and step of {1000 * self.dt:g} ms"
-                     + (f", {self.shots} shots" if self.shots else "") + "; block = time to fill one finite-key "
+                     + (f", {self.shots} shots" if self.shots else "")
+                     + (f", each copy prepared {self.attempts} times" if self.attempts > 1 else "") + "; block = time to fill one finite-key "
                      "block" + (" (protocol parameters optimised per length)" if self.optimised else ""))
         return "\n".join(lines)
 
@@ -157,19 +162,21 @@ def _duration(seconds: float) -> str:
     return f"{seconds * 1e6:.3g} us"
 
 
-def link_row(profile: LinkProfile, length_km: float, dt: float, shots: int, optimised: bool) -> LinkRow:
-    """One row of the report: ``profile`` over ``length_km`` (km) for QSDC at step ``dt`` (s) with ``shots``."""
+def link_row(profile: LinkProfile, length_km: float, dt: float, shots: int, optimised: bool,
+             attempts: int = 1) -> LinkRow:
+    """One row of the report: ``profile`` over ``length_km`` (km) for QSDC at step ``dt`` (s) with ``shots`` and
+    ``attempts`` preparations of each copy per step."""
     model = profile.at(length_km)
     best = optimal_signal(model)
     finite = profile.finite_key(length_km, optimised)
     copies = max(1, shots)
     return LinkRow(profile.name, float(length_km), model.transmittance, model.qber(best.mu), best.mu,
                    best.per_second, finite.per_second, finite.pulses, finite.block_time_s,
-                   2.0 * copy_arrival(model).probability, 2.0 * copies / dt)
+                   2.0 * copy_arrival(model, attempts).probability, 2.0 * copies * attempts / dt)
 
 
 def link_report(profiles: Sequence[str] | None = None, distances_km: Sequence[float] = DISTANCES_KM,
-                dt: float = 0.01, shots: int = 0, optimised: bool = False) -> LinkReport:
+                dt: float = 0.01, shots: int = 0, optimised: bool = False, attempts: int = 1) -> LinkReport:
     """The report for ``profiles`` (every profile but ``ideal`` when omitted) at ``distances_km`` (km).
 
     Raises
@@ -182,7 +189,7 @@ def link_report(profiles: Sequence[str] | None = None, distances_km: Sequence[fl
     unknown = [n for n in names if n not in every]
     if unknown:
         raise KeyError(f"no link profile {unknown[0]!r}; the profiles are {', '.join(every)}")
-    rows = [link_row(every[n], km, dt, shots, optimised) for n in names for km in distances_km]
+    rows = [link_row(every[n], km, dt, shots, optimised, attempts) for n in names for km in distances_km]
     reach = [LinkReach(n, asymptotic_max_distance(every[n].model), every[n].finite_max_distance(optimised))
              for n in names]
-    return LinkReport(rows, reach, dt, shots, optimised)
+    return LinkReport(rows, reach, dt, shots, optimised, attempts)

@@ -1,7 +1,8 @@
 """A scenario's quantum links as physics: the hardware profile and fiber length of each directed link.
 
 The settings ``link`` (a profile of ``params/link-profiles.yaml``) and ``fiber_km`` give every
-communication link of the scenario the same hardware and length. The default, ``ideal`` at
+communication link of the scenario the same hardware and length; ``copy_attempts`` is how many
+times a sender prepares each copy in a step (the receiver keeps the first heralded one). The default, ``ideal`` at
 0 km, is the ideal channel: no link then has an arrival model and every run is what it was
 without this module, bit for bit.
 """
@@ -38,5 +39,5 @@ def incoming_arrivals(settings: Mapping, destination: int, sources: Iterable[int
     for source in sources:
         model = link_model(settings, source, destination)
         if not model.ideal:
-            out[source] = copy_arrival(model)
+            out[source] = copy_arrival(model, settings.get("copy_attempts", 1))
     return out

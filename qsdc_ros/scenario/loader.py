@@ -52,13 +52,17 @@ COMMON_SETTINGS: dict[str, tuple] = {
     "channel_noise": ("probability", "depolarizing probability per transmitted qubit, in [0, 1]"),
     "fiber_km": ("fiber", "fiber length of every communication link (km, e.g. 25 or '25 km'); with link=ideal "
                           "(no loss at any length) it changes nothing"),
+    "copy_attempts": ("count", "times a sender prepares each twin copy per step on a physical link; the "
+                               "receiver keeps the first heralded one (every attempt is a copy on the fiber)",
+                      (1, 10 ** 9)),
     "link": ("link_profile", "hardware of every quantum link: a profile of params/link-profiles.yaml (qsdc link "
                              "--profiles), e.g. ideal (today's channel), gys, ghz-ingaas, snspd-ull"),
 }
 
 #: settings a scenario file may leave out
 SETTING_DEFAULTS = {"key_seed": 20261213, "link_keys": "pre-shared", "bb84_qubits": 32768,
-                    "check_fraction": 0.0, "channel_noise": 0.0, "fiber_km": 0.0, "link": "ideal"}
+                    "check_fraction": 0.0, "channel_noise": 0.0, "fiber_km": 0.0, "link": "ideal",
+                    "copy_attempts": 1}
 
 #: the longest fiber a link may have (km): 10^4 km of standard fiber lose 2000 dB, far past any key
 MAX_FIBER_KM = 1e4
