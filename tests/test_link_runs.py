@@ -150,3 +150,24 @@ def test_attempts_per_copy_raise_the_herald_probability_as_independent_tries():
     noise_only = run_inproc(load_scenario("three-node", {**sets, "fiber_km": "0", "copy_attempts": "100000"}), "qsdc")
     assert many.metrics["final_phase_error"] == pytest.approx(noise_only.metrics["final_phase_error"], rel=1e-3)
     assert one.metrics["final_phase_error"] != pytest.approx(many.metrics["final_phase_error"], rel=1e-3)
+
+
+def test_a_scenario_files_fiber_table_gives_each_link_its_length(tmp_path):
+    from qsdc_ros.link.scenario_links import incoming_arrivals
+    from qsdc_ros.scenario.loader import SCENARIO_DIR
+
+    text = (SCENARIO_DIR / "three-node.yaml").read_text()
+    path = tmp_path / "fibers.yaml"
+    path.write_text(text + '\nfiber_km: {"1-2": 50 km, "3-2": 120}\n')
+    scenario = load_scenario(str(path), {"link": "gys", "fiber_km": "10"})
+    assert scenario.link_lengths == {(1, 2): 50.0, (2, 3): 120.0}
+    got = incoming_arrivals(scenario.settings, 2, (1, 3), scenario.link_lengths)
+    for source, km in ((1, 50.0), (3, 120.0)):
+        assert got[source] == copy_arrival(link_model({"link": "gys", "fiber_km": km}, source, 2))
+    assert incoming_arrivals(scenario.settings, 3, (1,), scenario.link_lengths)[1] == \
+        copy_arrival(link_model({"link": "gys", "fiber_km": 10.0}, 1, 3))  # not in the table: the setting
+    for table, text in (('{"1-9": 5}', "fiber_km.1-9.*no communication link"), ('{"12": 5}', "written 'i-j'"),
+                        ('{"1-2": -3}', "fiber_km.1-2.*must lie in")):
+        path.write_text((SCENARIO_DIR / "three-node.yaml").read_text() + f"\nfiber_km: {table}\n")
+        with pytest.raises(ScenarioError, match=text):
+            load_scenario(str(path))

@@ -94,7 +94,8 @@ def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
     link secrets, check fraction, the sequential test and the DER's neighbours (keyed mode)."""
     s = scenario.settings
     out = {"channel_noise": s["channel_noise"],
-           "arrivals": incoming_arrivals(s, der_id, neighbours(scenario.communication_edges, der_id))}
+           "arrivals": incoming_arrivals(s, der_id, neighbours(scenario.communication_edges, der_id),
+                                         scenario.link_lengths)}
     if keyed:
         if s["check_fraction"] and any(not a.certain for a in out["arrivals"].values()):
             raise ScenarioError(*scenario.culprit("check_fraction"),

@@ -36,7 +36,7 @@ def per_der_reason(scenario: Scenario, controller: str, channel=None) -> str | N
         return "per-link keys and check pairs are not batched"
     if kind.link == "quantum" and s.get("channel_noise"):
         return "channel noise is not batched"
-    if kind.link == "quantum" and lossy(s):
+    if kind.link == "quantum" and lossy(s, scenario.link_lengths):
         return "physical links (fiber, detectors) are not batched"
     if s.get("integrator") == "exact" and kind.link == "quantum":
         return "the exact Lindblad integrator is not batched"

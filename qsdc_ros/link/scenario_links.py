@@ -1,7 +1,8 @@
 """A scenario's quantum links as physics: the hardware profile and fiber length of each directed link.
 
-The settings ``link`` (a profile of ``params/link-profiles.yaml``) and ``fiber_km`` give every
-communication link of the scenario the same hardware and length; ``copy_attempts`` is how many
+The setting ``link`` (a profile of ``params/link-profiles.yaml``) gives every communication link
+of the scenario its hardware; a link's length is the one the scenario file's ``fiber_km`` table
+gives it (``{"1-2": 12 km}``), else the setting ``fiber_km``; ``copy_attempts`` is how many
 times a sender prepares each copy in a step (the receiver keeps the first heralded one). The default, ``ideal`` at
 0 km, is the ideal channel: no link then has an arrival model and every run is what it was
 without this module, bit for bit.
@@ -22,22 +23,25 @@ def _profile(name: str) -> LinkProfile:
     return load_profile(name)
 
 
-def link_model(settings: Mapping, source: int, destination: int) -> LinkModel:
-    """The physics of directed link ``source``>``destination`` under a scenario's ``settings``."""
-    del source, destination  # every link alike, for now: one profile, one fiber length
-    return _profile(settings.get("link", "ideal")).at(settings.get("fiber_km", 0.0))
+def link_model(settings: Mapping, source: int, destination: int,
+               lengths: Mapping[tuple[int, int], float] | None = None) -> LinkModel:
+    """The physics of directed link ``source``>``destination`` under a scenario's ``settings`` and its table of
+    ``lengths`` (km, by undirected (i, j), i < j)."""
+    km = (lengths or {}).get(tuple(sorted((source, destination))), settings.get("fiber_km", 0.0))
+    return _profile(settings.get("link", "ideal")).at(km)
 
 
-def lossy(settings: Mapping) -> bool:
-    """True when the scenario's links are not the ideal channel (some copies may not arrive, or arrive noisy)."""
-    return not link_model(settings, 0, 0).ideal
+def lossy(settings: Mapping, lengths: Mapping[tuple[int, int], float] | None = None) -> bool:
+    """True when some link of the scenario is not the ideal channel (copies may not arrive, or arrive noisy)."""
+    return any(not link_model(settings, i, j, lengths).ideal for i, j in [(0, 0), *(lengths or {})])
 
 
-def incoming_arrivals(settings: Mapping, destination: int, sources: Iterable[int]) -> dict[int, CopyArrival]:
+def incoming_arrivals(settings: Mapping, destination: int, sources: Iterable[int],
+                      lengths: Mapping[tuple[int, int], float] | None = None) -> dict[int, CopyArrival]:
     """How copies from each of ``sources`` reach DER ``destination``; {} over the ideal channel."""
     out = {}
     for source in sources:
-        model = link_model(settings, source, destination)
+        model = link_model(settings, source, destination, lengths)
         if not model.ideal:
             out[source] = copy_arrival(model, settings.get("copy_attempts", 1))
     return out

@@ -50,8 +50,8 @@ COMMON_SETTINGS: dict[str, tuple] = {
     "bb84_qubits": ("count", "qubits each BB84 exchange sends per directed link", (1, 10 ** 6)),
     "check_fraction": ("fraction", "fraction of steps per link that are check pairs, in [0, 1) (qsdc-keyed)"),
     "channel_noise": ("probability", "depolarizing probability per transmitted qubit, in [0, 1]"),
-    "fiber_km": ("fiber", "fiber length of every communication link (km, e.g. 25 or '25 km'); with link=ideal "
-                          "(no loss at any length) it changes nothing"),
+    "fiber_km": ("fiber", "fiber length of every communication link the scenario's fiber_km table does not name "
+                          "(km, e.g. 25 or '25 km'); with link=ideal (no loss at any length) it changes nothing"),
     "copy_attempts": ("count", "times a sender prepares each twin copy per step on a physical link; the "
                                "receiver keeps the first heralded one (every attempt is a copy on the fiber)",
                       (1, 10 ** 9)),
@@ -106,6 +106,8 @@ class Scenario:
     spec: Any
     source: str
     overrides: dict[str, Any] = field(default_factory=dict)
+    #: fiber length (km) of the communication links the file's ``fiber_km`` table names, by undirected (i, j), i < j
+    link_lengths: dict[tuple[int, int], float] = field(default_factory=dict)
 
     @property
     def model(self) -> str:
@@ -272,9 +274,31 @@ def load_scenario(name_or_path: str, overrides: Mapping[str, str] | None = None)
         size = [name for name, (dimension, *_) in extra_settings.items() if dimension == "ring_size"]
         raise ScenarioError(*(culprit(size[0]) if size else (source, "")),
                             f"{n_ders} DERs; a scenario has at most {MAX_DERS}")
-    return Scenario(
+    scenario = Scenario(
         name=top.text("name"), title=top.text("title"), paper=top.text("paper", default=""), kind=kind,
         controllers=controllers, settings=settings, spec=spec, source=source, overrides=applied)
+    if "fiber_km" in top.data:
+        scenario.link_lengths = _link_lengths(top, scenario.communication_edges)
+    return scenario
+
+
+def _link_lengths(top: Section, edges) -> dict[tuple[int, int], float]:
+    """The file's ``fiber_km`` table: ``"i-j": length`` per communication link (km), e.g. ``{"1-2": 12 km}``."""
+    table = top.section("fiber_km")
+    known = {tuple(sorted(e)) for e in edges}
+    out = {}
+    for name, value in table.data.items():
+        parts = str(name).split("-")
+        if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
+            raise table.error(name, "a link is written 'i-j' with two DER ids, e.g. '1-2'")
+        link = tuple(sorted(int(p) for p in parts))
+        if link not in known:
+            raise table.error(name, f"DERs {link[0]} and {link[1]} have no communication link")
+        try:
+            out[link] = _parse_setting(COMMON_SETTINGS["fiber_km"], value, False)
+        except QuantityError as exc:
+            raise table.error(name, str(exc)) from None
+    return out
 
 
 def _check_steps(settings: dict, culprit, blame_dt: bool) -> None:

@@ -25,7 +25,7 @@ def ring_edges(n: int) -> tuple[tuple[int, int], ...]:
 
 def parse_phase_ring_spec(top: Section, settings: dict) -> PhaseSpec:
     """A ``phase-ring`` scenario: ``template`` (a phase scenario), N = ``settings["nodes"]``, mixing ``events``."""
-    top.unknown_keys({"name", "title", "paper", "kind", "controllers", "settings", "template", "events"})
+    top.unknown_keys({"name", "title", "paper", "kind", "controllers", "settings", "template", "events", "fiber_km"})
     try:
         path = resolve_scenario_path(top.text("template"))
     except ScenarioError as exc:

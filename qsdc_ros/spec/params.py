@@ -10,7 +10,7 @@ from .reader import Section, load_yaml
 PARAMS_DIR = Path(__file__).resolve().parent.parent / "params"
 
 #: top-level keys of an AC or DC scenario file
-GRID_SCENARIO_KEYS = {"name", "title", "paper", "kind", "controllers", "settings", "parameters", "events"}
+GRID_SCENARIO_KEYS = {"name", "title", "paper", "kind", "controllers", "settings", "parameters", "events", "fiber_km"}
 
 
 def read_yaml(path: Path) -> Section:

@@ -36,7 +36,7 @@ class PhaseSpec:
 def parse_phase_spec(top: Section, settings: dict | None = None) -> PhaseSpec:
     """Read the nodes (initial phases, rad), the communication graph, the target phase (rad) and mixing events."""
     top.unknown_keys({"name", "title", "paper", "kind", "controllers", "settings", "target_phase", "nodes", "edges",
-                      "events"})
+                      "events", "fiber_km"})
     nodes_section = top.section("nodes")
     nodes = []
     for der_id in nodes_section.data:
