@@ -27,7 +27,7 @@ from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.scenario import load_scenario
 
 from .netns import LinkShape, NetnsError, TestNetwork, measure_relay, measure_rtt, ros_env, skip_reason
-from .results import (GridBench, HostsBench, MemoryBench, NetnsBench, QuantumBench, RosBench, RosMemoryBench,
+from .results import (GridBench, HostsBench, LinkBench, MemoryBench, NetnsBench, QuantumBench, RosBench, RosMemoryBench,
                       ScaleBench)
 from .scale_worker import rss_mb
 
@@ -445,3 +445,25 @@ def bench_netns(delay_ms: float = 5.0, rates_hz=(20_000, 50_000, 100_000, 200_00
             relay[rate] = measure_relay(net, "A", "B", rate_hz=rate, duration_s=1.0)
     return NetnsBench({"delay_ms": delay_ms, "plain_rtt_ms": plain, "shaped_rtt_ms": shaped,
                        "added_ms": shaped["median"] - 2 * delay_ms, "relay": relay})
+
+
+def bench_link(block_pulses: float = 1e10, repeats: int = 20, per_pulse_pulses: int = 1_000_000) -> LinkBench:
+    """What simulating the quantum links costs (:func:`qsdc_ros.link.bench.bench`): CPU time of one block-level
+    block of ``block_pulses`` pulses (median of ``repeats``), the per-pulse path's pulses per CPU second, and what
+    40 links at 1 GHz for 30 s cost at the block level.
+
+    Returns
+    -------
+    LinkBench
+        ``block_cpu_s``, ``cascade_cpu_s`` (the first block), ``block_pulses_per_cpu_s``, ``per_pulse_pulses_per_cpu_s``,
+        ``cost_40_links_1ghz_30s_s`` (s), with the pulse counts.
+    """
+    from qsdc_ros.link.bench import bench
+
+    b = bench(block_pulses=block_pulses, repeats=repeats, per_pulse_pulses=per_pulse_pulses)
+    return LinkBench({"link": "GHz link at 25 km: eta_Bob 24 %, Y0 2e-5, e_det 2 %", "block_pulses": b.block_pulses,
+                      "block_cpu_s": b.block_cpu_s, "cascade_cpu_s": b.cascade_cpu_s,
+                      "block_pulses_per_cpu_s": b.block_pulses_per_cpu_s, "per_pulse_pulses": b.per_pulse_pulses,
+                      "per_pulse_cpu_s": b.per_pulse_cpu_s, "per_pulse_detections": b.per_pulse_detections,
+                      "per_pulse_pulses_per_cpu_s": b.per_pulse_pulses_per_cpu_s,
+                      "cost_40_links_1ghz_30s_s": b.cost_s(links=40, clock_hz=1e9, seconds=30.0)})

@@ -171,3 +171,18 @@ class NetnsBench(BenchResult):
             lines.append(f"  relay at {rate:>7} frames/s: sent {f['sent']}, received {f['received']}, "
                          f"lost {f['lost']}, {f['cpu_us_per_frame']:.1f} us of relay CPU per frame")
         return "\n".join(lines)
+
+
+class LinkBench(BenchResult):
+    """:func:`testbed.bench.bench_link`: the link simulation's CPU cost, block level and per pulse."""
+
+    def table(self) -> str:
+        r = self.figures
+        return "\n".join([
+            f"link simulation ({r['link']}):",
+            f"  block level     : {r['block_cpu_s'] * 1e3:.2f} ms CPU per block of {r['block_pulses']:.0e} pulses "
+            f"({r['block_pulses_per_cpu_s']:.3g} pulses per CPU s; the first block, which measures Cascade on "
+            f"its sub-blocks: {r['cascade_cpu_s']:.2f} s)",
+            f"  per pulse       : {r['per_pulse_pulses_per_cpu_s']:.3g} pulses per CPU s ({r['per_pulse_pulses']} "
+            f"pulses, {r['per_pulse_detections']} detections: density matrices, sifting, Cascade, Toeplitz)",
+            f"  40 links at 1 GHz for 30 s, block level: {r['cost_40_links_1ghz_30s_s']:.3f} s CPU (goal < 1 s)"])

@@ -171,3 +171,20 @@ def test_a_scenario_files_fiber_table_gives_each_link_its_length(tmp_path):
         path.write_text((SCENARIO_DIR / "three-node.yaml").read_text() + f"\nfiber_km: {table}\n")
         with pytest.raises(ScenarioError, match=text):
             load_scenario(str(path))
+
+
+def test_qsdc_link_prints_the_table_writes_json_and_refuses_bad_arguments_in_one_line(tmp_path, capsys):
+    import json
+
+    from qsdc_ros.cli import main
+
+    assert main(["link", "--profiles", "gys", "--distances", "0,100,150", "--json", str(tmp_path / "l.json")]) == 0
+    out = capsys.readouterr().out
+    assert "longest fiber with a key: gys 142.2 km" in out
+    rows = json.loads((tmp_path / "l.json").read_text())["rows"]
+    assert [r["length_km"] for r in rows] == [0, 100, 150] and rows[2]["asymptotic_bps"] == 0
+    for argv, text in ((["--profiles", "nope"], "unknown profile 'nope'"), (["--distances", "a"], "--distances"),
+                       (["--reach", "three-node"], "a phase scenario")):
+        assert main(["link", *argv]) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.startswith("qsdc link: error:") and text in err and "\n" not in err

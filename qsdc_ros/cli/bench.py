@@ -50,6 +50,8 @@ def cmd_bench(args) -> int:
                                             progress=Progress("bench memory --ros"))
         elif args.what == "netns":
             result = bench.bench_netns()
+        elif args.what == "link":
+            result = bench.bench_link()
         else:
             result = bench.bench_memory(args.microgrids, long_t_end)
     except bench.NetnsError as exc:  # no namespaces here (not root, say)
@@ -74,8 +76,10 @@ def _bench_arguments(p) -> None:
                      "     fresh process: resident memory sampled during the steps, and its peak.\n"
                      "netns: the hosts tests' emulated network (root): round trips over a plain link\n"
                      "     and a 5 ms relay, and the frames per second one relay forwards.\n"
+                     "link: the quantum links' simulation: CPU time of one block-level block of 1e10\n"
+                     "     pulses, the per-pulse path's pulses per CPU second, 40 GHz links for 30 s.\n"
                      "The benchmarks are testbed/bench.py of the source tree: run them from a checkout.")
-    p.add_argument("what", choices=["quantum", "grid", "ros", "scale", "memory", "netns"])
+    p.add_argument("what", choices=["quantum", "grid", "ros", "scale", "memory", "netns", "link"])
     p.add_argument("--t-end", type=real(above=0), help=f"ros: simulated seconds per run (default {T_END:g}); scale: "
                                                       f"per size (default {T_END:g}); memory: simulated seconds "
                                                       f"(default {LONG_T_END:g})")

@@ -42,5 +42,6 @@ COMMANDS = {
     "keys": Command("security", "BB84 key exchange on every link, alone: QBER, key lengths, refusals"),
     "detect": Command("security", "check pairs: false alarms and detection delay against the check fraction"),
     "keystore": Command("security", "make a keystore of fresh per-link keys for packet authentication"),
+    "link": Command("links", "physical quantum links: key rates, reach and QSDC's photon budget per fiber length"),
     "bench": Command("bench", "measure speed (not a test)"),
 }

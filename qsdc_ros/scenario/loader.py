@@ -56,7 +56,7 @@ COMMON_SETTINGS: dict[str, tuple] = {
                                "receiver keeps the first heralded one (every attempt is a copy on the fiber)",
                       (1, 10 ** 9)),
     "link": ("link_profile", "hardware of every quantum link: a profile of params/link-profiles.yaml (qsdc link "
-                             "--profiles), e.g. ideal (today's channel), gys, ghz-ingaas, snspd-ull"),
+                             "--list), e.g. ideal (today's channel), gys, ghz-ingaas, snspd-ull"),
 }
 
 #: settings a scenario file may leave out

@@ -1,0 +1,120 @@
+"""``qsdc link``: each link profile's key rates, reach and QSDC photon budget per fiber length; the profiles;
+how far a microgrid scenario still meets its criteria (``--reach``)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from ..engine.link_reach import FINAL_DEVIATION, reach_study
+from ..link.profiles import load_profiles
+from ..link.report import DISTANCES_KM, link_report
+from ..scenario import load_scenario
+from .arguments import real, whole
+from .errors import UsageError
+from .output import Progress
+
+
+def _numbers(text: str, what: str, cast=float) -> list:
+    try:
+        values = [cast(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise UsageError(f"{what}: expected numbers separated by commas, got {text!r}", "qsdc link") from None
+    if not values or any(v < 0 for v in values):
+        raise UsageError(f"{what}: expected numbers >= 0 separated by commas, got {text!r}", "qsdc link")
+    return values
+
+
+def _profiles(text: str | None) -> list[str] | None:
+    if text is None:
+        return None
+    names, known = [n.strip() for n in text.split(",") if n.strip()], load_profiles()
+    unknown = [n for n in names if n not in known]
+    if unknown or not names:
+        raise UsageError(f"--profiles: unknown profile {unknown[0] if unknown else text!r}; "
+                         f"the profiles are {', '.join(known)}", "qsdc link")
+    return names
+
+
+def cmd_link(args) -> int:
+    """``qsdc link``: the table (and ``--json``, ``--plot``), ``--list`` the profiles, or ``--reach`` a study."""
+    if args.list:
+        for name, profile in load_profiles().items():
+            print(f"{name:<11} {profile.title}\n{'':<11} {profile.reference}")
+        return 0
+    profiles = _profiles(args.profiles)
+    if args.reach:
+        return _reach(args, profiles)
+    distances = _numbers(args.distances, "--distances") if args.distances else list(DISTANCES_KM)
+    report = link_report(profiles, distances, dt=args.dt, shots=args.shots, optimised=args.optimised,
+                         attempts=args.attempts)
+    print(report.table())
+    if args.json:
+        Path(args.json).write_text(report.to_json() + "\n")
+        print(f"wrote {args.json}")
+    if args.plot:
+        print(f"wrote {report.plot(args.plot)}")
+    return 0
+
+
+def _reach(args, profiles) -> int:
+    scenario = load_scenario(args.reach)
+    if scenario.model not in FINAL_DEVIATION:
+        raise UsageError(f"--reach: {args.reach} is a {scenario.kind} scenario; the study checks a microgrid's "
+                         f"criteria: give an AC or DC scenario, e.g. ac-step-load", "qsdc link")
+    if args.controller not in scenario.controllers:
+        raise UsageError(f"--controller: {args.reach} runs {', '.join(scenario.controllers)}, not {args.controller!r}",
+                         "qsdc link")
+
+    distances = _numbers(args.distances, "--distances") if args.distances else [0.0, 10.0, 25.0, 50.0, 100.0]
+    shots = [args.shots]
+    attempts = _numbers(args.attempts_list, "--attempts-list", int) if args.attempts_list else [args.attempts]
+    if any(a < 1 for a in attempts):
+        raise UsageError("--attempts-list: every count must be >= 1", "qsdc link")
+    study = reach_study(args.reach, args.controller, profiles or ["ghz-ingaas", "snspd-ull"], distances, shots,
+                        attempts, progress=None if args.quiet else Progress(f"link --reach {args.reach}"))
+    print(study.markdown())
+    out = Path(args.out)
+    paths = study.write(out) + [study.plot(out)]
+    print("wrote " + "  ".join(str(p) for p in paths))
+    if args.json:
+        Path(args.json).write_text(json.dumps(study.as_dict(), indent=2) + "\n")
+        print(f"wrote {args.json}")
+    return 0
+
+
+def _link_arguments(p) -> None:
+    p.formatter_class = argparse.RawDescriptionHelpFormatter
+    p.description = ("Per hardware profile (params/link-profiles.yaml) and fiber length: transmittance, QBER, the\n"
+                     "asymptotic decoy-state BB84 key rate and the finite-key rate at the profile's block size\n"
+                     "(bit/s), the time to fill one block, and what one QSDC link needs: the heralded copies per\n"
+                     "step and the photons per second at the control step; per profile, the longest fiber with a\n"
+                     "key. --reach SCENARIO runs a microgrid scenario over every profile and length in process\n"
+                     "against the paper's criteria (final deviation, sharing spread, restore times).")
+    p.epilog = ("Examples:\n  qsdc link\n  qsdc link --profiles gys --distances 0,50,100,142 --json link.json\n"
+                "  qsdc link --list\n  qsdc link --reach ac-step-load --profiles snspd-ull --distances 0,10 "
+                "--out runs/reach")
+    p.add_argument("--list", action="store_true", help="list the profiles with their sources, and stop")
+    p.add_argument("--profiles", metavar="NAMES", help="comma-separated profiles (default: all but ideal)")
+    p.add_argument("--distances", metavar="KM", help="comma-separated fiber lengths in km (default 1,5,10,25,50,"
+                                                     "100,150; with --reach 0,10,25,50,100)")
+    p.add_argument("--dt", type=real(above=0), default=0.01, help="QSDC control step for the photon rates (s, "
+                                                                  "default 0.01)")
+    p.add_argument("--shots", type=whole(0), default=0, help="QSDC shots per step (default 0: exact expectations)")
+    p.add_argument("--attempts", type=whole(1), default=1,
+                   help="preparations of each QSDC copy per step, the receiver keeping the first heralded one "
+                        "(default 1)")
+    p.add_argument("--optimised", action="store_true",
+                   help="optimise the finite-key protocol parameters at each length (slower)")
+    p.add_argument("--reach", metavar="SCENARIO", help="run this microgrid scenario over the links instead")
+    p.add_argument("--controller", default="qsdc", help="--reach: the controller (default qsdc)")
+    p.add_argument("--attempts-list", metavar="COUNTS", help="--reach: several attempt counts, e.g. 1,1000")
+    p.add_argument("--out", default="runs/reach", metavar="DIR", help="--reach: output folder (default runs/reach)")
+    p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    p.add_argument("--plot", metavar="PNG", help="also plot the key rates against length")
+    p.add_argument("--quiet", action="store_true", help="--reach: no progress lines")
+    p.set_defaults(func=cmd_link)
+
+
+ARGUMENTS = {"link": _link_arguments}
