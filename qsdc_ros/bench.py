@@ -86,9 +86,9 @@ def _ros_pass(plan) -> dict:
     import tempfile
     from pathlib import Path
 
-    from .ros.launcher import RosRun
-    from .ros.mcap_io import Recording
-    from .ros.process import plan_scenario
+    from .ros.launch.launcher import RosRun
+    from .ros.recording.mcap_reader import Recording
+    from .ros.nodes.process import plan_scenario
 
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-") as tmp:
         out = Path(tmp)
@@ -244,7 +244,7 @@ def bench_scale_ros(microgrids: int, t_end: float = 2.0) -> dict:
 
 def plan_scenario_dt(plan) -> float:
     """The control step of a plan's scenario (s)."""
-    from .ros.process import plan_scenario
+    from .ros.nodes.process import plan_scenario
 
     return plan_scenario(plan).settings["dt"]
 
@@ -320,8 +320,8 @@ def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, d
     from pathlib import Path
 
     from .plan import build_plan
-    from .ros.launcher import RosRun
-    from .ros.mcap_io import Recording
+    from .ros.launch.launcher import RosRun
+    from .ros.recording.mcap_reader import Recording
 
     plan = build_plan(scenario, None, {"t_end": str(t_end)}, ders_per_process=ders_per_process)
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-memory-") as tmp:
@@ -420,7 +420,7 @@ def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: flo
 
     from .netns import LinkShape, TestNetwork, ros_env, skip_reason
     from .plan import load_plan
-    from .ros.isolation import free_domain
+    from .ros.launch.isolation import free_domain
 
     reason = skip_reason()
     if reason:
@@ -454,7 +454,7 @@ def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: flo
 
 def _cpu_of_pid_files(logs) -> dict[str, float]:
     """User + system CPU time (s) of every process named in ``logs/pids*.txt`` that still runs (from /proc)."""
-    from .ros.launcher import cpu_seconds_of
+    from .ros.launch.launcher import cpu_seconds_of
 
     out = {}
     for f in logs.glob("pids*.txt"):

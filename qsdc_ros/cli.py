@@ -218,7 +218,7 @@ def cmd_plan(args) -> int:
 
 
 def _run_plan(args, plan) -> int:
-    from .ros.launcher import LaunchError, run_ros
+    from .ros.launch.launcher import LaunchError, run_ros
 
     label = f"{plan.scenario}-{plan.controller}-ros"
     outdir = Path(args.out) if args.out else Path(plan.output) if plan.output else Path("runs") / Path(label).name
@@ -228,7 +228,7 @@ def _run_plan(args, plan) -> int:
     progress = None if args.quiet else Progress(f"{Path(plan.scenario).stem} {plan.controller} (ros, {shape})")
     live = [n.foxglove for n in plan.by_role("recorder") if n.foxglove]
     if live:
-        from .ros.live_view import check_address
+        from .ros.live.live_view import check_address
 
         try:
             check_address(live[0])
@@ -265,7 +265,7 @@ def _checked_plan(path):
 
 
 def cmd_host(args) -> int:
-    from .ros.launcher import LaunchError, run_ros
+    from .ros.launch.launcher import LaunchError, run_ros
 
     plan = _checked_plan(args.plan)
     plan.host(args.name)
@@ -299,7 +299,7 @@ def cmd_host(args) -> int:
 
 
 def cmd_collect(args) -> int:
-    from .ros.collect import collect
+    from .ros.tools.collect import collect
 
     try:
         files = collect([Path(d) for d in args.dirs], Path(args.out))
@@ -313,15 +313,18 @@ def cmd_collect(args) -> int:
 
 
 def cmd_node(args, ros_args) -> int:
-    from .ros import entry
+    from .ros.nodes.command import EXIT_USAGE as NODE_USAGE, resolve_or_say
 
-    if args.command == "process":
-        return entry.process_main(args, ros_args)
-    return entry.node_main(args, ros_args)
+    command = resolve_or_say(args.command, args, ros_args, f"qsdc {args.command}")  # no rclpy before this
+    if command is None:
+        return NODE_USAGE
+    from .ros.nodes.process import host_command
+
+    return host_command(command)
 
 
 def cmd_replay(args) -> int:
-    from .ros.replay import replay
+    from .ros.tools.replay import replay
 
     topics = [t for item in args.topics or [] for t in item.split(",") if t]
     try:
@@ -333,13 +336,13 @@ def cmd_replay(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    from .ros.replot import NotARunRecording, result_from_recording
+    from .ros.tools.replot import NotARunRecording, result_from_recording
 
     try:
         result = result_from_recording(args.bag)
     except (NotARunRecording, ValueError, OSError, KeyError) as exc:  # ValueError: not an MCAP file
         return _usage_error(exc)
-    from .ros.bag_dir import bag_root
+    from .ros.recording.bag_dir import bag_root
 
     root = bag_root(args.bag)
     outdir = Path(args.out) if args.out else root.with_name(f"{root.name.removesuffix('.mcap')}-plot")
@@ -350,7 +353,7 @@ def cmd_plot(args) -> int:
 
 
 def cmd_health(args) -> int:
-    from .ros.health import NoDiagnostics, read_health, report
+    from .ros.tools.health import NoDiagnostics, read_health, report
 
     try:
         nodes, missing = read_health(args.run)
@@ -363,7 +366,7 @@ def cmd_health(args) -> int:
 
 def cmd_layout(args) -> int:
     from .engine.factory import der_ids
-    from .ros.foxglove_layout import layout_text
+    from .ros.live.foxglove_layout import layout_text
 
     scenario = _load_scenario(args)
     if not _has_links(scenario):
@@ -387,7 +390,7 @@ def cmd_demo(args) -> int:
     outdir = Path(args.out)
     if args.paper:
         return demo.paper_demo(outdir)
-    from .ros.launcher import LaunchError
+    from .ros.launch.launcher import LaunchError
 
     try:
         return demo.ros_demo(outdir, lambda label: None if args.quiet else Progress(label))
@@ -402,13 +405,13 @@ def cmd_attack(args) -> int:
     if not args.bags:
         print("qsdc: error: give eve.mcap recordings, or --inproc SCENARIO", file=sys.stderr)
         return EXIT_USAGE
-    from .ros.attack_io import NotAnEavesdropperRecording, attack_recordings, write_report
+    from .ros.tools.attack_io import NotAnEavesdropperRecording, attack_recordings, write_report
 
     try:
         report, notes = attack_recordings(args.bags, args.links, args.copies, args.window, args.seed)
     except (NotAnEavesdropperRecording, FileNotFoundError, ValueError) as exc:
         return _usage_error(exc)
-    from .ros.bag_dir import bag_root
+    from .ros.recording.bag_dir import bag_root
 
     outdir = Path(args.out) if args.out else bag_root(args.bags[0]).parent / "attack"
     files = write_report(report, outdir, notes)
@@ -739,35 +742,11 @@ def cmd_bench(args) -> int:
 
 def _add_node_parsers(sub) -> None:
     """The processes of a ROS run; the launcher starts them, and they can be started by hand."""
-    tail = ("Anything after --ros-args goes to ROS, e.g. --ros-args -p plan:=plan.yaml -p node:=der3, "
-            "-p scenario:=three-node -p der_id:=3, or --ros-args --params-file f.yaml.")
-    p = sub.add_parser("process", help="(ROS) one process of a run plan: its nodes on one executor",
-                       description="Host every node the plan puts in process NAME (several DERs, say) on one "
-                                   "executor, until the run is done or SIGINT/SIGTERM. " + tail)
-    p.add_argument("--plan", required=True, help="the run plan (qsdc plan writes one)")
-    p.add_argument("--name", required=True, help="the process, as the plan names it (e.g. ders1-4, plant)")
-    p.add_argument("--out", metavar="DIR", help="the run's output folder (plant results, MCAP files)")
-    p.set_defaults(func=cmd_node)
-    common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--plan", help="the run plan this node belongs to (qsdc plan writes one)")
-    common.add_argument("--node", help="the node's name in the plan (default: the role, or der<ID>)")
-    common.add_argument("--scenario", help="without a plan: scenario name or .yaml path (der and plant only)")
-    common.add_argument("--controller", choices=_controller_choices(),
-                        help="without a plan: the controller (default: the scenario's first)")
-    common.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="without a plan: as for "
-                                                                                        "qsdc run")
-    common.add_argument("--out", metavar="DIR", help="the run's output folder (plant results, MCAP files)")
-    for name, what in (("der", "one DER node: its controller and quantum register"),
-                       ("plant", "the plant node: model, events, lockstep, /clock; writes the run's outputs"),
-                       ("eavesdropper", "taps the plan's channel links and records them to the bag DIR/eve"),
-                       ("recorder", "records measurements, commands, plant state, /clock, /diagnostics to DIR/run"),
-                       ("forger", "false data injection on the link the plan names: forged or replayed packets")):
-        p = sub.add_parser(name, parents=[common], help=f"(ROS) {what}",
-                           description=f"{what[0].upper()}{what[1:]}. Without a plan, a DER or the plant uses the "
-                                       "scenario's minimal plan (no eavesdropper, no recorder). " + tail)
-        if name == "der":
-            p.add_argument("--der-id", type=_whole(1),
-                           help="without a plan, or to pick der<ID> in it: the 1-based DER id")
+    from .ros.nodes.command import ABOUT, add_arguments, description
+
+    for name, what in ABOUT.items():
+        p = sub.add_parser(name, help=f"(ROS) {what}", description=description(name))
+        add_arguments(p, name)
         p.set_defaults(func=cmd_node)
 
 

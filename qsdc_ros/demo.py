@@ -26,7 +26,7 @@ def ros_demo(outdir: Path, progress_factory) -> int:
     """
     from .engine import run_inproc
     from .plan import build_plan
-    from .ros.launcher import run_ros
+    from .ros.launch.launcher import run_ros
     from .scenario import load_scenario
 
     scenario = load_scenario("ac-step-load")
@@ -44,8 +44,8 @@ def ros_demo(outdir: Path, progress_factory) -> int:
     m = ros_summary["metrics"]
     ros_cols = read_columns_csv(ros_dir / "trajectories.csv")
     diff = max(float(np.nanmax(np.abs(ros_cols[k] - v))) for k, v in inproc.columns.items())
-    from .ros.health import summary_line
-    from .ros.mcap_io import Recording
+    from .ros.tools.health import summary_line
+    from .ros.recording.mcap_reader import Recording
 
     eve = Recording(ros_dir / "eve")
     rows = [

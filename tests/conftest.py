@@ -154,7 +154,7 @@ def rng() -> np.random.Generator:
 @pytest.fixture
 def ros_domain():
     """A ROS_DOMAIN_ID no other test or run holds, and the environment for child processes."""
-    from qsdc_ros.ros.isolation import free_domain
+    from qsdc_ros.ros.launch.isolation import free_domain
 
     with free_domain() as domain_id:
         env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
@@ -181,7 +181,7 @@ def three_node_live_run(tmp_path_factory) -> LiveRun:
     `qsdc run --plan` of a plan with the patient timeouts. Its bags, /diagnostics and live view are checked in
     tests/test_ros_native.py, its trajectories, recordings and pacing in tests/test_ros_run.py."""
     from qsdc_ros.plan import build_plan
-    from qsdc_ros.ros.live_view import free_port
+    from qsdc_ros.ros.live.live_view import free_port
 
     plan = build_plan("three-node", "qsdc", {"t_end": str(LIVE_T_END)}, realtime=True, foxglove=str(free_port()),
                       **PATIENT)

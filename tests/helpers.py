@@ -101,7 +101,7 @@ def wait_for(what: str, predicate, limit_s: float, detail=lambda: ""):
 def ros_run(scenario: str, controller: str | None, settings: dict, out: Path, **options) -> Path:
     """:func:`qsdc_ros.ros.launcher.run_scenario` with the :data:`PATIENT` timeouts (unless ``options`` name
     their own); returns ``out``."""
-    from qsdc_ros.ros.launcher import run_scenario
+    from qsdc_ros.ros.launch.launcher import run_scenario
 
     run_scenario(scenario, controller, settings, out, **{**PATIENT, **options})
     return out
@@ -117,8 +117,8 @@ def ros_runs(runs: list[tuple], return_errors: bool = False) -> list:
     import contextlib
 
     from qsdc_ros.plan import build_plan
-    from qsdc_ros.ros.isolation import free_domain
-    from qsdc_ros.ros.launcher import RosRun
+    from qsdc_ros.ros.launch.isolation import free_domain
+    from qsdc_ros.ros.launch.launcher import RosRun
 
     launched = [RosRun(build_plan(scenario, controller, settings, **{**PATIENT, **options}), out)
                 for scenario, controller, settings, out, options in runs]

@@ -13,8 +13,8 @@ from rclpy.serialization import deserialize_message
 from helpers import wait_for  # (tests/test_ros_hosts.py imports it from here too)
 from qsdc_msgs.msg import PlantState
 from qsdc_ros.plan import topics
-from qsdc_ros.ros.node_main import init_context
-from qsdc_ros.ros.qos import LOCKSTEP
+from qsdc_ros.ros.nodes.runtime import init_context
+from qsdc_ros.ros.transport.qos import LOCKSTEP
 
 
 class PlantStateWatcher:
@@ -59,8 +59,8 @@ class PlantStateWatcher:
 def watched_run(plan, out):
     """A :class:`~qsdc_ros.ros.launcher.RosRun` of ``plan`` started in a free domain (its wait on a thread),
     and a :class:`PlantStateWatcher` on it: ``(run, watcher)`` for the block; both stopped after it."""
-    from qsdc_ros.ros.isolation import free_domain
-    from qsdc_ros.ros.launcher import RosRun
+    from qsdc_ros.ros.launch.isolation import free_domain
+    from qsdc_ros.ros.launch.launcher import RosRun
 
     run = RosRun(plan, out)
     with free_domain() as domain_id:

@@ -13,7 +13,7 @@ from qsdc_msgs.msg import ChannelPacket
 
 from qsdc_ros.control.signals import TwinPair
 from qsdc_ros.quantum.states import qubit_state
-from qsdc_ros.ros.codec import encode_channel_packet
+from qsdc_ros.ros.transport.codec import encode_channel_packet
 from qsdc_ros.plan.topics import channel_topic
 
 

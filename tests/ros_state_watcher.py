@@ -16,7 +16,7 @@ from rclpy.serialization import deserialize_message
 from qsdc_msgs.msg import PlantState
 
 from qsdc_ros.plan import topics
-from qsdc_ros.ros.qos import LOCKSTEP
+from qsdc_ros.ros.transport.qos import LOCKSTEP
 
 
 def main() -> int:

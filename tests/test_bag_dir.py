@@ -11,10 +11,12 @@ from rclpy.serialization import serialize_message
 
 from qsdc_ros.control.signals import TwinPair
 from qsdc_ros.quantum.states import qubit_state
-from qsdc_ros.ros import codec
-from qsdc_ros.ros.bag_dir import BagWriter, NotARecording, bag_files, bag_root, sibling
-from qsdc_ros.ros.mcap_io import Recording, RosbagMcapWriter
-from qsdc_ros.ros.qos import LOCKSTEP, qos_yaml
+from qsdc_ros.ros.transport import codec
+from qsdc_ros.ros.recording.errors import NotARecording
+from qsdc_ros.ros.recording.bag_dir import BagWriter, bag_files, bag_root, sibling
+from qsdc_ros.ros.recording.mcap_reader import Recording
+from qsdc_ros.ros.recording.mcap_writer import RosbagMcapWriter
+from qsdc_ros.ros.transport.qos import LOCKSTEP, qos_yaml
 
 pytestmark = pytest.mark.ros
 
@@ -131,8 +133,8 @@ def test_a_recording_that_lacks_packets_its_writers_published_is_not_complete(tm
     from rosbags.rosbag2 import Reader
 
     from qsdc_ros.plan import build_plan
-    from qsdc_ros.ros.diagnostics import published_key
-    from qsdc_ros.ros.recorder_node import missing_packets
+    from qsdc_ros.ros.nodes.diagnostics import published_key
+    from qsdc_ros.ros.nodes.eavesdropper_node import missing_packets
 
     plan = build_plan("three-node", "qsdc")
     links = sorted((t for t in plan.reads("eavesdropper") if t.kind == "link"), key=lambda t: t.name)

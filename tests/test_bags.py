@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from qsdc_ros.ros.mcap_io import Recording
+from qsdc_ros.ros.recording.mcap_reader import Recording
 
 BAGS = Path(__file__).resolve().parent.parent / "bags"
 SAMPLES = {"three-node-qsdc": ("three-node", 1000, 6), "ac-step-load-short-qsdc": (str(BAGS / "ac-step-load-short.yaml"),
@@ -66,7 +66,7 @@ def test_rosbags_opens_the_sample(sample):
 @pytest.mark.ros  # the recorded messages are read with rclpy's deserialization
 @pytest.mark.parametrize("sample", sorted(SAMPLES))
 def test_replot_equals_the_inproc_run(sample, inproc_run):
-    from qsdc_ros.ros.replot import result_from_recording
+    from qsdc_ros.ros.tools.replot import result_from_recording
 
     scenario_name, _steps, _links = SAMPLES[sample]
     result = result_from_recording(BAGS / sample / "run")

@@ -55,11 +55,11 @@ def test_scenarios_lists_one_line_each(capsys):
     (["plan", "eve-single-qubit"], "not time-stepped"),
     (["run", "--plan", "no-such-plan.yaml"], "cannot read the plan"),
     (["run"], "which scenario?"),
-    # the node commands import rclpy before they read their arguments
-    pytest.param(["process", "--plan", "no-such-plan.yaml", "--name", "der1"], "cannot read the plan",
-                 marks=pytest.mark.ros),
-    pytest.param(["recorder", "--scenario", "three-node"], "needs --plan", marks=pytest.mark.ros),
-    pytest.param(["der", "--scenario", "three-node"], "which DER?", marks=pytest.mark.ros),
+    (["process", "--plan", "no-such-plan.yaml", "--name", "der1"], "cannot read the plan"),
+    (["recorder", "--scenario", "three-node"], "needs --plan"),
+    (["der", "--scenario", "three-node"], "which DER?"),
+    (["der"], "give --plan P --node derN"),
+    (["der", "--der-id", "0"], "expected a whole number >= 1"),
     (["run", "three-node", "--set", "check_fraction=0.1"], "need --controller qsdc-keyed"),
     (["run", "three-node", "--set", "check_fraction=1"], "must lie in [0, 1)"),
     (["run", "three-node", "--set", "channel_noise=-0.1"], "must lie in [0, 1]"),
@@ -74,6 +74,27 @@ def test_errors_exit_2_with_one_line(argv, words, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert re.match(r"qsdc( \w+)?: error:", err) and words in err and "Traceback" not in err
+
+
+#: a Python without ROS: rclpy and the message packages do not import
+WITHOUT_ROS = ("import sys\n"
+               "for name in ('rclpy', 'qsdc_msgs', 'std_msgs', 'diagnostic_msgs', 'rosgraph_msgs'):\n"
+               "    sys.modules[name] = None\n")
+
+
+@pytest.mark.parametrize("program,argv,words", [
+    ("from qsdc_ros.cli import main", ["der", "--scenario", "three-node"], "which DER?"),
+    ("from qsdc_ros.cli import main", ["process", "--plan", "no-such-plan.yaml", "--name", "x"], "cannot read"),
+    ("from qsdc_ros.cli import main", ["forger", "--bogus"], "unrecognized arguments: --bogus"),
+    ("from qsdc_ros.ros.nodes.command import parse as p; main = lambda a: p('der', a)", ["--der-id", "x"],
+     "expected a whole number"),
+    ("from qsdc_ros.ros.nodes.command import parse as p; main = lambda a: p('plant', a)", [], "give --plan P"),
+])
+def test_node_command_lines_are_read_before_ros_is_needed(program, argv, words):
+    proc = subprocess.run([sys.executable, "-c", WITHOUT_ROS + program + f"\nsys.exit(main({argv!r}))"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and words in proc.stderr, proc.stderr
 
 
 def test_plan_writes_a_plan_that_run_refuses_to_reshape(tmp_path, capsys):

@@ -40,8 +40,9 @@ def test_every_node_role_has_its_console_entry_point():
 
     # pyproject.toml's [project.scripts] as installed (scripts/setup installs again whenever pyproject.toml changes)
     scripts = {e.name: e.value for e in distribution("qsdc_ros").entry_points if e.group == "console_scripts"}
-    for role in (*ROLES, "process"):
-        assert scripts[f"qsdc_{role}"] == f"qsdc_ros.console:{role}", role
+    for role in (*ROLES, "process"):  # each node module's own main()
+        module = "process" if role == "process" else f"{role}_node"
+        assert scripts[f"qsdc_{role}"] == f"qsdc_ros.ros.nodes.{module}:main", role
     for name in scripts:
         assert shutil.which(name, path=str(Path(sys.executable).parent)), f"{name} not installed in the venv"
 

@@ -9,7 +9,7 @@ import pytest
 
 from qsdc_ros.engine.factory import der_ids
 from qsdc_ros.plan import build_plan
-from qsdc_ros.ros.foxglove_layout import layout, layout_text, message_paths
+from qsdc_ros.ros.live.foxglove_layout import layout, layout_text, message_paths
 from qsdc_ros.scenario import load_scenario
 
 SHIPPED = Path(__file__).resolve().parent.parent / "foxglove" / "qsdc-layout.json"
@@ -25,7 +25,7 @@ def test_the_shipped_layout_is_the_one_made_for_ac_step_load():
 
 @pytest.mark.ros  # the message classes need the ROS wheels
 def test_every_panel_is_placed_and_every_path_is_a_recorded_field():
-    from qsdc_ros.ros.mcap_io import message_class
+    from qsdc_ros.ros.transport.message_types import message_class
 
     data = json.loads(SHIPPED.read_text())
     assert sorted(panels_of(data["layout"])) == sorted(data["configById"])

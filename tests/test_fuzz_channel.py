@@ -22,9 +22,9 @@ from qsdc_msgs.msg import ChannelPacket
 from qsdc_ros.control.signals import TwinPair
 from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.plan import build_plan
-from qsdc_ros.ros import codec
-from qsdc_ros.ros.der_node import DerNode
-from qsdc_ros.ros.node_main import init_context
+from qsdc_ros.ros.transport import codec
+from qsdc_ros.ros.nodes.der_node import DerNode
+from qsdc_ros.ros.nodes.runtime import init_context
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]  # 6,000 packets a test
 REASONS = {"size", "shape", "not_finite", "not_hermitian", "trace", "not_positive", "wrong_source",
@@ -37,7 +37,7 @@ FLOOR = 5000
 @pytest.fixture
 def der():
     """A DER node of its own for one test (not spun: the test calls its link callbacks)."""
-    from qsdc_ros.ros.isolation import free_domain
+    from qsdc_ros.ros.launch.isolation import free_domain
 
     with free_domain() as domain_id:
         ctx = init_context(domain_id=domain_id)

@@ -24,9 +24,10 @@ from hypothesis import given, strategies as st  # noqa: E402
 from rclpy.serialization import serialize_message  # noqa: E402
 
 from qsdc_msgs.msg import PlantState  # noqa: E402
-from qsdc_ros.ros.bag_dir import METADATA, BagWriter  # noqa: E402
-from qsdc_ros.ros.mcap_io import IncompleteRecording, NotARecording, Recording  # noqa: E402
-from qsdc_ros.ros.qos import LOCKSTEP, qos_yaml  # noqa: E402
+from qsdc_ros.ros.recording.bag_dir import METADATA, BagWriter  # noqa: E402
+from qsdc_ros.ros.recording.errors import IncompleteRecording, NotARecording  # noqa: E402
+from qsdc_ros.ros.recording.mcap_reader import Recording  # noqa: E402
+from qsdc_ros.ros.transport.qos import LOCKSTEP, qos_yaml  # noqa: E402
 
 pytestmark = pytest.mark.ros
 TOPICS = [("/qsdc/plant/state", "qsdc_msgs/msg/PlantState"), ("/qsdc/other/state", "qsdc_msgs/msg/PlantState")]

@@ -10,9 +10,11 @@ from rclpy.serialization import serialize_message
 
 from qsdc_ros.control.signals import TwinPair
 from qsdc_ros.quantum.states import qubit_state
-from qsdc_ros.ros import codec
-from qsdc_ros.ros.mcap_io import Recording, RosbagMcapWriter, message_definition
-from qsdc_ros.ros.qos import LOCKSTEP, qos_yaml
+from qsdc_ros.ros.transport import codec
+from qsdc_ros.ros.recording.mcap_reader import Recording
+from qsdc_ros.ros.recording.mcap_writer import RosbagMcapWriter
+from qsdc_ros.ros.transport.message_types import message_definition
+from qsdc_ros.ros.transport.qos import LOCKSTEP, qos_yaml
 
 pytestmark = pytest.mark.ros
 
@@ -53,7 +55,7 @@ def test_a_killed_writer_leaves_everything_up_to_its_last_flush(tmp_path):
 
 def test_a_file_that_is_not_mcap_is_named_not_read_as_empty(tmp_path, capsys):
     from qsdc_ros.cli import main
-    from qsdc_ros.ros.mcap_io import NotAnMcapFile
+    from qsdc_ros.ros.recording.errors import NotAnMcapFile
 
     bogus = tmp_path / "notes.mcap"
     bogus.write_text("these are not the bytes of a recording\n")

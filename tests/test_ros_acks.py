@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from qsdc_ros.ros.node_main import wait_for_acks
+from qsdc_ros.ros.nodes.runtime import wait_for_acks
 
 pytestmark = pytest.mark.ros
 

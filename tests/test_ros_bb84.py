@@ -67,8 +67,8 @@ def test_bb84_keys_over_ros_give_the_in_process_run_bit_for_bit(runs):
 @pytest.mark.slow
 def test_with_a_keystore_the_packet_tags_are_keyed_by_the_bb84_keys_not_the_keystore(runs):
     from qsdc_ros.plan.topics import channel_topic
-    from qsdc_ros.ros import codec
-    from qsdc_ros.ros.mcap_io import Recording
+    from qsdc_ros.ros.transport import codec
+    from qsdc_ros.ros.recording.mcap_reader import Recording
 
     clean, _ = runs
     keystore = Keystore.load(clean.parent / "keys.yaml")
@@ -104,7 +104,7 @@ def test_intercept_resend_on_the_exchange_refuses_that_link_over_ros_as_in_proce
 @pytest.mark.slow
 def test_the_eavesdropper_recording_holds_the_exchange_and_still_attacks(runs, tmp_path):
     from qsdc_ros.cli import main
-    from qsdc_ros.ros.mcap_io import Recording
+    from qsdc_ros.ros.recording.mcap_reader import Recording
 
     clean, _ = runs
     topics = Recording(clean / "eve").topics()
@@ -121,9 +121,9 @@ def der2(ros_domain):
 
     from qsdc_msgs.msg import KeyExchangeMessage, QubitBatch
     from qsdc_ros.plan import build_plan, topics
-    from qsdc_ros.ros.der_node import DerNode
-    from qsdc_ros.ros.node_main import init_context, spin_until
-    from qsdc_ros.ros.qos import LOCKSTEP
+    from qsdc_ros.ros.nodes.der_node import DerNode
+    from qsdc_ros.ros.nodes.runtime import init_context, spin_until
+    from qsdc_ros.ros.transport.qos import LOCKSTEP
 
     domain_id, _env = ros_domain
     ctx = init_context(domain_id=domain_id)
@@ -145,8 +145,8 @@ def der2(ros_domain):
 
 
 def test_malformed_exchange_packets_are_rejected_and_counted(der2, capfd):
-    from qsdc_ros.ros import bb84_codec
-    from qsdc_ros.ros.node_main import spin_until
+    from qsdc_ros.ros.transport import bb84_codec
+    from qsdc_ros.ros.nodes.runtime import spin_until
     from qsdc_ros.security.bb84 import Bb84Alice, Bb84Config
     from qsdc_ros.security.bb84_messages import ClassicalMessage, QubitBatch
 

@@ -17,7 +17,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from qsdc_msgs.msg import ChannelPacket
-from qsdc_ros.ros.codec import decode_channel_packet, seconds_of
+from qsdc_ros.ros.transport.codec import decode_channel_packet, seconds_of
 from qsdc_ros.plan.topics import channel_topic
 
 from helpers import stop_process

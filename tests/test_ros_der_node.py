@@ -13,10 +13,10 @@ from rclpy.executors import SingleThreadedExecutor
 from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg
 from qsdc_ros.control.signals import Measurement
 from qsdc_ros.plan import build_plan, topics
-from qsdc_ros.ros import codec
-from qsdc_ros.ros.der_node import DerNode
-from qsdc_ros.ros.node_main import init_context, spin_until
-from qsdc_ros.ros.qos import LOCKSTEP
+from qsdc_ros.ros.transport import codec
+from qsdc_ros.ros.nodes.der_node import DerNode
+from qsdc_ros.ros.nodes.runtime import init_context, spin_until
+from qsdc_ros.ros.transport.qos import LOCKSTEP
 
 pytestmark = pytest.mark.ros
 
@@ -151,7 +151,7 @@ def test_malformed_packets_are_rejected_counted_and_the_step_goes_on(der1, capfd
 
 def test_a_flood_of_bad_packets_is_counted_in_full_and_logged_sparingly(der1, capfd, three_node_step_zero,
                                                                         monkeypatch):
-    from qsdc_ros.ros import der_node
+    from qsdc_ros.ros.nodes import der_node
 
     der, pubs, _commands, executor = der1
     good = codec.encode_channel_packet(three_node_step_zero.pairs_to(1)[2], 2, 1, 0, 0.0)

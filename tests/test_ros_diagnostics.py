@@ -16,11 +16,11 @@ from diagnostic_msgs.msg import DiagnosticArray
 from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg
 from qsdc_ros.engine.factory import communication_edges
 from qsdc_ros.plan import build_plan, topics
-from qsdc_ros.ros import codec
-from qsdc_ros.ros.der_node import DerNode
-from qsdc_ros.ros.diagnostics import ERROR, OK, WARN, level_of
-from qsdc_ros.ros.node_main import init_context, spin_until
-from qsdc_ros.ros.qos import LOCKSTEP
+from qsdc_ros.ros.transport import codec
+from qsdc_ros.ros.nodes.der_node import DerNode
+from qsdc_ros.ros.nodes.diagnostics import ERROR, OK, WARN, level_of
+from qsdc_ros.ros.nodes.runtime import init_context, spin_until
+from qsdc_ros.ros.transport.qos import LOCKSTEP
 from qsdc_ros.scenario import load_scenario
 
 pytestmark = pytest.mark.ros

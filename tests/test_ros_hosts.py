@@ -20,7 +20,7 @@ from qsdc_ros.engine import run_inproc
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.netns import LinkShape, TestNetwork, ros_env
 from qsdc_ros.plan import build_plan
-from qsdc_ros.ros.mcap_io import Recording
+from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.scenario import load_scenario
 from helpers import compressed_scenario, wait_for
 from process_stacks import stack_report

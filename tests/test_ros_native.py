@@ -18,8 +18,8 @@ import pytest
 
 from helpers import FOXGLOVE_SUBPROTOCOL, LIVE_STEPS as STEPS, LIVE_T_END as T_END
 from qsdc_ros.plan import load_plan, topics
-from qsdc_ros.ros.diagnostics import OK, level_of
-from qsdc_ros.ros.mcap_io import Recording
+from qsdc_ros.ros.nodes.diagnostics import OK, level_of
+from qsdc_ros.ros.recording.mcap_reader import Recording
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 

@@ -11,12 +11,12 @@ from rclpy.executors import SingleThreadedExecutor
 
 from qsdc_msgs.msg import ChannelPacket
 from qsdc_ros.plan import build_plan, topics
-from qsdc_ros.ros import codec
-from qsdc_ros.ros.process import finish
-from qsdc_ros.ros.mcap_io import Recording
-from qsdc_ros.ros.node_main import init_context, spin_until
-from qsdc_ros.ros.qos import LOCKSTEP
-from qsdc_ros.ros.recorder_node import RecorderNode
+from qsdc_ros.ros.transport import codec
+from qsdc_ros.ros.nodes.hosting import finish
+from qsdc_ros.ros.recording.mcap_reader import Recording
+from qsdc_ros.ros.nodes.runtime import init_context, spin_until
+from qsdc_ros.ros.transport.qos import LOCKSTEP
+from qsdc_ros.ros.nodes.eavesdropper_node import EavesdropperNode
 from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.control.signals import TwinPair
 
@@ -30,7 +30,7 @@ def test_a_recorder_that_falls_behind_loses_nothing(ros_domain, tmp_path):
     ctx = init_context(domain_id=domain_id)
     topic = topics.channel_topic(1, 2)
     plan = build_plan("three-node", "qsdc", links="1>2", recorder=False)
-    recorder = RecorderNode(ctx, plan, "eavesdropper", tmp_path / "eve.mcap")
+    recorder = EavesdropperNode(ctx, plan, "eavesdropper", tmp_path / "eve.mcap")
     sender = rclpy.create_node("sender", context=ctx)
     pub = sender.create_publisher(ChannelPacket, topic, LOCKSTEP)
     executor = SingleThreadedExecutor(context=ctx)

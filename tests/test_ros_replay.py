@@ -13,10 +13,10 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
 from qsdc_msgs.msg import ChannelPacket
-from qsdc_ros.ros.mcap_io import Recording
-from qsdc_ros.ros.node_main import init_context
-from qsdc_ros.ros.qos import LOCKSTEP
-from qsdc_ros.ros.replay import replay
+from qsdc_ros.ros.recording.mcap_reader import Recording
+from qsdc_ros.ros.nodes.runtime import init_context
+from qsdc_ros.ros.transport.qos import LOCKSTEP
+from qsdc_ros.ros.tools.replay import replay
 
 pytestmark = pytest.mark.ros
 BAG = Path(__file__).resolve().parent.parent / "bags" / "three-node-qsdc" / "eve"

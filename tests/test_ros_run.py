@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from helpers import LIVE_STEPS, LIVE_T_END, assert_bit_identical, kill_listed, stop_process, wait_for
-from qsdc_ros.ros.mcap_io import Recording
+from qsdc_ros.ros.recording.mcap_reader import Recording
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 

@@ -16,7 +16,7 @@ from rosgraph_msgs.msg import Clock
 
 from qsdc_ros.control.signals import Command, Measurement, Telemetry, TwinPair
 from qsdc_ros.quantum.states import qubit_state
-from qsdc_ros.ros import codec, wire
+from qsdc_ros.ros.transport import codec, wire
 
 pytestmark = pytest.mark.ros
 CASES = settings(max_examples=300, deadline=None, derandomize=True)

@@ -20,6 +20,7 @@ from typing import Any
 import yaml
 
 from ..scenario.errors import ScenarioError
+from ..scenario.loader import load_scenario
 from ..scenario.reader import MISSING, Section, load_yaml
 
 VERSION = 1
@@ -310,6 +311,10 @@ class RunPlan:
     def ready_token(self, node: str) -> str:
         """What ``node`` announces on /qsdc/ready: ``node@run_id``."""
         return f"{node}@{self.run_id}"
+
+    def load_scenario(self):
+        """The plan's scenario with the plan's settings applied (as every process of the run loads it)."""
+        return load_scenario(self.scenario, self.settings)
 
     def with_ros(self, **changes) -> "RunPlan":
         """A copy with ROS settings changed (e.g. the domain id a launcher chose)."""

@@ -1,0 +1,315 @@
+"""One DER as a ROS 2 node: its controller and quantum register, on the topics its run plan gives it.
+
+Per lockstep step k: on the plant's measurement k the DER sends its twin pair
+(or, for DAPI, its classical value) on one topic per directed link to each
+neighbour the plant listed, waits for theirs, runs the core controller and
+publishes its command (with its telemetry). Everything that arrives on a link is
+validated; a malformed packet is logged with its reason and counted, never
+used. A neighbour that stays silent for the plan's ``neighbour_timeout`` is
+left out of that step, so a killed DER cannot stall the others. The
+controller is built from the first connected measurement (at step 0 that is
+the steady state the in-process engine starts from), so a DER never builds
+the plant. With ``link_keys = bb84`` (the keyed controller) the DER first runs
+the BB84 exchanges of its links over the plan's exchange topics
+(:mod:`.der_keys`), once its topics are matched and before it announces ready:
+the controller is built with their final keys.
+
+Several DER nodes may share a process and an executor; each keeps its own
+controller, register and random stream.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections import Counter, defaultdict
+
+from std_msgs.msg import String
+
+from ...control.registry import build_controller, controller_kind
+from ...control.signals import Command, Measurement
+from ...engine.factory import der_ids
+from ...plan.model import RunPlan
+from ...security.keystore import Keystore
+from ...security.link_keys import LinkKeys
+from ..transport import codec, wire
+from .command import parse
+from .der_keys import DerKeys
+from .diagnostics import ERROR, OK, WARN, Changes, Status, published_key
+from .hosting import host
+from .plan_node import PlanNode
+
+#: how far ahead of the current step a packet may be before it is refused (steps)
+MAX_LEAD_STEPS = 1000
+#: rejection reasons that mean someone is injecting packets (only with a keystore): an ERROR on /diagnostics
+AUTHENTICATION_REASONS = ("bad_tag", "missing_tag", "no_key")
+#: a flood of bad packets is counted in full but logged at most once per this period (s) per topic and reason:
+#: one log call costs ~1.5 ms in rclpy (it reads the caller's source line), more than handling the packet
+REJECTION_LOG_PERIOD_S = 5.0
+
+
+class DerNode(PlanNode):
+    """A DER of a run plan: subscribes to its measurement and incoming links, publishes its links, command
+    (with its telemetry).
+
+    Parameters
+    ----------
+    context : rclpy.context.Context
+    plan : RunPlan
+    name : str
+        The DER's node in the plan (``der<i>``).
+    scenario : Scenario, optional
+        The plan's scenario, already loaded (processes hosting several DERs load it once).
+    """
+
+    def __init__(self, context, plan: RunPlan, name: str, scenario=None):
+        super().__init__(context, plan, name)
+        self.der_id = self.spec.der_id
+        self.scenario = scenario or plan.load_scenario()
+        if self.der_id not in der_ids(self.scenario):
+            raise ValueError(f"unknown DER id {self.der_id} in {self.scenario.name}; the DERs are "
+                             f"{der_ids(self.scenario)}")
+        self.controller_name = plan.controller
+        self.kind = controller_kind(plan.controller)
+        self.link_codec = codec.LINK_CODECS.get(self.kind.link)
+        self.controller = None  # built at the first connected measurement
+        self.dt = self.scenario.settings["dt"]
+        self.neighbour_timeout = plan.lockstep.neighbour_timeout
+        self.keystore = self.link_keys = self.keys = None
+        self.tag_keys = None  # what signs and checks the packet tags: the keystore's keys, or the BB84 keys
+        bb84 = self.kind.keyed and self.scenario.settings["link_keys"] == "bb84"
+        if plan.keystore:
+            self.keystore = self.tag_keys = Keystore.load(plan.keystore)
+            if self.kind.keyed and not bb84:  # the keystore's link secrets key the links too
+                self.link_keys = LinkKeys.from_keystore(self.keystore)
+        self.alarms_reported = 0
+
+        # state of the lockstep
+        self.measurement: Measurement | None = None
+        self.measurement_since = 0.0
+        self.answered_step = -1
+        self.inbox: dict[int, dict[int, object]] = defaultdict(dict)
+        self.rejected = Counter()
+        self._rejection_lines: dict[tuple[str, str], tuple[float, int]] = {}  # (topic, reason) -> (logged, held)
+        self.last_packet = 0.0  # time.monotonic() of the latest link callback
+        self.published = Counter()
+        self.early_measurement = None
+        self.missed = Counter()  # neighbour id -> steps taken without its packet
+        self.new_rejections, self.new_misses = Changes(), Changes()
+
+        self.link_pubs, self.link_subs, self.link_topics = {}, {}, {}
+        for topic in plan.writes(name):
+            if topic.kind == "command":
+                self.command_pub = self.publisher(topic)
+            elif topic.kind == "alarm":
+                self.alarm_pub = self.publisher(topic)
+            elif topic.kind == "link":
+                self.link_pubs[topic.link.destination] = self.publisher(topic)
+        for topic in plan.reads(name):
+            if topic.kind == "measurement":
+                self.subscription(topic, self.on_measurement, raw=True)
+            elif topic.kind == "link":
+                j = topic.link.source
+                self.link_topics[j] = topic.name
+                # raw: we deserialize ourselves, so bytes that are not a packet are a counted rejection
+                self.link_subs[j] = self.subscription(topic, lambda data, j=j: self.on_link_bytes(j, data), raw=True)
+        self.graph_neighbours = sorted(self.link_pubs)
+        if bb84:  # the keystore (if any) authenticates the exchanges, whose final keys then key the links
+            self.keys = DerKeys(self, plan, name, self.scenario, self.keystore)
+        self.create_timer(0.05, self.on_timer)
+        self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
+                               f"neighbours {self.graph_neighbours})")
+
+    # --- readiness ------------------------------------------------------------
+    def prepared(self) -> bool:
+        """The BB84 exchanges (``link_keys = bb84``), once the topics are matched: True once they have ended and
+        the link keys are set."""
+        if self.keys is None:
+            return True
+        if not self.keys.poll():
+            return False
+        self.link_keys = self.keys.link_keys
+        if self.keystore is not None:  # with authentication on, the packet tags are keyed by the BB84 keys too
+            self.tag_keys = self.link_keys.tag_keystore()
+        return True
+
+    def starting(self) -> str | None:
+        if not self.ready and self.keys is not None and not self.unmatched():
+            return self.keys.starting()
+        return super().starting()
+
+    def on_ready(self) -> None:
+        if self.early_measurement is not None:  # it came before we were ready: answer it now
+            self.on_measurement(self.early_measurement)
+
+    def last_activity(self) -> float:
+        return self.last_packet
+
+    def on_timer(self) -> None:
+        self.check_ready()
+        if self.ready and self.keys is not None:
+            self.keys.poll()  # exchanges again with a neighbour that restarted
+        if self.measurement is not None and time.monotonic() - self.measurement_since > self.neighbour_timeout:
+            missing = [j for j in self.measurement.neighbors if j not in self.inbox[self.measurement.step]]
+            self.missed.update(missing)
+            self.get_logger().warning(f"step {self.measurement.step}: no packet from DER(s) {missing} within "
+                                      f"{self.neighbour_timeout:g} s; stepping without them")
+            m = self.measurement
+            self.measurement = Measurement(m.step, m.t, m.der_id, m.connected,
+                                           tuple(j for j in m.neighbors if j not in missing), m.sharing_signal,
+                                           m.droop_gain, m.output, m.local_value, m.mixing_purity)
+            self.try_step()
+
+    # --- inputs -----------------------------------------------------------------
+    def reject(self, topic: str, reason: str, detail: str) -> None:
+        """Count a refused packet; log it unless the same topic and reason was logged less than
+        :data:`REJECTION_LOG_PERIOD_S` ago (the next line then says how many were not logged)."""
+        self.rejected[reason] += 1
+        now = time.monotonic()
+        logged, held = self._rejection_lines.get((topic, reason), (-math.inf, 0))
+        if now - logged < REJECTION_LOG_PERIOD_S:
+            self._rejection_lines[topic, reason] = (logged, held + 1)
+            return
+        self._rejection_lines[topic, reason] = (now, 0)
+        unlogged = f"; {held} more like it since the last line" if held else ""
+        self.get_logger().warning(f"rejected packet on {topic}: {reason}: {detail} "
+                                  f"(rejected so far: {sum(self.rejected.values())}{unlogged})")
+
+    def on_link_bytes(self, source: int, data: bytes) -> None:
+        """A packet as it came off the wire; undecodable bytes are rejected, never raised."""
+        self.last_packet = time.monotonic()
+        try:
+            msg = self.link_codec.read(data)
+        except wire.WireError as exc:
+            self.reject(self.link_topics[source], "undecodable", str(exc))
+            return
+        self.on_link(source, msg)
+
+    def on_link(self, source: int, msg) -> None:
+        """A decoded packet (a message, or its fields as :mod:`wire` reads them) from DER ``source``."""
+        topic = self.link_topics[source]
+        try:
+            if self.tag_keys is not None:
+                codec.check_tag(msg, self.tag_keys, source, self.der_id)
+            payload = self.link_codec.check(msg, source, self.der_id)
+        except codec.PacketRejected as exc:
+            self.reject(topic, exc.reason, str(exc))
+            return
+        step = int(msg.step)
+        if step <= self.answered_step:
+            self.reject(topic, "stale_step", f"step {step} is already done (now at {self.answered_step + 1})")
+            return
+        if step > self.answered_step + MAX_LEAD_STEPS:
+            self.reject(topic, "future_step", f"step {step} is too far ahead of {self.answered_step + 1}")
+            return
+        if source in self.inbox[step]:
+            self.reject(topic, "duplicate", f"a second packet from DER {source} for step {step}")
+            return
+        self.inbox[step][source] = payload
+        self.try_step()
+
+    def on_measurement(self, data: bytes) -> None:
+        if not self.ready:
+            self.early_measurement = data  # links not matched yet: what we sent could be lost; answer once ready
+            return
+        self.early_measurement = None
+        try:
+            m = wire.decode_measurement(data)
+        except wire.WireError as exc:
+            self.get_logger().warning(f"undecodable measurement ignored: {exc}")
+            return
+        if m.der_id != self.der_id:
+            self.get_logger().warning(f"measurement for DER {m.der_id} on DER {self.der_id}'s topic ignored")
+            return
+        if m.step <= self.answered_step:
+            return  # already answered (a late duplicate)
+        if not m.connected:
+            self._answer(Command(m.step, self.der_id, math.nan, math.nan), m.t, None)
+            return
+        if self.controller is None:
+            self.controller = build_controller(self.scenario, self.controller_name, self.der_id, m, self.link_keys)
+        self.measurement, self.measurement_since = m, time.monotonic()
+        if self.link_codec is not None:
+            self._send_links(m)
+        self.try_step()
+
+    def _send_links(self, m: Measurement) -> None:
+        link, me = self.link_codec, self.der_id
+        prepared = {}  # a payload shared by several links is packed once; only the destination differs
+        for j in m.neighbors:
+            pub = self.link_pubs.get(j)
+            payload = self.controller.outgoing(m.step, j)
+            if pub is None or payload is None:  # None: a keyed link without a key sends nothing
+                continue
+            parts = prepared.get(id(payload))
+            if parts is None:
+                parts = prepared[id(payload)] = link.prepare(payload)
+            tag = b"" if self.tag_keys is None else codec.tag_of(link.fields(parts, me, j, m.step, m.t),
+                                                                 self.tag_keys)
+            pub.publish(link.encode(parts, me, j, m.step, m.t, tag))
+            self.published[j] += 1
+
+    def report(self) -> None:
+        """Log what was published per link and what was rejected, by reason (read by tests and users)."""
+        for j, count in sorted(self.published.items()):
+            self.get_logger().info(f"published {count} packets on {self.link_pubs[j].topic_name}")
+        self.get_logger().info(f"rejected {sum(self.rejected.values())} packets: {dict(self.rejected)}")
+
+    def status(self) -> Status:
+        """Steps answered, neighbours missed and packets rejected (by reason); WARN for a rejection or a missed
+        neighbour in the last period, ERROR for a packet that failed authentication."""
+        rejected, missed = self.new_rejections(self.rejected), self.new_misses(self.missed)
+        total = sum(self.rejected.values())
+        level, parts = OK, [f"answered {self.answered_step + 1} steps"]
+        if missed:
+            level = WARN
+            parts.append("stepped without DER(s) " + ", ".join(f"{j} ({n}x)" for j, n in sorted(missed.items())))
+        if rejected:
+            level = ERROR if any(r in rejected for r in AUTHENTICATION_REASONS) else max(level, WARN)
+            parts.append(f"rejected {sum(rejected.values())} packets (" +
+                         ", ".join(f"{r} {n}" for r, n in sorted(rejected.items())) + ")")
+        elif total:
+            parts.append(f"{total} packets rejected earlier")
+        values = {"steps_answered": self.answered_step + 1, "neighbours": self.graph_neighbours,
+                  "neighbours_missing": sorted(missed), "neighbour_steps_missed": sum(self.missed.values()),
+                  "packets_published": sum(self.published.values()),
+                  **{published_key(j): n for j, n in sorted(self.published.items())}, "rejected_packets": total,
+                  **{f"rejected_{r}": n for r, n in sorted(self.rejected.items())}}
+        return Status(level, "; ".join(parts), values)
+
+    # --- the step -----------------------------------------------------------------
+    def try_step(self) -> None:
+        m = self.measurement
+        if m is None:
+            return
+        received = self.inbox.get(m.step, {})
+        listens = getattr(self.controller, "listens_to", None)  # a keyed link refused or alarmed: not waited for
+        if any(j not in received and (listens is None or listens(j)) for j in m.neighbors):
+            return
+        command = self.controller.update(m, {j: received[j] for j in m.neighbors if j in received}, self.dt)
+        self._report_alarms()
+        self._answer(command, m.t, self.controller.telemetry)
+
+    def _report_alarms(self) -> None:
+        """Log and publish the eavesdropping alarms the last step raised (the plant puts them in the summary)."""
+        alarms = getattr(self.controller, "alarms", ())
+        for alarm in alarms[self.alarms_reported:]:
+            self.get_logger().error(f"eavesdropper alarm on link {alarm.link} at t = {alarm.t:.2f} s "
+                                    f"({alarm.failures} of {alarm.checks} checked copies failed); no longer "
+                                    f"using the link")
+            self.alarm_pub.publish(String(data=json.dumps(alarm.as_dict())))
+        self.alarms_reported = len(alarms)
+
+    def _answer(self, command: Command, t: float, telemetry) -> None:
+        self.command_pub.publish(wire.encode_command(command, t, telemetry, sum(self.rejected.values())))
+        self.answered_step = command.step
+        self.measurement = None
+        for step in [s for s in self.inbox if s <= command.step]:
+            del self.inbox[step]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``qsdc_der`` (``qsdc der``, ``ros2 run qsdc_ros qsdc_der``): one DER of a run plan in this process, until
+    the run is done or SIGINT/SIGTERM; the exit status. ``qsdc_der --help`` lists the options."""
+    return host(parse("der", argv), {"der": DerNode})

@@ -1,0 +1,177 @@
+"""A node whose topics, and what it waits for before it is ready, come from the run plan.
+
+Readiness is counted on both sides of every topic: a publisher is matched once
+it has every reader node the plan lists, a subscription once it has every
+writer node. A DDS reader drops data from a writer it has not discovered yet,
+and the writer resends only after its next heartbeat, seconds later, so a node
+that announced ready too early could miss a step. Topics of the kinds
+``UNGATED_KINDS`` (the latched announcements, the periodic ``/diagnostics``)
+are left out of readiness: a late reader still gets what matters.
+
+A node the plan lists as a writer of the diagnostics topic publishes its
+:meth:`PlanNode.status` there once a second (:mod:`.diagnostics`).
+"""
+
+from __future__ import annotations
+
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from ...plan.model import UNGATED_KINDS, RunPlan, TopicSpec
+from ...plan.run_end import RunEnd
+from ..transport.message_types import message_class
+from ..transport.qos import PROFILES, RECORDING
+from .diagnostics import Diagnostics, Status
+from .runtime import LIGHT_NODE, unmatched
+
+class PlanNode(Node):
+    """Base of every qsdc_ros node: its endpoints from ``plan``, its readiness from their matches.
+
+    Parameters
+    ----------
+    context : rclpy.context.Context
+    plan : RunPlan
+    name : str
+        The node's name in the plan (its ROS name is ``qsdc_<name>``).
+    """
+
+    def __init__(self, context, plan: RunPlan, name: str, **node_options):
+        super().__init__(f"qsdc_{name}", context=context, **{**LIGHT_NODE, **node_options})
+        self.plan, self.plan_name = plan, name
+        self.spec = plan.node(name)
+        self._expected_readers: list = []
+        self._expected_writers: list = []
+        self.ready = False
+        ready = [t for t in plan.writes(name) if t.kind == "ready"]
+        self._ready_pub = self.publisher(ready[0]) if ready else None
+        #: the run's end (a RunEnd) once the plant announced it, for a node the plan lists as its reader
+        # gated at the plant's end only: its publisher must have matched this reader before the first step (then
+        # the latched end reaches it, and the plant waits for its acknowledgement on the way out); a node alone
+        # (a test's stand-ins around it) does not wait for a plant
+        self.run_end = self._run_end_sub = None
+        for topic in plan.reads(name):
+            if topic.kind == "run_end":
+                self._run_end_sub = self.subscription(topic, self._on_run_end, gated=False)
+        self.diagnostics = None
+        diagnostics = [t for t in plan.writes(name) if t.kind == "diagnostics"]
+        if diagnostics:
+            self.diagnostics = Diagnostics(self, self.publisher(diagnostics[0]))
+
+    @classmethod
+    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario) -> "PlanNode":
+        """The node ``name`` of ``plan`` as a process hosts it: ``out_dir`` is the run's output folder (or None),
+        ``scenario`` the plan's, already loaded."""
+        return cls(context, plan, name, scenario)
+
+    def publisher(self, topic: TopicSpec):
+        """A publisher of ``topic`` with the type and QoS the plan gives it (from the topic catalogue,
+        :mod:`qsdc_ros.plan.topics`); readiness waits for every reader node the plan lists."""
+        pub = self.create_publisher(message_class(topic.type), topic.name, PROFILES[topic.qos])
+        if topic.kind not in UNGATED_KINDS:
+            self._expected_readers.append((pub, len(topic.readers)))
+        return pub
+
+    def subscription(self, topic: TopicSpec, callback, raw: bool = False, keep_all: bool = False,
+                     gated: bool = True):
+        """A subscription to ``topic`` with the type and QoS the plan gives it; readiness waits for every writer
+        node the plan lists (unless not ``gated``, or of a kind in ``UNGATED_KINDS``).
+
+        ``raw`` hands the callback the CDR bytes; ``keep_all`` subscribes with keep-all history (recorders: a
+        reader that falls behind queues).
+        """
+        qos = RECORDING if keep_all else PROFILES[topic.qos]
+        sub = self.create_subscription(message_class(topic.type), topic.name, callback, qos, raw=raw)
+        if gated and topic.kind not in UNGATED_KINDS:
+            self._expected_writers.append((sub, len(topic.writers)))
+        return sub
+
+    def unmatched(self) -> list[str]:
+        """Topics still short of the endpoints the plan gives them (``[]`` when all are matched)."""
+        return unmatched(self._expected_readers, self._expected_writers)
+
+    def lockstep_publishers(self) -> list:
+        """Every publisher that must have been acknowledged before the node goes."""
+        return [pub for pub, _ in self._expected_readers]
+
+    def check_ready(self) -> bool:
+        """Announce ready on /qsdc/ready once every endpoint is matched and :meth:`prepared` says so; True once
+        announced."""
+        if not self.ready and not self.unmatched() and self.prepared():
+            self.ready = True
+            if self._ready_pub is not None:
+                self._ready_pub.publish(String(data=self.plan.ready_token(self.plan_name)))
+            self.on_ready()
+        return self.ready
+
+    def hears_the_plant(self) -> bool | None:
+        """Whether the plant's run-end writer is matched (DDS drops it once the plant's process ends or its
+        lease expires); None for a node that does not listen for the run's end."""
+        return None if self._run_end_sub is None else self._run_end_sub.get_publisher_count() > 0
+
+    def _on_run_end(self, msg: String) -> None:
+        try:
+            end = RunEnd.loads(msg.data)
+        except ValueError as exc:
+            self.get_logger().warning(f"unreadable run end ignored: {exc}")
+            return
+        if end.run_id == self.plan.run_id and self.run_end is None:
+            self.run_end = end
+
+    def prepared(self) -> bool:
+        """Called (now and then) once every endpoint is matched, until it returns True: what the node must do
+        before it announces ready (a DER's BB84 exchanges); True when there is nothing left to do."""
+        return True
+
+    def on_ready(self) -> None:
+        """Called once, right after the node announced ready."""
+
+    #: on the way out, spin until no input came for ``QUIET_S`` s (at most ``DRAIN_LIMIT_S`` s)
+    QUIET_S, DRAIN_LIMIT_S = 0.2, 2.0
+
+    def last_activity(self) -> float:
+        """``time.monotonic()`` of the node's latest input (what draining on shutdown waits to fall quiet)."""
+        return 0.0
+
+    def busy(self) -> bool:
+        """True while draining on shutdown should go on although the input fell quiet (a recorder whose
+        writers on other hosts have not finished yet)."""
+        return False
+
+    def finish(self, executor) -> None:
+        """After draining, before the node's stage waits for its acknowledgements (:meth:`acked_publishers`):
+        what the node still has to do (a recorder: record its own final status)."""
+
+    def acked_publishers(self) -> list:
+        """What must be acknowledged by every reader before the node goes: a reader still behind (a recorder
+        on a loaded host) would lose the samples of a writer that left. The /diagnostics publisher too: the
+        final status goes out just before, and a node that left without its acknowledgement lost it on a
+        loaded machine."""
+        publishers = self.lockstep_publishers()
+        if self.diagnostics is not None:
+            publishers = publishers + [self.diagnostics.publisher]
+        return publishers
+
+    def report(self) -> None:
+        """Log what the node did (counts tests and users read)."""
+
+    def stopping(self) -> None:
+        """The stop signal came: what the node handles from now on was queued before it."""
+
+    def close(self) -> None:
+        """After the stop order, before the node is destroyed: close its files."""
+
+    # --- /diagnostics ---------------------------------------------------------------------
+    def status(self) -> Status:
+        """The node's health over the last period (see :mod:`.diagnostics` for what the levels mean)."""
+        return Status(message="running")
+
+    def starting(self) -> str | None:
+        """What the node still waits for before it can work, as a phrase (None once it works)."""
+        if self.ready:
+            return None
+        return "waiting for " + ("; ".join(self.unmatched()) or "its readiness check")
+
+    def publish_diagnostics(self, final: bool = False) -> None:
+        """Publish the node's status now (``final``: its last, once its work is done)."""
+        if self.diagnostics is not None:
+            self.diagnostics.publish(final)

@@ -1,0 +1,168 @@
+"""The run recorder: every topic the plan has it read, recorded into a rosbag2 bag directory.
+
+It subscribes raw (the CDR bytes as published, never deserialized) and writes
+them as rosbag2 does, a bag directory (``metadata.yaml`` and ``<name>_0.mcap``),
+so ``ros2 bag``, Foxglove and ``rosbags`` open it. The bag is flushed every
+``flush_period`` seconds: a killed recorder leaves a bag readable up to its
+last flush; on SIGINT or SIGTERM it first records what is still queued
+(``finish``), then closes the file cleanly. Subscriptions keep all samples
+(``RECORDING`` QoS), so a recorder that falls behind catches up instead of
+losing the oldest. The eavesdropper (:mod:`.eavesdropper_node`) is a recorder
+of the channel links.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+from ...plan.model import STOP_STAGE, RunPlan
+from ..live.live_view import LiveView
+from ..recording.bag_dir import BagWriter
+from ..transport.qos import LOCKSTEP, qos_yaml
+from .command import parse
+from .diagnostics import ERROR, OK, WARN, Status
+from .hosting import host
+from .plan_node import PlanNode
+from .runtime import spin_until_quiet
+
+
+class RecorderNode(PlanNode):
+    """Writes every topic the plan has ``name`` record to ``path``; announces ready once all are matched.
+
+    With ``foxglove`` in its plan entry it also serves what it records live (:mod:`qsdc_ros.ros.live.live_view`).
+
+    Parameters
+    ----------
+    context : rclpy.context.Context
+    plan : RunPlan
+    name : str
+        The recorder's node in the plan (``recorder``; ``eavesdropper`` for an :class:`EavesdropperNode`).
+    path : path-like
+        The bag directory to write (a rosbag2 bag: ``metadata.yaml`` and ``<name>_0.mcap``).
+    scenario : Scenario, optional
+        The plan's scenario, already loaded.
+    flush_period : float
+        Seconds between flushes.
+    """
+
+    def __init__(self, context, plan: RunPlan, name: str, path, scenario=None, flush_period: float = 1.0):
+        super().__init__(context, plan, name)
+        self.scenario = scenario or plan.load_scenario()
+        # the run's end is for the node's process (PlanNode hears it), not a topic of the recording
+        self.recorded = sorted(plan.records(name), key=lambda t: t.name)
+        self.writer = BagWriter(path, [(t.name, t.type) for t in self.recorded], qos_yaml(LOCKSTEP), self.metadata())
+        self.subscriptions_by_topic = {
+            t.name: self.subscription(t, lambda data, topic=t.name: self.on_data(topic, data), raw=True,
+                                      keep_all=True) for t in self.recorded}
+        # what draining on shutdown waits for: topics whose writers all stop before us (not /diagnostics, which
+        # we and the other recorders write too), each with how many of its writers share our process (they
+        # finished before we drain, but stay matched until the process ends)
+        stage = STOP_STAGE[self.spec.role]
+        ours = {n for p in plan.processes.values() if name in p.nodes for n in p.nodes}
+        self.awaited = [(self.subscriptions_by_topic[t.name], len(ours.intersection(t.writers)))
+                        for t in self.recorded if all(STOP_STAGE[plan.node(w).role] < stage for w in t.writers)
+                        and not ours.issuperset(t.writers)]
+        self._written_before = 0
+        self.live = None
+        if self.spec.foxglove:
+            self.live = LiveView(self.spec.foxglove, [(t.name, t.type) for t in self.recorded])
+            self.get_logger().info(f"live view on {self.live.url} (Foxglove: Open connection, Foxglove WebSocket)")
+        self.last_data = time.monotonic()
+        self.recorded_at_stop = 0
+        self.create_timer(flush_period, self.writer.flush)
+        self.create_timer(0.05, self.check_ready)
+
+    @classmethod
+    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario) -> "RecorderNode":
+        """The recorder ``name`` of ``plan``, writing its bag into the run's output folder ``out_dir``."""
+        if out_dir is None:
+            raise ValueError(f"the {plan.node(name).role} needs an output folder (--out DIR)")
+        return cls(context, plan, name, Path(out_dir) / plan.node(name).file, scenario)
+
+    def on_data(self, topic: str, data: bytes) -> None:
+        """Write one raw message of ``topic`` (and serve it live)."""
+        now = time.time_ns()
+        self.writer.add(topic, data, now)
+        self.last_data = time.monotonic()
+        if self.live is not None:
+            self.live.log(topic, data, now)
+
+    def metadata(self) -> dict[str, str]:
+        """What the file's ``qsdc_run`` record says about the run: enough for ``qsdc plot`` and ``qsdc attack``
+        to rebuild the scenario (its YAML text is stored) and score against it."""
+        s, plan = self.scenario.settings, self.plan
+        return {"scenario": self.scenario.name, "scenario_yaml": Path(self.scenario.source).read_text(),
+                "controller": plan.controller, "seed": s["seed"], "dt": s["dt"], "t_end": s["t_end"],
+                "settings": json.dumps(plan.settings), "role": self.spec.role,
+                "intercept_resend": str(self.spec.intercept_resend), "run_id": plan.run_id}
+
+    #: record the backlog until no message came for 0.3 s, at most 60 s (a loaded 150-DER eavesdropper was still
+    #: recording after 8 s); the launcher gives the recorders' stage more than that before SIGKILL
+    QUIET_S, DRAIN_LIMIT_S = 0.3, 60.0
+
+    def last_activity(self) -> float:
+        return self.last_data
+
+    def busy(self) -> bool:
+        """A writer is still matched: it may still deliver (on another host, a DER finishing its last step).
+        Writers that finish wait for our acknowledgements and then leave, so this ends."""
+        return any(sub.get_publisher_count() > local for sub, local in self.awaited)
+
+    #: seconds behind its input at which a recorder warns (WARN), and reports an ERROR
+    BEHIND_S, BEHIND_ERROR_S = 1.0, 8.0
+
+    def status(self) -> Status:
+        """Messages written and the backlog: WARN once ``BEHIND_S`` behind, ERROR once ``BEHIND_ERROR_S`` behind
+        (the run outpaces the recorder for good)."""
+        total = sum(self.writer.counts.values())
+        elapsed = self.diagnostics.period_s + self.diagnostics.lateness_s
+        rate = (total - self._written_before) / elapsed
+        self._written_before = total
+        behind = self.diagnostics.lateness_s
+        level = ERROR if behind >= self.BEHIND_ERROR_S else WARN if behind >= self.BEHIND_S else OK
+        message = f"wrote {total} messages on {len(self.writer.counts)} topics ({rate:.0f}/s) to "
+        message += str(self.writer.directory)
+        if level != OK:
+            message += f"; {behind:.1f} s behind its input"
+        return Status(level, message, {"messages_written": total, "messages_per_s": rate,
+                                       "topics": len(self.writer.counts), "backlog_s": behind,
+                                       "backlog_messages": round(behind * rate), "bag": str(self.writer.directory)})
+
+    def finish(self, executor) -> None:
+        """Record our own final status (published just now) before the bag is closed (then, as every node, the
+        stage waits for the acknowledgements of what we sent: an intercepting eavesdropper's forwarded packets)."""
+        spin_until_quiet(executor, self.last_activity, self.QUIET_S, 1.0)
+
+    def report(self) -> None:
+        total = sum(self.writer.counts.values())
+        self.get_logger().info(f"recorded {total} messages on {len(self.writer.counts)} topics"
+                               + (f", {total - self.recorded_at_stop} of them while shutting down"
+                                  if total > self.recorded_at_stop else ""))
+
+    def stopping(self) -> None:
+        """The stop signal came: what is recorded from now on was queued."""
+        self.recorded_at_stop = sum(self.writer.counts.values())
+
+    def audit(self) -> dict[str, str] | None:
+        """What the recording lacks of what its writers said they published (``missing``, JSON topic -> messages,
+        and more), for the bag's ``qsdc_audit`` record; None when the node does not check."""
+        return None
+
+    def close(self) -> None:
+        """Finish the MCAP file (summary and footer, and the audit of what it lacks, if any) and the bag's
+        metadata; stop serving the live view."""
+        audit = self.audit()
+        if audit is not None and audit["missing"] != "{}":
+            self.get_logger().error(f"the recording lacks packets its writers published: {audit['missing']} "
+                                    f"(recorded steps, first and last: {audit['recorded_steps']})")
+        self.writer.close(audit)
+        if self.live is not None:
+            self.live.close()
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``qsdc_recorder`` (``qsdc recorder``, ``ros2 run qsdc_ros qsdc_recorder``): the run recorder of a run plan
+    in this process, recording into ``--out DIR``; the exit status."""
+    return host(parse("recorder", argv), {"recorder": RecorderNode})

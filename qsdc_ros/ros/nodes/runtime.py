@@ -1,0 +1,140 @@
+"""What every qsdc_ros process does around its nodes: context, executor, signals, spin, acknowledgements."""
+
+from __future__ import annotations
+
+import signal
+import time
+from typing import Callable
+
+import rclpy
+from rclpy.context import Context
+from rclpy.duration import Duration
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
+from rclpy.signals import SignalHandlerOptions
+
+from ...plan.model import EXECUTORS
+from ...scenario.errors import one_line
+
+#: node options that keep discovery light: no parameter services, no /rosout publisher
+LIGHT_NODE = {"start_parameter_services": False, "enable_rosout": False}
+
+
+class StopFlag:
+    """Set by SIGINT or SIGTERM, so a node can finish cleanly (close files) instead of dying."""
+
+    def __init__(self):
+        self.stopped = False
+        self.signal = None
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, self._handle)
+
+    def _handle(self, signum, frame) -> None:
+        self.stopped, self.signal = True, signum
+
+
+def init_context(args: list[str] | None = None, domain_id: int | None = None) -> Context:
+    """A fresh rclpy Context; our own signal handling, not rclpy's.
+
+    Raises
+    ------
+    ValueError
+        One line, when rclpy refuses ``args`` (``--ros-args ...``: an unknown argument, a parameter file it
+        cannot read or parse).
+    """
+    ctx = Context()
+    try:
+        rclpy.init(args=args, context=ctx, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
+    except RuntimeError as exc:  # rclpy's RCLError and UnknownROSArgsError; their text goes on to C file names
+        what = "unknown arguments " if type(exc).__name__ == "UnknownROSArgsError" else ""
+        raise ValueError(one_line(f"--ros-args: {what}{str(exc).splitlines()[0]}")) from None
+    return ctx
+
+
+def make_executor(ctx: Context, kind: str = "events"):
+    """The EventsExecutor (about 2.5x cheaper per callback here) or the default SingleThreadedExecutor."""
+    if kind == "events":
+        return EventsExecutor(context=ctx)
+    if kind == "single":
+        return SingleThreadedExecutor(context=ctx)
+    raise ValueError(f"unknown executor {kind!r}; choose one of {EXECUTORS}")
+
+
+def spin_until(executor, done: Callable[[], bool], timeout: float | None = None, stop: StopFlag | None = None,
+               slice_s: float = 0.05) -> bool:
+    """Spin ``executor`` until ``done()`` is true; False on timeout (s) or a stop signal."""
+    deadline = None if timeout is None else time.monotonic() + timeout
+    while not done():
+        if stop is not None and stop.stopped:
+            return False
+        remaining = slice_s if deadline is None else min(slice_s, deadline - time.monotonic())
+        if remaining <= 0:
+            return False
+        executor.spin_once(timeout_sec=remaining)
+    return True
+
+
+#: how long (s) a node on its way out waits for a matched writer that sends nothing more
+BUSY_IDLE_S = 8.0
+
+
+def spin_until_quiet(executor, last_activity: Callable[[], float], quiet_s: float = 0.3,
+                     limit_s: float = 8.0, busy: Callable[[], bool] = lambda: False,
+                     busy_idle_s: float = BUSY_IDLE_S) -> bool:
+    """Spin until no callback ran for ``quiet_s`` s and ``busy()`` is false, at most ``limit_s`` s; False if
+    still receiving then.
+
+    ``last_activity()`` is the ``time.monotonic()`` of the node's latest callback. Nodes call this while
+    shutting down, so what already arrived is handled (recorded, counted) before they report and close.
+    ``busy()`` (a writer still matched, which may still deliver) holds the node at most ``busy_idle_s`` s
+    after its latest callback: a writer killed without leaving stays matched until its lease expires.
+    """
+    start = time.monotonic()
+    while True:
+        idle = time.monotonic() - max(start, last_activity())
+        if idle >= quiet_s and (idle >= busy_idle_s or not busy()):
+            return True
+        if time.monotonic() - start > limit_s:
+            return False
+        executor.spin_once(timeout_sec=0.05)
+
+
+def unmatched(readers=(), writers=()) -> list[str]:
+    """Topics still short of the endpoints they need, e.g. ``"/clock (0 of 1 readers)"``; [] when all are matched.
+
+    ``readers``: (publisher, readers it must have matched); ``writers``: (subscription, writers it must have).
+    """
+    return [f"{pub.topic_name} ({pub.get_subscription_count()} of {n} readers)"
+            for pub, n in readers if pub.get_subscription_count() < n] + [
+            f"{sub.topic_name} ({sub.get_publisher_count()} of {n} writers)"
+            for sub, n in writers if sub.get_publisher_count() < n]
+
+
+def wait_for_acks(publishers, timeout_s: float, poll_s: float = 0.02) -> list:
+    """Wait (at most ``timeout_s`` s in all) until every reader acknowledged what ``publishers`` sent;
+    returns the publishers still unacknowledged.
+
+    All publishers are waited for at once (checked in turn every ``poll_s`` s), not one after the other: a
+    reader that is behind holds up only its own writers, and the last publishers of a long list (the last DERs
+    of a process of fifty) get the same time as the first ones."""
+    now = Duration(nanoseconds=0)
+    deadline, pending = time.monotonic() + timeout_s, list(publishers)
+    while True:
+        pending = [pub for pub in pending if not pub.wait_for_all_acked(now)]
+        if not pending or time.monotonic() >= deadline:
+            return pending
+        time.sleep(poll_s)
+
+
+def shutdown(ctx: Context, executor=None, nodes=()) -> None:
+    """Tear down in order; every step tolerant of a half-built process. ``nodes``: a node or a list of them."""
+    try:
+        if executor is not None:
+            executor.shutdown()
+    finally:
+        try:
+            for node in ([nodes] if hasattr(nodes, "destroy_node") else nodes or []):
+                node.destroy_node()
+        finally:
+            if ctx.ok():
+                rclpy.shutdown(context=ctx)

@@ -1,0 +1,83 @@
+"""MCAP files written as rosbag2 (Jazzy) writes them.
+
+Conventions (../shared/ROS_WHEELS.md): header profile ``ros2``; one schema per
+type, encoding ``ros2msg``, name ``pkg/msg/Type``, data = the type's
+definition (:func:`~qsdc_ros.ros.transport.message_types.message_definition`);
+channels with message encoding ``cdr`` and metadata ``offered_qos_profiles``
+and ``topic_type_hash``; a Statistics record.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from mcap.writer import CompressionType, Writer
+
+from ..transport.message_types import message_definition, type_hash
+
+
+class RosbagMcapWriter:
+    """An MCAP file in rosbag2's layout; ``add`` takes CDR bytes as a raw subscription gives them.
+
+    Parameters
+    ----------
+    path : path-like
+        Output file.
+    topics : list of (topic, type)
+        Channels to register, e.g. ``("/qsdc/channel/der1_to_der2", "qsdc_msgs/msg/ChannelPacket")``.
+    qos_yaml : str
+        ``offered_qos_profiles`` metadata for every channel.
+    metadata : dict of str to str, optional
+        Written as one MCAP Metadata record named ``qsdc_run``.
+    """
+
+    def __init__(self, path, topics: list[tuple[str, str]], qos_yaml: str, metadata: dict | None = None):
+        self.path = Path(path)
+        self._file = open(self.path, "wb")
+        self._writer = Writer(self._file, compression=CompressionType.ZSTD, chunk_size=512 * 1024)
+        self._writer.start(profile="ros2", library="qsdc_ros")
+        self.channels: dict[str, int] = {}
+        self.counts: dict[str, int] = {}
+        schemas: dict[str, int] = {}
+        for topic, type_name in topics:
+            if type_name not in schemas:
+                schemas[type_name] = self._writer.register_schema(
+                    name=type_name, encoding="ros2msg", data=message_definition(type_name).encode())
+            self.channels[topic] = self._writer.register_channel(
+                topic=topic, message_encoding="cdr", schema_id=schemas[type_name],
+                metadata={"offered_qos_profiles": qos_yaml, "topic_type_hash": type_hash(type_name)})
+            self.counts[topic] = 0
+        if metadata:
+            self._writer.add_metadata("qsdc_run", {k: str(v) for k, v in metadata.items()})
+        self._writer.flush()
+        self.closed = False
+
+    def add(self, topic: str, data: bytes, log_time_ns: int) -> None:
+        """Write one serialized message of ``topic`` logged at ``log_time_ns`` (ns since the epoch)."""
+        sequence = self.counts[topic]
+        self._writer.add_message(self.channels[topic], log_time=log_time_ns, data=data,
+                                 publish_time=log_time_ns, sequence=sequence)
+        self.counts[topic] = sequence + 1
+
+    def flush(self) -> None:
+        """End the chunk in progress and write it out: a killed process leaves a file readable up to here."""
+        if not self.closed:
+            self._writer.flush()
+
+    def close(self, audit: dict | None = None) -> None:
+        """Write the summary and footer; the file is closed cleanly. ``audit`` (str -> str), if given, goes into
+        a ``qsdc_audit`` metadata record just before: what the recorder checked against its writers' counts
+        (:class:`Recording` reads a non-empty ``missing`` as an incomplete recording)."""
+        if not self.closed:
+            if audit:
+                self._writer.add_metadata(AUDIT_RECORD, {k: str(v) for k, v in audit.items()})
+            self._writer.finish()
+            self._file.close()
+            self.closed = True
+
+
+#: the MCAP metadata record in which a recorder says what it checked against its writers' own counts
+AUDIT_RECORD = "qsdc_audit"
+
+#: the first bytes of every MCAP file (MCAP specification, "Magic")
+MCAP_MAGIC = b"\x89MCAP0\r\n"

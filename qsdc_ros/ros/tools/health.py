@@ -1,0 +1,155 @@
+"""``qsdc health``: what the nodes of a run said on ``/diagnostics``, summarised per node.
+
+Reads the run recorder's bag (every node's statuses, once a second) and,
+when the run's ``plan.yaml`` is beside it, the plan's node list, so a node
+that never reported shows too. A node whose statuses stop well before the end
+of the recording without a final one (a killed process) counts as STALE.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ...plan import load_plan
+from ...plan import topics as names
+from ...plan.build import FILES
+from ..nodes.diagnostics import ERROR, LEVEL_NAMES, OK, PERIOD_S, STALE, WARN, level_of
+from ..recording.bag_dir import bag_root
+from ..recording.mcap_reader import Recording
+
+#: a node silent for this many periods before the recording ends, without a final status, is STALE
+STALE_PERIODS = 5
+
+
+class NoDiagnostics(ValueError):
+    """The recording holds no /diagnostics (an eavesdropper's bag, or a run from before they existed)."""
+
+
+@dataclass
+class NodeHealth:
+    """One node's statuses over a run.
+
+    Attributes
+    ----------
+    name, hardware_id : str
+        The node's plan name and where it ran (``host/process``).
+    statuses : int
+        How many statuses it published.
+    final_level : int
+        The level of its last status (STALE if it fell silent, see :data:`STALE_PERIODS`).
+    final_message : str
+    worst_level : int
+        The worst level it reported.
+    problems : dict
+        Level -> number of statuses at that level (WARN, ERROR).
+    first_problem : tuple or None
+        (seconds since the recording's first status, level, message) of its first WARN or ERROR.
+    last_s : float
+        When its last status was stamped (s since the first status of the recording).
+    """
+
+    name: str
+    hardware_id: str
+    statuses: int = 0
+    final_level: int = OK
+    final_message: str = ""
+    worst_level: int = OK
+    problems: dict = field(default_factory=dict)
+    first_problem: tuple | None = None
+    last_s: float = 0.0
+    final: bool = False
+
+
+def recording_of(path) -> tuple[Path, Path | None]:
+    """(the run recorder's bag, the run's plan.yaml or None) for a run folder, a bag directory or an MCAP file."""
+    path = Path(path)
+    if path.is_dir() and (path / "plan.yaml").is_file():
+        plan = load_plan(path / "plan.yaml")
+        recorders = [n.file for n in plan.by_role("recorder")]
+        if not recorders:
+            raise NoDiagnostics(f"the run in {path} had no recorder (--no-recorder): nothing recorded /diagnostics")
+        return path / recorders[0], path / "plan.yaml"
+    if path.is_dir() and not (path / "metadata.yaml").is_file() and (path / FILES["recorder"]).is_dir():
+        path = path / FILES["recorder"]  # a run folder without its plan (copied by hand, say)
+    plan = bag_root(path).parent / "plan.yaml"
+    return path, plan if plan.is_file() else None
+
+
+def read_health(path) -> tuple[dict[str, NodeHealth], list[str]]:
+    """Every node's :class:`NodeHealth` from the run at ``path``, and the plan nodes that never reported.
+
+    Raises
+    ------
+    NoDiagnostics
+        The recording has no /diagnostics topic.
+    """
+    bag, plan_path = recording_of(path)
+    recording = Recording(bag)
+    if names.DIAGNOSTICS not in recording.topics():
+        raise NoDiagnostics(f"{bag} has no {names.DIAGNOSTICS}; give the run recorder's bag (DIR/run) or the run "
+                            f"folder")
+    nodes: dict[str, NodeHealth] = {}
+    start = end = None
+    for _topic, msg in recording.decoded([names.DIAGNOSTICS]):
+        stamp = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        start = stamp if start is None else min(start, stamp)
+        end = stamp if end is None else max(end, stamp)
+        for status in msg.status:
+            level = level_of(status)
+            node = nodes.setdefault(status.name, NodeHealth(status.name, status.hardware_id))
+            node.statuses += 1
+            node.final_level, node.final_message, node.last_s = level, status.message, stamp
+            node.final = any(kv.key == "final" for kv in status.values)
+            node.worst_level = max(node.worst_level, level)
+            if level in (WARN, ERROR):
+                node.problems[level] = node.problems.get(level, 0) + 1
+                if node.first_problem is None:
+                    node.first_problem = (stamp, level, status.message)
+    for node in nodes.values():
+        if not node.final and end - node.last_s > STALE_PERIODS * PERIOD_S:
+            node.final_level = STALE
+            node.final_message = f"silent for the last {end - node.last_s:.0f} s of the recording; last: " \
+                                 f"{node.final_message}"
+        node.last_s -= start
+        if node.first_problem is not None:
+            node.first_problem = (node.first_problem[0] - start,) + node.first_problem[1:]
+    missing = []
+    if plan_path is not None:
+        plan = load_plan(plan_path)
+        missing = [n for n in plan.nodes if n not in nodes and names.DIAGNOSTICS in
+                   {t.name for t in plan.writes(n)}]
+        order = {n: k for k, n in enumerate(plan.nodes)}
+        nodes = dict(sorted(nodes.items(), key=lambda item: order.get(item[0], len(order))))
+    return nodes, missing
+
+
+def report(nodes: dict[str, NodeHealth], missing: list[str]) -> tuple[str, bool]:
+    """A table of the nodes' health and a closing summary; True when every node ended OK or WARN."""
+    rows = [("node", "runs on", "statuses", "worst", "final", "last status")]
+    for node in nodes.values():
+        rows.append((node.name, node.hardware_id, str(node.statuses), LEVEL_NAMES[node.worst_level],
+                     LEVEL_NAMES[node.final_level], node.final_message))
+    widths = [max(len(r[k]) for r in rows) for k in range(5)]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(r[:5], widths)) + "  " + r[5] for r in rows]
+    for node in nodes.values():
+        if node.first_problem is not None:
+            at, level, message = node.first_problem
+            counts = ", ".join(f"{n} {LEVEL_NAMES[lvl]}" for lvl, n in sorted(node.problems.items()))
+            lines.append(f"{node.name}: first {LEVEL_NAMES[level]} at {at:.1f} s ({counts} statuses in all): "
+                         f"{message}")
+    for name in missing:
+        lines.append(f"{name}: never reported on {names.DIAGNOSTICS}")
+    finals = [n.final_level for n in nodes.values()]
+    tally = ", ".join(f"{finals.count(lvl)} {LEVEL_NAMES[lvl]}" for lvl in (OK, WARN, ERROR, STALE)
+                      if finals.count(lvl))
+    healthy = not missing and all(level in (OK, WARN) for level in finals)
+    lines.append(f"{len(nodes)} nodes reported on {names.DIAGNOSTICS}; at the end: {tally}"
+                 + (f"; {len(missing)} never reported" if missing else ""))
+    return "\n".join(lines), healthy
+
+
+def summary_line(path) -> str:
+    """One line for the demo: how many nodes reported and how they ended."""
+    nodes, missing = read_health(path)
+    return report(nodes, missing)[0].splitlines()[-1]

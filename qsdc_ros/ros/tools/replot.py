@@ -1,0 +1,76 @@
+"""``qsdc plot``: rebuild a run's result (trajectories, telemetry, metrics, plots) from its recording."""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ...engine.factory import der_ids
+from ...engine.result import RunResult, TelemetryLog
+from ...plan import topics as topic_names
+from ...scenario.errors import one_line
+from ...scenario.loader import SCENARIO_DIR, load_scenario
+from ..recording.errors import NotARecording
+from ..recording.mcap_reader import Recording
+from ..transport.codec import decode_telemetry
+
+
+class NotARunRecording(ValueError):
+    """The file lacks the plant's state topic (an eavesdropper's file, say)."""
+
+
+def scenario_of(meta: dict, source="the recording"):
+    """The scenario a recording was made with: its stored YAML text, with the run's settings applied.
+
+    A built-in scenario whose text is unchanged loads by name; otherwise the stored
+    text is loaded from a temporary file (so recordings are self-contained).
+
+    Raises
+    ------
+    NotARecording
+        Naming ``source`` (the recording), when its ``qsdc_run`` metadata names no scenario and controller or
+        holds settings that are not JSON.
+    ScenarioError
+        When the stored scenario does not load.
+    """
+    try:
+        settings = json.loads(meta.get("settings", "{}"))
+    except ValueError:
+        settings = None
+    name, text = meta.get("scenario"), meta.get("scenario_yaml")
+    if not isinstance(settings, dict) or not name or "controller" not in meta or "/" in name:
+        raise NotARecording(one_line(f"{source} has no qsdc_run metadata naming its scenario, controller and "
+                                     f"settings (it was not written by a qsdc run)"))
+    builtin = SCENARIO_DIR / f"{name}.yaml"
+    if text is None or (builtin.is_file() and builtin.read_text() == text):
+        return load_scenario(name, settings)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / f"{name}.yaml"
+        path.write_text(text)
+        return load_scenario(str(path), settings)
+
+
+def result_from_recording(path) -> RunResult:
+    """The RunResult of the run a run recorder's recording holds (the bag directory ``run`` or its MCAP)."""
+    recording = Recording(path)
+    if topic_names.PLANT_STATE not in recording.topics():
+        raise NotARunRecording(f"{path} has no {topic_names.PLANT_STATE}; give the run recorder's file "
+                               f"(run), not the eavesdropper's")
+    meta = recording.metadata
+    scenario = scenario_of(meta, path)
+    rows, names = {}, None
+    telemetry = TelemetryLog(der_ids(scenario))
+    for topic, msg in recording.decoded():
+        if topic == topic_names.PLANT_STATE:
+            names = list(msg.names)
+            rows[int(msg.step)] = list(msg.values)
+        elif topic.endswith("/command"):
+            telemetry.add(decode_telemetry(msg))
+    if not rows:
+        raise NotARunRecording(one_line(f"{path}: not one {topic_names.PLANT_STATE} message could be read"))
+    data = np.array([rows[k] for k in sorted(rows)])
+    columns = {n: data[:, k] for k, n in enumerate(names)}
+    return RunResult(scenario, "ros", meta["controller"], columns, telemetry.columns())
