@@ -88,7 +88,6 @@ def _ros_pass(plan) -> dict:
 
     from .ros.launch.launcher import RosRun
     from .ros.recording.mcap_reader import Recording
-    from .ros.nodes.process import plan_scenario
 
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-") as tmp:
         out = Path(tmp)
@@ -104,7 +103,7 @@ def _ros_pass(plan) -> dict:
         run.run(on_progress)
         (t0, s0, cpu0), (t1, s1, cpu1) = marks["start"], marks["end"]
         steps = s1 - s0
-        n_steps = plan_scenario(plan).n_steps
+        n_steps = plan.load_scenario().n_steps
         files = [out / n.file for n in plan.nodes.values() if n.file]
         messages = sum(len(Recording(f).messages) for f in files if f.exists())
         cpu: dict[str, float] = {}
@@ -244,9 +243,7 @@ def bench_scale_ros(microgrids: int, t_end: float = 2.0) -> dict:
 
 def plan_scenario_dt(plan) -> float:
     """The control step of a plan's scenario (s)."""
-    from .ros.nodes.process import plan_scenario
-
-    return plan_scenario(plan).settings["dt"]
+    return plan.load_scenario().settings["dt"]
 
 
 def bench_scale(t_end: float = 10.0, microgrids=SCALE_MICROGRIDS, controller: str = "qsdc",

@@ -99,7 +99,7 @@ def wait_for(what: str, predicate, limit_s: float, detail=lambda: ""):
 
 # --- ROS runs compared with the in-process engine -------------------------------------------------------------
 def ros_run(scenario: str, controller: str | None, settings: dict, out: Path, **options) -> Path:
-    """:func:`qsdc_ros.ros.launcher.run_scenario` with the :data:`PATIENT` timeouts (unless ``options`` name
+    """:func:`qsdc_ros.ros.launch.launcher.run_scenario` with the :data:`PATIENT` timeouts (unless ``options`` name
     their own); returns ``out``."""
     from qsdc_ros.ros.launch.launcher import run_scenario
 

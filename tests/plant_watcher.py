@@ -57,7 +57,7 @@ class PlantStateWatcher:
 
 @contextlib.contextmanager
 def watched_run(plan, out):
-    """A :class:`~qsdc_ros.ros.launcher.RosRun` of ``plan`` started in a free domain (its wait on a thread),
+    """A :class:`~qsdc_ros.ros.launch.launcher.RosRun` of ``plan`` started in a free domain (its wait on a thread),
     and a :class:`PlantStateWatcher` on it: ``(run, watcher)`` for the block; both stopped after it."""
     from qsdc_ros.ros.launch.isolation import free_domain
     from qsdc_ros.ros.launch.launcher import RosRun

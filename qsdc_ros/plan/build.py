@@ -13,17 +13,9 @@ from ..scenario.errors import ScenarioError
 from ..scenario.graph import parse_links
 from ..scenario.loader import load_scenario
 from ..scenario.reader import id_ranges
-from . import topics as names
 from .model import (ATTACKS, DISCOVERY, EXECUTORS, INTERCEPT_ATTACKERS, HostSpec, Link, LockstepSettings, NodeSpec,
                     PlanError, ProcessSpec, RosSettings, RunPlan, TopicSpec, parse_foxglove)
-
-#: message types of the fixed topics
-MEASUREMENT, COMMAND = "qsdc_msgs/msg/Measurement", "qsdc_msgs/msg/Command"
-CLOCK, STATE, READY = "rosgraph_msgs/msg/Clock", "qsdc_msgs/msg/PlantState", "std_msgs/msg/String"
-DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
-#: every message type a plan's topics may carry
-MESSAGE_TYPES = (MEASUREMENT, COMMAND, CLOCK, STATE, READY, DIAGNOSTIC_ARRAY, *names.LINK_TYPES.values(),
-                 names.QUBIT_BATCH, names.KEY_EXCHANGE_MESSAGE)
+from .topics import MESSAGE_TYPES, TYPES_OF_KIND, RunShape, instances, members
 #: the recording (a rosbag2 bag directory, relative to the output folder) each recorder role writes
 FILES = {"eavesdropper": "eve", "recorder": "run"}
 
@@ -277,46 +269,14 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
             spec["foxglove"] = foxglove
         nodes[node] = NodeSpec(**spec)
 
-    # --- topics --------------------------------------------------------------------------
-    rec = ["recorder"] if recorder else []
-    topic_list = []
-    for i in ids:
-        d = der_name[i]
-        topic_list += [
-            TopicSpec(names.measurement_topic(i), MEASUREMENT, "lockstep", "measurement", ("plant",), (d, *rec), der=i),
-            TopicSpec(names.command_topic(i), COMMAND, "lockstep", "command", (d,), ("plant", *rec), der=i)]
-    topic_list += [TopicSpec(names.CLOCK, CLOCK, "lockstep", "clock", ("plant",), tuple(rec)),
-                   TopicSpec(names.PLANT_STATE, STATE, "lockstep", "state", ("plant",), tuple(rec)),
-                   TopicSpec(names.READY, READY, "latched", "ready", tuple(n for n in present if n != "plant"),
-                             ("plant",)),
-                   # the first node of every other process hears the run's end, and its process tells its
-                   # host's launcher: readiness then proves every host can hear it (the plant's publisher
-                   # must have matched them all) and the plant waits for their acknowledgements on its way out
-                   TopicSpec(names.RUN_END, READY, "latched", "run_end", ("plant",), run_end_readers(processes)),
-                   # every node's health once a second, recorded in the run's bag
-                   # (and the eavesdropper, which checks its recording against what each writer says it sent)
-                   TopicSpec(names.DIAGNOSTICS, DIAGNOSTIC_ARRAY, "lockstep", "diagnostics", tuple(present),
-                             tuple(rec) + (("eavesdropper",) if "eavesdropper" in present else ()))]
-    if kind.keyed:  # check pairs can raise eavesdropping alarms: the plant puts them in the summary
-        topic_list.append(TopicSpec(names.ALARMS, READY, "lockstep", "alarm", tuple(der_name[i] for i in ids),
-                                    ("plant", *rec)))
-    if kind.link:
-        link_type = names.LINK_TYPES[kind.link]
-        for i, j in directed:
-            link, src, dst = Link(i, j), der_name[i], der_name[j]
-            topic = names.link_topic(kind.link, i, j)
-            if intercept_resend:
-                topic_list += [
-                    TopicSpec(topic, link_type, "lockstep", "link", (src,), ("eavesdropper",), link=link),
-                    TopicSpec(names.channel_topic(i, j, names.INTERCEPTED_PREFIX), link_type, "lockstep", "link",
-                              ("eavesdropper",), (dst,), link=link)]
-                continue
-            attacked = attack_spec is not None and attack_spec.link == link
-            writers = (src, "forger") if attacked else (src,)
-            readers = (dst,) + (("eavesdropper",) if (i, j) in tapped else ()) + (("forger",) if attacked else ())
-            topic_list.append(TopicSpec(topic, link_type, "lockstep", "link", writers, readers, link=link))
-    if kind.keyed and sc.settings["link_keys"] == "bb84":
-        topic_list += bb84_topics(directed, der_name, tapped, rec, intercept_resend)
+    # --- topics: the catalogue's, for this run ------------------------------------------------
+    shape = RunShape(
+        ders=der_name, nodes=tuple(present), process_heads=run_end_readers(processes), links=tuple(directed),
+        tapped=frozenset(tapped),
+        attacked=(attack_spec.link.source, attack_spec.link.destination) if attack_spec else None,
+        link_kind=kind.link, keyed=kind.keyed, bb84=kind.keyed and sc.settings["link_keys"] == "bb84",
+        intercept_resend=intercept_resend)
+    topic_list = plan_topics(shape)
     return RunPlan(
         run_id=run_id or secrets.token_hex(4), scenario=scenario, controller=controller,
         settings={k: str(v) for k, v in (settings or {}).items()},
@@ -331,29 +291,12 @@ def run_end_readers(processes: dict) -> tuple[str, ...]:
     return tuple(p.nodes[0] for p in processes.values() if "plant" not in p.nodes)
 
 
-def bb84_topics(directed, der_name: dict, tapped: set, rec: list, intercept_resend: bool) -> list[TopicSpec]:
-    """The topics of the BB84 exchanges before a run with ``link_keys = bb84``: per directed link i>j its qubits
-    (DER i -> DER j; through the eavesdropper with ``intercept_resend``) and the classical messages DER i sends
-    DER j, and the results every DER reports to the plant. The eavesdropper taps both on the links she taps; the
-    run recorder records all of it."""
-    out = []
-    for i, j in directed:
-        link, src, dst = Link(i, j), der_name[i], der_name[j]
-        tap = ("eavesdropper",) if (i, j) in tapped else ()
-        qubits = names.bb84_qubits_topic(i, j)
-        if intercept_resend:
-            out += [TopicSpec(qubits, names.QUBIT_BATCH, "lockstep", "bb84_qubits", (src,), ("eavesdropper", *rec),
-                              link=link),
-                    TopicSpec(names.bb84_qubits_topic(i, j, intercepted=True), names.QUBIT_BATCH, "lockstep",
-                              "bb84_qubits", ("eavesdropper",), (dst, *rec), link=link)]
-        else:
-            out.append(TopicSpec(qubits, names.QUBIT_BATCH, "lockstep", "bb84_qubits", (src,), (dst, *tap, *rec),
-                                 link=link))
-        out.append(TopicSpec(names.bb84_classical_topic(i, j), names.KEY_EXCHANGE_MESSAGE, "lockstep",
-                             "bb84_classical", (src,), (dst, *tap, *rec), link=link))
-    out.append(TopicSpec(names.BB84_RESULTS, READY, "lockstep", "bb84_result", tuple(der_name.values()),
-                         ("plant", *rec)))
-    return out
+def plan_topics(shape: RunShape) -> list[TopicSpec]:
+    """Every topic of a run of ``shape`` with its writers and readers, as the catalogue (:mod:`.topics`) says."""
+    return [TopicSpec(entry.name(i, j), entry.type, entry.qos, entry.kind, members(entry.writers, shape, i, j),
+                      members(entry.readers, shape, i, j), der=i if entry.scope == "der" else None,
+                      link=Link(i, j) if entry.scope == "link" else None)
+            for entry, i, j in instances(shape)]
 
 
 def _check_keystore(path: str, links, source: str, key: str) -> None:
@@ -418,6 +361,9 @@ def check_plan(plan: RunPlan):
         where = f"topics.{topic.name}"
         if topic.type not in MESSAGE_TYPES:
             raise PlanError(source, where, f"unknown message type {topic.type!r}; known: {', '.join(MESSAGE_TYPES)}")
+        if topic.type not in TYPES_OF_KIND[topic.kind]:  # the nodes take the type they decode from the plan
+            raise PlanError(source, where, f"a {topic.kind} topic carries {' or '.join(TYPES_OF_KIND[topic.kind])}, "
+                                           f"not {topic.type}")
         if topic.der is not None and topic.der not in ids:
             raise PlanError(source, where, f"no DER {topic.der} in {sc.name}; the DERs are {id_ranges(ids)}")
         if topic.link is not None and (topic.link.source, topic.link.destination) not in directed:

@@ -22,18 +22,12 @@ import yaml
 from ..scenario.errors import ScenarioError
 from ..scenario.loader import load_scenario
 from ..scenario.reader import MISSING, Section, load_yaml
+from .topics import QOS_NAMES, TOPIC_KINDS
 
 VERSION = 1
 ROLES = ("der", "plant", "eavesdropper", "recorder", "forger")
 #: the order a run stops in: attackers first, then the lockstep, the recorders last
 STOP_STAGE = {"forger": 0, "der": 1, "plant": 1, "eavesdropper": 2, "recorder": 2}
-#: the QoS a topic's writers offer (ros/qos.py holds the profiles; recorders read keep-all)
-QOS_NAMES = ("lockstep", "latched")
-#: what a topic carries, for the nodes that use it
-#: (``bb84_qubits``: a link's BB84 qubits; ``bb84_classical``: the exchange messages one DER sends another, ``link``
-#: naming that direction; ``bb84_result``: each DER's outcome of its exchanges, for the plant)
-TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end", "alarm", "diagnostics",
-               "bb84_qubits", "bb84_classical", "bb84_result")
 #: topics no node's readiness waits for: a late reader still gets what matters, the latched announcements or
 #: the next periodic status
 UNGATED_KINDS = ("ready", "diagnostics")

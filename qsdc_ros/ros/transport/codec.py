@@ -210,18 +210,18 @@ def check_tag(msg, keystore, source: int, destination: int) -> None:
 
 
 class LinkCodec:
-    """How a controller kind's link payloads travel as raw CDR bytes (see :mod:`qsdc_ros.ros.wire`).
+    """How a controller kind's link payloads travel as raw CDR bytes (see :mod:`qsdc_ros.ros.transport.wire`; the
+    message type is the plan topic's).
 
     ``prepare(payload)`` once per step, then ``encode(prepared, source, destination, step, t, tag)`` per
     destination; ``fields(prepared, source, destination, step, t)`` is what an HMAC tag covers; on the
     receiving side ``read(bytes)`` (WireError) and ``check(fields, source, destination)`` (PacketRejected).
     """
 
-    __slots__ = ("msg_type", "prepare", "encode", "fields", "read", "check")
+    __slots__ = ("prepare", "encode", "fields", "read", "check")
 
-    def __init__(self, msg_type, prepare, encode, fields, read, check):
-        self.msg_type, self.prepare, self.encode, self.fields = msg_type, prepare, encode, fields
-        self.read, self.check = read, check
+    def __init__(self, prepare, encode, fields, read, check):
+        self.prepare, self.encode, self.fields, self.read, self.check = prepare, encode, fields, read, check
 
 
 def _channel_fields(parts, source, destination, step, t):
@@ -238,9 +238,9 @@ def _classical_fields(value, source, destination, step, t):
 
 #: by the ``link`` of the controller registry
 LINK_CODECS = {
-    "quantum": LinkCodec(ChannelPacket, lambda pair: wire.channel_parts(pair.first, pair.second), wire.encode_channel,
+    "quantum": LinkCodec(lambda pair: wire.channel_parts(pair.first, pair.second), wire.encode_channel,
                          _channel_fields, wire.decode_channel, decode_channel_packet),
-    "classical": LinkCodec(ClassicalPacket, float, wire.encode_classical, _classical_fields, wire.decode_classical,
+    "classical": LinkCodec(float, wire.encode_classical, _classical_fields, wire.decode_classical,
                            decode_classical_packet)}
 
 
