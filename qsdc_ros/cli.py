@@ -11,6 +11,10 @@ import warnings
 from pathlib import Path
 
 from . import __version__
+from .ros.nodes.command import ABOUT as NODE_COMMANDS
+from .ros.nodes.command import add_arguments as add_node_arguments
+from .ros.nodes.command import description as node_description
+from .ros.nodes.command import resolve_or_say
 from .scenario.errors import one_line
 
 EXIT_USAGE = 2
@@ -313,11 +317,9 @@ def cmd_collect(args) -> int:
 
 
 def cmd_node(args, ros_args) -> int:
-    from .ros.nodes.command import EXIT_USAGE as NODE_USAGE, resolve_or_say
-
     command = resolve_or_say(args.command, args, ros_args, f"qsdc {args.command}")  # no rclpy before this
     if command is None:
-        return NODE_USAGE
+        return EXIT_USAGE
     from .ros.nodes.process import host_command
 
     return host_command(command)
@@ -742,11 +744,9 @@ def cmd_bench(args) -> int:
 
 def _add_node_parsers(sub) -> None:
     """The processes of a ROS run; the launcher starts them, and they can be started by hand."""
-    from .ros.nodes.command import ABOUT, add_arguments, description
-
-    for name, what in ABOUT.items():
-        p = sub.add_parser(name, help=f"(ROS) {what}", description=description(name))
-        add_arguments(p, name)
+    for name, what in NODE_COMMANDS.items():
+        p = sub.add_parser(name, help=f"(ROS) {what}", description=node_description(name))
+        add_node_arguments(p, name)
         p.set_defaults(func=cmd_node)
 
 

@@ -90,9 +90,10 @@ BLOCKS = ((
     # plant waits for their acknowledgements on its way out
     TopicEntry("run_end", "run_end", "/qsdc/run_end", STRING, "latched", ("plant",), ("process_heads",),
                carries="JSON: run id, status, detail, nodes lost"),
-    # the eavesdropper reads it to check her recording against each writer's final published_to_der<j> counts
     TopicEntry("diagnostics", "diagnostics", "/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", "lockstep",
-               ("all",), ("recorder", "eavesdropper"), carries="one status a second"),
+               ("all",), ("recorder", "eavesdropper"),
+               carries="one status a second (the eavesdropper checks her bag against each writer's final "
+                       "`published_to_der<j>` counts)"),
     TopicEntry("alarm", "alarm", "/qsdc/alarms", STRING, "lockstep", ("ders",), ("plant", "recorder"), "keyed",
                carries="JSON: a DER's eavesdropping alarm (link, t, receiver, checks, failures)"),
 ), (
