@@ -40,8 +40,8 @@ LAYERS: tuple[Layer, ...] = (
           "the eavesdropper: intercept-resend, attacks on captured traffic, detection, the single-qubit experiment"),
     Layer("plan", ("qsdc_ros.plan",), "run plans: nodes, processes, hosts, topics"),
     Layer("ros", ("qsdc_ros.ros",), "the ROS 2 shell: nodes, wire formats, recordings, launcher, tools"),
-    Layer("front end", ("qsdc_ros.cli", "qsdc_ros.demo", "qsdc_ros.console"),
-          "the command line, the demo, the console entry points"),
+    Layer("front end", ("qsdc_ros.cli", "qsdc_ros.demo"),
+          "the command line, the demo"),
 )
 
 #: what a function may import (a module named here, or a submodule of it), and why it waits until a call needs it

@@ -104,9 +104,11 @@ def _roles(plan, process: str) -> str:
 
 
 def _ros_pass(plan) -> dict:
-    from qsdc_ros.ros.launcher import RosRun
-    from qsdc_ros.ros.mcap_io import Recording
-    from qsdc_ros.ros.process import plan_scenario
+    import tempfile
+    from pathlib import Path
+
+    from qsdc_ros.ros.launch.launcher import RosRun
+    from qsdc_ros.ros.recording.mcap_reader import Recording
 
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-") as tmp:
         out = Path(tmp)
@@ -122,7 +124,7 @@ def _ros_pass(plan) -> dict:
         run.run(on_progress)
         (t0, s0, cpu0), (t1, s1, cpu1) = marks["start"], marks["end"]
         steps = s1 - s0
-        n_steps = plan_scenario(plan).n_steps
+        n_steps = plan.load_scenario().n_steps
         files = [out / n.file for n in plan.nodes.values() if n.file]
         messages = sum(len(Recording(f).messages) for f in files if f.exists())
         cpu: dict[str, float] = {}
@@ -220,9 +222,7 @@ def bench_scale_ros(microgrids: int, t_end: float = 2.0) -> dict:
 
 def plan_scenario_dt(plan) -> float:
     """The control step of a plan's scenario (s)."""
-    from qsdc_ros.ros.process import plan_scenario
-
-    return plan_scenario(plan).settings["dt"]
+    return plan.load_scenario().settings["dt"]
 
 
 def bench_scale(t_end: float = 10.0, microgrids=SCALE_MICROGRIDS, controller: str = "qsdc",
@@ -281,8 +281,13 @@ def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, d
         ``packets`` (the eavesdropper's channel packets against the DERs' own counts, see
         :func:`_packets_against_published`) and ``disconnects`` (the plant's "did not answer" events).
     """
-    from qsdc_ros.ros.launcher import RosRun
-    from qsdc_ros.ros.mcap_io import Recording
+    import tempfile
+    import threading
+    from pathlib import Path
+
+    from qsdc_ros.plan import build_plan
+    from qsdc_ros.ros.launch.launcher import RosRun
+    from qsdc_ros.ros.recording.mcap_reader import Recording
 
     plan = build_plan(scenario, None, {"t_end": str(t_end)}, ders_per_process=ders_per_process)
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-memory-") as tmp:
@@ -371,7 +376,16 @@ def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: flo
         ``hosts``, ``delay_ms``, ``loss``, ``rtf``, ``step_s`` (s), ``wall_s`` (s, the whole run with start-up),
         ``disconnects`` (the plant's "did not answer" events) and ``cpu_s_per_step`` by role.
     """
-    from qsdc_ros.ros.isolation import free_domain
+    import json
+    import subprocess
+    import sys
+    import tempfile
+    from dataclasses import replace
+    from pathlib import Path
+
+    from .netns import LinkShape, TestNetwork, ros_env, skip_reason
+    from qsdc_ros.plan import load_plan
+    from qsdc_ros.ros.launch.isolation import free_domain
 
     reason = skip_reason()
     if reason:
@@ -406,7 +420,7 @@ def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: flo
 
 def _cpu_of_pid_files(logs) -> dict[str, float]:
     """User + system CPU time (s) of every process named in ``logs/pids*.txt`` that still runs (from /proc)."""
-    from qsdc_ros.ros.launcher import cpu_seconds_of
+    from qsdc_ros.ros.launch.launcher import cpu_seconds_of
 
     out = {}
     for f in logs.glob("pids*.txt"):

@@ -24,36 +24,13 @@ ROOT = Path(__file__).resolve().parent.parent
 # Allow-lists of what the ros/ and front-end rewrites (helpers C and B, branches h18-ros and h18-cli) remove;
 # the integration deletes them. An entry that no longer matches anything fails the check, so they only shrink.
 
-#: circles inside ros/ (helper C): each pair an import (importer, imported) left out of rule (b)
-ROS_CIRCLES_PENDING = frozenset({
-    ("qsdc_ros.ros.der_node", "qsdc_ros.ros.process"),
-    ("qsdc_ros.ros.plant_node", "qsdc_ros.ros.process"),
-    ("qsdc_ros.ros.recorder_node", "qsdc_ros.ros.process"),
-    ("qsdc_ros.ros.wire", "qsdc_ros.ros.codec"),
-    ("qsdc_ros.ros.mcap_io", "qsdc_ros.ros.bag_dir"),
-})
-#: function-level imports in ros/ (helper C) that rule (c) does not allow: (importer, imported)
-ROS_FUNCTION_IMPORTS_PENDING = frozenset({
-    ("qsdc_ros.ros.attack_io", "qsdc_ros.engine.factory"),
-    ("qsdc_ros.ros.attack_io", "qsdc_ros.security.link_keys"),
-    ("qsdc_ros.ros.der_node", "qsdc_ros.security.keystore"),
-    ("qsdc_ros.ros.der_node", "qsdc_ros.security.link_keys"),
-    ("qsdc_ros.ros.entry", "qsdc_ros.scenario.loader"),
-    ("qsdc_ros.ros.health", "qsdc_ros.plan"),
-    ("qsdc_ros.ros.launcher", "qsdc_ros.plan"),
-    ("qsdc_ros.ros.mcap_io", "qsdc_ros.ros.bag_dir"),
-    ("qsdc_ros.ros.plan_node", "qsdc_ros.plan.run_end"),
-    ("qsdc_ros.ros.plant_node", "qsdc_ros.plan.run_end"),
-    ("qsdc_ros.ros.plant_node", "qsdc_ros.security.key_exchange"),
-    ("qsdc_ros.ros.recorder_node", "qsdc_ros.eve.intercept_resend"),
-    ("qsdc_ros.ros.recorder_node", "qsdc_ros.ros.diagnostics"),
-    ("qsdc_ros.ros.recorder_node", "qsdc_ros.ros.live_view"),
-    ("qsdc_ros.ros.recorder_node", "qsdc_ros.security.der_exchange"),
-    ("qsdc_ros.ros.wire", "qsdc_ros.ros.mcap_io"),
-})
+#: import circles left out of rule (b): (importer, imported); none
+ROS_CIRCLES_PENDING: frozenset = frozenset()
+#: function-level imports left out of rule (c): (importer, imported); none
+ROS_FUNCTION_IMPORTS_PENDING: frozenset = frozenset()
 #: front-end modules whose every function-level import rule (c) leaves alone (console.py's entry points move to
 #: the node modules' main())
-FRONT_END_PENDING = frozenset({"qsdc_ros.demo", "qsdc_ros.console"})
+FRONT_END_PENDING = frozenset({"qsdc_ros.demo"})
 
 RULE_A = "rule (a): imports only from its own layer or below, qsdc_ros/layers.py"
 RULE_B = "rule (b): no import circles"

@@ -12,8 +12,9 @@ from pathlib import Path
 
 from ..plan import PlanOptions, build_plan, check_plan, load_plan
 from ..plan.options import DEFAULTS
-from ..ros.collect import collect
-from ..ros.live_view import check_address
+from ..ros.launch.launcher import LaunchError, run_ros
+from ..ros.live.live_view import check_address
+from ..ros.tools.collect import collect
 from .arguments import add_quiet, add_settings, controller_choices, real, settings_of, whole
 from .errors import RunFailed, UsageError
 from .output import Progress, output_dir, print_alarms, print_metrics, print_refusals
@@ -102,8 +103,6 @@ def ros_output_dir(out: str | None, plan) -> Path:
 
 def run_plan(args, plan) -> int:
     """Run ``plan`` on this host (``qsdc run --plan`` / ``--engine ros``) and print where its results are."""
-    from ..ros.launcher import LaunchError, run_ros  # rclpy
-
     outdir = ros_output_dir(args.out, plan)
     der_processes = sum(1 for p in plan.processes if all(n.startswith("der") for n in plan.process(p).nodes))
     shape = f"{len(plan.ders())} DERs in {der_processes} processes"
@@ -148,8 +147,6 @@ def cmd_plan(args) -> int:
 
 def cmd_host(args) -> int:
     """``qsdc host``: one host's share of a plan; 0 when the run completed with every node."""
-    from ..ros.launcher import LaunchError, run_ros  # rclpy
-
     plan = checked_plan(args.plan)
     plan.host(args.name)
     me = f"qsdc host {args.name}"

@@ -9,9 +9,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..ros.bag_dir import bag_root
-from ..ros.foxglove_layout import layout_text
-from ..ros.health import NoDiagnostics, read_health, report
+from ..ros.recording.bag_dir import bag_root
+from ..ros.live.foxglove_layout import layout_text
+from ..ros.tools.health import NoDiagnostics, read_health, report
 from .arguments import add_quiet, has_links, real, scenario_of, whole
 from .errors import UsageError
 from .output import print_metrics, progress
@@ -19,7 +19,7 @@ from .output import print_metrics, progress
 
 def cmd_plot(args) -> int:
     """``qsdc plot``: a run rebuilt from its recording; where the files are, and the metrics."""
-    from ..ros.replot import NotARunRecording, result_from_recording  # the ROS interfaces (qsdc_msgs)
+    from ..ros.tools.replot import NotARunRecording, result_from_recording  # the ROS interfaces (qsdc_msgs)
 
     try:
         result = result_from_recording(args.bag)
@@ -35,7 +35,7 @@ def cmd_plot(args) -> int:
 
 def cmd_replay(args) -> int:
     """``qsdc replay``: republish a recording; how many messages on how many topics."""
-    from ..ros.replay import replay  # rclpy
+    from ..ros.tools.replay import replay  # rclpy
 
     topics = [t for item in args.topics or [] for t in item.split(",") if t]
     try:

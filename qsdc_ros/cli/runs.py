@@ -11,6 +11,7 @@ from ..engine import run_inproc
 from ..engine.compare import compare
 from ..engine.sweep import size_setting, sweep
 from ..eve.single_qubit import run_eve_experiment
+from ..ros.launch.launcher import LaunchError
 from ..scenario import ScenarioError, available_scenarios, load_scenario
 from ..scenario.loader import COMMON_SETTINGS, SETTING_DEFAULTS
 from . import plans
@@ -107,8 +108,6 @@ def cmd_sweep(args) -> int:
 
 def cmd_demo(args) -> int:
     """``qsdc demo``: the ROS demo, or ``--paper`` every paper scenario in process."""
-    from ..ros.launcher import LaunchError  # rclpy
-
     outdir = Path(args.out)
     if args.paper:
         return demo.paper_demo(outdir)

@@ -11,7 +11,7 @@ from ..eve.capture import attack_inproc
 from ..eve.detection import detection_report
 from ..eve.intercept_experiment import check_intercept, intercept
 from ..eve.intercept_resend import Bb84InterceptResend
-from ..ros.bag_dir import bag_root
+from ..ros.recording.bag_dir import bag_root
 from ..scenario import load_scenario
 from ..scenario.loader import parse_assignments
 from ..security.key_exchange import exchange_keys
@@ -29,7 +29,7 @@ def cmd_attack(args) -> int:
         return _attack_inproc(args)
     if not args.bags:
         raise UsageError("give eve.mcap recordings, or --inproc SCENARIO")
-    from ..ros.attack_io import NotAnEavesdropperRecording, attack_recordings, write_report  # qsdc_msgs
+    from ..ros.tools.attack_io import NotAnEavesdropperRecording, attack_recordings, write_report  # qsdc_msgs
 
     try:
         report, notes = attack_recordings(args.bags, args.links, args.copies, args.window, args.seed)

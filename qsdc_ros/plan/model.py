@@ -19,21 +19,16 @@ from typing import Any
 
 import yaml
 
+from ..scenario.loader import load_scenario
 from ..spec.errors import ScenarioError
 from ..spec.reader import MISSING, Section, load_yaml
 from .options import DEFAULTS
+from .topics import QOS_NAMES, TOPIC_KINDS
 
 VERSION = 1
 ROLES = ("der", "plant", "eavesdropper", "recorder", "forger")
 #: the order a run stops in: attackers first, then the lockstep, the recorders last
 STOP_STAGE = {"forger": 0, "der": 1, "plant": 1, "eavesdropper": 2, "recorder": 2}
-#: the QoS a topic's writers offer (ros/qos.py holds the profiles; recorders read keep-all)
-QOS_NAMES = ("lockstep", "latched")
-#: what a topic carries, for the nodes that use it
-#: (``bb84_qubits``: a link's BB84 qubits; ``bb84_classical``: the exchange messages one DER sends another, ``link``
-#: naming that direction; ``bb84_result``: each DER's outcome of its exchanges, for the plant)
-TOPIC_KINDS = ("measurement", "command", "link", "clock", "state", "ready", "run_end", "alarm", "diagnostics",
-               "bb84_qubits", "bb84_classical", "bb84_result")
 #: topics no node's readiness waits for: a late reader still gets what matters, the latched announcements or
 #: the next periodic status
 UNGATED_KINDS = ("ready", "diagnostics")
@@ -312,6 +307,10 @@ class RunPlan:
     def ready_token(self, node: str) -> str:
         """What ``node`` announces on /qsdc/ready: ``node@run_id``."""
         return f"{node}@{self.run_id}"
+
+    def load_scenario(self):
+        """The plan's scenario with the plan's settings applied (as every process of the run loads it)."""
+        return load_scenario(self.scenario, self.settings)
 
     def with_ros(self, **changes) -> "RunPlan":
         """A copy with ROS settings changed (e.g. the domain id a launcher chose)."""
