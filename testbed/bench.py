@@ -104,7 +104,6 @@ def _roles(plan, process: str) -> str:
 
 
 def _ros_pass(plan) -> dict:
-    import tempfile
     from pathlib import Path
 
     from qsdc_ros.ros.launch.launcher import RosRun
@@ -281,8 +280,6 @@ def bench_memory_ros(scenario: str = "ac-plug-and-play", t_end: float = 300.0, d
         ``packets`` (the eavesdropper's channel packets against the DERs' own counts, see
         :func:`_packets_against_published`) and ``disconnects`` (the plant's "did not answer" events).
     """
-    import tempfile
-    import threading
     from pathlib import Path
 
     from qsdc_ros.plan import build_plan
@@ -379,11 +376,10 @@ def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: flo
     import json
     import subprocess
     import sys
-    import tempfile
     from dataclasses import replace
     from pathlib import Path
 
-    from .netns import LinkShape, TestNetwork, ros_env, skip_reason
+    from .netns import LinkShape, TestNetwork, skip_reason
     from qsdc_ros.plan import load_plan
     from qsdc_ros.ros.launch.isolation import free_domain
 
@@ -469,8 +465,8 @@ def bench_link(block_pulses: float = 1e10, repeats: int = 20, per_pulse_pulses: 
     Returns
     -------
     LinkBench
-        ``block_cpu_s``, ``cascade_cpu_s`` (the first block), ``block_pulses_per_cpu_s``, ``per_pulse_pulses_per_cpu_s``,
-        ``cost_40_links_1ghz_30s_s`` (s), with the pulse counts.
+        ``block_cpu_s``, ``cascade_cpu_s`` (the first block), ``block_pulses_per_cpu_s``,
+        ``per_pulse_pulses_per_cpu_s``, ``cost_40_links_1ghz_30s_s`` (s), with the pulse counts.
     """
     from qsdc_ros.link.bench import bench
 

@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import ast
 import os
+import shutil
 import signal
+import tempfile
 import time
 from pathlib import Path
 
@@ -149,6 +151,21 @@ def no_process_left(tmp_path_factory):
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(12345)
+
+
+@pytest.fixture
+def scratch(tmp_path):
+    """A folder for the files of the fuzz cases (tests/test_fuzz_*.py): in memory (/dev/shm) where there is one,
+    since writing a file on a busy disk costs ~2 ms, thousands of times; else ``tmp_path``."""
+    shm = Path("/dev/shm")
+    if not shm.is_dir():
+        yield tmp_path
+        return
+    folder = Path(tempfile.mkdtemp(prefix="qsdc-fuzz-", dir=shm))
+    try:
+        yield folder
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 @pytest.fixture

@@ -3,7 +3,8 @@ tests/test_fuzz_*.py).
 
 An input either loads, or raises the one documented error of its surface, whose message is a single printable
 line that names the culprit: the file (or option) first, then the key inside it. A case breaks a file by editing
-its parsed document (:func:`mutate`) or its bytes (:func:`damage`), as :data:`damages` draws.
+its parsed document (:func:`mutate`) or its bytes (:func:`damage`), as :data:`damages` draws. The folder the
+cases write their files to is the ``scratch`` fixture of tests/conftest.py.
 """
 
 from __future__ import annotations
@@ -11,12 +12,8 @@ from __future__ import annotations
 import copy
 import json
 import math
-import shutil
-import tempfile
 from collections import Counter
-from pathlib import Path
 
-import pytest
 import yaml
 from hypothesis import HealthCheck, settings, strategies as st
 
@@ -27,21 +24,6 @@ CASES = 2000
 #: seeded (derandomized: the same cases every run), no example database, no deadline on a loaded machine
 FUZZ = settings(max_examples=CASES, derandomize=True, database=None, deadline=None,
                 suppress_health_check=list(HealthCheck))
-
-
-@pytest.fixture
-def scratch(tmp_path):
-    """A folder for the files of the cases: in memory (/dev/shm) where there is one, since writing a file on a
-    busy disk costs ~2 ms, thousands of times; else ``tmp_path``."""
-    shm = Path("/dev/shm")
-    if not shm.is_dir():
-        yield tmp_path
-        return
-    folder = Path(tempfile.mkdtemp(prefix="qsdc-fuzz-", dir=shm))
-    try:
-        yield folder
-    finally:
-        shutil.rmtree(folder, ignore_errors=True)
 
 
 def assert_one_line(message: str) -> None:

@@ -11,8 +11,8 @@ import pytest
 from qsdc_ros.ros.recording.mcap_reader import Recording
 
 BAGS = Path(__file__).resolve().parent.parent / "bags"
-SAMPLES = {"three-node-qsdc": ("three-node", 1000, 6), "ac-step-load-short-qsdc": (str(BAGS / "ac-step-load-short.yaml"),
-                                                                                   600, 40)}
+SAMPLES = {"three-node-qsdc": ("three-node", 1000, 6),
+           "ac-step-load-short-qsdc": (str(BAGS / "ac-step-load-short.yaml"), 600, 40)}
 
 
 def test_samples_are_small():

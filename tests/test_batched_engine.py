@@ -62,7 +62,8 @@ def test_every_batched_feature_equals_the_per_der_path(both_paths, name, control
 def test_pinner_warnings_are_the_same(both_paths, tmp_path):
     scenario = load_scenario("ac-step-load", {"t_end": "11"})
     params = tmp_path / "p.yaml"
-    params.write_text(open(scenario.spec.params.source).read().replace("pinner_gain: 3 rad/Hz", "pinner_gain: 5.5 rad/Hz"))
+    params.write_text(open(scenario.spec.params.source).read()
+                      .replace("pinner_gain: 3 rad/Hz", "pinner_gain: 5.5 rad/Hz"))
     path = tmp_path / "s.yaml"
     path.write_text(open(scenario.source).read().replace("parameters: ac-networked-microgrid", "parameters: p.yaml"))
     s = load_scenario(str(path), {"t_end": "11"})

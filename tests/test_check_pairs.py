@@ -126,7 +126,8 @@ def test_broken_keystore_files_are_named(tmp_path):
     from qsdc_ros.scenario import ScenarioError
 
     bad = tmp_path / "k.yaml"
-    for text, key in (("links: {}", "links"), ('links: {"1>2": zz}', "links.1>2"), ('links: {"1>2": abcd}', "links.1>2")):
+    for text, key in (("links: {}", "links"), ('links: {"1>2": zz}', "links.1>2"),
+                      ('links: {"1>2": abcd}', "links.1>2")):
         bad.write_text(text)
         with pytest.raises(ScenarioError) as info:
             Keystore.load(bad)

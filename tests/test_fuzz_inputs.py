@@ -21,7 +21,7 @@ import sys
 import pytest
 import yaml
 from fuzz_contract import (CASES, FUZZ, Documents, Tally, assert_names_the_culprit, assert_one_line,  # noqa: F401
-                           broken, damage, damages, dump, scratch)
+                           broken, damage, damages, dump)
 from hypothesis import given, strategies as st
 
 from qsdc_ros.cli import UsageError, build_parser, main

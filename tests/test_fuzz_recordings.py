@@ -19,7 +19,7 @@ import pytest
 
 import yaml  # noqa: E402
 from fuzz_contract import (BYTES as TEXT_BYTES, CASES, FUZZ, JUNK, Tally, assert_one_line,  # noqa: E402,F401
-                           flow_yaml, mutate, scratch)
+                           flow_yaml, mutate)
 from hypothesis import given, strategies as st  # noqa: E402
 from rclpy.serialization import serialize_message  # noqa: E402
 

@@ -17,7 +17,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from qsdc_ros.layers import LAYERS, LAZY, is_lazy, layer_of
+from qsdc_ros.layers import LAYERS, is_lazy, layer_of
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -17,7 +17,8 @@ GYS = LinkModel(attenuation_db_per_km=0.21, bob_efficiency=0.045, dark_count=1.7
 
 
 def lim_optimum(length_km: float, key_bits: float):
-    """Their Fig. 1: the rate optimised over (q_X, p1, p2, mu1, mu2) at a fixed n_X, eps_sec = 1e-15 l, eps_cor = 1e-15."""
+    """Their Fig. 1: the rate optimised over (q_X, p1, p2, mu1, mu2) at a fixed n_X, eps_sec = 1e-15 l,
+    eps_cor = 1e-15."""
     model = LIM.at(length_km)
     return optimise(model, lambda p: lim_kappa_length(model, p, pulses_for_key_bits(model, p, key_bits)),
                     FiniteKeyParameters(eps_cor=1e-15)).result

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from qsdc_ros.control.quantum_controller import QuantumController
-from qsdc_ros.control.signals import Measurement, TwinPair, identical_twins
+from qsdc_ros.control.signals import Measurement, identical_twins
 from qsdc_ros.engine.inproc import run_inproc
 from qsdc_ros.link.arrivals import CopyArrival, arrival_rng, copy_arrival, sample_pair
 from qsdc_ros.link.scenario_links import link_model

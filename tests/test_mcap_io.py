@@ -28,7 +28,8 @@ def packet(step: int) -> bytes:
 
 def test_schema_carries_every_dependency():
     text = message_definition("qsdc_msgs/msg/ChannelPacket")
-    assert text.count("=" * 80) == 2 and "MSG: builtin_interfaces/Time" in text and "MSG: qsdc_msgs/DensityMatrix" in text
+    assert (text.count("=" * 80) == 2 and "MSG: builtin_interfaces/Time" in text
+            and "MSG: qsdc_msgs/DensityMatrix" in text)
 
 
 def test_a_killed_writer_leaves_everything_up_to_its_last_flush(tmp_path):

@@ -356,10 +356,10 @@ def test_a_constructor_failing_halfway_removes_what_it_made(monkeypatch):
 
 
 def test_a_killed_harness_leaves_empty_namespaces_that_the_next_one_removes(tmp_path):
-    script = textwrap.dedent(f"""
+    script = textwrap.dedent("""
         import json, subprocess, sys, time
         from testbed.netns import LinkShape, TestNetwork
-        net = TestNetwork(["A", "B"], links={{"B": LinkShape(delay_ms=1)}})
+        net = TestNetwork(["A", "B"], links={"B": LinkShape(delay_ms=1)})
         sleeper = net.popen("A", ["sleep", "60"])
         print(json.dumps(dict(tag=net.tag, pids=[sleeper.pid, net._hosts["B"].relay.proc.pid])), flush=True)
         time.sleep(60)

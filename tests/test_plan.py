@@ -121,7 +121,8 @@ def test_hosts_take_the_nodes_they_name_and_the_first_host_the_rest():
 
 def test_the_yaml_form_reads_back_to_the_same_plan(tmp_path):
     plan = build_plan("three-node", "qsdc", {"t_end": "2", "seed": "7"}, links="1>2", attack="replay:2>1:20",
-                      ders_per_process=2, hosts=["A=plant", "B=der1-3,eavesdropper"], discovery="peers:198.18.0.1;198.18.0.2",
+                      ders_per_process=2, hosts=["A=plant", "B=der1-3,eavesdropper"],
+                      discovery="peers:198.18.0.1;198.18.0.2",
                       domain_id=42, realtime=True, timeout=3.0)
     path = plan.save(tmp_path / "plan.yaml")
     back = load_plan(path)
@@ -129,7 +130,8 @@ def test_the_yaml_form_reads_back_to_the_same_plan(tmp_path):
     assert back.ros.peers == ("198.18.0.1", "198.18.0.2") and back.ros.domain_id == 42 and back.lockstep.realtime
     assert back.ready_token("der1") == f"der1@{plan.run_id}"
     text = path.read_text()
-    assert text.startswith("# qsdc run plan") and "/qsdc/channel/der1_to_der2: {type: qsdc_msgs/msg/ChannelPacket" in text
+    assert (text.startswith("# qsdc run plan")
+            and "/qsdc/channel/der1_to_der2: {type: qsdc_msgs/msg/ChannelPacket" in text)
 
 
 def test_stop_stages_put_attackers_first_and_recorders_last():

@@ -74,10 +74,12 @@ events: [{type: load_step, at: 0.5 s, microgrid: 2, fraction: 10 %}]
 @pytest.mark.parametrize("edit,overrides,where", [
     (lambda s: s, {"microgrids": "2"}, ("--set", "microgrids", "at least 3")),
     (lambda s: s, {"microgrids": "many"}, ("--set", "microgrids", "whole number")),
-    (lambda s: s.replace("microgrids: 5}", "microgrids: 1}"), None, ("family.yaml", "settings.microgrids", "at least 3")),
+    (lambda s: s.replace("microgrids: 5}", "microgrids: 1}"), None,
+     ("family.yaml", "settings.microgrids", "at least 3")),
     (lambda s: s.replace("microgrid: 2,", "microgrid: 9,"), None, ("family.yaml", "events[0].microgrid", "1..5")),
     (lambda s: s.replace("fraction: 10 %", "fraction: 10"), None, ("family.yaml", "events[0].fraction", "no unit")),
-    (lambda s: s.replace("fraction: 10 %", "fraction: 10 kW"), None, ("family.yaml", "events[0].fraction", "wrong unit")),
+    (lambda s: s.replace("fraction: 10 %", "fraction: 10 kW"), None,
+     ("family.yaml", "events[0].fraction", "wrong unit")),
     (lambda s: s.replace("fraction: 10 %", "fraction: -150 %"), None, ("family.yaml", "events[0].fraction", "100 %")),
 ])
 def test_broken_ring_scenario_names_file_and_key(tmp_path, edit, overrides, where):

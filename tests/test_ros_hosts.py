@@ -240,7 +240,8 @@ def test_a_partition_of_host_c_is_ridden_through_and_its_ders_rejoin(tmp_path):
     assert all(abs(cols[f"f_{i}"][row] - 60.0) < 0.01 for i in others)  # the recorded run agrees with what we saw
     for name in ("run", "eve"):  # nothing that reached a recorder is lost: every file closed, every count written
         assert Recording(out / name).complete
-        written = int(re.search(r"recorded (\d+) messages", (out / "logs" / f"{'recorder' if name == 'run' else 'eavesdropper'}.log").read_text()).group(1))
+        log_file = out / "logs" / f"{'recorder' if name == 'run' else 'eavesdropper'}.log"
+        written = int(re.search(r"recorded (\d+) messages", log_file.read_text()).group(1))
         assert written == len(Recording(out / name).messages)
 
 

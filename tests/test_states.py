@@ -6,7 +6,8 @@ import pytest
 from qsdc_ros.quantum.states import PAULI_X, PAULI_Y, PAULI_Z, bloch_vector, depolarize, qubit_state, rz
 
 
-@pytest.mark.parametrize("theta,phi,purity", [(0.3, 1.1, 1.0), (1.96, 0.0, 0.7), (2.9, -2.5, 0.0), (np.pi / 2, np.pi / 6, 1)])
+@pytest.mark.parametrize("theta,phi,purity",
+                         [(0.3, 1.1, 1.0), (1.96, 0.0, 0.7), (2.9, -2.5, 0.0), (np.pi / 2, np.pi / 6, 1)])
 def test_prepared_state_is_a_density_matrix_with_the_right_bloch_vector(theta, phi, purity):
     rho = qubit_state(theta, phi, purity)
     assert np.trace(rho).real == pytest.approx(1.0, abs=1e-15)

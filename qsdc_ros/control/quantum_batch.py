@@ -139,7 +139,7 @@ class QuantumBatch:
             Secondary command (phase / pinner_gain, plant units) and phase (rad) of every DER; entries of
             DERs not connected are those of their last step.
         """
-        step, t, sharing, purity = readings.step, readings.t, readings.sharing, readings.purity
+        t, sharing, purity = readings.t, readings.sharing, readings.purity
         live = np.flatnonzero(readings.connected)
         # own twins: cos(theta/2)|0> + e^{i phi} sin(theta/2)|1>, kept as rho_00, rho_11 and rho_10 = re + i im
         theta = self._theta(live)

@@ -225,7 +225,8 @@ class QuantumController:
         pinner = self.pinner_gain * measurement.sharing_signal
         if self.check_pinner_range and not self.warnings and not 0.0 <= pinner < 0.5 * np.pi:
             self.warnings.append(f"DER {self.der_id}: pinner {pinner:.3f} rad left (0, pi/2) at t = "
-                                 f"{measurement.t:.3f} s: outside the range the gain {self.pinner_gain:g} was chosen for")
+                                 f"{measurement.t:.3f} s: outside the range the gain {self.pinner_gain:g} "
+                                 "was chosen for")
             log.warning(self.warnings[-1])
         rotation = pinner - self.phase
         links = [self.incoming(j) for j in measurement.neighbors]

@@ -48,7 +48,8 @@ class Comparison:
         return "\n".join(lines) + "\n"
 
     def write(self, outdir: Path) -> list[Path]:
-        """Write ``comparison.md``, ``comparison.json`` and each controller's run (``outdir/<controller>/``); the paths."""
+        """Write ``comparison.md``, ``comparison.json`` and each controller's run (``outdir/<controller>/``);
+        the paths."""
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
         md, js = outdir / "comparison.md", outdir / "comparison.json"

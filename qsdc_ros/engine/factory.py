@@ -30,7 +30,8 @@ def check_controller(scenario: Scenario, controller: str) -> None:
         return
     if controller not in scenario.controllers:
         raise UnsupportedController(
-            f"controller {controller!r} does not apply to {scenario.name}; it runs with: {', '.join(scenario.controllers)}")
+            f"controller {controller!r} does not apply to {scenario.name}; "
+            f"it runs with: {', '.join(scenario.controllers)}")
     s = scenario.settings
     keyed = [n for n in scenario.controllers if controller_kind(n).keyed] or ["a keyed controller"]
     if s.get("check_fraction") and not kind.keyed:

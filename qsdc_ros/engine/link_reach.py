@@ -3,8 +3,8 @@
 Each row is one in-process run of the scenario with every communication link given one
 hardware profile and one fiber length (settings ``link`` and ``fiber_km``), with exact
 expectations or with shots, checked against the paper's criteria: the final frequency
-deviation (AC) or voltage deviation (DC, as a fraction of the nominal voltage), the final sharing spread, and a restore time
-after every event. The longest fiber at which every criterion holds is the profile's
+deviation (AC) or voltage deviation (DC, as a fraction of the nominal voltage), the final sharing spread, and a
+restore time after every event. The longest fiber at which every criterion holds is the profile's
 reach for that scenario.
 """
 

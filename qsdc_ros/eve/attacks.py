@@ -173,7 +173,8 @@ class AttackReport:
 
     def markdown(self) -> str:
         """The verdict table: mode x attacker -> copies per link, mean absolute phase error (rad), verdict."""
-        lines = ["| mode | attacker | copies per link | mean abs. phase error (rad) | verdict |", "|---|---|---|---|---|"]
+        lines = ["| mode | attacker | copies per link | mean abs. phase error (rad) | verdict |",
+                 "|---|---|---|---|---|"]
         for mode, attackers in self.summary()["modes"].items():
             for attacker, r in attackers.items():
                 if mode in self.classical:

@@ -63,7 +63,8 @@ class EveResult:
     scaling: dict
 
     def metrics(self) -> dict:
-        """Per state family: the X, Y, Z estimates and each attacker's phase estimate and error (rad), and the theory."""
+        """Per state family: the X, Y, Z estimates and each attacker's phase estimate and error (rad), and the
+        theory."""
         out = {"phase": self.phase, "shots": self.shots, "trials": self.trials}
         for family in FAMILIES:
             out[family] = {**self.experiments[family], **self.statistics[family]}

@@ -74,7 +74,8 @@ def droop_equilibrium(network: FactorizedNetwork, e_mag: float, droop_per_w: np.
         fr = rows[1:]  # live DER r >= 1 is free unknown r - 1 (live[0] is the reference)
         d_droop = sp.csr_matrix((np.concatenate([d_delta[fr], d_vr, d_vi, -np.ones(nl)]),
                                  (np.concatenate([fr, rows, rows, rows]),
-                                  np.concatenate([fr - 1, nf + bus[live], nf + m + bus[live], np.full(nl, nf + 2 * m)]))),
+                                  np.concatenate([fr - 1, nf + bus[live], nf + m + bus[live],
+                                                  np.full(nl, nf + 2 * m)]))),
                                 shape=(nl, nf + 2 * m + 1))
         jac = sp.vstack([sp.hstack([d_kcl_delta, dv, sp.csr_matrix((2 * m, 1))]), d_droop], format="csc")
         step = spsolve(jac, -np.concatenate([kcl.real, kcl.imag, mismatch]))

@@ -75,7 +75,8 @@ class DcPlant(MicrogridPlant):
         vb = dict(zip(p.bus_ids, self.bus_voltages()))
         loads = sum(vb[b] ** 2 / r for b, r in self.loads.items())
         losses = sum((vb[a] - vb[b]) ** 2 / r for a, b, r in p.lines)
-        losses += sum((v[k] - vb[p.der_bus[d]]) ** 2 / p.resistance[d] for k, d in enumerate(self.ids) if self.connected[k])
+        losses += sum((v[k] - vb[p.der_bus[d]]) ** 2 / p.resistance[d]
+                      for k, d in enumerate(self.ids) if self.connected[k])
         return {"injected_w": float(np.sum(v * i)), "loads_w": float(loads), "losses_w": float(losses)}
 
     # --- MicrogridPlant physics --------------------------------------------------

@@ -50,7 +50,10 @@ def draw_counts(model: LinkModel, params: FiniteKeyParameters, pulses: int, rng:
     qbers = np.array([model.qber(k) for k in levels] * 2)
     detected = rng.binomial(cells, np.minimum(gains, 1.0))
     wrong = rng.binomial(detected, qbers)
-    as_tuple = (lambda a: tuple(int(v) for v in a))
+
+    def as_tuple(a):
+        return tuple(int(v) for v in a)
+
     return Counts(int(pulses), as_tuple(detected[:3]), as_tuple(wrong[:3]), as_tuple(detected[3:]),
                   as_tuple(wrong[3:]))
 

@@ -40,7 +40,8 @@ FIBER_DELAY_S_PER_KM = 1.468 / 299792.458
 
 @dataclass(frozen=True)
 class Intensities:
-    """Mean photon numbers per pulse of the signal and the two decoys (dimensionless), mu1 > mu2 + mu3, mu2 > mu3 >= 0."""
+    """Mean photon numbers per pulse of the signal and the two decoys (dimensionless), mu1 > mu2 + mu3,
+    mu2 > mu3 >= 0."""
 
     signal: float = 0.5
     decoy: float = 0.1
@@ -176,7 +177,8 @@ class LinkModel:
         return self.misalignment * (1.0 - miss) + 0.5 * self.dark_count * miss + 0.5 * self.afterpulse * direct
 
     def qber(self, mu: float) -> float:
-        """E_mu (dimensionless): quantum bit error rate of intensity ``mu`` (photons per pulse); 1/2 with no detections."""
+        """E_mu (dimensionless): quantum bit error rate of intensity ``mu`` (photons per pulse); 1/2 with no
+        detections."""
         q = self.gain(mu)
         return 0.5 if q == 0.0 else self.error_gain(mu) / q
 

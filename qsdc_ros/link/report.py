@@ -125,7 +125,8 @@ class LinkReport:
             f"{r.profile} {r.asymptotic_km:.1f} km (finite-key {r.finite_km:.1f} km)" for r in self.reach)]
         lines.append(f"QSDC: 2 copies per pair, 1 pair per link and step of {1000 * self.dt:g} ms"
                      + (f", {self.shots} shots" if self.shots else "")
-                     + (f", each copy prepared {self.attempts} times" if self.attempts > 1 else "") + "; block = time to fill one finite-key "
+                     + (f", each copy prepared {self.attempts} times" if self.attempts > 1 else "")
+                     + "; block = time to fill one finite-key "
                      "block" + (" (protocol parameters optimised per length)" if self.optimised else ""))
         return "\n".join(lines)
 

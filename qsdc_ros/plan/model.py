@@ -479,7 +479,8 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
     domain_id = ros_s.raw("domain_id", None)
     if domain_id is not None and (isinstance(domain_id, bool) or not isinstance(domain_id, int)
                                   or not 0 <= domain_id <= 101):
-        raise PlanError(source, "ros.domain_id", f"a ROS domain id is 0-101 (or null: pick a free one), got {domain_id!r}")
+        raise PlanError(source, "ros.domain_id",
+                        f"a ROS domain id is 0-101 (or null: pick a free one), got {domain_id!r}")
     peers = ros_s.raw("peers", []) or []
     if not isinstance(peers, list) or not all(isinstance(p, str) for p in peers):
         raise PlanError(source, "ros.peers", f"expected a list of addresses, got {peers!r}")

@@ -10,7 +10,7 @@ from matplotlib.collections import LineCollection
 from ..control.registry import controller_kind
 from ..metrics import event_time
 from .envelope import LINES_UP_TO, draw_envelope, envelope
-from .style import mark_alarms, new_figure, plt, save
+from .style import mark_alarms, new_figure, save
 
 LABELS = {
     "ac": {"value": ("f", "frequency (Hz)"), "share": ("nP", "$n_i P_i$ (Hz)"), "u": "secondary $u_2$ (Hz)"},

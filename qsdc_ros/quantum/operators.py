@@ -41,7 +41,6 @@ def reduced_state(rho: np.ndarray, position: int, n_qubits: int) -> np.ndarray:
     """Partial trace of ``rho`` over every qubit but ``position``: a 2x2 density matrix."""
     tensor = rho.reshape([2] * (2 * n_qubits))
     ket_axes = list(range(n_qubits))
-    bra_axes = list(range(n_qubits, 2 * n_qubits))
     # trace out every qubit except `position`
     labels_ket = [chr(97 + k) for k in ket_axes]
     labels_bra = [chr(97 + k) if k != position else "z" for k in ket_axes]

@@ -126,7 +126,8 @@ def ring_blocks(params: AcParameters) -> list[MicrogridBlock]:
     loads = {g: [] for g in groups}
     for bus, (power, reactive) in params.loads.items():
         loads[bus_group[bus]].append((bus_pos[bus], power, reactive))
-    return [MicrogridBlock(len(buses[g]), tuple(params.droop[i] for i in ders[g]), tuple(bus_pos[params.der_bus[i]] for i in ders[g]),
+    return [MicrogridBlock(len(buses[g]), tuple(params.droop[i] for i in ders[g]),
+                           tuple(bus_pos[params.der_bus[i]] for i in ders[g]),
                            tuple(lines[g]), tuple(loads[g]), tuple(comm[g]), tuple(ties[g]), tuple(links[g]))
             for g in groups]
 

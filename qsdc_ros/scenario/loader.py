@@ -216,7 +216,8 @@ def resolve_scenario_path(name_or_path: str) -> Path:
     path = SCENARIO_DIR / f"{name_or_path}.yaml"
     if not path.is_file():
         known = ", ".join(available_scenarios())
-        raise ScenarioError(name_or_path, "", f"unknown scenario; built-in scenarios are: {known} (or give a .yaml path)")
+        raise ScenarioError(name_or_path, "",
+                            f"unknown scenario; built-in scenarios are: {known} (or give a .yaml path)")
     return path
 
 

@@ -250,7 +250,8 @@ class Bb84Alice(_Party):
                 return [self._parities()]
             seed = self.rng.integers(0, 2, VERIFY_BITS + len(self.key) - 1, dtype=np.uint8)
             self.result.leaked_bits += VERIFY_BITS
-            return [self._send("verify", seed=pack_bits(seed), hash=pack_bits(toeplitz_hash(seed, self.key, VERIFY_BITS)))]
+            return [self._send("verify", seed=pack_bits(seed),
+                               hash=pack_bits(toeplitz_hash(seed, self.key, VERIFY_BITS)))]
         if msg.kind == "verified":
             if not p["ok"]:
                 return self._abort("error correction left errors (the verification hashes differ)")

@@ -98,7 +98,8 @@ def parse_grid_event(event: Section, der_ids, bus_ids, droop_dimension: str, ac:
     if kind == "load_step":
         if ac:
             event.unknown_keys({"type", "at", "bus", "power", "reactive"})
-            load = dict(power=event.quantity("power", "power"), reactive=event.quantity("reactive", "reactive_power", 0.0))
+            load = dict(power=event.quantity("power", "power"),
+                        reactive=event.quantity("reactive", "reactive_power", 0.0))
         else:
             event.unknown_keys({"type", "at", "bus", "resistance"})
             load = dict(resistance=event.quantity("resistance", "resistance", above=0.0))

@@ -232,7 +232,8 @@ class RosRun:
             return f"no /clock for {agent.silence():.0f} s"
         if self.plant_gone_since is not None and now - self.plant_gone_since > self.peer_silence_limit():
             return f"its nodes lost it {now - self.plant_gone_since:.0f} s ago"
-        if not (agent.last_clock is not None or self.plant_heard) and agent.silence() > self.plan.lockstep.startup_timeout + 30.0:
+        if (not (agent.last_clock is not None or self.plant_heard)
+                and agent.silence() > self.plan.lockstep.startup_timeout + 30.0):
             return f"not heard in {agent.silence():.0f} s"
         return None
 
@@ -331,6 +332,7 @@ def run_ros(plan: RunPlan, outdir, progress=None, host: str | None = None) -> Ru
             signal.signal(sig, handler)
 
 
-def run_scenario(scenario: str, controller: str | None, settings: dict, outdir, progress=None, **plan_options) -> RunEnd:
+def run_scenario(scenario: str, controller: str | None, settings: dict, outdir, progress=None,
+                 **plan_options) -> RunEnd:
     """Build the plan of ``scenario`` (options as for :func:`qsdc_ros.plan.build_plan`) and run it on this host."""
     return run_ros(build_plan(scenario, controller, settings, **plan_options), outdir, progress)

@@ -80,7 +80,8 @@ def load_traffic(eve_path, links_text: str | None = None):
             entry["payload"].append(msg.value)
             entry["truth"].append(secondaries[src].get(step - 1, np.nan) if step else np.nan)
             continue
-        twins = [(np.asarray(t.real) + 1j * np.asarray(t.imag)).reshape(2, 2) for t in (msg.first_twin, msg.second_twin)]
+        twins = [(np.asarray(t.real) + 1j * np.asarray(t.imag)).reshape(2, 2)
+                 for t in (msg.first_twin, msg.second_twin)]
         entry["payload"].append(np.stack(twins))
         truth = phases[src].get(step - 1) if step else initial[src]
         if truth is None:  # no telemetry: the phase the packet itself carries
