@@ -446,6 +446,13 @@ PING_PONG = textwrap.dedent("""
                 and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
         matched = pub.get_subscription_count() >= 1 and node.count_publishers("/netns/pong") >= 1
+        # both directions matched: the echo's pong writer may match our reader after we see it (a pong it
+        # sends before that is lost to a volatile reader), so hello until one comes back
+        while matched and "hello" not in got and time.monotonic() < deadline:
+            pub.publish(String(data="hello"))
+            until = time.monotonic() + 0.2
+            while "hello" not in got and time.monotonic() < until:
+                executor.spin_once(timeout_sec=0.01)
         rtts = []
         for k in range(count):
             sent = time.monotonic()
