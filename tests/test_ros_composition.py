@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -61,6 +62,9 @@ def test_a_killed_process_of_five_ders_is_ridden_through_and_its_ders_rejoin_aft
     with watched_run(plan, out) as (run, watcher):
         watcher.wait_for("the lockstep under way", lambda r: r["step"] >= 200, 180)
         assert run.process_of_der(6) == "ders6-10"
+        # no Fast DDS shared memory: a process restarted into a dead one's shared-memory port never hears again
+        maps = Path(f"/proc/{run.children['ders6-10'].pid}/maps").read_text()
+        assert "/dev/shm/fastrtps" not in maps
         run.children["ders6-10"].kill()  # SIGKILL, no goodbye
         watcher.wait_for("DERs 6-10 counted as disconnected", lambda r: gone(r, victims), 120)
         out_row = watcher.wait_for("the other ten restoring 60 Hz without them",

@@ -46,6 +46,8 @@ AUTHENTICATION_REASONS = ("bad_tag", "missing_tag", "no_key")
 #: a flood of bad packets is counted in full but logged at most once per this period (s) per topic and reason:
 #: one log call costs ~1.5 ms in rclpy (it reads the caller's source line), more than handling the packet
 REJECTION_LOG_PERIOD_S = 5.0
+#: while not ready, what the DER waits for is logged once per this period (s)
+WAITING_LOG_PERIOD_S = 10.0
 
 
 class DerNode(PlanNode):
@@ -107,7 +109,7 @@ class DerNode(PlanNode):
                 self.link_pubs[topic.link.destination] = self.publisher(topic)
         for topic in plan.reads(name):
             if topic.kind == "measurement":
-                self.subscription(topic, self.on_measurement, raw=True)
+                self.subscription(topic, self.on_measurement, raw=True, newest=True)
             elif topic.kind == "link":
                 j = topic.link.source
                 self.link_topics[j] = topic.name
@@ -116,6 +118,9 @@ class DerNode(PlanNode):
         self.graph_neighbours = sorted(self.link_pubs)
         if bb84:  # the keystore (if any) authenticates the exchanges, whose final keys then key the links
             self.keys = DerKeys(self, plan, name, self.scenario, self.keystore)
+        self.started = self._said_waiting = time.monotonic()
+        self.last_measurement: float | None = None  # time.monotonic() of the latest measurement from the plant
+        self.first_step: int | None = None  # the first step this node answered (a restarted DER rejoins there)
         self.create_timer(0.05, self.on_timer)
         self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
                                f"neighbours {self.graph_neighbours})")
@@ -146,7 +151,8 @@ class DerNode(PlanNode):
         return self.last_packet
 
     def on_timer(self) -> None:
-        self.check_ready()
+        if not self.check_ready() or self.last_measurement is None:
+            self._say_waiting()
         if self.ready and self.keys is not None:
             self.keys.poll()  # exchanges again with a neighbour that restarted
         if self.measurement is not None and time.monotonic() - self.measurement_since > self.neighbour_timeout:
@@ -159,6 +165,15 @@ class DerNode(PlanNode):
                                            tuple(j for j in m.neighbors if j not in missing), m.sharing_signal,
                                            m.droop_gain, m.output, m.local_value, m.mixing_purity)
             self.try_step()
+
+    def _say_waiting(self) -> None:
+        """Log what the node still waits for, every :data:`WAITING_LOG_PERIOD_S` s until it is ready and the
+        plant's first measurement came (a DER restarted into a running lockstep that never rejoins says why)."""
+        now = time.monotonic()
+        if now - self._said_waiting >= WAITING_LOG_PERIOD_S:
+            self._said_waiting = now
+            waiting = self.starting() or "ready; no measurement from the plant yet"
+            self.get_logger().info(f"not answering after {now - self.started:.0f} s: {waiting}")
 
     # --- inputs -----------------------------------------------------------------
     def reject(self, topic: str, reason: str, detail: str) -> None:
@@ -209,6 +224,7 @@ class DerNode(PlanNode):
         self.try_step()
 
     def on_measurement(self, data: bytes) -> None:
+        self.last_measurement = time.monotonic()
         if not self.ready:
             self.early_measurement = data  # links not matched yet: what we sent could be lost; answer once ready
             return
@@ -302,6 +318,9 @@ class DerNode(PlanNode):
 
     def _answer(self, command: Command, t: float, telemetry) -> None:
         self.command_pub.publish(wire.encode_command(command, t, telemetry, sum(self.rejected.values())))
+        if self.first_step is None:
+            self.first_step = command.step
+            self.get_logger().info(f"answered the plant from step {command.step}")
         self.answered_step = command.step
         self.measurement = None
         for step in [s for s in self.inbox if s <= command.step]:

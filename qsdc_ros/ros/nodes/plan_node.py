@@ -20,7 +20,7 @@ from std_msgs.msg import String
 from ...plan.model import UNGATED_KINDS, RunPlan, TopicSpec
 from ...plan.run_end import RunEnd
 from ..transport.message_types import message_class
-from ..transport.qos import PROFILES, RECORDING
+from ..transport.qos import NEWEST, PROFILES, RECORDING
 from .diagnostics import Diagnostics, Status
 from .runtime import LIGHT_NODE, unmatched
 
@@ -72,14 +72,14 @@ class PlanNode(Node):
         return pub
 
     def subscription(self, topic: TopicSpec, callback, raw: bool = False, keep_all: bool = False,
-                     gated: bool = True):
+                     gated: bool = True, newest: bool = False):
         """A subscription to ``topic`` with the type and QoS the plan gives it; readiness waits for every writer
         node the plan lists (unless not ``gated``, or of a kind in ``UNGATED_KINDS``).
 
         ``raw`` hands the callback the CDR bytes; ``keep_all`` subscribes with keep-all history (recorders: a
-        reader that falls behind queues).
+        reader that falls behind queues); ``newest`` keeps only the newest unread sample (a DER's measurements).
         """
-        qos = RECORDING if keep_all else PROFILES[topic.qos]
+        qos = RECORDING if keep_all else NEWEST if newest else PROFILES[topic.qos]
         sub = self.create_subscription(message_class(topic.type), topic.name, callback, qos, raw=raw)
         if gated and topic.kind not in UNGATED_KINDS:
             self._expected_writers.append((sub, len(topic.writers)))

@@ -188,14 +188,16 @@ class PlantNode(PlanNode):
             return
         self.telemetry.add(telemetry)
         der = command.der_id
-        if der not in self.answering:
+        # only an answer to the step in progress counts: a restarted DER first works through the measurements
+        # queued while its process started, and re-admitted then, it would hold up the plant and its neighbours
+        # (who wait for its packets of the current step) at every step until it caught up
+        if der not in self.answering or command.step != self.step:
             return
         if not self.answering[der]:
             self.answering[der] = True  # it answers again: rejoins from the next step
             self._note(f"DER {der} answers again at step {self.step}; it rejoins")
-        if command.step == self.step:
-            self.commands[der] = command
-            self.pending.discard(der)
+        self.commands[der] = command
+        self.pending.discard(der)
 
     def _note(self, text: str) -> None:
         self.notes.append(text)

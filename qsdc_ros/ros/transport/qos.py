@@ -10,6 +10,11 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 #: of 100 may already be overwritten: the writers keep 1000 samples (5-10 s of steps).
 LOCKSTEP = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
+#: what a DER reads its measurements with: only the newest one matters (the plant publishes step k + 1 once
+#: every DER answered step k, or counted it as disconnected), so a DER whose process started while the lockstep
+#: ran acts on the step in progress at once instead of working through the steps queued meanwhile
+NEWEST = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                    durability=DurabilityPolicy.VOLATILE)
 #: what recorders subscribe with: a recorder that falls behind queues instead of overwriting (KEEP_LAST
 #: would drop the oldest unread samples of a link once it lags by ``depth`` steps)
 RECORDING = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,

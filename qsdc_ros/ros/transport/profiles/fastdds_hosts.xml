@@ -26,16 +26,13 @@
     them, so trajectories were right either way). The kernel caps both at
     net.core.wmem_max / rmem_max (4 MiB here): raise those on
     hosts where they are lower.
-  * Transports: shared memory (between the processes of one host) and UDPv4 with
-    the wider peer range; shared memory never crosses hosts or network namespaces.
+  * Transports: UDPv4 with the wider peer range only, between the processes of one
+    host too: no shared memory, which loses a process killed with SIGKILL and
+    started again (fastdds_localhost.xml says how).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>qsdc_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
       <transport_descriptor>
         <transport_id>qsdc_udp</transport_id>
         <type>UDPv4</type>
@@ -48,7 +45,6 @@
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>qsdc_shm</transport_id>
           <transport_id>qsdc_udp</transport_id>
         </userTransports>
       </rtps>
