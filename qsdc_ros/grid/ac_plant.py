@@ -70,11 +70,20 @@ class AcPlant(MicrogridPlant):
     def _network_inputs(self) -> tuple:
         """(bus ids, source buses, source admittances, lines, shunts) of the present configuration (S)."""
         p = self.params
-        z_c = p.coupling_resistance + 1j * self.omega_nominal * p.coupling_inductance
-        y_src = np.where(self.connected, 1.0 / z_c, 0.0).astype(complex)
+        y_src = np.where(self.connected, 1.0 / self.coupling_impedance(), 0.0).astype(complex)
         lines = [(ln.a, ln.b, 1.0 / (ln.resistance + 1j * self.omega_nominal * ln.inductance)) for ln in p.lines]
         shunts = {bus: (pw - 1j * q) / p.voltage_ll ** 2 for bus, (pw, q) in self.loads.items()}
         return p.bus_ids, [p.der_bus[i] for i in self.ids], y_src, lines, shunts
+
+    def coupling_impedance(self) -> complex | np.ndarray:
+        """Impedance (Ohm) of the DERs' coupling branches at the nominal frequency: one value when every DER
+        has the file's common coupling, else one per DER (in id order)."""
+        p = self.params
+        common = p.coupling_resistance + 1j * self.omega_nominal * p.coupling_inductance
+        if not p.der_coupling:
+            return common
+        return np.array([p.der_coupling[i][0] + 1j * self.omega_nominal * p.der_coupling[i][1]
+                         if i in p.der_coupling else common for i in self.ids])
 
     def network(self) -> ReducedNetwork | FactorizedNetwork:
         """The network of the present configuration, dense (Kron-reduced) up to ``DENSE_BUSES`` buses and
@@ -111,10 +120,10 @@ class AcPlant(MicrogridPlant):
         for ln in p.lines:
             y = 1.0 / (ln.resistance + 1j * self.omega_nominal * ln.inductance)
             losses += 3.0 * abs(v_bus[bus_index[ln.a]] - v_bus[bus_index[ln.b]]) ** 2 * np.real(y)
-        z_c = p.coupling_resistance + 1j * self.omega_nominal * p.coupling_inductance
+        z_c = np.broadcast_to(self.coupling_impedance(), len(self.ids))
         for k, der in enumerate(self.ids):
             if self.connected[k]:
-                losses += 3.0 * abs(e[k] - v_bus[bus_index[p.der_bus[der]]]) ** 2 * np.real(1.0 / z_c)
+                losses += 3.0 * abs(e[k] - v_bus[bus_index[p.der_bus[der]]]) ** 2 * np.real(1.0 / z_c[k])
         return {"injected_w": injected, "loads_w": float(loads), "losses_w": float(losses)}
 
     def _droop_equilibrium(self) -> tuple[np.ndarray, np.ndarray]:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .graph import check_connected, check_electrically_connected, parse_edges
 from .params import der_sections, parse_grid_spec
@@ -37,6 +37,9 @@ class AcParameters:
     lines: tuple
     loads: dict
     communication: tuple
+    #: DER id -> (resistance in Ohm, inductance in H) of its own coupling branch, for the DERs whose entry
+    #: names one (a benchmark grid's units differ in rating); the others use the common coupling
+    der_coupling: dict = field(default_factory=dict)
 
     @property
     def ids(self) -> list[int]:
@@ -78,9 +81,13 @@ def parse_ac_parameters(p: Section) -> AcParameters:
     coupling.unknown_keys({"resistance", "inductance"})
     nominal.unknown_keys({"frequency", "voltage_ll"})
     coupling_z = _impedance(coupling)
-    der_bus, der_mg, droop = {}, {}, {}
+    der_bus, der_mg, droop, der_coupling = {}, {}, {}, {}
     for der_id, d in der_sections(p):
-        d.unknown_keys({"microgrid", "bus", "droop"})
+        d.unknown_keys({"microgrid", "bus", "droop", "coupling"})
+        if "coupling" in d.data:
+            own = d.section("coupling")
+            own.unknown_keys({"resistance", "inductance"})
+            der_coupling[der_id] = _impedance(own)
         der_bus[der_id] = d.integer("bus")
         der_mg[der_id] = d.integer("microgrid")
         droop[der_id] = d.quantity("droop", "droop_ac", above=0.0)
@@ -104,7 +111,8 @@ def parse_ac_parameters(p: Section) -> AcParameters:
         coupling_resistance=coupling_z[0], coupling_inductance=coupling_z[1],
         pinner_gain=p.quantity("pinner_gain", "gain_ac", above=0.0),
         dapi_gain=p.quantity("dapi_gain", "time", above=0.0),
-        der_bus=der_bus, der_microgrid=der_mg, droop=droop, lines=tuple(lines), loads=loads, communication=comm)
+        der_bus=der_bus, der_microgrid=der_mg, droop=droop, lines=tuple(lines), loads=loads, communication=comm,
+        der_coupling=der_coupling)
     check_electrically_connected(p, params.bus_ids, [(ln.a, ln.b) for ln in params.lines])
     return params
 
