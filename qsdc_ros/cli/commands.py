@@ -43,5 +43,7 @@ COMMANDS = {
     "detect": Command("security", "check pairs: false alarms and detection delay against the check fraction"),
     "keystore": Command("security", "make a keystore of fresh per-link keys for packet authentication"),
     "link": Command("links", "physical quantum links: key rates, reach and QSDC's photon budget per fiber length"),
+    "import": Command("imports", "a pandapower network (cigre-mv, mv-oberrhein, a JSON file) as an islanded AC "
+                                 "scenario"),
     "bench": Command("bench", "measure speed (not a test)"),
 }

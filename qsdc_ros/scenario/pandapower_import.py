@@ -372,17 +372,17 @@ def _bus_ids(grid: Island) -> dict:
 
 def events(grid: Island) -> tuple[dict, dict]:
     """(the load step, the lost DER) of the written scenario: {bus (pandapower), power W, reactive var},
-    {der id, rating VA}."""
+    {der id, rating VA} (None where every DER is above :data:`LOSS_LIMIT` of the capacity)."""
     total_p = sum(p for p, _ in grid.loads.values())
     total_q = sum(q for _, q in grid.loads.values())
     bus = max(grid.loads, key=lambda b: (grid.loads[b][0], -b))
     capacity = sum(d.rating for d in grid.ders)
     candidates = [(d.rating, -k) for k, d in enumerate(grid.ders) if d.rating <= LOSS_LIMIT * capacity]
-    if not candidates:
-        raise ImportRefused(f"{grid.name}: every DER is above {LOSS_LIMIT:.0%} of the capacity; no DER loss event")
+    step = {"bus": bus, "power": STEP_FRACTION * total_p, "reactive": STEP_FRACTION * total_q}
+    if not candidates:  # a few large units: losing any would overload the rest, so the scenario has none
+        return step, None
     rating, neg_k = max(candidates)
-    return ({"bus": bus, "power": STEP_FRACTION * total_p, "reactive": STEP_FRACTION * total_q},
-            {"der": -neg_k + 1, "rating": rating})
+    return step, {"der": -neg_k + 1, "rating": rating}
 
 
 def parameter_text(grid: Island) -> str:
@@ -453,15 +453,22 @@ def scenario_text(grid: Island, parameters: str) -> str:
     ids = _bus_ids(grid)
     links, _, fiber = communication(grid)
     capacity = sum(d.rating for d in grid.ders)
-    lost = grid.ders[loss["der"] - 1]
+    if loss is None:
+        loss_text, title_loss = (f"no DER is at most {LOSS_LIMIT:.0%} of the capacity ({capacity / 1e6:.6g} MVA), "
+                                 "so none is lost."), ""
+    else:
+        lost = grid.ders[loss["der"] - 1]
+        loss_text = (f"at {LOSS_AT:g} s the largest DER of at most {LOSS_LIMIT:.0%} of the capacity leaves (DER "
+                     f"{loss['der']}, {lost.table} {lost.index}, {loss['rating'] / 1e6:g} of {capacity / 1e6:.6g} "
+                     "MVA).")
+        title_loss = f", DER {loss['der']} lost at {LOSS_AT:g} s"
     out = [
         f"# {grid.description}, islanded: {len(grid.ders)} droop DERs (qsdc import pandapower {grid.name}).",
-        f"# A {STEP_FRACTION:.0%} load step at the bus of the largest load at {STEP_AT:g} s; at {LOSS_AT:g} s the "
-        f"largest DER of at most {LOSS_LIMIT:.0%} of the capacity leaves",
-        f"# (DER {loss['der']}, {lost.table} {lost.index}, {loss['rating'] / 1e6:g} of {capacity / 1e6:.6g} MVA).",
+        f"# A {STEP_FRACTION:.0%} load step at the bus of the largest load at {STEP_AT:g} s;",
+        f"# {loss_text}",
         f"name: {grid.name}",
-        f"title: {grid.name} islanded ({len(grid.ders)} DERs), {STEP_FRACTION:.0%} load step at {STEP_AT:g} s, "
-        f"DER {loss['der']} lost at {LOSS_AT:g} s",
+        f"title: {grid.name} islanded ({len(grid.ders)} DERs), {STEP_FRACTION:.0%} load step at {STEP_AT:g} s"
+        f"{title_loss}",
         "paper: (ours) benchmark grid",
         "kind: ac",
         f"parameters: {parameters}",
@@ -475,11 +482,13 @@ def scenario_text(grid: Island, parameters: str) -> str:
         "events:",
         f"  - {{type: load_step, at: {STEP_AT:g} s, bus: {ids[step['bus']]}, power: {_g(step['power'])} W, "
         f"reactive: {_g(step['reactive'])} var}}   # pandapower bus {step['bus']}",
-        f"  - {{type: disconnect, at: {LOSS_AT:g} s, der: {loss['der']}}}",
-        "# fiber length of each communication link: the length of the line path between the DERs' buses",
-        "fiber_km:",
     ]
-    out += [f"  \"{i}-{j}\": {_g(round(fiber[(i, j)], 9))} km" for i, j in links]
+    if loss is not None:
+        out.append(f"  - {{type: disconnect, at: {LOSS_AT:g} s, der: {loss['der']}}}")
+    if links:
+        out += ["# fiber length of each communication link: the length of the line path between the DERs' buses",
+                "fiber_km:"]
+        out += [f"  \"{i}-{j}\": {_g(round(fiber[(i, j)], 9))} km" for i, j in links]
     return "\n".join(out) + "\n"
 
 
