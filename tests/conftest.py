@@ -219,7 +219,14 @@ def ring_scenario(tmp_path_factory):
 
 
 @pytest.fixture(scope="session")
-def composed_ros_runs(request, tmp_path_factory, short_ac_step_load, ring_scenario):
+def short_mv_oberrhein(tmp_path_factory):
+    """mv-oberrhein (153 DERs) with its load step at 0.2 s, its DER loss at 0.3 s and t_end 0.4 s."""
+    return compressed_scenario(tmp_path_factory.mktemp("scenarios") / "mv-oberrhein-short.yaml", "mv-oberrhein",
+                               (0.2, 0.3), "0.4 s")
+
+
+@pytest.fixture(scope="session")
+def composed_ros_runs(request, tmp_path_factory, short_ac_step_load, ring_scenario, short_mv_oberrhein):
     """Fixture name -> output folder (or the exception it failed with) of the session's composed ROS runs, those
     that a collected test asks for, run at once (helpers.ros_runs: their start-up and shutdown waits overlap).
     Each with the patient timeouts; the nodes whose layout the tests do not check share a process."""
@@ -235,10 +242,19 @@ def composed_ros_runs(request, tmp_path_factory, short_ac_step_load, ring_scenar
         # ac-ring of 50 microgrids: 150 DERs, 50 to a process; plant and eavesdropper in one more; no run recorder
         "ring_150_ros": (str(ring_scenario), "qsdc", {"microgrids": "50"}, root / "ring",
                          dict(ders_per_process=50, compose=["core=plant,eavesdropper"], recorder=False)),
+        # mv-oberrhein: 153 DERs, 51 to a process; plant and eavesdropper in one more; no run recorder
+        "mv_oberrhein_ros": (str(short_mv_oberrhein), "qsdc", {}, root / "mv-oberrhein",
+                             dict(ders_per_process=51, compose=["core=plant,eavesdropper"], recorder=False)),
     }
     asked = {name for item in request.session.items for name in getattr(item, "fixturenames", ())}
     chosen = [name for name in runs if name in asked] or list(runs)
     return dict(zip(chosen, ros_runs([runs[name] for name in chosen], return_errors=True)))
+
+
+@pytest.fixture(scope="session")
+def mv_oberrhein_ros(composed_ros_runs) -> Path:
+    """The output folder of :func:`short_mv_oberrhein` over ROS (QSDC, 51 DERs to a process, no run recorder)."""
+    return _composed(composed_ros_runs, "mv_oberrhein_ros")
 
 
 def _composed(runs: dict, name: str) -> Path:

@@ -89,3 +89,12 @@ def test_the_150_der_ring_over_ros_is_bit_identical_to_the_batched_engine(ring_1
     links = inproc.scenario.spec.params.communication
     assert eve.complete and {t: eve.count(t) for t in eve.topics()} == {
         topics.channel_topic(a, b): inproc.scenario.n_steps for i, j in links for a, b in ((i, j), (j, i))}
+
+
+def test_mv_oberrhein_over_ros_is_bit_identical_to_in_process(mv_oberrhein_ros, short_mv_oberrhein, inproc_run):
+    """The 153-DER benchmark grid, 51 DER nodes to a process, with its load step and DER loss inside a 0.4 s run."""
+    inproc = inproc_run(str(short_mv_oberrhein), "qsdc", traffic=False)[0]
+    assert len(inproc.scenario.spec.ids) == 153 and [t for t, _ in inproc.events] == [0.2, 0.3]
+    ros = assert_bit_identical(mv_oberrhein_ros, inproc)
+    lost = inproc.scenario.spec.events[1].der
+    assert ros[f"connected_{lost}"][-1] == 0.0 and ros[f"connected_{lost}"][0] == 1.0
