@@ -36,7 +36,8 @@ def cmd_bench(args) -> int:
         if args.what == "quantum":
             result = bench.bench_quantum()
         elif args.what == "grid":
-            result = bench.bench_grid()
+            result = bench.bench_grid(scenario_name=args.scenario,
+                                      **({} if args.t_end is None else {"t_end": args.t_end}))
         elif args.what == "ros" and args.plan and len(load_plan(args.plan).hosts) > 1:
             result = bench.bench_hosts(args.plan, t_end, args.delay, args.loss)
         elif args.what == "ros":
@@ -66,7 +67,8 @@ def cmd_bench(args) -> int:
 def _bench_arguments(p) -> None:
     p.formatter_class = argparse.RawDescriptionHelpFormatter
     p.description = ("quantum: one step of a 4-qubit local register, fast path vs qutip.mesolve.\n"
-                     "grid: 60 s of ac-step-load with QSDC in process; wall time and real-time factor.\n"
+                     "grid: 60 s of ac-step-load (or --scenario) with QSDC in process; wall time and real-time\n"
+                     "     factor.\n"
                      "ros: a ROS run (default 15-DER ac-step-load, QSDC, eavesdropper and recorder,\n"
                      "     --ders-per-process N) against its floor: the same plan with the registry's\n"
                      "     'floor' controller (same nodes and messages, no DER computation).\n"
@@ -80,7 +82,8 @@ def _bench_arguments(p) -> None:
                      "     pulses, the per-pulse path's pulses per CPU second, 40 GHz links for 30 s.\n"
                      "The benchmarks are testbed/bench.py of the source tree: run them from a checkout.")
     p.add_argument("what", choices=["quantum", "grid", "ros", "scale", "memory", "netns", "link"])
-    p.add_argument("--t-end", type=real(above=0), help=f"ros: simulated seconds per run (default {T_END:g}); scale: "
+    p.add_argument("--t-end", type=real(above=0), help=f"grid: simulated seconds (default 60); ros: simulated "
+                                                      f"seconds per run (default {T_END:g}); scale: "
                                                       f"per size (default {T_END:g}); memory: simulated seconds "
                                                       f"(default {LONG_T_END:g})")
     p.add_argument("--microgrids", type=whole(3), default=500, help="memory: M of the ac-ring run (default 500)")
@@ -94,7 +97,7 @@ def _bench_arguments(p) -> None:
                         f"of ac-step-load's in one)")
     p.add_argument("--compose", action="append", metavar="NAME=NODES",
                    help="ros: one process for NODES, e.g. lockstep=plant,der1-15 (as qsdc plan --compose)")
-    p.add_argument("--scenario", default="ac-step-load", help="ros: the scenario (default ac-step-load)")
+    p.add_argument("--scenario", default="ac-step-load", help="grid, ros: the scenario (default ac-step-load)")
     p.add_argument("--plan", help="ros: measure this plan file instead (its t_end is replaced by --t-end); a plan "
                                   "over several hosts runs them in network namespaces on this machine (root)")
     p.add_argument("--delay", type=real(low=0), default=0.0, metavar="MS",
