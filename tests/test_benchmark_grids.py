@@ -55,6 +55,8 @@ def test_qsdc_import_writes_the_same_files_twice_and_says_what_it_removed_and_sc
     assert list(outputs[0]) == ["cigre-mv.params.yaml", "cigre-mv.yaml"] and outputs[0] == outputs[1]
     printed = capsys.readouterr().out
     assert "removed: 2 trafo" in printed and "HV side" in printed and "scaled the loads by" in printed
+    # the count of the parts with the tie switches open, and closing them joins the two
+    assert "falls into 2 parts (11 buses with 15 DERs; 3 buses with 0 DERs); with every switch closed, 1" in printed
     scenario = load_scenario(str(tmp_path / "a" / "cigre-mv.yaml"))  # runs without the package's copy
     assert scenario.spec.params.source.endswith("cigre-mv.params.yaml") and len(scenario.spec.ids) == 15
 

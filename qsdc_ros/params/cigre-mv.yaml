@@ -8,6 +8,7 @@
 #   removed: 1 ext_grid (ext_grid indices 0)
 #   removed: 1 buses of another voltage level (the HV side): 0
 #   removed: every switch closed (3 of 8 were open; 0 bus-bus switches merge their buses)
+#   parts: with the switches as shipped the network falls into 2 parts (11 buses with 15 DERs; 3 buses with 0 DERs); with every switch closed, 1
 #   loads scaled by 0.0299382: 44.7422 MW + 11.04 Mvar -> 50% of the DERs' capacity
 name: cigre-mv
 nominal:

@@ -8,6 +8,7 @@
 #   removed: 2 ext_grid (ext_grid indices 0-1)
 #   removed: 2 buses of another voltage level (the HV side): 58, 318
 #   removed: every switch closed (6 of 322 were open; 0 bus-bus switches merge their buses)
+#   parts: with the switches as shipped the network falls into 2 parts (108 buses with 93 DERs; 69 buses with 60 DERs); with every switch closed, 1
 #   loads scaled by 0.297363: 37.116 MW + 7.53673 Mvar -> 50% of the DERs' capacity
 name: mv-oberrhein
 nominal:

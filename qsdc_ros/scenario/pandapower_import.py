@@ -106,6 +106,7 @@ class Island:
     load_before: tuple   # (W, var) before scaling
     removed: list = field(default_factory=list)   # one line each: what islanding removed
     dropped: list = field(default_factory=list)   # one line each: parts and elements dropped
+    parts: str = ""                               # the parts with the switches as shipped, and with all closed
 
 
 def load_network(network: str):
@@ -257,6 +258,7 @@ def island(net, name: str, description: str = "") -> Island:
         bus = union.find(int(row.bus))
         p, q = loads_raw.get(bus, (0.0, 0.0))
         loads_raw[bus] = (p + float(row.p_mw) * scaling * 1e6, q + float(row.q_mvar) * scaling * 1e6)
+    shipped = _shipped_parts(net, kept, [int(row["bus"]) for _, _, row in units])
     # the parts
     parts = _Union(sorted({union.find(b) for b in kept}))
     for ln in lines:
@@ -273,6 +275,12 @@ def island(net, name: str, description: str = "") -> Island:
             raise ImportRefused(f"{name}: a part of {len(members)} buses ({_ids(members)}) carries {load / 1e6:.3g} "
                                 "MW of load and no generation, even with every switch closed")
         dropped.append(f"a part of {len(members)} buses with neither generation nor load: {_ids(members)}")
+    if len(shipped) > 1:
+        parts_note = (f"with the switches as shipped the network falls into {len(shipped)} parts ("
+                      + "; ".join(f"{n} buses with {d} DERs" for n, d in shipped)
+                      + f"); with every switch closed, {len(part_of)}")
+    else:
+        parts_note = "one part with the switches as shipped"
     if len(with_der) > 1:
         raise ImportRefused(f"{name}: falls into {len(with_der)} parts with generation even with every switch "
                             "closed; the importer makes one microgrid")
@@ -286,7 +294,30 @@ def island(net, name: str, description: str = "") -> Island:
     scale = LOAD_FRACTION * capacity / total_p
     loads = {b: (p * scale, q * scale) for b, (p, q) in sorted(loads_raw.items())}
     return Island(name, description, float(net.f_hz), vn_kv * 1e3, buses, ders, lines, loads, scale,
-                  (total_p, total_q), removed, dropped)
+                  (total_p, total_q), removed, dropped, parts_note)
+
+
+def _shipped_parts(net, kept, unit_buses) -> list[tuple[int, int]]:
+    """(buses, DERs) of each part of the kept buses with the switches as the file has them, largest first."""
+    parts = _Union(kept)
+    open_lines = set()
+    for _, row in _rows(_table(net, "switch")):
+        if row.et == "l" and not bool(row.closed):
+            open_lines.add(int(row.element))
+        elif row.et == "b" and bool(row.closed) and int(row.bus) in parts.parent and int(row.element) in parts.parent:
+            parts.join(int(row.bus), int(row.element))
+    for index, row in _rows(_table(net, "line")):
+        a, b = int(row.from_bus), int(row.to_bus)
+        if bool(row.in_service) and int(index) not in open_lines and a in parts.parent and b in parts.parent:
+            parts.join(a, b)
+    size: dict = {}
+    for bus in kept:
+        size[parts.find(bus)] = size.get(parts.find(bus), 0) + 1
+    ders = {root: 0 for root in size}
+    for bus in unit_buses:
+        if bus in parts.parent:
+            ders[parts.find(bus)] += 1
+    return sorted(((size[r], ders[r]) for r in size), reverse=True)
 
 
 def _ids(values) -> str:
@@ -403,6 +434,7 @@ def parameter_text(grid: Island) -> str:
         "# Islanding:",
         *[f"#   removed: {line}" for line in grid.removed],
         *[f"#   dropped: {line}" for line in grid.dropped],
+        f"#   parts: {grid.parts}",
         f"#   loads scaled by {grid.load_scale:.6g}: {grid.load_before[0] / 1e6:.6g} MW + "
         f"{grid.load_before[1] / 1e6:.6g} Mvar -> {LOAD_FRACTION:.0%} of the DERs' capacity",
         f"name: {grid.name}",
@@ -500,6 +532,7 @@ def report(grid: Island) -> list[str]:
             f"{len(grid.lines)} lines at {grid.voltage_ll / 1e3:g} kV, islanded",
             *[f"removed: {line}" for line in grid.removed],
             *[f"dropped: {line}" for line in grid.dropped],
+            f"parts: {grid.parts}",
             f"scaled the loads by {grid.load_scale:.4g}: {grid.load_before[0] / 1e6:.4g} MW + "
             f"{grid.load_before[1] / 1e6:.4g} Mvar -> {LOAD_FRACTION * capacity / 1e6:.4g} MW + "
             f"{grid.load_before[1] * grid.load_scale / 1e6:.4g} Mvar ({LOAD_FRACTION:.0%} of the DERs' capacity)",
