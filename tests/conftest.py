@@ -242,9 +242,9 @@ def composed_ros_runs(request, tmp_path_factory, short_ac_step_load, ring_scenar
         # ac-ring of 50 microgrids: 150 DERs, 50 to a process; plant and eavesdropper in one more; no run recorder
         "ring_150_ros": (str(ring_scenario), "qsdc", {"microgrids": "50"}, root / "ring",
                          dict(ders_per_process=50, compose=["core=plant,eavesdropper"], recorder=False)),
-        # mv-oberrhein: 153 DERs, 51 to a process; plant and eavesdropper in one more; no run recorder
+        # mv-oberrhein: 153 DERs, 51 to a process; the plant in one more; no eavesdropper (418 taps), no recorder
         "mv_oberrhein_ros": (str(short_mv_oberrhein), "qsdc", {}, root / "mv-oberrhein",
-                             dict(ders_per_process=51, compose=["core=plant,eavesdropper"], recorder=False)),
+                             dict(ders_per_process=51, eavesdropper=False, recorder=False)),
     }
     asked = {name for item in request.session.items for name in getattr(item, "fixturenames", ())}
     chosen = [name for name in runs if name in asked] or list(runs)
@@ -253,7 +253,8 @@ def composed_ros_runs(request, tmp_path_factory, short_ac_step_load, ring_scenar
 
 @pytest.fixture(scope="session")
 def mv_oberrhein_ros(composed_ros_runs) -> Path:
-    """The output folder of :func:`short_mv_oberrhein` over ROS (QSDC, 51 DERs to a process, no run recorder)."""
+    """The output folder of :func:`short_mv_oberrhein` over ROS (QSDC, 51 DERs to a process, the plant apart; no
+    eavesdropper or run recorder)."""
     return _composed(composed_ros_runs, "mv_oberrhein_ros")
 
 
