@@ -559,10 +559,5 @@ def import_network(network: str, out: Path) -> tuple[Island, Path, Path]:
     return grid, scenario, params
 
 
-def bus_index_map(grid: Island) -> dict:
-    """pandapower bus index -> scenario bus id (for checks against pandapower)."""
-    return _bus_ids(grid)
-
-
 __all__ = ["NETWORKS", "ImportRefused", "Island", "load_network", "island", "communication", "events",
-           "parameter_text", "scenario_text", "report", "write", "import_network", "bus_index_map"]
+           "parameter_text", "scenario_text", "report", "write", "import_network"]
