@@ -22,7 +22,9 @@ from qsdc_ros.spec.params import PARAMS_DIR
 pp = pytest.importorskip("pandapower")  # a dev dependency (pyproject.toml); the import alone needs it
 logging.getLogger("pandapower").setLevel(logging.ERROR)
 
-NETWORKS = list(importer.NETWORKS)
+#: the 153-DER grid's runs and power flow are the slow half (the full suite runs them; -m "not slow" the CIGRE half)
+NETWORKS = [pytest.param(name, marks=[pytest.mark.slow] if name == "mv-oberrhein" else [])
+            for name in importer.NETWORKS]
 #: the sharing bound docs/benchmark-grids.md states: (max - min) / mean of n_i P_i at the end of each event's
 #: interval, under QSDC
 SHARING_BOUND = 0.01
