@@ -32,13 +32,17 @@ SHARING_BOUND = 0.01
 
 @pytest.fixture(scope="module")
 def nets():
-    """name -> a function giving a fresh copy of pandapower's own network of that name (built once)."""
-    import pandapower.networks as pn
+    """``nets(name)``: a fresh copy of pandapower's own network ``name`` (each built once, when first asked for)."""
+    built = {}
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        built = {"cigre-mv": pn.create_cigre_network_mv(with_der="all"), "mv-oberrhein": pn.mv_oberrhein()}
-    return lambda name: copy.deepcopy(built[name])
+    def net(name):
+        if name not in built:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                built[name] = importer.load_network(name)
+        return copy.deepcopy(built[name])
+
+    return net
 
 
 @pytest.mark.parametrize("name", NETWORKS)
