@@ -74,7 +74,8 @@ def test_replay_publishes_every_message_with_the_recorded_timing(ros_domain, mon
     try:
         rate = 2.0
         called = time.monotonic()
-        counts = replay(BAG, rate=rate, topics=[TOPIC], wait_s=2.0, domain_id=domain_id)
+        # a generous wait for the listener's match: replay starts as soon as it is there
+        counts = replay(BAG, rate=rate, topics=[TOPIC], wait_s=60.0, domain_id=domain_id)
         deadline = time.monotonic() + 60
         while len(arrivals) < len(recorded) and time.monotonic() < deadline:
             time.sleep(0.05)

@@ -12,6 +12,10 @@ from ..transport.message_types import message_class
 from ..transport.qos import LOCKSTEP
 
 
+#: longest wait (s) after the last message for every reader's acknowledgement (it returns as soon as they all came)
+ACK_WAIT_S = 30.0
+
+
 def replay(path, rate: float = 1.0, topics=None, wait_s: float = 1.0, progress=None,
            domain_id: int | None = None) -> dict[str, int]:
     """Publish every message of ``path`` (optionally only ``topics``) into the current ROS domain.
@@ -67,7 +71,12 @@ def replay(path, rate: float = 1.0, topics=None, wait_s: float = 1.0, progress=N
             counts[topic] += 1
             if progress and (k % 1000 == 0 or k == len(messages) - 1):
                 progress(k + 1, len(messages))
-        wait_for_acks(pubs.values(), 2.0)  # let the last messages reach every reader before the node goes
+        # the last messages must reach every reader before the node goes: a reader behind on a loaded machine
+        # would lose what its writer still held
+        late = wait_for_acks(pubs.values(), ACK_WAIT_S)
+        if late:
+            node.get_logger().warning(f"not every reader acknowledged {', '.join(p.topic_name for p in late)} "
+                                      f"within {ACK_WAIT_S:g} s; they may miss the last messages")
         return counts
     finally:
         shutdown(ctx, executor, node)
