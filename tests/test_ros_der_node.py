@@ -223,3 +223,24 @@ def test_der_parameters_from_a_ros_params_file(tmp_path, ros_domain):
     finally:
         status = stop_process(proc, signal.SIGINT)
     assert status == 0
+
+
+def test_a_flood_of_unreadable_commands_is_counted_not_noted_one_by_one(ros_domain):
+    """The plant notes the first few unreadable commands in full and counts the rest (its warnings, which go into
+    summary.json, stay short under a flood); the count is on /diagnostics and noted once at the end."""
+    from qsdc_ros.ros.nodes.plant_node import NOTED_REJECTIONS, PlantNode
+
+    domain_id, _env = ros_domain
+    ctx = init_context(domain_id=domain_id)
+    plant = PlantNode(ctx, build_plan("three-node", "qsdc", eavesdropper=False, recorder=False))
+    try:
+        for k in range(500):
+            plant.on_command(bytes([k % 256]) * (k % 40))
+        assert plant.rejected == {"command": 500}
+        assert len(plant.notes) == NOTED_REJECTIONS and all("unreadable command" in n for n in plant.notes)
+        assert plant.status().values["rejected_commands"] == 500
+        plant._note_rejections()
+        assert plant.notes[-1].startswith("500 unreadable commands ignored in all")
+    finally:
+        plant.destroy_node()
+        rclpy.shutdown(context=ctx)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import time
+from collections import Counter
 
 from std_msgs.msg import String
 
@@ -29,6 +30,10 @@ from .diagnostics import ERROR, OK, WARN, Status
 from .hosting import host
 from .plan_node import PlanNode
 from .runtime import spin_until
+
+#: of each kind of unreadable input (a command, an alarm, a BB84 outcome), this many are noted in full in the
+#: run's warnings and log; the rest are counted, and the count is noted once at the end
+NOTED_REJECTIONS = 3
 
 
 class PlantNode(PlanNode):
@@ -80,6 +85,7 @@ class PlantNode(PlanNode):
         self.answering = {i: True for i in self.ids}
         self.telemetry = TelemetryLog(self.ids)
         self.notes: list[str] = []
+        self.rejected = Counter()  # kind of unreadable input -> how many were ignored
         self.names = self.plant.column_names()
         self.end = None  # RunEnd, once announced
         self.alarms: list[tuple] = []  # (step, der, arrival, alarm): in the in-process engine's order once sorted
@@ -135,7 +141,9 @@ class PlantNode(PlanNode):
         message = head + (f"; not answering: DER(s) {', '.join(map(str, lost))}" if lost else "")
         return Status(level, message, {"steps_done": done, "steps": total, "steps_per_s": rate,
                                        "real_time_factor": rtf, "ders": len(self.ids),
-                                       "ders_not_answering": lost})
+                                       "ders_not_answering": lost,
+                                       **{f"rejected_{k.replace(' ', '_').lower()}s": n
+                                          for k, n in sorted(self.rejected.items())}})
 
     def all_ready(self) -> bool:
         """Every expected node announced ready and every publisher of ours has its readers."""
@@ -154,7 +162,7 @@ class PlantNode(PlanNode):
                     raise ValueError(f"no exchange {entry.get('end')!r} end of link {link!r} in this run")
                 self.key_ends[link, entry["end"]] = dict(entry)
         except (ValueError, KeyError, TypeError, AttributeError) as exc:
-            self._note(f"unreadable BB84 outcome ignored: {exc}")
+            self._reject("BB84 outcome", exc)
 
     def _settle_keys(self) -> None:
         """Both ends' outcomes -> the run's keys.json, and a note for each refused link (in link order)."""
@@ -178,13 +186,13 @@ class PlantNode(PlanNode):
             alarm["t"] = step * self.scenario.settings["dt"]  # the step's time as the plant computes it (the stamp
             self.alarms.append((step, int(alarm["der"]), len(self.alarms), alarm))  # rounds it to ns)
         except (ValueError, KeyError, TypeError) as exc:
-            self._note(f"unreadable alarm ignored: {exc}")
+            self._reject("alarm", exc)
 
     def on_command(self, data: bytes) -> None:
         try:
             command, telemetry = wire.decode_report(data)
         except wire.WireError as exc:
-            self._note(f"undecodable command ignored: {exc}")
+            self._reject("command", exc)
             return
         self.telemetry.add(telemetry)
         der = command.der_id
@@ -202,6 +210,19 @@ class PlantNode(PlanNode):
     def _note(self, text: str) -> None:
         self.notes.append(text)
         self.get_logger().warning(text)
+
+    def _reject(self, kind: str, exc: Exception) -> None:
+        """Count an unreadable input of ``kind``; the first :data:`NOTED_REJECTIONS` of a kind are noted in full (a
+        flood of them neither fills the run's warnings nor the log)."""
+        self.rejected[kind] += 1
+        if self.rejected[kind] <= NOTED_REJECTIONS:
+            self._note(f"unreadable {kind} ignored: {exc}")
+
+    def _note_rejections(self) -> None:
+        """At the end: how many unreadable inputs of each kind were ignored, where more than were noted."""
+        for kind, n in sorted(self.rejected.items()):
+            if n > NOTED_REJECTIONS:
+                self._note(f"{n} unreadable {kind}s ignored in all (the first {NOTED_REJECTIONS} are noted above)")
 
     def _publish_state(self, step: int) -> None:
         row = self.plant.last_row()
@@ -257,6 +278,7 @@ class PlantNode(PlanNode):
                 if lag > 0:
                     spin_until(executor, lambda: False, lag, stop)
         wall = time.perf_counter() - started
+        self._note_rejections()
         lost = [self.plan.ders()[i] for i in self.ids if not self.answering[i]]
         if lost:
             self._note(f"not answering at the end: {self.by_host(lost)}")
