@@ -11,7 +11,8 @@ the register's business, :mod:`.lossy_register`); on a check step both copies ar
 measured against the check state, the outcomes go to the link's CUSUM and
 the pair is not used; on a data step Rz(-k_ij) takes the key off both copies.
 After an alarm, or when the link has no key (refused), the receiver leaves
-the link out.
+the link out; so it does, for that step, when the link's key pool could not cover
+the step (``key_mode = otp``: the stream draws None, the sender sent nothing).
 """
 
 from __future__ import annotations
@@ -25,9 +26,12 @@ from ..security.sequential_test import CusumDesign, CusumMonitor
 from .signals import TwinPair, identical_twins
 
 
-def link_pair(stream: LinkKeyStream, step: int, theta: float, phase: float) -> TwinPair:
-    """The pair the sender puts on a keyed link at ``step``: its state (theta, phase + k) or the check pair (rad)."""
+def link_pair(stream: LinkKeyStream, step: int, theta: float, phase: float) -> TwinPair | None:
+    """The pair the sender puts on a keyed link at ``step``: its state (theta, phase + k) or the check pair (rad);
+    None on a step the link's pool could not cover."""
     draw = stream.draw(step)
+    if draw is None:  # a starved step (key_mode = otp): nothing is sent
+        return None
     if draw.check:
         return identical_twins(qubit_state(draw.theta_c, draw.phi_c))
     return identical_twins(qubit_state(theta, phase + draw.phase_key))
@@ -60,7 +64,8 @@ class IncomingLink:
         How a copy crosses the physical link (fiber, detectors); None for the ideal channel.
     """
 
-    __slots__ = ("source", "destination", "seed", "stream", "noise", "monitor", "refused", "raised", "arrival")
+    __slots__ = ("source", "destination", "seed", "stream", "noise", "monitor", "refused", "raised", "arrival",
+                 "starved")
 
     def __init__(self, source: int, destination: int, seed: int, stream: LinkKeyStream | None = None,
                  channel_noise: float = 0.0, design: CusumDesign | None = None, refused: str | None = None,
@@ -69,11 +74,16 @@ class IncomingLink:
         self.stream, self.noise, self.refused, self.arrival = stream, channel_noise, refused, arrival
         self.monitor = CusumMonitor(design) if design is not None and stream is not None else None
         self.raised = False  # set by the copy that raised the alarm, cleared by the controller
+        self.starved = 0  # steps the link's key pool could not cover (key_mode = otp)
 
     @property
     def listening(self) -> bool:
         """False once the link is refused or alarmed: its packets are no longer needed nor used."""
         return self.refused is None and not (self.monitor is not None and self.monitor.alarmed)
+
+    def expects(self, step: int) -> bool:
+        """True when a packet of ``step`` is needed: the link is listening and (otp) its pool covered the step."""
+        return self.listening and (self.stream is None or self.stream.draw(step) is not None)
 
     def through_channel(self, pair: TwinPair) -> TwinPair:
         """``pair`` as it leaves the channel model (depolarized with probability p per qubit), as held given its
@@ -98,10 +108,13 @@ class IncomingLink:
         """The copies to evolve with (key taken off), or None on a check step or when not listening."""
         if not self.listening:
             return None
+        draw = None if self.stream is None else self.stream.draw(step)
+        if self.stream is not None and draw is None:  # starved: the sender sent nothing
+            self.starved += 1
+            return None
         pair = self.through_channel(pair)
         if self.stream is None:
             return pair
-        draw = self.stream.draw(step)
         if draw.check:
             for failed in self.check(step, pair):
                 if self.monitor is not None and self.monitor.observe(failed):

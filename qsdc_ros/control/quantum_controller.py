@@ -35,6 +35,7 @@ from ..quantum.measurement import measure_expectation, readout_qdc, readout_qsdc
 from ..quantum.register import LocalRegister
 from ..quantum.states import depolarize, qubit_state
 from ..security.link_keys import LinkKeys
+from ..security.otp import THETA_BITS, theta_on_grid
 from ..security.sequential_test import CusumDesign
 from .links import IncomingLink, link_pair
 from .lossy_register import lossy_readout
@@ -97,6 +98,9 @@ class QuantumController:
         step where one of its outgoing links sends a check pair, the DER prepares its own qubit
         and its data pairs with that check state's theta, so that an eavesdropper on several of
         its links cannot spot the check by a theta that differs from the other links'.
+    theta_grid : bool
+        Draw theta on the grid of the one-time-pad mode's check states (pi (m + 1/2) / 2^8, m uniform), so that
+        data and check states have the same distribution (``key_mode = otp``).
 
     Attributes
     ----------
@@ -104,13 +108,15 @@ class QuantumController:
         Every alarm this DER raised, in order; it stops using those links.
     silent_steps : collections.Counter
         Neighbour id -> steps in which none of its copies arrived in any repetition (with shots; lossy links).
+    starved_steps : dict of int to int
+        Neighbour id -> steps its link's key pool could not cover (``key_mode = otp``), left out.
     """
 
     def __init__(self, der_id: int, mode: str, phase0: float, seed: int, pinner_gain: float = 1.0,
                  shots: int = 0, integrator: str = "first-order", theta0: float | None = None,
                  check_pinner_range: bool = False, link_keys: LinkKeys | None = None,
                  check_fraction: float = 0.0, channel_noise: float = 0.0, cusum: CusumDesign | None = None,
-                 neighbours=(), arrivals: Mapping[int, CopyArrival] | None = None):
+                 neighbours=(), arrivals: Mapping[int, CopyArrival] | None = None, theta_grid: bool = False):
         if mode not in MODES:
             raise ValueError(f"unknown quantum controller mode {mode!r}; choose one of {MODES}")
         if pinner_gain <= 0:
@@ -127,6 +133,7 @@ class QuantumController:
         self.seed = seed
         self.rng = der_rng(seed, der_id)
         self._theta0 = theta0
+        self.theta_grid = theta_grid
         self._prepared: tuple[int, float, float, TwinPair] | None = None
         self._sent: dict[int, TwinPair | None] = {}
         self.telemetry: Telemetry | None = None
@@ -147,6 +154,8 @@ class QuantumController:
         if self._theta0 is not None:
             theta, self._theta0 = self._theta0, None
             return theta
+        if self.theta_grid:
+            return theta_on_grid(int(self.rng.integers(1 << THETA_BITS)))
         theta = 0.0
         while theta == 0.0:  # open interval (0, pi)
             theta = self.rng.uniform(0.0, np.pi)
@@ -186,7 +195,7 @@ class QuantumController:
         for j in self.neighbours:
             if self.link_keys.usable(self.der_id, j):
                 draw = self._stream(self.der_id, j).draw(step)
-                if draw.check:
+                if draw is not None and draw.check:
                     return draw.theta_c
         return theta
 
@@ -210,9 +219,16 @@ class QuantumController:
             self._incoming[source] = link
         return link
 
-    def listens_to(self, source: int) -> bool:
-        """False for a link this DER does not use (refused, or stopped after an alarm): do not wait for it."""
-        return self.incoming(source).listening
+    def listens_to(self, source: int, step: int | None = None) -> bool:
+        """False for a link this DER does not use (refused, or stopped after an alarm), or (given ``step``) whose
+        key pool could not cover ``step``: do not wait for it."""
+        link = self.incoming(source)
+        return link.listening if step is None else link.expects(step)
+
+    @property
+    def starved_steps(self) -> dict[int, int]:
+        """Neighbour id -> steps its link's pool could not cover (``key_mode = otp``); only links with some."""
+        return {j: link.starved for j, link in sorted(self._incoming.items()) if link.starved}
 
     def update(self, measurement: Measurement, received: Mapping[int, TwinPair], dt: float) -> Command:
         """Run one control step; ``received`` maps neighbour id -> its pair for this step, as it arrived.
@@ -230,12 +246,12 @@ class QuantumController:
             log.warning(self.warnings[-1])
         rotation = pinner - self.phase
         links = [self.incoming(j) for j in measurement.neighbors]
-        missing = [link.source for link in links if link.listening and link.source not in received]
+        missing = [link.source for link in links if link.source not in received and link.expects(measurement.step)]
         if missing:
             raise KeyError(f"DER {self.der_id} step {measurement.step}: no pair from neighbours {missing}")
         pairs, used = [], []
         for link in links:
-            pair = link.accept(measurement.step, received[link.source]) if link.listening else None
+            pair = link.accept(measurement.step, received.get(link.source)) if link.listening else None
             if link.raised:
                 link.raised = False
                 self._alarm(link, measurement)

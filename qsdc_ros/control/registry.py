@@ -18,11 +18,13 @@ import numpy as np
 from ..link.scenario_links import incoming_arrivals
 from ..quantum.states import qubit_state
 from ..security.link_keys import LinkKeys
+from ..security.otp import OtpLinkKeys
 from ..security.sequential_test import design_cusum
 from ..spec.errors import ScenarioError
 from ..spec.graph import neighbours
 from .classical_batch import DapiBatch, DroopBatch
 from .dapi import DapiController, DroopOnly
+from .otp_keys import otp_link_keys
 from .quantum_batch import QuantumBatch
 from .quantum_controller import QuantumController
 from .signals import Command, Measurement, Telemetry, TwinPair
@@ -102,12 +104,15 @@ def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
                                 "check pairs over links that lose copies are not modelled (a lost check copy "
                                 f"cannot be measured); use check_fraction=0 or link=ideal (link={s['link']}, "
                                 f"fiber_km={s['fiber_km']:g})")
+        otp = s.get("key_mode", "stream") == "otp"
+        if otp and not isinstance(link_keys, OtpLinkKeys):
+            link_keys = otp_link_keys(scenario, der_id)
         if link_keys is None:
             if s["link_keys"] == "bb84":
                 raise ValueError("BB84 link keys come out of the key exchange: run it first "
                                  "(qsdc_ros.security.key_exchange.exchange_keys) and pass its link_keys")
             link_keys = LinkKeys.pre_shared(s["key_seed"], scenario.communication_edges)
-        out.update(link_keys=link_keys, check_fraction=s["check_fraction"],
+        out.update(link_keys=link_keys, check_fraction=s["check_fraction"], theta_grid=otp,
                    cusum=design_cusum(s["channel_noise"], s["check_fraction"], s["dt"]) if s["check_fraction"]
                    else None, neighbours=neighbours(scenario.communication_edges, der_id))
     return out

@@ -15,10 +15,12 @@ cannot reproduce it (:func:`per_der_reason`) or when asked for (``path="per-der"
 from __future__ import annotations
 
 from ..control.registry import controller_kind
+from ..control.otp_keys import pool_sizes, pool_summaries
 from ..link.scenario_links import lossy
 from ..scenario.loader import Scenario
 from ..security.key_exchange import exchange_keys, refused_line
 from ..security.link_keys import LinkKeys
+from ..security.otp import OtpLinkKeys
 from .batched import run_batched
 from .factory import build_controller, build_plant, check_controller
 from .result import RunResult, TelemetryLog
@@ -109,7 +111,18 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=steps.wall_s,
                      warnings=warnings, events=plant.fired_events(), alarms=[a.as_dict() for a in alarms],
                      engine_path=f"per-der ({reason or 'asked for'})", setup_s=steps.setup_s,
-                     key_exchange=key_exchange, silent_copies=silent_copies(controllers))
+                     key_exchange=key_exchange, silent_copies=silent_copies(controllers),
+                     **otp_pools(controllers, scenario.n_steps))
+
+
+def otp_pools(controllers, steps: int) -> dict:
+    """``key_pools`` (per link: starved steps, bits, blocks) and ``key_pool_sizes`` (per link and step) of a
+    run in ``key_mode = otp``, every link's stream drawn through the last step; {} in any other mode."""
+    keys = {i: c.link_keys for i, c in controllers.items() if isinstance(getattr(c, "link_keys", None), OtpLinkKeys)}
+    for k in keys.values():
+        for stream in k.streams.values():
+            stream.draw(steps - 1)
+    return {"key_pools": pool_summaries(keys), "key_pool_sizes": pool_sizes(keys, steps)} if keys else {}
 
 
 def silent_copies(controllers) -> dict[str, int]:

@@ -131,12 +131,17 @@ class RunResult:
         The BB84 exchange before the run (``link_keys = bb84``), shaped as ``qsdc keys`` writes ``keys.json``.
     silent_copies : dict of str to int, optional
         Over lossy physical links with shots: ``"i>j"`` -> steps in which none of i's copies reached j.
+    key_pools : dict of str to dict, optional
+        ``key_mode = otp``: ``"i>j"`` -> what its key pool did (``starved_steps``, bits taken and added, blocks).
+    key_pool_sizes : dict of str to list of int, optional
+        ``key_mode = otp``: ``"i>j"`` -> the pool's size (bits) at each step, before its draw (``key_pools.csv``).
     """
 
     def __init__(self, scenario: Scenario, engine: str, controller: str, columns, telemetry,
                  wall_s: float = float("nan"), warnings: list | None = None, events: list | None = None,
                  engine_path: str | None = None, setup_s: float = float("nan"), alarms: list | None = None,
-                 key_exchange: dict | None = None, silent_copies: dict | None = None):
+                 key_exchange: dict | None = None, silent_copies: dict | None = None,
+                 key_pools: dict | None = None, key_pool_sizes: dict | None = None):
         self.scenario, self.engine, self.controller = scenario, engine, controller
         self.columns, self.telemetry = Trajectory.from_columns(columns), Trajectory.from_columns(telemetry)
         self.wall_s, self.engine_path, self.setup_s = wall_s, engine_path, setup_s
@@ -144,6 +149,7 @@ class RunResult:
         self.alarms = list(alarms or [])
         self.key_exchange = key_exchange
         self.silent_copies = dict(silent_copies or {})
+        self.key_pools, self.key_pool_sizes = dict(key_pools or {}), dict(key_pool_sizes or {})
         self.metrics = metrics.compute(scenario, columns)
 
     @property
@@ -173,6 +179,7 @@ class RunResult:
             "events": [{"t": t, "event": e} for t, e in self.events],
             "alarms": self.alarms,
             **({"silent_copies": self.silent_copies} if self.silent_copies else {}),
+            **({"key_pools": self.key_pools} if self.key_pools else {}),
             "metrics": self.metrics,
         }
 
@@ -188,13 +195,31 @@ class RunResult:
         if self.key_exchange is not None:
             paths.append(outdir / "keys.json")
             paths[-1].write_text(json.dumps(self.key_exchange, indent=2) + "\n")
+        if self.key_pool_sizes:
+            paths.append(outdir / "key_pools.csv")
+            write_columns_csv(paths[-1], pool_columns(self.key_pool_sizes, self.scenario.settings["dt"]))
         return paths
 
     def plot(self, outdir: Path) -> list[Path]:
         """Draw the scenario's plots as PNG files in ``outdir``."""
         from ..plots import plot_run
 
-        return plot_run(self, Path(outdir))
+        paths = plot_run(self, Path(outdir))
+        if self.key_pool_sizes:
+            from ..plots.key_pools import plot_key_pools
+
+            paths.append(plot_key_pools(self.key_pool_sizes, self.scenario.settings["dt"],
+                                        {k: v["bits_per_step"] for k, v in self.key_pools.items()}, Path(outdir),
+                                        f"{self.scenario.name}, {self.controller}, key_mode=otp"))
+        return paths
+
+
+def pool_columns(sizes: dict, dt: float) -> dict[str, np.ndarray]:
+    """``t`` (s) of each step and ``pool_<i>_<j>`` (bits) of every link: the columns of ``key_pools.csv``."""
+    n = min((len(v) for v in sizes.values()), default=0)
+    out = {"t": np.arange(n) * dt}
+    out.update({"pool_" + name.replace(">", "_"): np.asarray(v[:n], dtype=float) for name, v in sizes.items()})
+    return out
 
 
 def write_columns_csv(path: Path, columns) -> None:

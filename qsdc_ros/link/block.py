@@ -90,8 +90,23 @@ class BlockResult:
         return self.final_bits / self.block_time_s
 
 
+def intercepted(counts: Counts, fraction: float, rng: np.random.Generator) -> Counts:
+    """``counts`` after an intercept-resend eavesdropper measured a share ``fraction`` of the pulses in a random
+    basis and resent what she saw: each sifted bit flips with probability ``fraction`` / 4 (her basis is wrong
+    half the time, and then the bit is wrong half the time). Her effect on the yields is neglected."""
+    flip = 0.25 * fraction
+
+    def flipped(detected, wrong):
+        d, w = np.asarray(detected), np.asarray(wrong)
+        out = w - rng.binomial(w, flip) + rng.binomial(d - w, flip)
+        return tuple(int(v) for v in out)
+
+    return Counts(counts.pulses, counts.n_x, flipped(counts.n_x, counts.m_x), counts.n_z,
+                  flipped(counts.n_z, counts.m_z))
+
+
 def simulate_block(model: LinkModel, params: FiniteKeyParameters, pulses: int, rng: np.random.Generator,
-                   cascade: CascadeLeakage | None = None) -> BlockResult:
+                   cascade: CascadeLeakage | None = None, intercept: float = 0.0) -> BlockResult:
     """Simulate one block of ``pulses`` pulses on ``model``.
 
     Parameters
@@ -104,12 +119,16 @@ def simulate_block(model: LinkModel, params: FiniteKeyParameters, pulses: int, r
         The block's stream (:func:`block_rng`).
     cascade : CascadeLeakage, optional
         Leakage measured with the project's Cascade; f_EC n_X h(E_X) of the model when omitted.
+    intercept : float
+        Share of the pulses an intercept-resend eavesdropper takes (:func:`intercepted`); 0 draws nothing more.
 
     Returns
     -------
     BlockResult
     """
     counts = draw_counts(model, params, pulses, rng)
+    if intercept:
+        counts = intercepted(counts, intercept, rng)
     measured = None
     if cascade is None or counts.key_bits == 0:
         leaked = shannon_leakage(counts, model.ec_efficiency)

@@ -25,9 +25,11 @@ from ..spec.reader import MISSING, Section, load_yaml
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 
 LINK_KEY_SOURCES = ("pre-shared", "bb84")
+#: how qsdc-keyed spends its keys: a stream expanded from the link secret, or one-time pads from a key pool
+KEY_MODES = ("stream", "otp")
 
 #: setting kinds that take one of a few words
-CHOICES = {"integrator": INTEGRATORS, "link_keys": LINK_KEY_SOURCES}
+CHOICES = {"integrator": INTEGRATORS, "link_keys": LINK_KEY_SOURCES, "key_mode": KEY_MODES}
 
 #: the longest run a scenario may ask for: round(t_end / dt) steps. The longest shipped run is 30 000 steps
 #: (``qsdc bench memory``: 300 s of the 1500-DER ring at dt = 10 ms); 10^7 steps of 10 ms are 28 simulated hours
@@ -48,6 +50,12 @@ COMMON_SETTINGS: dict[str, tuple] = {
     "link_keys": ("link_keys", "qsdc-keyed's link keys: pre-shared (from key_seed) or bb84 (exchanged first)"),
     # each side holds a few bytes per qubit of every link it has
     "bb84_qubits": ("count", "qubits each BB84 exchange sends per directed link", (1, 10 ** 6)),
+    "key_mode": ("key_mode", "qsdc-keyed's keys: stream (expanded from the link secret by BLAKE2b, HMAC tags) or otp "
+                             "(one-time pads from a key pool per link refilled by BB84, Wegman-Carter tags)"),
+    "key_pool_bits": ("count", "key_mode=otp: bits of the pre-shared pool each directed link starts with",
+                      (61, 10 ** 12)),
+    "key_pool_intercept": ("fraction", "key_mode=otp: share of each BB84 block's pulses an intercept-resend "
+                                       "eavesdropper takes on every link, in [0, 1)"),
     "check_fraction": ("fraction", "fraction of steps per link that are check pairs, in [0, 1) (qsdc-keyed)"),
     "channel_noise": ("probability", "depolarizing probability per transmitted qubit, in [0, 1]"),
     "fiber_km": ("fiber", "fiber length of every communication link the scenario's fiber_km table does not name "
@@ -62,7 +70,7 @@ COMMON_SETTINGS: dict[str, tuple] = {
 #: settings a scenario file may leave out
 SETTING_DEFAULTS = {"key_seed": 20261213, "link_keys": "pre-shared", "bb84_qubits": 32768,
                     "check_fraction": 0.0, "channel_noise": 0.0, "fiber_km": 0.0, "link": "ideal",
-                    "copy_attempts": 1}
+                    "copy_attempts": 1, "key_mode": "stream", "key_pool_bits": 262144, "key_pool_intercept": 0.0}
 
 #: the longest fiber a link may have (km): 10^4 km of standard fiber lose 2000 dB, far past any key
 MAX_FIBER_KM = 1e4

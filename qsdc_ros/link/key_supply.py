@@ -1,0 +1,68 @@
+"""What a link's BB84 adds to its key pool, in simulated time: one block-level block after another.
+
+The source of link i>j sends block after block of N pulses (the profile's block
+size at the link's length) at its clock, without pause: block b completes at
+b N / clock (classical post-processing is taken as instantaneous) and adds its
+final key length (:func:`~qsdc_ros.link.block.simulate_block`, drawn from
+:func:`~qsdc_ros.link.block.block_rng` (seed, i, j, b)), or nothing when its
+bound is not positive -- at a QBER an intercept-resend eavesdropper raised,
+say -- the reason kept with the block.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Iterator, Mapping
+
+from ..security.key_pool import Refill
+from .block import block_rng, simulate_block
+from .model import LinkModel
+from .profiles import LinkProfile
+from .scenario_links import _profile, link_model
+
+
+def block_refills(profile: LinkProfile, model: LinkModel, seed: int, source: int, destination: int,
+                  intercept: float = 0.0) -> Iterator[Refill]:
+    """The blocks of link ``source``>``destination`` in order of completion (an endless iterator; none when the
+    link detects nothing).
+
+    Parameters
+    ----------
+    profile : LinkProfile
+        Block size and protocol parameters.
+    model : LinkModel
+        The link's hardware at its length.
+    seed : int
+        Run seed.
+    intercept : float
+        Share of the pulses an intercept-resend eavesdropper takes on this link (dimensionless).
+    """
+    pulses = profile.pulses(model)
+    if not math.isfinite(pulses) or pulses < 1.0:
+        return
+    pulses = int(pulses)
+    block_s = pulses / model.clock_hz
+    block = 1
+    while True:
+        result = simulate_block(model, profile.finite, pulses, block_rng(seed, source, destination, block),
+                                intercept=intercept)
+        qber = result.counts.qber_x
+        reason = "" if result.final_bits > 0 else \
+            f"block {block} aborted: key-basis QBER {qber:.4f}, the finite-key bound leaves no secret bits"
+        yield Refill(block, block * block_s, result.final_bits, reason, qber)
+        block += 1
+
+
+def scenario_refills(settings: Mapping, source: int, destination: int,
+                     lengths: Mapping[tuple[int, int], float] | None = None) -> Iterator[Refill]:
+    """The blocks of link ``source``>``destination`` of a scenario (its ``link``, fiber length, ``seed`` and
+    ``key_pool_intercept``)."""
+    profile = _profile(settings.get("link", "ideal"))
+    return block_refills(profile, link_model(settings, source, destination, lengths), settings["seed"], source,
+                         destination, settings.get("key_pool_intercept", 0.0))
+
+
+def block_seconds(profile: LinkProfile, model: LinkModel) -> float:
+    """Time (s) between two blocks of the link (inf when it detects nothing)."""
+    pulses = profile.pulses(model)
+    return pulses / model.clock_hz if math.isfinite(pulses) else math.inf

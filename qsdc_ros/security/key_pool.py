@@ -1,0 +1,175 @@
+"""The key pool of one directed link: a FIFO of secret bits both ends hold identically, in simulated time.
+
+The pool starts with a pre-shared block of ``initial_bits`` (block 0) and grows by
+the BB84 blocks of the link (:class:`Refill`, blocks 1, 2, ...): a block that
+completes by time t adds its final key length; an aborted block adds nothing and
+its reason is kept in :attr:`KeyPool.refills`. What supplies the refills (the
+block-level simulation of the link's decoy-state BB84) lives with the link
+model (:mod:`qsdc_ros.link.key_supply`); the pool only takes them in time order.
+
+The bits of block b of link i>j are drawn from the generator :func:`pool_rng`
+(seed, i, j, b): a stand-in for the distilled key of that block, which both ends
+hold after error correction and privacy amplification. Both ends build their own
+pool from the same seed and take bits in the same order, so they hold the same
+bits without communicating; no bit is ever taken twice (the FIFO only moves on),
+and every take is written in :attr:`KeyPool.ledger` with its step and purpose so
+that a test can reconstruct each bit's use.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from typing import Iterator, NamedTuple
+
+import numpy as np
+
+#: tag of the pool's bit streams
+POOL_STREAM = 0x9001
+#: bytes a block's generator is drawn in at a time (its bits do not depend on how they are taken)
+CHUNK_BYTES = 512
+
+
+def pool_rng(seed: int, source: int, destination: int, block: int) -> np.random.Generator:
+    """The generator of the bits of block ``block`` of link ``source``>``destination`` (0: the pre-shared pool)."""
+    return np.random.default_rng([seed, POOL_STREAM, source, destination, block])
+
+
+@dataclass(frozen=True)
+class Refill:
+    """One BB84 block of a link, as the pool sees it.
+
+    Attributes
+    ----------
+    block : int
+        Its number, from 1 (0 is the pre-shared pool).
+    time_s : float
+        Simulated time at which both ends hold its final key (s).
+    bits : int
+        Final key length (bits); 0 when aborted.
+    reason : str
+        Why it was aborted, or "" when it was not.
+    qber : float
+        The block's observed QBER in the key basis (dimensionless).
+    """
+
+    block: int
+    time_s: float
+    bits: int
+    reason: str = ""
+    qber: float = 0.0
+
+    @property
+    def aborted(self) -> bool:
+        """True when the block added no bits."""
+        return self.bits <= 0
+
+
+class Take(NamedTuple):
+    """One run of consecutive bits taken from one block: ``bits`` bits from ``offset`` of ``block``."""
+
+    step: int
+    purpose: str
+    block: int
+    offset: int
+    bits: int
+
+
+class BlockBits:
+    """The bits of one block, drawn from :func:`pool_rng` in chunks as they are taken (bit k of the block is
+    bit k % 8 of byte k // 8)."""
+
+    __slots__ = ("block", "size", "_rng", "_bytes")
+
+    def __init__(self, seed: int, source: int, destination: int, block: int, size: int):
+        self.block, self.size = block, int(size)
+        self._rng = pool_rng(seed, source, destination, block)
+        self._bytes = bytearray()
+
+    def bits(self, offset: int, count: int) -> int:
+        """Bits ``offset`` .. ``offset + count - 1`` as an integer (bit ``offset`` lowest)."""
+        end = offset + count
+        while 8 * len(self._bytes) < end:
+            self._bytes += self._rng.bytes(CHUNK_BYTES)
+        first, last = offset // 8, (end + 7) // 8
+        return (int.from_bytes(self._bytes[first:last], "little") >> (offset % 8)) & ((1 << count) - 1)
+
+
+class PoolEmpty(Exception):
+    """The pool holds fewer bits than a take asks for (nothing was taken)."""
+
+
+class KeyPool:
+    """The pool of link ``source``>``destination``.
+
+    Parameters
+    ----------
+    source, destination : int
+        The link.
+    seed : int
+        Run seed: with the link and the block it gives every bit.
+    initial_bits : int
+        Size of the pre-shared pool (bits).
+    refills : iterator of Refill, optional
+        The link's BB84 blocks in order of completion; none when omitted.
+    """
+
+    def __init__(self, source: int, destination: int, seed: int, initial_bits: int,
+                 refills: Iterator[Refill] | None = None):
+        if initial_bits < 0:
+            raise ValueError(f"initial_bits must be >= 0, got {initial_bits}")
+        self.source, self.destination, self.seed = source, destination, seed
+        self._segments: deque[list] = deque()  # [BlockBits, next offset]
+        self.size = 0
+        self.added = 0
+        self._append(0, initial_bits)
+        self._refills = iter(refills or ())
+        self._next: Refill | None = next(self._refills, None)
+        self.refills: list[Refill] = []  # blocks taken in so far, aborted ones too
+        self.ledger: list[Take] = []
+        self.taken = 0
+
+    def _append(self, block: int, bits: int) -> None:
+        if bits > 0:
+            self._segments.append([BlockBits(self.seed, self.source, self.destination, block, bits), 0])
+            self.size += bits
+            self.added += bits
+
+    def advance(self, t: float) -> None:
+        """Take in every block that completes by simulated time ``t`` (s)."""
+        while self._next is not None and self._next.time_s <= t:
+            refill = self._next
+            self.refills.append(refill)
+            if not refill.aborted:
+                self._append(refill.block, refill.bits)
+            self._next = next(self._refills, None)
+
+    def take(self, bits: int, step: int, purpose: str) -> int:
+        """The next ``bits`` bits of the pool as an integer (first bit lowest), written in the ledger.
+
+        Raises
+        ------
+        PoolEmpty
+            When the pool holds fewer than ``bits`` bits; nothing is taken then.
+        """
+        if bits > self.size:
+            raise PoolEmpty(f"link {self.source}>{self.destination}: {bits} bits asked, {self.size} held")
+        out, shift, need = 0, 0, bits
+        while need:
+            segment = self._segments[0]
+            source, offset = segment
+            n = min(need, source.size - offset)
+            out |= source.bits(offset, n) << shift
+            self.ledger.append(Take(step, purpose, source.block, offset, n))
+            shift, need = shift + n, need - n
+            segment[1] = offset + n
+            if segment[1] == source.size:
+                self._segments.popleft()
+        self.size -= bits
+        self.taken += bits
+        return out
+
+    @property
+    def aborted(self) -> list[Refill]:
+        """The blocks that added nothing, with their reasons."""
+        return [r for r in self.refills if r.aborted]
