@@ -108,11 +108,15 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         plant.advance(step, commands)
     warnings = notes + [w for c in controllers.values() for w in getattr(c, "warnings", [])]
     alarms = sorted((a for c in controllers.values() for a in getattr(c, "alarms", [])), key=lambda a: a.step)
-    return RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=steps.wall_s,
-                     warnings=warnings, events=plant.fired_events(), alarms=[a.as_dict() for a in alarms],
-                     engine_path=f"per-der ({reason or 'asked for'})", setup_s=steps.setup_s,
-                     key_exchange=key_exchange, silent_copies=silent_copies(controllers),
-                     **otp_pools(controllers, scenario.n_steps))
+    result = RunResult(scenario, "inproc", controller, plant.columns(), telemetry.columns(), wall_s=steps.wall_s,
+                       warnings=warnings, events=plant.fired_events(), alarms=[a.as_dict() for a in alarms],
+                       engine_path=f"per-der ({reason or 'asked for'})", setup_s=steps.setup_s,
+                       key_exchange=key_exchange, silent_copies=silent_copies(controllers),
+                       **otp_pools(controllers, scenario.n_steps))
+    result.key_ledgers = {(i, link): stream.pool.ledger for i, c in controllers.items()
+                          for link, stream in getattr(getattr(c, "link_keys", None), "streams", {}).items()
+                          if hasattr(stream, "pool")}
+    return result
 
 
 def otp_pools(controllers, steps: int) -> dict:

@@ -150,6 +150,8 @@ class RunResult:
         self.key_exchange = key_exchange
         self.silent_copies = dict(silent_copies or {})
         self.key_pools, self.key_pool_sizes = dict(key_pools or {}), dict(key_pool_sizes or {})
+        #: key_mode = otp, in process: (DER, (i, j)) -> the ledger of that DER's pool of link i>j (not written)
+        self.key_ledgers: dict = {}
         self.metrics = metrics.compute(scenario, columns)
 
     @property

@@ -16,8 +16,8 @@ def plot_key_pools(sizes: dict, dt: float, step_bits: dict, outdir: Path, title:
     Parameters
     ----------
     sizes : dict of str to sequence of int
-        ``"i>j"`` -> pool size (bits) at each step, its blocks taken in, before its draw: the step starves when it holds fewer
-        bits than a step takes.
+        ``"i>j"`` -> pool size (bits) at each step, its blocks taken in, before its draw: the step starves when
+        it holds fewer bits than a step takes.
     dt : float
         Control step (s).
     step_bits : dict of str to int
