@@ -58,3 +58,16 @@ def pool_sizes(link_keys_by_der, steps: int) -> dict[str, list[int]]:
     """``"i>j"`` -> link i>j's pool size (bits) at each of the first ``steps`` steps, before its draw (sender's end)."""
     return {f"{i}>{j}": stream.sizes[:steps] for der, keys in sorted(link_keys_by_der.items())
             for (i, j), stream in sorted(keys.streams.items()) if i == der}
+
+
+def scenario_pools(scenario, steps: int | None = None) -> dict:
+    """``key_pools`` and ``key_pool_sizes`` of ``scenario`` in otp mode through ``steps`` steps (all by default),
+    computed from the scenario alone: every pool depends on the step only, so this is what the DERs of any
+    engine draw (the ROS plant writes it in ``summary.json``)."""
+    steps = scenario.n_steps if steps is None else steps
+    keys = {}
+    for der in scenario.der_ids:
+        keys[der] = otp_link_keys(scenario, der)
+        for j in neighbours(scenario.communication_edges, der):
+            keys[der].stream(der, j).draw(steps - 1)
+    return {"key_pools": pool_summaries(keys), "key_pool_sizes": pool_sizes(keys, steps)}

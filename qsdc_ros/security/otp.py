@@ -46,8 +46,6 @@ CHECK_BITS = 10
 THETA_BITS = 8
 #: steps a stream keeps its draws for after it has moved past them (tags of late or replayed packets)
 KEEP_STEPS = 256
-#: steps ahead of the latest drawn step a tag is checked for (a forged far-future step is not drawn for)
-LOOKAHEAD_STEPS = 64
 
 
 def copies_per_step(shots: int, copy_attempts: int = 1) -> int:
@@ -180,9 +178,9 @@ class OtpStream:
         return None if entry is None else entry[0]
 
     def pad(self, step: int) -> int | None:
-        """The tag pad of ``step`` in [0, p), or None (starved, or out of reach: older than :data:`KEEP_STEPS`
-        or more than :data:`LOOKAHEAD_STEPS` ahead)."""
-        if step < 0 or step > self.next_step + LOOKAHEAD_STEPS or step <= self.next_step - KEEP_STEPS:
+        """The tag pad of ``step`` in [0, p), or None (starved, or older than :data:`KEEP_STEPS`). Asking for a
+        step ahead draws the pool up to it: whoever asks bounds how far (the DER node: its packets' lead)."""
+        if step < 0 or step <= self.next_step - KEEP_STEPS:
             return None
         entry = self._entry(step)
         return None if entry is None else entry[1]

@@ -27,6 +27,7 @@ from collections import Counter, defaultdict
 
 from std_msgs.msg import String
 
+from ...control.otp_keys import otp_link_keys
 from ...control.registry import build_controller, controller_kind
 from ...control.signals import Command, Measurement
 from ...plan.model import RunPlan
@@ -80,7 +81,11 @@ class DerNode(PlanNode):
         self.keystore = self.link_keys = self.keys = None
         self.tag_keys = None  # what signs and checks the packet tags: the keystore's keys, or the BB84 keys
         bb84 = self.kind.keyed and self.scenario.settings["link_keys"] == "bb84"
-        if plan.keystore:
+        otp = self.kind.keyed and self.scenario.settings["key_mode"] == "otp"
+        if otp:  # the pools key the links and their Wegman-Carter tags, with or without a keystore
+            self.link_keys = otp_link_keys(self.scenario, self.der_id)
+            self.tag_keys = self.link_keys.tag_keystore()
+        elif plan.keystore:
             self.keystore = self.tag_keys = Keystore.load(plan.keystore)
             if self.kind.keyed and not bb84:  # the keystore's link secrets key the links too
                 self.link_keys = LinkKeys.from_keystore(self.keystore)
@@ -97,7 +102,7 @@ class DerNode(PlanNode):
         self.published = Counter()
         self.early_measurement = None
         self.missed = Counter()  # neighbour id -> steps taken without its packet
-        self.new_rejections, self.new_misses = Changes(), Changes()
+        self.new_rejections, self.new_misses, self.new_starved = Changes(), Changes(), Changes()
 
         self.link_pubs, self.link_subs, self.link_topics = {}, {}, {}
         for topic in plan.writes(name):
@@ -203,6 +208,10 @@ class DerNode(PlanNode):
     def on_link(self, source: int, msg) -> None:
         """A decoded packet (a message, or its fields as :mod:`wire` reads them) from DER ``source``."""
         topic = self.link_topics[source]
+        if getattr(self.tag_keys, "per_step", False) and int(msg.step) > self.answered_step + MAX_LEAD_STEPS:
+            # before the tag: checking it would draw the pool's keys up to that step
+            self.reject(topic, "future_step", f"step {msg.step} is too far ahead of {self.answered_step + 1}")
+            return
         try:
             if self.tag_keys is not None:
                 codec.check_tag(msg, self.tag_keys, source, self.der_id)
@@ -275,11 +284,16 @@ class DerNode(PlanNode):
         """Steps answered, neighbours missed and packets rejected (by reason); WARN for a rejection or a missed
         neighbour in the last period, ERROR for a packet that failed authentication."""
         rejected, missed = self.new_rejections(self.rejected), self.new_misses(self.missed)
+        starved = self.new_starved(getattr(self.controller, "starved_steps", {}))
         total = sum(self.rejected.values())
         level, parts = OK, [f"answered {self.answered_step + 1} steps"]
         if missed:
             level = WARN
             parts.append("stepped without DER(s) " + ", ".join(f"{j} ({n}x)" for j, n in sorted(missed.items())))
+        if starved:
+            level = WARN
+            parts.append("key pool short: left out DER(s) " + ", ".join(f"{j} ({n}x)" for j, n in
+                                                                       sorted(starved.items())))
         if rejected:
             level = ERROR if any(r in rejected for r in AUTHENTICATION_REASONS) else max(level, WARN)
             parts.append(f"rejected {sum(rejected.values())} packets (" +
@@ -290,7 +304,8 @@ class DerNode(PlanNode):
                   "neighbours_missing": sorted(missed), "neighbour_steps_missed": sum(self.missed.values()),
                   "packets_published": sum(self.published.values()),
                   **{published_key(j): n for j, n in sorted(self.published.items())}, "rejected_packets": total,
-                  **{f"rejected_{r}": n for r, n in sorted(self.rejected.items())}}
+                  **{f"rejected_{r}": n for r, n in sorted(self.rejected.items())},
+                  **{f"starved_from_der{j}": n for j, n in getattr(self.controller, "starved_steps", {}).items()}}
         return Status(level, "; ".join(parts), values)
 
     # --- the step -----------------------------------------------------------------
@@ -299,8 +314,9 @@ class DerNode(PlanNode):
         if m is None:
             return
         received = self.inbox.get(m.step, {})
-        listens = getattr(self.controller, "listens_to", None)  # a keyed link refused or alarmed: not waited for
-        if any(j not in received and (listens is None or listens(j)) for j in m.neighbors):
+        # a keyed link refused, alarmed or (otp) starved at this step: not waited for
+        listens = getattr(self.controller, "listens_to", None)
+        if any(j not in received and (listens is None or listens(j, m.step)) for j in m.neighbors):
             return
         command = self.controller.update(m, {j: received[j] for j in m.neighbors if j in received}, self.dt)
         self._report_alarms()

@@ -19,6 +19,8 @@ from collections import Counter
 
 from std_msgs.msg import String
 
+from ...control.otp_keys import scenario_pools
+from ...control.registry import controller_kind
 from ...engine.factory import build_plant, check_controller
 from ...engine.result import RunResult, TelemetryLog
 from ...plan.model import RunPlan
@@ -287,10 +289,12 @@ class PlantNode(PlanNode):
         else:
             self.announce_end("complete", f"{n_steps} steps", lost)
             spin_until(executor, lambda: False, 0.2, stop)  # let the last commands' echoes settle
+        pools = scenario_pools(self.scenario) if controller_kind(self.controller).keyed and \
+            self.scenario.settings["key_mode"] == "otp" else {}
         return RunResult(self.scenario, "ros", self.controller, self.plant.columns(), self.telemetry.columns(),
                          alarms=[a for *_, a in sorted(self.alarms, key=lambda a: a[:3])],
                          wall_s=wall, warnings=self.notes, events=self.plant.fired_events(),
-                         key_exchange=self.key_exchange)
+                         key_exchange=self.key_exchange, **pools)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -202,7 +202,7 @@ def check_tag(msg, keystore, source: int, destination: int) -> None:
     if len(msg.auth_tag) == 0:
         raise PacketRejected("missing_tag", "packet has no authentication tag")
     try:
-        good = keystore.verify(source, destination, _signed_bytes(msg), bytes(msg.auth_tag))
+        good = keystore.verify(source, destination, _signed_bytes(msg), bytes(msg.auth_tag), *_step_of(msg, keystore))
     except KeyError as exc:  # a link without a key (its BB84 exchange aborted): nothing on it is genuine
         raise PacketRejected("no_key", exc.args[0]) from None
     if not good:
@@ -244,6 +244,12 @@ LINK_CODECS = {
                            decode_classical_packet)}
 
 
+def _step_of(msg, keystore) -> tuple:
+    """``(step,)`` for tags whose key changes every step (Wegman-Carter pads: ``keystore.per_step``), else ()."""
+    return (int(msg.step),) if getattr(keystore, "per_step", False) else ()
+
+
 def tag_of(fields, keystore) -> bytes:
-    """The HMAC tag of a packet's ``fields`` (a message or wire fields) under its link's key."""
-    return keystore.tag(fields.source_der, fields.destination_der, _signed_bytes(fields))
+    """The tag of a packet's ``fields`` (a message or wire fields) under its link's key: HMAC, or with the
+    one-time-pad pools a Wegman-Carter tag padded with the step's key bits."""
+    return keystore.tag(fields.source_der, fields.destination_der, _signed_bytes(fields), *_step_of(fields, keystore))
