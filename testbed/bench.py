@@ -27,8 +27,8 @@ from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.scenario import load_scenario
 
 from .netns import LinkShape, NetnsError, TestNetwork, measure_relay, measure_rtt, ros_env, skip_reason
-from .results import (GridBench, HostsBench, LinkBench, MemoryBench, NetnsBench, QuantumBench, RosBench, RosMemoryBench,
-                      ScaleBench)
+from .results import (GridBench, HostsBench, KeysBench, LinkBench, MemoryBench, NetnsBench, QuantumBench, RosBench,
+                      RosMemoryBench, ScaleBench)
 from .scale_worker import rss_mb
 
 #: the source tree this package lives in: the fresh processes of the benchmarks import it from there
@@ -477,3 +477,49 @@ def bench_link(block_pulses: float = 1e10, repeats: int = 20, per_pulse_pulses: 
                       "per_pulse_cpu_s": b.per_pulse_cpu_s, "per_pulse_detections": b.per_pulse_detections,
                       "per_pulse_pulses_per_cpu_s": b.per_pulse_pulses_per_cpu_s,
                       "cost_40_links_1ghz_30s_s": b.cost_s(links=40, clock_hz=1e9, seconds=30.0)})
+
+
+def bench_keys(t_end: float = 10.0, scenario_name: str = "ac-step-load", repeats: int = 3,
+               packets: int = 2000) -> KeysBench:
+    """CPU cost per step of ``qsdc-keyed`` in process with the stream keys (BLAKE2b per link and step) and with
+    one-time pads from the key pools (``key_mode = otp``), with and without check pairs (the best of ``repeats``
+    runs of ``t_end`` simulated s), and of one Wegman-Carter tag and its check on a channel packet's bytes.
+
+    Returns
+    -------
+    KeysBench
+        ``step_us`` by mode (CPU us per step, every DER), ``link_step_us`` (per directed link), ``steps``,
+        ``links``, ``wc_tag_us`` and ``hmac_tag_us`` (one tag of a 150-byte packet, us).
+    """
+    import hmac as _hmac
+
+    from qsdc_ros.security.otp import OtpLinkKeys
+    from qsdc_ros.security.wegman_carter import tag as wc_tag
+
+    modes = {"stream": {}, "otp": {"key_mode": "otp"}, "stream, checks 0.1": {"check_fraction": "0.1"},
+             "otp, checks 0.1": {"key_mode": "otp", "check_fraction": "0.1"}}
+    step_us, links, steps = {}, 0, 0
+    for name, settings in modes.items():
+        scenario = load_scenario(scenario_name, {"t_end": str(t_end), **settings})
+        steps, links = scenario.n_steps, 2 * len(scenario.communication_edges)
+        best = float("inf")
+        for _ in range(repeats):
+            cpu = time.process_time()
+            run_inproc(scenario, "qsdc-keyed")
+            best = min(best, time.process_time() - cpu)
+        step_us[name] = 1e6 * best / steps
+    data = bytes(range(150))
+    keys = OtpLinkKeys([(1, 2)], 1, 61 * (packets + 2), lambda i, j: iter(()), 2, 0.01)
+    stream = keys.stream(1, 2)
+    pads = [stream.pad(s) for s in range(packets)]
+    cpu = time.process_time()
+    for pad in pads:
+        wc_tag(stream.hash_key, pad, data)
+    wc_us = 1e6 * (time.process_time() - cpu) / packets
+    cpu = time.process_time()
+    for _ in range(packets):
+        _hmac.digest(b"k" * 32, data, "sha256")
+    hmac_us = 1e6 * (time.process_time() - cpu) / packets
+    return KeysBench({"scenario": scenario_name, "sim_s": t_end, "steps": steps, "links": links,
+                      "step_us": step_us, "link_step_us": {k: v / links for k, v in step_us.items()},
+                      "wc_tag_us": wc_us, "hmac_tag_us": hmac_us})

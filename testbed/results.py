@@ -186,3 +186,19 @@ class LinkBench(BenchResult):
             f"  per pulse       : {r['per_pulse_pulses_per_cpu_s']:.3g} pulses per CPU s ({r['per_pulse_pulses']} "
             f"pulses, {r['per_pulse_detections']} detections: density matrices, sifting, Cascade, Toeplitz)",
             f"  40 links at 1 GHz for 30 s, block level: {r['cost_40_links_1ghz_30s_s']:.3f} s CPU (goal < 1 s)"])
+
+
+class KeysBench(BenchResult):
+    """:func:`testbed.bench.bench_keys`: CPU per step of qsdc-keyed with stream keys and with one-time pads."""
+
+    def table(self) -> str:
+        r = self.figures
+        base = r["step_us"]["stream"]
+        lines = [f"{r['scenario']}, qsdc-keyed in process, {r['sim_s']:g} s ({r['steps']} steps, {r['links']} "
+                 f"directed links), CPU per step (best of the runs):"]
+        for name, us in r["step_us"].items():
+            lines.append(f"  {name:<20}: {us:8.0f} us per step ({r['link_step_us'][name]:.1f} us per link; "
+                         f"{us / base:.2f}x stream)")
+        lines.append(f"  one tag of a 150-byte packet: Wegman-Carter {r['wc_tag_us']:.1f} us, HMAC-SHA256 "
+                     f"{r['hmac_tag_us']:.1f} us")
+        return "\n".join(lines)

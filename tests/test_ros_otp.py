@@ -79,3 +79,12 @@ def test_the_otp_recording_leaves_every_attacker_guessing(runs, tmp_path):
     attackers = json.loads((tmp_path / "attack" / "attack.json").read_text())["modes"][KEYED]
     for name in ("tomographic", "tracking", "difference"):
         assert attackers[name]["mae_rad"] >= 1.4, (name, attackers[name])
+
+
+def test_a_starved_link_is_a_warning_on_diagnostics(runs):
+    from qsdc_ros.ros.nodes.diagnostics import WARN
+    from qsdc_ros.ros.tools.health import read_health
+
+    nodes, _missing = read_health(runs["clean"])
+    for der in ("der1", "der2", "der3"):
+        assert nodes[der].worst_level == WARN and "key pool short" in nodes[der].first_problem[2], nodes[der]

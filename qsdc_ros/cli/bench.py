@@ -53,6 +53,8 @@ def cmd_bench(args) -> int:
             result = bench.bench_netns()
         elif args.what == "link":
             result = bench.bench_link()
+        elif args.what == "keys":
+            result = bench.bench_keys(t_end=10.0 if args.t_end is None else args.t_end)
         else:
             result = bench.bench_memory(args.microgrids, long_t_end)
     except bench.NetnsError as exc:  # no namespaces here (not root, say)
@@ -80,12 +82,15 @@ def _bench_arguments(p) -> None:
                      "     and a 5 ms relay, and the frames per second one relay forwards.\n"
                      "link: the quantum links' simulation: CPU time of one block-level block of 1e10\n"
                      "     pulses, the per-pulse path's pulses per CPU second, 40 GHz links for 30 s.\n"
+                     "keys: ac-step-load with qsdc-keyed in process, 10 s: CPU per step with the stream\n"
+                     "     keys and with one-time pads (key_mode=otp), with and without check pairs; one\n"
+                     "     Wegman-Carter tag against one HMAC.\n"
                      "The benchmarks are testbed/bench.py of the source tree: run them from a checkout.")
-    p.add_argument("what", choices=["quantum", "grid", "ros", "scale", "memory", "netns", "link"])
+    p.add_argument("what", choices=["quantum", "grid", "ros", "scale", "memory", "netns", "link", "keys"])
     p.add_argument("--t-end", type=real(above=0), help=f"grid: simulated seconds (default 60); ros: simulated "
                                                       f"seconds per run (default {T_END:g}); scale: "
-                                                      f"per size (default {T_END:g}); memory: simulated seconds "
-                                                      f"(default {LONG_T_END:g})")
+                                                      f"per size (default {T_END:g}); keys: default 10; memory: "
+                                                      f"simulated seconds (default {LONG_T_END:g})")
     p.add_argument("--microgrids", type=whole(3), default=500, help="memory: M of the ac-ring run (default 500)")
     p.add_argument("--ros", action="store_true",
                    help="memory: a long ROS run instead (default ac-plug-and-play, 300 s, all DERs in one process "

@@ -8,6 +8,8 @@ import json
 from pathlib import Path
 
 from ..engine.link_reach import FINAL_DEVIATION, reach_study
+from ..link.consumption import DISTANCES_KM as CONSUMPTION_KM
+from ..link.consumption import consumption_report
 from ..link.profiles import load_profiles
 from ..link.report import DISTANCES_KM, link_report
 from ..scenario import load_scenario
@@ -46,6 +48,8 @@ def cmd_link(args) -> int:
     profiles = _profiles(args.profiles)
     if args.reach:
         return _reach(args, profiles)
+    if args.consumption:
+        return _consumption(args, profiles)
     distances = _numbers(args.distances, "--distances") if args.distances else list(DISTANCES_KM)
     report = link_report(profiles, distances, dt=args.dt, shots=args.shots, optimised=args.optimised,
                          attempts=args.attempts)
@@ -55,6 +59,20 @@ def cmd_link(args) -> int:
         print(f"wrote {args.json}")
     if args.plot:
         print(f"wrote {report.plot(args.plot)}")
+    return 0
+
+
+def _consumption(args, profiles) -> int:
+    if not args.check_fraction or round(args.check_fraction * 1024) == 0 or args.check_fraction >= 1.0:
+        raise UsageError(f"--check-fraction: expected a fraction in [2^-10, 1), got {args.check_fraction:g}",
+                         "qsdc link")
+    distances = _numbers(args.distances, "--distances") if args.distances else list(CONSUMPTION_KM)
+    report = consumption_report(profiles, distances, dt=args.dt, check_fraction=args.check_fraction,
+                                shots=args.shots or 1000, attempts=args.attempts)
+    print(report.table())
+    if args.json:
+        Path(args.json).write_text(report.to_json() + "\n")
+        print(f"wrote {args.json}")
     return 0
 
 
@@ -91,8 +109,12 @@ def _link_arguments(p) -> None:
                      "(bit/s), the time to fill one block, and what one QSDC link needs: the heralded copies per\n"
                      "step and the photons per second at the control step; per profile, the longest fiber with a\n"
                      "key. --reach SCENARIO runs a microgrid scenario over every profile and length in process\n"
-                     "against the paper's criteria (final deviation, sharing spread, restore times).")
+                     "against the paper's criteria (final deviation, sharing spread, restore times).\n"
+                     "--consumption: the bits one link spends in key_mode=otp (bits/step, bit/s; without and with\n"
+                     "check pairs, with shots) against each profile's finite-key rate per length, and the longest\n"
+                     "fiber that sustains each.")
     p.epilog = ("Examples:\n  qsdc link\n  qsdc link --profiles gys --distances 0,50,100,142 --json link.json\n"
+                "  qsdc link --consumption --profiles snspd-ull,ghz-ingaas\n"
                 "  qsdc link --list\n  qsdc link --reach ac-step-load --profiles snspd-ull --distances 0,10 "
                 "--out runs/reach")
     p.add_argument("--list", action="store_true", help="list the profiles with their sources, and stop")
@@ -101,12 +123,17 @@ def _link_arguments(p) -> None:
                                                      "100,150; with --reach 0,10,25,50,100)")
     p.add_argument("--dt", type=real(above=0), default=0.01, help="QSDC control step for the photon rates (s, "
                                                                   "default 0.01)")
-    p.add_argument("--shots", type=whole(0), default=0, help="QSDC shots per step (default 0: exact expectations)")
+    p.add_argument("--shots", type=whole(0), default=0, help="QSDC shots per step (default 0: exact expectations; "
+                                                             "--consumption: the shots column, default 1000)")
     p.add_argument("--attempts", type=whole(1), default=1,
                    help="preparations of each QSDC copy per step, the receiver keeping the first heralded one "
                         "(default 1)")
     p.add_argument("--optimised", action="store_true",
                    help="optimise the finite-key protocol parameters at each length (slower)")
+    p.add_argument("--consumption", action="store_true",
+                   help="key_mode=otp: bits a link spends against what each profile makes, and the crossovers")
+    p.add_argument("--check-fraction", type=real(above=0), default=0.1,
+                   help="--consumption: the check fraction of the column with check pairs (default 0.1)")
     p.add_argument("--reach", metavar="SCENARIO", help="run this microgrid scenario over the links instead")
     p.add_argument("--controller", default="qsdc", help="--reach: the controller (default qsdc)")
     p.add_argument("--attempts-list", metavar="COUNTS", help="--reach: several attempt counts, e.g. 1,1000")

@@ -6,12 +6,15 @@ b N / clock (classical post-processing is taken as instantaneous) and adds its
 final key length (:func:`~qsdc_ros.link.block.simulate_block`, drawn from
 :func:`~qsdc_ros.link.block.block_rng` (seed, i, j, b)), or nothing when its
 bound is not positive -- at a QBER an intercept-resend eavesdropper raised,
-say -- the reason kept with the block.
+say -- the reason kept with the block. The ideal channel (``link = ideal``)
+makes no blocks: the pre-shared pool is all its links have.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
+from functools import lru_cache
 from typing import Iterator, Mapping
 
 from ..security.key_pool import Refill
@@ -44,22 +47,34 @@ def block_refills(profile: LinkProfile, model: LinkModel, seed: int, source: int
     block_s = pulses / model.clock_hz
     block = 1
     while True:
-        result = simulate_block(model, profile.finite, pulses, block_rng(seed, source, destination, block),
-                                intercept=intercept)
-        qber = result.counts.qber_x
-        reason = "" if result.final_bits > 0 else \
-            f"block {block} aborted: key-basis QBER {qber:.4f}, the finite-key bound leaves no secret bits"
-        yield Refill(block, block * block_s, result.final_bits, reason, qber)
+        yield replace(block_outcome(profile, model, pulses, seed, source, destination, block, intercept),
+                      time_s=block * block_s)
         block += 1
+
+
+@lru_cache(maxsize=65536)
+def block_outcome(profile: LinkProfile, model: LinkModel, pulses: int, seed: int, source: int, destination: int,
+                  block: int, intercept: float) -> Refill:
+    """Block ``block`` of link ``source``>``destination`` (its time left at 0): kept, since both ends of the link
+    (DERs that share a process) draw the same block."""
+    result = simulate_block(model, profile.finite, pulses, block_rng(seed, source, destination, block),
+                            intercept=intercept)
+    qber = result.counts.qber_x
+    reason = "" if result.final_bits > 0 else \
+        f"block {block} aborted: key-basis QBER {qber:.4f}, the finite-key bound leaves no secret bits"
+    return Refill(block, 0.0, result.final_bits, reason, qber)
 
 
 def scenario_refills(settings: Mapping, source: int, destination: int,
                      lengths: Mapping[tuple[int, int], float] | None = None) -> Iterator[Refill]:
     """The blocks of link ``source``>``destination`` of a scenario (its ``link``, fiber length, ``seed`` and
-    ``key_pool_intercept``)."""
-    profile = _profile(settings.get("link", "ideal"))
-    return block_refills(profile, link_model(settings, source, destination, lengths), settings["seed"], source,
-                         destination, settings.get("key_pool_intercept", 0.0))
+    ``key_pool_intercept``); none over the ideal channel, which has no BB84 hardware to model (its error-free
+    counts leave the finite-key bound undefined): the pre-shared pool is all there is."""
+    model = link_model(settings, source, destination, lengths)
+    if model.ideal:
+        return iter(())
+    return block_refills(_profile(settings.get("link", "ideal")), model, settings["seed"], source, destination,
+                         settings.get("key_pool_intercept", 0.0))
 
 
 def block_seconds(profile: LinkProfile, model: LinkModel) -> float:

@@ -18,11 +18,14 @@ that a test can reconstruct each bit's use.
 
 from __future__ import annotations
 
+import logging
 from collections import deque
 from dataclasses import dataclass
 from typing import Iterator, NamedTuple
 
 import numpy as np
+
+log = logging.getLogger(__name__)
 
 #: tag of the pool's bit streams
 POOL_STREAM = 0x9001
@@ -79,17 +82,19 @@ class BlockBits:
     """The bits of one block, drawn from :func:`pool_rng` in chunks as they are taken (bit k of the block is
     bit k % 8 of byte k // 8)."""
 
-    __slots__ = ("block", "size", "_rng", "_bytes")
+    __slots__ = ("block", "size", "_seed", "_rng", "_bytes")
 
     def __init__(self, seed: int, source: int, destination: int, block: int, size: int):
         self.block, self.size = block, int(size)
-        self._rng = pool_rng(seed, source, destination, block)
+        self._seed, self._rng = (seed, source, destination, block), None  # the generator made on first use
         self._bytes = bytearray()
 
     def bits(self, offset: int, count: int) -> int:
         """Bits ``offset`` .. ``offset + count - 1`` as an integer (bit ``offset`` lowest)."""
         end = offset + count
         while 8 * len(self._bytes) < end:
+            if self._rng is None:
+                self._rng = pool_rng(*self._seed)
             self._bytes += self._rng.bytes(CHUNK_BYTES)
         first, last = offset // 8, (end + 7) // 8
         return (int.from_bytes(self._bytes[first:last], "little") >> (offset % 8)) & ((1 << count) - 1)
@@ -140,7 +145,10 @@ class KeyPool:
         while self._next is not None and self._next.time_s <= t:
             refill = self._next
             self.refills.append(refill)
-            if not refill.aborted:
+            if refill.aborted:
+                why = refill.reason or f"block {refill.block}: no key"
+                log.warning(f"link {self.source}>{self.destination}: {why}; the pool takes no bits from it")
+            else:
                 self._append(refill.block, refill.bits)
             self._next = next(self._refills, None)
 
