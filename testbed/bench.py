@@ -509,7 +509,7 @@ def bench_keys(t_end: float = 10.0, scenario_name: str = "ac-step-load", repeats
             best = min(best, time.process_time() - cpu)
         step_us[name] = 1e6 * best / steps
     data = bytes(range(150))
-    keys = OtpLinkKeys([(1, 2)], 1, 61 * (packets + 2), lambda i, j: iter(()), 2, 0.01)
+    keys = OtpLinkKeys([(1, 2)], 1, 64 * (packets + 2), lambda i, j: iter(()), 2, 0.01)
     stream = keys.stream(1, 2)
     pads = [stream.pad(s) for s in range(packets)]
     cpu = time.process_time()
