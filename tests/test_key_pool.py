@@ -77,15 +77,21 @@ def character_sums(b: int) -> np.ndarray:
     return np.fft.fft(np.ones(1 << b)) / (1 << b)
 
 
-def twirled_dicke(theta, phi, n, b):
-    """The key average of |psi(theta, phi + k)>^(x n) over k = 2 pi m / 2^b, in the Dicke basis (n + 1 states)."""
+def key_average(n, b):
+    """(1/2^b) sum_m exp(i k_m (w - w')), k_m = 2 pi m / 2^b, for every pair of Dicke weights w, w' of n copies:
+    the key average of the phase factors of the n-copy density matrix, summed over the keys."""
+    w = np.arange(n + 1)
+    keys = 2 * np.pi * np.arange(1 << b) / (1 << b)
+    return np.exp(1j * np.multiply.outer(keys, w[:, None] - w[None, :])).mean(axis=0)
+
+
+def twirled_dicke(theta, phi, n, b, average=None):
+    """The key average of |psi(theta, phi + k)>^(x n) over k = 2 pi m / 2^b, in the Dicke basis (n + 1 states):
+    element (w, w') of |psi(theta, phi + k)>^(x n) is c_w c_w' e^(i (w - w') (phi + k))."""
     w = np.arange(n + 1)
     magnitude = np.sqrt([math.comb(n, int(x)) for x in w]) * np.cos(theta / 2) ** (n - w) * np.sin(theta / 2) ** w
-    rho = np.zeros((n + 1, n + 1), complex)
-    for m in range(1 << b):
-        amp = magnitude * np.exp(1j * w * (phi + 2 * np.pi * m / (1 << b)))
-        rho += np.outer(amp, amp.conj())
-    return rho / (1 << b)
+    amp = magnitude * np.exp(1j * w * phi)
+    return np.outer(amp, amp.conj()) * (key_average(n, b) if average is None else average)
 
 
 def twirled_product(theta, phi, n, b):
@@ -107,9 +113,10 @@ def test_the_key_average_of_a_steps_copies_is_the_same_for_every_phase():
     for n in range(1, 65):
         b = phase_bits(n)
         assert (1 << b) > n >= (1 << (b - 1))
+        average = key_average(n, b)
         for theta in thetas:
-            ref = twirled_dicke(theta, 0.0, n, b)
-            assert max(np.abs(twirled_dicke(theta, phi, n, b) - ref).max() for phi in phis) <= 1e-12
+            ref = twirled_dicke(theta, 0.0, n, b, average)
+            assert max(np.abs(twirled_dicke(theta, phi, n, b, average) - ref).max() for phi in phis) <= 1e-12
         if n <= 5:
             ref = twirled_product(1.1, 0.0, n, b)
             assert max(np.abs(twirled_product(1.1, phi, n, b) - ref).max() for phi in phis) <= 1e-12
@@ -119,8 +126,8 @@ def test_the_key_average_of_a_steps_copies_is_the_same_for_every_phase():
                 > 1e-6
     # larger counts: element (w, w') of the average is c_w c_w' e^(i phi d) S(d), d = w - w', |c| <= 1, so
     # |Delta rho| <= 2 max |S(d)| over 0 < |d| <= n; with 2^b > n every such d is a nonzero residue mod 2^b.
-    # Copy counts 2 * shots * attempts up to 2^22 - 1 (shots up to 2 million): every b up to 22.
-    for b in range(1, 23):
+    # Copy counts 2 * shots * attempts up to 2^21 - 1 (shots up to a million): every b up to 21.
+    for b in range(1, 22):
         s = character_sums(b)
         assert abs(s[0] - 1.0) < 1e-12 and 2 * np.abs(s[1:]).max() <= 1e-12
     assert phase_bits(copies_per_step(0)) == 2 and phase_bits(copies_per_step(10 ** 4)) == 15
@@ -179,3 +186,24 @@ def test_wegman_carter_tags_verify_and_reject_forgeries_and_replays():
     hashes = {poly_hash(key, bytes(rng.integers(0, 256, 150, dtype=np.uint8))) for _ in range(2000)}
     assert len(hashes) == 2000 and forgery_bound(150) < 1e-17
     assert tag(key, 0, data) != tag(key, 1, data)
+
+
+def test_qsdc_link_consumption_gives_the_spending_and_where_a_profile_stops_sustaining_it(tmp_path, capsys):
+    from qsdc_ros.cli import main
+    from qsdc_ros.link.profiles import load_profile
+
+    out = tmp_path / "consumption.json"
+    assert main(["link", "--consumption", "--profiles", "snspd-ull", "--distances", "10,300", "--dt", "0.01",
+                 "--json", str(out)]) == 0
+    report = __import__("json").loads(out.read_text())
+    spend = {s["name"]: s for s in report["spendings"]}
+    assert spend["no checks"]["bits_per_step"] == 61 + phase_bits(2)
+    assert spend["shots 1000"]["bits_per_step"] == 61 + phase_bits(2000)
+    assert spend["checks 0.1"]["bits_per_s"] == pytest.approx(100 * (61 + 2 + 10 + 8))
+    profile = load_profile("snspd-ull")
+    for name, s in spend.items():
+        km = report["crossover_km"]["snspd-ull"][name]
+        assert profile.finite_key(km - 1.0).per_second > s["bits_per_s"] > profile.finite_key(km + 1.0).per_second
+    assert "Sustainable up to" in capsys.readouterr().out
+    assert main(["link", "--consumption", "--check-fraction", "0.0001"]) == 2
+    assert "--check-fraction" in capsys.readouterr().err
