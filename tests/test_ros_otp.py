@@ -15,11 +15,13 @@ from qsdc_ros.security.otp import OtpLayout, copies_per_step
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 KEYED = "qsdc-keyed"
-#: three-node for 10 s with a pre-shared pool of 800 steps: every link falls silent for the last 200 (the
+#: the clean run: three-node for 10 s with a pre-shared pool of 800 steps, every link silent for the last 200 (the
 #: attackers get 1600 copies a link: enough windows that their mean error settles near pi/2)
-STEPS_COVERED = 800
-SETTINGS = {"t_end": "10", "key_mode": "otp",
-            "key_pool_bits": str(61 + STEPS_COVERED * OtpLayout(0.0, copies_per_step(0)).bits)}
+STEP_BITS = OtpLayout(0.0, copies_per_step(0)).bits
+#: run -> (settings, steps its pre-shared pool covers); the attacked runs are shorter (4 s, dry after 300 steps)
+RUNS = {"clean": ({"t_end": "10", "key_mode": "otp", "key_pool_bits": str(61 + 800 * STEP_BITS)}, 800),
+        "forge": ({"t_end": "4", "key_mode": "otp", "key_pool_bits": str(61 + 300 * STEP_BITS)}, 300)}
+RUNS["replay"] = RUNS["forge"]
 COMPOSED = "network=plant,der1-3"
 
 
@@ -31,13 +33,16 @@ def runs(tmp_path_factory):
     plan = {"clean": dict(compose=[f"{COMPOSED},eavesdropper,recorder"]),
             "forge": dict(attack="forge:1>2:0.3", eavesdropper=False, recorder=False, compose=[COMPOSED]),
             "replay": dict(attack="replay:1>2:50", eavesdropper=False, recorder=False, compose=[COMPOSED])}
-    outs = ros_runs([("three-node", KEYED, SETTINGS, root / name, options) for name, options in plan.items()])
+    outs = ros_runs([("three-node", KEYED, RUNS[name][0], root / name, options) for name, options in plan.items()])
     return dict(zip(plan, outs))
 
 
 @pytest.fixture(scope="module")
 def inproc():
-    return run_inproc(load_scenario("three-node", SETTINGS), KEYED)
+    """name -> the in-process run of its settings."""
+    cache = {}
+    return lambda name: cache.setdefault(str(RUNS[name][0]), run_inproc(load_scenario("three-node", RUNS[name][0]),
+                                                                        KEYED))
 
 
 def network_log(out) -> str:
@@ -46,12 +51,12 @@ def network_log(out) -> str:
 
 @pytest.mark.parametrize("name", ["clean", "forge", "replay"])
 def test_ros_takes_the_in_process_bits_and_trajectories(runs, inproc, name):
-    out = runs[name]
-    assert_bit_identical(out, inproc)
+    out, reference = runs[name], inproc(name)
+    assert_bit_identical(out, reference)
     summary = json.loads((out / "summary.json").read_text())
-    n = inproc.scenario.n_steps
-    assert summary["key_pools"] == inproc.key_pools
-    assert all(p["starved_steps"] == n - STEPS_COVERED for p in summary["key_pools"].values())
+    n = reference.scenario.n_steps
+    assert summary["key_pools"] == reference.key_pools
+    assert all(p["starved_steps"] == n - RUNS[name][1] for p in summary["key_pools"].values())
     log = network_log(out)
     # every genuine packet passed its Wegman-Carter tag: both ends padded each step with the same pool bits
     for der in (1, 2, 3):
