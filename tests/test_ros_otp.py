@@ -11,6 +11,7 @@ import pytest
 from helpers import assert_bit_identical, ros_runs
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.scenario import load_scenario
+from qsdc_ros.security.key_pool import ledger_digest
 from qsdc_ros.security.otp import OtpLayout, copies_per_step
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -58,6 +59,13 @@ def test_ros_takes_the_in_process_bits_and_trajectories(runs, inproc, name):
     assert summary["key_pools"] == reference.key_pools
     assert all(p["starved_steps"] == n - RUNS[name][1] for p in summary["key_pools"].values())
     log = network_log(out)
+    # each DER's pools took, step for step, the bits the in-process run's took (both ends of every link)
+    pools = re.findall(r"\[qsdc_der(\d+)\]: key pool (\d+)>(\d+): (\d+) bits taken through step (\d+), ledger (\w+)",
+                       log)
+    assert len(pools) == 12, pools
+    for der, i, j, bits, step, digest in pools:
+        assert int(step) == n - 1
+        assert (int(bits), digest) == ledger_digest(reference.key_ledgers[int(der), (int(i), int(j))], n - 1)
     # every genuine packet passed its Wegman-Carter tag: both ends padded each step with the same pool bits
     for der in (1, 2, 3):
         rejected = re.search(rf"\[qsdc_der{der}\]: rejected (\d+) packets: (\{{.*\}})", log)

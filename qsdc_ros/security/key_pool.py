@@ -18,6 +18,7 @@ that a test can reconstruct each bit's use.
 
 from __future__ import annotations
 
+import hashlib
 import logging
 from collections import deque
 from dataclasses import dataclass
@@ -76,6 +77,17 @@ class Take(NamedTuple):
     block: int
     offset: int
     bits: int
+
+
+def ledger_digest(ledger, through_step: int) -> tuple[int, str]:
+    """(bits taken, SHA-256 of the ledger in hex, 16 digits) over the takes of steps up to ``through_step``: what
+    two ends, or two engines, compare to show they took the same bits for the same steps."""
+    h, bits = hashlib.sha256(), 0
+    for take in ledger:
+        if take.step <= through_step:
+            h.update(f"{take.step},{take.purpose},{take.block},{take.offset},{take.bits};".encode())
+            bits += take.bits
+    return bits, h.hexdigest()[:16]
 
 
 class BlockBits:
@@ -176,6 +188,10 @@ class KeyPool:
         self.size -= bits
         self.taken += bits
         return out
+
+    def digest(self, through_step: int) -> tuple[int, str]:
+        """:func:`ledger_digest` of this pool's ledger."""
+        return ledger_digest(self.ledger, through_step)
 
     @property
     def aborted(self) -> list[Refill]:

@@ -279,6 +279,10 @@ class DerNode(PlanNode):
         for j, count in sorted(self.published.items()):
             self.get_logger().info(f"published {count} packets on {self.link_pubs[j].topic_name}")
         self.get_logger().info(f"rejected {sum(self.rejected.values())} packets: {dict(self.rejected)}")
+        for (i, j), stream in sorted(getattr(self.link_keys, "streams", {}).items()):  # key_mode = otp
+            bits, digest = stream.pool.digest(self.answered_step)
+            self.get_logger().info(f"key pool {i}>{j}: {bits} bits taken through step {self.answered_step}, "
+                                   f"ledger {digest}")
 
     def status(self) -> Status:
         """Steps answered, neighbours missed and packets rejected (by reason); WARN for a rejection or a missed
