@@ -82,6 +82,10 @@ def test_an_intercept_resend_on_the_key_exchange_aborts_every_block():
 
 
 def test_otp_refuses_what_it_cannot_run():
+    from qsdc_ros.engine.factory import UnsupportedController
+
+    with pytest.raises(UnsupportedController, match="key_mode = otp"):
+        run_inproc(load_scenario("three-node", {"key_mode": "otp", "t_end": "0.1"}), "qsdc")
     with pytest.raises(ScenarioError, match="link_keys"):
         run_inproc(load_scenario("three-node", {"key_mode": "otp", "link_keys": "bb84", "t_end": "0.1"}),
                    "qsdc-keyed")

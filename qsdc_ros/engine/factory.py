@@ -41,6 +41,9 @@ def check_controller(scenario: Scenario, controller: str) -> None:
     if s.get("link_keys") == "bb84" and not kind.keyed:
         raise UnsupportedController(f"BB84 link keys (link_keys = bb84) feed the per-link keys of {keyed[0]}, "
                                     f"not {controller}")
+    if s.get("key_mode", "stream") != "stream" and not kind.keyed:
+        raise UnsupportedController(f"key_mode = {s['key_mode']} sets how {keyed[0]} spends its per-link keys; "
+                                    f"{controller} has none")
 
 
 def build_plant(scenario: Scenario, controller: str) -> Plant:
