@@ -207,3 +207,26 @@ def test_qsdc_link_consumption_gives_the_spending_and_where_a_profile_stops_sust
     assert "Sustainable up to" in capsys.readouterr().out
     assert main(["link", "--consumption", "--check-fraction", "0.0001"]) == 2
     assert "--check-fraction" in capsys.readouterr().err
+
+
+def test_per_pulse_blocks_add_the_exchanges_own_final_keys():
+    from qsdc_ros.link.key_supply import perpulse_refills
+
+    model = load_profile("snspd-ull").at(10.0)
+    blocks = list(itertools.islice(perpulse_refills(model, 100_000, 3, 1, 2), 3))
+    assert blocks[2].time_s == pytest.approx(3 * 100_000 / model.clock_hz)
+    good = [b for b in blocks if not b.aborted]
+    assert len(good) >= 2 and all(b.key is not None and 8 * len(b.key) >= b.bits for b in good)
+    assert all(b.key is None and b.reason for b in blocks if b.aborted)  # a real exchange may abort (here: EC)
+    ends = [KeyPool(1, 2, 3, 0, perpulse_refills(model, 100_000, 3, 1, 2)) for _ in range(2)]
+    taken = []
+    for pool in ends:
+        pool.advance(blocks[2].time_s)
+        assert pool.size == sum(b.bits for b in good)
+        taken.append(pool.take(pool.size, 0, "all"))
+    assert taken[0] == taken[1]
+    expected, shift = 0, 0
+    for b in good:  # the exchanges' final keys, in order
+        expected |= (int.from_bytes(b.key, "little") & ((1 << b.bits) - 1)) << shift
+        shift += b.bits
+    assert taken[0] == expected

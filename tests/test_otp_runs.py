@@ -89,6 +89,9 @@ def test_otp_refuses_what_it_cannot_run():
     with pytest.raises(ScenarioError, match="link_keys"):
         run_inproc(load_scenario("three-node", {"key_mode": "otp", "link_keys": "bb84", "t_end": "0.1"}),
                    "qsdc-keyed")
+    with pytest.raises(ScenarioError, match="block-level"):
+        run_inproc(load_scenario("three-node", {"key_mode": "otp", "key_blocks": "per-pulse", "link": "gys",
+                                                "key_pool_intercept": "0.5", "t_end": "0.1"}), "qsdc-keyed")
     with pytest.raises(ScenarioError, match="2\\^-10"):
         run_inproc(load_scenario("three-node", {"key_mode": "otp", "check_fraction": "0.0002", "t_end": "0.1"}),
                    "qsdc-keyed")

@@ -20,6 +20,10 @@ def check_otp(scenario) -> None:
         raise ScenarioError(*scenario.culprit("link_keys"),
                             "key_mode=otp takes its keys from the link's pool (pre-shared bits, then the link's BB84 "
                             "blocks); use link_keys=pre-shared")
+    if s["key_blocks"] == "per-pulse" and s["key_pool_intercept"]:
+        raise ScenarioError(*scenario.culprit("key_pool_intercept"),
+                            "an intercept-resend eavesdropper on the key exchange is modelled on block-level blocks; "
+                            "use key_blocks=block-level (or qsdc keys --intercept-resend for the per-pulse exchange)")
     if s["check_fraction"] and round(s["check_fraction"] * 1024) == 0:
         raise ScenarioError(*scenario.culprit("check_fraction"),
                             "key_mode=otp draws the check step from 10 key bits: check_fraction must be 0 or at "

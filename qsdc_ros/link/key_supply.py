@@ -8,6 +8,11 @@ final key length (:func:`~qsdc_ros.link.block.simulate_block`, drawn from
 bound is not positive -- at a QBER an intercept-resend eavesdropper raised,
 say -- the reason kept with the block. The ideal channel (``link = ideal``)
 makes no blocks: the pre-shared pool is all its links have.
+
+With ``key_blocks = per-pulse`` each block is instead the project's per-pulse BB84
+on ``key_block_pulses`` pulses (one intensity, no decoys: :mod:`.perpulse`), and
+adds the exchange's real final key; it costs about a second of CPU per 10^6
+pulses, so it suits slow clocks (gys: 10^6 pulses are 0.5 s of source time).
 """
 
 from __future__ import annotations
@@ -17,11 +22,17 @@ from dataclasses import replace
 from functools import lru_cache
 from typing import Iterator, Mapping
 
+import numpy as np
+
 from ..security.key_pool import Refill
 from .block import block_rng, simulate_block
 from .model import LinkModel
+from .perpulse import lossy_exchange
 from .profiles import LinkProfile
 from .scenario_links import _profile, link_model
+
+#: tag of the per-pulse blocks' seeds
+PERPULSE_BLOCKS = 0x9B10
 
 
 def block_refills(profile: LinkProfile, model: LinkModel, seed: int, source: int, destination: int,
@@ -65,6 +76,28 @@ def block_outcome(profile: LinkProfile, model: LinkModel, pulses: int, seed: int
     return Refill(block, 0.0, result.final_bits, reason, qber)
 
 
+def perpulse_refills(model: LinkModel, pulses: int, seed: int, source: int, destination: int) -> Iterator[Refill]:
+    """The blocks of link ``source``>``destination`` as the project's per-pulse BB84 runs them
+    (:func:`~qsdc_ros.link.perpulse.lossy_exchange`: every pulse, density matrices, sifting, Cascade, Toeplitz
+    hashing), ``pulses`` pulses each, back to back at the clock; each adds the exchange's real final key, or
+    nothing when it aborted (with its reason). An endless iterator."""
+    block_s = pulses / model.clock_hz
+    block = 1
+    while True:
+        yield replace(perpulse_outcome(model, int(pulses), seed, source, destination, block), time_s=block * block_s)
+        block += 1
+
+
+@lru_cache(maxsize=4096)
+def perpulse_outcome(model: LinkModel, pulses: int, seed: int, source: int, destination: int, block: int) -> Refill:
+    """Per-pulse block ``block`` of the link (its time left at 0), kept for the other end."""
+    block_seed = int(np.random.SeedSequence([seed, PERPULSE_BLOCKS, source, destination, block]).generate_state(1)[0])
+    r = lossy_exchange(model, pulses, block_seed, link=(source, destination)).result
+    if r.status != "ok" or not r.key:
+        return Refill(block, 0.0, 0, f"block {block} aborted: {r.reason or r.status}", r.qber)
+    return Refill(block, 0.0, min(int(r.final_bits), 8 * len(r.key)), "", r.qber, bytes(r.key))
+
+
 def scenario_refills(settings: Mapping, source: int, destination: int,
                      lengths: Mapping[tuple[int, int], float] | None = None) -> Iterator[Refill]:
     """The blocks of link ``source``>``destination`` of a scenario (its ``link``, fiber length, ``seed`` and
@@ -73,6 +106,8 @@ def scenario_refills(settings: Mapping, source: int, destination: int,
     model = link_model(settings, source, destination, lengths)
     if model.ideal:
         return iter(())
+    if settings.get("key_blocks", "block-level") == "per-pulse":
+        return perpulse_refills(model, settings["key_block_pulses"], settings["seed"], source, destination)
     return block_refills(_profile(settings.get("link", "ideal")), model, settings["seed"], source, destination,
                          settings.get("key_pool_intercept", 0.0))
 

@@ -27,9 +27,11 @@ SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 LINK_KEY_SOURCES = ("pre-shared", "bb84")
 #: how qsdc-keyed spends its keys: a stream expanded from the link secret, or one-time pads from a key pool
 KEY_MODES = ("stream", "otp")
+#: what refills a key pool: block-level decoy-state BB84 blocks, or the project's per-pulse BB84
+KEY_BLOCKS = ("block-level", "per-pulse")
 
 #: setting kinds that take one of a few words
-CHOICES = {"integrator": INTEGRATORS, "link_keys": LINK_KEY_SOURCES, "key_mode": KEY_MODES}
+CHOICES = {"integrator": INTEGRATORS, "link_keys": LINK_KEY_SOURCES, "key_mode": KEY_MODES, "key_blocks": KEY_BLOCKS}
 
 #: the longest run a scenario may ask for: round(t_end / dt) steps. The longest shipped run is 30 000 steps
 #: (``qsdc bench memory``: 300 s of the 1500-DER ring at dt = 10 ms); 10^7 steps of 10 ms are 28 simulated hours
@@ -54,6 +56,10 @@ COMMON_SETTINGS: dict[str, tuple] = {
                              "(one-time pads from a key pool per link refilled by BB84, Wegman-Carter tags)"),
     "key_pool_bits": ("count", "key_mode=otp: bits of the pre-shared pool each directed link starts with",
                       (61, 10 ** 12)),
+    "key_blocks": ("key_blocks", "key_mode=otp: what refills the pools: block-level decoy-state BB84 (the profile's "
+                                 "block size) or per-pulse (the project's BB84 on key_block_pulses pulses, its real "
+                                 "final key)"),
+    "key_block_pulses": ("count", "key_blocks=per-pulse: pulses per block", (1000, 10 ** 8)),
     "key_pool_intercept": ("fraction", "key_mode=otp: share of each BB84 block's pulses an intercept-resend "
                                        "eavesdropper takes on every link, in [0, 1)"),
     "check_fraction": ("fraction", "fraction of steps per link that are check pairs, in [0, 1) (qsdc-keyed)"),
@@ -70,7 +76,8 @@ COMMON_SETTINGS: dict[str, tuple] = {
 #: settings a scenario file may leave out
 SETTING_DEFAULTS = {"key_seed": 20261213, "link_keys": "pre-shared", "bb84_qubits": 32768,
                     "check_fraction": 0.0, "channel_noise": 0.0, "fiber_km": 0.0, "link": "ideal",
-                    "copy_attempts": 1, "key_mode": "stream", "key_pool_bits": 262144, "key_pool_intercept": 0.0}
+                    "copy_attempts": 1, "key_mode": "stream", "key_pool_bits": 262144, "key_pool_intercept": 0.0,
+                    "key_blocks": "block-level", "key_block_pulses": 1000000}
 
 #: the longest fiber a link may have (km): 10^4 km of standard fiber lose 2000 dB, far past any key
 MAX_FIBER_KM = 1e4

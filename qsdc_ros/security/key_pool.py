@@ -9,7 +9,8 @@ model (:mod:`qsdc_ros.link.key_supply`); the pool only takes them in time order.
 
 The bits of block b of link i>j are drawn from the generator :func:`pool_rng`
 (seed, i, j, b): a stand-in for the distilled key of that block, which both ends
-hold after error correction and privacy amplification. Both ends build their own
+hold after error correction and privacy amplification; a block that carries its
+key (a per-pulse exchange's final key, :attr:`Refill.key`) gives that key instead. Both ends build their own
 pool from the same seed and take bits in the same order, so they hold the same
 bits without communicating; no bit is ever taken twice (the FIFO only moves on),
 and every take is written in :attr:`KeyPool.ledger` with its step and purpose so
@@ -55,6 +56,8 @@ class Refill:
         Why it was aborted, or "" when it was not.
     qber : float
         The block's observed QBER in the key basis (dimensionless).
+    key : bytes, optional
+        The block's final key itself (a per-pulse exchange's); None: its bits come from :func:`pool_rng`.
     """
 
     block: int
@@ -62,6 +65,7 @@ class Refill:
     bits: int
     reason: str = ""
     qber: float = 0.0
+    key: bytes | None = None
 
     @property
     def aborted(self) -> bool:
@@ -91,15 +95,19 @@ def ledger_digest(ledger, through_step: int) -> tuple[int, str]:
 
 
 class BlockBits:
-    """The bits of one block, drawn from :func:`pool_rng` in chunks as they are taken (bit k of the block is
-    bit k % 8 of byte k // 8)."""
+    """The bits of one block, drawn from :func:`pool_rng` in chunks as they are taken, or the block's own final
+    key when it has one (bit k of the block is bit k % 8 of byte k // 8)."""
 
     __slots__ = ("block", "size", "_seed", "_rng", "_bytes")
 
-    def __init__(self, seed: int, source: int, destination: int, block: int, size: int):
+    def __init__(self, seed: int, source: int, destination: int, block: int, size: int, key: bytes | None = None):
         self.block, self.size = block, int(size)
         self._seed, self._rng = (seed, source, destination, block), None  # the generator made on first use
         self._bytes = bytearray()
+        if key is not None:
+            if 8 * len(key) < self.size:
+                raise ValueError(f"block {block}: a key of {len(key)} bytes cannot give {self.size} bits")
+            self._bytes = bytearray(key)
 
     def bits(self, offset: int, count: int) -> int:
         """Bits ``offset`` .. ``offset + count - 1`` as an integer (bit ``offset`` lowest)."""
@@ -146,9 +154,9 @@ class KeyPool:
         self.ledger: list[Take] = []
         self.taken = 0
 
-    def _append(self, block: int, bits: int) -> None:
+    def _append(self, block: int, bits: int, key: bytes | None = None) -> None:
         if bits > 0:
-            self._segments.append([BlockBits(self.seed, self.source, self.destination, block, bits), 0])
+            self._segments.append([BlockBits(self.seed, self.source, self.destination, block, bits, key), 0])
             self.size += bits
             self.added += bits
 
@@ -161,7 +169,7 @@ class KeyPool:
                 why = refill.reason or f"block {refill.block}: no key"
                 log.warning(f"link {self.source}>{self.destination}: {why}; the pool takes no bits from it")
             else:
-                self._append(refill.block, refill.bits)
+                self._append(refill.block, refill.bits, refill.key)
             self._next = next(self._refills, None)
 
     def take(self, bits: int, step: int, purpose: str) -> int:
