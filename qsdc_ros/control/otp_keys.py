@@ -23,7 +23,8 @@ def check_otp(scenario) -> None:
     if s["key_blocks"] == "per-pulse" and s["key_pool_intercept"]:
         raise ScenarioError(*scenario.culprit("key_pool_intercept"),
                             "an intercept-resend eavesdropper on the key exchange is modelled on block-level blocks; "
-                            "use key_blocks=block-level (or qsdc keys --intercept-resend for the per-pulse exchange)")
+                            "use key_blocks=block-level (qsdc keys SCENARIO --intercept-resend LINKS attacks the "
+                            "project's BB84 exchange)")
     if s["check_fraction"] and round(s["check_fraction"] * 1024) == 0:
         raise ScenarioError(*scenario.culprit("check_fraction"),
                             "key_mode=otp draws the check step from 10 key bits: check_fraction must be 0 or at "
