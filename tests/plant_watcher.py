@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import threading
+import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -24,6 +25,7 @@ class PlantStateWatcher:
         self.ctx = init_context(domain_id=domain_id)
         self.node = rclpy.create_node("state_watcher", context=self.ctx)
         self.latest: dict[str, float] = {}
+        self.seen: dict[int, int] = {}  # step -> when (time.time_ns()) this process received its state
         self.node.create_subscription(PlantState, topics.PLANT_STATE, self._on_state, LOCKSTEP, raw=True)
         self.executor = SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)
@@ -33,6 +35,7 @@ class PlantStateWatcher:
 
     def _on_state(self, data: bytes) -> None:
         msg = deserialize_message(data, PlantState)
+        self.seen.setdefault(int(msg.step), time.time_ns())
         self.latest = dict(zip(msg.names, msg.values), step=msg.step)
 
     def _spin(self) -> None:

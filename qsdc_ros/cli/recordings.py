@@ -21,14 +21,17 @@ def cmd_plot(args) -> int:
     """``qsdc plot``: a run rebuilt from its recording; where the files are, and the metrics."""
     from ..ros.tools.replot import NotARunRecording, result_from_recording  # the ROS interfaces (qsdc_msgs)
 
+    notes: list[str] = []
     try:
-        result = result_from_recording(args.bag)
+        result = result_from_recording(args.bag, notes)
     except (NotARunRecording, ValueError, OSError, KeyError) as exc:  # ValueError: not an MCAP file
         raise UsageError(exc) from None
     root = bag_root(args.bag)
     outdir = Path(args.out) if args.out else root.with_name(f"{root.name.removesuffix('.mcap')}-plot")
     files = result.write(outdir) + result.plot(outdir)
     print(f"redrew {result.scenario.name} ({result.controller}) from {args.bag}: {len(files)} files in {outdir}/")
+    for note in notes:
+        print(f"missing: {note}")
     print_metrics(result.metrics)
     return 0
 

@@ -105,17 +105,30 @@ class RosRun:
         return self.plan.node(self.plan.ders()[der_id]).process
 
     def restart(self, process: str) -> None:
-        """Start ``process`` again (after it died); its DERs rejoin once they answer the plant."""
-        self._spawn(process)
+        """Start ``process`` again (after it died); its DERs rejoin once they answer the plant, its recorders
+        add the next file to their bags (``--resume``)."""
+        self._spawn(process, resume=True)
+
+    def kill(self, process: str) -> int:
+        """SIGKILL ``process`` (a fault injected on purpose: the run goes on without it until :meth:`restart`,
+        whatever it hosts but the plant); its PID."""
+        if process == self.plant_process:
+            raise LaunchError("the plant is not killed: the run ends with it")
+        proc = self.children[process]
+        self.lost.add(process)  # before it dies, so that its death is never taken for a failure
+        self.hearing.discard(process)
+        proc.kill()
+        proc.wait()
+        return proc.pid
 
     def restart_der(self, der_id: int) -> None:
         """Start the process of DER ``der_id`` again."""
         self.restart(self.process_of_der(der_id))
 
-    def _spawn(self, process: str) -> None:
+    def _spawn(self, process: str, resume: bool = False) -> None:
         log = open(self.logs / f"{process}.log", "a")
         cmd = [sys.executable, "-m", "qsdc_ros.ros.nodes.process", "--plan", str(self.plan_path), "--name", process,
-               "--out", str(self.outdir)]
+               "--out", str(self.outdir)] + (["--resume"] if resume else [])
         # every process's stdout is read: the plant's progress and run end, and on a host without the plant the
         # run's end as its nodes heard it
         proc = subprocess.Popen(cmd, env=self.env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=log,

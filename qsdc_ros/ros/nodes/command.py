@@ -59,12 +59,15 @@ class NodeCommand:
         The run's output folder: the plant's summary, CSVs and plots, the recorders' bags.
     ros_args : list of str
         ``--ros-args ...`` for rclpy (empty without).
+    resume : bool
+        The process is restarted in its run: its recorders add a file to their bags instead of replacing them.
     """
 
     plan: RunPlan
     names: tuple[str, ...]
     out: str | None = None
     ros_args: tuple[str, ...] = ()
+    resume: bool = False
 
 
 def description(command: str) -> str:
@@ -94,6 +97,9 @@ def add_arguments(parser: argparse.ArgumentParser, command: str) -> None:
         parser.add_argument("--plan", required=True, help="the run plan (qsdc plan writes one)")
         parser.add_argument("--name", required=True, help="the process, as the plan names it (e.g. ders1-4, plant)")
         parser.add_argument("--out", metavar="DIR", help=out_help)
+        parser.add_argument("--resume", action="store_true",
+                            help="the process is restarted in its run: its recorders add the next file to their "
+                                 "bags (DIR/run/run_1.mcap, ...) instead of replacing them")
         return
     parser.add_argument("--plan", help="the run plan this node belongs to (qsdc plan writes one)")
     parser.add_argument("--node", help="the node's name in the plan (default: the role, or der<ID>)")
@@ -153,7 +159,7 @@ def resolve(command: str, args: argparse.Namespace, ros_args: list[str]) -> Node
     ros_args = tuple(ros_args)
     if command == "process":
         plan = load_plan(args.plan)
-        return NodeCommand(plan, plan.process(args.name).nodes, args.out, ros_args)
+        return NodeCommand(plan, plan.process(args.name).nodes, args.out, ros_args, args.resume)
     role = command
     if args.plan:
         plan = load_plan(args.plan)

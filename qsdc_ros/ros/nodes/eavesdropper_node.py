@@ -75,8 +75,9 @@ class EavesdropperNode(RecorderNode):
     Parameters are those of :class:`~.recorder_node.RecorderNode`.
     """
 
-    def __init__(self, context, plan: RunPlan, name: str, path, scenario=None, flush_period: float = 1.0):
-        super().__init__(context, plan, name, path, scenario, flush_period)
+    def __init__(self, context, plan: RunPlan, name: str, path, scenario=None, flush_period: float = 1.0,
+                 resume: bool = False):
+        super().__init__(context, plan, name, path, scenario, flush_period, resume)
         self.reported: dict[str, dict[str, str]] = {}  # writer node -> its latest status values
         self.steps: dict[str, tuple[int, int]] = {}  # link topic -> the first and last step recorded
         for t in plan.reads(name):

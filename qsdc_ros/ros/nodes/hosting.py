@@ -62,7 +62,8 @@ def host(command: NodeCommand, classes: Mapping[str, type]) -> int:
     try:
         scenario = plan.load_scenario()
         for name in names:
-            nodes.append(classes[plan.node(name).role].from_plan(ctx, plan, name, out_dir, scenario))
+            nodes.append(classes[plan.node(name).role].from_plan(ctx, plan, name, out_dir, scenario,
+                                                                resume=command.resume))
         executor = make_executor(ctx, plan.ros.executor)
         for node in nodes:
             executor.add_node(node)

@@ -58,9 +58,10 @@ class PlanNode(Node):
             self.diagnostics = Diagnostics(self, self.publisher(diagnostics[0]))
 
     @classmethod
-    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario) -> "PlanNode":
+    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario, resume: bool = False) -> "PlanNode":
         """The node ``name`` of ``plan`` as a process hosts it: ``out_dir`` is the run's output folder (or None),
-        ``scenario`` the plan's, already loaded."""
+        ``scenario`` the plan's, already loaded; ``resume`` when its process is restarted in a run (recorders
+        then add to their bags)."""
         return cls(context, plan, name, scenario)
 
     def publisher(self, topic: TopicSpec):

@@ -45,14 +45,18 @@ class RecorderNode(PlanNode):
         The plan's scenario, already loaded.
     flush_period : float
         Seconds between flushes.
+    resume : bool
+        The recorder was restarted in its run: add the next file to the bag at ``path`` instead of replacing it.
     """
 
-    def __init__(self, context, plan: RunPlan, name: str, path, scenario=None, flush_period: float = 1.0):
+    def __init__(self, context, plan: RunPlan, name: str, path, scenario=None, flush_period: float = 1.0,
+                 resume: bool = False):
         super().__init__(context, plan, name)
         self.scenario = scenario or plan.load_scenario()
         # the run's end is for the node's process (PlanNode hears it), not a topic of the recording
         self.recorded = sorted(plan.records(name), key=lambda t: t.name)
-        self.writer = BagWriter(path, [(t.name, t.type) for t in self.recorded], qos_yaml(LOCKSTEP), self.metadata())
+        self.writer = BagWriter(path, [(t.name, t.type) for t in self.recorded], qos_yaml(LOCKSTEP), self.metadata(),
+                                resume=resume)
         self.subscriptions_by_topic = {
             t.name: self.subscription(t, lambda data, topic=t.name: self.on_data(topic, data), raw=True,
                                       keep_all=True) for t in self.recorded}
@@ -75,11 +79,12 @@ class RecorderNode(PlanNode):
         self.create_timer(0.05, self.check_ready)
 
     @classmethod
-    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario) -> "RecorderNode":
-        """The recorder ``name`` of ``plan``, writing its bag into the run's output folder ``out_dir``."""
+    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario, resume: bool = False) -> "RecorderNode":
+        """The recorder ``name`` of ``plan``, writing its bag into the run's output folder ``out_dir`` (adding a
+        file to it with ``resume``)."""
         if out_dir is None:
             raise ValueError(f"the {plan.node(name).role} needs an output folder (--out DIR)")
-        return cls(context, plan, name, Path(out_dir) / plan.node(name).file, scenario)
+        return cls(context, plan, name, Path(out_dir) / plan.node(name).file, scenario, resume=resume)
 
     def on_data(self, topic: str, data: bytes) -> None:
         """Write one raw message of ``topic`` (and serve it live)."""

@@ -9,7 +9,13 @@ open that layout. :class:`BagWriter` writes it around the unchanged MCAP of
 :class:`~qsdc_ros.ros.recording.mcap_writer.RosbagMcapWriter`. rosbag2 writes the metadata
 when it closes the bag; we also write it when the bag is opened and at every
 flush (atomically), so a recorder that is killed leaves a bag whose metadata
-counts what its MCAP holds up to the last flush.
+counts what its MCAP holds up to the last flush. A recorder restarted in the
+same run resumes its bag (``resume=True``): it adds the next file,
+``<name>_1.mcap``, ``<name>_2.mcap``, ..., as rosbag2 does when it splits a bag,
+it finishes the killed file up to its last flush, marked incomplete
+(:func:`~.mcap_writer.finish_killed`: rosbags opens it then), and the metadata
+lists and counts every file; the time between one file's last message and the
+next one's first is what the bag lacks (``Recording.gaps``).
 
 The readers (:func:`bag_files`, :func:`bag_root`, :func:`sibling`) take a bag
 directory or a bare ``.mcap`` file (the layout of older runs).
@@ -27,7 +33,7 @@ from ...spec.errors import ScenarioError, one_line
 from ...spec.reader import load_yaml
 from ..transport.message_types import type_hash
 from .errors import NoRecording, NotARecording
-from .mcap_writer import RosbagMcapWriter
+from .mcap_writer import RosbagMcapWriter, finish_killed
 
 METADATA = "metadata.yaml"
 #: rosbag2's metadata version in Jazzy (rosbag2_storage/bag_metadata.hpp)
@@ -43,9 +49,9 @@ class _PlainDumper(getattr(yaml, "CSafeDumper", yaml.SafeDumper)):  # libyaml's:
         return True
 
 
-def file_name(directory) -> str:
-    """The MCAP file rosbag2 writes first in bag ``directory``: ``<name>_0.mcap``."""
-    return f"{Path(directory).name}_0.mcap"
+def file_name(directory, index: int = 0) -> str:
+    """The MCAP file number ``index`` of bag ``directory``: ``<name>_<index>.mcap`` (rosbag2 writes ``_0`` first)."""
+    return f"{Path(directory).name}_{index}.mcap"
 
 
 def _clear(directory: Path) -> None:
@@ -72,26 +78,69 @@ class BagWriter:
         ``offered_qos_profiles`` of every topic, in rosbag2's YAML form (:func:`qsdc_ros.ros.transport.qos.qos_yaml`).
     metadata : dict of str to str, optional
         The MCAP ``qsdc_run`` metadata record.
+    resume : bool
+        Add a file to the bag already in ``directory`` (its writer was killed and this one restarted in the
+        same run) instead of replacing it; without a readable bag there, start one.
     """
 
-    def __init__(self, directory, topics: list[tuple[str, str]], qos_yaml: str, metadata: dict | None = None):
+    def __init__(self, directory, topics: list[tuple[str, str]], qos_yaml: str, metadata: dict | None = None,
+                 resume: bool = False):
         self.directory = Path(directory)
-        _clear(self.directory)
-        self.path = self.directory / file_name(self.directory)
+        #: the files written before this one (a resumed bag), their message counts per topic and first time
+        self.earlier: list[dict] = []  # their entries of the metadata's ``files``
+        self.earlier_counts: dict[str, int] = {}
+        self.first_ns: int | None = None
+        self.earlier_last_ns: int | None = None
+        if resume and (self.directory / METADATA).is_file():
+            self._resume()
+        else:
+            _clear(self.directory)
+        self.path = self.directory / file_name(self.directory, len(self.earlier))
         self.mcap = RosbagMcapWriter(self.path, topics, qos_yaml, metadata)
         self.types = dict(topics)
         self.qos = yaml.safe_load(qos_yaml)
         self.hashes = {t: type_hash(t) for t in set(self.types.values())}
         self.opened_ns = time.time_ns()
-        self.first_ns: int | None = None
         self.last_ns: int | None = None
+        self._own_first_ns: int | None = None
         self.audit: dict | None = None
         self.write_metadata()
 
+    def _resume(self) -> None:
+        """Take over the bag in our directory: finish a file its killed writer left open (up to its last intact
+        chunk) and count what every file holds (a metadata written at a flush may count less: the MCAP writer
+        also writes out a chunk that grew full between flushes)."""
+        import warnings
+
+        from .mcap_reader import Recording  # it reads bag directories with this module's helpers
+
+        try:
+            info = read_metadata(self.directory)
+        except NotARecording:
+            _clear(self.directory)
+            return
+        names = [n for n in (Path(f).name for f in info["relative_file_paths"]) if (self.directory / n).is_file()]
+        for name in names:
+            finish_killed(self.directory / name)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                held = Recording(self.directory / name)
+            times = [m.log_time for _, m in held.messages]
+            self.earlier.append({"path": name,
+                                 "starting_time": {"nanoseconds_since_epoch": min(times, default=0)},
+                                 "duration": {"nanoseconds": max(times, default=0) - min(times, default=0)},
+                                 "message_count": len(times)})
+            for channel, _ in held.messages:
+                self.earlier_counts[channel.topic] = self.earlier_counts.get(channel.topic, 0) + 1
+            if times:
+                self.first_ns = min(times) if self.first_ns is None else min(self.first_ns, min(times))
+                self.earlier_last_ns = max(times) if self.earlier_last_ns is None else max(self.earlier_last_ns,
+                                                                                            max(times))
+
     @property
     def counts(self) -> dict[str, int]:
-        """Messages written per topic."""
-        return self.mcap.counts
+        """Messages written per topic, into every file of the bag."""
+        return {t: n + self.earlier_counts.get(t, 0) for t, n in self.mcap.counts.items()}
 
     @property
     def closed(self) -> bool:
@@ -100,6 +149,8 @@ class BagWriter:
     def add(self, topic: str, data: bytes, log_time_ns: int) -> None:
         """Write one serialized message of ``topic`` received at ``log_time_ns`` (ns since the epoch)."""
         self.mcap.add(topic, data, log_time_ns)
+        if self._own_first_ns is None:
+            self._own_first_ns = log_time_ns
         if self.first_ns is None or log_time_ns < self.first_ns:
             self.first_ns = log_time_ns
         if self.last_ns is None or log_time_ns > self.last_ns:
@@ -123,7 +174,11 @@ class BagWriter:
         """``rosbag2_bagfile_information`` as rosbag2 (Jazzy) writes it into ``metadata.yaml``."""
         total = sum(self.counts.values())
         start = self.first_ns if self.first_ns is not None else self.opened_ns
-        duration = (self.last_ns - self.first_ns) if self.first_ns is not None else 0
+        last = self.last_ns if self.last_ns is not None else self.earlier_last_ns
+        duration = (last - self.first_ns) if self.first_ns is not None and last is not None else 0
+        own = sum(self.mcap.counts.values())
+        own_start = self._own_first_ns if self._own_first_ns is not None else self.opened_ns
+        own_duration = (self.last_ns - own_start) if self.last_ns is not None else 0
         topics = [{"topic_metadata": {"name": topic, "type": type_name, "serialization_format": "cdr",
                                       "offered_qos_profiles": self.qos,
                                       "type_description_hash": self.hashes[type_name]},
@@ -132,9 +187,10 @@ class BagWriter:
                 "duration": {"nanoseconds": duration}, "starting_time": {"nanoseconds_since_epoch": start},
                 "message_count": total, "topics_with_message_count": topics,
                 "compression_format": "", "compression_mode": "",
-                "relative_file_paths": [self.path.name],
-                "files": [{"path": self.path.name, "starting_time": {"nanoseconds_since_epoch": start},
-                           "duration": {"nanoseconds": duration}, "message_count": total}],
+                "relative_file_paths": [f["path"] for f in self.earlier] + [self.path.name],
+                "files": self.earlier + [{"path": self.path.name,
+                                          "starting_time": {"nanoseconds_since_epoch": own_start},
+                                          "duration": {"nanoseconds": own_duration}, "message_count": own}],
                 "custom_data": dict(self.audit) if self.audit else None, "ros_distro": ROS_DISTRO}
 
     def write_metadata(self) -> None:

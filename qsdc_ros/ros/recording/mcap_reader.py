@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import datetime
 import io
 import json
 import os
@@ -21,11 +22,16 @@ from ...spec.errors import one_line
 from ..transport.message_types import message_class
 from .bag_dir import bag_contents
 from .errors import IncompleteRecording, NotAnMcapFile, NotARecording
-from .mcap_writer import AUDIT_RECORD, MCAP_MAGIC
+from .mcap_writer import AUDIT_RECORD, INCOMPLETE_RECORD, MCAP_MAGIC
 
 #: the end of every finished MCAP file: the footer record (opcode, length 20, summary start, summary offset start,
 #: summary CRC) and the magic again (MCAP specification, "Footer")
 _FOOTER = struct.Struct("<BQQQI")
+
+
+def clock(ns: int) -> str:
+    """A time (ns since the epoch) as UTC wall-clock time to the millisecond, ``15:20:01.234``."""
+    return datetime.datetime.fromtimestamp(ns / 1e9, datetime.timezone.utc).strftime("%H:%M:%S.%f")[:-3]
 
 
 class _Records:
@@ -54,6 +60,8 @@ class _Records:
             self.metadata = dict(record.metadata)
         elif isinstance(record, Metadata) and record.name == AUDIT_RECORD and not self.audit:
             self.audit = dict(record.metadata)
+        elif isinstance(record, Metadata) and record.name == INCOMPLETE_RECORD:
+            self.problems.append(f"incomplete: {record.metadata.get('reason', 'its writer did not finish it')}")
 
     def take_chunk(self, chunk: Chunk, offset: int) -> bool:
         """The records of ``chunk`` (at byte ``offset``), if its checksum holds; False (and a problem) if not."""
@@ -201,6 +209,9 @@ class Recording:
         Topic -> messages its writers published that the recording lacks (from the ``qsdc_audit`` record).
     unverified : list of str
         Topics whose writers never reported their final counts (a killed process): not checked.
+    gaps : list of (int, int)
+        In a bag of several files (a recorder killed and restarted), the times (ns since the epoch) of the last
+        message of each file and the first of the next: nothing was recorded in between.
 
     Raises
     ------
@@ -218,8 +229,19 @@ class Recording:
         self.messages: list[tuple[Channel, Message]] = []
         self.missing: dict[str, int] = {}
         self.unverified: list[str] = []
+        self.gaps: list[tuple[int, int]] = []
+        spans = []
         for file in self.files:
+            before = len(self.messages)
             self._read(file)
+            times = [m.log_time for _, m in self.messages[before:]]
+            if times:
+                spans.append((file, min(times), max(times)))
+        for (a, _, end), (b, start, _) in zip(spans, spans[1:]):
+            self.gaps.append((end, start))
+            self.problems.append(one_line(f"{self.path}: nothing recorded from {clock(end)} to {clock(start)} "
+                                          f"({(start - end) / 1e9:.3f} s, between {a.name} and {b.name}: its "
+                                          f"recorder was down)"))
         if counted is not None and len(self.messages) < counted:
             self.problems.append(f"{self.path}: its metadata counts {counted} messages, the files hold "
                                  f"{len(self.messages)}")
@@ -281,9 +303,10 @@ class Recording:
         """Number of messages of ``topic`` in the file."""
         return sum(1 for c, _ in self.messages if c.topic == topic)
 
-    def decoded(self, topics=None) -> Iterator[tuple[str, object]]:
-        """(topic, deserialized message) with the installed message classes; a message that does not decode (or
-        whose type is not installed) is left out, and a line of :attr:`problems` and a warning per topic say so."""
+    def decoded(self, topics=None, log_time: bool = False) -> Iterator[tuple]:
+        """(topic, deserialized message) with the installed message classes (and its log time, ns since the epoch,
+        with ``log_time``); a message that does not decode (or whose type is not installed) is left out, and a
+        line of :attr:`problems` and a warning per topic say so."""
         from rclpy.serialization import deserialize_message
 
         types = self.topics()
@@ -302,7 +325,7 @@ class Recording:
             except RuntimeError:  # rclpy's RMWError: CDR bytes that are not a message of the type
                 failed[topic] = failed.get(topic, 0) + 1
                 continue
-            yield topic, decoded
+            yield (topic, decoded, message.log_time) if log_time else (topic, decoded)
         for topic, n in failed.items():
             problem = one_line(f"{self.path}: {n} messages of {topic} do not decode as {types[topic]}; left out")
             self.problems.append(problem)

@@ -9,8 +9,13 @@ and ``topic_type_hash``; a Statistics record.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
+from mcap.data_stream import RecordBuilder
+from mcap.opcode import Opcode
+from mcap.records import DataEnd, Footer, Metadata
+from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
 from ..transport.message_types import message_definition, type_hash
@@ -81,3 +86,51 @@ AUDIT_RECORD = "qsdc_audit"
 
 #: the first bytes of every MCAP file (MCAP specification, "Magic")
 MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+#: the MCAP metadata record that marks a file finished by someone else than its writer (killed before its end)
+INCOMPLETE_RECORD = "qsdc_incomplete"
+
+
+def finish_killed(path) -> str | None:
+    """Finish the MCAP file of a writer that was killed, as far as it is intact, so every reader opens it.
+
+    The file is cut after its last intact record (the writer's last flush: what follows is a chunk it was
+    writing) and ended with a ``qsdc_incomplete`` metadata record saying so, a data end and a footer without
+    summary (readers then scan the records, as they may). A file that already ends with a footer is left alone.
+
+    Returns
+    -------
+    str or None
+        What was done (one line), or None for a finished file.
+    """
+    path = Path(path)
+    size = path.stat().st_size
+    with open(path, "r+b") as fh:
+        fh.seek(max(0, size - len(MCAP_MAGIC) - 29))
+        tail = fh.read()
+        if size >= 2 * len(MCAP_MAGIC) and tail.endswith(MCAP_MAGIC) and tail[0] == Opcode.FOOTER:
+            return None
+        fh.seek(0)
+        records = StreamReader(fh, emit_chunks=True, record_size_limit=size).records
+        good = len(MCAP_MAGIC)
+        while True:
+            try:
+                record = next(records)
+            except Exception:  # noqa: BLE001  (the record cut off by the kill, or the end)
+                break
+            if isinstance(record, (DataEnd, Footer)):
+                break
+            good = fh.tell()
+        lost = size - good
+        fh.truncate(good)
+        fh.seek(good)
+        builder = RecordBuilder()
+        note = (f"its writer was killed; finished after its last intact record at byte {good} (its last flush), "
+                f"{lost} bytes after it lost")
+        Metadata(INCOMPLETE_RECORD, {"reason": note}).write(builder)
+        DataEnd(0).write(builder)
+        Footer(0, 0, 0).write(builder)
+        fh.write(builder.end() + MCAP_MAGIC)
+        fh.flush()
+        os.fsync(fh.fileno())
+    return f"{path.name}: {note}"

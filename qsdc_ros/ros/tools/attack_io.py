@@ -21,6 +21,7 @@ from ...eve.attacks import AttackReport, LinkTraffic, run_attacks
 from ...security.link_keys import LinkKeys
 from ..recording.bag_dir import sibling
 from ..recording.mcap_reader import Recording
+from .gaps import gap_lines
 from .replot import scenario_of
 
 
@@ -68,7 +69,9 @@ def load_traffic(eve_path, links_text: str | None = None):
     if links_text:
         chosen = {f"{i}>{j}" for i, j in parse_links(links_text, scenario.communication_edges)}
     per_link: dict[str, dict] = {}
-    for topic, msg in recording.decoded(link_topics):
+    logged: dict[str, dict[int, int]] = {t: {} for t in link_topics}
+    for topic, msg, log_time in recording.decoded(link_topics, log_time=True):
+        logged[topic][int(msg.step)] = log_time
         link = f"{msg.source_der}>{msg.destination_der}"
         if chosen is not None and link not in chosen:
             continue
@@ -87,6 +90,7 @@ def load_traffic(eve_path, links_text: str | None = None):
         if truth is None:  # no telemetry: the phase the packet itself carries
             truth = float(np.angle(twins[0][1, 0]))
         entry["truth"].append(truth)
+    notes += [f"missing: {line}" for line in gap_lines(recording, {t: s for t, s in logged.items() if s}, "link")]
     if controller_kind(mode).link == "classical":
         return mode, {k: (np.array(v["payload"]), np.array(v["truth"])) for k, v in per_link.items()}, notes
     links = [LinkTraffic(k, np.array(v["steps"]), np.array(v["payload"]), np.array(v["truth"]))

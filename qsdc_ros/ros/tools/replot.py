@@ -15,6 +15,7 @@ from ...scenario.loader import SCENARIO_DIR, load_scenario
 from ..recording.errors import NotARecording
 from ..recording.mcap_reader import Recording
 from ..transport.codec import decode_telemetry
+from .gaps import gap_lines
 
 
 class NotARunRecording(ValueError):
@@ -52,8 +53,11 @@ def scenario_of(meta: dict, source="the recording"):
         return load_scenario(str(path), settings)
 
 
-def result_from_recording(path) -> RunResult:
-    """The RunResult of the run a run recorder's recording holds (the bag directory ``run`` or its MCAP)."""
+def result_from_recording(path, notes: list | None = None) -> RunResult:
+    """The RunResult of the run a run recorder's recording holds (the bag directory ``run`` or its MCAP).
+
+    ``notes``, if given, gets one line per run of plant states the recording lacks (its recorder's down times,
+    :func:`~.gaps.gap_lines`): those steps are not in the result."""
     recording = Recording(path)
     if topic_names.PLANT_STATE not in recording.topics():
         raise NotARunRecording(f"{path} has no {topic_names.PLANT_STATE}; give the run recorder's file "
@@ -63,14 +67,18 @@ def result_from_recording(path) -> RunResult:
 
     rows, names = {}, None
     telemetry = TelemetryLog(scenario.der_ids)
-    for topic, msg in recording.decoded():
+    logged: dict[int, int] = {}
+    for topic, msg, log_time in recording.decoded(log_time=True):
         if topic == topic_names.PLANT_STATE:
             names = list(msg.names)
             rows[int(msg.step)] = list(msg.values)
+            logged[int(msg.step)] = log_time
         elif topic.endswith("/command"):
             telemetry.add(decode_telemetry(msg))
     if not rows:
         raise NotARunRecording(one_line(f"{path}: not one {topic_names.PLANT_STATE} message could be read"))
+    if notes is not None:
+        notes += gap_lines(recording, {topic_names.PLANT_STATE: logged}, "plant state")
     data = np.array([rows[k] for k in sorted(rows)])
     columns = {n: data[:, k] for k, n in enumerate(names)}
     return RunResult(scenario, "ros", meta["controller"], columns, telemetry.columns())
