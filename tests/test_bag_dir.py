@@ -12,7 +12,7 @@ from rclpy.serialization import serialize_message
 from qsdc_ros.control.signals import TwinPair
 from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.ros.transport import codec
-from qsdc_ros.ros.recording.errors import NotARecording
+from qsdc_ros.ros.recording.errors import IncompleteRecording, NotARecording
 from qsdc_ros.ros.recording.bag_dir import BagWriter, bag_files, bag_root, sibling
 from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.ros.recording.mcap_writer import RosbagMcapWriter
@@ -160,3 +160,40 @@ def test_a_recording_that_lacks_packets_its_writers_published_is_not_complete(tm
     clean = tmp_path / "clean"
     write(bag=clean, steps=5, close=False).close({"missing": "{}", "unverified": '["/qsdc/channel/der2_to_der1"]'})
     assert Recording(clean).complete and Recording(clean).unverified == ["/qsdc/channel/der2_to_der1"]
+
+
+def test_a_resumed_bag_finishes_the_killed_file_and_adds_the_next(tmp_path):
+    """A recorder restarted in its run (``resume``): the killed writer's file is finished after its last flush and
+    marked incomplete, the next file goes beside it, the metadata counts both, and the gap between them is what
+    the bag lacks; rosbags opens every file."""
+    from rosbags.rosbag2 import Reader
+
+    bag = tmp_path / "run"
+    writer = write(bag, 10, close=False)
+    writer.flush()
+    for step in range(10, 15):  # after the last flush: lost with the process
+        writer.add(LINKS[0], packet(step), 2_000_000_000 + step)
+    killed = tmp_path / "killed" / "run"
+    shutil.copytree(bag, killed)  # the directory as a SIGKILL would leave it
+    resumed = BagWriter(killed, [(t, TYPE) for t in LINKS], qos_yaml(LOCKSTEP), {"role": "test"}, resume=True)
+    for step in range(40, 46):
+        for k, topic in enumerate(LINKS):
+            resumed.add(topic, packet(step), 3_000_000_000 + 10_000_000 * step + k)
+    assert resumed.counts == {t: 16 for t in LINKS}  # the bag's counts: both files
+    resumed.close()
+    assert sorted(p.name for p in killed.glob("*.mcap")) == ["run_0.mcap", "run_1.mcap"]
+    info = yaml.safe_load((killed / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["relative_file_paths"] == ["run_0.mcap", "run_1.mcap"] and info["message_count"] == 32
+    assert [f["message_count"] for f in info["files"]] == [20, 12]
+    with pytest.warns(IncompleteRecording):
+        rec = Recording(killed)
+    assert rec.count(LINKS[0]) == 16 and rec.gaps == [(1_000_000_000 + 10_000_000 * 9 + 1,
+                                                       3_000_000_000 + 10_000_000 * 40)]
+    assert any("run_0.mcap: incomplete: its writer was killed" in p for p in rec.problems), rec.problems
+    assert any("nothing recorded from" in p and "between run_0.mcap and run_1.mcap" in p for p in rec.problems)
+    with Reader(killed) as reader:
+        assert reader.message_count == 32 == sum(1 for _ in reader.messages())
+    # a writer that is not resumed replaces the bag, as before
+    write(killed, 3)
+    assert sorted(p.name for p in killed.glob("*.mcap")) == ["run_0.mcap"] and Recording(killed).count(LINKS[1]) == 3
+    writer.close()

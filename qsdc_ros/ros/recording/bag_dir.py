@@ -110,10 +110,6 @@ class BagWriter:
         """Take over the bag in our directory: finish a file its killed writer left open (up to its last intact
         chunk) and count what every file holds (a metadata written at a flush may count less: the MCAP writer
         also writes out a chunk that grew full between flushes)."""
-        import warnings
-
-        from .mcap_reader import Recording  # it reads bag directories with this module's helpers
-
         try:
             info = read_metadata(self.directory)
         except NotARecording:
@@ -121,21 +117,15 @@ class BagWriter:
             return
         names = [n for n in (Path(f).name for f in info["relative_file_paths"]) if (self.directory / n).is_file()]
         for name in names:
-            finish_killed(self.directory / name)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                held = Recording(self.directory / name)
-            times = [m.log_time for _, m in held.messages]
-            self.earlier.append({"path": name,
-                                 "starting_time": {"nanoseconds_since_epoch": min(times, default=0)},
-                                 "duration": {"nanoseconds": max(times, default=0) - min(times, default=0)},
-                                 "message_count": len(times)})
-            for channel, _ in held.messages:
-                self.earlier_counts[channel.topic] = self.earlier_counts.get(channel.topic, 0) + 1
-            if times:
-                self.first_ns = min(times) if self.first_ns is None else min(self.first_ns, min(times))
-                self.earlier_last_ns = max(times) if self.earlier_last_ns is None else max(self.earlier_last_ns,
-                                                                                            max(times))
+            held = finish_killed(self.directory / name)
+            first, last = held.first_ns or 0, held.last_ns or 0
+            self.earlier.append({"path": name, "starting_time": {"nanoseconds_since_epoch": first},
+                                 "duration": {"nanoseconds": last - first}, "message_count": held.total})
+            for topic, n in held.counts.items():
+                self.earlier_counts[topic] = self.earlier_counts.get(topic, 0) + n
+            if held.first_ns is not None:
+                self.first_ns = first if self.first_ns is None else min(self.first_ns, first)
+                self.earlier_last_ns = last if self.earlier_last_ns is None else max(self.earlier_last_ns, last)
 
     @property
     def counts(self) -> dict[str, int]:

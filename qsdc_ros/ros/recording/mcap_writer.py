@@ -10,12 +10,13 @@ and ``topic_type_hash``; a Statistics record.
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
-from mcap.records import DataEnd, Footer, Metadata
-from mcap.stream_reader import StreamReader
+from mcap.records import Channel, Chunk, DataEnd, Footer, Message, Metadata
+from mcap.stream_reader import StreamReader, breakup_chunk
 from mcap.writer import CompressionType, Writer
 
 from ..transport.message_types import message_definition, type_hash
@@ -91,46 +92,72 @@ MCAP_MAGIC = b"\x89MCAP0\r\n"
 INCOMPLETE_RECORD = "qsdc_incomplete"
 
 
-def finish_killed(path) -> str | None:
-    """Finish the MCAP file of a writer that was killed, as far as it is intact, so every reader opens it.
+@dataclass
+class FileHeld:
+    """What one MCAP file holds: messages per topic, the first and last log times (ns since the epoch; None
+    without messages), and what finishing it did (None for a file its writer finished)."""
 
-    The file is cut after its last intact record (the writer's last flush: what follows is a chunk it was
-    writing) and ended with a ``qsdc_incomplete`` metadata record saying so, a data end and a footer without
-    summary (readers then scan the records, as they may). A file that already ends with a footer is left alone.
+    counts: dict[str, int] = field(default_factory=dict)
+    first_ns: int | None = None
+    last_ns: int | None = None
+    finished: str | None = None
 
-    Returns
-    -------
-    str or None
-        What was done (one line), or None for a finished file.
+    @property
+    def total(self) -> int:
+        return sum(self.counts.values())
+
+
+def finish_killed(path) -> FileHeld:
+    """Count what an MCAP file holds and, if its writer was killed, finish it as far as it is intact, so every
+    reader opens it.
+
+    A killed writer's file is cut after its last intact record (the writer's last flush: what follows is a chunk
+    it was writing) and ended with a ``qsdc_incomplete`` metadata record saying so, a data end and a footer
+    without summary (readers then scan the records, as they may). A file that ends with a footer is left as it is.
     """
     path = Path(path)
     size = path.stat().st_size
+    held, channels = FileHeld(), {}
+
+    def take(record) -> None:
+        if isinstance(record, Channel):
+            channels.setdefault(record.id, record.topic)
+        elif isinstance(record, Message) and record.channel_id in channels:
+            topic = channels[record.channel_id]
+            held.counts[topic] = held.counts.get(topic, 0) + 1
+            held.first_ns = record.log_time if held.first_ns is None else min(held.first_ns, record.log_time)
+            held.last_ns = record.log_time if held.last_ns is None else max(held.last_ns, record.log_time)
+
     with open(path, "r+b") as fh:
         fh.seek(max(0, size - len(MCAP_MAGIC) - 29))
         tail = fh.read()
-        if size >= 2 * len(MCAP_MAGIC) and tail.endswith(MCAP_MAGIC) and tail[0] == Opcode.FOOTER:
-            return None
+        ended = size >= 2 * len(MCAP_MAGIC) + 29 and tail.endswith(MCAP_MAGIC) and tail[0] == Opcode.FOOTER
         fh.seek(0)
         records = StreamReader(fh, emit_chunks=True, record_size_limit=size).records
         good = len(MCAP_MAGIC)
         while True:
             try:
                 record = next(records)
+                inner = breakup_chunk(record, validate_crc=True) if isinstance(record, Chunk) else [record]
             except Exception:  # noqa: BLE001  (the record cut off by the kill, or the end)
                 break
             if isinstance(record, (DataEnd, Footer)):
                 break
+            for one in inner:
+                take(one)
             good = fh.tell()
+        if ended:
+            return held
         lost = size - good
         fh.truncate(good)
         fh.seek(good)
         builder = RecordBuilder()
-        note = (f"its writer was killed; finished after its last intact record at byte {good} (its last flush), "
-                f"{lost} bytes after it lost")
-        Metadata(INCOMPLETE_RECORD, {"reason": note}).write(builder)
+        held.finished = (f"its writer was killed; finished after its last intact record at byte {good} (its last "
+                         f"flush), {lost} bytes after it lost")
+        Metadata(INCOMPLETE_RECORD, {"reason": held.finished}).write(builder)
         DataEnd(0).write(builder)
         Footer(0, 0, 0).write(builder)
         fh.write(builder.end() + MCAP_MAGIC)
         fh.flush()
         os.fsync(fh.fileno())
-    return f"{path.name}: {note}"
+    return held
