@@ -56,7 +56,7 @@ LAZY: dict[str, str] = {
     "qutip": "about 1.5 s to import: only the Bloch-sphere plot and the benchmark's mesolve comparison",
     "scipy.signal": "about 1 s to import: only BB84's Toeplitz hashing",
     "pandapower": "benchmark grids, only qsdc import (the written scenarios run without it)",
-    "testbed": "the benchmarks of the source tree, not installed: only qsdc bench",
+    "testbed": "the benchmarks and the chaos harness of the source tree, not installed: only qsdc bench and qsdc chaos",
 }
 
 

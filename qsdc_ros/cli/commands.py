@@ -46,4 +46,5 @@ COMMANDS = {
     "import": Command("imports", "a pandapower network (cigre-mv, mv-oberrhein, a JSON file) as an islanded AC "
                                  "scenario"),
     "bench": Command("bench", "measure speed (not a test)"),
+    "chaos": Command("chaos", "a plan across its hosts under seeded overlapping faults; the invariants checked"),
 }

@@ -161,7 +161,7 @@ def cmd_host(args) -> int:
         print(f"{me}: starting {', '.join(p.name for p in processes)} in ROS domain {plan.ros.domain_id} "
               f"({plan.ros.discovery} discovery); outputs in {outdir}/", file=sys.stderr, flush=True)
     try:
-        end = run_ros(plan, outdir, progress, host=args.name)
+        end = run_ros(plan, outdir, progress, host=args.name, control=args.control)
     except LaunchError as exc:
         raise RunFailed(exc, me) from None
     if end.lost:
@@ -216,6 +216,10 @@ def _host_arguments(p) -> None:
     p.add_argument("--plan", required=True, help="the run plan (qsdc plan ... --host ... writes one)")
     p.add_argument("--name", required=True, help="this host's name in the plan")
     p.add_argument("--out", metavar="DIR", help="output folder of this host (default: the plan's output)")
+    p.add_argument("--control", metavar="FILE",
+                   help="fault injection: carry out the lines appended to FILE during the run, 'kill PROCESS' "
+                        "(SIGKILL; the run goes on without it) and 'restart PROCESS' (recorders add a file to "
+                        "their bags); the plant is never killed")
     add_quiet(p)
     p.set_defaults(func=cmd_host)
 

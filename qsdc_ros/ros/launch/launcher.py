@@ -73,11 +73,16 @@ class RosRun:
         Output folder: ``plan.yaml``, the plant's results, the MCAP files and ``logs/``.
     host : str, optional
         Start only this host's processes (default: every process of the plan).
+    control : path-like, optional
+        A file of fault-injection requests, read while the run goes on: lines ``kill PROCESS`` (SIGKILL, see
+        :meth:`kill`) and ``restart PROCESS`` (:meth:`restart`), appended by a fault injector (``qsdc chaos``);
+        each one done is logged to stderr as ``qsdc: control: ...``.
     """
 
-    def __init__(self, plan: RunPlan, outdir, host: str | None = None):
+    def __init__(self, plan: RunPlan, outdir, host: str | None = None, control=None):
         self.plan, self.outdir = plan, Path(outdir)
         self.host = host
+        self.control, self._control_at = (Path(control) if control else None), 0
         self.processes = [p.name for p in (plan.processes_on(host) if host else plan.processes.values())]
         self.plant_process = plan.plant.process if plan.plant.process in self.processes else None
         self.children: dict[str, subprocess.Popen] = {}
@@ -291,6 +296,8 @@ class RosRun:
                 if self._lines.empty():
                     break
             self._check_children()
+            if self.control is not None and self.end is None:
+                self._obey()
         if self.end is None:
             if self._stopping:
                 return RunEnd(self.plan.run_id, "stopped", "stopped by the launcher")
@@ -300,6 +307,32 @@ class RosRun:
         if self.end.status == "failed":
             raise LaunchError(f"the run failed: {self.end.detail}")
         return self.end
+
+    def _obey(self) -> None:
+        """Carry out the requests appended to the control file since it was read last."""
+        try:
+            with open(self.control) as fh:
+                fh.seek(self._control_at)
+                text = fh.read()
+        except OSError:
+            return
+        done = text[:text.rfind("\n") + 1]  # whole lines only: the writer may be half-way through one
+        self._control_at += len(done.encode())
+        for line in done.splitlines():
+            verb, _, name = line.strip().partition(" ")
+            try:
+                if verb == "kill" and name in self.children and self.children[name].poll() is None:
+                    pid = self.kill(name)
+                    print(f"qsdc: control: killed {name} (pid {pid})", file=sys.stderr, flush=True)
+                elif verb == "restart" and name in self.processes and (
+                        name not in self.children or self.children[name].poll() is not None):
+                    self.restart(name)
+                    print(f"qsdc: control: restarted {name} (pid {self.children[name].pid})", file=sys.stderr,
+                          flush=True)
+                elif line.strip():
+                    print(f"qsdc: control: ignored {line.strip()!r}", file=sys.stderr, flush=True)
+            except LaunchError as exc:
+                print(f"qsdc: control: refused {line.strip()!r}: {exc}", file=sys.stderr, flush=True)
 
     def _check_children(self) -> None:
         for name, proc in list(self.children.items()):
@@ -321,8 +354,9 @@ def _terminate_as_interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
-def run_ros(plan: RunPlan, outdir, progress=None, host: str | None = None) -> RunEnd:
-    """Run a plan on this host (every process, or with ``host`` only that host's share); returns the run's end.
+def run_ros(plan: RunPlan, outdir, progress=None, host: str | None = None, control=None) -> RunEnd:
+    """Run a plan on this host (every process, or with ``host`` only that host's share; ``control``: a file of
+    fault-injection requests, see :class:`RosRun`); returns the run's end.
 
     Raises
     ------
@@ -331,7 +365,7 @@ def run_ros(plan: RunPlan, outdir, progress=None, host: str | None = None) -> Ru
     KeyboardInterrupt
         On Ctrl-C or SIGTERM, after stopping everything cleanly.
     """
-    run = RosRun(plan, outdir, host)
+    run = RosRun(plan, outdir, host, control)
     if threading.current_thread() is not threading.main_thread():  # signal handlers are the main thread's
         return run.run(progress)
     # SIGINT too: a process started in the background by a shell (``qsdc run ... &``, a CI script) inherits

@@ -1,0 +1,516 @@
+"""``qsdc chaos PLAN``: a run plan across its hosts (network namespaces) under a seeded schedule of faults.
+
+The hosts are built as the hosts tests build them (:class:`testbed.netns.TestNetwork`, addresses in
+198.18.0.0/15; every host but the plant's is wired through a relay, so its link can be shaped), each runs
+``qsdc host --control FILE`` and the schedule is carried out in wall time from the moment the lockstep is
+under way:
+
+* ``der_kill``: a process of DERs SIGKILLed, restarted after its down time (its DERs rejoin);
+* ``host_kill``: every process of one host without the plant SIGKILLed, all restarted together;
+* ``partition``: one host without the plant cut off from the switch (3-20 s);
+* ``loss``: a loss burst (1-10 % of the frames, both ways) on one host's link;
+* ``delay``: a delay step (5-50 ms one way) on one host's link;
+* ``eve_kill``, ``recorder_kill``: the eavesdropper's or the run recorder's process SIGKILLed and restarted;
+  each restart adds the next file to the same bag directory (``eve/eve_1.mcap``, ...).
+
+The plant is never killed. Faults overlap at random (never two of the same kind on the same target at
+once, nor a kill of a process that is already down). The schedule is a pure function of the plan, the
+duration and the seed (:func:`make_schedule`), printed before the run. At the end the invariants of
+:func:`check` are each a line of the report and a field of its JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import subprocess
+import sys
+import time
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from testbed.netns import LinkShape, TestNetwork, ros_env
+
+#: the kinds of faults, in the order the report lists them
+KINDS = ("der_kill", "host_kill", "partition", "loss", "delay", "eve_kill", "recorder_kill")
+#: (shortest, longest) down time or duration of each kind (s)
+LENGTH_S = {"der_kill": (2.0, 8.0), "host_kill": (3.0, 10.0), "partition": (3.0, 20.0), "loss": (3.0, 15.0),
+            "delay": (3.0, 15.0), "eve_kill": (2.0, 8.0), "recorder_kill": (2.0, 8.0)}
+#: the frequency every DER is back within (Hz) after the faults, and how long that may take (s of wall time)
+F_NOMINAL, F_TOLERANCE, RESTORE_LIMIT_S = 60.0, 0.01, 60.0
+#: each process's resident memory at the end may differ from its start by this much (MB)
+RSS_LIMIT_MB = 20.0
+#: a process's "start" memory: its first sample once it has run this long (s; imports, discovery and the first
+#: steps done, on a loaded machine); a life shorter than this is not measured
+RSS_SETTLE_S = 30.0
+#: lockstep timeouts of a chaos run: the plant's silence a host without it rides through is five answer
+#: timeouts (RosRun.peer_silence_limit), longer than the longest partition
+TIMEOUT_S = 5.0
+
+
+@dataclass(frozen=True)
+class Fault:
+    """One fault of a schedule: what, on which process or host, from when (s after the lockstep began), for
+    how long (s), and how much (a loss fraction, a delay in ms; None for kills and partitions)."""
+
+    kind: str
+    target: str
+    start_s: float
+    length_s: float
+    value: float | None = None
+
+    @property
+    def end_s(self) -> float:
+        return self.start_s + self.length_s
+
+    def text(self) -> str:
+        how = "" if self.value is None else (f" {self.value * 100:.1f} % loss" if self.kind == "loss"
+                                             else f" +{self.value:.0f} ms")
+        return (f"{self.start_s:7.1f} s - {self.end_s:7.1f} s  {self.kind:<13} {self.target}{how}")
+
+
+def _targets(plan) -> dict[str, list[str]]:
+    """What each kind of fault may hit in ``plan``."""
+    plant_host = plan.host_of(plan.plant.name)
+    ders = [p.name for p in plan.processes.values() if all(plan.node(n).role == "der" for n in p.nodes)]
+    hosts = [h for h in plan.hosts if h != plant_host]
+    roles = {n: plan.node(n).role for p in plan.processes.values() for n in p.nodes}
+    eve = [p.name for p in plan.processes.values() if all(roles[n] == "eavesdropper" for n in p.nodes)]
+    recorder = [p.name for p in plan.processes.values() if all(roles[n] == "recorder" for n in p.nodes)]
+    return {"der_kill": ders, "host_kill": hosts, "partition": hosts, "loss": hosts, "delay": hosts,
+            "eve_kill": eve, "recorder_kill": recorder}
+
+
+def _processes_hit(plan, fault: Fault) -> set[str]:
+    """The processes a kill takes down (none for a network fault)."""
+    if fault.kind == "host_kill":
+        return {p.name for p in plan.processes_on(fault.target)}
+    return {fault.target} if fault.kind.endswith("_kill") else set()
+
+
+def make_schedule(plan, duration_s: float, seed: int, lead_in_s: float | None = None,
+                  tail_s: float | None = None) -> list[Fault]:
+    """A seeded schedule of overlapping faults for ``plan`` over ``duration_s`` seconds.
+
+    Faults start between ``lead_in_s`` (default 5 % of the duration, at least 3 s) and end before
+    ``duration_s - tail_s`` (default a quarter of the duration, at least 15 s: the DERs rejoin and the
+    frequency settles before the run ends). About one fault starts every 4 s (at least ten, and every kind
+    the plan has a target for, at least once); none overlaps another of its kind on its target, and no kill
+    hits a process that is down already.
+
+    Returns
+    -------
+    list of Fault
+        Sorted by start time.
+    """
+    rng = random.Random(seed)
+    lead_in = max(3.0, 0.05 * duration_s) if lead_in_s is None else lead_in_s
+    tail = max(15.0, 0.25 * duration_s) if tail_s is None else tail_s
+    window = duration_s - tail - lead_in
+    if window < 10.0:
+        raise ValueError(f"a chaos run of {duration_s:g} s leaves {window:.0f} s for faults; give at least "
+                         f"{10.0 + lead_in + tail:.0f} s")
+    targets = _targets(plan)
+    kinds = [k for k in KINDS if targets[k]]
+    wanted = max(10, int(window / 4.0))
+    order = rng.sample(kinds, len(kinds)) + [rng.choice(kinds) for _ in range(wanted - len(kinds))]
+    faults: list[Fault] = []
+    for kind in order:
+        for _attempt in range(50):
+            low, high = LENGTH_S[kind]
+            length = round(rng.uniform(low, min(high, window / 2)), 1)
+            start = round(lead_in + rng.uniform(0.0, window - length), 1)
+            target = rng.choice(targets[kind])
+            value = None
+            if kind == "loss":
+                value = round(rng.uniform(0.01, 0.10), 3)
+            elif kind == "delay":
+                value = round(rng.uniform(5.0, 50.0), 1)
+            fault = Fault(kind, target, start, length, value)
+            hit = _processes_hit(plan, fault)
+            # kills keep a second after the restart free: the process must be up before it is killed again
+            clash = any(f.start_s < fault.end_s + 1.0 and fault.start_s < f.end_s + 1.0 and (
+                (f.kind == kind and f.target == target) or (hit & _processes_hit(plan, f)))
+                for f in faults)
+            if not clash:
+                faults.append(fault)
+                break
+    return sorted(faults, key=lambda f: (f.start_s, f.kind, f.target))
+
+
+def overlapping(faults: list[Fault]) -> int:
+    """How many faults overlap at least one other in time."""
+    return sum(1 for f in faults if any(g is not f and g.start_s < f.end_s and f.start_s < g.end_s
+                                        for g in faults))
+
+
+# --- the run ---------------------------------------------------------------------------------------------
+def chaos_plan(plan, duration_s: float, domain_id: int):
+    """``plan`` as a chaos run runs it: ``duration_s`` of simulated time in real time (the lockstep paced at
+    ``dt``, so the schedule's wall times are the run's), the lockstep timeouts of :data:`TIMEOUT_S`, the domain
+    ``domain_id``."""
+    lockstep = replace(plan.lockstep, realtime=True, timeout=max(plan.lockstep.timeout, TIMEOUT_S),
+                       neighbour_timeout=max(plan.lockstep.neighbour_timeout, TIMEOUT_S / 2))
+    plan = replace(plan, settings={**plan.settings, "t_end": f"{duration_s:g}"}, lockstep=lockstep)
+    return plan.with_ros(domain_id=domain_id)
+
+
+def _rss_mb(pid: int) -> float | None:
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    except (OSError, ValueError, IndexError):
+        return None
+    return None
+
+
+def _pids(logs: Path) -> list[tuple[str, str, int]]:
+    """(host, process, pid) of every process the hosts' launchers started, in order."""
+    out = []
+    for path in sorted(logs.glob("pids-*.txt")):
+        host = path.stem.removeprefix("pids-")
+        for line in path.read_text().splitlines():
+            name, _, pid = line.partition(" ")
+            if pid.strip().isdigit():
+                out.append((host, name, int(pid)))
+    return out
+
+
+class Memory:
+    """Resident memory of every process of the run, sampled: each incarnation's first sample once settled and
+    its last."""
+
+    def __init__(self, logs: Path):
+        self.logs = logs
+        self.born: dict[int, float] = {}
+        self.first: dict[int, float] = {}
+        self.last: dict[int, float] = {}
+        self.names: dict[int, str] = {}
+
+    def sample(self) -> None:
+        now = time.monotonic()
+        for _host, name, pid in _pids(self.logs):
+            self.names[pid] = name
+            self.born.setdefault(pid, now)
+            rss = _rss_mb(pid)
+            if rss is None:
+                continue
+            if pid not in self.first and now - self.born[pid] >= RSS_SETTLE_S:
+                self.first[pid] = rss
+            if pid in self.first:
+                self.last[pid] = rss
+
+    def changes(self) -> dict[str, list[float]]:
+        """Process -> the change (MB) of each of its incarnations that lived long enough to be measured."""
+        out: dict[str, list[float]] = {}
+        for pid, first in self.first.items():
+            out.setdefault(self.names[pid], []).append(round(self.last[pid] - first, 1))
+        return out
+
+
+class ChaosRun:
+    """One chaos run: the network, the hosts, the schedule carried out, and what was measured."""
+
+    def __init__(self, plan, duration_s: float, seed: int, out: Path, say=print):
+        self.duration_s, self.seed, self.out, self.say = duration_s, seed, Path(out), say
+        # the hosts are namespaces of their own: no other run shares their network, whatever the domain
+        self.plan = chaos_plan(plan, duration_s, plan.ros.domain_id if plan.ros.domain_id is not None else 42)
+        self.schedule = make_schedule(self.plan, duration_s, seed)
+        self.logs = self.out / "logs"
+        self.done: list[dict] = []  # what was carried out, with wall times
+        self.codes: dict[str, int | None] = {}
+        self.namespaces: list[str] = []
+
+    def _control(self, host: str, line: str) -> None:
+        with open(self.logs / f"control-{host}.txt", "a") as fh:
+            fh.write(line + "\n")
+
+    def _act(self, net: TestNetwork, fault: Fault, begin: bool, shapes: dict) -> None:
+        plan = self.plan
+        if fault.kind.endswith("_kill"):
+            for process in sorted(_processes_hit(plan, fault)):
+                self._control(plan.process(process).host, f"{'kill' if begin else 'restart'} {process}")
+        elif fault.kind == "partition":
+            net.set_link(fault.target, up=not begin)
+        else:
+            delay, loss = shapes[fault.target]
+            if fault.kind == "loss":
+                loss = fault.value if begin else 0.0
+            else:
+                delay = fault.value if begin else 0.0
+            shapes[fault.target] = (delay, loss)
+            net.set_shape(fault.target, LinkShape(delay_ms=delay, loss=loss, seed=self.seed))
+
+    def run(self) -> dict:
+        """Build the network, run the hosts under the schedule, take everything down; the report."""
+        self.out.mkdir(parents=True, exist_ok=True)
+        self.logs.mkdir(exist_ok=True)
+        plan_path = self.plan.save(self.out / "chaos-plan.yaml")
+        hosts = list(self.plan.hosts)
+        plant_host = self.plan.host_of(self.plan.plant.name)
+        shaped = [h for h in hosts if h != plant_host]
+        self.say(f"qsdc chaos: {len(self.schedule)} faults over {self.duration_s:g} s, seed {self.seed} "
+                 f"({overlapping(self.schedule)} overlapping):")
+        for fault in self.schedule:
+            self.say("  " + fault.text())
+        memory = Memory(self.logs)
+        started = time.monotonic()
+        with TestNetwork(hosts, links={h: LinkShape(seed=self.seed + k) for k, h in enumerate(shaped)}) as net:
+            self.namespaces = [net.namespace(h) for h in hosts]
+            env = ros_env(self.plan.ros.domain_id, dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg"))
+            procs = {}
+            for host in hosts:
+                (self.logs / f"control-{host}.txt").write_text("")
+                log = open(self.out / f"host-{host}.txt", "w")
+                procs[host] = net.popen(host, [sys.executable, "-m", "qsdc_ros.cli", "host", "--plan",
+                                               str(plan_path), "--name", host, "--out", str(self.out), "--control",
+                                               str(self.logs / f"control-{host}.txt")],
+                                        env=env, stdout=log, stderr=subprocess.STDOUT)
+            t0 = self._wait_lockstep(procs, memory)
+            self.say(f"qsdc chaos: the lockstep is under way ({time.monotonic() - started:.0f} s after the start)")
+            actions = sorted([(f.start_s, 1, i, True) for i, f in enumerate(self.schedule)] +
+                             [(f.end_s, 0, i, False) for i, f in enumerate(self.schedule)])
+            shapes = {h: (0.0, 0.0) for h in shaped}
+            for at, _order, index, begin in actions:
+                while time.monotonic() < t0 + at:
+                    memory.sample()
+                    time.sleep(min(0.5, max(0.0, t0 + at - time.monotonic())))
+                fault = self.schedule[index]
+                self._act(net, fault, begin, shapes)
+                self.done.append({"index": index, "begin": begin, "wall_ns": time.time_ns(),
+                                  "at_s": round(time.monotonic() - t0, 2)})
+            limit = time.monotonic() + 3 * self.duration_s + 300.0
+            while any(p.poll() is None for p in procs.values()) and time.monotonic() < limit:
+                memory.sample()
+                time.sleep(0.5)
+            self.codes = {h: p.poll() for h, p in procs.items()}
+            self.pids = _pids(self.logs)
+        self.wall_s = time.monotonic() - started
+        self.memory = memory
+        return check(self)
+
+    def _wait_lockstep(self, procs, memory) -> float:
+        """Until the run recorder's bag counts plant states (the lockstep is under way); its time."""
+        from qsdc_ros.ros.recording.bag_dir import read_metadata
+
+        deadline = time.monotonic() + self.plan.lockstep.startup_timeout + 120.0
+        while time.monotonic() < deadline:
+            memory.sample()
+            try:
+                info = read_metadata(self.out / "run")
+                if any(t["topic_metadata"]["name"] == "/qsdc/plant/state" and t["message_count"] > 0
+                       for t in info["topics_with_message_count"]):
+                    return time.monotonic()
+            except Exception:  # noqa: BLE001  (not written yet)
+                pass
+            dead = {h: p.returncode for h, p in procs.items() if p.poll() is not None}
+            if dead:
+                raise RuntimeError(f"qsdc host exited before the lockstep began: {dead} (see {self.out}/host-*.txt)")
+            time.sleep(0.2)
+        raise RuntimeError(f"the lockstep did not begin within {self.plan.lockstep.startup_timeout + 120:.0f} s")
+
+
+# --- the invariants --------------------------------------------------------------------------------------
+def _steps_by_topic(recording, prefix: str) -> dict[str, dict[int, int]]:
+    out: dict[str, dict[int, int]] = {}
+    for topic, msg, log_time in recording.decoded([t for t in recording.topics() if t.startswith(prefix)],
+                                                  log_time=True):
+        out.setdefault(topic, {})[int(msg.step)] = log_time
+    return out
+
+
+def reported_counts(rec) -> dict[tuple[str, int], int]:
+    """(DER node, destination) -> the channel packets it says it published on that link, summed over its
+    process's lives: from the ``published_to_der<j>`` counts of its /diagnostics statuses in the run
+    recorder's bag (a count that drops is a restarted process counting afresh; a killed life's last count is
+    its last status, up to a second before it died: a lower bound)."""
+    from qsdc_ros.ros.nodes.diagnostics import published_key
+
+    series: dict[tuple[str, int], list[int]] = {}
+    prefix = published_key(0)[:-1]
+    for _topic, msg in rec.decoded(["/diagnostics"]):
+        for status in msg.status:
+            for kv in status.values:
+                if kv.key.startswith(prefix) and kv.value.isdigit():
+                    series.setdefault((status.name, int(kv.key[len(prefix):])), []).append(int(kv.value))
+    out = {}
+    for key, counts in series.items():
+        total = current = 0
+        for c in counts:
+            if c < current:  # a new life of the process
+                total += current
+            current = c
+        out[key] = total + current
+    return out
+
+
+def packet_accounting(plan, eve, rec) -> dict:
+    """Channel packets the DERs say they published, recorded by the eavesdropper, lost while she was down,
+    and lost otherwise.
+
+    Per link: published is :func:`reported_counts`; lost while she was down are the steps of the runs her
+    bag lacks that span one of her down times (the gap between two files of her bag, for that link from its
+    last packet before to its first after); lost otherwise is what is left, published - recorded - lost while
+    down (0 when she recorded more than the counts say: a killed life's packets after its last status).
+    """
+    from qsdc_ros.ros.tools.gaps import missing_ranges
+
+    links = sorted((t for t in plan.reads("eavesdropper") if t.kind == "link"), key=lambda t: t.name)
+    held = _steps_by_topic(eve, "/qsdc/channel/")
+    reported = reported_counts(rec)
+    totals = {"published": 0, "recorded": 0, "lost_while_eve_down": 0, "lost_otherwise": 0}
+    where = []
+    for topic in links:
+        steps = held.get(topic.name, {})
+        writer = plan.ders()[topic.link.source]
+        published = reported.get((writer, topic.link.destination), 0)
+        down = 0
+        for a, b in missing_ranges(steps):
+            before, after = steps[a - 1], steps[b + 1]
+            if any(before <= end and after >= start for end, start in eve.gaps):
+                down += b - a + 1
+        lost = max(0, published - len(steps) - down)
+        totals["published"] += published
+        totals["recorded"] += len(steps)
+        totals["lost_while_eve_down"] += down
+        totals["lost_otherwise"] += lost
+        if lost:
+            where.append(f"{topic.name}: {published} published, {len(steps)} recorded, {down} while she was down")
+    return {**totals, "lost_otherwise_where": where[:20]}
+
+
+def restore_times(run, columns: dict, recording) -> list[float]:
+    """For each fault: the wall time (s) from the end of the last fault overlapping it to the first plant state
+    at which every DER is connected and within :data:`F_TOLERANCE` of :data:`F_NOMINAL` (inf if never)."""
+    from qsdc_ros.plan import topics
+
+    logged = sorted((int(m.step), t) for _, m, t in recording.decoded([topics.PLANT_STATE], log_time=True))
+    if not logged:
+        return [float("inf")] * len(run.schedule)
+    steps, times = np.array([s for s, _ in logged], float), np.array([t for _, t in logged], float)
+    ders = sorted(int(c.removeprefix("f_")) for c in columns if c.startswith("f_") and c[2:].isdigit())
+    f = np.stack([np.asarray(columns[f"f_{i}"]) for i in ders])
+    connected = np.stack([np.asarray(columns[f"connected_{i}"]) for i in ders])
+    good = np.all(np.abs(f - F_NOMINAL) < F_TOLERANCE, axis=0) & np.all(connected == 1.0, axis=0)
+    ends = {e["index"]: e["wall_ns"] for e in run.done if not e["begin"]}
+    out = []
+    for index, fault in enumerate(run.schedule):
+        cluster_end = max(ends[j] for j, g in enumerate(run.schedule)
+                          if g.start_s < fault.end_s and fault.start_s < g.end_s or j == index)
+        step = int(np.interp(cluster_end, times, steps))  # the step the plant was at (recorder gaps interpolated)
+        after = np.flatnonzero(good[step:]) + step
+        if not len(after):
+            out.append(float("inf"))
+            continue
+        out.append(max(0.0, (float(np.interp(after[0], steps, times)) - cluster_end) / 1e9))
+    return out
+
+
+def check(run: ChaosRun) -> dict:
+    """The invariants of a finished chaos run, each a line and a field of the report."""
+    import warnings
+
+    from rosbags.rosbag2 import Reader
+
+    from qsdc_ros.engine.result import read_columns_csv
+    from qsdc_ros.ros.recording.errors import IncompleteRecording
+    from qsdc_ros.ros.recording.mcap_reader import Recording
+
+    out, plan = run.out, run.plan
+    lines, inv = [], {}
+
+    def verdict(name: str, ok: bool, text: str, **figures) -> None:
+        inv[name] = {"ok": bool(ok), "detail": text, **figures}
+        lines.append(f"{'ok  ' if ok else 'FAIL'} {name}: {text}")
+
+    kinds = {k: sum(1 for f in run.schedule if f.kind == k) for k in KINDS}
+    texts = {h: (out / f"host-{h}.txt").read_text(errors="replace") for h in plan.hosts}
+    plant_host = plan.host_of(plan.plant.name)
+    complete = run.codes.get(plant_host) == 0 and "run complete" in texts[plant_host]
+    verdict("run_completes", complete, f"the plant's host {plant_host} exited {run.codes.get(plant_host)}"
+            f"{' after the run completed' if complete else ''} ({run.wall_s:.0f} s of wall time)")
+    reports = {h: next((ln for ln in texts[h].splitlines() if ln.startswith(f"qsdc host {h}: run ")), None)
+               for h in plan.hosts}
+    verdict("every_host_reports", all(run.codes[h] == 0 and reports[h] for h in plan.hosts),
+            "; ".join(f"{h}: exit {run.codes[h]}, {reports[h] or 'no report'}" for h in plan.hosts))
+
+    columns = read_columns_csv(out / "trajectories.csv") if (out / "trajectories.csv").is_file() else {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IncompleteRecording)
+        eve, rec = Recording(out / "eve"), Recording(out / "run")
+        packets = packet_accounting(plan, eve, rec)
+    verdict("packets", packets["lost_otherwise"] == 0,
+            f"{packets.get('published')} published (the DERs' counts), {packets.get('recorded')} recorded, "
+            f"{packets.get('lost_while_eve_down')} lost while the eavesdropper was down, "
+            f"{packets.get('lost_otherwise')} lost otherwise", **packets)
+
+    bags = {}
+    for name, recording in (("eve", eve), ("run", rec)):
+        try:
+            with Reader(out / name) as reader:
+                opened = sum(1 for _ in reader.messages())
+        except Exception as exc:  # noqa: BLE001  (whatever rosbags raises is the finding)
+            opened = f"{exc.__class__.__name__}: {exc}"
+        marked = sum(1 for p in recording.problems if ": incomplete: its writer was killed" in p)
+        kills = sum(1 for f in run.schedule if (f.kind == "eve_kill" and name == "eve")
+                    or (f.kind == "recorder_kill" and name == "run")
+                    or (f.kind == "host_kill" and any(plan.node(n).role == ("eavesdropper" if name == "eve" else
+                                                                            "recorder")
+                                                      for p in plan.processes_on(f.target) for n in p.nodes)))
+        last_clean = not any(p.startswith(f"{recording.files[-1]}:") for p in recording.problems
+                             if "nothing recorded from" not in p and "lacks" not in p)
+        bags[name] = {"files": len(recording.files), "rosbags_messages": opened, "read_messages":
+                      len(recording.messages), "kills": kills, "marked_incomplete": marked,
+                      "last_file_clean": last_clean}
+    # a life killed before it opened its file leaves none: at most one file per kill, and one more
+    verdict("bags_open", all(b["rosbags_messages"] == b["read_messages"] and b["files"] <= b["kills"] + 1
+                             and b["marked_incomplete"] == b["files"] - 1 and b["last_file_clean"]
+                             for b in bags.values()),
+            "; ".join(f"{n}: {b['files']} files ({b['kills']} kills), rosbags reads {b['rosbags_messages']} "
+                      f"messages as we do, {b['marked_incomplete']} killed files marked incomplete, the last "
+                      f"{'closed cleanly' if b['last_file_clean'] else 'NOT closed cleanly'}"
+                      for n, b in bags.items()), bags=bags)
+
+    restore = restore_times(run, columns, rec) if columns else [float("inf")]
+    worst = max(restore) if restore else 0.0
+    verdict("frequency_restored", worst <= RESTORE_LIMIT_S,
+            f"every DER back within {F_TOLERANCE} Hz of {F_NOMINAL:g} Hz at most {worst:.1f} s after the faults "
+            f"overlapping each ended (limit {RESTORE_LIMIT_S:g} s)", worst_restore_s=worst,
+            restore_s=[round(r, 2) for r in restore])
+
+    alive = [f"{name} ({pid})" for _h, name, pid in run.pids if os.path.exists(f"/proc/{pid}")]
+    names = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+    left = [ns for ns in run.namespaces if ns in names]
+    verdict("nothing_left", not alive and not left,
+            f"{len(run.pids)} processes ended, {len(run.namespaces)} namespaces removed"
+            + (f"; still there: {alive + left}" if alive or left else ""))
+
+    changes = run.memory.changes()
+    flat = [abs(c) for cs in changes.values() for c in cs]
+    verdict("memory", bool(flat) and max(flat) <= RSS_LIMIT_MB,
+            f"{len(flat)} process lives measured, largest RSS change {max(flat, default=0):.1f} MB "
+            f"(limit ±{RSS_LIMIT_MB:g} MB)", rss_change_mb=changes)
+
+    report = {"seed": run.seed, "duration_s": run.duration_s, "wall_s": round(run.wall_s, 1),
+              "plan": {"scenario": plan.scenario, "hosts": {h: [p.name for p in plan.processes_on(h)]
+                                                             for h in plan.hosts}},
+              "faults": [asdict(f) for f in run.schedule], "faults_by_kind": kinds,
+              "overlapping": overlapping(run.schedule), "carried_out": run.done,
+              "lost_otherwise": packets.get("lost_otherwise"), "invariants": inv,
+              "ok": all(v["ok"] for v in inv.values()), "lines": lines}
+    return report
+
+
+def run_chaos(plan, duration_s: float, seed: int, out, report_path=None, say=print) -> dict:
+    """Run ``plan`` under a chaos schedule; print the invariants; write ``report_path`` (JSON) if given."""
+    report = ChaosRun(plan, duration_s, seed, Path(out), say).run()
+    for line in report["lines"]:
+        say(line)
+    if report_path:
+        Path(report_path).parent.mkdir(parents=True, exist_ok=True)
+        Path(report_path).write_text(json.dumps(report, indent=2, default=str) + "\n")
+    return report

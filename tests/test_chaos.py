@@ -1,0 +1,65 @@
+"""``qsdc chaos``: the seeded schedule of faults, and a 60 s run across three hosts under it with every invariant."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from qsdc_ros.plan import build_plan
+from testbed.chaos import KINDS, LENGTH_S, make_schedule, overlapping, run_chaos
+
+HOSTS = ["A=plant,recorder", "B=der1-5", "C=der6-9,eavesdropper"]
+
+
+@pytest.fixture(scope="module")
+def ring_plan():
+    """ac-ring of three microgrids (9 DERs, three to a process) over three hosts; the plant's host A is never
+    faulted."""
+    return build_plan("ac-ring", "qsdc", {"microgrids": "3"}, ders_per_process=3, hosts=HOSTS, domain_id=7)
+
+
+def test_the_schedule_is_the_seeds_and_keeps_its_bounds(ring_plan):
+    one, again, other = (make_schedule(ring_plan, 600, s) for s in (1, 1, 2))
+    assert one == again and one != other
+    assert len(one) >= 100 and overlapping(one) >= len(one) // 2 and {f.kind for f in one} == set(KINDS)
+    for f in one:
+        assert LENGTH_S[f.kind][0] <= f.length_s <= LENGTH_S[f.kind][1] and 30.0 <= f.start_s and f.end_s <= 450.0
+        assert f.target != "A" and f.target not in ("plant",)
+        if f.kind == "loss":
+            assert 0.01 <= f.value <= 0.10
+        elif f.kind == "delay":
+            assert 5.0 <= f.value <= 50.0
+        else:
+            assert f.value is None
+    for f in one:  # a process is never killed while it is down, and no two faults of a kind share a target
+        for g in one:
+            if g is not f and g.start_s < f.end_s and f.start_s < g.end_s:
+                assert (f.kind, f.target) != (g.kind, g.target)
+    with pytest.raises(ValueError, match="give at least"):
+        make_schedule(ring_plan, 20, 1)
+
+
+def test_chaos_needs_a_plan_with_hosts(tmp_path, capsys):
+    from qsdc_ros.cli import main
+
+    path = build_plan("three-node", "qsdc").save(tmp_path / "plan.yaml")
+    assert main(["chaos", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("qsdc: error: ") and "one host" in err and err.count("\n") == 1
+
+
+@pytest.mark.ros
+@pytest.mark.netns
+@pytest.mark.slow
+def test_sixty_seconds_of_overlapping_faults_keep_every_invariant(ring_plan, tmp_path):
+    report = run_chaos(ring_plan, 60.0, 3, tmp_path / "run", tmp_path / "report.json", say=print)
+    assert json.loads((tmp_path / "report.json").read_text())["ok"] == report["ok"]
+    faults = report["faults"]
+    assert len(faults) >= 10 and len({f["kind"] for f in faults}) >= 4 and report["overlapping"] >= 5
+    assert len(report["carried_out"]) == 2 * len(faults)
+    failed = {k: v["detail"] for k, v in report["invariants"].items() if not v["ok"]}
+    assert not failed, "\n".join(report["lines"])
+    assert report["lost_otherwise"] == 0
+    packets = report["invariants"]["packets"]
+    assert packets["recorded"] + packets["lost_while_eve_down"] == packets["published"] > 0
