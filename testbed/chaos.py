@@ -181,17 +181,37 @@ def _pids(logs: Path) -> list[tuple[str, str, int]]:
 
 
 class Memory:
-    """Resident memory of every process of the run, sampled: each incarnation's first sample once settled and
-    its last."""
+    """Resident memory of every process of the run, sampled: each life's first sample once settled and its last
+    before the plant's last step (then the plant writes its outputs and plots, and the others drain and close:
+    not the run's steady state).
 
-    def __init__(self, logs: Path):
-        self.logs = logs
+    Parameters
+    ----------
+    logs : pathlib.Path
+        The run's ``logs/`` (the launchers' ``pids-<host>.txt``).
+    plant_output : pathlib.Path
+        What the plant's host prints (its progress; ``step N/N (100%)`` after the last step).
+    """
+
+    def __init__(self, logs: Path, plant_output: Path):
+        self.logs, self.plant_output = logs, plant_output
         self.born: dict[int, float] = {}
         self.first: dict[int, float] = {}
         self.last: dict[int, float] = {}
         self.names: dict[int, str] = {}
+        self.series: dict[str, list[tuple[float, float]]] = {}  # process -> (s since sampling began, MB)
+        self.started = time.monotonic()
+        self.frozen = False
 
     def sample(self) -> None:
+        if self.frozen:
+            return
+        try:
+            self.frozen = "(100%)" in self.plant_output.read_text(errors="replace")
+        except OSError:
+            pass
+        if self.frozen:
+            return
         now = time.monotonic()
         for _host, name, pid in _pids(self.logs):
             self.names[pid] = name
@@ -203,6 +223,9 @@ class Memory:
                 self.first[pid] = rss
             if pid in self.first:
                 self.last[pid] = rss
+            series = self.series.setdefault(name, [])
+            if not series or now - self.started - series[-1][0] >= 10.0:
+                series.append((round(now - self.started, 1), round(rss, 1)))
 
     def changes(self) -> dict[str, list[float]]:
         """Process -> the change (MB) of each of its incarnations that lived long enough to be measured."""
@@ -257,7 +280,7 @@ class ChaosRun:
                  f"({overlapping(self.schedule)} overlapping):")
         for fault in self.schedule:
             self.say("  " + fault.text())
-        memory = Memory(self.logs)
+        memory = Memory(self.logs, self.out / f"host-{self.plan.host_of(self.plan.plant.name)}.txt")
         started = time.monotonic()
         with TestNetwork(hosts, links={h: LinkShape(seed=self.seed + k) for k, h in enumerate(shaped)}) as net:
             self.namespaces = [net.namespace(h) for h in hosts]
@@ -493,7 +516,8 @@ def check(run: ChaosRun) -> dict:
     flat = [abs(c) for cs in changes.values() for c in cs]
     verdict("memory", bool(flat) and max(flat) <= RSS_LIMIT_MB,
             f"{len(flat)} process lives measured, largest RSS change {max(flat, default=0):.1f} MB "
-            f"(limit ±{RSS_LIMIT_MB:g} MB)", rss_change_mb=changes)
+            f"(limit ±{RSS_LIMIT_MB:g} MB; from {RSS_SETTLE_S:g} s after each start to the plant's last step)",
+            rss_change_mb=changes, rss_mb_every_10_s=run.memory.series)
 
     report = {"seed": run.seed, "duration_s": run.duration_s, "wall_s": round(run.wall_s, 1),
               "plan": {"scenario": plan.scenario, "hosts": {h: [p.name for p in plan.processes_on(h)]
