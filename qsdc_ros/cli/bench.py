@@ -15,16 +15,27 @@ from .output import Progress
 T_END, LONG_T_END = 10.0, 300.0
 
 
-def testbed_bench():
-    """:mod:`testbed.bench`; a usage error saying where it is when this installation lacks it."""
+def testbed_module(load, name: str, what: str):
+    """``load()`` (a function importing a module of testbed/, for ``qsdc <name>``); a usage error saying where it
+    is when this installation lacks it (``what``: what the command runs of the source tree's testbed/)."""
     try:
-        from testbed import bench
+        return load()
     except ModuleNotFoundError as exc:
         if exc.name != "testbed":
             raise
-        raise UsageError("qsdc bench runs the benchmarks of the source tree's testbed/, which is not installed "
-                         "with the package; run it from a checkout (./qsdc bench ...)") from None
+        raise UsageError(f"qsdc {name} runs {what} of the source tree's testbed/, which is not installed with the "
+                         f"package; run it from a checkout (./qsdc {name} ...)") from None
+
+
+def _bench():
+    from testbed import bench
+
     return bench
+
+
+def testbed_bench():
+    """:mod:`testbed.bench` (see :func:`testbed_module`)."""
+    return testbed_module(_bench, "bench", "the benchmarks")
 
 
 def cmd_bench(args) -> int:

@@ -7,24 +7,19 @@ import os
 
 from ..plan import PlanError, load_plan
 from .arguments import real, whole
+from .bench import testbed_module
 from .errors import RunFailed, UsageError
 
 
-def testbed_chaos():
-    """:mod:`testbed.chaos`; a usage error saying where it is when this installation lacks it."""
-    try:
-        from testbed import chaos
-    except ModuleNotFoundError as exc:
-        if exc.name != "testbed":
-            raise
-        raise UsageError("qsdc chaos runs the harness of the source tree's testbed/, which is not installed with "
-                         "the package; run it from a checkout (./qsdc chaos ...)") from None
+def _chaos():
+    from testbed import chaos
+
     return chaos
 
 
 def cmd_chaos(args) -> int:
     """``qsdc chaos``: the schedule, the run, one line per invariant; 0 when every invariant holds."""
-    chaos = testbed_chaos()
+    chaos = testbed_module(_chaos, "chaos", "the chaos harness")
     try:
         plan = load_plan(args.plan)
     except (PlanError, OSError) as exc:
