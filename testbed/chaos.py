@@ -39,6 +39,8 @@ KINDS = ("der_kill", "host_kill", "partition", "loss", "delay", "eve_kill", "rec
 #: (shortest, longest) down time or duration of each kind (s)
 LENGTH_S = {"der_kill": (2.0, 8.0), "host_kill": (3.0, 10.0), "partition": (3.0, 20.0), "loss": (3.0, 15.0),
             "delay": (3.0, 15.0), "eve_kill": (2.0, 8.0), "recorder_kill": (2.0, 8.0)}
+#: how long (s) a restarted process lives before it may be killed again
+LIFE_S = 15.0
 #: the frequency every DER is back within (Hz) after the faults, and how long that may take (s of wall time)
 F_NOMINAL, F_TOLERANCE, RESTORE_LIMIT_S = 60.0, 0.01, 60.0
 #: each process's resident memory at the end may differ from its start by this much (MB)
@@ -131,9 +133,13 @@ def make_schedule(plan, duration_s: float, seed: int, lead_in_s: float | None = 
                 value = round(rng.uniform(5.0, 50.0), 1)
             fault = Fault(kind, target, start, length, value)
             hit = _processes_hit(plan, fault)
-            # kills keep a second after the restart free: the process must be up before it is killed again
-            clash = any(f.start_s < fault.end_s + 1.0 and fault.start_s < f.end_s + 1.0 and (
-                (f.kind == kind and f.target == target) or (hit & _processes_hit(plan, f)))
+            # a process restarted lives LIFE_S before it is killed again (a restarted recorder must match its
+            # writers and record before it is taken down once more); other faults only never share a target
+            # with one of their kind at once
+            clash = any(
+                (hit & _processes_hit(plan, f)
+                 and f.start_s < fault.end_s + LIFE_S and fault.start_s < f.end_s + LIFE_S)
+                or (f.kind == kind and f.target == target and f.start_s < fault.end_s and fault.start_s < f.end_s)
                 for f in faults)
             if not clash:
                 faults.append(fault)
@@ -406,30 +412,44 @@ def packet_accounting(plan, eve, rec) -> dict:
     return {**totals, "lost_otherwise_where": where[:20]}
 
 
-def restore_times(run, columns: dict, recording) -> list[float]:
-    """For each fault: the wall time (s) from the end of the last fault overlapping it to the first plant state
-    at which every DER is connected and within :data:`F_TOLERANCE` of :data:`F_NOMINAL` (inf if never)."""
+def clusters(faults: list[Fault]) -> list[list[int]]:
+    """The faults (indices) in groups that overlap in time, chained: each group ends before the next begins."""
+    groups: list[list[int]] = []
+    end = None
+    for index in sorted(range(len(faults)), key=lambda i: faults[i].start_s):
+        if end is not None and faults[index].start_s < end:
+            groups[-1].append(index)
+            end = max(end, faults[index].end_s)
+        else:
+            groups.append([index])
+            end = faults[index].end_s
+    return groups
+
+
+def restore_times(run, columns: dict, recording) -> list[dict]:
+    """For each group of overlapping faults (:func:`clusters`): the wall time (s) from its end to the first plant
+    state at which every DER is connected and within :data:`F_TOLERANCE` of :data:`F_NOMINAL`; ``judged`` False
+    when the next group began first (the frequency had no quiet time to settle in)."""
     from qsdc_ros.plan import topics
 
     logged = sorted((int(m.step), t) for _, m, t in recording.decoded([topics.PLANT_STATE], log_time=True))
-    if not logged:
-        return [float("inf")] * len(run.schedule)
     steps, times = np.array([s for s, _ in logged], float), np.array([t for _, t in logged], float)
     ders = sorted(int(c.removeprefix("f_")) for c in columns if c.startswith("f_") and c[2:].isdigit())
     f = np.stack([np.asarray(columns[f"f_{i}"]) for i in ders])
     connected = np.stack([np.asarray(columns[f"connected_{i}"]) for i in ders])
     good = np.all(np.abs(f - F_NOMINAL) < F_TOLERANCE, axis=0) & np.all(connected == 1.0, axis=0)
     ends = {e["index"]: e["wall_ns"] for e in run.done if not e["begin"]}
+    starts = {e["index"]: e["wall_ns"] for e in run.done if e["begin"]}
+    groups = clusters(run.schedule)
     out = []
-    for index, fault in enumerate(run.schedule):
-        cluster_end = max(ends[j] for j, g in enumerate(run.schedule)
-                          if g.start_s < fault.end_s and fault.start_s < g.end_s or j == index)
-        step = int(np.interp(cluster_end, times, steps))  # the step the plant was at (recorder gaps interpolated)
+    for k, group in enumerate(groups):
+        end = max(ends[i] for i in group)
+        quiet_until = min(starts[i] for i in groups[k + 1]) if k + 1 < len(groups) else times[-1]
+        step = int(np.interp(end, times, steps))  # the step the plant was at (recorder gaps interpolated)
         after = np.flatnonzero(good[step:]) + step
-        if not len(after):
-            out.append(float("inf"))
-            continue
-        out.append(max(0.0, (float(np.interp(after[0], steps, times)) - cluster_end) / 1e9))
+        restored = float(np.interp(after[0], steps, times)) if len(after) else float("inf")
+        out.append({"faults": len(group), "restore_s": round(max(0.0, (restored - end) / 1e9), 2),
+                    "quiet_s": round((quiet_until - end) / 1e9, 2), "judged": restored <= quiet_until})
     return out
 
 
@@ -498,12 +518,18 @@ def check(run: ChaosRun) -> dict:
                       f"{'closed cleanly' if b['last_file_clean'] else 'NOT closed cleanly'}"
                       for n, b in bags.items()), bags=bags)
 
-    restore = restore_times(run, columns, rec) if columns else [float("inf")]
-    worst = max(restore) if restore else 0.0
-    verdict("frequency_restored", worst <= RESTORE_LIMIT_S,
-            f"every DER back within {F_TOLERANCE} Hz of {F_NOMINAL:g} Hz at most {worst:.1f} s after the faults "
-            f"overlapping each ended (limit {RESTORE_LIMIT_S:g} s)", worst_restore_s=worst,
-            restore_s=[round(r, 2) for r in restore])
+    restore = restore_times(run, columns, rec) if columns else []
+    judged = [r for r in restore if r["judged"]]
+    # a group whose frequency was not back before the next group began is judged only if that quiet time was
+    # longer than the limit (then it fails)
+    late = [r for r in restore if not r["judged"] and r["quiet_s"] >= RESTORE_LIMIT_S]
+    worst = max((r["restore_s"] for r in judged), default=float("inf"))
+    verdict("frequency_restored", bool(judged) and worst <= RESTORE_LIMIT_S and not late,
+            f"every DER connected and within {F_TOLERANCE} Hz of {F_NOMINAL:g} Hz at most {worst:.1f} s after "
+            f"each group of overlapping faults ended (limit {RESTORE_LIMIT_S:g} s; {len(judged)} of "
+            f"{len(restore)} groups judged, the others followed by the next group before they settled"
+            + (f", {len(late)} not restored in a quiet time of {RESTORE_LIMIT_S:g} s" if late else "") + ")",
+            worst_restore_s=worst, groups=restore)
 
     alive = [f"{name} ({pid})" for _h, name, pid in run.pids if os.path.exists(f"/proc/{pid}")]
     names = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
