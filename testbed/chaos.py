@@ -86,7 +86,7 @@ def _targets(plan) -> dict[str, list[str]]:
             "eve_kill": eve, "recorder_kill": recorder}
 
 
-def _processes_hit(plan, fault: Fault) -> set[str]:
+def processes_hit(plan, fault: Fault) -> set[str]:
     """The processes a kill takes down (none for a network fault)."""
     if fault.kind == "host_kill":
         return {p.name for p in plan.processes_on(fault.target)}
@@ -132,12 +132,12 @@ def make_schedule(plan, duration_s: float, seed: int, lead_in_s: float | None = 
             elif kind == "delay":
                 value = round(rng.uniform(5.0, 50.0), 1)
             fault = Fault(kind, target, start, length, value)
-            hit = _processes_hit(plan, fault)
+            hit = processes_hit(plan, fault)
             # a process restarted lives LIFE_S before it is killed again (a restarted recorder must match its
             # writers and record before it is taken down once more); other faults only never share a target
             # with one of their kind at once
             clash = any(
-                (hit & _processes_hit(plan, f)
+                (hit & processes_hit(plan, f)
                  and f.start_s < fault.end_s + LIFE_S and fault.start_s < f.end_s + LIFE_S)
                 or (f.kind == kind and f.target == target and f.start_s < fault.end_s and fault.start_s < f.end_s)
                 for f in faults)
@@ -261,7 +261,7 @@ class ChaosRun:
     def _act(self, net: TestNetwork, fault: Fault, begin: bool, shapes: dict) -> None:
         plan = self.plan
         if fault.kind.endswith("_kill"):
-            for process in sorted(_processes_hit(plan, fault)):
+            for process in sorted(processes_hit(plan, fault)):
                 self._control(plan.process(process).host, f"{'kill' if begin else 'restart'} {process}")
         elif fault.kind == "partition":
             net.set_link(fault.target, up=not begin)

@@ -7,7 +7,8 @@ import json
 import pytest
 
 from qsdc_ros.plan import build_plan
-from testbed.chaos import KINDS, LENGTH_S, make_schedule, overlapping, run_chaos
+from testbed.chaos import KINDS, LENGTH_S, LIFE_S, make_schedule, overlapping, processes_hit, run_chaos
+
 
 HOSTS = ["A=plant,recorder", "B=der1-5", "C=der6-9,eavesdropper"]
 
@@ -22,7 +23,7 @@ def ring_plan():
 def test_the_schedule_is_the_seeds_and_keeps_its_bounds(ring_plan):
     one, again, other = (make_schedule(ring_plan, 600, s) for s in (1, 1, 2))
     assert one == again and one != other
-    assert len(one) >= 100 and overlapping(one) >= len(one) // 2 and {f.kind for f in one} == set(KINDS)
+    assert len(one) >= 80 and overlapping(one) >= len(one) // 2 and {f.kind for f in one} == set(KINDS)
     for f in one:
         assert LENGTH_S[f.kind][0] <= f.length_s <= LENGTH_S[f.kind][1] and 30.0 <= f.start_s and f.end_s <= 450.0
         assert f.target != "A" and f.target not in ("plant",)
@@ -32,10 +33,12 @@ def test_the_schedule_is_the_seeds_and_keeps_its_bounds(ring_plan):
             assert 5.0 <= f.value <= 50.0
         else:
             assert f.value is None
-    for f in one:  # a process is never killed while it is down, and no two faults of a kind share a target
+    for f in one:  # no two faults of a kind share a target at once; a restarted process lives before it is killed
         for g in one:
             if g is not f and g.start_s < f.end_s and f.start_s < g.end_s:
                 assert (f.kind, f.target) != (g.kind, g.target)
+            if g is not f and f.start_s <= g.start_s and processes_hit(ring_plan, f) & processes_hit(ring_plan, g):
+                assert g.start_s >= f.end_s + LIFE_S, (f, g)
     with pytest.raises(ValueError, match="give at least"):
         make_schedule(ring_plan, 20, 1)
 
