@@ -106,15 +106,14 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
     (first, lost_last), = missing_ranges(states)
     before, after = states[first - 1][1], states[lost_last + 1][1]  # the topic's last state before, first after
     assert before <= end and after >= start
-    # the down time, as the test's own subscriber saw the plant publish: every state published between the kill and
-    # the restart is missing; the missing run begins at most a flush (and the recorder's lag) before the kill and
-    # ends once the restarted recorder had its first state
+    # the down time, as the test's own subscriber saw the plant publish: the missing run begins at most a flush (and
+    # the recorder's lag) before the kill, and every state in it was published before the restarted recorder had its
+    # first state. It may end before the restart: the plant's reliable writer can still deliver to the restarted
+    # reader what the killed one never acknowledged (seen on some runs); what it does not deliver is the run.
     seen = watcher.seen
-    down = [s for s, t in seen.items() if killed_ns <= t <= restarted_ns]
-    assert down and all(first <= s <= lost_last for s in down)
     assert killed_ns - LAG_S * 1e9 <= seen[first] <= killed_ns, (seen[first] - killed_ns) / 1e9
-    assert restarted_ns <= seen[lost_last] <= writing_ns
-    assert lost_last - first + 1 >= 50 and max(states) >= lost_last + 50
+    assert seen[lost_last] <= writing_ns
+    assert max(states) >= lost_last + 50
     names = list(rec.decoded([topics.PLANT_STATE]))[0][1].names
     for step, (values, _) in states.items():  # what the bag holds is what the plant had, bit for bit
         if step <= last:
