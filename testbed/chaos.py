@@ -352,11 +352,19 @@ def _steps_by_topic(recording, prefix: str) -> dict[str, dict[int, int]]:
     return out
 
 
-def reported_counts(rec) -> dict[tuple[str, int], int]:
-    """(DER node, destination) -> the channel packets it says it published on that link, summed over its
-    process's lives: from the ``published_to_der<j>`` counts of its /diagnostics statuses in the run
-    recorder's bag (a count that drops is a restarted process counting afresh; a killed life's last count is
-    its last status, up to a second before it died: a lower bound)."""
+def reported_counts(rec) -> tuple[dict[tuple[str, int], int], dict[tuple[str, int], int]]:
+    """What the DERs say they published, from the ``published_to_der<j>`` counts of their /diagnostics statuses
+    in the run recorder's bag.
+
+    Returns
+    -------
+    counts : dict
+        (DER node, destination) -> packets on that link, summed over the lives of the DER's process (a count that
+        drops is a restarted process counting afresh; a killed life's last count is its last status, up to a
+        second before it died: a lower bound).
+    lives : dict
+        (DER node, destination) -> the lives of its process the statuses show.
+    """
     from qsdc_ros.ros.nodes.diagnostics import published_key
 
     series: dict[tuple[str, int], list[int]] = {}
@@ -366,50 +374,177 @@ def reported_counts(rec) -> dict[tuple[str, int], int]:
             for kv in status.values:
                 if kv.key.startswith(prefix) and kv.value.isdigit():
                     series.setdefault((status.name, int(kv.key[len(prefix):])), []).append(int(kv.value))
-    out = {}
-    for key, counts in series.items():
+    counts, lives = {}, {}
+    for key, values in series.items():
         total = current = 0
-        for c in counts:
+        lives[key] = 1
+        for c in values:
             if c < current:  # a new life of the process
                 total += current
+                lives[key] += 1
             current = c
-        out[key] = total + current
-    return out
+        counts[key] = total + current
+    return counts, lives
 
 
-def packet_accounting(plan, eve, rec) -> dict:
-    """Channel packets the DERs say they published, recorded by the eavesdropper, lost while she was down,
-    and lost otherwise.
+def published_steps(columns: dict, telemetry: dict, source: int, destination: int,
+                    skip_steps=()) -> np.ndarray:
+    """The steps at which DER ``source`` published a packet to DER ``destination``, as the plant's records prove.
 
-    Per link: published is :func:`reported_counts`; lost while she was down are the steps of the runs her
-    bag lacks that span one of her down times (the gap between two files of her bag, for that link from its
-    last packet before to its first after); lost otherwise is what is left, published - recorded - lost while
-    down (0 when she recorded more than the counts say: a killed life's packets after its last status).
+    A DER answers a step's measurement only after it sent its packets of the step to every neighbour the
+    measurement lists as connected; the plant keeps the telemetry of every answer it got (late ones too) and,
+    in the trajectory row of the step, which DERs were connected when it measured. So: the steps with the
+    source's telemetry at which the destination was connected. Steps of ``skip_steps`` (scenario events, which
+    change the connections after the row is written) are left out. A lower bound: a process killed after
+    sending a step's packets and before its answer reached the plant sent packets this does not show.
+
+    Parameters
+    ----------
+    columns : dict
+        The plant's trajectories (``connected_<id>``, one row per step from step 0).
+    telemetry : dict
+        The plant's telemetry (``step``, ``phase_<id>``; NaN where a DER sent none).
+    skip_steps : iterable of int
+
+    Returns
+    -------
+    numpy.ndarray of int
+        The steps, ascending.
     """
-    from qsdc_ros.ros.tools.gaps import missing_ranges
+    connected = np.asarray(columns[f"connected_{destination}"]) == 1.0
+    answered = np.zeros(len(connected), bool)
+    steps = np.asarray(telemetry["step"], int)
+    told = steps[~np.isnan(np.asarray(telemetry[f"phase_{source}"]))]
+    answered[told[(told >= 0) & (told < len(answered))]] = True
+    published = answered & connected
+    skip = np.asarray([k for k in skip_steps if 0 <= k < len(published)], int)
+    published[skip] = False
+    return np.flatnonzero(published)
+
+
+def step_times(held: dict[str, dict[int, int]]) -> tuple[np.ndarray, np.ndarray]:
+    """When each step happened: (steps, the earliest log time of the step on any topic of ``held``, ns),
+    ascending; the time of a step no topic holds is interpolated between its neighbours (:func:`numpy.interp`
+    on these).
+
+    ``held`` is topic -> {step: log time (ns)}: the eavesdropper's links and the run recorder's plant states
+    (its state k is published as step k begins), each recorder timing the steps while the other was down; a
+    step's time is at most any later step's."""
+    first: dict[int, int] = {}
+    for steps in held.values():
+        for k, t in steps.items():
+            if t < first.get(k, t + 1):
+                first[k] = t
+    keys = np.array(sorted(first), float)
+    times = np.array([first[int(k)] for k in keys], float)
+    # step k is published before step k + 1 begins: a step's time is at most any later step's (a restarted
+    # recorder is handed a writer's unacknowledged samples late, all at once)
+    return keys, np.minimum.accumulate(times[::-1])[::-1]
+
+
+def listening(held: dict[int, int], gaps) -> list[tuple[float, float]]:
+    """When the eavesdropper listened to one link: for each life of hers, (the log time of her first packet of
+    the link, the last step she holds of it), the first life from the run's start, the last to its end (the
+    plant starts once her readers are matched and ends while she runs).
+
+    A restarted eavesdropper meets each writer at its own time, and a writer's samples from before then reach
+    her only in part (volatile durability: DDS owes a reader nothing published before it was matched): she
+    listens to a link from her first packet of it. A reliable reader gets a writer's samples in order, so a step
+    after the last one she holds of a life was still on its way when she died.
+
+    Parameters
+    ----------
+    held : dict
+        Step -> log time (ns) of the packets of the link she holds.
+    gaps : list of (int, int)
+        Her down times (:attr:`Recording.gaps`): the last log time of a file, the first of the next.
+
+    Returns
+    -------
+    list of (float, float)
+        (from, in ns; through, a step) per life, ``-inf`` and ``inf`` at the run's ends.
+    """
+    if not held:
+        return []
+    order = sorted(held, key=held.get)
+    times = np.array([held[k] for k in order], float)
+    cuts = sorted({int(np.searchsorted(times, start)) for _end, start in gaps} - {0, len(times)})
+    edges = [0, *cuts, len(times)]
+    spans = [[times[a], float(max(order[a:b]))] for a, b in zip(edges, edges[1:])]
+    spans[0][0], spans[-1][1] = -np.inf, np.inf
+    return [tuple(s) for s in spans]
+
+
+def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.ndarray], gaps) -> dict:
+    """One link's packets: published (by the plant's records), recorded, lost while the eavesdropper did not
+    listen to the link (:func:`listening`), lost otherwise.
+
+    Parameters
+    ----------
+    published : array_like of int
+        Steps at which the link's writer published (:func:`published_steps`).
+    held : dict
+        Step -> log time (ns) of the packets of the link she holds.
+    when : (numpy.ndarray, numpy.ndarray)
+        :func:`step_times`: a missing packet's step happened at the interpolated time.
+    gaps : list of (int, int)
+        Her down times.
+
+    Returns
+    -------
+    dict
+        ``published`` (the published steps and those she holds), ``recorded``, ``unanswered`` (held, of a
+        step not among the published: its writer was killed before it answered the plant), ``lost_while_down``
+        and ``lost_otherwise`` (counts), ``lost_otherwise_steps`` (the first 20).
+    """
+    published = np.asarray(published, int)
+    keys = np.fromiter(held, int, len(held))
+    missing = published[~np.isin(published, keys)]
+    at = np.interp(missing, *when) if len(when[0]) else np.full(len(missing), -np.inf)
+    heard = np.zeros(len(missing), bool)
+    for since, through in listening(held, gaps):
+        heard |= (at >= since) & (missing <= through)
+    unanswered = int(np.count_nonzero(~np.isin(keys, published)))
+    return {"published": int(len(published)) + unanswered, "recorded": int(len(keys)), "unanswered": unanswered,
+            "lost_while_down": int(np.count_nonzero(~heard)), "lost_otherwise": int(np.count_nonzero(heard)),
+            "lost_otherwise_steps": [int(k) for k in missing[heard][:20]]}
+
+
+def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps=()) -> dict:
+    """Channel packets published, recorded by the eavesdropper, lost while she was down, lost otherwise, and
+    the DERs' own counts (:func:`reported_counts`), per link (:func:`link_accounting`) and in total.
+
+    ``reported_exceeds`` names the links whose writer says it published more than the published count
+    accounts for, beyond one packet per life of its process (sent, then killed before its answer reached
+    the plant): packets the accounting could not see.
+    """
+    from qsdc_ros.plan import topics
 
     links = sorted((t for t in plan.reads("eavesdropper") if t.kind == "link"), key=lambda t: t.name)
     held = _steps_by_topic(eve, "/qsdc/channel/")
-    reported = reported_counts(rec)
-    totals = {"published": 0, "recorded": 0, "lost_while_eve_down": 0, "lost_otherwise": 0}
-    where = []
+    when = step_times({**held, **_steps_by_topic(rec, topics.PLANT_STATE)})
+    reported, lives = reported_counts(rec)
+    totals = {"published": 0, "published_reported": 0, "recorded": 0, "unanswered": 0, "lost_while_eve_down": 0,
+              "lost_otherwise": 0}
+    where, exceeds = [], []
     for topic in links:
-        steps = held.get(topic.name, {})
-        writer = plan.ders()[topic.link.source]
-        published = reported.get((writer, topic.link.destination), 0)
-        down = 0
-        for a, b in missing_ranges(steps):
-            before, after = steps[a - 1], steps[b + 1]
-            if any(before <= end and after >= start for end, start in eve.gaps):
-                down += b - a + 1
-        lost = max(0, published - len(steps) - down)
-        totals["published"] += published
-        totals["recorded"] += len(steps)
-        totals["lost_while_eve_down"] += down
-        totals["lost_otherwise"] += lost
-        if lost:
-            where.append(f"{topic.name}: {published} published, {len(steps)} recorded, {down} while she was down")
-    return {**totals, "lost_otherwise_where": where[:20]}
+        i, j = topic.link.source, topic.link.destination
+        one = link_accounting(published_steps(columns, telemetry, i, j, skip_steps), held.get(topic.name, {}),
+                              when, eve.gaps)
+        key = (plan.ders()[i], j)
+        said = reported.get(key, 0)
+        totals["published"] += one["published"]
+        totals["published_reported"] += said
+        totals["recorded"] += one["recorded"]
+        totals["unanswered"] += one["unanswered"]
+        totals["lost_while_eve_down"] += one["lost_while_down"]
+        totals["lost_otherwise"] += one["lost_otherwise"]
+        if one["lost_otherwise"]:
+            where.append(f"{topic.name}: {one['lost_otherwise']} lost while she listened, at steps "
+                         f"{', '.join(map(str, one['lost_otherwise_steps']))}")
+        if said > one["published"] + lives.get(key, 1):
+            exceeds.append(f"{topic.name}: its writer says {said}, the records show {one['published']}")
+    return {**totals, "lost_otherwise_where": where[:20], "reported_exceeds": exceeds[:20]}
 
 
 def clusters(faults: list[Fault]) -> list[list[int]]:
@@ -485,11 +620,20 @@ def check(run: ChaosRun) -> dict:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", IncompleteRecording)
         eve, rec = Recording(out / "eve"), Recording(out / "run")
-        packets = packet_accounting(plan, eve, rec)
-    verdict("packets", packets["lost_otherwise"] == 0,
-            f"{packets.get('published')} published (the DERs' counts), {packets.get('recorded')} recorded, "
+        telemetry = read_columns_csv(out / "telemetry.csv") if (out / "telemetry.csv").is_file() else {}
+        events = json.loads((out / "summary.json").read_text()).get("events", []) \
+            if (out / "summary.json").is_file() else []
+        dt = float(plan.load_scenario().settings["dt"])
+        packets = packet_accounting(plan, eve, rec, columns, telemetry, [round(e["t"] / dt) for e in events]) \
+            if columns and telemetry else {"lost_otherwise": None, "reported_exceeds": ["no trajectories"]}
+    verdict("packets", packets["lost_otherwise"] == 0 and not packets["reported_exceeds"],
+            f"{packets.get('published')} published (by the plant's records; the DERs' own counts: "
+            f"{packets.get('published_reported')}), {packets.get('recorded')} recorded, "
             f"{packets.get('lost_while_eve_down')} lost while the eavesdropper was down, "
-            f"{packets.get('lost_otherwise')} lost otherwise", **packets)
+            f"{packets.get('lost_otherwise')} lost otherwise"
+            + "".join(f"; {w}" for w in packets.get("lost_otherwise_where", [])[:3])
+            + "".join(f"; more reported than seen: {w}" for w in packets.get("reported_exceeds", [])[:3]),
+            **packets)
 
     bags = {}
     for name, recording in (("eve", eve), ("run", rec)):

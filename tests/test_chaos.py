@@ -66,3 +66,5 @@ def test_sixty_seconds_of_overlapping_faults_keep_every_invariant(ring_plan, tmp
     assert report["lost_otherwise"] == 0
     packets = report["invariants"]["packets"]
     assert packets["published"] > 0 and packets["recorded"] > 0 and packets["lost_while_eve_down"] > 0
+    # what the plant's records prove was published covers what the DERs say (their counts lag up to a second)
+    assert packets["published_reported"] <= packets["published"] and not packets["reported_exceeds"]
