@@ -244,3 +244,34 @@ def test_a_flood_of_unreadable_commands_is_counted_not_noted_one_by_one(ros_doma
     finally:
         plant.destroy_node()
         rclpy.shutdown(context=ctx)
+
+
+def test_a_counted_out_der_rejoins_on_an_answer_to_any_step_after_it_was_counted_out(ros_domain):
+    """With every DER counted out the plant steps every dt, so a DER's answer arrives after the plant moved on:
+    an answer to a measurement sent after it was counted out is enough to rejoin, but only an answer to the
+    step in progress is a command of that step."""
+    from qsdc_ros.control.signals import Command
+    from qsdc_ros.ros.nodes.plant_node import PlantNode
+    from qsdc_ros.ros.transport import wire
+
+    domain_id, _env = ros_domain
+    ctx = init_context(domain_id=domain_id)
+    plant = PlantNode(ctx, build_plan("three-node", "qsdc", eavesdropper=False, recorder=False))
+
+    def answer(der, step):
+        plant.on_command(wire.encode_command(Command(step, der, 0.0, 0.0), step * 0.01))
+
+    try:
+        plant.answering[2], plant.counted_out[2], plant.step = False, 40, 50
+        answer(2, 40)  # its late answer to the step it was counted out at: not back
+        assert plant.answering[2] is False and 2 not in plant.commands
+        answer(2, 48)  # an answer to a later step the plant already left: back, but no command for step 50
+        assert plant.answering[2] is True and 2 not in plant.commands
+        assert plant.notes[-1] == "DER 2 answers again at step 50; it rejoins"
+        answer(2, 50)
+        assert plant.commands[2].step == 50
+        answer(1, 49)  # a DER never counted out: a stale answer is ignored
+        assert 1 not in plant.commands and plant.answering[1] is True
+    finally:
+        plant.destroy_node()
+        rclpy.shutdown(context=ctx)

@@ -85,6 +85,7 @@ class PlantNode(PlanNode):
         self.pending: set[int] = set()  # DERs the step still waits for
         self.step = -1
         self.answering = {i: True for i in self.ids}
+        self.counted_out: dict[int, int] = {}  # DER -> the step it last failed to answer
         self.telemetry = TelemetryLog(self.ids)
         self.notes: list[str] = []
         self.rejected = Counter()  # kind of unreadable input -> how many were ignored
@@ -198,14 +199,16 @@ class PlantNode(PlanNode):
             return
         self.telemetry.add(telemetry)
         der = command.der_id
-        # only an answer to the step in progress counts: a restarted DER first works through the measurements
-        # queued while its process started, and re-admitted then, it would hold up the plant and its neighbours
-        # (who wait for its packets of the current step) at every step until it caught up
-        if der not in self.answering or command.step != self.step:
+        if der not in self.answering:
             return
-        if not self.answering[der]:
-            self.answering[der] = True  # it answers again: rejoins from the next step
+        # a DER counted out is back when it answers a measurement sent after that (it reads only the newest
+        # measurement, so what it answers is recent): it rejoins from the next step. Its answer may be to a
+        # step already done: with nobody left to wait for, the plant moves on every dt
+        if not self.answering[der] and command.step > self.counted_out.get(der, -1):
+            self.answering[der] = True
             self._note(f"DER {der} answers again at step {self.step}; it rejoins")
+        if command.step != self.step:  # only the step in progress takes a command
+            return
         self.commands[der] = command
         self.pending.discard(der)
 
@@ -263,7 +266,7 @@ class PlantNode(PlanNode):
                 break
             for i in waiting:
                 if i not in self.commands:
-                    self.answering[i] = False
+                    self.answering[i], self.counted_out[i] = False, step
                     self._note(f"DER {i} did not answer step {step} within {self.timeout:g} s; "
                                f"it counts as disconnected")
             if hasattr(self.plant, "set_available"):
