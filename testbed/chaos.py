@@ -94,14 +94,15 @@ def processes_hit(plan, fault: Fault) -> set[str]:
 
 
 def make_schedule(plan, duration_s: float, seed: int, lead_in_s: float | None = None,
-                  tail_s: float | None = None) -> list[Fault]:
+                  tail_s: float | None = None, kinds=None) -> list[Fault]:
     """A seeded schedule of overlapping faults for ``plan`` over ``duration_s`` seconds.
 
     Faults start between ``lead_in_s`` (default 5 % of the duration, at least 3 s) and end before
     ``duration_s - tail_s`` (default a quarter of the duration, at least 15 s: the DERs rejoin and the
     frequency settles before the run ends). About one fault starts every 4 s (at least ten, and every kind
     the plan has a target for, at least once); none overlaps another of its kind on its target, and no kill
-    hits a process that is down already.
+    hits a process that is down already. ``kinds`` (default :data:`KINDS`) restricts the schedule to those kinds
+    of faults (a shorter reproduction of what one kind does).
 
     Returns
     -------
@@ -116,7 +117,12 @@ def make_schedule(plan, duration_s: float, seed: int, lead_in_s: float | None = 
         raise ValueError(f"a chaos run of {duration_s:g} s leaves {window:.0f} s for faults; give at least "
                          f"{10.0 + lead_in + tail:.0f} s")
     targets = _targets(plan)
-    kinds = [k for k in KINDS if targets[k]]
+    unknown = sorted(set(kinds or ()) - set(KINDS))
+    if unknown:
+        raise ValueError(f"no fault kind {', '.join(unknown)} (the kinds: {', '.join(KINDS)})")
+    kinds = [k for k in KINDS if targets[k] and (kinds is None or k in kinds)]
+    if not kinds:
+        raise ValueError("the plan has no target for any of the fault kinds asked for")
     wanted = max(10, int(window / 4.0))
     order = rng.sample(kinds, len(kinds)) + [rng.choice(kinds) for _ in range(wanted - len(kinds))]
     faults: list[Fault] = []
@@ -187,9 +193,16 @@ def _pids(logs: Path) -> list[tuple[str, str, int]]:
 
 
 class Memory:
-    """Resident memory of every process of the run, sampled: each life's first sample once settled and its last
-    before the plant's last step (then the plant writes its outputs and plots, and the others drain and close:
-    not the run's steady state).
+    """Resident memory of every process of the run, sampled: each life's first sample once settled, its first
+    sample after :meth:`mark` (the middle of the fault window) and its last before the plant's last step (then the
+    plant writes its outputs and plots, and the others drain and close: not the run's steady state).
+
+    Memory that grows with the faults and then stays is not a leak: Fast DDS keeps the samples a reliable writer
+    holds for a reader that stopped acknowledging (a killed process until its lease expires, a partitioned host),
+    up to the history depth of each writer (:data:`qsdc_ros.ros.transport.qos.LOCKSTEP`: 1000), and never gives
+    the pools it grew for them back; the first kill of a reader of every writer (the run recorder reads them all)
+    fills them. What a leak does, grow with every fault, shows from the middle of the fault window on
+    (:meth:`late_changes`), with as many faults to come as went before.
 
     Parameters
     ----------
@@ -208,6 +221,13 @@ class Memory:
         self.series: dict[str, list[tuple[float, float]]] = {}  # process -> (s since sampling began, MB)
         self.started = time.monotonic()
         self.frozen = False
+        self.marked_at: float | None = None  # time.monotonic() of the middle of the fault window
+        self.after: dict[int, float] = {}  # pid -> its first settled sample from marked_at on
+
+    def mark(self, at: float) -> None:
+        """From ``at`` (``time.monotonic()``: the middle of the fault window) on, each life's next settled sample is
+        its memory before the second half of the faults (:meth:`late_changes`)."""
+        self.marked_at = at
 
     def sample(self) -> None:
         if self.frozen:
@@ -229,6 +249,8 @@ class Memory:
                 self.first[pid] = rss
             if pid in self.first:
                 self.last[pid] = rss
+                if self.marked_at is not None and now >= self.marked_at:
+                    self.after.setdefault(pid, rss)
             series = self.series.setdefault(name, [])
             if not series or now - self.started - series[-1][0] >= 10.0:
                 series.append((round(now - self.started, 1), round(rss, 1)))
@@ -240,15 +262,23 @@ class Memory:
             out.setdefault(self.names[pid], []).append(round(self.last[pid] - first, 1))
         return out
 
+    def late_changes(self) -> dict[str, list[float]]:
+        """Process -> the change (MB) of each measured incarnation from its first settled sample in the second half
+        of the fault window (from its settled start if it died before) to its last."""
+        out: dict[str, list[float]] = {}
+        for pid, first in self.first.items():
+            out.setdefault(self.names[pid], []).append(round(self.last[pid] - self.after.get(pid, first), 1))
+        return out
+
 
 class ChaosRun:
     """One chaos run: the network, the hosts, the schedule carried out, and what was measured."""
 
-    def __init__(self, plan, duration_s: float, seed: int, out: Path, say=print):
+    def __init__(self, plan, duration_s: float, seed: int, out: Path, say=print, kinds=None):
         self.duration_s, self.seed, self.out, self.say = duration_s, seed, Path(out), say
         # the hosts are namespaces of their own: no other run shares their network, whatever the domain
         self.plan = chaos_plan(plan, duration_s, plan.ros.domain_id if plan.ros.domain_id is not None else 42)
-        self.schedule = make_schedule(self.plan, duration_s, seed)
+        self.schedule = make_schedule(self.plan, duration_s, seed, kinds=kinds)
         self.logs = self.out / "logs"
         self.done: list[dict] = []  # what was carried out, with wall times
         self.codes: dict[str, int | None] = {}
@@ -300,6 +330,8 @@ class ChaosRun:
                                                str(self.logs / f"control-{host}.txt")],
                                         env=env, stdout=log, stderr=subprocess.STDOUT)
             t0 = self._wait_lockstep(procs, memory)
+            if self.schedule:
+                memory.mark(t0 + (self.schedule[0].start_s + max(f.end_s for f in self.schedule)) / 2)
             self.say(f"qsdc chaos: the lockstep is under way ({time.monotonic() - started:.0f} s after the start)")
             actions = sorted([(f.start_s, 1, i, True) for i, f in enumerate(self.schedule)] +
                              [(f.end_s, 0, i, False) for i, f in enumerate(self.schedule)])
@@ -682,12 +714,15 @@ def check(run: ChaosRun) -> dict:
             f"{len(run.pids)} processes ended, {len(run.namespaces)} namespaces removed"
             + (f"; still there: {alive + left}" if alive or left else ""))
 
-    changes = run.memory.changes()
-    flat = [abs(c) for cs in changes.values() for c in cs]
+    changes, late = run.memory.changes(), run.memory.late_changes()
+    flat = [abs(c) for cs in late.values() for c in cs]
+    grown = max((abs(c) for cs in changes.values() for c in cs), default=0.0)
     verdict("memory", bool(flat) and max(flat) <= RSS_LIMIT_MB,
-            f"{len(flat)} process lives measured, largest RSS change {max(flat, default=0):.1f} MB "
-            f"(limit ±{RSS_LIMIT_MB:g} MB; from {RSS_SETTLE_S:g} s after each start to the plant's last step)",
-            rss_change_mb=changes, rss_mb_every_10_s=run.memory.series)
+            f"{len(flat)} process lives measured, largest RSS change {max(flat, default=0):.1f} MB over the second "
+            f"half of the faults (limit ±{RSS_LIMIT_MB:g} MB; from each life's first sample after the middle of the "
+            f"fault window, {RSS_SETTLE_S:g} s after its start at the earliest, to the plant's last step), "
+            f"{grown:.1f} MB from {RSS_SETTLE_S:g} s after each start (the DDS histories filling with the first "
+            f"faults)", rss_change_mb=late, rss_change_from_start_mb=changes, rss_mb_every_10_s=run.memory.series)
 
     report = {"seed": run.seed, "duration_s": run.duration_s, "wall_s": round(run.wall_s, 1),
               "plan": {"scenario": plan.scenario, "hosts": {h: [p.name for p in plan.processes_on(h)]
@@ -699,9 +734,10 @@ def check(run: ChaosRun) -> dict:
     return report
 
 
-def run_chaos(plan, duration_s: float, seed: int, out, report_path=None, say=print) -> dict:
-    """Run ``plan`` under a chaos schedule; print the invariants; write ``report_path`` (JSON) if given."""
-    report = ChaosRun(plan, duration_s, seed, Path(out), say).run()
+def run_chaos(plan, duration_s: float, seed: int, out, report_path=None, say=print, kinds=None) -> dict:
+    """Run ``plan`` under a chaos schedule (of ``kinds`` of faults, default all); print the invariants; write
+    ``report_path`` (JSON) if given."""
+    report = ChaosRun(plan, duration_s, seed, Path(out), say, kinds=kinds).run()
     for line in report["lines"]:
         say(line)
     if report_path:

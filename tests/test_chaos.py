@@ -7,6 +7,7 @@ import json
 import pytest
 
 from qsdc_ros.plan import build_plan
+from testbed import chaos
 from testbed.chaos import KINDS, LENGTH_S, LIFE_S, make_schedule, overlapping, processes_hit, run_chaos
 
 
@@ -41,6 +42,45 @@ def test_the_schedule_is_the_seeds_and_keeps_its_bounds(ring_plan):
                 assert g.start_s >= f.end_s + LIFE_S, (f, g)
     with pytest.raises(ValueError, match="give at least"):
         make_schedule(ring_plan, 20, 1)
+
+
+def test_a_schedule_of_some_kinds_has_only_those(ring_plan):
+    full = make_schedule(ring_plan, 600, 1)
+    kills = make_schedule(ring_plan, 600, 1, kinds=["der_kill", "host_kill"])
+    assert {f.kind for f in kills} == {"der_kill", "host_kill"} and kills != full
+    assert make_schedule(ring_plan, 600, 1, kinds=KINDS) == full  # all kinds asked for: the default schedule
+    with pytest.raises(ValueError, match="no fault kind"):
+        make_schedule(ring_plan, 600, 1, kinds=["der_kill", "meteor"])
+
+
+def test_memory_counts_growth_from_the_middle_of_the_faults(tmp_path, monkeypatch):
+    """A life that grows in the first half of the fault window and then stays (DDS histories filling) passes; one
+    that keeps growing fails on its second half; a life that died before the middle is measured from its
+    start."""
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / "pids-A.txt").write_text("plant 11\nrecorder 12\n")
+    (logs / "pids-B.txt").write_text("ders1-3 13\n")
+    plant_output = tmp_path / "host-A.txt"
+    plant_output.write_text("step 10/100 (10%)\n")
+    clock = {"now": 0.0}
+    monkeypatch.setattr(chaos.time, "monotonic", lambda: clock["now"])
+
+    def rss(pid):  # MB at clock["now"]: 11 grows 30 MB by t = 100 s and stays, 12 grows 0.3 MB/s throughout
+        t = clock["now"]
+        return {11: 100.0 + min(t, 100.0) * 0.3, 12: 50.0 + 0.3 * t, 13: 60.0 + 0.3 * t if t < 120 else None}[pid]
+
+    monkeypatch.setattr(chaos, "_rss_mb", rss)
+    memory = chaos.Memory(logs, plant_output)
+    memory.mark(150.0)
+    for t in range(0, 301, 5):
+        clock["now"] = float(t)
+        memory.sample()
+    plant_output.write_text("step 100/100 (100%)\n")
+    clock["now"] = 400.0
+    memory.sample()  # after the plant's last step: not counted
+    assert memory.changes() == {"plant": [21.0], "recorder": [81.0], "ders1-3": [25.5]}
+    assert memory.late_changes() == {"plant": [0.0], "recorder": [45.0], "ders1-3": [25.5]}
 
 
 def test_chaos_needs_a_plan_with_hosts(tmp_path, capsys):

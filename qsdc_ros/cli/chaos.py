@@ -33,13 +33,17 @@ def cmd_chaos(args) -> int:
     why = skip_reason()
     if why:
         raise UsageError(f"qsdc chaos cannot build its hosts here: {why}")
+    kinds = None if args.kinds is None else [k.strip() for k in args.kinds.split(",") if k.strip()]
+    unknown = sorted(set(kinds or ()) - set(chaos.KINDS))
+    if unknown:
+        raise UsageError(f"--kinds: no fault kind {', '.join(unknown)} (the kinds: {', '.join(chaos.KINDS)})")
     try:
-        chaos.make_schedule(plan, args.duration, args.seed)
+        chaos.make_schedule(plan, args.duration, args.seed, kinds=kinds)
     except ValueError as exc:
         raise UsageError(f"--duration: {exc}") from None
     try:
-        report = chaos.run_chaos(plan, args.duration, args.seed, args.out, args.json, say=lambda s: print(s,
-                                                                                                    flush=True))
+        report = chaos.run_chaos(plan, args.duration, args.seed, args.out, args.json,
+                                 say=lambda s: print(s, flush=True), kinds=kinds)
     except RuntimeError as exc:
         raise RunFailed(exc, "qsdc chaos") from None
     if args.json:
@@ -62,6 +66,9 @@ def _chaos_arguments(p) -> None:
                    help="seconds of the run (real time; default 600)")
     p.add_argument("--seed", type=whole(0), default=1, metavar="S", help="seed of the schedule (default 1)")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder of the run")
+    p.add_argument("--kinds", metavar="K1,K2",
+                   help="only these kinds of faults (der_kill, host_kill, partition, loss, delay, eve_kill, "
+                        "recorder_kill; default all)")
     p.add_argument("--json", metavar="REPORT", help="also write the report (faults, invariants) as JSON")
     p.set_defaults(func=cmd_chaos)
 
