@@ -28,6 +28,8 @@ from ...plan import build_plan
 from ...plan.model import STOP_STAGE, RunPlan
 from ...plan.run_end import RunEnd
 from ..nodes.stdout_lines import PLANT_GONE, PLANT_HEARD, RUN_END_PREFIX, read_progress
+from ..transport.discovery import PROFILE_VARIABLES, discovery_environment
+from ..transport.udp_sockets import receive_buffer_shortfall
 from .isolation import free_domain
 
 STOP_GRACE_S = 10.0
@@ -166,6 +168,10 @@ class RosRun:
         self.plan_path = self.plan.save(self.outdir / "plan.yaml")
         self.env = dict(os.environ, PYTHONUNBUFFERED="1", MPLBACKEND="Agg")
         self.pids.write_text("")
+        profile = next((v for k, v in discovery_environment(self.plan).items() if k in PROFILE_VARIABLES), None)
+        shortfall = receive_buffer_shortfall(profile) if profile else None
+        if shortfall:
+            print(f"qsdc: warning: {shortfall}", file=sys.stderr, flush=True)
         if self.plant_process is None:  # the run's end reaches this host as data
             from .host_agent import HostAgent
 

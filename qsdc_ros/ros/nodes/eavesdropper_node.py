@@ -111,12 +111,18 @@ class EavesdropperNode(RecorderNode):
 
     def audit(self) -> dict[str, str]:
         """What the recording lacks of what its writers said they published: ``missing`` (JSON, topic ->
-        messages) and ``unverified`` (JSON, the topics whose writers sent no final status: a killed process)."""
+        messages), ``unverified`` (JSON, the topics whose writers sent no final status: a killed process) and,
+        where the kernel says, ``udp_drops`` (datagrams her process's sockets dropped: why packets went missing,
+        see :mod:`~qsdc_ros.ros.transport.udp_sockets`)."""
         links = [t for t in self.plan.reads(self.plan_name) if t.kind == "link" and t.name in self.writer.counts]
         missing, unverified = missing_packets(links, self.reported, self.writer.counts)
         steps = {t: list(self.steps[t]) for t in missing if t in self.steps}  # what she has of those: first, last
-        return {"missing": json.dumps(missing, sort_keys=True), "unverified": json.dumps(unverified),
-                "recorded_steps": json.dumps(steps, sort_keys=True)}
+        audit = {"missing": json.dumps(missing, sort_keys=True), "unverified": json.dumps(unverified),
+                 "recorded_steps": json.dumps(steps, sort_keys=True)}
+        drops = self.udp_drops()
+        if drops is not None:
+            audit["udp_drops"] = str(drops)
+        return audit
 
     def on_ready(self) -> None:
         """Forward what she held back while her publishers were not matched yet."""

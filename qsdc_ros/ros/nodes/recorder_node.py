@@ -21,6 +21,7 @@ from ...plan.model import STOP_STAGE, RunPlan
 from ..live.live_view import LiveView
 from ..recording.bag_dir import BagWriter
 from ..transport.qos import LOCKSTEP, qos_yaml
+from ..transport.udp_sockets import dropped_datagrams
 from .command import parse
 from .diagnostics import ERROR, OK, WARN, Status
 from .hosting import host
@@ -75,6 +76,7 @@ class RecorderNode(PlanNode):
             self.get_logger().info(f"live view on {self.live.url} (Foxglove: Open connection, Foxglove WebSocket)")
         self.last_data = time.monotonic()
         self.recorded_at_stop = 0
+        self._drops_at_start = dropped_datagrams()
         self.create_timer(flush_period, self.writer.flush)
         self.create_timer(0.05, self.check_ready)
 
@@ -118,9 +120,16 @@ class RecorderNode(PlanNode):
     #: seconds behind its input at which a recorder warns (WARN), and reports an ERROR
     BEHIND_S, BEHIND_ERROR_S = 1.0, 8.0
 
+    def udp_drops(self) -> int | None:
+        """Datagrams the kernel dropped on this process's UDP sockets since the recorder started (their receive
+        buffers were full: the process fell behind); None where the kernel does not say (not Linux)."""
+        now = dropped_datagrams()
+        return None if now is None or self._drops_at_start is None else now - self._drops_at_start
+
     def status(self) -> Status:
         """Messages written and the backlog: WARN once ``BEHIND_S`` behind, ERROR once ``BEHIND_ERROR_S`` behind
-        (the run outpaces the recorder for good)."""
+        (the run outpaces the recorder for good). ``udp_drops`` counts the datagrams its process's sockets
+        dropped (:meth:`udp_drops`)."""
         total = sum(self.writer.counts.values())
         elapsed = self.diagnostics.period_s + self.diagnostics.lateness_s
         rate = (total - self._written_before) / elapsed
@@ -131,9 +140,12 @@ class RecorderNode(PlanNode):
         message += str(self.writer.directory)
         if level != OK:
             message += f"; {behind:.1f} s behind its input"
-        return Status(level, message, {"messages_written": total, "messages_per_s": rate,
-                                       "topics": len(self.writer.counts), "backlog_s": behind,
-                                       "backlog_messages": round(behind * rate), "bag": str(self.writer.directory)})
+        values = {"messages_written": total, "messages_per_s": rate, "topics": len(self.writer.counts),
+                  "backlog_s": behind, "backlog_messages": round(behind * rate), "bag": str(self.writer.directory)}
+        drops = self.udp_drops()
+        if drops is not None:
+            values["udp_drops"] = drops
+        return Status(level, message, values)
 
     def finish(self, executor) -> None:
         """Record our own final status (published just now) before the bag is closed (then, as every node, the
@@ -144,7 +156,15 @@ class RecorderNode(PlanNode):
         total = sum(self.writer.counts.values())
         self.get_logger().info(f"recorded {total} messages on {len(self.writer.counts)} topics"
                                + (f", {total - self.recorded_at_stop} of them while shutting down"
-                                  if total > self.recorded_at_stop else ""))
+                                  if total > self.recorded_at_stop else "") + self._drops_phrase())
+
+    def _drops_phrase(self) -> str:
+        """``"; its process's UDP sockets dropped N datagrams ..."`` when they dropped any, else ``""``."""
+        drops = self.udp_drops()
+        if not drops:
+            return ""
+        return (f"; its process's UDP sockets dropped {drops} datagrams (receive buffers full: the process fell "
+                f"behind; see receiveBufferSize in the Fast DDS profile and net.core.rmem_max)")
 
     def stopping(self) -> None:
         """The stop signal came: what is recorded from now on was queued."""
@@ -161,7 +181,8 @@ class RecorderNode(PlanNode):
         audit = self.audit()
         if audit is not None and audit["missing"] != "{}":
             self.get_logger().error(f"the recording lacks packets its writers published: {audit['missing']} "
-                                    f"(recorded steps, first and last: {audit['recorded_steps']})")
+                                    f"(recorded steps, first and last: {audit['recorded_steps']})"
+                                    + self._drops_phrase())
         self.writer.close(audit)
         if self.live is not None:
             self.live.close()

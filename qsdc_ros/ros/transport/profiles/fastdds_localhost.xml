@@ -18,6 +18,16 @@
     the first 32 participant ids of the domain), no multicast: nothing leaves the
     loopback interface. Participants of ROS's LOCALHOST range (a `ros2` command,
     a test's watcher) and of the default SUBNET range find these and are found.
+  * receiveBufferSize 4 MiB on UDP (default: the system's, 212992 bytes here), as
+    fastdds_hosts.xml. A participant receives the data of all its readers through
+    one socket, and a loaded recorder lets it fill: with the default, the
+    eavesdropper of mv-oberrhein (153 DERs, 418 links, 3 DER processes) had
+    170815 datagrams dropped in a 200-step run, reliable QoS could not resend
+    them as fast as she kept dropping, and the DERs left without her
+    acknowledgements: 53-187 of her links lacked 7-196 of their 200 packets in
+    every run. With 4 MiB: no drop, every packet recorded (docs/ros.md). The
+    kernel caps it at net.core.rmem_max (4 MiB here; the launcher warns when it
+    is lower).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -29,6 +39,7 @@
           <address>127.0.0.1</address>
         </interfaceWhiteList>
         <maxInitialPeersRange>32</maxInitialPeersRange>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="qsdc_participant" is_default_profile="true">

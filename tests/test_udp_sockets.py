@@ -1,0 +1,105 @@
+"""The UDP receive buffers of a run's processes, and the kernel's count of what full ones dropped.
+
+A recorder of hundreds of links that falls behind lets its participant's one UDP socket fill; the kernel then drops
+what arrives, reliable QoS cannot resend as fast as it keeps dropping, and its writers leave unacknowledged (the
+eavesdropper of mv-oberrhein lost 7-196 packets on 53-187 links a run with the system's 212992-byte buffers).
+"""
+
+import json
+import os
+import socket
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from qsdc_ros.ros.transport.discovery import HOSTS_PROFILE, LOCALHOST_PROFILE
+from qsdc_ros.ros.transport.udp_sockets import RMEM_MAX, dropped_datagrams, profile_receive_buffer, \
+    receive_buffer_shortfall
+
+SOURCE_TREE = Path(__file__).resolve().parent.parent
+
+
+def test_the_kernel_count_of_dropped_datagrams_is_read_for_the_sockets_this_process_holds():
+    """A socket of 4 KiB (the kernel's floor) that nobody reads: what did not fit is counted, for this process only."""
+    if dropped_datagrams() is None:
+        pytest.skip("no /proc/net/udp here")
+    before = dropped_datagrams()
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as full, \
+            socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sender:
+        full.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+        full.bind(("127.0.0.1", 0))
+        sent = 200
+        for _ in range(sent):
+            sender.sendto(b"x" * 100, full.getsockname())
+        dropped = dropped_datagrams() - before
+        kept = 0
+        full.setblocking(False)
+        try:
+            while full.recv(200):
+                kept += 1
+        except BlockingIOError:
+            pass
+    assert dropped > 0
+    assert kept + dropped == sent  # every datagram either waited in the buffer or was counted as dropped
+    assert dropped_datagrams(pid=2 ** 22 + 1) == 0  # no such process: it holds no socket
+
+
+def test_both_profiles_ask_for_4_mib_receive_buffers():
+    assert profile_receive_buffer(LOCALHOST_PROFILE) == profile_receive_buffer(HOSTS_PROFILE) == 4 * 2 ** 20
+
+
+def test_a_kernel_cap_below_the_profiles_buffers_is_one_line_with_both_numbers(tmp_path):
+    cap = tmp_path / "rmem_max"
+    cap.write_text("212992\n")
+    line = receive_buffer_shortfall(LOCALHOST_PROFILE, cap)
+    assert "212992" in line and "4194304" in line and "\n" not in line
+    cap.write_text(f"{4 * 2 ** 20}\n")
+    assert receive_buffer_shortfall(LOCALHOST_PROFILE, cap) is None
+    assert receive_buffer_shortfall(LOCALHOST_PROFILE, tmp_path / "missing") is None
+
+
+@pytest.mark.ros
+def test_a_process_of_a_run_on_one_host_gets_the_profiles_receive_buffers(ros_domain):
+    """A node process with the run's discovery environment (the loopback profile): the sockets its participant
+    receives on have the profile's buffers, as far as net.core.rmem_max lets them (the kernel doubles what is set)."""
+    wanted = profile_receive_buffer(LOCALHOST_PROFILE)
+    cap = int(RMEM_MAX.read_text()) if RMEM_MAX.exists() else 0
+    default = int(Path("/proc/sys/net/core/rmem_default").read_text()) if RMEM_MAX.exists() else 0
+    if min(wanted, cap) <= default:
+        pytest.skip(f"net.core.rmem_max ({cap}) holds every buffer at the default here")
+    domain_id, _ = ros_domain
+    code = textwrap.dedent(f"""
+        import json, os, socket
+        from qsdc_ros.plan import build_plan
+        from qsdc_ros.ros.transport.discovery import discovery_environment
+        os.environ.update(discovery_environment(build_plan("three-node")))
+        import rclpy
+        from rclpy.context import Context
+        ctx = Context()
+        rclpy.init(context=ctx, domain_id={domain_id})
+        node = rclpy.create_node("qsdc_buffer_probe", context=ctx)
+        sizes = []
+        for fd in os.listdir("/proc/self/fd"):
+            try:
+                target = os.readlink(f"/proc/self/fd/{{fd}}")
+            except OSError:
+                continue
+            if target.startswith("socket:["):
+                s = socket.socket(fileno=os.dup(int(fd)))
+                if s.type == socket.SOCK_DGRAM:
+                    sizes.append(s.getsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF))
+                s.close()
+        print(json.dumps(sizes))
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+    """)
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("FASTRTPS_", "FASTDDS_", "ROS_AUTOMATIC"))}
+    env["PYTHONPATH"] = os.pathsep.join([str(SOURCE_TREE), *filter(None, [os.environ.get("PYTHONPATH")])])
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    sizes = json.loads(out.stdout.strip().splitlines()[-1])
+    large = [s for s in sizes if s >= 2 * min(wanted, cap)]
+    assert len(large) >= 2, sizes  # at least its discovery (metatraffic) and its user-data sockets
