@@ -7,17 +7,22 @@ eavesdropper of mv-oberrhein lost 7-196 packets on 53-187 links a run with the s
 
 import json
 import os
+import signal
 import socket
 import subprocess
 import sys
 import textwrap
+import threading
+import time
 from pathlib import Path
 
 import pytest
 
 from qsdc_ros.ros.transport.discovery import HOSTS_PROFILE, LOCALHOST_PROFILE
 from qsdc_ros.ros.transport.udp_sockets import RMEM_MAX, dropped_datagrams, profile_receive_buffer, \
-    receive_buffer_shortfall
+    receive_buffer_shortfall, socket_inodes
+
+from helpers import wait_for
 
 SOURCE_TREE = Path(__file__).resolve().parent.parent
 
@@ -103,3 +108,75 @@ def test_a_process_of_a_run_on_one_host_gets_the_profiles_receive_buffers(ros_do
     sizes = json.loads(out.stdout.strip().splitlines()[-1])
     large = [s for s in sizes if s >= 2 * min(wanted, cap)]
     assert len(large) >= 2, sizes  # at least its discovery (metatraffic) and its user-data sockets
+
+
+class Peer:
+    """A process of tests/burst_peers.py whose stdout lines a thread collects."""
+
+    def __init__(self, *args):
+        env = {k: v for k, v in os.environ.items() if not k.startswith(("FASTRTPS_", "FASTDDS_", "ROS_AUTOMATIC"))}
+        env["PYTHONPATH"] = os.pathsep.join([str(SOURCE_TREE), str(SOURCE_TREE / "tests"),
+                                             *filter(None, [os.environ.get("PYTHONPATH")])])
+        self.proc = subprocess.Popen([sys.executable, str(SOURCE_TREE / "tests" / "burst_peers.py"), *map(str, args)],
+                                     env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        self.lines: list[str] = []
+        threading.Thread(target=lambda: self.lines.extend(line.strip() for line in self.proc.stdout),
+                         daemon=True).start()
+
+    def said(self, prefix: str):
+        return next((line for line in self.lines if line.startswith(prefix)), None)
+
+    def stop(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.kill()
+        self.proc.wait()
+
+
+def rx_queue_bytes(pid: int) -> int:
+    """Bytes waiting in the receive queues of the UDP sockets process ``pid`` holds (/proc/net/udp)."""
+    inodes, total = socket_inodes(pid), 0
+    for line in Path("/proc/net/udp").read_text().splitlines()[1:]:
+        fields = line.split()
+        if fields[9] in inodes:
+            total += int(fields[4].split(":")[1], 16)
+    return total
+
+
+@pytest.mark.ros
+@pytest.mark.slow
+def test_a_reader_stopped_while_its_writers_send_a_burst_loses_nothing_and_drops_nothing(ros_domain):
+    """The recorders' case in small: a keep-all reader of 100 topics, stopped (SIGSTOP) while their writers send 30
+    packets each (3000 datagrams, a few MB in the kernel's accounting: far over the system's 212992-byte buffers),
+    then let go. With the profile's buffers every datagram waits for it (the kernel drops none) and it receives
+    all 3000, at once, with no resend."""
+    if dropped_datagrams() is None:
+        pytest.skip("no /proc/net/udp here")
+    domain_id, _ = ros_domain
+    topics, count = 100, 30
+    reader = Peer("reader", topics, domain_id, count)
+    writer = Peer("writer", topics, domain_id)
+    try:
+        wait_for("the writer matched every reader", lambda: writer.said("matched"), 120)
+        wait_for("the reader matched every writer", lambda: reader.said("ready"), 120)
+        os.kill(reader.proc.pid, signal.SIGSTOP)
+        try:
+            writer.proc.stdin.write(f"go {count}\n")
+            writer.proc.stdin.flush()
+            wait_for("the writer sent its burst", lambda: writer.said("sent"), 120)
+            last = {"bytes": -1, "since": time.monotonic()}
+
+            def settled():  # the burst is in the reader's queues once they stop growing
+                now = rx_queue_bytes(reader.proc.pid)
+                if now != last["bytes"]:
+                    last.update(bytes=now, since=time.monotonic())
+                return time.monotonic() - last["since"] > 1.0
+            wait_for("the burst reached the stopped reader", settled, 60)
+        finally:
+            os.kill(reader.proc.pid, signal.SIGCONT)
+        result = json.loads(wait_for("the reader's counts", lambda: reader.said("{"), 150))
+    finally:
+        writer.stop()
+        reader.stop()
+    received = sum(result["counts"].values())
+    assert (result["dropped"], received) == (0, topics * count)
+    assert last["bytes"] > 2 * 212992  # what the system's default buffer could not have held

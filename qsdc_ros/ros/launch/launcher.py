@@ -32,7 +32,8 @@ from ..transport.discovery import PROFILE_VARIABLES, discovery_environment
 from ..transport.udp_sockets import receive_buffer_shortfall
 from .isolation import free_domain
 
-STOP_GRACE_S = 10.0
+#: the other stages: a DER drains its input (2 s at most) and waits for its acknowledgements (hosting.ACK_LIMIT_S)
+STOP_GRACE_S = 50.0
 #: the recorders' stage: they drain their backlog (at most RecorderNode.DRAIN_LIMIT_S) and close the bag
 RECORDER_GRACE_S = 90.0
 

@@ -28,9 +28,10 @@ from .stdout_lines import PLANT_GONE, PLANT_HEARD, RUN_END_PREFIX, print_progres
 EXIT_CONFIG = 2
 EXIT_TIMEOUT = 3
 EXIT_INTERRUPTED = 130
-#: how long (s) a stage of a process waits for its readers' acknowledgements on the way out (the launcher
-#: sends SIGKILL 10 s after SIGINT)
-ACK_LIMIT_S = 6.0
+#: how long (s) a stage of a process waits for its readers' acknowledgements on the way out once none came, and
+#: at most in all (the launcher sends SIGKILL STOP_GRACE_S after SIGINT): a recorder that fell behind and dropped
+#: datagrams is sent them again while the writers wait, and leaving earlier loses them from its bag for good
+ACK_IDLE_S, ACK_LIMIT_S = 6.0, 40.0
 
 
 def host(command: NodeCommand, classes: Mapping[str, type]) -> int:
@@ -144,7 +145,8 @@ def finish(executor, nodes) -> None:
             n.finish(executor)
         # one wait for the whole stage, every node's publishers at once: a reader that is behind holds up only
         # its own writers, and the last node of fifty waits as long as the first
-        late = {id(pub) for pub in wait_for_acks([p for n in group for p in n.acked_publishers()], ACK_LIMIT_S)}
+        late = {id(pub) for pub in wait_for_acks([p for n in group for p in n.acked_publishers()], ACK_IDLE_S,
+                                                 limit_s=ACK_LIMIT_S)}
         for n in group:
             for pub in n.acked_publishers():
                 if id(pub) in late:

@@ -110,18 +110,28 @@ def unmatched(readers=(), writers=()) -> list[str]:
             for sub, n in writers if sub.get_publisher_count() < n]
 
 
-def wait_for_acks(publishers, timeout_s: float, poll_s: float = 0.02) -> list:
-    """Wait (at most ``timeout_s`` s in all) until every reader acknowledged what ``publishers`` sent;
-    returns the publishers still unacknowledged.
+def wait_for_acks(publishers, timeout_s: float, poll_s: float = 0.02, limit_s: float | None = None) -> list:
+    """Wait until every reader acknowledged what ``publishers`` sent; returns the publishers still
+    unacknowledged.
 
     All publishers are waited for at once (checked in turn every ``poll_s`` s), not one after the other: a
     reader that is behind holds up only its own writers, and the last publishers of a long list (the last DERs
-    of a process of fifty) get the same time as the first ones."""
+    of a process of fifty) get the same time as the first ones. The wait ends ``timeout_s`` s after it began,
+    or with ``limit_s`` (s, at least ``timeout_s``) once no publisher was newly acknowledged for ``timeout_s``
+    s, at most ``limit_s`` s in all: a reader catching up (a recorder that fell behind and is sent again what
+    its full socket dropped) gets the time it needs, a reader that acknowledges nothing more (killed, cut off)
+    holds the writers ``timeout_s`` s as before."""
     now = Duration(nanoseconds=0)
-    deadline, pending = time.monotonic() + timeout_s, list(publishers)
+    started = last_progress = time.monotonic()
+    limit_s = timeout_s if limit_s is None else max(limit_s, timeout_s)
+    pending = list(publishers)
     while True:
-        pending = [pub for pub in pending if not pub.wait_for_all_acked(now)]
-        if not pending or time.monotonic() >= deadline:
+        still = [pub for pub in pending if not pub.wait_for_all_acked(now)]
+        clock = time.monotonic()
+        if len(still) < len(pending):
+            last_progress = clock
+        pending = still
+        if not pending or clock - last_progress >= timeout_s or clock - started >= limit_s:
             return pending
         time.sleep(poll_s)
 
