@@ -104,7 +104,7 @@ def test_interrupted_launcher_leaves_no_process_and_a_closed_mcap(tmp_path):
                  lambda: plant_log.exists() and "progress" in plant_log.read_text(), 90,
                  lambda: f"; the launcher said:\n{(tmp_path / 'launcher.txt').read_text()[-3000:]}")
         launcher.send_signal(signal.SIGINT)
-        # generous: the stop takes its stages' grace (10 s each, the recorders' up to 90 s) on a loaded host
+        # generous: the stop takes its stages' grace (50 s each, the recorders' up to 90 s) on a loaded host
         launcher.wait(timeout=240)
     finally:
         stop_process(launcher, signal.SIGKILL)
