@@ -6,5 +6,6 @@
 ``message_types`` finds a type's class, definition and hash by name; ``qos``
 holds the QoS profiles the plan's topics name; ``discovery`` the environment of a
 plan's ROS discovery and ``profiles/fastdds_hosts.xml``, the Fast DDS profile of
-runs over several hosts.
+runs over several hosts; ``udp_sockets`` what the kernel dropped on a process's
+UDP sockets and the cap it puts on the profiles' receive buffers.
 """
