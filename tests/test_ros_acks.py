@@ -45,14 +45,14 @@ def test_readers_still_catching_up_are_waited_for_past_the_idle_limit_and_a_stuc
     """A recorder that fell behind acknowledges its writers one after another (each when it got what its full
     socket had dropped): with ``limit_s`` the writers wait while that goes on, past ``timeout_s``, and still
     leave ``timeout_s`` after the last acknowledgement when one reader never answers."""
-    catching_up = [Publisher(f"/qsdc/channel/der{i}_to_der1", 0.4 * i) for i in range(1, 6)]  # the last at 2 s
+    catching_up = [Publisher(f"/qsdc/channel/der{i}_to_der1", 0.2 * i) for i in range(1, 6)]  # the last at 1 s
     stuck = Publisher("/qsdc/channel/der9_to_der1", None)
     started = time.monotonic()
-    late = wait_for_acks([stuck, *catching_up], timeout_s=1.0, limit_s=30.0)
+    late = wait_for_acks([stuck, *catching_up], timeout_s=0.5, limit_s=30.0)
     waited = time.monotonic() - started
     assert late == [stuck]
-    assert 3.0 <= waited < 10.0  # 1 s after the last acknowledgement (2 s), far from the 30 s limit
-    slow = [Publisher(f"/qsdc/channel/der{i}_to_der2", 0.3 * i) for i in range(1, 21)]  # one every 0.3 s, to 6 s
+    assert 1.5 <= waited < 10.0  # 0.5 s after the last acknowledgement (1 s), far from the 30 s limit
+    slow = [Publisher(f"/qsdc/channel/der{i}_to_der2", 0.15 * i) for i in range(1, 21)]  # one every 0.15 s, to 3 s
     started = time.monotonic()
-    late = wait_for_acks(slow, timeout_s=1.0, limit_s=2.5)
-    assert 2.5 <= time.monotonic() - started < 5.0 and late == slow[-len(late):] and 8 <= len(late) <= 14
+    late = wait_for_acks(slow, timeout_s=0.5, limit_s=1.25)
+    assert 1.25 <= time.monotonic() - started < 4.0 and late == slow[-len(late):] and 8 <= len(late) <= 14
