@@ -69,8 +69,9 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
         wait_for("the test's subscriber receiving the plant's states", lambda: len(watcher.seen) >= 100, EVENT_S)
         wait_for("both bags flushed once", lambda: flushed_count(out / "run", 0) and flushed_count(out / "eve", 0),
                  EVENT_S)
+        kill_sent_ns = time.time_ns()
+        run.kill("recorder")  # returns once the process is gone
         killed_ns = time.time_ns()
-        run.kill("recorder")
         run.kill("eavesdropper")
         step_killed = watcher.latest["step"]
         watcher.wait_for("the plant going on without its recorders", lambda r: r["step"] >= step_killed + 50, EVENT_S)
@@ -99,7 +100,7 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
     assert len(rec.gaps) == 1
     end, start = rec.gaps[0]
     # the bag lacks the time from its last flush before the kill to its first message after the restart
-    assert killed_ns - LAG_S * 1e9 <= end <= killed_ns and start >= restarted_ns
+    assert kill_sent_ns - LAG_S * 1e9 <= end <= killed_ns and start >= restarted_ns
     states = {int(m.step): (np.array(m.values), t) for _, m, t in rec.decoded([topics.PLANT_STATE], log_time=True)}
     # one run of missing steps, and exactly those the plant published while the recorder had nothing: the test's
     # own subscriber received each of them between the two files' ends (within its delivery jitter)
@@ -107,11 +108,12 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
     before, after = states[first - 1][1], states[lost_last + 1][1]  # the topic's last state before, first after
     assert before <= end and after >= start
     # the down time, as the test's own subscriber saw the plant publish: the missing run begins at most a flush (and
-    # the recorder's lag) before the kill, and every state in it was published before the restarted recorder had its
-    # first state. It may end before the restart: the plant's reliable writer can still deliver to the restarted
-    # reader what the killed one never acknowledged (seen on some runs); what it does not deliver is the run.
+    # the recorder's lag) before the kill was sent and before the killed process was gone, and every state in it was
+    # published before the restarted recorder had its first state. It may end before the restart: the plant's
+    # reliable writer can still deliver to the restarted reader what the killed one never acknowledged (seen on some
+    # runs); what it does not deliver is the run.
     seen = watcher.seen
-    assert killed_ns - LAG_S * 1e9 <= seen[first] <= killed_ns, (seen[first] - killed_ns) / 1e9
+    assert kill_sent_ns - LAG_S * 1e9 <= seen[first] <= killed_ns, (seen[first] - killed_ns) / 1e9
     assert seen[lost_last] <= writing_ns
     assert max(states) >= lost_last + 50
     names = list(rec.decoded([topics.PLANT_STATE]))[0][1].names
