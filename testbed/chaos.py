@@ -507,9 +507,9 @@ def listening(held: dict[int, int], gaps) -> list[tuple[float, float]]:
     return [tuple(s) for s in spans]
 
 
-def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.ndarray], gaps) -> dict:
-    """One link's packets: published (by the plant's records), recorded, lost while the eavesdropper did not
-    listen to the link (:func:`listening`), lost otherwise.
+def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.ndarray], gaps, cut=()) -> dict:
+    """One link's packets: published (by the plant's records), recorded, lost while the eavesdropper was down or
+    cut off from the link's writer (she did not listen to it: :func:`listening`), lost otherwise.
 
     Parameters
     ----------
@@ -521,30 +521,43 @@ def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.
         :func:`step_times`: a missing packet's step happened at the interpolated time.
     gaps : list of (int, int)
         Her down times.
+    cut : list of (int, int)
+        Times (ns) her host and the writer's were cut apart (a partition of either): what the writer published
+        then never reached her, and the writer meets her again at its own time after the partition, as after
+        her restart.
 
     Returns
     -------
     dict
         ``published`` (the published steps and those she holds), ``recorded``, ``unanswered`` (held, of a
-        step not among the published: its writer was killed before it answered the plant), ``lost_while_down``
-        and ``lost_otherwise`` (counts), ``lost_otherwise_steps`` (the first 20).
+        step not among the published: its writer was killed before it answered the plant), ``lost_while_down``,
+        ``lost_while_cut_off`` and ``lost_otherwise`` (counts), ``lost_otherwise_steps`` (the first 20).
     """
     published = np.asarray(published, int)
     keys = np.fromiter(held, int, len(held))
     missing = published[~np.isin(published, keys)]
     at = np.interp(missing, *when) if len(when[0]) else np.full(len(missing), -np.inf)
-    heard = np.zeros(len(missing), bool)
-    for since, through in listening(held, gaps):
-        heard |= (at >= since) & (missing <= through)
+
+    def heard(down_times) -> np.ndarray:
+        out = np.zeros(len(missing), bool)
+        for since, through in listening(held, down_times):
+            # at her first packet's time or before, a step may have been published before she met the writer
+            out |= (at > since) & (missing <= through)
+        return out
+
+    up, linked = heard(list(gaps)), heard(list(gaps) + list(cut))  # linked implies up: more cuts, shorter spans
     unanswered = int(np.count_nonzero(~np.isin(keys, published)))
     return {"published": int(len(published)) + unanswered, "recorded": int(len(keys)), "unanswered": unanswered,
-            "lost_while_down": int(np.count_nonzero(~heard)), "lost_otherwise": int(np.count_nonzero(heard)),
-            "lost_otherwise_steps": [int(k) for k in missing[heard][:20]]}
+            "lost_while_down": int(np.count_nonzero(~up)), "lost_while_cut_off": int(np.count_nonzero(up & ~linked)),
+            "lost_otherwise": int(np.count_nonzero(linked)),
+            "lost_otherwise_steps": [int(k) for k in missing[linked][:20]]}
 
 
-def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps=()) -> dict:
-    """Channel packets published, recorded by the eavesdropper, lost while she was down, lost otherwise, and
-    the DERs' own counts (:func:`reported_counts`), per link (:func:`link_accounting`) and in total.
+def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps=(), partitions=()) -> dict:
+    """Channel packets published, recorded by the eavesdropper, lost while she was down or cut off, lost
+    otherwise, and the DERs' own counts (:func:`reported_counts`), per link (:func:`link_accounting`) and in
+    total. ``partitions`` are (host, start ns, end ns) of the partitions carried out: one of her host or of a
+    writer's (another) host cuts her off from that writer.
 
     ``reported_exceeds`` names the links whose writer says it published more than the published count
     accounts for, beyond one packet per life of its process (sent, then killed before its answer reached
@@ -557,12 +570,15 @@ def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps
     when = step_times({**held, **_steps_by_topic(rec, topics.PLANT_STATE)})
     reported, lives = reported_counts(rec)
     totals = {"published": 0, "published_reported": 0, "recorded": 0, "unanswered": 0, "lost_while_eve_down": 0,
-              "lost_otherwise": 0}
+              "lost_while_eve_cut_off": 0, "lost_otherwise": 0}
     where, exceeds = [], []
+    hers = plan.host_of("eavesdropper")
     for topic in links:
         i, j = topic.link.source, topic.link.destination
+        writer_host = plan.host_of(plan.ders()[i])
+        cut = [(a, b) for host, a, b in partitions if writer_host != hers and host in (writer_host, hers)]
         one = link_accounting(published_steps(columns, telemetry, i, j, skip_steps), held.get(topic.name, {}),
-                              when, eve.gaps)
+                              when, eve.gaps, cut)
         key = (plan.ders()[i], j)
         said = reported.get(key, 0)
         totals["published"] += one["published"]
@@ -570,6 +586,7 @@ def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps
         totals["recorded"] += one["recorded"]
         totals["unanswered"] += one["unanswered"]
         totals["lost_while_eve_down"] += one["lost_while_down"]
+        totals["lost_while_eve_cut_off"] += one["lost_while_cut_off"]
         totals["lost_otherwise"] += one["lost_otherwise"]
         if one["lost_otherwise"]:
             where.append(f"{topic.name}: {one['lost_otherwise']} lost while she listened, at steps "
@@ -620,6 +637,21 @@ def restore_times(run, columns: dict, recording) -> list[dict]:
     return out
 
 
+def partitions(run) -> list[tuple[str, int, int]]:
+    """(host, start ns, end ns) of each partition the run carried out (its end: the run's end if it never
+    ended)."""
+    begun, out = {}, []
+    for e in run.done:
+        fault = run.schedule[e["index"]]
+        if fault.kind != "partition":
+            continue
+        if e["begin"]:
+            begun[e["index"]] = e["wall_ns"]
+        elif e["index"] in begun:
+            out.append((fault.target, begun.pop(e["index"]), e["wall_ns"]))
+    return out + [(run.schedule[i].target, t, time.time_ns()) for i, t in begun.items()]
+
+
 def check(run: ChaosRun) -> dict:
     """The invariants of a finished chaos run, each a line and a field of the report."""
     import warnings
@@ -656,12 +688,14 @@ def check(run: ChaosRun) -> dict:
         events = json.loads((out / "summary.json").read_text()).get("events", []) \
             if (out / "summary.json").is_file() else []
         dt = float(plan.load_scenario().settings["dt"])
-        packets = packet_accounting(plan, eve, rec, columns, telemetry, [round(e["t"] / dt) for e in events]) \
+        packets = packet_accounting(plan, eve, rec, columns, telemetry, [round(e["t"] / dt) for e in events],
+                                    partitions(run)) \
             if columns and telemetry else {"lost_otherwise": None, "reported_exceeds": ["no trajectories"]}
     verdict("packets", packets["lost_otherwise"] == 0 and not packets["reported_exceeds"],
             f"{packets.get('published')} published (by the plant's records; the DERs' own counts: "
             f"{packets.get('published_reported')}), {packets.get('recorded')} recorded, "
             f"{packets.get('lost_while_eve_down')} lost while the eavesdropper was down, "
+            f"{packets.get('lost_while_eve_cut_off')} while a partition cut her off from their writers, "
             f"{packets.get('lost_otherwise')} lost otherwise"
             + "".join(f"; {w}" for w in packets.get("lost_otherwise_where", [])[:3])
             + "".join(f"; more reported than seen: {w}" for w in packets.get("reported_exceeds", [])[:3]),

@@ -78,7 +78,7 @@ def three_node():
     return build_plan("three-node", "qsdc")
 
 
-def _run(plan, drop=(), said=None, steps=50):
+def _run(plan, drop=(), said=None, steps=50, partitions=()):
     links = [t for t in plan.reads("eavesdropper") if t.kind == "link"]
     eve = FakeRecording([(t.name, packet(k), k * S + 5) for t in links for k in range(steps)
                          if (t.name, k) not in drop])
@@ -87,7 +87,7 @@ def _run(plan, drop=(), said=None, steps=50):
     rec = FakeRecording([(topics.PLANT_STATE, packet(k), k * S) for k in range(steps)] + diagnostics)
     columns = {f"connected_{i}": np.ones(steps) for i in plan.ders()}
     telemetry = {"step": np.arange(steps), **{f"phase_{i}": np.zeros(steps) for i in plan.ders()}}
-    return packet_accounting(plan, eve, rec, columns, telemetry)
+    return packet_accounting(plan, eve, rec, columns, telemetry, partitions=partitions)
 
 
 def test_the_accounting_of_a_run_counts_every_link(three_node):
@@ -104,3 +104,22 @@ def test_a_writer_that_says_it_sent_more_than_the_records_show_is_named(three_no
     out = _run(three_node, said={"/qsdc/channel/der1_to_der2": 52})  # one more than one per life: unexplained
     assert out["reported_exceeds"] == ["/qsdc/channel/der1_to_der2: its writer says 52, the records show 50"]
     assert not _run(three_node, said={"/qsdc/channel/der1_to_der2": 51})["reported_exceeds"]
+
+
+def test_what_a_partition_between_her_and_the_writer_cost_is_lost_while_cut_off():
+    # her host cut off from the writer's from 70 s to 76 s: steps 70-75 never reach her; she has the rest
+    clock = {k: k * S + 1 for k in range(100)}
+    held = {k: k * S + 2 for k in range(100) if not 70 <= k <= 75}
+    when = step_times({"l": held, "state": clock})
+    alone = link_accounting(np.arange(100), held, when, [])
+    assert alone["lost_otherwise"] == 6 and alone["lost_while_cut_off"] == 0
+    cut = link_accounting(np.arange(100), held, when, [], cut=[(70 * S, 76 * S)])
+    assert (cut["lost_while_down"], cut["lost_while_cut_off"], cut["lost_otherwise"]) == (0, 6, 0)
+
+
+def test_a_partition_of_a_third_host_cuts_nobody_off():
+    plan = build_plan("three-node", "qsdc", hosts=["A=plant,recorder", "B=der1-2", "C=der3,eavesdropper"])
+    drop = {("/qsdc/channel/der1_to_der2", k) for k in range(20, 26)}
+    assert _run(plan, drop=drop, partitions=[("A", 20 * S, 26 * S)])["lost_otherwise"] == 6
+    cut = _run(plan, drop=drop, partitions=[("C", 20 * S, 26 * S)])  # her host: der1 > der2 is B's, cut off
+    assert (cut["lost_otherwise"], cut["lost_while_eve_cut_off"]) == (0, 6)
