@@ -29,6 +29,9 @@ FLUSH_S = 1.0
 #: how long before the kill the first lost state may have been published: a flush period, and what the recorder
 #: had received but not yet written when it flushed last (its lag behind its input, on a loaded machine)
 LAG_S = FLUSH_S + 3.0
+#: how late the test's own subscriber may receive a state after it was published (its executor shares a loaded
+#: machine with the run: seen 12 and 23 ms after a kill)
+WITNESS_LAG_S = 0.5
 
 
 def flushed_count(bag, index: int) -> int:
@@ -108,12 +111,12 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
     before, after = states[first - 1][1], states[lost_last + 1][1]  # the topic's last state before, first after
     assert before <= end and after >= start
     # the down time, as the test's own subscriber saw the plant publish: the missing run begins at most a flush (and
-    # the recorder's lag) before the kill was sent and before the killed process was gone, and every state in it was
-    # published before the restarted recorder had its first state. It may end before the restart: the plant's
-    # reliable writer can still deliver to the restarted reader what the killed one never acknowledged (seen on some
-    # runs); what it does not deliver is the run.
+    # the recorder's lag) before the kill was sent and before the killed process was gone (as the witness, a little
+    # late, saw it), and every state in it was published before the restarted recorder had its first state. It may
+    # end before the restart: the plant's reliable writer can still deliver to the restarted reader what the killed
+    # one never acknowledged (seen on some runs); what it does not deliver is the run.
     seen = watcher.seen
-    assert kill_sent_ns - LAG_S * 1e9 <= seen[first] <= killed_ns, (seen[first] - killed_ns) / 1e9
+    assert kill_sent_ns - LAG_S * 1e9 <= seen[first] <= killed_ns + WITNESS_LAG_S * 1e9, (seen[first] - killed_ns) / 1e9
     assert seen[lost_last] <= writing_ns
     assert max(states) >= lost_last + 50
     names = list(rec.decoded([topics.PLANT_STATE]))[0][1].names
