@@ -48,6 +48,9 @@ RSS_LIMIT_MB = 20.0
 #: a process's "start" memory: its first sample once it has run this long (s; imports, discovery and the first
 #: steps done, on a loaded machine); a life shorter than this is not measured
 RSS_SETTLE_S = 30.0
+#: what a writer had on its way to the eavesdropper when a partition cut her off (s): a frame lost just before
+#: it is resent after a heartbeat (20 ms) and a NACK, a round trip over a relay with up to 50 ms of delay
+CUT_SLACK_S = 1.0
 #: lockstep timeouts of a chaos run: the plant's silence a host without it rides through is five answer
 #: timeouts (RosRun.peer_silence_limit), longer than the longest partition
 TIMEOUT_S = 5.0
@@ -507,7 +510,8 @@ def listening(held: dict[int, int], gaps) -> list[tuple[float, float]]:
     return [tuple(s) for s in spans]
 
 
-def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.ndarray], gaps, cut=()) -> dict:
+def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.ndarray], gaps, cut=(),
+                    killed=()) -> dict:
     """One link's packets: published (by the plant's records), recorded, lost while the eavesdropper was down or
     cut off from the link's writer (she did not listen to it: :func:`listening`), lost otherwise.
 
@@ -523,15 +527,21 @@ def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.
         Her down times.
     cut : list of (int, int)
         Times (ns) her host and the writer's were cut apart (a partition of either): what the writer published
-        then never reached her, and the writer meets her again at its own time after the partition, as after
-        her restart.
+        then, or had on its way just before (:data:`CUT_SLACK_S`), never reached her, and the writer meets her
+        again at its own time after the partition, as after her restart: a missing packet whose step happened
+        from then to her first packet of the link after the partition was lost while she was cut off.
+    killed : list of int
+        Times (ns) the harness told the writer's host to SIGKILL its process (carried out from the host's
+        control file a moment later): what it had on its way then (:data:`CUT_SLACK_S` either side), a frame
+        lost and not yet resent, died with it.
 
     Returns
     -------
     dict
         ``published`` (the published steps and those she holds), ``recorded``, ``unanswered`` (held, of a
         step not among the published: its writer was killed before it answered the plant), ``lost_while_down``,
-        ``lost_while_cut_off`` and ``lost_otherwise`` (counts), ``lost_otherwise_steps`` (the first 20).
+        ``lost_while_cut_off``, ``lost_with_writer`` and ``lost_otherwise`` (counts), ``lost_otherwise_steps``
+        (the first 20).
     """
     published = np.asarray(published, int)
     keys = np.fromiter(held, int, len(held))
@@ -545,19 +555,32 @@ def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.
             out |= (at > since) & (missing <= through)
         return out
 
-    up, linked = heard(list(gaps)), heard(list(gaps) + list(cut))  # linked implies up: more cuts, shorter spans
+    up = heard(gaps)
+    cut_off = np.zeros(len(missing), bool)
+    times = np.sort(np.fromiter(held.values(), float, len(held)))
+    for start, end in cut:
+        # from a little before the partition (what was still on its way) to her first packet after it
+        after = times[np.searchsorted(times, end):]
+        cut_off |= (at >= start - CUT_SLACK_S * 1e9) & (at <= (after[0] if len(after) else np.inf))
+    died = np.zeros(len(missing), bool)
+    for t in killed:
+        died |= (at >= t - CUT_SLACK_S * 1e9) & (at <= t + CUT_SLACK_S * 1e9)
+    other = up & ~cut_off & ~died
     unanswered = int(np.count_nonzero(~np.isin(keys, published)))
     return {"published": int(len(published)) + unanswered, "recorded": int(len(keys)), "unanswered": unanswered,
-            "lost_while_down": int(np.count_nonzero(~up)), "lost_while_cut_off": int(np.count_nonzero(up & ~linked)),
-            "lost_otherwise": int(np.count_nonzero(linked)),
-            "lost_otherwise_steps": [int(k) for k in missing[linked][:20]]}
+            "lost_while_down": int(np.count_nonzero(~up)), "lost_while_cut_off": int(np.count_nonzero(up & cut_off)),
+            "lost_with_writer": int(np.count_nonzero(up & ~cut_off & died)),
+            "lost_otherwise": int(np.count_nonzero(other)),
+            "lost_otherwise_steps": [int(k) for k in missing[other][:20]]}
 
 
-def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps=(), partitions=()) -> dict:
-    """Channel packets published, recorded by the eavesdropper, lost while she was down or cut off, lost
-    otherwise, and the DERs' own counts (:func:`reported_counts`), per link (:func:`link_accounting`) and in
-    total. ``partitions`` are (host, start ns, end ns) of the partitions carried out: one of her host or of a
-    writer's (another) host cuts her off from that writer.
+def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps=(), partitions=(),
+                      kills=()) -> dict:
+    """Channel packets published, recorded by the eavesdropper, lost while she was down or cut off or with
+    their killed writer, lost otherwise, and the DERs' own counts (:func:`reported_counts`), per link
+    (:func:`link_accounting`) and in total. ``partitions`` are (host, start ns, end ns) of the partitions
+    carried out: one of her host or of a writer's (another) host cuts her off from that writer; ``kills`` are
+    (process, ns) of the SIGKILLs.
 
     ``reported_exceeds`` names the links whose writer says it published more than the published count
     accounts for, beyond one packet per life of its process (sent, then killed before its answer reached
@@ -570,15 +593,17 @@ def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps
     when = step_times({**held, **_steps_by_topic(rec, topics.PLANT_STATE)})
     reported, lives = reported_counts(rec)
     totals = {"published": 0, "published_reported": 0, "recorded": 0, "unanswered": 0, "lost_while_eve_down": 0,
-              "lost_while_eve_cut_off": 0, "lost_otherwise": 0}
+              "lost_while_eve_cut_off": 0, "lost_with_killed_writer": 0, "lost_otherwise": 0}
     where, exceeds = [], []
     hers = plan.host_of("eavesdropper")
+    process_of = {n: p.name for p in plan.processes.values() for n in p.nodes}
     for topic in links:
         i, j = topic.link.source, topic.link.destination
         writer_host = plan.host_of(plan.ders()[i])
         cut = [(a, b) for host, a, b in partitions if writer_host != hers and host in (writer_host, hers)]
+        killed = [t for process, t in kills if process == process_of[plan.ders()[i]]]
         one = link_accounting(published_steps(columns, telemetry, i, j, skip_steps), held.get(topic.name, {}),
-                              when, eve.gaps, cut)
+                              when, eve.gaps, cut, killed)
         key = (plan.ders()[i], j)
         said = reported.get(key, 0)
         totals["published"] += one["published"]
@@ -587,6 +612,7 @@ def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps
         totals["unanswered"] += one["unanswered"]
         totals["lost_while_eve_down"] += one["lost_while_down"]
         totals["lost_while_eve_cut_off"] += one["lost_while_cut_off"]
+        totals["lost_with_killed_writer"] += one["lost_with_writer"]
         totals["lost_otherwise"] += one["lost_otherwise"]
         if one["lost_otherwise"]:
             where.append(f"{topic.name}: {one['lost_otherwise']} lost while she listened, at steps "
@@ -594,6 +620,51 @@ def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps
         if said > one["published"] + lives.get(key, 1):
             exceeds.append(f"{topic.name}: its writer says {said}, the records show {one['published']}")
     return {**totals, "lost_otherwise_where": where[:20], "reported_exceeds": exceeds[:20]}
+
+
+def packets_verdict(run, out: Path, columns: dict, eve, rec) -> tuple[bool, str, dict]:
+    """The packet invariant of a finished run: (holds, its line, its figures: :func:`packet_accounting`)."""
+    from qsdc_ros.engine.result import read_columns_csv
+
+    telemetry = read_columns_csv(out / "telemetry.csv") if (out / "telemetry.csv").is_file() else {}
+    events = json.loads((out / "summary.json").read_text()).get("events", []) \
+        if (out / "summary.json").is_file() else []
+    dt = float(run.plan.load_scenario().settings["dt"])
+    packets = packet_accounting(run.plan, eve, rec, columns, telemetry, [round(e["t"] / dt) for e in events],
+                                partitions(run), kills_of(run)) \
+        if columns and telemetry else {"lost_otherwise": None, "reported_exceeds": ["no trajectories"]}
+    text = (f"{packets.get('published')} published (by the plant's records; the DERs' own counts: "
+            f"{packets.get('published_reported')}), {packets.get('recorded')} recorded, "
+            f"{packets.get('lost_while_eve_down')} lost while the eavesdropper was down, "
+            f"{packets.get('lost_while_eve_cut_off')} while a partition cut her off from their writers, "
+            f"{packets.get('lost_with_killed_writer')} on their way when their writer was killed, "
+            f"{packets.get('lost_otherwise')} lost otherwise"
+            + "".join(f"; {w}" for w in packets.get("lost_otherwise_where", [])[:3])
+            + "".join(f"; more reported than seen: {w}" for w in packets.get("reported_exceeds", [])[:3]))
+    return packets["lost_otherwise"] == 0 and not packets["reported_exceeds"], text, packets
+
+
+def recount(out, report_path) -> dict:
+    """The packet invariant of a finished run counted again from its outputs (``out``, with its
+    ``chaos-plan.yaml``) and its REPORT (the schedule carried out): after a change to the accounting, the same
+    run judged by it. Returns the invariant (``ok``, ``detail`` and the figures)."""
+    import types
+    import warnings
+
+    from qsdc_ros.engine.result import read_columns_csv
+    from qsdc_ros.plan import load_plan
+    from qsdc_ros.ros.recording.errors import IncompleteRecording
+    from qsdc_ros.ros.recording.mcap_reader import Recording
+
+    out = Path(out)
+    report = json.loads(Path(report_path).read_text())
+    run = types.SimpleNamespace(plan=load_plan(out / "chaos-plan.yaml"), done=report["carried_out"],
+                                schedule=[Fault(**f) for f in report["faults"]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IncompleteRecording)
+        eve, rec = Recording(out / "eve"), Recording(out / "run")
+    ok, text, packets = packets_verdict(run, out, read_columns_csv(out / "trajectories.csv"), eve, rec)
+    return {"ok": ok, "detail": text, **packets}
 
 
 def clusters(faults: list[Fault]) -> list[list[int]]:
@@ -635,6 +706,12 @@ def restore_times(run, columns: dict, recording) -> list[dict]:
         out.append({"faults": len(group), "restore_s": round(max(0.0, (restored - end) / 1e9), 2),
                     "quiet_s": round((quiet_until - end) / 1e9, 2), "judged": restored <= quiet_until})
     return out
+
+
+def kills_of(run) -> list[tuple[str, int]]:
+    """(process, ns) of each SIGKILL the run carried out."""
+    return [(process, e["wall_ns"]) for e in run.done if e["begin"]
+            for process in processes_hit(run.plan, run.schedule[e["index"]])]
 
 
 def partitions(run) -> list[tuple[str, int, int]]:
@@ -684,22 +761,8 @@ def check(run: ChaosRun) -> dict:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", IncompleteRecording)
         eve, rec = Recording(out / "eve"), Recording(out / "run")
-        telemetry = read_columns_csv(out / "telemetry.csv") if (out / "telemetry.csv").is_file() else {}
-        events = json.loads((out / "summary.json").read_text()).get("events", []) \
-            if (out / "summary.json").is_file() else []
-        dt = float(plan.load_scenario().settings["dt"])
-        packets = packet_accounting(plan, eve, rec, columns, telemetry, [round(e["t"] / dt) for e in events],
-                                    partitions(run)) \
-            if columns and telemetry else {"lost_otherwise": None, "reported_exceeds": ["no trajectories"]}
-    verdict("packets", packets["lost_otherwise"] == 0 and not packets["reported_exceeds"],
-            f"{packets.get('published')} published (by the plant's records; the DERs' own counts: "
-            f"{packets.get('published_reported')}), {packets.get('recorded')} recorded, "
-            f"{packets.get('lost_while_eve_down')} lost while the eavesdropper was down, "
-            f"{packets.get('lost_while_eve_cut_off')} while a partition cut her off from their writers, "
-            f"{packets.get('lost_otherwise')} lost otherwise"
-            + "".join(f"; {w}" for w in packets.get("lost_otherwise_where", [])[:3])
-            + "".join(f"; more reported than seen: {w}" for w in packets.get("reported_exceeds", [])[:3]),
-            **packets)
+    ok, text, packets = packets_verdict(run, out, columns, eve, rec)
+    verdict("packets", ok, text, **packets)
 
     bags = {}
     for name, recording in (("eve", eve), ("run", rec)):
@@ -778,3 +841,12 @@ def run_chaos(plan, duration_s: float, seed: int, out, report_path=None, say=pri
         Path(report_path).parent.mkdir(parents=True, exist_ok=True)
         Path(report_path).write_text(json.dumps(report, indent=2, default=str) + "\n")
     return report
+
+
+if __name__ == "__main__":  # python -m testbed.chaos recount RUN_DIR REPORT
+    if len(sys.argv) != 4 or sys.argv[1] != "recount":
+        sys.exit("usage: python -m testbed.chaos recount RUN_DIR REPORT   (the packet invariant of a finished run, "
+                 "counted again)")
+    verdict = recount(sys.argv[2], sys.argv[3])
+    print(f"{'ok  ' if verdict['ok'] else 'FAIL'} packets: {verdict['detail']}")
+    sys.exit(0 if verdict["ok"] else 1)

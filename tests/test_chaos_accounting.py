@@ -123,3 +123,10 @@ def test_a_partition_of_a_third_host_cuts_nobody_off():
     assert _run(plan, drop=drop, partitions=[("A", 20 * S, 26 * S)])["lost_otherwise"] == 6
     cut = _run(plan, drop=drop, partitions=[("C", 20 * S, 26 * S)])  # her host: der1 > der2 is B's, cut off
     assert (cut["lost_otherwise"], cut["lost_while_eve_cut_off"]) == (0, 6)
+
+
+def test_what_was_on_its_way_when_its_writer_was_killed_died_with_it():
+    clock = {k: k * S + 1 for k in range(100)}
+    held = {k: k * S + 2 for k in range(100) if k not in (40, 41, 80)}  # 40, 41 as its writer died; 80 not
+    one = link_accounting(np.arange(100), held, step_times({"l": held, "state": clock}), [], killed=[41 * S])
+    assert (one["lost_with_writer"], one["lost_otherwise"], one["lost_otherwise_steps"]) == (2, 1, [80])
