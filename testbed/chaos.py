@@ -547,15 +547,10 @@ def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.
     keys = np.fromiter(held, int, len(held))
     missing = published[~np.isin(published, keys)]
     at = np.interp(missing, *when) if len(when[0]) else np.full(len(missing), -np.inf)
-
-    def heard(down_times) -> np.ndarray:
-        out = np.zeros(len(missing), bool)
-        for since, through in listening(held, down_times):
-            # at her first packet's time or before, a step may have been published before she met the writer
-            out |= (at > since) & (missing <= through)
-        return out
-
-    up = heard(gaps)
+    up = np.zeros(len(missing), bool)
+    for since, through in listening(held, gaps):
+        # at her first packet's time or before, a step may have been published before she met the writer
+        up |= (at > since) & (missing <= through)
     cut_off = np.zeros(len(missing), bool)
     times = np.sort(np.fromiter(held.values(), float, len(held)))
     for start, end in cut:
