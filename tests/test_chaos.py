@@ -83,6 +83,16 @@ def test_memory_counts_growth_from_the_middle_of_the_faults(tmp_path, monkeypatc
     assert memory.late_changes() == {"plant": [0.0], "recorder": [45.0], "ders1-3": [25.5]}
 
 
+def test_an_unknown_kind_of_fault_is_one_line(ring_plan, tmp_path, capsys):
+    from qsdc_ros.cli import main
+
+    path = ring_plan.save(tmp_path / "plan.yaml")
+    assert main(["chaos", str(path), "--kinds", "der_kill,meteor", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("qsdc: error: --kinds: no fault kind meteor (the kinds: der_kill,") and err.count("\n") == 1
+    assert not (tmp_path / "out").exists()
+
+
 def test_chaos_needs_a_plan_with_hosts(tmp_path, capsys):
     from qsdc_ros.cli import main
 

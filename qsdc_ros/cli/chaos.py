@@ -26,6 +26,10 @@ def cmd_chaos(args) -> int:
         raise UsageError(exc) from None
     if len(plan.hosts) < 2:
         raise UsageError(f"{args.plan} puts everything on one host; chaos needs hosts (qsdc plan ... --host ...)")
+    kinds = None if args.kinds is None else [k.strip() for k in args.kinds.split(",") if k.strip()]
+    unknown = sorted(set(kinds or ()) - set(chaos.KINDS))
+    if unknown:
+        raise UsageError(f"--kinds: no fault kind {', '.join(unknown)} (the kinds: {', '.join(chaos.KINDS)})")
     if os.geteuid() != 0:
         raise UsageError("qsdc chaos builds network namespaces: run it as root")
     from testbed.netns import skip_reason
@@ -33,10 +37,6 @@ def cmd_chaos(args) -> int:
     why = skip_reason()
     if why:
         raise UsageError(f"qsdc chaos cannot build its hosts here: {why}")
-    kinds = None if args.kinds is None else [k.strip() for k in args.kinds.split(",") if k.strip()]
-    unknown = sorted(set(kinds or ()) - set(chaos.KINDS))
-    if unknown:
-        raise UsageError(f"--kinds: no fault kind {', '.join(unknown)} (the kinds: {', '.join(chaos.KINDS)})")
     try:
         chaos.make_schedule(plan, args.duration, args.seed, kinds=kinds)
     except ValueError as exc:
