@@ -275,3 +275,39 @@ def test_a_counted_out_der_rejoins_on_an_answer_to_any_step_after_it_was_counted
     finally:
         plant.destroy_node()
         rclpy.shutdown(context=ctx)
+
+
+def test_the_plant_keeps_every_ready_announcement_that_came_before_it_took_any(ros_domain):
+    """A 150-DER ring has 152 announcers (the DERs, the eavesdropper, the recorder). Announcements that all reach
+    the plant's reader before its process takes one (a loaded host) are all kept: a keyless KEEP_LAST reader of
+    depth 100 acknowledged and then overwrote the oldest, and the plant waited for "never ready" DERs for good."""
+    from rclpy.duration import Duration
+    from rclpy.executors import SingleThreadedExecutor as Executor
+    from std_msgs.msg import String
+
+    from qsdc_ros.ros.nodes.plant_node import PlantNode
+    from qsdc_ros.ros.transport.qos import LATCHED
+
+    domain_id, _env = ros_domain
+    ctx = init_context(domain_id=domain_id)
+    plan = build_plan("ac-ring", "qsdc", {"microgrids": "50"})
+    tokens = [plan.ready_token(n) for n in plan.announcers()]
+    assert len(tokens) == 152
+    plant = PlantNode(ctx, plan)  # not spun until every announcement is in its reader
+    driver = rclpy.create_node("test_announcers", context=ctx)
+    pubs = [driver.create_publisher(String, topics.READY, LATCHED) for _ in tokens]
+    executor = Executor(context=ctx)
+    executor.add_node(driver)
+    try:
+        for pub, token in zip(pubs, tokens):
+            pub.publish(String(data=token))
+        assert spin_until(executor, lambda: all(p.get_subscription_count() >= 1 and p.wait_for_all_acked(
+            Duration(nanoseconds=0)) for p in pubs), 60), "the plant's reader did not acknowledge every announcement"
+        executor.add_node(plant)
+        spin_until(executor, lambda: len(plant.announced) == len(tokens), 20)
+        assert plant.announced == set(tokens)
+    finally:
+        executor.shutdown()
+        driver.destroy_node()
+        plant.destroy_node()
+        rclpy.shutdown(context=ctx)

@@ -21,7 +21,7 @@ from ...plan.run_end import RunEnd
 from ..nodes.runtime import LIGHT_NODE, init_context, make_executor, shutdown
 from ..transport.discovery import discovery_environment
 from ..transport.message_types import message_class
-from ..transport.qos import PROFILES
+from ..transport.qos import PROFILES, READER_PROFILES
 
 
 class HostAgent:
@@ -43,7 +43,8 @@ class HostAgent:
         self.node = rclpy.create_node(f"qsdc_host_{host}", context=self.ctx, **LIGHT_NODE)
         (run_end,) = [t for t in plan.topics.values() if t.kind == "run_end"]
         (clock,) = [t for t in plan.topics.values() if t.kind == "clock"]
-        self.node.create_subscription(message_class(run_end.type), run_end.name, self._on_end, PROFILES[run_end.qos])
+        self.node.create_subscription(message_class(run_end.type), run_end.name, self._on_end,
+                                      READER_PROFILES[run_end.qos])
         self.node.create_subscription(message_class(clock.type), clock.name, self._on_clock, PROFILES[clock.qos],
                                       raw=True)
         self.executor = make_executor(self.ctx, "single")

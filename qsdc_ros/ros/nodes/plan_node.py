@@ -20,7 +20,7 @@ from std_msgs.msg import String
 from ...plan.model import UNGATED_KINDS, RunPlan, TopicSpec
 from ...plan.run_end import RunEnd
 from ..transport.message_types import message_class
-from ..transport.qos import NEWEST, PROFILES, RECORDING
+from ..transport.qos import NEWEST, PROFILES, READER_PROFILES, RECORDING
 from .diagnostics import Diagnostics, Status
 from .runtime import LIGHT_NODE, unmatched
 
@@ -80,7 +80,7 @@ class PlanNode(Node):
         ``raw`` hands the callback the CDR bytes; ``keep_all`` subscribes with keep-all history (recorders: a
         reader that falls behind queues); ``newest`` keeps only the newest unread sample (a DER's measurements).
         """
-        qos = RECORDING if keep_all else NEWEST if newest else PROFILES[topic.qos]
+        qos = RECORDING if keep_all else NEWEST if newest else READER_PROFILES[topic.qos]
         sub = self.create_subscription(message_class(topic.type), topic.name, callback, qos, raw=raw)
         if gated and topic.kind not in UNGATED_KINDS:
             self._expected_writers.append((sub, len(topic.writers)))

@@ -22,10 +22,18 @@ RECORDING = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPo
 #: readiness announcements: a late joiner still sees who is ready
 LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: what latched topics are read with: every sample kept until taken. A keyless KEEP_LAST reader keeps ``depth``
+#: samples of all its writers together, and acknowledges a sample once it is in its history, taken or not: the
+#: plant of a 150-DER ring (151 announcers) that took its announcements slower than they came (a loaded host)
+#: lost the oldest for good and waited for "never ready" DERs that had announced long before.
+LATCHED_ALL = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 #: the profile a topic's writers offer, by its name in the run plan
 PROFILES = {"lockstep": LOCKSTEP, "latched": LATCHED}
+#: the profile a topic's readers ask for, by its name in the run plan
+READER_PROFILES = {"lockstep": LOCKSTEP, "latched": LATCHED_ALL}
 
 
 def qos_yaml(profile: QoSProfile) -> str:
