@@ -13,6 +13,8 @@ import os
 import sys
 import time
 
+from timing import deadline  # this script runs from tests/ (its folder is on sys.path)
+
 
 def main(role: str, topics: int, domain_id: int, count: int = 0) -> None:
     from qsdc_ros.plan import build_plan
@@ -45,8 +47,8 @@ def main(role: str, topics: int, domain_id: int, count: int = 0) -> None:
             for p in pubs:
                 p.publish(msg)
         print("sent", flush=True)
-        deadline = time.monotonic() + 120
-        while time.monotonic() < deadline and not all(p.wait_for_all_acked(Duration(seconds=0.1)) for p in pubs):
+        end = time.monotonic() + deadline(120)
+        while time.monotonic() < end and not all(p.wait_for_all_acked(Duration(seconds=0.1)) for p in pubs):
             pass
         sys.stdin.read()  # until the test closes it
     else:
@@ -59,8 +61,8 @@ def main(role: str, topics: int, domain_id: int, count: int = 0) -> None:
                 for n in names]
         start = dropped_datagrams()
         announced = False
-        deadline = time.monotonic() + 120
-        while time.monotonic() < deadline and not (count and all(c >= count for c in counts.values())):
+        end = time.monotonic() + deadline(120)
+        while time.monotonic() < end and not (count and all(c >= count for c in counts.values())):
             executor.spin_once(timeout_sec=0.05)
             if not announced and all(s.get_publisher_count() >= 1 for s in subs):
                 print("ready", flush=True)

@@ -18,6 +18,35 @@ import numpy as np
 import pytest
 
 from helpers import LIVE_T_END, PATIENT, LiveRun, StepZero, compressed_scenario, ros_runs, run_live
+from timing import HEAVY_SLOTS, SLOTS_VARIABLE, deadline, heavy_slot, host_speed_s, slots_dir, slowdown
+
+
+def pytest_configure(config):
+    """The suite's host speed and heavy-run slots (tests/timing.py), once, in the controlling process: its xdist
+    workers inherit both through the environment."""
+    if not hasattr(config, "workerinput"):
+        host_speed_s()
+        slots_dir()
+
+
+def pytest_unconfigure(config):
+    if not hasattr(config, "workerinput") and SLOTS_VARIABLE in os.environ:
+        shutil.rmtree(os.environ[SLOTS_VARIABLE], ignore_errors=True)
+
+
+def pytest_report_header(config):
+    return (f"host speed {host_speed_s():.2f} s (10^7-step Python loop, measured at the start): deadlines x"
+            f"{slowdown():.2f}; heavy ROS runs at once: {HEAVY_SLOTS}")
+
+
+@pytest.fixture(autouse=True)
+def _heavy_slot(request):
+    """A test marked ``heavy`` holds a heavy-run slot while it runs (tests/timing.py)."""
+    if request.node.get_closest_marker("heavy") is None:
+        yield
+        return
+    with heavy_slot():
+        yield
 
 
 def _ros_missing() -> str | None:
@@ -86,7 +115,7 @@ def pytest_make_collect_report(collector):
 # --- no process left behind --------------------------------------------------------------------------------------
 #: what the processes of a run (qsdc run, qsdc process, qsdc host) and the tests' own child scripts run
 RUN_PROCESS_WORDS = ("qsdc_ros", "ros_channel_publisher.py", "ros_state_watcher.py")
-LEFT_GRACE_S = 15.0
+LEFT_GRACE_S = deadline(15.0)
 
 
 def _boot_ticks() -> int:
@@ -248,7 +277,12 @@ def composed_ros_runs(request, tmp_path_factory, short_ac_step_load, ring_scenar
     }
     asked = {name for item in request.session.items for name in getattr(item, "fixturenames", ())}
     chosen = [name for name in runs if name in asked] or list(runs)
-    return dict(zip(chosen, ros_runs([runs[name] for name in chosen], return_errors=True)))
+    with heavy_slot(sum(name in HEAVY_COMPOSED for name in chosen)):  # the others are light beside them
+        return dict(zip(chosen, ros_runs([runs[name] for name in chosen], return_errors=True)))
+
+
+#: the composed runs of the session that are heavy runs (tests/timing.py): 150 and 153 DERs
+HEAVY_COMPOSED = ("ring_150_ros", "mv_oberrhein_ros")
 
 
 @pytest.fixture(scope="session")

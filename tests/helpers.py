@@ -23,13 +23,15 @@ import numpy as np
 import pytest
 
 from qsdc_ros.quantum.states import qubit_state
+from timing import deadline
 
-#: Lockstep timeouts of the ROS runs whose trajectories a test compares with the in-process engine's (s). A DER
-#: the plant waits for in vain (``timeout``), or a neighbour a DER steps without (``neighbour_timeout``), changes
-#: the trajectories; on a loaded machine a step can take over a second, so these are far beyond any step and a
-#: run only ever reaches them when something is broken (which :func:`assert_nobody_silent` then names). The
-#: start-up limit leaves room for several runs starting at once (:func:`ros_runs`) on a busy machine.
-PATIENT = {"timeout": 30.0, "neighbour_timeout": 15.0, "startup_timeout": 300.0}
+#: Lockstep timeouts of the ROS runs whose trajectories a test compares with the in-process engine's (s), scaled
+#: by the host speed (tests/timing.py). A DER the plant waits for in vain (``timeout``), or a neighbour a DER steps
+#: without (``neighbour_timeout``), changes the trajectories; on a loaded machine a step can take over a second, so
+#: these are far beyond any step and a run only ever reaches them when something is broken (which
+#: :func:`assert_nobody_silent` then names). The start-up limit leaves room for several runs starting at once
+#: (:func:`ros_runs`) on a busy machine.
+PATIENT = {"timeout": deadline(30.0), "neighbour_timeout": deadline(15.0), "startup_timeout": deadline(300.0)}
 
 
 def random_qubit(rng: np.random.Generator, mixed: bool) -> np.ndarray:
@@ -86,15 +88,16 @@ class StepZero:
 
 
 def wait_for(what: str, predicate, limit_s: float, detail=lambda: ""):
-    """Until ``predicate()`` returns something true (returned), at most ``limit_s`` s of wall time; then a failure
-    naming ``what`` (and ``detail()``)."""
-    deadline = time.monotonic() + limit_s
-    while time.monotonic() < deadline:
+    """Until ``predicate()`` returns something true (returned), at most ``limit_s`` s of wall time on the reference
+    host (:func:`timing.deadline` of it here); then a failure naming ``what`` (and ``detail()``)."""
+    limit = deadline(limit_s)
+    end = time.monotonic() + limit
+    while time.monotonic() < end:
         value = predicate()
         if value:
             return value
         time.sleep(0.05)
-    pytest.fail(f"not seen within {limit_s:g} s: {what}{detail()}")
+    pytest.fail(f"not seen within {limit:.0f} s: {what}{detail()}")
 
 
 # --- ROS runs compared with the in-process engine -------------------------------------------------------------
@@ -225,10 +228,10 @@ def run_live(root: Path, plan) -> LiveRun:
         try:
             seen, error = None, None
             try:
-                seen = asyncio.run(watch_live_view(f"ws://127.0.0.1:{port}", proc, time.monotonic() + 240))
+                seen = asyncio.run(watch_live_view(f"ws://127.0.0.1:{port}", proc, time.monotonic() + deadline(240)))
             except Exception as exc:  # noqa: BLE001 - the live view's own test reports it
                 error = f"{type(exc).__name__}: {exc}"
-            proc.wait(timeout=120)
+            proc.wait(timeout=deadline(120))
         finally:
             stop_process(proc)
             kill_listed(out / "logs" / "pids.txt")
@@ -237,7 +240,7 @@ def run_live(root: Path, plan) -> LiveRun:
     return LiveRun(out, port, text, seen, error)
 
 
-async def watch_live_view(url: str, proc: subprocess.Popen, deadline: float) -> dict:
+async def watch_live_view(url: str, proc: subprocess.Popen, until: float) -> dict:
     """Connect to the live view (retrying while the run starts), subscribe to every channel it advertises and
     collect what it sends until the server closes the connection (the ``websockets`` package, offering
     Foxglove's subprotocol)."""
@@ -250,13 +253,13 @@ async def watch_live_view(url: str, proc: subprocess.Popen, deadline: float) -> 
             ws = await websockets.connect(url, subprotocols=[FOXGLOVE_SUBPROTOCOL], open_timeout=2)
             break
         except (OSError, asyncio.TimeoutError, websockets.exceptions.InvalidHandshake):
-            if time.monotonic() > deadline or proc.poll() is not None:
+            if time.monotonic() > until or proc.poll() is not None:
                 raise AssertionError(f"no live view at {url} (run exit status {proc.poll()})") from None
             await asyncio.sleep(0.2)
     seen = {"server_info": None, "channels": {}, "messages": {}, "subprotocol": ws.subprotocol}
     by_subscription = {}
     async with ws:
-        while time.monotonic() < deadline:
+        while time.monotonic() < until:
             try:
                 frame = await asyncio.wait_for(ws.recv(), 1.0)
             except asyncio.TimeoutError:
@@ -284,16 +287,16 @@ async def watch_live_view(url: str, proc: subprocess.Popen, deadline: float) -> 
 
 # --- child processes ---------------------------------------------------------------------------------------------
 def stop_process(proc: subprocess.Popen, sig: int = signal.SIGINT, grace_s: float = 20.0, group: bool = False) -> int:
-    """``sig`` to ``proc``, SIGKILL after ``grace_s``, and with ``group`` (a child started with
-    ``start_new_session=True``) SIGKILL to what is left of its process group; its exit status. For a test's
-    ``finally``: whatever state the child is in, it is gone afterwards."""
+    """``sig`` to ``proc``, SIGKILL after ``grace_s`` (on the reference host: :func:`timing.deadline`), and with
+    ``group`` (a child started with ``start_new_session=True``) SIGKILL to what is left of its process group; its
+    exit status. For a test's ``finally``: whatever state the child is in, it is gone afterwards."""
     if proc.poll() is None:
         try:
             proc.send_signal(sig)
         except ProcessLookupError:
             pass
         try:
-            proc.wait(timeout=grace_s)
+            proc.wait(timeout=deadline(grace_s))
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
@@ -339,12 +342,12 @@ class LineReader:
         self._queue.put(None)  # end of stream
 
     def wait_for(self, pattern: str, limit_s: float) -> re.Match | None:
-        """The first line matching ``pattern`` (a regular expression) within ``limit_s`` s, or None (at the
-        deadline, or when the stream ended without one)."""
-        deadline = time.monotonic() + limit_s
+        """The first line matching ``pattern`` (a regular expression) within ``limit_s`` s on the reference host
+        (:func:`timing.deadline` of it here), or None (at the deadline, or when the stream ended without one)."""
+        end = time.monotonic() + deadline(limit_s)
         while True:
             try:
-                line = self._queue.get(timeout=max(0.0, deadline - time.monotonic()))
+                line = self._queue.get(timeout=max(0.0, end - time.monotonic()))
             except queue.Empty:
                 return None
             if line is None:

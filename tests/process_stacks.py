@@ -12,8 +12,10 @@ import shutil
 import subprocess
 from pathlib import Path
 
+from timing import deadline
+
 #: gdb's time (s) per process: attaching to a ROS process with many threads and libraries takes a few s
-GDB_LIMIT_S = 60.0
+GDB_LIMIT_S = deadline(60.0)
 
 
 def run_pids(logs: Path) -> dict[str, int]:

@@ -105,6 +105,7 @@ def test_chaos_needs_a_plan_with_hosts(tmp_path, capsys):
 @pytest.mark.ros
 @pytest.mark.netns
 @pytest.mark.slow
+@pytest.mark.heavy
 def test_sixty_seconds_of_overlapping_faults_keep_every_invariant(ring_plan, tmp_path):
     report = run_chaos(ring_plan, 60.0, 3, tmp_path / "run", tmp_path / "report.json", say=print)
     assert json.loads((tmp_path / "report.json").read_text())["ok"] == report["ok"]

@@ -7,6 +7,7 @@ import subprocess
 import sys
 
 import pytest
+from timing import deadline
 
 from qsdc_ros.cli import main
 
@@ -92,7 +93,7 @@ WITHOUT_ROS = ("import sys\n"
 ])
 def test_node_command_lines_are_read_before_ros_is_needed(program, argv, words):
     proc = subprocess.run([sys.executable, "-c", WITHOUT_ROS + program + f"\nsys.exit(main({argv!r}))"],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=deadline(120))
     assert proc.returncode == 2, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and words in proc.stderr, proc.stderr
 

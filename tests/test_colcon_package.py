@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 
 from helpers import stop_process
+from timing import deadline
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -57,7 +58,7 @@ def test_a_fresh_colcon_workspace_builds_and_its_entry_points_run(tmp_path, ros_
     check = subprocess.Popen([str(ROOT / "scripts" / "colcon-check"), "--quick", str(tmp_path / "ws")], env=env,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
-        out, err = check.communicate(timeout=600)
+        out, err = check.communicate(timeout=deadline(600))
     finally:
         stop_process(check, signal.SIGTERM, group=True)
     assert check.returncode == 0, out + err

@@ -19,6 +19,7 @@ import subprocess
 import sys
 
 import pytest
+from timing import deadline
 import yaml
 from fuzz_contract import (CASES, FUZZ, Documents, Tally, assert_names_the_culprit, assert_one_line,  # noqa: F401
                            broken, damage, damages, dump)
@@ -418,7 +419,7 @@ def test_the_cli_refuses_a_broken_plan_before_it_starts_a_process(tmp_path, caps
 def test_the_cli_exits_2_with_one_line_on_stderr(tmp_path, argv, words):
     (tmp_path / "bin.yaml").write_bytes(b"\xff\xfe")
     proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", *argv], capture_output=True, text=True,
-                          cwd=tmp_path, timeout=120)
+                          cwd=tmp_path, timeout=deadline(120))
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.count("\n") == 1 and words in proc.stderr, proc.stderr
 
@@ -437,5 +438,6 @@ def test_intercept_of_a_scenario_whose_first_controller_is_classical_exits_2(tmp
      "'INTEGER': der_id"),
 ])
 def test_ros_arguments_rclpy_refuses_exit_2_with_one_line(argv, line):
-    proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", *argv], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", *argv], capture_output=True, text=True,
+                          timeout=deadline(120))
     assert proc.returncode == 2 and proc.stderr == line + "\n", proc.stderr

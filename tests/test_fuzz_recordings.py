@@ -16,6 +16,7 @@ import warnings
 from pathlib import Path
 
 import pytest
+from timing import deadline
 
 import yaml  # noqa: E402
 from fuzz_contract import (BYTES as TEXT_BYTES, CASES, FUZZ, JUNK, Tally, assert_one_line,  # noqa: E402,F401
@@ -201,14 +202,14 @@ def test_the_cli_says_what_of_a_recording_is_lost_and_still_reads_the_rest(tmp_p
     data = mcap.read_bytes()
     mcap.write_bytes(data[:len(data) // 2])
     proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", "plot", str(run / "run"), "--out",
-                           str(tmp_path / "plot")], capture_output=True, text=True, timeout=300)
+                           str(tmp_path / "plot")], capture_output=True, text=True, timeout=deadline(300))
     assert proc.returncode == 0, proc.stderr
     lines = proc.stderr.splitlines()
     assert lines and all(line.startswith("qsdc: warning: ") for line in lines), proc.stderr
     assert any(f"{mcap}: cut off at byte {len(data) // 2}" in line for line in lines), proc.stderr
     assert "redrew three-node (qsdc)" in proc.stdout
     proc = subprocess.run([sys.executable, "-m", "qsdc_ros.cli", "plot", str(tmp_path)], capture_output=True,
-                          text=True, timeout=300)
+                          text=True, timeout=deadline(300))
     assert proc.returncode == 2 and proc.stderr == f"qsdc: error: {tmp_path} is a directory but not a recording " \
                                                    f"(no metadata.yaml, no .mcap file)\n", proc.stderr
 

@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import pytest
+from timing import deadline
 
 from testbed import netns
 from testbed.netns import LinkShape, NetnsError, TestNetwork, reap_stale, ros_env
@@ -62,7 +63,9 @@ def echo(client: socket.socket, server: socket.socket, to, payload: bytes, timeo
 
 
 def first_answer(client, server, to, deadline_s: float, period_s: float = 0.05) -> float | None:
-    """Probe every ``period_s`` until an echo comes back; the time (s) that took, None after ``deadline_s``."""
+    """Probe every ``period_s`` until an echo comes back; the time (s) that took, None after ``deadline_s`` on the
+    reference host (:func:`timing.deadline` of it here)."""
+    deadline_s = deadline(deadline_s)
     start = time.monotonic()
     for k in range(int(deadline_s / period_s) + 1):
         if time.monotonic() - start > deadline_s:
@@ -136,9 +139,9 @@ def test_multicast_reaches_every_other_host(net):
         senders[h] = net.socket(h)
     seen = {h: set() for h in net.hosts}
     want = {h: set(net.hosts) - {h} for h in net.hosts}
-    deadline = time.monotonic() + 10.0
+    give_up = time.monotonic() + deadline(10.0)
     for _ in range(200):  # rounds of one datagram per sender; D's loss needs a few
-        if seen == want or time.monotonic() > deadline:
+        if seen == want or time.monotonic() > give_up:
             break
         for h, tx in senders.items():
             tx.sendto(h.encode(), (GROUP, port))
@@ -188,9 +191,9 @@ def test_loss_fraction_each_way_matches_the_probability(net):
             tx.sendto(b"%d" % k, to)
             if k % 50 == 49:
                 time.sleep(0.005)  # paced (~10 k/s): no queue on the way may overflow
-        deadline = time.monotonic() + 10.0
+        give_up = time.monotonic() + deadline(10.0)
         after = getattr(net.shape("D"), direction)
-        while (after.frames - before.frames < n or after.queued) and time.monotonic() < deadline:
+        while (after.frames - before.frames < n or after.queued) and time.monotonic() < give_up:
             time.sleep(0.02)
             after = getattr(net.shape("D"), direction)
         forwarded = after.forwarded - before.forwarded
@@ -486,24 +489,24 @@ def test_two_rclpy_processes_on_two_hosts_talk_across_the_relay(tmp_path):
             TestNetwork(["A", "C", "D"], links={"C": LinkShape(delay_ms=delay, seed=5)}) as net:
         env = ros_env(domain_id)
         net.set_link("D", up=False)  # D must stay alone: nothing reaches it through /dev/shm either
-        echo_proc = net.popen("C", [str(python), str(script), "echo", "0", "60"], env=env,
+        echo_proc = net.popen("C", [str(python), str(script), "echo", "0", f"{deadline(60):.0f}"], env=env,
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        ping = net.popen("A", [str(python), str(script), "ping", "20", "60"], env=env,
+        ping = net.popen("A", [str(python), str(script), "ping", "20", f"{deadline(60):.0f}"], env=env,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         alone = net.popen("D", [str(python), str(script), "ping", "1", "4"], env=env,
                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        out, err = ping.communicate(timeout=90)
+        out, err = ping.communicate(timeout=deadline(90))
         assert ping.returncode == 0, err[-2000:]
         result = json.loads(out.strip().splitlines()[-1])
         print("ping-pong over DDS:", result)
-        echo_out, echo_err = echo_proc.communicate(timeout=30)
+        echo_out, echo_err = echo_proc.communicate(timeout=deadline(30))
         assert json.loads(echo_out.strip().splitlines()[-1]) == {"echo": "done"}, echo_err[-2000:]
         assert result["matched"] and result["answered"] == 20
         # >= 2 x delay: the samples crossed C's relay (UDP), not shared memory
         assert result["median_ms"] >= 2 * delay, result
         status = net.shape("C")
         assert status.to_switch.forwarded > 20 and status.to_host.forwarded > 20
-        alone_out, alone_err = alone.communicate(timeout=30)
+        alone_out, alone_err = alone.communicate(timeout=deadline(30))
         assert json.loads(alone_out.strip().splitlines()[-1])["matched"] is False, alone_err[-2000:]
 
 

@@ -21,6 +21,7 @@ from qsdc_ros.ros.transport.codec import decode_channel_packet, seconds_of
 from qsdc_ros.plan.topics import channel_topic
 
 from helpers import stop_process
+from timing import deadline
 from ros_channel_publisher import sample_pair
 
 pytestmark = pytest.mark.ros
@@ -42,8 +43,8 @@ def test_channel_packet_crosses_processes_unchanged(ros_domain):
             node.create_subscription(ChannelPacket, channel_topic(1, 2), received.append, qos)
             executor = SingleThreadedExecutor(context=ctx)
             executor.add_node(node)
-            deadline = time.monotonic() + 30.0
-            while not received and time.monotonic() < deadline and child.poll() is None:
+            end = time.monotonic() + deadline(30.0)
+            while not received and time.monotonic() < end and child.poll() is None:
                 executor.spin_once(timeout_sec=0.1)
             executor.shutdown()
             node.destroy_node()
@@ -52,10 +53,10 @@ def test_channel_packet_crosses_processes_unchanged(ros_domain):
     finally:
         child.stdin.close()  # the publisher's cue to leave
         try:
-            child.wait(timeout=10)
+            child.wait(timeout=deadline(10))
         finally:
             stop_process(child, signal.SIGKILL)
-    assert received, "no channel packet arrived from the publisher process within 30 s"
+    assert received, f"no channel packet arrived from the publisher process within {deadline(30):.0f} s"
     msg = received[0]
     assert (msg.source_der, msg.destination_der, msg.step) == (1, 2, 7)
     assert seconds_of(msg.stamp) == pytest.approx(0.07, abs=1e-9)

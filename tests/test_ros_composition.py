@@ -50,6 +50,7 @@ def test_ders_in_one_process_are_nodes_with_their_own_registers(three_node_all_i
         assert all(topic.startswith(f"/qsdc/channel/der{der}_to_") for _, topic in published)
 
 
+@pytest.mark.heavy
 def test_a_killed_process_of_five_ders_is_ridden_through_and_its_ders_rejoin_after_restart(tmp_path):
     out = tmp_path / "kill"
     # long enough never to end first: the test stops the run once it has seen what it checks

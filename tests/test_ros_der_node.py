@@ -7,6 +7,8 @@ import signal
 import numpy as np
 import pytest
 
+from timing import deadline
+
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
@@ -37,7 +39,8 @@ def der1(ros_domain):
     executor = SingleThreadedExecutor(context=ctx)
     executor.add_node(der)
     executor.add_node(driver)
-    assert spin_until(executor, lambda: der.ready and all(p.get_subscription_count() >= 1 for p in pubs.values()), 20)
+    assert spin_until(executor, lambda: der.ready and all(p.get_subscription_count() >= 1 for p in pubs.values()),
+                      deadline(20))
     yield der, pubs, commands, executor
     executor.shutdown()
     der.destroy_node()
@@ -66,7 +69,7 @@ def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_
         recorders = rclpy.create_node("stand_in_recorders", context=ctx)
         executor.add_node(recorders)
         recorders.create_subscription(CommandMsg, topics.command_topic(1), lambda msg: None, LOCKSTEP)
-        assert spin_until(executor, lambda: measurements.get_subscription_count() >= 1, 20)
+        assert spin_until(executor, lambda: measurements.get_subscription_count() >= 1, deadline(20))
         meas, pairs = three_node_step_zero.measurements[1], three_node_step_zero.pairs_to(1)
         measurements.publish(codec.encode_measurement(meas))  # arrives while DER 1 is not ready yet
         for j in (2, 3):
@@ -74,7 +77,7 @@ def test_der_is_ready_only_once_every_reader_and_writer_it_needs_is_matched(ros_
         spin_until(executor, lambda: der.ready, 3.0)
         assert not der.ready and not commands, "ready before the eavesdropper on 1>3 was matched"
         recorders.create_subscription(ChannelPacket, topics.channel_topic(1, 3), lambda msg: None, LOCKSTEP)
-        assert spin_until(executor, lambda: der.ready and commands, 20)
+        assert spin_until(executor, lambda: der.ready and commands, deadline(20))
         # the early measurement, answered as the in-process engine answered it
         assert codec.decode_command(commands[0]).phase == three_node_step_zero.telemetry[1]["phase"]
     finally:
@@ -91,7 +94,7 @@ def test_der_node_answers_with_the_expected_command(der1, three_node_step_zero):
     pubs["meas"].publish(codec.encode_measurement(step_zero.measurements[1]))
     for j, pair in step_zero.pairs_to(1).items():
         pubs[j].publish(codec.encode_channel_packet(pair, j, 1, 0, 0.0))
-    assert spin_until(executor, lambda: commands, 20), "no command from the DER node"
+    assert spin_until(executor, lambda: commands, deadline(20)), "no command from the DER node"
     got = codec.decode_command(commands[0])
     assert (got.step, got.der_id) == (0, 1)
     tel = codec.decode_telemetry(commands[0])
@@ -133,16 +136,16 @@ def test_malformed_packets_are_rejected_counted_and_the_step_goes_on(der1, capfd
     bad = malformed_packets(good)
     for _reason, msg in bad:
         pubs[2].publish(msg)
-    assert spin_until(executor, lambda: sum(der.rejected.values()) == len(bad), 20)
+    assert spin_until(executor, lambda: sum(der.rejected.values()) == len(bad), deadline(20))
     assert dict(der.rejected) == {reason: 1 for reason, _ in bad}
     pubs["meas"].publish(codec.encode_measurement(meas))
     pubs[2].publish(good)
     pubs[3].publish(codec.encode_channel_packet(pairs[3], 3, 1, 0, 0.0))
-    assert spin_until(executor, lambda: commands, 20)
+    assert spin_until(executor, lambda: commands, deadline(20))
     # the run goes on, unaffected: the in-process engine's answer
     assert codec.decode_command(commands[0]).phase == three_node_step_zero.telemetry[1]["phase"]
     pubs[2].publish(good)  # a replay of step 0 after the step is done
-    assert spin_until(executor, lambda: der.rejected["stale_step"] == 1, 20)
+    assert spin_until(executor, lambda: der.rejected["stale_step"] == 1, deadline(20))
     err = capfd.readouterr().err
     for reason, _ in bad:
         assert f"rejected packet on /qsdc/channel/der2_to_der1: {reason}" in err
@@ -160,14 +163,14 @@ def test_a_flood_of_bad_packets_is_counted_in_full_and_logged_sparingly(der1, ca
     for _ in range(40):
         pubs[2].publish(nan)
     pubs[2].publish(short)
-    assert spin_until(executor, lambda: sum(der.rejected.values()) == 41, 20)
+    assert spin_until(executor, lambda: sum(der.rejected.values()) == 41, deadline(20))
     assert dict(der.rejected) == {"not_finite": 40, "size": 1}
     err = capfd.readouterr().err
     assert err.count("rejected packet on /qsdc/channel/der2_to_der1: not_finite") == 1
     assert err.count("rejected packet on /qsdc/channel/der2_to_der1: size") == 1  # each reason has its own line
     monkeypatch.setattr(der_node, "REJECTION_LOG_PERIOD_S", 0.0)  # the period is over
     pubs[2].publish(nan)
-    assert spin_until(executor, lambda: der.rejected["not_finite"] == 41, 20)
+    assert spin_until(executor, lambda: der.rejected["not_finite"] == 41, deadline(20))
     err = capfd.readouterr().err
     assert "not_finite" in err and "(rejected so far: 42; 39 more like it since the last line)" in err, err
 
@@ -175,7 +178,7 @@ def test_disconnected_measurement_gets_a_heartbeat_not_a_step(der1):
     der, pubs, commands, executor = der1
     m = Measurement(0, 0.0, 1, False, (), 1.0)
     pubs["meas"].publish(codec.encode_measurement(m))
-    assert spin_until(executor, lambda: commands, 20)
+    assert spin_until(executor, lambda: commands, deadline(20))
     assert np.isnan(commands[0].phase) and der.controller is None  # no step: not even a controller yet
 
 
@@ -304,7 +307,7 @@ def test_the_plant_keeps_every_ready_announcement_that_came_before_it_took_any(r
         assert spin_until(executor, lambda: all(p.get_subscription_count() >= 1 and p.wait_for_all_acked(
             Duration(nanoseconds=0)) for p in pubs), 60), "the plant's reader did not acknowledge every announcement"
         executor.add_node(plant)
-        spin_until(executor, lambda: len(plant.announced) == len(tokens), 20)
+        spin_until(executor, lambda: len(plant.announced) == len(tokens), deadline(20))
         assert plant.announced == set(tokens)
     finally:
         executor.shutdown()

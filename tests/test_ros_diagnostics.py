@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import pytest
 
+from timing import deadline
+
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
@@ -24,7 +26,7 @@ from qsdc_ros.scenario import load_scenario
 
 pytestmark = pytest.mark.ros
 
-DEADLINE_S = 30.0
+DEADLINE_S = deadline(30.0)
 
 
 @pytest.fixture

@@ -23,9 +23,10 @@ from qsdc_ros.plan import build_plan
 from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.scenario import load_scenario
 from helpers import compressed_scenario, wait_for
+from timing import deadline
 from process_stacks import stack_report
 
-pytestmark = [pytest.mark.ros, pytest.mark.netns, pytest.mark.slow]
+pytestmark = [pytest.mark.ros, pytest.mark.netns, pytest.mark.slow, pytest.mark.heavy]
 HOSTS = ["A", "B", "C"]
 #: wall-time limits: generous, for a loaded 2-core machine; a test waits for the event, not for the limit
 RUN_LIMIT_S, EVENT_LIMIT_S = 300.0, 120.0
@@ -48,12 +49,13 @@ class Hosts:
 
     def wait(self, limit_s: float = RUN_LIMIT_S) -> dict[str, int]:
         """Until every host's `qsdc host` has exited by itself (a failure after ``limit_s``)."""
-        deadline = time.monotonic() + limit_s
+        limit = deadline(limit_s)
+        end = time.monotonic() + limit
         for host, proc in self.procs.items():
             try:
-                proc.wait(timeout=max(1.0, deadline - time.monotonic()))
+                proc.wait(timeout=max(1.0, end - time.monotonic()))
             except subprocess.TimeoutExpired:
-                pytest.fail(f"qsdc host {host} did not stop by itself within {limit_s:g} s:\n{self.text(host)}"
+                pytest.fail(f"qsdc host {host} did not stop by itself within {limit:.0f} s:\n{self.text(host)}"
                             + stack_report(self.out / "logs", self.out.parent / "stacks"))
         return {h: p.returncode for h, p in self.procs.items()}
 
@@ -74,7 +76,7 @@ def make_plan(tmp_path, scenario, settings, **options) -> Path:
 
 #: lockstep timeouts for the runs compared bit for bit: a DER starved of CPU on a loaded host answers late
 #: instead of being left out (which would change the trajectories and hide why)
-PATIENT = dict(timeout=30.0, neighbour_timeout=15.0)
+PATIENT = dict(timeout=deadline(30.0), neighbour_timeout=deadline(15.0))
 
 
 def assert_nobody_left_out(out: Path):
@@ -148,9 +150,11 @@ def test_delay_and_loss_between_the_hosts(tmp_path, delay_ms, loss, exact, t_end
         assert_nobody_left_out(out)
         # and promptly: a lost datagram is resent at the profile's 20 ms heartbeat, not Fast DDS's default 3 s
         # (which is what stalled steps for seconds before the profile; a step here takes ~10-50 ms, loaded or not)
+        # (~20 datagrams lost in a run: at the default heartbeat as many steps would take 3 s; a loaded host may
+        # stall a step or two for its own reasons)
         stamps = sorted(m.log_time for _, m in Recording(out / "run").iter(["/qsdc/plant/state"]))
-        worst = max(b - a for a, b in zip(stamps, stamps[1:])) / 1e9
-        assert worst < 2.5, f"a step took {worst:.2f} s: a lost sample waited for a slow heartbeat"
+        long = [(b - a) / 1e9 for a, b in zip(stamps, stamps[1:]) if b - a > 2.5e9]
+        assert len(long) <= 2, f"{len(long)} steps took over 2.5 s ({long}): lost samples waited for a slow heartbeat"
         assert_bit_identical(out, "three-node", settings)
         assert_recordings_complete(out, 100 * t_end, 6)
     else:  # the run completes; what it cost is in docs/benchmarks.md

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from timing import deadline
 
 ROS = Path(__file__).resolve().parent.parent / "qsdc_ros" / "ros"
 #: the subpackages from the bottom up; one may import from its own and from those of a lower rank
@@ -69,5 +70,5 @@ def test_what_runs_without_ros_imports_without_it(module):
     hide = "import sys\nfor name in ('rclpy', 'qsdc_msgs', 'std_msgs', 'diagnostic_msgs', 'rosgraph_msgs'):\n" \
            "    sys.modules[name] = None\n"
     proc = subprocess.run([sys.executable, "-c", hide + f"import qsdc_ros.ros.{module}"], capture_output=True,
-                          text=True, timeout=120)
+                          text=True, timeout=deadline(120))
     assert proc.returncode == 0, proc.stderr

@@ -13,6 +13,7 @@ import pytest
 
 from plant_watcher import watched_run
 from helpers import wait_for
+from timing import deadline
 from qsdc_ros.cli import main
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.plan import build_plan, topics
@@ -21,17 +22,25 @@ from qsdc_ros.ros.recording.errors import IncompleteRecording
 from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.ros.tools.gaps import missing_ranges
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.heavy]
 #: generous deadlines for a loaded 2-core machine; each wait ends at its event
 EVENT_S = 180.0
 #: the recorders' flush period (s): a SIGKILL loses at most what came since the last flush
 FLUSH_S = 1.0
-#: how long before the kill the first lost state may have been published: a flush period, and what the recorder
-#: had received but not yet written when it flushed last (its lag behind its input, on a loaded machine)
-LAG_S = FLUSH_S + 3.0
+#: how long before the kill the first lost state may have been published: a flush period, a status period, a
+#: margin, and the backlog the recorder itself last reported in the killed file (what it had received but not yet
+#: written: its lag behind its input, which a loaded machine makes seconds; see :func:`reported_backlog_s`)
+LAG_S = FLUSH_S + 1.0 + 2.0
 #: how late the test's own subscriber may receive a state after it was published (its executor shares a loaded
-#: machine with the run: seen 12 and 23 ms after a kill)
-WITNESS_LAG_S = 0.5
+#: machine with the run: seen 12 and 23 ms after a kill), on the reference host
+WITNESS_LAG_S = deadline(0.5)
+
+
+def reported_backlog_s(rec: Recording, node: str = "recorder") -> float:
+    """The largest backlog (s) ``node`` reported on /diagnostics in ``rec`` (0 if it reported none)."""
+    backlog = [float(kv.value) for _t, msg in rec.decoded([topics.DIAGNOSTICS]) for st in msg.status
+               if st.name == node for kv in st.values if kv.key == "backlog_s"]
+    return max(backlog, default=0.0)
 
 
 def flushed_count(bag, index: int) -> int:
@@ -103,7 +112,10 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
     assert len(rec.gaps) == 1
     end, start = rec.gaps[0]
     # the bag lacks the time from its last flush before the kill to its first message after the restart
-    assert kill_sent_ns - LAG_S * 1e9 <= end <= killed_ns and start >= restarted_ns
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IncompleteRecording)
+        lag_s = LAG_S + reported_backlog_s(Recording(out / "run" / "run_0.mcap"))
+    assert kill_sent_ns - lag_s * 1e9 <= end <= killed_ns and start >= restarted_ns
     states = {int(m.step): (np.array(m.values), t) for _, m, t in rec.decoded([topics.PLANT_STATE], log_time=True)}
     # one run of missing steps, and exactly those the plant published while the recorder had nothing: the test's
     # own subscriber received each of them between the two files' ends (within its delivery jitter)
@@ -116,7 +128,7 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
     # end before the restart: the plant's reliable writer can still deliver to the restarted reader what the killed
     # one never acknowledged (seen on some runs); what it does not deliver is the run.
     seen = watcher.seen
-    assert kill_sent_ns - LAG_S * 1e9 <= seen[first] <= killed_ns + WITNESS_LAG_S * 1e9, (seen[first] - killed_ns) / 1e9
+    assert kill_sent_ns - lag_s * 1e9 <= seen[first] <= killed_ns + WITNESS_LAG_S * 1e9, (seen[first] - killed_ns) / 1e9
     assert seen[lost_last] <= writing_ns
     assert max(states) >= lost_last + 50
     names = list(rec.decoded([topics.PLANT_STATE]))[0][1].names

@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 import pytest
+from timing import deadline
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -75,9 +76,9 @@ def test_replay_publishes_every_message_with_the_recorded_timing(ros_domain, mon
         rate = 2.0
         called = time.monotonic()
         # a generous wait for the listener's match: replay starts as soon as it is there
-        counts = replay(BAG, rate=rate, topics=[TOPIC], wait_s=60.0, domain_id=domain_id)
-        deadline = time.monotonic() + 60
-        while len(arrivals) < len(recorded) and time.monotonic() < deadline:
+        counts = replay(BAG, rate=rate, topics=[TOPIC], wait_s=deadline(60.0), domain_id=domain_id)
+        end = time.monotonic() + deadline(60)
+        while len(arrivals) < len(recorded) and time.monotonic() < end:
             time.sleep(0.05)
     finally:
         done.set()

@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 from helpers import LIVE_STEPS, LIVE_T_END, assert_bit_identical, kill_listed, stop_process, wait_for
+from timing import deadline
 from qsdc_ros.ros.recording.mcap_reader import Recording
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -26,7 +27,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 THREE_NODE = {"t_end": LIVE_T_END}
 #: what a realtime run of LIVE_T_END s may take beyond them on a machine busy with other work (unpaced, these steps
 #: take about half a second on a quiet one)
-PACED_SLACK_S = 10.0
+PACED_SLACK_S = deadline(10.0)
 
 
 def test_three_der_processes_match_the_inproc_run(three_node_live_run, inproc_run):
@@ -105,7 +106,7 @@ def test_interrupted_launcher_leaves_no_process_and_a_closed_mcap(tmp_path):
                  lambda: f"; the launcher said:\n{(tmp_path / 'launcher.txt').read_text()[-3000:]}")
         launcher.send_signal(signal.SIGINT)
         # generous: the stop takes its stages' grace (50 s each, the recorders' up to 90 s) on a loaded host
-        launcher.wait(timeout=240)
+        launcher.wait(timeout=deadline(240))
     finally:
         stop_process(launcher, signal.SIGKILL)
         killed = kill_listed(out / "logs" / "pids.txt")  # what the launcher should have stopped

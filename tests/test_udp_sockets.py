@@ -23,6 +23,7 @@ from qsdc_ros.ros.transport.udp_sockets import RMEM_MAX, dropped_datagrams, prof
     receive_buffer_shortfall, socket_inodes
 
 from helpers import wait_for
+from timing import deadline
 
 SOURCE_TREE = Path(__file__).resolve().parent.parent
 
@@ -103,7 +104,7 @@ def test_a_process_of_a_run_on_one_host_gets_the_profiles_receive_buffers(ros_do
     """)
     env = {k: v for k, v in os.environ.items() if not k.startswith(("FASTRTPS_", "FASTDDS_", "ROS_AUTOMATIC"))}
     env["PYTHONPATH"] = os.pathsep.join([str(SOURCE_TREE), *filter(None, [os.environ.get("PYTHONPATH")])])
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=deadline(120))
     assert out.returncode == 0, out.stderr
     sizes = json.loads(out.stdout.strip().splitlines()[-1])
     large = [s for s in sizes if s >= 2 * min(wanted, cap)]
