@@ -21,6 +21,8 @@ import contextlib
 import fcntl
 import os
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -31,15 +33,15 @@ REFERENCE_S = 0.5
 SPEED_VARIABLE, SLOTS_VARIABLE = "QSDC_TEST_HOST_SPEED_S", "QSDC_TEST_SLOTS_DIR"
 
 
+#: the project's host-speed figure: a 10^7-step loop at a module's top level, as ``python3 -c`` runs it (a loop in
+#: a function, with a local counter, takes about half as long)
+LOOP = "import time\nt = time.perf_counter()\nfor i in range(10**7): pass\nprint(time.perf_counter() - t)"
+
+
 def measure_host_speed(repeats: int = 3) -> float:
-    """The median wall time (s) of ``repeats`` runs of a 10^7-step Python loop in this process."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        for _i in range(10**7):
-            pass
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    """The median wall time (s) of ``repeats`` runs of the 10^7-step loop (:data:`LOOP`), each in a fresh Python."""
+    return statistics.median(float(subprocess.run([sys.executable, "-c", LOOP], capture_output=True, text=True,
+                                                  check=True).stdout) for _ in range(repeats))
 
 
 def host_speed_s() -> float:
