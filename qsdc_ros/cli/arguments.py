@@ -1,14 +1,14 @@
-"""What the commands' parsers share: the parser class, number types with bounds, controller choices, and the
-scenario a command line names."""
+"""What the commands' parsers share: the parser class, number types with bounds (one number, or a comma list),
+controller choices, and the scenario a command line names."""
 
 from __future__ import annotations
 
 import argparse
-import math
 
 from ..control.registry import names, quantum_names
 from ..scenario import load_scenario
 from ..scenario.loader import parse_assignments
+from ..spec.quantities import parse_number
 from .errors import UsageError
 
 
@@ -19,36 +19,39 @@ class Parser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see {self.prog} --help)", self.prog)
 
 
+def _argument_type(parse):
+    """``parse`` as an argparse ``type``: its ValueError, which says what was expected, is the usage error."""
+    def argument(text: str):
+        try:
+            return parse(text)
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+    return argument
+
+
 def whole(low: int, high: int | None = None):
     """An argparse ``type``: a whole number in [``low``, ``high``]; a usage error (status 2) saying so otherwise."""
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            value = None
-        if value is None or value < low or (high is not None and value > high):
-            bound = f"from {low} to {high}" if high is not None else f">= {low}"
-            raise argparse.ArgumentTypeError(f"expected a whole number {bound}, got {text!r}")
-        return value
-    return parse
+    return _argument_type(lambda text: parse_number(text, whole=True, low=low, high=high))
 
 
 def real(low: float | None = None, high: float | None = None, *, above: float | None = None,
          below: float | None = None):
     """An argparse ``type``: a finite number >= ``low``, <= ``high``, > ``above``, < ``below`` (those given)."""
-    bounds = [f"{op} {v:g}" for op, v in ((">=", low), ("<=", high), (">", above), ("<", below)) if v is not None]
+    return _argument_type(lambda text: parse_number(text, low=low, high=high, above=above, below=below))
 
-    def parse(text: str) -> float:
+
+def numbers(**bounds):
+    """An argparse ``type``: numbers separated by commas (``1,5,10``), each as :func:`parse_number` with
+    ``bounds`` (``whole``, ``low``, ``high``, ``above``, ``below``) takes it; at least one."""
+    def parse(text: str) -> list:
+        items = [item.strip() for item in text.split(",") if item.strip()]
+        if not items:
+            raise ValueError(f"expected numbers separated by commas, got {text!r}")
         try:
-            value = float(text)
-        except ValueError:
-            value = math.nan
-        if not (math.isfinite(value) and (low is None or value >= low) and (high is None or value <= high)
-                and (above is None or value > above) and (below is None or value < below)):
-            raise argparse.ArgumentTypeError(f"expected a number {' and '.join(bounds)}, got {text!r}"
-                                             if bounds else f"expected a finite number, got {text!r}")
-        return value
-    return parse
+            return [parse_number(item, **bounds) for item in items]
+        except ValueError as exc:
+            raise ValueError(str(exc) + (f" in {text!r}" if len(items) > 1 else "")) from None
+    return _argument_type(parse)
 
 
 def add_settings(p, what: str = "override a setting; repeatable") -> None:

@@ -3,7 +3,7 @@
 Each dimension has one canonical unit, the one the core computes in:
 s, rad, Hz, W, var, V, A, Ohm, H, Hz/kW (AC droop), rad/Hz (AC pinner gain),
 rad/V (DC pinner gain), 1/s, km (fiber); fractions are written in % and computed as
-fractions (10 % -> 0.1).
+fractions (10 % -> 0.1). Bare numbers within bounds (the command line's) are read by :func:`parse_number`.
 """
 
 from __future__ import annotations
@@ -66,6 +66,46 @@ def parse_quantity(value, dimension: str, *, bare_ok: bool = False) -> float:
     if not math.isfinite(out):
         raise QuantityError(f"must be a finite number, got {value!r}")
     return out
+
+
+def parse_number(text: str, *, whole: bool = False, low: float | None = None, high: float | None = None,
+                 above: float | None = None, below: float | None = None) -> float | int:
+    """``text`` (a bare number, as a command line gives it) as a finite number within the bounds given.
+
+    Parameters
+    ----------
+    text : str
+        E.g. ``"0.5"``, or ``"3"`` for a whole number.
+    whole : bool
+        A whole number (returned as int); else a float.
+    low, high : float, optional
+        Inclusive bounds (None: none).
+    above, below : float, optional
+        Exclusive bounds (None: none).
+
+    Raises
+    ------
+    ValueError
+        Saying what was expected and what was given (``expected a number > 0 and <= 1, got 'nan'``), also for
+        NaN, an infinity, or a number beyond the floats.
+    """
+    try:
+        value = int(text) if whole else float(text)
+    except (TypeError, ValueError):
+        value = None
+    if value is not None and (whole or math.isfinite(value)) and (low is None or value >= low) \
+            and (high is None or value <= high) and (above is None or value > above) \
+            and (below is None or value < below):
+        return value
+    bounds = " and ".join(f"{op} {v:g}" if isinstance(v, float) else f"{op} {v}"
+                          for op, v in ((">=", low), ("<=", high), (">", above), ("<", below)) if v is not None)
+    if whole and low is not None and high is not None and above is None and below is None:
+        what = f"a whole number from {low} to {high}"
+    elif whole:
+        what = f"a whole number {bounds}".rstrip()
+    else:
+        what = f"a number {bounds}" if bounds else "a finite number"
+    raise ValueError(f"expected {what}, got {text!r}")
 
 
 def _parse(value, dimension: str, bare_ok: bool) -> float:
