@@ -188,3 +188,29 @@ def test_qsdc_link_prints_the_table_writes_json_and_refuses_bad_arguments_in_one
         assert main(["link", *argv]) == 2
         err = capsys.readouterr().err.strip()
         assert err.startswith("qsdc link: error:") and text in err and "\n" not in err
+
+
+@pytest.mark.parametrize("argv, line", [
+    (["--distances", "nan"], "argument --distances: expected a number >= 0 and <= 10000, got 'nan'"),
+    (["--distances", "1,inf"], "argument --distances: expected a number >= 0 and <= 10000, got 'inf' in '1,inf'"),
+    (["--distances=-1e3"], "argument --distances: expected a number >= 0 and <= 10000, got '-1e3'"),
+    (["--distances", "2e4"], "argument --distances: expected a number >= 0 and <= 10000, got '2e4'"),
+    (["--distances", ","], "argument --distances: expected numbers separated by commas, got ','"),
+    (["--consumption", "--distances", "nan"], "argument --distances: expected a number >= 0 and <= 10000, got 'nan'"),
+    (["--reach", "ac-step-load", "--distances", "inf"],
+     "argument --distances: expected a number >= 0 and <= 10000, got 'inf'"),
+    (["--reach", "ac-step-load", "--attempts-list", "1,0"],
+     "argument --attempts-list: expected a whole number from 1 to 1000000000, got '0' in '1,0'"),
+    (["--reach", "ac-step-load", "--attempts-list", "inf"],
+     "argument --attempts-list: expected a whole number from 1 to 1000000000, got 'inf'"),
+    (["--attempts", "2000000000"], "argument --attempts: expected a whole number from 1 to 1000000000, got "
+                                   "'2000000000'"),
+    (["--shots", "10000000000000000000"], "argument --shots: expected a whole number from 0 to 1000000000000000000, "
+                                          "got '10000000000000000000'"),
+])
+def test_qsdc_link_refuses_a_number_out_of_range_in_one_line(argv, line, capsys):
+    from qsdc_ros.cli import main
+
+    assert main(["link", *argv]) == 2
+    assert capsys.readouterr().err == f"qsdc link: error: {line} (see qsdc link --help)\n"
+

@@ -13,19 +13,13 @@ from ..link.consumption import consumption_report
 from ..link.profiles import load_profiles
 from ..link.report import DISTANCES_KM, link_report
 from ..scenario import load_scenario
-from .arguments import real, whole
+from ..scenario.loader import COMMON_SETTINGS, MAX_FIBER_KM
+from .arguments import numbers, real, whole
 from .errors import UsageError
 from .output import Progress
 
-
-def _numbers(text: str, what: str, cast=float) -> list:
-    try:
-        values = [cast(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise UsageError(f"{what}: expected numbers separated by commas, got {text!r}", "qsdc link") from None
-    if not values or any(v < 0 for v in values):
-        raise UsageError(f"{what}: expected numbers >= 0 separated by commas, got {text!r}", "qsdc link")
-    return values
+#: the copies a sender may prepare per step (the setting copy_attempts, which --reach sets)
+ATTEMPTS = COMMON_SETTINGS["copy_attempts"][2]
 
 
 def _profiles(text: str | None) -> list[str] | None:
@@ -50,7 +44,7 @@ def cmd_link(args) -> int:
         return _reach(args, profiles)
     if args.consumption:
         return _consumption(args, profiles)
-    distances = _numbers(args.distances, "--distances") if args.distances else list(DISTANCES_KM)
+    distances = args.distances or list(DISTANCES_KM)
     report = link_report(profiles, distances, dt=args.dt, shots=args.shots, optimised=args.optimised,
                          attempts=args.attempts)
     print(report.table())
@@ -66,7 +60,7 @@ def _consumption(args, profiles) -> int:
     if not args.check_fraction or round(args.check_fraction * 1024) == 0 or args.check_fraction >= 1.0:
         raise UsageError(f"--check-fraction: expected a fraction in [2^-10, 1), got {args.check_fraction:g}",
                          "qsdc link")
-    distances = _numbers(args.distances, "--distances") if args.distances else list(CONSUMPTION_KM)
+    distances = args.distances or list(CONSUMPTION_KM)
     report = consumption_report(profiles, distances, dt=args.dt, check_fraction=args.check_fraction,
                                 shots=args.shots or 1000, attempts=args.attempts)
     print(report.table())
@@ -85,11 +79,9 @@ def _reach(args, profiles) -> int:
         raise UsageError(f"--controller: {args.reach} runs {', '.join(scenario.controllers)}, not {args.controller!r}",
                          "qsdc link")
 
-    distances = _numbers(args.distances, "--distances") if args.distances else [0.0, 10.0, 25.0, 50.0, 100.0]
+    distances = args.distances or [0.0, 10.0, 25.0, 50.0, 100.0]
     shots = [args.shots]
-    attempts = _numbers(args.attempts_list, "--attempts-list", int) if args.attempts_list else [args.attempts]
-    if any(a < 1 for a in attempts):
-        raise UsageError("--attempts-list: every count must be >= 1", "qsdc link")
+    attempts = args.attempts_list or [args.attempts]
     study = reach_study(args.reach, args.controller, profiles or ["ghz-ingaas", "snspd-ull"], distances, shots,
                         attempts, progress=None if args.quiet else Progress(f"link --reach {args.reach}"))
     print(study.markdown())
@@ -119,13 +111,15 @@ def _link_arguments(p) -> None:
                 "--out runs/reach")
     p.add_argument("--list", action="store_true", help="list the profiles with their sources, and stop")
     p.add_argument("--profiles", metavar="NAMES", help="comma-separated profiles (default: all but ideal)")
-    p.add_argument("--distances", metavar="KM", help="comma-separated fiber lengths in km (default 1,5,10,25,50,"
-                                                     "100,150; with --reach 0,10,25,50,100)")
+    p.add_argument("--distances", type=numbers(low=0, high=MAX_FIBER_KM), metavar="KM",
+                   help="comma-separated fiber lengths in km (default 1,5,10,25,50,100,150; with --reach "
+                        "0,10,25,50,100)")
     p.add_argument("--dt", type=real(above=0), default=0.01, help="QSDC control step for the photon rates (s, "
                                                                   "default 0.01)")
-    p.add_argument("--shots", type=whole(0), default=0, help="QSDC shots per step (default 0: exact expectations; "
-                                                             "--consumption: the shots column, default 1000)")
-    p.add_argument("--attempts", type=whole(1), default=1,
+    p.add_argument("--shots", type=whole(*COMMON_SETTINGS["shots"][2]), default=0,
+                   help="QSDC shots per step (default 0: exact expectations; --consumption: the shots column, "
+                        "default 1000)")
+    p.add_argument("--attempts", type=whole(*ATTEMPTS), default=1,
                    help="preparations of each QSDC copy per step, the receiver keeping the first heralded one "
                         "(default 1)")
     p.add_argument("--optimised", action="store_true",
@@ -136,7 +130,8 @@ def _link_arguments(p) -> None:
                    help="--consumption: the check fraction of the column with check pairs (default 0.1)")
     p.add_argument("--reach", metavar="SCENARIO", help="run this microgrid scenario over the links instead")
     p.add_argument("--controller", default="qsdc", help="--reach: the controller (default qsdc)")
-    p.add_argument("--attempts-list", metavar="COUNTS", help="--reach: several attempt counts, e.g. 1,1000")
+    p.add_argument("--attempts-list", type=numbers(whole=True, low=ATTEMPTS[0], high=ATTEMPTS[1]), metavar="COUNTS",
+                   help="--reach: several attempt counts, e.g. 1,1000")
     p.add_argument("--out", default="runs/reach", metavar="DIR", help="--reach: output folder (default runs/reach)")
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     p.add_argument("--plot", metavar="PNG", help="also plot the key rates against length")
