@@ -67,13 +67,30 @@ def test_scenarios_lists_one_line_each(capsys):
     (["intercept", "three-node", "--links", "1>2", "--fraction", "2"], "fraction"),
     (["keys", "eve-single-qubit", "--out", "/tmp/x"], "no communication graph"),
     (["keys", "three-node", "--intercept-resend", "1>5", "--out", "/tmp/x"], "no link 1>5"),
-    (["detect", "--fractions", "0,0.1"], "must lie in (0, 1)"),
+    (["detect", "--fractions", "0,0.1"], "argument --fractions: expected a number > 0 and < 1, got '0' in '0,0.1'"),
     (["attack"], "--inproc SCENARIO"),
 ])
 def test_errors_exit_2_with_one_line(argv, words, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert re.match(r"qsdc( \w+)?: error:", err) and words in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("argv, line", [
+    (["sweep", "phase-ring", "--sizes", "3,nan"],
+     "qsdc sweep: error: argument --sizes: expected a whole number, got 'nan' in '3,nan' (see qsdc sweep --help)"),
+    (["sweep", "phase-ring", "--sizes", ","],
+     "qsdc sweep: error: argument --sizes: expected numbers separated by commas, got ',' (see qsdc sweep --help)"),
+    (["detect", "--fractions", "inf"],
+     "qsdc detect: error: argument --fractions: expected a number > 0 and < 1, got 'inf' (see qsdc detect --help)"),
+    (["detect", "--dt", "nan"],
+     "qsdc detect: error: argument --dt: expected a time like '1 s', got 'nan' (see qsdc detect --help)"),
+    (["detect", "--dt", "-5 ms"],
+     "qsdc detect: error: argument --dt: expected a time > 0 s, got '-5 ms' (see qsdc detect --help)"),
+])
+def test_a_number_out_of_range_is_one_line_naming_the_option(argv, line, capsys):
+    assert main(argv) == 2
+    assert capsys.readouterr().err == line + "\n"
 
 
 #: a Python without ROS: rclpy and the message packages do not import

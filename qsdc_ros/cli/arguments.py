@@ -8,7 +8,7 @@ import argparse
 from ..control.registry import names, quantum_names
 from ..scenario import load_scenario
 from ..scenario.loader import parse_assignments
-from ..spec.quantities import parse_number
+from ..spec.quantities import parse_number, parse_quantity
 from .errors import UsageError
 
 
@@ -52,6 +52,17 @@ def numbers(**bounds):
         except ValueError as exc:
             raise ValueError(str(exc) + (f" in {text!r}" if len(items) > 1 else "")) from None
     return _argument_type(parse)
+
+
+def _time(text: str) -> float:
+    value = parse_quantity(text, "time", bare_ok=True)  # its QuantityError is a ValueError
+    if value <= 0:
+        raise ValueError(f"expected a time > 0 s, got {text!r}")
+    return value
+
+
+#: an argparse ``type``: a time > 0 s, a bare number in s or with a unit (``10 ms``)
+duration = _argument_type(_time)
 
 
 def add_settings(p, what: str = "override a setting; repeatable") -> None:

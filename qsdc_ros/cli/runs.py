@@ -15,7 +15,7 @@ from ..ros.launch.launcher import LaunchError
 from ..scenario import ScenarioError, available_scenarios, load_scenario
 from ..scenario.loader import COMMON_SETTINGS, SETTING_DEFAULTS
 from . import plans
-from .arguments import add_quiet, add_settings, controller_choices, scenario_of, settings_of
+from .arguments import add_quiet, add_settings, controller_choices, numbers, scenario_of, settings_of
 from .errors import RunFailed, UsageError
 from .output import RUNS, Progress, output_dir, print_alarms, print_metrics, print_refusals, progress
 
@@ -85,11 +85,7 @@ def cmd_sweep(args) -> int:
         setting = size_setting(base)
     except ValueError as exc:
         raise UsageError(exc) from None
-    try:
-        sizes = [int(x) for x in args.sizes.split(",") if x.strip()]
-    except ValueError:
-        raise UsageError(f"--sizes: expected whole numbers separated by commas, got {args.sizes!r}") from None
-    for size in sizes:  # every size before the first run: a bad one is named, not met after hours
+    for size in args.sizes:  # every size before the first run: a bad one is named, not met after hours
         try:
             load_scenario(args.scenario, {**overrides, setting: str(size)})
         except ScenarioError as exc:
@@ -98,7 +94,7 @@ def cmd_sweep(args) -> int:
             raise
     controllers = _controllers(args.controllers, [base.controllers[0]])
     report = None if args.quiet else (lambda c, n: print(f"{base.name}: {c}, {setting} = {n}", file=sys.stderr))
-    result = sweep(args.scenario, sizes, controllers, overrides, report)
+    result = sweep(args.scenario, args.sizes, controllers, overrides, report)
     outdir = output_dir(args.out, base.name, "sweep")
     files = result.write(outdir) + result.plot(outdir)
     print(result.markdown())
@@ -166,7 +162,8 @@ def _sweep_arguments(p) -> None:
                      "measured convergence rate against N next to the paper's Appendix B bound, for ac-ring the "
                      "final frequency deviation and the restore time after the load step against M.")
     p.add_argument("scenario", metavar="SCENARIO")
-    p.add_argument("--sizes", required=True, help="comma-separated sizes, e.g. 3,10,30,100,300,1000,1500")
+    p.add_argument("--sizes", type=numbers(whole=True), required=True,
+                   help="comma-separated sizes, e.g. 3,10,30,100,300,1000,1500")
     p.add_argument("--controllers", help="comma-separated (default: the scenario's first)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENARIO-sweep)")
     add_settings(p)

@@ -17,8 +17,8 @@ from ..scenario.loader import parse_assignments
 from ..security.key_exchange import exchange_keys
 from ..security.keystore import Keystore
 from ..spec.graph import parse_links
-from ..spec.quantities import QuantityError, parse_quantity
-from .arguments import add_quiet, add_settings, controller_choices, has_links, real, scenario_of, whole
+from .arguments import (add_quiet, add_settings, controller_choices, duration, has_links, numbers, real, scenario_of,
+                        whole)
 from .errors import UsageError
 from .output import RUNS, Progress, output_dir, print_alarms, print_refusals, progress
 
@@ -119,16 +119,7 @@ def cmd_keys(args) -> int:
 
 def cmd_detect(args) -> int:
     """``qsdc detect``: false alarms and detection delays against the check fraction; the table."""
-    try:
-        fractions = [float(x) for x in args.fractions.split(",") if x.strip()]
-        dt = parse_quantity(args.dt, "time", bare_ok=True)
-        if not fractions or not all(0.0 < f < 1.0 for f in fractions):
-            raise ValueError(f"check fractions must lie in (0, 1), got {args.fractions!r}")
-        if not 0.0 <= args.noise < 1.0 or dt <= 0:
-            raise ValueError("--noise must lie in [0, 1) and --dt be > 0")
-    except (ValueError, QuantityError) as exc:
-        raise UsageError(exc) from None
-    report = detection_report(fractions, args.noise, dt, args.trials, args.hours, args.pairs, args.seed,
+    report = detection_report(args.fractions, args.noise, args.dt, args.trials, args.hours, args.pairs, args.seed,
                               progress(args, "detect"))
     files = report.write(args.out) + report.plot(args.out)
     print(report.markdown())
@@ -220,10 +211,11 @@ def _detect_arguments(p) -> None:
                      "and the exact rate, and the time to the alarm against both intercept-resend attackers over "
                      "--trials runs, measured and exact; also the attackers' measured check failure rates against "
                      "the bound 7/32. Writes DIR/detect.md, detect.json, detect.png.")
-    p.add_argument("--fractions", default="0.02,0.05,0.1,0.2,0.5", help="check fractions (default 0.02,...,0.5)")
+    p.add_argument("--fractions", type=numbers(above=0, below=1), default="0.02,0.05,0.1,0.2,0.5",
+                   help="check fractions, each in (0, 1) (default 0.02,...,0.5)")
     p.add_argument("--noise", type=real(low=0, below=1), default=0.01,
                    help="depolarizing probability per qubit (default 0.01)")
-    p.add_argument("--dt", default="10 ms", help="control step (default 10 ms)")
+    p.add_argument("--dt", type=duration, default="10 ms", help="control step (default 10 ms)")
     p.add_argument("--trials", type=whole(1), default=200, help="attacked runs per f and attacker (default 200)")
     p.add_argument("--hours", type=real(above=0), default=2.0, help="honest link-hours per f (default 2)")
     p.add_argument("--pairs", type=whole(1), default=20000, help="check pairs for the failure rates (default 20000)")
