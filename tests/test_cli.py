@@ -87,6 +87,12 @@ def test_errors_exit_2_with_one_line(argv, words, capsys):
      "qsdc detect: error: argument --dt: expected a time like '1 s', got 'nan' (see qsdc detect --help)"),
     (["detect", "--dt", "-5 ms"],
      "qsdc detect: error: argument --dt: expected a time > 0 s, got '-5 ms' (see qsdc detect --help)"),
+    (["plan", "three-node", "--attack", "forge:1>2:nan"],
+     "qsdc: error: --attack: the phase of attack 'forge:1>2:nan': expected a finite number, got 'nan'"),
+    (["plan", "three-node", "--attack", "replay:1>2:2.5"],
+     "qsdc: error: --attack: the lag of attack 'replay:1>2:2.5': expected a whole number >= 1, got '2.5'"),
+    (["plan", "three-node", "--attack", "replay:1>2:-3"],
+     "qsdc: error: --attack: the lag of attack 'replay:1>2:-3': expected a whole number >= 1, got '-3'"),
 ])
 def test_a_number_out_of_range_is_one_line_naming_the_option(argv, line, capsys):
     assert main(argv) == 2

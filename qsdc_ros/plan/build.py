@@ -13,6 +13,7 @@ from ..scenario.loader import load_scenario
 from ..security.keystore import Keystore
 from ..spec.errors import ScenarioError
 from ..spec.graph import parse_links
+from ..spec.quantities import parse_number
 from ..spec.reader import id_ranges
 from .model import (ATTACKS, DISCOVERY, EXECUTORS, INTERCEPT_ATTACKERS, HostSpec, Link, LockstepSettings, NodeSpec,
                     PlanError, ProcessSpec, RosSettings, RunPlan, TopicSpec, parse_foxglove)
@@ -36,10 +37,12 @@ class Attack:
         parts = text.split(":")
         if len(parts) not in (2, 3) or parts[0] not in ATTACKS or ">" not in parts[1]:
             raise ValueError(f"an attack is forge:I>J[:PHASE] or replay:I>J[:LAG], got {text!r}")
-        try:
-            value = float(parts[2]) if len(parts) == 3 and parts[2] else None
-        except ValueError:
-            raise ValueError(f"the value of attack {text!r} is not a number") from None
+        replay = parts[0] == "replay"
+        try:  # a phase is any angle; a lag is whole steps back
+            value = parse_number(parts[2], whole=replay, low=1 if replay else None) \
+                if len(parts) == 3 and parts[2] else None
+        except ValueError as exc:
+            raise ValueError(f"the {'lag' if replay else 'phase'} of attack {text!r}: {exc}") from None
         return cls(parts[0], Link.parse(parts[1]), value)
 
 
