@@ -328,6 +328,9 @@ def test_a_scenario_or_plan_file_that_is_not_utf8_is_one_line(tmp_path):
     ({"shots": "99999999999999999999999"}, "--set: key 'shots': must be <= 1000000000000000000"),
     ({"bb84_qubits": "0"}, "--set: key 'bb84_qubits': must be >= 1, got 0"),
     ({"seed": "--5"}, "--set: key 'seed': expected a whole number, got '--5'"),
+    ({"seed": str(2 ** 63)}, "--set: key 'seed': must be <= 9223372036854775807, got 9223372036854775808"),
+    ({"key_seed": str(-2 ** 63 - 1)}, "--set: key 'key_seed': must be >= -9223372036854775808, got "
+                                      "-9223372036854775809"),
 ])
 def test_set_values_out_of_range_name_the_setting(sets, words):
     with pytest.raises(ScenarioError) as info:
@@ -404,8 +407,8 @@ def test_the_cli_refuses_a_broken_plan_before_it_starts_a_process(tmp_path, caps
 @pytest.mark.parametrize("argv, words", [
     (["run", "three-node", "--set", "t_end=0.004"], "qsdc: error: --set: key 't_end': t_end / dt"),
     (["run", "bin.yaml"], "file: not UTF-8 text"),
-    (["run", "three-node", "--seed", "-3"], "qsdc run: error: argument --seed: expected a whole number >= 0, got "
-                                            "'-3' (see qsdc run --help)"),
+    (["run", "three-node", "--seed", "-3"], "qsdc run: error: argument --seed: expected a whole number from 0 to "
+                                            "9223372036854775807, got '-3' (see qsdc run --help)"),
     (["detect", "--trials", "0"], "qsdc detect: error: argument --trials: expected a whole number >= 1, got '0'"),
     (["run", "three-node", "--timeout", "nan"], "argument --timeout: expected a number > 0, got 'nan'"),
     (["run", "three-node", "--bogus"], "qsdc: error: unrecognized arguments: --bogus (see qsdc --help)"),

@@ -7,7 +7,7 @@ import argparse
 
 from ..control.registry import names, quantum_names
 from ..scenario import load_scenario
-from ..scenario.loader import parse_assignments
+from ..scenario.loader import COMMON_SETTINGS, parse_assignments
 from ..spec.quantities import parse_number, parse_quantity
 from .errors import UsageError
 
@@ -67,7 +67,7 @@ duration = _argument_type(_time)
 
 def add_settings(p, what: str = "override a setting; repeatable") -> None:
     """``--seed N`` and ``--set KEY=VALUE`` (repeatable): the scenario's settings, read by :func:`settings_of`."""
-    p.add_argument("--seed", type=whole(0), help="seed (same as --set seed=N)")
+    p.add_argument("--seed", type=whole(*COMMON_SETTINGS["seed"][2]), help="seed (same as --set seed=N)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help=what)
 
 

@@ -40,15 +40,19 @@ MAX_STEPS = 10 ** 7
 #: M = 500); the AC plant is dense in the buses (10 000 buses: 1.6 GB per complex matrix)
 MAX_DERS = 10_000
 
+#: the range of a seed: the seeds are packed as signed 64-bit integers into what is hashed (link secrets, check
+#: outcomes, an eavesdropper's choices)
+INT64 = (-2 ** 63, 2 ** 63 - 1)
+
 #: settings every time-stepped scenario has: name -> (dimension or type, help[, (lowest, highest) of a number])
 COMMON_SETTINGS: dict[str, tuple] = {
     "dt": ("time", "control step (s)"),
     "t_end": ("time", "simulated duration (s)"),
     # the shot count is the binomial draw's n, a 64-bit integer
     "shots": ("count", "measurement shots per twin and step; 0 = exact expectations", (0, 10 ** 18)),
-    "seed": ("integer", "seed of every random stream of the run", (0, None)),
+    "seed": ("integer", "seed of every random stream of the run", (0, INT64[1])),
     "integrator": ("integrator", "Lindblad step: first-order (the paper's) or exact"),
-    "key_seed": ("integer", "pre-shared secret from which the per-link keys of qsdc-keyed derive"),
+    "key_seed": ("integer", "pre-shared secret from which the per-link keys of qsdc-keyed derive", INT64),
     "link_keys": ("link_keys", "qsdc-keyed's link keys: pre-shared (from key_seed) or bb84 (exchanged first)"),
     # each side holds a few bytes per qubit of every link it has
     "bb84_qubits": ("count", "qubits each BB84 exchange sends per directed link", (1, 10 ** 6)),
