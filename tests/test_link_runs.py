@@ -214,3 +214,60 @@ def test_qsdc_link_refuses_a_number_out_of_range_in_one_line(argv, line, capsys)
     assert main(["link", *argv]) == 2
     assert capsys.readouterr().err == f"qsdc link: error: {line} (see qsdc link --help)\n"
 
+
+def _cigre_mv() -> str:
+    from qsdc_ros.scenario.loader import SCENARIO_DIR
+
+    return str(SCENARIO_DIR / "cigre-mv.yaml")
+
+
+@pytest.mark.parametrize("name, sets, notes", [
+    ("three-node", {"fiber_km": "50"},
+     ["--set: key 'fiber_km': has no effect with link=ideal: it loses nothing at any length"]),
+    ("three-node", {"copy_attempts": "5"}, ["--set: key 'copy_attempts': has no effect with link=ideal and "
+                                            "key_mode=stream: every copy arrives at its first attempt"]),
+    ("three-node", {"fiber_km": "0", "copy_attempts": "1"}, []),  # the defaults
+    ("three-node", {"link": "gys", "fiber_km": "50", "copy_attempts": "5"}, []),
+    ("cigre-mv", {}, [f"{_cigre_mv()}: key 'fiber_km': the table has no effect with link=ideal: it loses nothing "
+                      f"at any length"]),
+    ("cigre-mv", {"link": "gys", "fiber_km": "5"},
+     [f"--set: key 'fiber_km': has no effect: the fiber_km table of {_cigre_mv()} gives every link its length"]),
+    ("cigre-mv", {"link": "gys"}, []),
+])
+def test_a_link_setting_without_effect_is_one_warning_line(name, sets, notes):
+    import warnings
+
+    from qsdc_ros.scenario.loader import SettingWithoutEffect
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        scenario = load_scenario(name, sets)
+    assert scenario.notes == notes
+    assert [str(w.message) for w in caught if w.category is SettingWithoutEffect] == notes
+
+
+def test_a_scenario_files_setting_without_effect_names_its_key(tmp_path):
+    from qsdc_ros.scenario.loader import SCENARIO_DIR
+
+    path = tmp_path / "s.yaml"
+    text = (SCENARIO_DIR / "three-node.yaml").read_text()
+    path.write_text(text.replace("settings:\n", "settings:\n  copy_attempts: 3\n", 1))
+    assert load_scenario(str(path)).notes == [f"{path}: key 'settings.copy_attempts': has no effect with link=ideal "
+                                              f"and key_mode=stream: every copy arrives at its first attempt"]
+
+
+def test_qsdc_run_plan_and_sweep_warn_once_and_the_run_keeps_the_note(tmp_path, capsys):
+    import json
+
+    from qsdc_ros.cli import main
+
+    note = "--set: key 'fiber_km': has no effect with link=ideal: it loses nothing at any length"
+    assert main(["plan", "three-node", "--set", "fiber_km=50"]) == 0
+    assert capsys.readouterr().err == f"qsdc: warning: {note}\n"
+    out = tmp_path / "run"
+    assert main(["run", "three-node", "--set", "fiber_km=50", "--set", "t_end=1", "-q", "--out", str(out)]) == 0
+    assert capsys.readouterr().err == f"qsdc: warning: {note}\n"
+    assert json.loads((out / "summary.json").read_text())["warnings"] == [note]
+    assert main(["sweep", "phase-ring", "--sizes", "3,4", "--set", "fiber_km=50", "--set", "t_end=1", "-q",
+                 "--out", str(tmp_path / "sweep")]) == 0
+    assert capsys.readouterr().err == f"qsdc: warning: {note}\n"  # loaded for each size and each run: said once

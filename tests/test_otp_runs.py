@@ -95,3 +95,26 @@ def test_otp_refuses_what_it_cannot_run():
     with pytest.raises(ScenarioError, match="2\\^-10"):
         run_inproc(load_scenario("three-node", {"key_mode": "otp", "check_fraction": "0.0002", "t_end": "0.1"}),
                    "qsdc-keyed")
+
+
+@pytest.mark.parametrize("sets, notes", [
+    ({"key_pool_bits": "1000", "key_blocks": "per-pulse"},
+     ["--set: key 'key_pool_bits': has no effect with key_mode=stream: it is a setting of key_mode=otp",
+      "--set: key 'key_blocks': has no effect with key_mode=stream: it is a setting of key_mode=otp"]),
+    ({"key_mode": "otp", "key_pool_bits": "1000", "key_block_pulses": "5000", "key_pool_intercept": "0.1"},
+     ["--set: key 'key_block_pulses': has no effect with link=ideal: no BB84 block refills the key pools (they hold "
+      "the pre-shared bits only)",
+      "--set: key 'key_pool_intercept': has no effect with link=ideal: no BB84 block refills the key pools (they hold "
+      "the pre-shared bits only)"]),
+    ({"key_mode": "otp", "link": "gys", "key_block_pulses": "5000", "key_pool_intercept": "0.1"}, []),
+])
+def test_an_otp_setting_without_effect_is_one_warning_line(sets, notes):
+    assert load_scenario("three-node", sets).notes == notes
+
+
+def test_copy_attempts_size_the_pads_on_the_ideal_link_so_otp_has_no_note_of_them():
+    from qsdc_ros.control.otp_keys import otp_link_keys
+
+    once, thrice = (load_scenario("three-node", {"key_mode": "otp", "copy_attempts": a}) for a in ("1", "3"))
+    assert not thrice.notes
+    assert otp_link_keys(thrice, 1).layout.bits > otp_link_keys(once, 1).layout.bits

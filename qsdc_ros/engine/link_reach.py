@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Callable, Sequence
 
-from ..scenario.loader import load_scenario
+from ..scenario.loader import SettingWithoutEffect, load_scenario
 from .inproc import run_inproc
 
 #: the criteria of a microgrid run (the demo's goals): final deviation (AC: Hz; DC: a fraction of the nominal
@@ -147,7 +148,9 @@ def reach_row(scenario_name: str, controller: str, profile: str, fiber_km: float
     """One run of the study (in process) and its verdict."""
     settings = {**(overrides or {}), "link": profile, "fiber_km": str(fiber_km), "shots": str(shots),
                 "copy_attempts": str(attempts)}
-    scenario = load_scenario(scenario_name, settings)
+    with warnings.catch_warnings():  # the study sets these itself: the ideal profile's row is the same at any length
+        warnings.simplefilter("ignore", SettingWithoutEffect)
+        scenario = load_scenario(scenario_name, settings)
     if scenario.model not in FINAL_DEVIATION:
         raise ValueError(f"{scenario_name} is not a microgrid scenario (kind {scenario.kind}): no grid criteria")
     result = run_inproc(scenario, controller)

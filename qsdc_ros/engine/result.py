@@ -113,6 +113,7 @@ class RunResult:
     Parameters
     ----------
     scenario : Scenario
+        Its notes (the settings given that change nothing) open the run's warnings.
     engine : str
         ``inproc`` or ``ros``.
     controller : str
@@ -145,7 +146,7 @@ class RunResult:
         self.scenario, self.engine, self.controller = scenario, engine, controller
         self.columns, self.telemetry = Trajectory.from_columns(columns), Trajectory.from_columns(telemetry)
         self.wall_s, self.engine_path, self.setup_s = wall_s, engine_path, setup_s
-        self.warnings, self.events = list(warnings or []), list(events or [])
+        self.warnings, self.events = [*scenario.notes, *(warnings or [])], list(events or [])
         self.alarms = list(alarms or [])
         self.key_exchange = key_exchange
         self.silent_copies = dict(silent_copies or {})

@@ -9,6 +9,7 @@ path to a ``.yaml`` file works too.
 from __future__ import annotations
 
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping
@@ -16,8 +17,9 @@ from typing import Any, Callable, Mapping
 import yaml
 
 from ..control.registry import names as controller_names
+from ..link.scenario_links import link_model, lossy
 from ..quantum.register import INTEGRATORS
-from ..spec.errors import ScenarioError
+from ..spec.errors import ScenarioError, located
 from ..spec.params import PARAMS_DIR
 from ..spec.quantities import QuantityError, parse_quantity
 from ..spec.reader import MISSING, Section, load_yaml
@@ -127,6 +129,8 @@ class Scenario:
     overrides: dict[str, Any] = field(default_factory=dict)
     #: fiber length (km) of the communication links the file's ``fiber_km`` table names, by undirected (i, j), i < j
     link_lengths: dict[tuple[int, int], float] = field(default_factory=dict)
+    #: one line per setting given that changes nothing under the others (:func:`settings_without_effect`)
+    notes: list[str] = field(default_factory=list)
 
     @property
     def model(self) -> str:
@@ -299,7 +303,57 @@ def load_scenario(name_or_path: str, overrides: Mapping[str, str] | None = None)
         controllers=controllers, settings=settings, spec=spec, source=source, overrides=applied)
     if "fiber_km" in top.data:
         scenario.link_lengths = _link_lengths(top, scenario.communication_edges)
+    scenario.notes = settings_without_effect(scenario)
+    # warned from this line, not the caller's: Python shows a warning once per line and text, so a command that
+    # loads the scenario again (a sweep, a ROS run's plan) says it once
+    for note in scenario.notes:
+        warnings.warn(note, SettingWithoutEffect)
     return scenario
+
+
+class SettingWithoutEffect(UserWarning):
+    """A setting given that changes nothing under the scenario's other settings: the run goes on without it."""
+
+
+#: the settings of key_mode=otp, and of the BB84 blocks that refill its pools
+OTP_SETTINGS = ("key_pool_bits", "key_blocks", "key_block_pulses", "key_pool_intercept")
+
+
+def settings_without_effect(scenario: Scenario) -> list[str]:
+    """One line for each setting given a value other than its default that changes nothing under the scenario's
+    other settings, naming where it was given and why.
+
+    Those are: the fiber length (``fiber_km``, and the file's ``fiber_km`` table) on a profile without fiber
+    loss (``link=ideal``), and ``fiber_km`` when the table gives every link its length; ``copy_attempts`` over
+    links that deliver every copy (``link=ideal``) with ``key_mode=stream`` (with ``otp`` it sizes the pads);
+    the settings of ``key_mode=otp`` with ``stream``, and with ``otp`` those of the BB84 blocks over links that
+    make none (``link=ideal``: the pools hold their pre-shared bits only).
+    """
+    s, lengths = scenario.settings, scenario.link_lengths
+    if "link" not in s:  # eve-single-qubit: no links
+        return []
+    link, stream = f"link={s['link']}", s["key_mode"] == "stream"
+    lossless = link_model(s, 0, 0).attenuation_db_per_km == 0
+    ideal = not lossy(s, lengths)
+    why = {}
+    if lossless:
+        why["fiber_km"] = f"has no effect with {link}: it loses nothing at any length"
+    elif {tuple(sorted(e)) for e in scenario.communication_edges} <= set(lengths):
+        why["fiber_km"] = f"has no effect: the fiber_km table of {scenario.source} gives every link its length"
+    if ideal and stream:
+        why["copy_attempts"] = f"has no effect with {link} and key_mode=stream: every copy arrives at its first attempt"
+    for name in OTP_SETTINGS:
+        if stream:
+            why[name] = "has no effect with key_mode=stream: it is a setting of key_mode=otp"
+        elif ideal and name != "key_pool_bits":
+            why[name] = f"has no effect with {link}: no BB84 block refills the key pools (they hold the pre-shared " \
+                        f"bits only)"
+    notes = [located(*scenario.culprit(name), problem) for name, problem in why.items()
+             if s[name] != SETTING_DEFAULTS[name]]
+    if lengths and lossless:
+        notes.append(located(scenario.source, "fiber_km", f"the table has no effect with {link}: it loses nothing at "
+                                                          f"any length"))
+    return notes
 
 
 def _link_lengths(top: Section, edges) -> dict[tuple[int, int], float]:

@@ -1,4 +1,4 @@
-"""The one error a broken scenario or parameter file raises."""
+"""The one error a broken scenario or parameter file raises, and how its messages name where a value is."""
 
 from __future__ import annotations
 
@@ -10,6 +10,13 @@ def one_line(text) -> str:
     if text.isprintable():
         return text
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+def located(source: str, key: str, problem: str) -> str:
+    """``SOURCE: key 'KEY': PROBLEM`` (``SOURCE: file: PROBLEM`` without a key) on one line: how a message about a
+    value of a file or a ``--set`` option says where the value is."""
+    where = f"key '{one_line(key)}'" if key else "file"
+    return f"{one_line(source)}: {where}: {one_line(problem)}"
 
 
 class ScenarioError(ValueError):
@@ -27,5 +34,4 @@ class ScenarioError(ValueError):
 
     def __init__(self, source: str, key: str, problem: str):
         self.source, self.key, self.problem = one_line(source), one_line(key), one_line(problem)
-        where = f"key '{self.key}'" if self.key else "file"
-        super().__init__(f"{self.source}: {where}: {self.problem}")
+        super().__init__(located(source, key, problem))
