@@ -228,8 +228,7 @@ def _cigre_mv() -> str:
                                             "key_mode=stream: every copy arrives at its first attempt"]),
     ("three-node", {"fiber_km": "0", "copy_attempts": "1"}, []),  # the defaults
     ("three-node", {"link": "gys", "fiber_km": "50", "copy_attempts": "5"}, []),
-    ("cigre-mv", {}, [f"{_cigre_mv()}: key 'fiber_km': the table has no effect with link=ideal: it loses nothing "
-                      f"at any length"]),
+    ("cigre-mv", {}, []),  # its fiber_km table is the grid's data: it takes effect with a lossy profile
     ("cigre-mv", {"link": "gys", "fiber_km": "5"},
      [f"--set: key 'fiber_km': has no effect: the fiber_km table of {_cigre_mv()} gives every link its length"]),
     ("cigre-mv", {"link": "gys"}, []),

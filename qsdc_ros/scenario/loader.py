@@ -323,11 +323,11 @@ def settings_without_effect(scenario: Scenario) -> list[str]:
     """One line for each setting given a value other than its default that changes nothing under the scenario's
     other settings, naming where it was given and why.
 
-    Those are: the fiber length (``fiber_km``, and the file's ``fiber_km`` table) on a profile without fiber
-    loss (``link=ideal``), and ``fiber_km`` when the table gives every link its length; ``copy_attempts`` over
-    links that deliver every copy (``link=ideal``) with ``key_mode=stream`` (with ``otp`` it sizes the pads);
-    the settings of ``key_mode=otp`` with ``stream``, and with ``otp`` those of the BB84 blocks over links that
-    make none (``link=ideal``: the pools hold their pre-shared bits only).
+    Those are: the fiber length (``fiber_km``) on a profile without fiber loss (``link=ideal``), and when the
+    file's ``fiber_km`` table gives every link its length; ``copy_attempts`` over links that deliver every copy
+    (``link=ideal``) with ``key_mode=stream`` (with ``otp`` it sizes the pads); the settings of ``key_mode=otp``
+    with ``stream``, and with ``otp`` those of the BB84 blocks over links that make none (``link=ideal``: the pools
+    hold their pre-shared bits only).
     """
     s, lengths = scenario.settings, scenario.link_lengths
     if "link" not in s:  # eve-single-qubit: no links
@@ -348,12 +348,9 @@ def settings_without_effect(scenario: Scenario) -> list[str]:
         elif ideal and name != "key_pool_bits":
             why[name] = f"has no effect with {link}: no BB84 block refills the key pools (they hold the pre-shared " \
                         f"bits only)"
-    notes = [located(*scenario.culprit(name), problem) for name, problem in why.items()
-             if s[name] != SETTING_DEFAULTS[name]]
-    if lengths and lossless:
-        notes.append(located(scenario.source, "fiber_km", f"the table has no effect with {link}: it loses nothing at "
-                                                          f"any length"))
-    return notes
+    # (a file's fiber_km table is not named: it is the grid's data, which takes effect with a lossy profile)
+    return [located(*scenario.culprit(name), problem) for name, problem in why.items()
+            if s[name] != SETTING_DEFAULTS[name]]
 
 
 def _link_lengths(top: Section, edges) -> dict[tuple[int, int], float]:
