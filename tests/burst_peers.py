@@ -61,12 +61,12 @@ def main(role: str, topics: int, domain_id: int, count: int = 0) -> None:
                 for n in names]
         start = dropped_datagrams()
         announced = False
-        end = time.monotonic() + deadline(120)
+        end = time.monotonic() + deadline(120)  # to match; then as long again for the burst (SIGSTOP included)
         while time.monotonic() < end and not (count and all(c >= count for c in counts.values())):
             executor.spin_once(timeout_sec=0.05)
             if not announced and all(s.get_publisher_count() >= 1 for s in subs):
                 print("ready", flush=True)
-                announced = True
+                announced, end = True, time.monotonic() + deadline(240)
         print(json.dumps({"counts": counts, "dropped": dropped_datagrams() - start}), flush=True)
     node.destroy_node()
     rclpy.shutdown(context=ctx)

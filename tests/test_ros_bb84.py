@@ -14,6 +14,8 @@ import json
 import numpy as np
 import pytest
 
+from timing import deadline
+
 import rclpy
 
 from helpers import assert_bit_identical, ros_runs
@@ -136,7 +138,7 @@ def der2(ros_domain):
     executor = SingleThreadedExecutor(context=ctx)
     executor.add_node(der)
     executor.add_node(driver)
-    assert spin_until(executor, lambda: all(p.get_subscription_count() >= 1 for p in pubs.values()), 20)
+    assert spin_until(executor, lambda: all(p.get_subscription_count() >= 1 for p in pubs.values()), deadline(20))
     yield der, pubs, executor
     executor.shutdown()
     der.destroy_node()
@@ -168,13 +170,16 @@ def test_malformed_exchange_packets_are_rejected_and_counted(der2, capfd):
             ("classical", bb84_codec.encode_message(ClassicalMessage((3, 2), "alice", 0, "sift", {})), "wrong_link")]
     for topic, msg, _ in sent:
         pubs[topic].publish(msg)
-    assert spin_until(executor, lambda: sum(der.rejected.values()) == len(sent), 20), dict(der.rejected)
+    assert spin_until(executor, lambda: sum(der.rejected.values()) == len(sent), deadline(20)), dict(der.rejected)
     expected = {}
     for _, _, reason in sent:
         expected[reason] = expected.get(reason, 0) + 1
     assert dict(der.rejected) == expected
     assert not any(p.done for p in der.keys.exchange.parties)  # nothing aborted the exchanges
-    assert der.status().level == 2  # ERROR: a message failed authentication
+    from qsdc_ros.ros.nodes.diagnostics import ERROR, Changes
+
+    der.new_rejections = Changes()  # a period that holds them all (its once-a-second status may have had some)
+    assert der.status().level == ERROR  # a message failed authentication
     err = capfd.readouterr().err
     assert "rejected packet on /qsdc/bb84/qubits/der1_to_der2: not_finite" in err
     assert "rejected packet on /qsdc/bb84/classical/der1_to_der2: bad_tag" in err

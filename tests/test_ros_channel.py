@@ -51,9 +51,11 @@ def test_channel_packet_crosses_processes_unchanged(ros_domain):
         finally:
             rclpy.shutdown(context=ctx)
     finally:
-        child.stdin.close()  # the publisher's cue to leave
+        child.stdin.close()  # the publisher's cue to leave (on a loaded host it may still be starting: then killed)
         try:
-            child.wait(timeout=deadline(10))
+            child.wait(timeout=deadline(30))
+        except subprocess.TimeoutExpired:
+            pass
         finally:
             stop_process(child, signal.SIGKILL)
     assert received, f"no channel packet arrived from the publisher process within {deadline(30):.0f} s"

@@ -305,7 +305,7 @@ def test_the_plant_keeps_every_ready_announcement_that_came_before_it_took_any(r
         for pub, token in zip(pubs, tokens):
             pub.publish(String(data=token))
         assert spin_until(executor, lambda: all(p.get_subscription_count() >= 1 and p.wait_for_all_acked(
-            Duration(nanoseconds=0)) for p in pubs), 60), "the plant's reader did not acknowledge every announcement"
+            Duration(nanoseconds=0)) for p in pubs), deadline(60)), "the plant's reader did not acknowledge every announcement"
         executor.add_node(plant)
         spin_until(executor, lambda: len(plant.announced) == len(tokens), deadline(20))
         assert plant.announced == set(tokens)

@@ -29,7 +29,7 @@ from process_stacks import stack_report
 pytestmark = [pytest.mark.ros, pytest.mark.netns, pytest.mark.slow, pytest.mark.heavy]
 HOSTS = ["A", "B", "C"]
 #: wall-time limits: generous, for a loaded 2-core machine; a test waits for the event, not for the limit
-RUN_LIMIT_S, EVENT_LIMIT_S = 300.0, 120.0
+RUN_LIMIT_S, EVENT_LIMIT_S = 300.0, 180.0
 #: at most this many lockstep steps from a link's return to its DERs' answers (see the partition test)
 REJOIN_STEPS = 500
 

@@ -6,6 +6,8 @@ import time
 
 import pytest
 
+from timing import deadline
+
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
@@ -37,7 +39,7 @@ def test_a_recorder_that_falls_behind_loses_nothing(ros_domain, tmp_path):
     executor.add_node(recorder)
     executor.add_node(sender)
     try:
-        assert spin_until(executor, lambda: recorder.ready and pub.get_subscription_count() >= 1, 20)
+        assert spin_until(executor, lambda: recorder.ready and pub.get_subscription_count() >= 1, deadline(20))
         rho = qubit_state(1.0, 0.5)
         for step in range(BACKLOG):  # the recorder is not spun meanwhile: it falls BACKLOG messages behind
             pub.publish(codec.encode_channel_packet(TwinPair(rho, rho), 1, 2, step, 0.01 * step))
@@ -46,7 +48,7 @@ def test_a_recorder_that_falls_behind_loses_nothing(ros_domain, tmp_path):
         executor.remove_node(sender)
         sender.destroy_node()  # the writers leave first, as in a run's stop order
         # the event the drain waits for: the recorder sees the writer go (else it would wait BUSY_IDLE_S s for it)
-        assert spin_until(executor, lambda: not recorder.busy(), 120), "the recorder never saw the writer leave"
+        assert spin_until(executor, lambda: not recorder.busy(), deadline(120)), "the recorder never saw the writer leave"
         finish(executor, [recorder])  # what a SIGINT does before the file is closed
         recorder.close()
     finally:
