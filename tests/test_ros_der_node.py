@@ -304,8 +304,9 @@ def test_the_plant_keeps_every_ready_announcement_that_came_before_it_took_any(r
     try:
         for pub, token in zip(pubs, tokens):
             pub.publish(String(data=token))
-        assert spin_until(executor, lambda: all(p.get_subscription_count() >= 1 and p.wait_for_all_acked(
-            Duration(nanoseconds=0)) for p in pubs), deadline(60)), "the plant's reader did not acknowledge every announcement"
+        acked = lambda: all(p.get_subscription_count() >= 1 and p.wait_for_all_acked(Duration(nanoseconds=0))  # noqa
+                            for p in pubs)
+        assert spin_until(executor, acked, deadline(60)), "the plant's reader did not acknowledge every announcement"
         executor.add_node(plant)
         spin_until(executor, lambda: len(plant.announced) == len(tokens), deadline(20))
         assert plant.announced == set(tokens)

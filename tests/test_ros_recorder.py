@@ -48,7 +48,8 @@ def test_a_recorder_that_falls_behind_loses_nothing(ros_domain, tmp_path):
         executor.remove_node(sender)
         sender.destroy_node()  # the writers leave first, as in a run's stop order
         # the event the drain waits for: the recorder sees the writer go (else it would wait BUSY_IDLE_S s for it)
-        assert spin_until(executor, lambda: not recorder.busy(), deadline(120)), "the recorder never saw the writer leave"
+        assert spin_until(executor, lambda: not recorder.busy(), deadline(120)), \
+            "the recorder never saw the writer leave"
         finish(executor, [recorder])  # what a SIGINT does before the file is closed
         recorder.close()
     finally:
