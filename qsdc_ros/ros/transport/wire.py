@@ -215,6 +215,24 @@ def report_of(msg) -> tuple[Command, Telemetry | None]:
 
 
 _CLOCK = struct.Struct("<iI")
+#: the stamp and step every lockstep message but the clock starts with (Measurement, Command, PlantState,
+#: ChannelPacket, ClassicalPacket): after the header, ``builtin_interfaces/Time`` then ``uint64 step``
+_HEAD = struct.Struct("<iIQ")
+
+
+def step_of(data: bytes) -> int:
+    """The step of a Measurement, Command, PlantState, ChannelPacket or ClassicalPacket from its CDR bytes, without
+    decoding the rest; WireError when they are too short or not little-endian CDR."""
+    if len(data) < 4 + _HEAD.size or data[:4] != HEADER:
+        raise WireError(f"{len(data)} bytes do not begin a lockstep message")
+    return _HEAD.unpack_from(data, 4)[2]
+
+
+def clock_seconds(data: bytes) -> float:
+    """The time (s) of a ``rosgraph_msgs/Clock`` from its CDR bytes; WireError when they are not one."""
+    if len(data) < 4 + _CLOCK.size or data[:4] != HEADER:
+        raise WireError(f"{len(data)} bytes are not a Clock")
+    return _seconds(*_CLOCK.unpack_from(data, 4))
 
 
 def encode_clock(t: float) -> bytes:
@@ -235,7 +253,7 @@ class PlantStateEncoder:
         start = 16 + len(blob) + 4  # values: count, then doubles aligned to 8
         self._pad = b"\x00" * ((-start) % 8)
         self._values = struct.Struct(f"<I{len(names)}d")
-        self._head = struct.Struct("<iIQ")
+        self._head = _HEAD
         self.n = len(names)
 
     def encode(self, step: int, t: float, values) -> bytes:
