@@ -33,6 +33,7 @@ from ...control.signals import Command, Measurement
 from ...plan.model import RunPlan
 from ...security.keystore import Keystore
 from ...security.link_keys import LinkKeys
+from ..recording.audit import StepRanges, steps_key
 from ..transport import codec, wire
 from .command import parse
 from .der_keys import DerKeys
@@ -105,13 +106,18 @@ class DerNode(PlanNode):
         self.new_rejections, self.new_misses, self.new_starved = Changes(), Changes(), Changes()
 
         self.link_pubs, self.link_subs, self.link_topics = {}, {}, {}
+        #: topic -> the steps this DER published on it (its links and its command), for its final status
+        self.sent_steps: dict[str, StepRanges] = {}
+        self.link_steps: dict[int, StepRanges] = {}  # destination -> its link topic's entry of sent_steps
         for topic in plan.writes(name):
             if topic.kind == "command":
                 self.command_pub = self.publisher(topic)
+                self.command_steps = self.sent_steps[topic.name] = StepRanges()
             elif topic.kind == "alarm":
                 self.alarm_pub = self.publisher(topic)
             elif topic.kind == "link":
                 self.link_pubs[topic.link.destination] = self.publisher(topic)
+                self.link_steps[topic.link.destination] = self.sent_steps[topic.name] = StepRanges()
         for topic in plan.reads(name):
             if topic.kind == "measurement":
                 self.subscription(topic, self.on_measurement, raw=True, newest=True)
@@ -273,6 +279,7 @@ class DerNode(PlanNode):
                                                                  self.tag_keys)
             pub.publish(link.encode(parts, me, j, m.step, m.t, tag))
             self.published[j] += 1
+            self.link_steps[j].add(m.step)
 
     def report(self) -> None:
         """Log what was published per link and what was rejected, by reason (read by tests and users)."""
@@ -312,6 +319,11 @@ class DerNode(PlanNode):
                   **{f"starved_from_der{j}": n for j, n in getattr(self.controller, "starved_steps", {}).items()}}
         return Status(level, "; ".join(parts), values)
 
+    def final_values(self) -> dict[str, str]:
+        """The steps published on each link and on the command topic (what the recorders check their bags
+        against)."""
+        return {steps_key(topic): steps.text() for topic, steps in self.sent_steps.items()}
+
     # --- the step -----------------------------------------------------------------
     def try_step(self) -> None:
         m = self.measurement
@@ -338,6 +350,7 @@ class DerNode(PlanNode):
 
     def _answer(self, command: Command, t: float, telemetry) -> None:
         self.command_pub.publish(wire.encode_command(command, t, telemetry, sum(self.rejected.values())))
+        self.command_steps.add(command.step)
         if self.first_step is None:
             self.first_step = command.step
             self.get_logger().info(f"answered the plant from step {command.step}")

@@ -87,7 +87,8 @@ class Diagnostics:
     Parameters
     ----------
     node : PlanNode
-        It provides ``status()`` (its own health) and ``starting()`` (what it still waits for, or None).
+        It provides ``status()`` (its own health), ``starting()`` (what it still waits for, or None) and
+        ``final_values()`` (what only its final status says: the steps it published on each topic).
     publisher : rclpy.publisher.Publisher
         Of ``diagnostic_msgs/DiagnosticArray`` on the plan's diagnostics topic.
     period_s : float
@@ -103,6 +104,8 @@ class Diagnostics:
     def __init__(self, node, publisher, period_s: float = PERIOD_S):
         self.node, self.publisher, self.period_s = node, publisher, period_s
         self.started = time.monotonic()
+        #: which run of the node a status comes from (a process killed and restarted is a new life of its nodes)
+        self.life = str(time.time_ns())
         self.last_tick: float | None = None
         self.lateness_s = 0.0
         self.hardware_id = f"{node.plan.host_of(node.plan_name)}/{node.spec.process}"
@@ -122,7 +125,7 @@ class Diagnostics:
         """The node's status now, with what every node shares (readiness) applied."""
         status = self.node.status()
         waiting = self.node.starting()
-        status.values = {"role": self.node.spec.role, **status.values}
+        status.values = {"role": self.node.spec.role, "life": self.life, **status.values}
         if waiting is not None:
             waited = time.monotonic() - self.started
             status.values["ready"] = "false"
@@ -130,6 +133,7 @@ class Diagnostics:
             if waited >= STARTUP_GRACE_S:
                 status.level = max(status.level, WARN)
         if final:
+            status.values.update(self.node.final_values())
             status.values["final"] = "true"
             status.message = f"final: {status.message}"
         return status

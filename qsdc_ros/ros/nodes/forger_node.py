@@ -26,7 +26,8 @@ from rclpy.serialization import deserialize_message, serialize_message
 from ...control.signals import TwinPair
 from ...plan.model import RunPlan
 from ...quantum.states import qubit_state
-from ..transport import codec
+from ..recording.audit import StepRanges, steps_key
+from ..transport import codec, wire
 from .command import parse
 from .diagnostics import Status, published_key
 from .hosting import host
@@ -60,6 +61,7 @@ class ForgerNode(PlanNode):
         self.history: dict[int, bytes] = {}
         self.own: set[bytes] = set()  # digests of what we published: our subscription hears it too
         self.published = 0
+        self.sent_steps = StepRanges()  # the steps of what we published (stale replays among them)
         forged_state = qubit_state(0.5 * math.pi, self.phase)
         self.forged_pair = TwinPair(forged_state, forged_state)
         self.create_timer(0.05, self.check_ready)
@@ -73,6 +75,7 @@ class ForgerNode(PlanNode):
         self.own.add(hashlib.sha1(data).digest())
         self.pub.publish(data)
         self.published += 1
+        self.sent_steps.add(wire.step_of(data))
 
     def on_genuine(self, data: bytes) -> None:
         if hashlib.sha1(data).digest() in self.own:
@@ -101,6 +104,10 @@ class ForgerNode(PlanNode):
                               f"packets on {self.topic}", values={"attack": self.kind, "link": f"{self.source}>"
                               f"{self.destination}", "packets_published": self.published,
                               published_key(self.destination): self.published})
+
+    def final_values(self) -> dict[str, str]:
+        """The steps of the packets it published (the link's recorders check their bags against them too)."""
+        return {steps_key(self.topic): self.sent_steps.text()}
 
     def report(self) -> None:
         self.get_logger().info(f"{self.kind}: published {self.published} packets on {self.topic}")

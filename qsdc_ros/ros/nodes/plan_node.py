@@ -166,6 +166,12 @@ class PlanNode(Node):
         """The node's health over the last period (see :mod:`.diagnostics` for what the levels mean)."""
         return Status(message="running")
 
+    def final_values(self) -> dict[str, str]:
+        """What only the node's final status says (its values, as text): a writer of topics with steps lists the
+        steps it published on each (:func:`~qsdc_ros.ros.recording.audit.steps_key`), what the recorders check
+        their bags against."""
+        return {}
+
     def starting(self) -> str | None:
         """What the node still waits for before it can work, as a phrase (None once it works)."""
         if self.ready:

@@ -26,6 +26,7 @@ from ...engine.result import RunResult, TelemetryLog
 from ...plan.model import RunPlan
 from ...plan.run_end import RunEnd
 from ...security.key_exchange import refused_line, settle
+from ..recording.audit import StepRanges, steps_key
 from ..transport import wire
 from .command import parse
 from .diagnostics import ERROR, OK, WARN, Status
@@ -66,13 +67,19 @@ class PlantNode(PlanNode):
             raise ValueError(f"the plan's DERs {planned} are not the scenario's {self.ids}")
         self.expect = {plan.ready_token(n) for n in plan.announcers()}
         self.measurement_pubs = {}
+        #: topic -> the steps published on it (measurements, states, clock), for the final status
+        self.sent_steps: dict[str, StepRanges] = {}
+        self.measurement_steps: dict[int, StepRanges] = {}  # DER -> its measurement topic's entry of sent_steps
         for topic in plan.writes(name):
             if topic.kind == "measurement":
                 self.measurement_pubs[topic.der] = self.publisher(topic)
+                self.measurement_steps[topic.der] = self.sent_steps[topic.name] = StepRanges()
             elif topic.kind == "clock":
                 self.clock_pub = self.publisher(topic)
+                self.clock_steps = self.sent_steps[topic.name] = StepRanges()
             elif topic.kind == "state":
                 self.state_pub = self.publisher(topic)
+                self.state_steps = self.sent_steps[topic.name] = StepRanges()
             elif topic.kind == "run_end":
                 self.run_end_pub = self.publisher(topic)
         callbacks = {"command": (self.on_command, True), "ready": (self.on_announcement, False),
@@ -232,6 +239,12 @@ class PlantNode(PlanNode):
     def _publish_state(self, step: int) -> None:
         row = self.plant.last_row()
         self.state_pub.publish(self.state_encoder.encode(step, row[0], row))
+        self.state_steps.add(step)
+
+    def final_values(self) -> dict[str, str]:
+        """The steps published on every measurement topic, the plant state and the clock (what the run recorder
+        checks its bag against)."""
+        return {steps_key(topic): steps.text() for topic, steps in self.sent_steps.items()}
 
     def run(self, executor, stop, progress=None) -> RunResult | None:
         """Wait for every expected node, then step the scenario to its end.
@@ -255,8 +268,10 @@ class PlantNode(PlanNode):
             measurements = self.plant.measurements(step)
             t = step * dt
             self.clock_pub.publish(wire.encode_clock(t))
+            self.clock_steps.add(step)
             for i, m in measurements.items():
                 self.measurement_pubs[i].publish(wire.encode_measurement(m))
+                self.measurement_steps[i].add(step)
             waiting = [i for i in self.ids if self.answering[i]]
             self.pending = set(waiting)  # on_command takes each DER out as it answers: an O(1) test per callback
             spin_until(executor, lambda: not self.pending, self.timeout, stop, slice_s=0.02)
