@@ -12,6 +12,7 @@ from rclpy.serialization import serialize_message
 from qsdc_ros.control.signals import TwinPair
 from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.ros.transport import codec
+from qsdc_ros.ros.recording.audit import Held, StepRanges, step_readers
 from qsdc_ros.ros.recording.errors import IncompleteRecording, NotARecording
 from qsdc_ros.ros.recording.bag_dir import BagWriter, bag_files, bag_root, sibling
 from qsdc_ros.ros.recording.mcap_reader import Recording
@@ -29,11 +30,13 @@ def packet(step: int) -> bytes:
     return serialize_message(codec.encode_channel_packet(TwinPair(rho, rho), 1, 2, step, 0.01 * step))
 
 
-def write(bag, steps: int, start_ns: int = 1_000_000_000, close: bool = True) -> BagWriter:
-    writer = BagWriter(bag, [(t, TYPE) for t in LINKS], qos_yaml(LOCKSTEP), {"role": "test"})
+def write(bag, steps: int, start_ns: int = 1_000_000_000, close: bool = True, held=None, skip=()) -> BagWriter:
+    """A bag of ``steps`` steps of both links (but the (topic, step) pairs of ``skip``), telling ``held``."""
+    writer = BagWriter(bag, [(t, TYPE) for t in LINKS], qos_yaml(LOCKSTEP), {"role": "test"}, held=held)
     for step in range(steps):
         for k, topic in enumerate(LINKS):
-            writer.add(topic, packet(step), start_ns + 10_000_000 * step + k)
+            if (topic, step) not in skip:
+                writer.add(topic, packet(step), start_ns + 10_000_000 * step + k)
     if close:
         writer.close()
     return writer
@@ -127,39 +130,41 @@ def test_what_is_not_a_recording_gets_one_clear_line(tmp_path, capsys):
 
 
 def test_a_recording_that_lacks_packets_its_writers_published_is_not_complete(tmp_path):
-    """The eavesdropper checks her bag against the writers' final counts: a recording short of what they sent
-    says so (``missing``), closed cleanly or not, and rosbags still opens it; a writer that never sent its final
-    count leaves its topic unverified, not missing."""
+    """A recorder audits its bag (the steps it holds against those its writers' final statuses list) into the
+    bag's ``qsdc_audit`` record: a recording short of what they sent says so (``missing``, and which steps and
+    why), and rosbags still opens it; a writer that never sent its final status leaves its topic unverified, not
+    missing."""
     from rosbags.rosbag2 import Reader
 
-    from qsdc_ros.plan import build_plan
-    from qsdc_ros.ros.nodes.diagnostics import published_key
-    from qsdc_ros.ros.nodes.eavesdropper_node import missing_packets
+    from qsdc_ros.ros.recording.audit import Reports, audit, steps_key
 
-    plan = build_plan("three-node", "qsdc")
-    links = sorted((t for t in plan.reads("eavesdropper") if t.kind == "link"), key=lambda t: t.name)
-    counts = {t.name: 100 for t in links}
-    reported = {f"der{i}": {"final": "true", **{published_key(j): "100" for j in (1, 2, 3) if j != i}}
-                for i in (1, 2, 3)}
-    assert missing_packets(links, reported, counts) == ({}, [])
-    counts["/qsdc/channel/der3_to_der1"] = 3  # 97 of der3's packets to der1 never reached her
-    reported["der2"]["final"] = "false"  # der2 was killed: its last status is not final
-    missing, unverified = missing_packets(links, reported, counts)
-    assert missing == {"/qsdc/channel/der3_to_der1": 97}
-    assert unverified == ["/qsdc/channel/der2_to_der1", "/qsdc/channel/der2_to_der3"]
+    def audited(bag, skip=()):
+        held = Held(step_readers({t: "link" for t in LINKS}, 0.01))
+        writer = write(bag, 5, close=False, held=held, skip=skip)
+        reports = Reports()
+        reports.take("der1", {"life": "7", "final": "true", steps_key(LINKS[0]): "0-4"})
+        reports.take("der2", {"life": "8", steps_key(LINKS[1]): "0-4"})  # killed: its last status is not final
+        held.end_life(closed=True)
+        result = audit(held, reports, {LINKS[0]: ("der1",), LINKS[1]: ("der2",)})
+        writer.close(result.record())
+        return result
 
     bag = tmp_path / "eve"
-    writer = write(bag, 5, close=False)
-    writer.close({"missing": '{"/qsdc/channel/der1_to_der2": 2}', "unverified": "[]"})
-    rec = Recording(bag)
-    assert not rec.complete and rec.missing == {"/qsdc/channel/der1_to_der2": 2}
-    assert yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]["custom_data"] == \
-        {"missing": '{"/qsdc/channel/der1_to_der2": 2}', "unverified": "[]"}
+    result = audited(bag, skip={(LINKS[0], 3)})  # der1's packet of step 3 never reached her, while she listened
+    assert result.missing() == {LINKS[0]: 1} and result.unverified() == [LINKS[1]]
+    with pytest.warns(IncompleteRecording, match=f"{LINKS[0]} lacks 1 messages its writers published "
+                                                 r"\(steps 3: dropped\)"):
+        rec = Recording(bag)
+    assert not rec.complete and rec.missing == {LINKS[0]: 1}
+    assert rec.missing_steps == {LINKS[0]: {"dropped": StepRanges.parse("3")}} and rec.unverified == [LINKS[1]]
+    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["custom_data"] == result.record()
     with Reader(bag) as reader:
-        assert reader.message_count == 10
+        assert reader.message_count == 9
     clean = tmp_path / "clean"
-    write(bag=clean, steps=5, close=False).close({"missing": "{}", "unverified": '["/qsdc/channel/der2_to_der1"]'})
-    assert Recording(clean).complete and Recording(clean).unverified == ["/qsdc/channel/der2_to_der1"]
+    assert audited(clean).summary() == ("every published message recorded (5 on 1 topic); 1 topic not checked in "
+                                        "full: no final status from der2 (killed?)")
+    assert Recording(clean).complete and Recording(clean).unverified == [LINKS[1]]
 
 
 def test_a_resumed_bag_finishes_the_killed_file_and_adds_the_next(tmp_path):
@@ -175,12 +180,19 @@ def test_a_resumed_bag_finishes_the_killed_file_and_adds_the_next(tmp_path):
         writer.add(LINKS[0], packet(step), 2_000_000_000 + step)
     killed = tmp_path / "killed" / "run"
     shutil.copytree(bag, killed)  # the directory as a SIGKILL would leave it
-    resumed = BagWriter(killed, [(t, TYPE) for t in LINKS], qos_yaml(LOCKSTEP), {"role": "test"}, resume=True)
+    readers = step_readers({t: "link" for t in LINKS}, 0.01)
+    held = Held(readers)
+    resumed = BagWriter(killed, [(t, TYPE) for t in LINKS], qos_yaml(LOCKSTEP), {"role": "test"}, resume=True,
+                        held=held)
     for step in range(40, 46):
         for k, topic in enumerate(LINKS):
             resumed.add(topic, packet(step), 3_000_000_000 + 10_000_000 * step + k)
     assert resumed.counts == {t: 16 for t in LINKS}  # the bag's counts: both files
     resumed.close()
+    held.end_life(closed=True)
+    # what the restarted recorder's audit knows of its bag: the killed file's steps, up to its last flush, and its own
+    assert [life.closed for life in held.lives] == [False, True]
+    assert held.held(LINKS[0]) == StepRanges.parse("0-9,40-45") and held.lives[1].start_ns == 3_400_000_000
     assert sorted(p.name for p in killed.glob("*.mcap")) == ["run_0.mcap", "run_1.mcap"]
     info = yaml.safe_load((killed / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert info["relative_file_paths"] == ["run_0.mcap", "run_1.mcap"] and info["message_count"] == 32
@@ -193,6 +205,11 @@ def test_a_resumed_bag_finishes_the_killed_file_and_adds_the_next(tmp_path):
     assert any("nothing recorded from" in p and "between run_0.mcap and run_1.mcap" in p for p in rec.problems)
     with Reader(killed) as reader:
         assert reader.message_count == 32 == sum(1 for _ in reader.messages())
+    # the bag read back holds what the recorder held as it wrote
+    again = rec.held(readers)
+    assert [(life.closed, life.start_ns, life.end_ns) for life in again.lives] == \
+        [(life.closed, life.start_ns, life.end_ns) for life in held.lives]
+    assert all(again.held(t) == held.held(t) for t in LINKS)
     # a writer that is not resumed replaces the bag, as before
     write(killed, 3)
     assert sorted(p.name for p in killed.glob("*.mcap")) == ["run_0.mcap"] and Recording(killed).count(LINKS[1]) == 3

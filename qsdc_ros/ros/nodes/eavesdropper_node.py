@@ -2,20 +2,17 @@
 
 She records the links (and, with BB84 link keys, the exchanges) the plan has
 her tap, as the run recorder records (:mod:`.recorder_node`). She reads
-``/diagnostics`` only to check her bag against what each writer says it
-published (its final ``published_to_der<j>`` counts): the bag's ``qsdc_audit``
-record says what it lacks. With ``intercept_resend`` in her plan entry she also
-forwards a collapsed copy of each packet on the topic its receiver reads
-instead, and, with BB84 link keys, each qubit of the attacked links' exchanges
-measured in a random basis and resent as found
-(:class:`~qsdc_ros.eve.intercept_resend.Bb84InterceptResend`, as ``qsdc keys
---intercept-resend``).
+``/diagnostics`` only to check her bag against the steps each writer says it
+published on each link (its final status): the bag's ``qsdc_audit`` record says
+what it lacks, and why (:mod:`~qsdc_ros.ros.recording.audit`). With
+``intercept_resend`` in her plan entry she also forwards a collapsed copy of
+each packet on the topic its receiver reads instead, and, with BB84 link keys,
+each qubit of the attacked links' exchanges measured in a random basis and
+resent as found (:class:`~qsdc_ros.eve.intercept_resend.Bb84InterceptResend`,
+as ``qsdc keys --intercept-resend``).
 """
 
 from __future__ import annotations
-
-import json
-import struct
 
 from qsdc_msgs.msg import ChannelPacket
 from rclpy.serialization import deserialize_message
@@ -25,52 +22,17 @@ from ...security.der_exchange import ExchangeRejected
 from ...eve.intercept_resend import ATTACKERS, Bb84InterceptResend
 from ..transport import bb84_codec, codec
 from .command import parse
-from .diagnostics import published_key
 from .hosting import host
 from .recorder_node import RecorderNode
 
-#: the step of a channel or classical packet in its CDR bytes (after the 4-byte header and the 8-byte stamp)
-STEP = struct.Struct("<Q")
 #: the kinds of topics she forwards with intercept-resend (the classical exchange messages she only reads: their
 #: tags stop her changing them)
 FORWARDED = ("link", "bb84_qubits")
 
 
-def missing_packets(links, reported: dict, counts: dict) -> tuple[dict[str, int], list[str]]:
-    """Check a recording of link topics against what their writers said they published.
-
-    Parameters
-    ----------
-    links : list of TopicSpec
-        The recorded link topics (each with its writer nodes and its link).
-    reported : dict
-        Writer node -> the values of its latest /diagnostics status (``final`` "true" on its last one).
-    counts : dict
-        Topic -> messages recorded.
-
-    Returns
-    -------
-    missing : dict
-        Topic -> messages published but not recorded (only topics that lack some).
-    unverified : list of str
-        Topics with a writer that sent no final status with its count (a killed process): not checked.
-    """
-    missing, unverified = {}, []
-    for topic in links:
-        key = published_key(topic.link.destination)
-        finals = [reported.get(w, {}) for w in topic.writers]
-        if not all(f.get("final") == "true" and key in f for f in finals):
-            unverified.append(topic.name)
-            continue
-        short = sum(int(f[key]) for f in finals) - counts.get(topic.name, 0)
-        if short > 0:
-            missing[topic.name] = short
-    return missing, sorted(unverified)
-
-
 class EavesdropperNode(RecorderNode):
     """The eavesdropper of a run plan: a :class:`~.recorder_node.RecorderNode` of the topics she taps, who audits
-    her bag against the writers' counts and, with ``intercept_resend``, forwards what she measured.
+    her bag against the steps the writers list and, with ``intercept_resend``, forwards what she measured.
 
     Parameters are those of :class:`~.recorder_node.RecorderNode`.
     """
@@ -78,55 +40,26 @@ class EavesdropperNode(RecorderNode):
     def __init__(self, context, plan: RunPlan, name: str, path, scenario=None, flush_period: float = 1.0,
                  resume: bool = False):
         super().__init__(context, plan, name, path, scenario, flush_period, resume)
-        self.reported: dict[str, dict[str, str]] = {}  # writer node -> its latest status values
-        self.steps: dict[str, tuple[int, int]] = {}  # link topic -> the first and last step recorded
         for t in plan.reads(name):
             if t.kind == "diagnostics":
-                self.subscription(t, self.on_status)
+                self.subscription(t, self.take_statuses)
         self.interceptor, self.forward_pubs = None, {}
-        self.held: list[tuple[str, bytes]] = []  # what came to forward before her publishers had their readers
+        self.held_back: list[tuple[str, bytes]] = []  # what came to forward before her publishers had readers
         if self.spec.intercept_resend:
             self._enable_intercept_resend(plan, self.recorded)
 
     def on_data(self, topic: str, data: bytes) -> None:
-        """Record one raw message of ``topic`` and the step it carries; with intercept-resend also forward her
-        collapsed copy."""
+        """Record one raw message of ``topic``; with intercept-resend also forward her collapsed copy."""
         super().on_data(topic, data)
-        if len(data) >= 20:  # the step of a link packet (CDR: header, stamp, then the step)
-            step = STEP.unpack_from(data, 12)[0]
-            first, last = self.steps.get(topic, (step, step))
-            self.steps[topic] = (min(first, step), max(last, step))
         if topic in self.forward_pubs:
             if self.ready:
                 self.forward(topic, data)
             else:  # a BB84 exchange may start before she is ready; its receiver would miss what she sent now
-                self.held.append((topic, data))
-
-    def on_status(self, msg) -> None:
-        """A node's status: keep its counts, the final one over any earlier one."""
-        for status in msg.status:
-            values = {kv.key: kv.value for kv in status.values}
-            if self.reported.get(status.name, {}).get("final") != "true":
-                self.reported[status.name] = values
-
-    def audit(self) -> dict[str, str]:
-        """What the recording lacks of what its writers said they published: ``missing`` (JSON, topic ->
-        messages), ``unverified`` (JSON, the topics whose writers sent no final status: a killed process) and,
-        where the kernel says, ``udp_drops`` (datagrams her process's sockets dropped: why packets went missing,
-        see :mod:`~qsdc_ros.ros.transport.udp_sockets`)."""
-        links = [t for t in self.plan.reads(self.plan_name) if t.kind == "link" and t.name in self.writer.counts]
-        missing, unverified = missing_packets(links, self.reported, self.writer.counts)
-        steps = {t: list(self.steps[t]) for t in missing if t in self.steps}  # what she has of those: first, last
-        audit = {"missing": json.dumps(missing, sort_keys=True), "unverified": json.dumps(unverified),
-                 "recorded_steps": json.dumps(steps, sort_keys=True)}
-        drops = self.udp_drops()
-        if drops is not None:
-            audit["udp_drops"] = str(drops)
-        return audit
+                self.held_back.append((topic, data))
 
     def on_ready(self) -> None:
         """Forward what she held back while her publishers were not matched yet."""
-        held, self.held = self.held, []
+        held, self.held_back = self.held_back, []
         for topic, data in held:
             self.forward(topic, data)
 

@@ -7,8 +7,12 @@ so ``ros2 bag``, Foxglove and ``rosbags`` open it. The bag is flushed every
 last flush; on SIGINT or SIGTERM it first records what is still queued
 (``finish``), then closes the file cleanly. Subscriptions keep all samples
 (``RECORDING`` QoS), so a recorder that falls behind catches up instead of
-losing the oldest. The eavesdropper (:mod:`.eavesdropper_node`) is a recorder
-of the channel links.
+losing the oldest. When it closes its bag it checks it against what the writers
+of its topics with steps (measurements, commands, plant states, ``/clock``)
+list in their final ``/diagnostics`` statuses, over every file of the bag, and
+writes what it lacks, and why, into the bag's ``qsdc_audit`` record
+(:mod:`~qsdc_ros.ros.recording.audit`). The eavesdropper
+(:mod:`.eavesdropper_node`) is a recorder of the channel links.
 """
 
 from __future__ import annotations
@@ -17,9 +21,13 @@ import json
 import time
 from pathlib import Path
 
+from rclpy.serialization import deserialize_message
+
 from ...plan.model import STOP_STAGE, RunPlan
 from ..live.live_view import LiveView
+from ..recording.audit import DROPPED, STEP_KINDS, Audit, Held, Reports, audit, step_readers
 from ..recording.bag_dir import BagWriter
+from ..transport.message_types import message_class
 from ..transport.qos import LOCKSTEP, qos_yaml
 from ..transport.udp_sockets import dropped_datagrams
 from .command import parse
@@ -56,8 +64,18 @@ class RecorderNode(PlanNode):
         self.scenario = scenario or plan.load_scenario()
         # the run's end is for the node's process (PlanNode hears it), not a topic of the recording
         self.recorded = sorted(plan.records(name), key=lambda t: t.name)
+        #: what the writers said on /diagnostics (this recorder's, and what earlier files of its bag hold), what
+        #: the bag holds of each topic with steps, and those topics with their writers: what its audit checks
+        self.reports = Reports()
+        self.checked = {t.name: t.writers for t in self.recorded if t.kind in STEP_KINDS}
+        statuses = [t for t in self.recorded if t.kind == "diagnostics"]
+        self._status_topic = statuses[0].name if statuses else None
+        self._status_type = message_class(statuses[0].type) if statuses else None
+        self.held = Held(step_readers({t.name: t.kind for t in self.recorded}, self.scenario.settings["dt"]),
+                         also=self._statuses_in if statuses else None)
+        self.audit_result: Audit | None = None
         self.writer = BagWriter(path, [(t.name, t.type) for t in self.recorded], qos_yaml(LOCKSTEP), self.metadata(),
-                                resume=resume)
+                                resume=resume, held=self.held)
         self.subscriptions_by_topic = {
             t.name: self.subscription(t, lambda data, topic=t.name: self.on_data(topic, data), raw=True,
                                       keep_all=True) for t in self.recorded}
@@ -87,6 +105,21 @@ class RecorderNode(PlanNode):
         if out_dir is None:
             raise ValueError(f"the {plan.node(name).role} needs an output folder (--out DIR)")
         return cls(context, plan, name, Path(out_dir) / plan.node(name).file, scenario, resume=resume)
+
+    def _statuses_in(self, topic: str, data: bytes) -> None:
+        """Keep the statuses of a /diagnostics message the bag holds (the writers' final ones list what they
+        published)."""
+        if topic == self._status_topic:
+            try:
+                msg = deserialize_message(data, self._status_type)
+            except Exception:  # noqa: BLE001 - rclpy's RMWError: bytes that are not one; it says nothing then
+                return
+            self.take_statuses(msg)
+
+    def take_statuses(self, msg) -> None:
+        """The statuses of one ``DiagnosticArray``, into :attr:`reports`."""
+        for status in msg.status:
+            self.reports.take(status.name, {kv.key: kv.value for kv in status.values})
 
     def on_data(self, topic: str, data: bytes) -> None:
         """Write one raw message of ``topic`` (and serve it live)."""
@@ -170,20 +203,33 @@ class RecorderNode(PlanNode):
         """The stop signal came: what is recorded from now on was queued."""
         self.recorded_at_stop = sum(self.writer.counts.values())
 
-    def audit(self) -> dict[str, str] | None:
-        """What the recording lacks of what its writers said they published (``missing``, JSON topic -> messages,
-        and more), for the bag's ``qsdc_audit`` record; None when the node does not check."""
-        return None
+    def audit(self) -> dict[str, str]:
+        """What the bag (every file of it, this one about to close cleanly) lacks of what its writers' final
+        statuses list, and why, for its ``qsdc_audit`` record (:meth:`~qsdc_ros.ros.recording.audit.Audit.record`;
+        with ``udp_drops`` where the kernel says: datagrams its process's sockets dropped, see
+        :mod:`~qsdc_ros.ros.transport.udp_sockets`); the result is kept in :attr:`audit_result`."""
+        self.held.end_life(closed=True)
+        self.audit_result = audit(self.held, self.reports, self.checked)
+        record = self.audit_result.record()
+        drops = self.udp_drops()
+        if drops is not None:
+            record["udp_drops"] = str(drops)
+        return record
 
     def close(self) -> None:
-        """Finish the MCAP file (summary and footer, and the audit of what it lacks, if any) and the bag's
-        metadata; stop serving the live view."""
-        audit = self.audit()
-        if audit is not None and audit["missing"] != "{}":
-            self.get_logger().error(f"the recording lacks packets its writers published: {audit['missing']} "
-                                    f"(recorded steps, first and last: {audit['recorded_steps']})"
-                                    + self._drops_phrase())
-        self.writer.close(audit)
+        """Finish the MCAP file (summary and footer, and the audit of what it lacks) and the bag's metadata; stop
+        serving the live view."""
+        record = self.audit()
+        result = self.audit_result
+        if result.count(DROPPED):
+            self.get_logger().error(f"the recording lacks messages its writers published: {result.summary()}: "
+                                    + "; ".join(result.lines(most=4)[:20]) + self._drops_phrase())
+        elif result.lost:
+            self.get_logger().warning(f"the recording lacks messages its writers published: {result.summary()}: "
+                                      + "; ".join(result.lines(most=4)[:20]))
+        else:
+            self.get_logger().info(f"audit of {self.writer.directory}: {result.summary()}")
+        self.writer.close(record)
         if self.live is not None:
             self.live.close()
 

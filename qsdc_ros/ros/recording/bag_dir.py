@@ -32,6 +32,7 @@ import yaml
 from ...spec.errors import ScenarioError, one_line
 from ...spec.reader import load_yaml
 from ..transport.message_types import type_hash
+from .audit import Held
 from .errors import NoRecording, NotARecording
 from .mcap_writer import RosbagMcapWriter, finish_killed
 
@@ -81,11 +82,15 @@ class BagWriter:
     resume : bool
         Add a file to the bag already in ``directory`` (its writer was killed and this one restarted in the
         same run) instead of replacing it; without a readable bag there, start one.
+    held : Held, optional
+        Told every message the bag holds, a life per file: those of the files before this one (a resumed bag)
+        as they are read, then each one written (what a recorder's audit checks against its writers).
     """
 
     def __init__(self, directory, topics: list[tuple[str, str]], qos_yaml: str, metadata: dict | None = None,
-                 resume: bool = False):
+                 resume: bool = False, held: Held | None = None):
         self.directory = Path(directory)
+        self.held = held
         #: the files written before this one (a resumed bag), their message counts per topic and first time
         self.earlier: list[dict] = []  # their entries of the metadata's ``files``
         self.earlier_counts: dict[str, int] = {}
@@ -96,6 +101,8 @@ class BagWriter:
         else:
             _clear(self.directory)
         self.path = self.directory / file_name(self.directory, len(self.earlier))
+        if held is not None:
+            held.new_life()
         self.mcap = RosbagMcapWriter(self.path, topics, qos_yaml, metadata)
         self.types = dict(topics)
         self.qos = yaml.safe_load(qos_yaml)
@@ -117,13 +124,17 @@ class BagWriter:
             return
         names = [n for n in (Path(f).name for f in info["relative_file_paths"]) if (self.directory / n).is_file()]
         for name in names:
-            held = finish_killed(self.directory / name)
-            first, last = held.first_ns or 0, held.last_ns or 0
+            if self.held is not None:
+                self.held.new_life()
+            found = finish_killed(self.directory / name, None if self.held is None else self.held.message)
+            if self.held is not None:
+                self.held.end_life(found.finished is None)
+            first, last = found.first_ns or 0, found.last_ns or 0
             self.earlier.append({"path": name, "starting_time": {"nanoseconds_since_epoch": first},
-                                 "duration": {"nanoseconds": last - first}, "message_count": held.total})
-            for topic, n in held.counts.items():
+                                 "duration": {"nanoseconds": last - first}, "message_count": found.total})
+            for topic, n in found.counts.items():
                 self.earlier_counts[topic] = self.earlier_counts.get(topic, 0) + n
-            if held.first_ns is not None:
+            if found.first_ns is not None:
                 self.first_ns = first if self.first_ns is None else min(self.first_ns, first)
                 self.earlier_last_ns = last if self.earlier_last_ns is None else max(self.earlier_last_ns, last)
 
@@ -139,6 +150,8 @@ class BagWriter:
     def add(self, topic: str, data: bytes, log_time_ns: int) -> None:
         """Write one serialized message of ``topic`` received at ``log_time_ns`` (ns since the epoch)."""
         self.mcap.add(topic, data, log_time_ns)
+        if self.held is not None:
+            self.held.message(topic, data, log_time_ns)
         if self._own_first_ns is None:
             self._own_first_ns = log_time_ns
         if self.first_ns is None or log_time_ns < self.first_ns:

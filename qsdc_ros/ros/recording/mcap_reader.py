@@ -20,6 +20,7 @@ from mcap.stream_reader import StreamReader, breakup_chunk
 
 from ...spec.errors import one_line
 from ..transport.message_types import message_class
+from .audit import Held, StepRanges
 from .bag_dir import bag_contents
 from .errors import IncompleteRecording, NotAnMcapFile, NotARecording
 from .mcap_writer import AUDIT_RECORD, INCOMPLETE_RECORD, MCAP_MAGIC
@@ -207,8 +208,14 @@ class Recording:
         The ``qsdc_run`` metadata record, if any.
     missing : dict
         Topic -> messages its writers published that the recording lacks (from the ``qsdc_audit`` record).
+    missing_steps : dict
+        Topic -> reason -> the steps (:class:`~.audit.StepRanges`) of those messages (from the same record;
+        the reasons of :data:`~.audit.REASONS`).
     unverified : list of str
-        Topics whose writers never reported their final counts (a killed process): not checked.
+        Topics with a writer that never reported its final status (a killed process): not checked in full.
+    lives : list of (int, int, bool)
+        Per file read, the messages it gave (from, to: indices into :attr:`messages`) and whether it was closed
+        cleanly (read to its footer, intact, not finished by a restarted recorder).
     gaps : list of (int, int)
         In a bag of several files (a recorder killed and restarted), the times (ns since the epoch) of the last
         message of each file and the first of the next: nothing was recorded in between.
@@ -228,12 +235,15 @@ class Recording:
         self.metadata: dict[str, str] = {}
         self.messages: list[tuple[Channel, Message]] = []
         self.missing: dict[str, int] = {}
+        self.missing_steps: dict[str, dict[str, StepRanges]] = {}
         self.unverified: list[str] = []
         self.gaps: list[tuple[int, int]] = []
+        self.lives: list[tuple[int, int, bool]] = []
         spans = []
         for file in self.files:
             before = len(self.messages)
-            self._read(file)
+            clean = self._read(file)
+            self.lives.append((before, len(self.messages), clean))
             times = [m.log_time for _, m in self.messages[before:]]
             if times:
                 spans.append((file, min(times), max(times)))
@@ -249,7 +259,8 @@ class Recording:
         for problem in self.problems:
             warnings.warn(problem, IncompleteRecording, stacklevel=2)
 
-    def _read(self, file: Path) -> None:
+    def _read(self, file: Path) -> bool:
+        """Read one file into the recording; whether it was closed cleanly."""
         try:
             fh = open(file, "rb")
         except OSError as exc:
@@ -271,7 +282,9 @@ class Recording:
                                   f"or whose types it does not, are left out")
         self.messages += known
         self.metadata = self.metadata or found.metadata
+        clean = not found.problems
         self.problems += [one_line(f"{file}: {p}") for p in found.problems + self._audit(found.audit)]
+        return clean
 
     def _audit(self, audit: dict) -> list[str]:
         """The recorder's audit of one file: what it lacks, as problems (and :attr:`missing`, :attr:`unverified`)."""
@@ -279,14 +292,36 @@ class Recording:
             return []
         try:
             missing = {str(k): int(v) for k, v in json.loads(audit.get("missing", "{}")).items()}
-            self.unverified += [str(t) for t in json.loads(audit.get("unverified", "[]"))]
-            steps = json.loads(audit.get("recorded_steps", "{}"))
+            unverified = [str(t) for t in json.loads(audit.get("unverified", "[]"))]
+            why = {str(t): {str(r): StepRanges.parse(s) for r, s in reasons.items()}
+                   for t, reasons in json.loads(audit.get("missing_steps", "{}")).items()}
+            steps = json.loads(audit.get("recorded_steps", "{}"))  # what bags before the step audit said
         except (ValueError, TypeError, AttributeError) as exc:
             return [f"its {AUDIT_RECORD} record is unreadable ({exc.__class__.__name__}): not known to be whole"]
         self.missing.update(missing)
-        return [f"{topic} lacks {n} messages its writers published" +
-                (f" (it holds steps {steps[topic][0]}-{steps[topic][1]})" if topic in steps else "")
+        self.missing_steps.update(why)
+        self.unverified += unverified
+
+        def said(topic: str) -> str:
+            if topic in why:
+                return " (" + "; ".join(f"steps {r.text(', ', 4)}: {reason}" for reason, r in why[topic].items()) + ")"
+            if topic in steps:
+                return f" (it holds steps {steps[topic][0]}-{steps[topic][1]})"
+            return ""
+
+        return [f"{topic} lacks {n} messages its writers published{said(topic)}"
                 for topic, n in sorted(missing.items())]
+
+    def held(self, readers: dict, also=None) -> Held:
+        """What the recording holds of its topics with steps, file by file (:class:`~.audit.Held`: ``readers``
+        read each topic's step, ``also`` sees every message)."""
+        held = Held(readers, also)
+        for first, end, clean in self.lives:
+            held.new_life()
+            for channel, message in self.messages[first:end]:
+                held.message(channel.topic, message.data, message.log_time)
+            held.end_life(clean)
+        return held
 
     def topics(self) -> dict[str, str]:
         """topic -> type name."""

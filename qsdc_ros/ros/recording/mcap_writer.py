@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
@@ -107,9 +108,9 @@ class FileHeld:
         return sum(self.counts.values())
 
 
-def finish_killed(path) -> FileHeld:
+def finish_killed(path, each: Callable[[str, bytes, int], None] | None = None) -> FileHeld:
     """Count what an MCAP file holds and, if its writer was killed, finish it as far as it is intact, so every
-    reader opens it.
+    reader opens it; ``each(topic, data, log time in ns)`` is called with every message it keeps, in file order.
 
     A killed writer's file is cut after its last intact record (the writer's last flush: what follows is a chunk
     it was writing) and ended with a ``qsdc_incomplete`` metadata record saying so, a data end and a footer
@@ -127,6 +128,8 @@ def finish_killed(path) -> FileHeld:
             held.counts[topic] = held.counts.get(topic, 0) + 1
             held.first_ns = record.log_time if held.first_ns is None else min(held.first_ns, record.log_time)
             held.last_ns = record.log_time if held.last_ns is None else max(held.last_ns, record.log_time)
+            if each is not None:
+                each(topic, record.data, record.log_time)
 
     with open(path, "r+b") as fh:
         fh.seek(max(0, size - len(MCAP_MAGIC) - 29))
