@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from qsdc_ros.ros.recording.audit import DOWN, DROPPED, LATE, Held, StepRanges, classify, windows
 from testbed.netns import LinkShape, TestNetwork, ros_env
 
 #: the kinds of faults, in the order the report lists them
@@ -464,28 +465,15 @@ def step_times(held: dict[str, dict[int, int]]) -> tuple[np.ndarray, np.ndarray]
 
     ``held`` is topic -> {step: log time (ns)}: the eavesdropper's links and the run recorder's plant states
     (its state k is published as step k begins), each recorder timing the steps while the other was down; a
-    step's time is at most any later step's."""
-    first: dict[int, int] = {}
-    for steps in held.values():
-        for k, t in steps.items():
-            if t < first.get(k, t + 1):
-                first[k] = t
-    keys = np.array(sorted(first), float)
-    times = np.array([first[int(k)] for k in keys], float)
-    # step k is published before step k + 1 begins: a step's time is at most any later step's (a restarted
-    # recorder is handed a writer's unacknowledged samples late, all at once)
-    return keys, np.minimum.accumulate(times[::-1])[::-1]
+    step's time is at most any later step's (:meth:`~qsdc_ros.ros.recording.audit.Held.step_times`)."""
+    return Held.from_times(held).step_times()
 
 
 def listening(held: dict[int, int], gaps) -> list[tuple[float, float]]:
     """When the eavesdropper listened to one link: for each life of hers, (the log time of her first packet of
     the link, the last step she holds of it), the first life from the run's start, the last to its end (the
-    plant starts once her readers are matched and ends while she runs).
-
-    A restarted eavesdropper meets each writer at its own time, and a writer's samples from before then reach
-    her only in part (volatile durability: DDS owes a reader nothing published before it was matched): she
-    listens to a link from her first packet of it. A reliable reader gets a writer's samples in order, so a step
-    after the last one she holds of a life was still on its way when she died.
+    plant starts once her readers are matched and ends while she runs):
+    :func:`qsdc_ros.ros.recording.audit.windows`, the one definition every recorder's audit uses.
 
     Parameters
     ----------
@@ -497,23 +485,22 @@ def listening(held: dict[int, int], gaps) -> list[tuple[float, float]]:
     Returns
     -------
     list of (float, float)
-        (from, in ns; through, a step) per life, ``-inf`` and ``inf`` at the run's ends.
+        (from, in ns; through, a step) per life that holds the link, ``-inf`` and ``inf`` at the run's ends.
     """
     if not held:
         return []
-    order = sorted(held, key=held.get)
-    times = np.array([held[k] for k in order], float)
-    cuts = sorted({int(np.searchsorted(times, start)) for _end, start in gaps} - {0, len(times)})
-    edges = [0, *cuts, len(times)]
-    spans = [[times[a], float(max(order[a:b]))] for a, b in zip(edges, edges[1:])]
-    spans[0][0], spans[-1][1] = -np.inf, np.inf
-    return [tuple(s) for s in spans]
+    return [(since, through) for since, through, _ in windows(Held.from_times({"link": held}, gaps), "link")]
 
 
 def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.ndarray], gaps, cut=(),
                     killed=()) -> dict:
-    """One link's packets: published (by the plant's records), recorded, lost while the eavesdropper was down or
-    cut off from the link's writer (she did not listen to it: :func:`listening`), lost otherwise.
+    """One link's packets: published (by the plant's records), recorded, and why each missing one is missing.
+
+    Why, first by :func:`qsdc_ros.ros.recording.audit.classify` (what every recorder's audit says): her down
+    time (``reader down``: published while she had no life, or after the last step she holds of a life),
+    published before she met the writer again (``reader matched late``), or published while she listened to
+    the link (:func:`listening`); of those, lost while a partition cut her off from the writer, lost with their
+    killed writer, or lost otherwise (``dropped``: a real loss).
 
     Parameters
     ----------
@@ -529,7 +516,7 @@ def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.
         Times (ns) her host and the writer's were cut apart (a partition of either): what the writer published
         then, or had on its way just before (:data:`CUT_SLACK_S`), never reached her, and the writer meets her
         again at its own time after the partition, as after her restart: a missing packet whose step happened
-        from then to her first packet of the link after the partition was lost while she was cut off.
+        from then to her first packet of the link after it was lost while she was cut off.
     killed : list of int
         Times (ns) the harness told the writer's host to SIGKILL its process (carried out from the host's
         control file a moment later): what it had on its way then (:data:`CUT_SLACK_S` either side), a frame
@@ -539,34 +526,39 @@ def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.
     -------
     dict
         ``published`` (the published steps and those she holds), ``recorded``, ``unanswered`` (held, of a
-        step not among the published: its writer was killed before it answered the plant), ``lost_while_down``,
-        ``lost_while_cut_off``, ``lost_with_writer`` and ``lost_otherwise`` (counts), ``lost_otherwise_steps``
-        (the first 20).
+        step not among the published: its writer was killed before it answered the plant), ``lost_while_down``
+        (reader down or matched late), ``lost_matched_late`` (of them, matched late), ``lost_while_cut_off``,
+        ``lost_with_writer`` and ``lost_otherwise`` (counts), ``lost_otherwise_steps`` (the first 20) and
+        ``missing`` (reason -> the steps, as :meth:`~qsdc_ros.ros.recording.audit.StepRanges.text`).
     """
     published = np.asarray(published, int)
     keys = np.fromiter(held, int, len(held))
-    missing = published[~np.isin(published, keys)]
-    at = np.interp(missing, *when) if len(when[0]) else np.full(len(missing), -np.inf)
-    up = np.zeros(len(missing), bool)
-    for since, through in listening(held, gaps):
-        # at her first packet's time or before, a step may have been published before she met the writer
-        up |= (at > since) & (missing <= through)
-    cut_off = np.zeros(len(missing), bool)
+    missing = StepRanges.of(published).difference(StepRanges.of(keys))
+    why = classify(missing, Held.from_times({"link": held}, gaps), "link", when)
+    listened = why.get(DROPPED, StepRanges()).steps()
+    at = np.interp(listened, *when) if len(when[0]) else np.full(len(listened), -np.inf)
+    cut_off = np.zeros(len(listened), bool)
     times = np.sort(np.fromiter(held.values(), float, len(held)))
     for start, end in cut:
         # from a little before the partition (what was still on its way) to her first packet after it
         after = times[np.searchsorted(times, end):]
         cut_off |= (at >= start - CUT_SLACK_S * 1e9) & (at <= (after[0] if len(after) else np.inf))
-    died = np.zeros(len(missing), bool)
+    died = np.zeros(len(listened), bool)
     for t in killed:
         died |= (at >= t - CUT_SLACK_S * 1e9) & (at <= t + CUT_SLACK_S * 1e9)
-    other = up & ~cut_off & ~died
+    other = ~cut_off & ~died
     unanswered = int(np.count_nonzero(~np.isin(keys, published)))
+    down, late = len(why.get(DOWN, ())), len(why.get(LATE, ()))
+    named = {**{r: why[r] for r in (DOWN, LATE) if r in why}, "cut off": StepRanges.of(listened[cut_off]),
+             "with its killed writer": StepRanges.of(listened[~cut_off & died]),
+             DROPPED: StepRanges.of(listened[other])}
     return {"published": int(len(published)) + unanswered, "recorded": int(len(keys)), "unanswered": unanswered,
-            "lost_while_down": int(np.count_nonzero(~up)), "lost_while_cut_off": int(np.count_nonzero(up & cut_off)),
-            "lost_with_writer": int(np.count_nonzero(up & ~cut_off & died)),
+            "lost_while_down": down + late, "lost_matched_late": late,
+            "lost_while_cut_off": int(np.count_nonzero(cut_off)),
+            "lost_with_writer": int(np.count_nonzero(~cut_off & died)),
             "lost_otherwise": int(np.count_nonzero(other)),
-            "lost_otherwise_steps": [int(k) for k in missing[other][:20]]}
+            "lost_otherwise_steps": [int(k) for k in listened[other][:20]],
+            "missing": {r: s.text() for r, s in named.items() if s}}
 
 
 def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps=(), partitions=(),
@@ -588,8 +580,9 @@ def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps
     when = step_times({**held, **_steps_by_topic(rec, topics.PLANT_STATE)})
     reported, lives = reported_counts(rec)
     totals = {"published": 0, "published_reported": 0, "recorded": 0, "unanswered": 0, "lost_while_eve_down": 0,
-              "lost_while_eve_cut_off": 0, "lost_with_killed_writer": 0, "lost_otherwise": 0}
-    where, exceeds = [], []
+              "lost_while_eve_matched_late": 0, "lost_while_eve_cut_off": 0, "lost_with_killed_writer": 0,
+              "lost_otherwise": 0}
+    where, exceeds, by_link = [], [], {}
     hers = plan.host_of("eavesdropper")
     process_of = {n: p.name for p in plan.processes.values() for n in p.nodes}
     for topic in links:
@@ -606,15 +599,18 @@ def packet_accounting(plan, eve, rec, columns: dict, telemetry: dict, skip_steps
         totals["recorded"] += one["recorded"]
         totals["unanswered"] += one["unanswered"]
         totals["lost_while_eve_down"] += one["lost_while_down"]
+        totals["lost_while_eve_matched_late"] += one["lost_matched_late"]
         totals["lost_while_eve_cut_off"] += one["lost_while_cut_off"]
         totals["lost_with_killed_writer"] += one["lost_with_writer"]
         totals["lost_otherwise"] += one["lost_otherwise"]
+        if one["missing"]:
+            by_link[topic.name] = one["missing"]
         if one["lost_otherwise"]:
-            where.append(f"{topic.name}: {one['lost_otherwise']} lost while she listened, at steps "
+            where.append(f"{topic.name}: {one['lost_otherwise']} lost while she listened (dropped), at steps "
                          f"{', '.join(map(str, one['lost_otherwise_steps']))}")
         if said > one["published"] + lives.get(key, 1):
             exceeds.append(f"{topic.name}: its writer says {said}, the records show {one['published']}")
-    return {**totals, "lost_otherwise_where": where[:20], "reported_exceeds": exceeds[:20]}
+    return {**totals, "lost_otherwise_where": where[:20], "reported_exceeds": exceeds[:20], "missing_by_link": by_link}
 
 
 def packets_verdict(run, out: Path, columns: dict, eve, rec) -> tuple[bool, str, dict]:
@@ -630,10 +626,12 @@ def packets_verdict(run, out: Path, columns: dict, eve, rec) -> tuple[bool, str,
         if columns and telemetry else {"lost_otherwise": None, "reported_exceeds": ["no trajectories"]}
     text = (f"{packets.get('published')} published (by the plant's records; the DERs' own counts: "
             f"{packets.get('published_reported')}), {packets.get('recorded')} recorded, "
-            f"{packets.get('lost_while_eve_down')} lost while the eavesdropper was down, "
+            f"{packets.get('lost_while_eve_down')} lost while the eavesdropper was down (reader down, or "
+            f"{packets.get('lost_while_eve_matched_late')} of them reader matched late: published before she met "
+            f"their writer again), "
             f"{packets.get('lost_while_eve_cut_off')} while a partition cut her off from their writers, "
             f"{packets.get('lost_with_killed_writer')} on their way when their writer was killed, "
-            f"{packets.get('lost_otherwise')} lost otherwise"
+            f"{packets.get('lost_otherwise')} lost otherwise (dropped)"
             + "".join(f"; {w}" for w in packets.get("lost_otherwise_where", [])[:3])
             + "".join(f"; more reported than seen: {w}" for w in packets.get("reported_exceeds", [])[:3]))
     return packets["lost_otherwise"] == 0 and not packets["reported_exceeds"], text, packets
