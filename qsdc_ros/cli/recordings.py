@@ -11,7 +11,7 @@ from pathlib import Path
 
 from ..ros.recording.bag_dir import bag_root
 from ..ros.live.foxglove_layout import layout_text
-from ..ros.tools.health import NoDiagnostics, read_health, report
+from ..ros.tools.health import NoDiagnostics, audit_report, read_run, report
 from .arguments import add_quiet, has_links, real, scenario_of, whole
 from .errors import UsageError
 from .output import print_metrics, progress
@@ -22,8 +22,9 @@ def cmd_plot(args) -> int:
     from ..ros.tools.replot import NotARunRecording, result_from_recording  # the ROS interfaces (qsdc_msgs)
 
     notes: list[str] = []
+    audits: list = []
     try:
-        result = result_from_recording(args.bag, notes)
+        result = result_from_recording(args.bag, notes, audits)
     except (NotARunRecording, ValueError, OSError, KeyError) as exc:  # ValueError: not an MCAP file
         raise UsageError(exc) from None
     root = bag_root(args.bag)
@@ -32,6 +33,8 @@ def cmd_plot(args) -> int:
     print(f"redrew {result.scenario.name} ({result.controller}) from {args.bag}: {len(files)} files in {outdir}/")
     for note in notes:
         print(f"missing: {note}")
+    print(f"recorded: {audits[0].summary()} (qsdc health: which steps, and why)"
+          if audits[0].lost else f"recorded: {audits[0].summary()}")
     print_metrics(result.metrics)
     return 0
 
@@ -50,14 +53,18 @@ def cmd_replay(args) -> int:
 
 
 def cmd_health(args) -> int:
-    """``qsdc health``: what each node reported; 1 when one ended badly or never reported."""
+    """``qsdc health``: what each node reported and what each recording lacks; 1 when a node ended badly or never
+    reported, or a recording lacks a message it listened for."""
     try:
-        nodes, missing = read_health(args.run)
+        nodes, missing, audits = read_run(args.run)
     except (NoDiagnostics, ValueError, OSError) as exc:  # ValueError: not an MCAP file or bag
         raise UsageError(exc) from None
     text, healthy = report(nodes, missing)
+    said, whole = audit_report(audits)
     print(text)
-    return 0 if healthy else 1
+    if said:
+        print(said)
+    return 0 if healthy and whole else 1
 
 
 def cmd_layout(args) -> int:
@@ -99,8 +106,11 @@ def _replay_arguments(p) -> None:
 def _health_arguments(p) -> None:
     p.description = ("Read the /diagnostics statuses a ROS run recorded (every node publishes one a second: OK, "
                      "WARN or ERROR and why) and print, per node, where it ran, its worst and its final level, its "
-                     "last status and its first problem. Exit status 0 when every node ended OK or WARN, 1 when one "
-                     "ended in ERROR, fell silent (STALE) or never reported.")
+                     "last status and its first problem; then, per recording of the run, what it lacks of the "
+                     "messages the writers' final statuses say they published (how many, which steps and why: "
+                     "reader down, reader matched late, dropped), or that it holds every one. Exit status 0 when "
+                     "every node ended OK or WARN and no recording dropped a message, 1 otherwise (a node ended in "
+                     "ERROR, fell silent (STALE) or never reported, or a message was dropped).")
     p.add_argument("run", metavar="RUN", help="a run's output folder, its recorder's bag (DIR/run) or an .mcap file")
     p.set_defaults(func=cmd_health)
 

@@ -1,9 +1,12 @@
-"""``qsdc health``: what the nodes of a run said on ``/diagnostics``, summarised per node.
+"""``qsdc health``: what the nodes of a run said on ``/diagnostics``, summarised per node, and what each recording
+lacks of what they published.
 
 Reads the run recorder's bag (every node's statuses, once a second) and,
 when the run's ``plan.yaml`` is beside it, the plan's node list, so a node
 that never reported shows too. A node whose statuses stop well before the end
-of the recording without a final one (a killed process) counts as STALE.
+of the recording without a final one (a killed process) counts as STALE. Each
+recording of the run is then checked, from its files, against the steps the
+writers' final statuses list (:mod:`.bag_audit`).
 """
 
 from __future__ import annotations
@@ -16,7 +19,9 @@ from ...plan import topics as names
 from ...plan.build import FILES
 from ..nodes.diagnostics import ERROR, LEVEL_NAMES, OK, PERIOD_S, STALE, WARN, level_of
 from ..recording.bag_dir import bag_root
+from ..recording.audit import DROPPED, Audit, Reports
 from ..recording.mcap_reader import Recording
+from .bag_audit import audit_lines, audit_run, take_statuses
 
 #: a node silent for this many periods before the recording ends, without a final status, is STALE
 STALE_PERIODS = 5
@@ -84,14 +89,24 @@ def read_health(path) -> tuple[dict[str, NodeHealth], list[str]]:
     NoDiagnostics
         The recording has no /diagnostics topic.
     """
+    nodes, missing, _ = read_run(path, audits=False)
+    return nodes, missing
+
+
+def read_run(path, audits: bool = True) -> tuple[dict[str, NodeHealth], list[str], list[tuple[Path, Audit]]]:
+    """:func:`read_health`, and with ``audits`` what each recording of the run lacks of what its writers
+    published ((bag, :class:`~qsdc_ros.ros.recording.audit.Audit`) each, the run recorder's first:
+    :func:`~.bag_audit.audit_run`)."""
     bag, plan_path = recording_of(path)
     recording = Recording(bag)
     if names.DIAGNOSTICS not in recording.topics():
         raise NoDiagnostics(f"{bag} has no {names.DIAGNOSTICS}; give the run recorder's bag (DIR/run) or the run "
                             f"folder")
     nodes: dict[str, NodeHealth] = {}
+    reports = Reports()
     start = end = None
     for _topic, msg in recording.decoded([names.DIAGNOSTICS]):
+        take_statuses(reports, msg)
         stamp = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         start = stamp if start is None else min(start, stamp)
         end = stamp if end is None else max(end, stamp)
@@ -121,7 +136,7 @@ def read_health(path) -> tuple[dict[str, NodeHealth], list[str]]:
                    {t.name for t in plan.writes(n)}]
         order = {n: k for k, n in enumerate(plan.nodes)}
         nodes = dict(sorted(nodes.items(), key=lambda item: order.get(item[0], len(order))))
-    return nodes, missing
+    return nodes, missing, audit_run(bag, reports, recording) if audits else []
 
 
 def report(nodes: dict[str, NodeHealth], missing: list[str]) -> tuple[str, bool]:
@@ -147,6 +162,12 @@ def report(nodes: dict[str, NodeHealth], missing: list[str]) -> tuple[str, bool]
     lines.append(f"{len(nodes)} nodes reported on {names.DIAGNOSTICS}; at the end: {tally}"
                  + (f"; {len(missing)} never reported" if missing else ""))
     return "\n".join(lines), healthy
+
+
+def audit_report(audits: list[tuple[Path, Audit]]) -> tuple[str, bool]:
+    """Per recording, what it lacks of what its writers published (:func:`~.bag_audit.audit_lines`); False when
+    any recording lacks a message it listened for (``dropped``: a real loss)."""
+    return "\n".join(audit_lines(audits)), not any(a.count(DROPPED) for _bag, a in audits)
 
 
 def summary_line(path) -> str:

@@ -12,9 +12,11 @@ from ...engine.result import RunResult, TelemetryLog
 from ...plan import topics as topic_names
 from ...spec.errors import one_line
 from ...scenario.loader import SCENARIO_DIR, load_scenario
+from ..recording.audit import Reports
 from ..recording.errors import NotARecording
 from ..recording.mcap_reader import Recording
 from ..transport.codec import decode_telemetry
+from .bag_audit import audit_recording, run_recordings, take_statuses
 from .gaps import gap_lines
 
 
@@ -53,11 +55,13 @@ def scenario_of(meta: dict, source="the recording"):
         return load_scenario(str(path), settings)
 
 
-def result_from_recording(path, notes: list | None = None) -> RunResult:
+def result_from_recording(path, notes: list | None = None, audits: list | None = None) -> RunResult:
     """The RunResult of the run a run recorder's recording holds (the bag directory ``run`` or its MCAP).
 
     ``notes``, if given, gets one line per run of plant states the recording lacks (its recorder's down times,
-    :func:`~.gaps.gap_lines`): those steps are not in the result."""
+    :func:`~.gaps.gap_lines`): those steps are not in the result. ``audits``, if given, gets what the recording
+    lacks of what its writers published (an :class:`~qsdc_ros.ros.recording.audit.Audit`, from its files and
+    the writers' final statuses on its /diagnostics)."""
     recording = Recording(path)
     if topic_names.PLANT_STATE not in recording.topics():
         raise NotARunRecording(f"{path} has no {topic_names.PLANT_STATE}; give the run recorder's file "
@@ -68,8 +72,11 @@ def result_from_recording(path, notes: list | None = None) -> RunResult:
     rows, names = {}, None
     telemetry = TelemetryLog(scenario.der_ids)
     logged: dict[int, int] = {}
+    reports = Reports()
     for topic, msg, log_time in recording.decoded(log_time=True):
-        if topic == topic_names.PLANT_STATE:
+        if topic == topic_names.DIAGNOSTICS:
+            take_statuses(reports, msg)
+        elif topic == topic_names.PLANT_STATE:
             names = list(msg.names)
             rows[int(msg.step)] = list(msg.values)
             logged[int(msg.step)] = log_time
@@ -79,6 +86,8 @@ def result_from_recording(path, notes: list | None = None) -> RunResult:
         raise NotARunRecording(one_line(f"{path}: not one {topic_names.PLANT_STATE} message could be read"))
     if notes is not None:
         notes += gap_lines(recording, {topic_names.PLANT_STATE: logged}, "plant state")
+    if audits is not None:
+        audits.append(audit_recording(recording, reports, run_recordings(path)[1]))
     data = np.array([rows[k] for k in sorted(rows)])
     columns = {n: data[:, k] for k, n in enumerate(names)}
     return RunResult(scenario, "ros", meta["controller"], columns, telemetry.columns())
