@@ -103,11 +103,49 @@ def _roles(plan, process: str) -> str:
     return "+".join(roles)
 
 
+def bags_audit(out, plan) -> dict:
+    """What each bag of a finished run (in ``out``) lacks of what its writers published, counted from the MCAP
+    files read back against the writers' final statuses in the run bag's /diagnostics
+    (:mod:`qsdc_ros.ros.tools.bag_audit`).
+
+    Returns
+    -------
+    dict
+        Per bag directory name: ``messages`` (what its files hold), ``published`` and ``topics`` (the messages its
+        writers said they published on the topics checked, and how many topics), ``lost``, ``missing`` (topic ->
+        reason -> steps), ``unverified`` (topics whose writers sent no final status) and ``summary`` (its line).
+    """
+    import warnings
+
+    from qsdc_ros.ros.recording.errors import IncompleteRecording
+    from qsdc_ros.ros.recording.mcap_reader import Recording
+    from qsdc_ros.ros.tools.bag_audit import audit_recording, reports_of
+
+    recordings = {}
+    for node in plan.nodes.values():
+        if node.file and (out / node.file).exists():
+            with warnings.catch_warnings():  # what a bag lacks is what the audit says
+                warnings.simplefilter("ignore", IncompleteRecording)
+                recordings[node.file] = (node.role, Recording(out / node.file))
+    runs = [r for role, r in recordings.values() if role == "recorder"]
+    reports = reports_of(runs[0]) if runs else None
+    audits = {}
+    for name, (_role, recording) in recordings.items():
+        result = audit_recording(recording, reports, plan) if reports is not None else None
+        audits[name] = {"messages": len(recording.messages)}
+        if result is not None:
+            audits[name].update(
+                published=result.published, topics=sum(1 for t in result.topics.values() if t.checked),
+                lost=result.lost, unverified=result.unverified(), summary=result.summary(),
+                missing={t: {r: steps.text() for r, steps in a.missing.items()} for t, a in result.topics.items()
+                         if a.missing})
+    return audits
+
+
 def _ros_pass(plan) -> dict:
     from pathlib import Path
 
     from qsdc_ros.ros.launch.launcher import RosRun
-    from qsdc_ros.ros.recording.mcap_reader import Recording
 
     with tempfile.TemporaryDirectory(prefix="qsdc-bench-") as tmp:
         out = Path(tmp)
@@ -124,13 +162,14 @@ def _ros_pass(plan) -> dict:
         (t0, s0, cpu0), (t1, s1, cpu1) = marks["start"], marks["end"]
         steps = s1 - s0
         n_steps = plan.load_scenario().n_steps
-        files = [out / n.file for n in plan.nodes.values() if n.file]
-        messages = sum(len(Recording(f).messages) for f in files if f.exists())
+        bags = bags_audit(out, plan)
+        messages = sum(b["messages"] for b in bags.values())
         cpu: dict[str, float] = {}
         for process in plan.processes:
             label = _roles(plan, process)
             cpu[label] = cpu.get(label, 0.0) + (cpu1.get(process, 0) - cpu0.get(process, 0)) / steps
-    return {"step_s": (t1 - t0) / steps, "messages_per_step": messages / n_steps, "cpu_s_per_step": cpu}
+    return {"step_s": (t1 - t0) / steps, "messages_per_step": messages / n_steps, "cpu_s_per_step": cpu,
+            "bags": bags}
 
 
 def bench_ros(ders_per_process: int = 1, scenario: str = "ac-step-load", plan_path=None, t_end: float = 10.0,
@@ -161,8 +200,9 @@ def bench_ros(ders_per_process: int = 1, scenario: str = "ac-step-load", plan_pa
     -------
     RosBench
         ``rtf`` (simulated s per wall s), ``step_s`` (s), ``messages_per_step`` (recorded), ``floor_step_s``
-        (s), ``ratio_to_floor`` = floor_step_s / step_s, and the CPU seconds per step by role of both runs
-        (``cpu_s_per_step``, ``floor_cpu_s_per_step``).
+        (s), ``ratio_to_floor`` = floor_step_s / step_s, the CPU seconds per step by role of both runs
+        (``cpu_s_per_step``, ``floor_cpu_s_per_step``), and what each bag of both runs lacks of what its writers
+        published, counted from the bags read back (``bags``, ``floor_bags``: :func:`bags_audit`).
     """
     timing = {"t_end": str(t_end), "dt": str(dt)}
     if plan_path:
@@ -177,11 +217,11 @@ def bench_ros(ders_per_process: int = 1, scenario: str = "ac-step-load", plan_pa
                sum(1 for n in plan.nodes_of(p) if n.role == "der") for p in plan.processes),
            "hosts": len(plan.hosts), "dt_s": dt, "t_end_s": t_end, "executor": plan.ros.executor,
            "rtf": dt / real["step_s"], "step_s": real["step_s"], "messages_per_step": real["messages_per_step"],
-           "cpu_s_per_step": real["cpu_s_per_step"]}
+           "cpu_s_per_step": real["cpu_s_per_step"], "bags": real["bags"]}
     if controller_kind(plan.controller).link == "quantum":  # the floor sends the same quantum packets
         floor = _ros_pass(replace(plan, controller="floor"))
         out.update(floor_step_s=floor["step_s"], ratio_to_floor=floor["step_s"] / real["step_s"],
-                   floor_cpu_s_per_step=floor["cpu_s_per_step"])
+                   floor_cpu_s_per_step=floor["cpu_s_per_step"], floor_bags=floor["bags"])
     return RosBench(out)
 
 

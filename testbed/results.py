@@ -80,7 +80,30 @@ class RosBench(BenchResult):
         for label, key in (("CPU per step, run  ", "cpu_s_per_step"), ("CPU per step, floor", "floor_cpu_s_per_step")):
             if key in r:
                 lines.append(f"  {label} : {_cpu(r[key])} (total {sum(r[key].values()) * 1e3:.2f} ms)")
+        for label, key in (("bags, run  ", "bags"), ("bags, floor", "floor_bags")):
+            if key in r:
+                lines += bags_lines(label, r[key])
         return "\n".join(lines)
+
+
+def bags_lines(label: str, bags: dict, most: int = 10) -> list[str]:
+    """The lines of a ROS bench's ``bags`` figures (:func:`testbed.bench.bags_audit`): ``every published packet
+    recorded (N)`` when no bag lacks one, else each bag's summary and the topics that lack some (at most ``most``
+    per bag)."""
+    audited = {name: b for name, b in bags.items() if "summary" in b}
+    if not audited:
+        return [f"  {label}         : not checked (no run recorder: no writer's final status was recorded)"]
+    if not any(b["lost"] or b["unverified"] for b in audited.values()):
+        return [f"  {label}         : every published packet recorded ({sum(b['published'] for b in audited.values())}"
+                f", read back from " + ", ".join(f"{n}/: {b['published']} on {b['topics']} topics"
+                                                 for n, b in audited.items()) + ")"]
+    lines = [f"  {label}         : " + "; ".join(f"{n}/: {b['summary']}" for n, b in audited.items())]
+    for name, b in audited.items():
+        for topic, reasons in list(b["missing"].items())[:most]:
+            lines.append(f"    {name}/ {topic}: " + "; ".join(f"steps {steps} ({r})" for r, steps in reasons.items()))
+        if len(b["missing"]) > most:
+            lines.append(f"    {name}/ ... and {len(b['missing']) - most} more topics")
+    return lines
 
 
 @dataclass(frozen=True)
