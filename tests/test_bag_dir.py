@@ -162,8 +162,9 @@ def test_a_recording_that_lacks_packets_its_writers_published_is_not_complete(tm
     with Reader(bag) as reader:
         assert reader.message_count == 9
     clean = tmp_path / "clean"
-    assert audited(clean).summary() == ("every published message recorded (5 on 1 topic); 1 topic not checked in "
-                                        "full: no final status from der2 (killed?)")
+    assert audited(clean).summary().endswith("; 1 topic not checked in full: no final status listing the steps of "
+                                             "der2 (a killed process, or a recording from before writers listed "
+                                             "them)")
     assert Recording(clean).complete and Recording(clean).unverified == [LINKS[1]]
 
 

@@ -127,8 +127,8 @@ def test_a_writer_without_a_final_status_leaves_its_topic_unverified():
     killed = audit(held, reports_of(der1=[{"life": "1", steps_key(T): "0-99"}]), {T: ("der1",)})
     assert killed.unverified() == [T] and killed.lost == 0 and killed.published == 0
     assert not killed.topics[T].checked
-    assert killed.summary() == ("every published message recorded (0 on 0 topics); 1 topic not checked in full: no "
-                                "final status from der1 (killed?)")
+    assert killed.summary().startswith("not checked (1 topic): no final status listing the steps of der1 (a killed "
+                                       "process")
     # a process killed and restarted: its first life's steps are not known, its second life's are checked
     again = audit(held, reports_of(der1=[{"life": "1"}, {"life": "2"}, final("20-99", life="2")]), {T: ("der1",)})
     assert again.unverified() == [T] and again.missing() == {T: 1} and again.topics[T].published == 80

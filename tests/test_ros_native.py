@@ -102,6 +102,11 @@ def test_every_node_reports_its_health_on_diagnostics_and_it_is_recorded(live_ru
     assert plant["steps_done"] == str(STEPS) and plant["ders_not_answering"] == ""
 
 
+#: what the writers of each recording publish in the run: the run recorder's three measurement and three command
+#: topics, the plant state (one more: the state before the first step) and the clock; the eavesdropper's six links
+AUDITED = {"run": (3 * STEPS + 3 * STEPS + (STEPS + 1) + STEPS, 8), "eve": (6 * STEPS, 6)}
+
+
 def expected_final_level(plan, name: str, status) -> int:
     """What a node's final status must say: OK, for a recorder the level of its own backlog (RecorderNode)."""
     from qsdc_ros.ros.nodes.recorder_node import RecorderNode
@@ -115,7 +120,8 @@ def expected_final_level(plan, name: str, status) -> int:
 def test_qsdc_health_summarises_the_run(live_run, capsys):
     """Each node's row says where it ran, how many statuses it sent, and its worst and final levels as the
     recorded statuses give them (counted here from the bag, whatever the load made of them); the exit status
-    says whether every node ended OK or WARN."""
+    says whether every node ended OK or WARN (and no recording dropped a message); each recording's line says
+    it holds every message the writers published."""
     from qsdc_ros.cli import main
 
     out, _seen = live_run
@@ -137,6 +143,37 @@ def test_qsdc_health_summarises_the_run(live_run, capsys):
     tally = ", ".join(f"{finals[n]} {n}" for n in ("OK", "WARN", "ERROR") if finals[n])
     assert f"6 nodes reported on /diagnostics; at the end: {tally}" in text, text
     assert status == (1 if finals["ERROR"] else 0)
+    # each bag read back against the steps the writers' final statuses list
+    for bag, (messages, n) in AUDITED.items():
+        assert f"\n{bag}: every published message recorded ({messages} on {n} topics)\n" in text, text
+
+
+def test_each_recorder_audits_its_bag_against_the_steps_its_writers_published(live_run):
+    import json
+
+    import yaml
+
+    out, _seen = live_run
+    for bag, (messages, n) in AUDITED.items():
+        info = yaml.safe_load((out / bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+        audit = info["custom_data"]
+        assert (audit["missing"], audit["missing_steps"], audit["unverified"]) == ("{}", "{}", "[]"), audit
+        assert json.loads(audit["published"]) == {"messages": messages, "topics": n}
+        node = {"run": "recorder", "eve": "eavesdropper"}[bag]
+        assert logged(out, node, rf"audit of \S+/{bag}: (every published message recorded \(\d+ on \d+ topics\))") \
+            == [f"every published message recorded ({messages} on {n} topics)"]
+    # what each writer listed: every step of its topics (links, command; the plant's measurements, states, clock)
+    finals = {}
+    for _topic, msg in Recording(out / "run").decoded([topics.DIAGNOSTICS]):
+        for status in msg.status:
+            values = {kv.key: kv.value for kv in status.values}
+            if values.get("final") == "true":
+                finals[status.name] = values
+    assert finals["der2"]["published_steps:/qsdc/channel/der2_to_der1"] == f"0-{STEPS - 1}"
+    assert finals["der2"]["published_steps:/qsdc/der2/command"] == f"0-{STEPS - 1}"
+    assert finals["plant"]["published_steps:/qsdc/plant/state"] == f"0-{STEPS}"
+    assert finals["plant"]["published_steps:/qsdc/der3/measurement"] == f"0-{STEPS - 1}"
+
 
 def test_the_live_view_serves_every_recorded_topic_with_its_messages(live_run, three_node_live_run):
     from qsdc_msgs.msg import PlantState

@@ -1,6 +1,6 @@
 """The real recorders of a composed ac-step-load run SIGKILLed mid-run and restarted: each bag gets a second file,
 the first one readable up to its last flush, and what is missing is exactly what was published while they were
-down, as ``qsdc plot`` and ``qsdc attack`` say."""
+down, as their audits, ``qsdc health``, ``qsdc plot`` and ``qsdc attack`` say."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ from timing import deadline
 from qsdc_ros.cli import main
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.plan import build_plan, topics
+from qsdc_ros.ros.recording.audit import DOWN, LATE, StepRanges
 from qsdc_ros.ros.recording.bag_dir import read_metadata
 from qsdc_ros.ros.recording.errors import IncompleteRecording
 from qsdc_ros.ros.recording.mcap_reader import Recording
@@ -41,6 +42,14 @@ def reported_backlog_s(rec: Recording, node: str = "recorder") -> float:
     backlog = [float(kv.value) for _t, msg in rec.decoded([topics.DIAGNOSTICS]) for st in msg.status
                if st.name == node for kv in st.values if kv.key == "backlog_s"]
     return max(backlog, default=0.0)
+
+
+def union(why: dict) -> StepRanges:
+    """The steps of every reason of an audit's entry (reason -> StepRanges), together."""
+    out = StepRanges()
+    for steps in why.values():
+        out = out.union(steps)
+    return out
 
 
 def flushed_count(bag, index: int) -> int:
@@ -158,11 +167,34 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
     assert all(logged[t][a - 1] <= eve_end and logged[t][b + 1] >= eve_start for t, r in lost.items() for a, b in r)
     assert eve.missing == {t: b - a + 1 for t, r in lost.items() for a, b in r}
 
+    # each restarted recorder's audit (its bag's qsdc_audit record, from every file of it against the writers'
+    # final statuses): exactly those runs of steps are missing, published while it was down or before it met their
+    # writer again, none while it listened
+    assert set(rec.missing_steps[topics.PLANT_STATE]) <= {DOWN, LATE}
+    assert union(rec.missing_steps[topics.PLANT_STATE]) == StepRanges([(first, lost_last)])
+    assert eve.missing_steps and all(set(why) <= {DOWN, LATE} for why in eve.missing_steps.values())
+    assert {t: union(why) for t, why in eve.missing_steps.items()} == \
+        {t: StepRanges(r) for t, r in lost.items() if r}
+    assert rec.missing and not rec.unverified and not eve.unverified
+
+    # qsdc health says the same, counted from the bags read back: per bag how many, then per topic which and why
+    capsys.readouterr()
+    assert main(["health", str(out)]) == 0  # nothing dropped: the exit status is the nodes'
+    said = capsys.readouterr().out
+    lost_states = union(rec.missing_steps[topics.PLANT_STATE])
+    assert re.search(rf"^run: {sum(rec.missing.values())} of \d+ published messages not recorded, on "
+                     rf"{len(rec.missing)} of \d+ topics \(\d+ reader down", said, re.M), said
+    assert re.search(rf"^eve: {sum(eve.missing.values())} of \d+ published messages not recorded", said, re.M), said
+    state_line = f"  {topics.PLANT_STATE}: {len(lost_states)} missing: steps "
+    assert any(line.startswith(state_line) and "(reader down)" in line for line in said.splitlines()), said
+    assert "(dropped)" not in said
+
     capsys.readouterr()
     assert main(["plot", str(out / "run"), "--out", str(tmp_path / "plot")]) == 0
     said = capsys.readouterr().out
     lines = [line for line in said.splitlines() if line.startswith("missing: ")]
     assert len(lines) == 1 and f"steps {first}-{lost_last} of 1 plant state topic not recorded" in lines[0], said
+    assert f"recorded: {sum(rec.missing.values())} of " in said and "(qsdc health: which steps, and why)" in said
     assert re.search(r"down from \S+ to \S+ \((\d+\.\d+) s\)", lines[0]).group(1) == f"{(start - end) / 1e9:.3f}"
     plotted = read_columns_csv(tmp_path / "plot" / "trajectories.csv")
     assert len(plotted["t"]) == len(states)

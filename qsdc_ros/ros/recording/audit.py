@@ -517,16 +517,19 @@ class Audit:
         """One line: ``every published message recorded (N on M topics)``, or how many are missing and why, and
         the topics it could not check."""
         n, m = self.published, _many(sum(1 for t in self.topics.values() if t.checked), "topic")
+        writers = sorted({w for t in self.topics.values() for w in t.unverified})
+        unknown = (f"no final status listing the steps of {', '.join(writers[:8])}{' ...' if len(writers) > 8 else ''}"
+                   f" (a killed process, or a recording from before writers listed them)")
+        if writers and not any(t.checked for t in self.topics.values()):
+            return f"not checked ({_many(len(self.topics), 'topic')}): {unknown}"
         if not self.lost:
             line = f"every published message recorded ({n} on {m})"
         else:
             short = sum(1 for t in self.topics.values() if t.lost)
             line = (f"{self.lost} of {n} published messages not recorded, on {short} of {m} ("
                     + ", ".join(f"{self.count(r)} {r}" for r in REASONS if self.count(r)) + ")")
-        writers = sorted({w for t in self.topics.values() for w in t.unverified})
         if writers:
-            line += (f"; {_many(len(self.unverified()), 'topic')} not checked in full: no final status from "
-                     f"{', '.join(writers[:8])}{' ...' if len(writers) > 8 else ''} (killed?)")
+            line += f"; {_many(len(self.unverified()), 'topic')} not checked in full: {unknown}"
         return line
 
     def lines(self, most: int = 8) -> list[str]:
