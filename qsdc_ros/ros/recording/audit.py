@@ -278,7 +278,7 @@ class Held:
         if step >= len(times):
             if step >= len(times) + MAX_STEP_LEAD:
                 return
-            times.frombytes(bytes(8 * (max(step + 1, 2 * len(times)) - len(times))))
+            times.frombytes(bytes(8 * ((step // 4096 + 1) * 4096 - len(times))))  # 32 kB at a time
         if not times[step] or log_ns < times[step]:
             times[step] = log_ns
 
