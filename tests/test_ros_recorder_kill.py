@@ -194,7 +194,7 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
     said = capsys.readouterr().out
     lines = [line for line in said.splitlines() if line.startswith("missing: ")]
     assert len(lines) == 1 and f"steps {first}-{lost_last} of 1 plant state topic not recorded" in lines[0], said
-    assert f"recorded: {sum(rec.missing.values())} of " in said and "(qsdc health: which steps, and why)" in said
+    assert f"recorded: {sum(rec.missing.values())} of " in said and "; qsdc health says which steps, and why" in said
     assert re.search(r"down from \S+ to \S+ \((\d+\.\d+) s\)", lines[0]).group(1) == f"{(start - end) / 1e9:.3f}"
     plotted = read_columns_csv(tmp_path / "plot" / "trajectories.csv")
     assert len(plotted["t"]) == len(states)

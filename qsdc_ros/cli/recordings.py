@@ -33,8 +33,7 @@ def cmd_plot(args) -> int:
     print(f"redrew {result.scenario.name} ({result.controller}) from {args.bag}: {len(files)} files in {outdir}/")
     for note in notes:
         print(f"missing: {note}")
-    print(f"recorded: {audits[0].summary()} (qsdc health: which steps, and why)"
-          if audits[0].lost else f"recorded: {audits[0].summary()}")
+    print(f"recorded: {audits[0].summary()}" + ("; qsdc health says which steps, and why" if audits[0].lost else ""))
     print_metrics(result.metrics)
     return 0
 

@@ -64,6 +64,11 @@ def _many(n: int, word: str) -> str:
     return f"{n} {word}{'' if n == 1 else 's'}"
 
 
+def _natural(name: str) -> list:
+    """A sort key that puts ``/qsdc/der2/command`` before ``/qsdc/der10/command``."""
+    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", name)]
+
+
 class StepRanges:
     """A set of steps as ordered, disjoint, inclusive ranges: ``0-199,250-399``.
 
@@ -537,7 +542,7 @@ class Audit:
         why."""
         return [f"{name}: {t.lost} missing: " + "; ".join(f"steps {steps.text(', ', most)} ({reason})"
                                                           for reason, steps in t.missing.items())
-                for name, t in sorted(self.topics.items()) if t.lost]
+                for name, t in sorted(self.topics.items(), key=lambda item: _natural(item[0])) if t.lost]
 
 
 def audit(held: Held, reports: Reports, writers: dict[str, Iterable[str]], when=None) -> Audit:
