@@ -44,6 +44,7 @@ def ros_demo(outdir: Path, progress_factory) -> int:
     m = ros_summary["metrics"]
     ros_cols = read_columns_csv(ros_dir / "trajectories.csv")
     diff = max(float(np.nanmax(np.abs(ros_cols[k] - v))) for k, v in inproc.columns.items())
+    from .ros.tools.bag_audit import audit_run
     from .ros.tools.health import summary_line
     from .ros.recording.mcap_reader import Recording
 
@@ -68,6 +69,7 @@ def ros_demo(outdir: Path, progress_factory) -> int:
     print("Recordings: " + "  ".join(str(ros_dir / f) for f in ("eve", "run")) + "   (rosbag2 bag directories)")
     print("Numbers:    " + str(ros_dir / "summary.json") + "  " + str(ros_dir / "trajectories.csv"))
     print("Health:     " + summary_line(ros_dir) + " (once a second, recorded in run)")
+    print("Recorded:   " + "; ".join(f"{bag.name}: {result.summary()}" for bag, result in audit_run(ros_dir)))
     for k, (command, why) in enumerate(next_commands(ros_dir)):
         print(f"{'Next:' if k == 0 else '':<12}{command}     ({why})")
     print(f"{'':<12}Foxglove: open {ros_dir / 'run' / 'run_0.mcap'} with the layout foxglove/qsdc-layout.json")
@@ -78,7 +80,7 @@ def next_commands(ros_dir: Path) -> list[tuple[str, str]]:
     """The commands the demo suggests after its ROS run in ``ros_dir``, as a person types them from the checkout
     (``./qsdc`` is the venv's ``qsdc``), each with what it does."""
     return [(f"./qsdc plot {ros_dir / 'run'}", "redraw the run from its recording"),
-            (f"./qsdc health {ros_dir}", "what each node reported"),
+            (f"./qsdc health {ros_dir}", "what each node reported, what each recording lacks"),
             (f"./qsdc attack {ros_dir / 'eve'}", "the eavesdropper's attacks on what it recorded")]
 
 

@@ -92,8 +92,8 @@ BLOCKS = ((
                carries="JSON: run id, status, detail, nodes lost"),
     TopicEntry("diagnostics", "diagnostics", "/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", "lockstep",
                ("all",), ("recorder", "eavesdropper"),
-               carries="one status a second (the eavesdropper checks her bag against each writer's final "
-                       "`published_to_der<j>` counts)"),
+               carries="one status a second (each writer's final one lists the steps it published on each of "
+                       "its topics, `published_steps:<topic>`: the recorders check their bags against them)"),
     TopicEntry("alarm", "alarm", "/qsdc/alarms", STRING, "lockstep", ("ders",), ("plant", "recorder"), "keyed",
                carries="JSON: a DER's eavesdropping alarm (link, t, receiver, checks, failures)"),
 ), (
