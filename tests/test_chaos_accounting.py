@@ -130,3 +130,16 @@ def test_what_was_on_its_way_when_its_writer_was_killed_died_with_it():
     held = {k: k * S + 2 for k in range(100) if k not in (40, 41, 80)}  # 40, 41 as its writer died; 80 not
     one = link_accounting(np.arange(100), held, step_times({"l": held, "state": clock}), [], killed=[41 * S])
     assert (one["lost_with_writer"], one["lost_otherwise"], one["lost_otherwise_steps"]) == (2, 1, [80])
+
+
+def test_only_published_packets_count_as_lost_and_each_is_named_with_its_reason():
+    # her down time from 39 s to 60 s, but the writer published nothing at steps 45-59 (its reader DER was out):
+    # only 40-44 were lost while she was down; she met the writer again at 62 s, so 60-61 came before (late)
+    clock = {k: k * S + 1 for k in range(100)}
+    published = [k for k in range(100) if not 45 <= k <= 59]
+    held = {k: k * S + 2 for k in range(40)} | {k: k * S + 2 for k in range(62, 100) if k != 90}
+    gaps = [(39 * S + 2, 60 * S + 1)]
+    one = link_accounting(published, held, step_times({"l": held, "state": clock}), gaps)
+    assert one["published"] == 85 and one["recorded"] == 77
+    assert (one["lost_while_down"], one["lost_matched_late"], one["lost_otherwise"]) == (7, 2, 1)
+    assert one["missing"] == {"reader down": "40-44", "reader matched late": "60-61", "dropped": "90"}
