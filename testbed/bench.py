@@ -113,7 +113,8 @@ def bags_audit(out, plan) -> dict:
     dict
         Per bag directory name: ``messages`` (what its files hold), ``published`` and ``topics`` (the messages its
         writers said they published on the topics checked, and how many topics), ``lost``, ``missing`` (topic ->
-        reason -> steps), ``unverified`` (topics whose writers sent no final status) and ``summary`` (its line).
+        reason -> steps), ``unverified`` (topics whose writers sent no final status), ``summary`` (its line) and,
+        where its recorder's own audit says, ``udp_drops`` (datagrams its process's sockets dropped).
     """
     import warnings
 
@@ -133,6 +134,8 @@ def bags_audit(out, plan) -> dict:
     for name, (_role, recording) in recordings.items():
         result = audit_recording(recording, reports, plan) if reports is not None else None
         audits[name] = {"messages": len(recording.messages)}
+        if "udp_drops" in recording.audit_record:  # what its recorder's sockets dropped, as its own audit says
+            audits[name]["udp_drops"] = int(recording.audit_record["udp_drops"])
         if result is not None:
             audits[name].update(
                 published=result.published, topics=sum(1 for t in result.topics.values() if t.checked),

@@ -97,7 +97,9 @@ def bags_lines(label: str, bags: dict, most: int = 10) -> list[str]:
         return [f"  {label}         : every published packet recorded ({sum(b['published'] for b in audited.values())}"
                 f", read back from " + ", ".join(f"{n}/: {b['published']} on {b['topics']} topics"
                                                  for n, b in audited.items()) + ")"]
-    lines = [f"  {label}         : " + "; ".join(f"{n}/: {b['summary']}" for n, b in audited.items())]
+    lines = [f"  {label}         : " + "; ".join(f"{n}/: {b['summary']}" + (
+        f" (its sockets dropped {b['udp_drops']} datagrams)" if b.get("udp_drops") else "")
+        for n, b in audited.items())]
     for name, b in audited.items():
         for topic, reasons in list(b["missing"].items())[:most]:
             lines.append(f"    {name}/ {topic}: " + "; ".join(f"steps {steps} ({r})" for r, steps in reasons.items()))

@@ -257,7 +257,7 @@ def test_every_benchmark_result_prints_its_table_and_writes_its_figures(tmp_path
            "ratio_to_floor": 0.95, "messages_per_step": 72.4, "cpu_s_per_step": cpu, "floor_cpu_s_per_step": cpu}
     whole = {"messages": 4000, "published": 3000, "topics": 30, "lost": 0, "unverified": [], "missing": {},
              "summary": "every published message recorded (3000 on 30 topics)"}
-    short = {**whole, "lost": 17, "missing": {"/qsdc/channel/der1_to_der2": {"dropped": "0-16"}},
+    short = {**whole, "lost": 17, "missing": {"/qsdc/channel/der1_to_der2": {"dropped": "0-16"}}, "udp_drops": 5977,
              "summary": "17 of 3000 published messages not recorded, on 1 of 30 topics (17 dropped)"}
     ros_bags = {**ros, "bags": {"run": whole, "eve": whole}, "floor_bags": {"run": whole, "eve": short}}
     size = {"ders": 15, "step_s": 0.0005, "rtf": 19.0, "setup_s": 0.1, "rss_mb": 80.0, "processes": 1}
@@ -270,6 +270,7 @@ def test_every_benchmark_result_prints_its_table_and_writes_its_figures(tmp_path
         (results.RosBench(ros_bags), "bags, run           : every published packet recorded (6000, read back from "
                                      "run/: 3000 on 30 topics, eve/: 3000 on 30 topics)"),
         (results.RosBench(ros_bags), "    eve/ /qsdc/channel/der1_to_der2: steps 0-16 (dropped)"),
+        (results.RosBench(ros_bags), "(17 dropped) (its sockets dropped 5977 datagrams)"),
         (results.HostsBench({"hosts": 3, "processes": 7, "delay_ms": 5.0, "loss": 0.01, "step_s": 0.07,
                              "rtf": 0.14, "disconnects": 0, "wall_s": 43.0, "cpu_s_per_step": cpu}, plan="p.yaml"),
          "p.yaml: 3 hosts"),

@@ -213,6 +213,9 @@ class Recording:
         the reasons of :data:`~.audit.REASONS`).
     unverified : list of str
         Topics with a writer that never reported its final status (a killed process): not checked in full.
+    audit_record : dict
+        The last ``qsdc_audit`` record read as it is (str -> str; ``udp_drops`` among its keys, where the
+        kernel said), empty without one.
     lives : list of (int, int, bool)
         Per file read, the messages it gave (from, to: indices into :attr:`messages`) and whether it was closed
         cleanly (read to its footer, intact, not finished by a restarted recorder).
@@ -236,6 +239,7 @@ class Recording:
         self.messages: list[tuple[Channel, Message]] = []
         self.missing: dict[str, int] = {}
         self.missing_steps: dict[str, dict[str, StepRanges]] = {}
+        self.audit_record: dict[str, str] = {}
         self.unverified: list[str] = []
         self.gaps: list[tuple[int, int]] = []
         self.lives: list[tuple[int, int, bool]] = []
@@ -282,6 +286,7 @@ class Recording:
                                   f"or whose types it does not, are left out")
         self.messages += known
         self.metadata = self.metadata or found.metadata
+        self.audit_record = dict(found.audit) or self.audit_record
         clean = not found.problems
         self.problems += [one_line(f"{file}: {p}") for p in found.problems + self._audit(found.audit)]
         return clean
