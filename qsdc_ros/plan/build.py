@@ -85,6 +85,36 @@ def _expand(pattern: str, present: list[str], ids: list[int]) -> list[str]:
     return [pattern]
 
 
+@dataclass(frozen=True)
+class _Choices:
+    """What a plan's options choose, checked against the scenario and parsed.
+
+    Attributes
+    ----------
+    directed : list of (int, int)
+        Every directed link of the communication graph, sorted.
+    tapped : set of (int, int)
+        The links the eavesdropper taps (none without an eavesdropper, or for a controller without links).
+    attack : Attack or None
+        The forger's attack.
+    attacked : tuple of Link
+        With intercept-resend: the links attacked (empty: every link).
+    foxglove : str or None
+        The recorder's live view, ``HOST:PORT``.
+    """
+
+    directed: list
+    tapped: set
+    attack: Attack | None
+    attacked: tuple = ()
+    foxglove: str | None = None
+
+
+def _refuse(option: str, problem: str) -> PlanError:
+    """The error of an option (or scenario) that does not fit: one line, ``OPTION: PROBLEM``."""
+    return PlanError(option, "", problem)
+
+
 def build_plan(scenario: str, controller: str | None = None, settings: dict[str, str] | None = None,
                options: PlanOptions = DEFAULTS, **changes) -> RunPlan:
     """The plan of a ROS run of ``scenario``.
@@ -109,156 +139,239 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         For any option that does not fit the scenario (unknown link or node, bad host list, ...).
     """
     o = options.with_changes(**changes) if changes else options
-    domain_id, foxglove = o.domain_id, o.foxglove  # replaced below: a domain for several hosts, the address parsed
-
-    def refuse(key: str, problem: str):
-        return PlanError(key, "", problem)
-
     sc = load_scenario(scenario, settings or {})
     if sc.model not in ("phase", "ac", "dc"):
-        raise refuse(scenario, f"{sc.name} is not time-stepped; it has no ROS run")
+        raise _refuse(scenario, f"{sc.name} is not time-stepped; it has no ROS run")
     controller = controller or sc.controllers[0]
     check_controller(sc, controller)
     kind = controller_kind(controller)
+    chosen = _check_options(o, sc.communication_edges, controller, kind)
+    roles = _node_roles(sc.der_ids, o, chosen)
+    hosts, home, ros = _place_on_hosts(o, list(roles), sc.der_ids)
+    processes = _processes(o, roles, hosts, home, sc.der_ids)
+    shape = RunShape(
+        ders={i: f"der{i}" for i in sc.der_ids}, nodes=tuple(roles), process_heads=run_end_readers(processes),
+        links=tuple(chosen.directed), tapped=frozenset(chosen.tapped),
+        attacked=(chosen.attack.link.source, chosen.attack.link.destination) if chosen.attack else None,
+        link_kind=kind.link, keyed=kind.keyed, bb84=kind.keyed and sc.settings["link_keys"] == "bb84",
+        intercept_resend=o.intercept_resend)
+    return RunPlan(
+        run_id=o.run_id or secrets.token_hex(4), scenario=scenario, controller=controller,
+        settings={k: str(v) for k, v in (settings or {}).items()}, ros=ros,
+        lockstep=LockstepSettings(o.timeout, o.neighbour_timeout, o.startup_timeout, o.realtime),
+        hosts=hosts, processes=processes, nodes=_node_specs(o, roles, processes, chosen),
+        topics={t.name: t for t in plan_topics(shape)}, keystore=o.keystore, output=o.output)
+
+
+def _check_options(o: PlanOptions, edges, controller: str, kind) -> _Choices:
+    """The options of ``o`` that do not place nodes, checked and parsed: processes, links, attacks, keys, live view.
+
+    Parameters
+    ----------
+    o : PlanOptions
+    edges : list of (int, int)
+        The scenario's communication graph (undirected edges).
+    controller : str
+        The run's controller, of kind ``kind`` (a :class:`~qsdc_ros.control.registry.ControllerKind`).
+
+    Raises
+    ------
+    PlanError
+        Naming the first option that does not fit.
+    """
     if o.ders_per_process < 1:
-        raise refuse("--ders-per-process", f"must be >= 1, got {o.ders_per_process}")
+        raise _refuse("--ders-per-process", f"must be >= 1, got {o.ders_per_process}")
     if o.executor not in EXECUTORS:
-        raise refuse("--executor", f"{o.executor!r} is not one of {', '.join(EXECUTORS)}")
-    ids, edges = sc.der_ids, sc.communication_edges
+        raise _refuse("--executor", f"{o.executor!r} is not one of {', '.join(EXECUTORS)}")
     directed = sorted({(i, j) for i, j in edges} | {(j, i) for i, j in edges})
     try:
         tapped = set(parse_links(o.links, edges) or directed) if o.eavesdropper and kind.link else set()
     except ValueError as exc:
-        raise refuse("--links", str(exc)) from None
-    try:
-        attack_spec = Attack.parse(o.attack) if o.attack else None
-    except ValueError as exc:
-        raise refuse("--attack", str(exc)) from None
-    if attack_spec and (attack_spec.link.source, attack_spec.link.destination) not in directed:
-        raise refuse("--attack", f"no link {attack_spec.link} in the communication graph")
-    if attack_spec and kind.link != "quantum":
-        raise refuse("--attack", f"the forger injects channel packets; {controller} has no quantum links")
-    if o.intercept_resend:
-        if kind.link != "quantum":
-            raise refuse("--intercept-resend", f"intercept-resend needs quantum links; {controller} has none")
-        if not o.eavesdropper or o.links:
-            raise refuse("--intercept-resend", "intercept-resend needs the eavesdropper on every link")
-        if attack_spec:
-            raise refuse("--intercept-resend", "choose one attack: intercept-resend or a forger")
-        if o.attacker not in INTERCEPT_ATTACKERS:
-            raise refuse("--attacker", f"{o.attacker!r} is not one of {', '.join(INTERCEPT_ATTACKERS)}")
-        if not 0 < o.fraction <= 1:
-            raise refuse("--fraction", f"the attacked share of packets lies in (0, 1], got {o.fraction}")
-        try:
-            attacked = tuple(Link(i, j) for i, j in parse_links(o.intercept_links, edges) or ())
-        except ValueError as exc:
-            raise refuse("--intercept-links", str(exc)) from None
+        raise _refuse("--links", str(exc)) from None
+    attack = _check_attack(o.attack, directed, controller, kind)
+    attacked = _check_intercept_resend(o, edges, controller, kind, attack) if o.intercept_resend else ()
     if o.keystore is not None:
         _check_keystore(o.keystore, directed if kind.link else [], "--keystore", "")
+    foxglove = o.foxglove
     if foxglove is not None:
         if not o.recorder:
-            raise refuse("--foxglove", "the live view is served by the run recorder; drop --no-recorder")
+            raise _refuse("--foxglove", "the live view is served by the run recorder; drop --no-recorder")
         try:
             foxglove = parse_foxglove(foxglove)
         except ValueError as exc:
-            raise refuse("--foxglove", str(exc)) from None
+            raise _refuse("--foxglove", str(exc)) from None
+    return _Choices(directed, tapped, attack, attacked, foxglove)
 
-    # --- nodes -----------------------------------------------------------------------
-    der_name = {i: f"der{i}" for i in ids}
-    roles = {"plant": "plant", **{der_name[i]: "der" for i in ids}}
-    if tapped:
+
+def _check_attack(text: str | None, directed, controller: str, kind) -> Attack | None:
+    """The forger's attack ``--attack`` (None: no forger), on a link of ``directed``, for quantum links only."""
+    try:
+        attack = Attack.parse(text) if text else None
+    except ValueError as exc:
+        raise _refuse("--attack", str(exc)) from None
+    if attack and (attack.link.source, attack.link.destination) not in directed:
+        raise _refuse("--attack", f"no link {attack.link} in the communication graph")
+    if attack and kind.link != "quantum":
+        raise _refuse("--attack", f"the forger injects channel packets; {controller} has no quantum links")
+    return attack
+
+
+def _check_intercept_resend(o: PlanOptions, edges, controller: str, kind, attack: Attack | None) -> tuple:
+    """The links intercept-resend attacks (``--intercept-links``; empty: every link), its other options checked.
+
+    Intercept-resend needs quantum links, the eavesdropper on every link and no forger; ``--attacker`` and
+    ``--fraction`` must be among their values.
+    """
+    if kind.link != "quantum":
+        raise _refuse("--intercept-resend", f"intercept-resend needs quantum links; {controller} has none")
+    if not o.eavesdropper or o.links:
+        raise _refuse("--intercept-resend", "intercept-resend needs the eavesdropper on every link")
+    if attack:
+        raise _refuse("--intercept-resend", "choose one attack: intercept-resend or a forger")
+    if o.attacker not in INTERCEPT_ATTACKERS:
+        raise _refuse("--attacker", f"{o.attacker!r} is not one of {', '.join(INTERCEPT_ATTACKERS)}")
+    if not 0 < o.fraction <= 1:
+        raise _refuse("--fraction", f"the attacked share of packets lies in (0, 1], got {o.fraction}")
+    try:
+        return tuple(Link(i, j) for i, j in parse_links(o.intercept_links, edges) or ())
+    except ValueError as exc:
+        raise _refuse("--intercept-links", str(exc)) from None
+
+
+def _node_roles(ids, o: PlanOptions, chosen: _Choices) -> dict[str, str]:
+    """Node name -> role of every node of the run, in plan order: the plant, the DERs in id order, then the
+    eavesdropper (where it taps a link), the recorder and the forger where the options ask for them."""
+    roles = {"plant": "plant", **{f"der{i}": "der" for i in ids}}
+    if chosen.tapped:
         roles["eavesdropper"] = "eavesdropper"
     if o.recorder:
         roles["recorder"] = "recorder"
-    if attack_spec:
+    if chosen.attack:
         roles["forger"] = "forger"
-    present = list(roles)
+    return roles
 
-    # --- hosts and processes ----------------------------------------------------------
-    host_specs, home = {}, {}
+
+def _place_on_hosts(o: PlanOptions, present: list[str], ids) -> tuple[dict, dict, RosSettings]:
+    """The hosts of ``--host``, the host of every node in ``present`` and the ROS settings that reach them all.
+
+    Returns
+    -------
+    hosts : dict of str to HostSpec
+        In the order named; one host ``local`` by default.
+    home : dict of str to str
+        Node -> host name; a node no host names is on the first host.
+    ros : RosSettings
+        The discovery that reaches every host; for several hosts a random domain id (1-100) if none is given.
+
+    Raises
+    ------
+    PlanError
+        At ``--host``, ``--discovery`` or ``--domain-id``.
+    """
+    hosts, home = {}, {}
     for text in o.hosts or ["local="]:
         try:
             name, address, patterns = parse_host(text)
-            if name in host_specs:
+            if name in hosts:
                 raise ValueError(f"host {name} is named twice")
-            host_specs[name] = HostSpec(name, address)
+            hosts[name] = HostSpec(name, address)
             for pattern in patterns:
                 for node in _expand(pattern, present, ids):
                     if node in home:
                         raise ValueError(f"node {node} is on host {home[node]} already")
                     home[node] = name
         except ValueError as exc:
-            raise refuse("--host", str(exc)) from None
-    if len(host_specs) > 1 and domain_id is None:
+            raise _refuse("--host", str(exc)) from None
+    domain_id = o.domain_id
+    if len(hosts) > 1 and domain_id is None:  # every host must use the same domain: ``qsdc run`` cannot pick one
         domain_id = random.SystemRandom().randrange(1, 101)
     try:
-        mode, peers = parse_discovery(o.discovery or ("localhost" if len(host_specs) == 1 else "subnet"))
+        mode, peers = parse_discovery(o.discovery or ("localhost" if len(hosts) == 1 else "subnet"))
     except ValueError as exc:
-        raise refuse("--discovery", str(exc)) from None
-    if mode == "localhost" and len(host_specs) > 1:
-        raise refuse("--discovery", "localhost discovery cannot reach other hosts; use subnet or peers:ADDR;ADDR")
+        raise _refuse("--discovery", str(exc)) from None
+    if mode == "localhost" and len(hosts) > 1:
+        raise _refuse("--discovery", "localhost discovery cannot reach other hosts; use subnet or peers:ADDR;ADDR")
     if domain_id is not None and not 0 <= domain_id <= 101:
-        raise refuse("--domain-id", f"a ROS domain id is 0-101, got {domain_id}")
-    first_host = next(iter(host_specs))
+        raise _refuse("--domain-id", f"a ROS domain id is 0-101, got {domain_id}")
+    first_host = next(iter(hosts))
     for node in present:
         home.setdefault(node, first_host)
+    return hosts, home, RosSettings(domain_id, mode, peers, o.executor)
+
+
+def _processes(o: PlanOptions, roles: dict[str, str], hosts: dict, home: dict[str, str], ids) -> dict:
+    """The processes of the run: those of ``--compose`` first; then, host by host, a process of its own for
+    every other node but the DERs, and the DERs not composed grouped by ``ders_per_process`` in id order.
+
+    Parameters
+    ----------
+    o : PlanOptions
+    roles : dict of str to str
+        Node -> role, every node of the run (:func:`_node_roles`).
+    hosts, home : dict
+        The hosts and node -> host (:func:`_place_on_hosts`).
+    ids : list of int
+        The DER ids.
+
+    Returns
+    -------
+    dict of str to ProcessSpec
+        By name: a composed process's, a node's own name, ``der3`` or ``ders1-5`` for a group of DERs.
+
+    Raises
+    ------
+    PlanError
+        At ``--compose``: a process that spans hosts, takes a node's name or names a node twice.
+    """
+    present = list(roles)
     processes, grouped = {}, {}
     for text in o.compose or []:
         try:
             pname, _, patterns = parse_host(text)
-            members = tuple(n for pattern in patterns for n in _expand(pattern, present, ids))
+            chosen = tuple(n for pattern in patterns for n in _expand(pattern, present, ids))
             if pname in processes or pname in present:
                 raise ValueError(f"process name {pname} is taken")
-            for node in members:
+            for node in chosen:
                 if node in grouped:
                     raise ValueError(f"node {node} is in process {grouped[node]} already")
                 grouped[node] = pname
-            if len({home[n] for n in members}) > 1:
-                raise ValueError(f"process {pname} would span hosts {sorted({home[n] for n in members})}")
-            processes[pname] = ProcessSpec(pname, home[members[0]], members)
+            if len({home[n] for n in chosen}) > 1:
+                raise ValueError(f"process {pname} would span hosts {sorted({home[n] for n in chosen})}")
+            processes[pname] = ProcessSpec(pname, home[chosen[0]], chosen)
         except (ValueError, IndexError) as exc:
-            raise refuse("--compose", str(exc) or f"process {text!r} names no node") from None
-    for host in host_specs:
+            raise _refuse("--compose", str(exc) or f"process {text!r} names no node") from None
+    for host in hosts:
         for node in present:
             if roles[node] != "der" and home[node] == host and node not in grouped:
                 processes[node] = ProcessSpec(node, host, (node,))
-        on_host = [der_name[i] for i in ids if home[der_name[i]] == host and der_name[i] not in grouped]
+        on_host = [f"der{i}" for i in ids if home[f"der{i}"] == host and f"der{i}" not in grouped]
         for k in range(0, len(on_host), o.ders_per_process):
             group = tuple(on_host[k:k + o.ders_per_process])
             pname = group[0] if len(group) == 1 else f"ders{group[0][3:]}-{group[-1][3:]}"
             processes[pname] = ProcessSpec(pname, host, group)
+    return processes
+
+
+def _node_specs(o: PlanOptions, roles: dict[str, str], processes: dict, chosen: _Choices) -> dict[str, NodeSpec]:
+    """Every node of the run with its role and process, and what its role takes from the options: a DER its id,
+    a recorder its bag (and live view), the eavesdropper its intercept-resend attack, the forger its attack."""
     process_of = {n: p.name for p in processes.values() for n in p.nodes}
     nodes = {}
-    for node in present:
-        role = roles[node]
+    for node, role in roles.items():
         spec = {"name": node, "role": role, "process": process_of[node]}
         if role == "der":
             spec["der_id"] = int(node[3:])
         if role in FILES:
             spec["file"] = FILES[role]
             if o.intercept_resend and role == "eavesdropper":
-                spec.update(intercept_resend=True, attacker=o.attacker, links=attacked, fraction=float(o.fraction))
+                spec.update(intercept_resend=True, attacker=o.attacker, links=chosen.attacked,
+                            fraction=float(o.fraction))
         if role == "forger":
-            spec.update(attack=attack_spec.kind, link=attack_spec.link, value=attack_spec.value)
-        if role == "recorder" and foxglove is not None:
-            spec["foxglove"] = foxglove
+            spec.update(attack=chosen.attack.kind, link=chosen.attack.link, value=chosen.attack.value)
+        if role == "recorder" and chosen.foxglove is not None:
+            spec["foxglove"] = chosen.foxglove
         nodes[node] = NodeSpec(**spec)
-
-    # --- topics: the catalogue's, for this run ------------------------------------------------
-    shape = RunShape(
-        ders=der_name, nodes=tuple(present), process_heads=run_end_readers(processes), links=tuple(directed),
-        tapped=frozenset(tapped),
-        attacked=(attack_spec.link.source, attack_spec.link.destination) if attack_spec else None,
-        link_kind=kind.link, keyed=kind.keyed, bb84=kind.keyed and sc.settings["link_keys"] == "bb84",
-        intercept_resend=o.intercept_resend)
-    topic_list = plan_topics(shape)
-    return RunPlan(
-        run_id=o.run_id or secrets.token_hex(4), scenario=scenario, controller=controller,
-        settings={k: str(v) for k, v in (settings or {}).items()},
-        ros=RosSettings(domain_id, mode, peers, o.executor),
-        lockstep=LockstepSettings(o.timeout, o.neighbour_timeout, o.startup_timeout, o.realtime),
-        hosts=host_specs, processes=processes, nodes=nodes, topics={t.name: t for t in topic_list},
-        keystore=o.keystore, output=o.output)
+    return nodes
 
 
 def run_end_readers(processes: dict) -> tuple[str, ...]:
