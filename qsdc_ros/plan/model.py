@@ -460,21 +460,46 @@ def plan_from_dict(data: Any, source: str = "<plan>") -> RunPlan:
 
 
 def _plan_from_dict(data: Any, source: str) -> RunPlan:
+    """The plan in ``data``, read section by section in the order a defect is reported: the top keys, ``ros``,
+    ``lockstep``, ``hosts``, ``processes``, ``nodes``, ``topics``, then ``scenario`` to ``output``."""
     top = _section(data if data is not None else {}, source, "")
     top.unknown_keys({"version", "run_id", "scenario", "controller", "settings", "ros", "lockstep", "keystore",
                       "output", "hosts", "processes", "nodes", "topics"})
     if top.raw("version") != VERSION:
         raise PlanError(source, "version", f"this qsdc reads plan version {VERSION}, got {top.raw('version')!r}")
+    run_id = _read_run_id(top, source)
+    settings = _read_settings(top, source)
+    ros = _read_ros(_section(top.raw("ros", {}) or {}, source, "ros"), source)
+    lockstep = _read_lockstep(_section(top.raw("lockstep", {}) or {}, source, "lockstep"), source)
+    hosts = _read_hosts(_section(top.raw("hosts"), source, "hosts"), source)
+    nodes_s = _section(top.raw("nodes"), source, "nodes")
+    processes, home = _read_processes(_section(top.raw("processes"), source, "processes"), nodes_s.data, hosts,
+                                      source)
+    nodes = _read_nodes(nodes_s, home, source)
+    topics = _read_topics(_section(top.raw("topics"), source, "topics"), nodes, source)
+    return RunPlan(run_id=run_id, scenario=str(top.raw("scenario")), controller=str(top.raw("controller")),
+                   settings=settings, ros=ros, lockstep=lockstep, hosts=hosts, processes=processes, nodes=nodes,
+                   topics=topics, keystore=_text(top, "keystore"), output=_text(top, "output"), source=source)
+
+
+def _read_run_id(top: Section, source: str) -> str:
+    """The plan's ``run_id``: letters, digits, - and _ (a number is read as its digits)."""
     run_id = top.raw("run_id")
     if isinstance(run_id, bool) or not isinstance(run_id, (str, int)) or not re.fullmatch(r"[\w-]+", str(run_id)):
         raise PlanError(source, "run_id", f"a run id is letters, digits, - and _, got {run_id!r}")
-    run_id = str(run_id)
+    return str(run_id)
+
+
+def _read_settings(top: Section, source: str) -> dict[str, str]:
+    """The plan's ``settings`` (``--set`` values), key and value as text; {} when absent."""
     settings = top.raw("settings", {}) or {}
     if not isinstance(settings, dict) or not all(isinstance(v, (str, int, float)) for v in settings.values()):
         raise PlanError(source, "settings", f"expected a mapping of KEY: VALUE (as for --set), got {settings!r}")
-    settings = {str(k): str(v) for k, v in settings.items()}
+    return {str(k): str(v) for k, v in settings.items()}
 
-    ros_s = _section(top.raw("ros", {}) or {}, source, "ros")
+
+def _read_ros(ros_s: Section, source: str) -> RosSettings:
+    """The ``ros`` section: domain id (0-101 or null), discovery and its peers, executor."""
     ros_s.unknown_keys({"domain_id", "discovery", "peers", "executor"})
     domain_id = ros_s.raw("domain_id", None)
     if domain_id is not None and (isinstance(domain_id, bool) or not isinstance(domain_id, int)
@@ -488,16 +513,21 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
                       _choice(ros_s, "executor", EXECUTORS, DEFAULTS.executor))
     if ros.discovery == "peers" and not ros.peers:
         raise PlanError(source, "ros.peers", "discovery 'peers' needs the peers' addresses")
+    return ros
 
-    ls = _section(top.raw("lockstep", {}) or {}, source, "lockstep")
+
+def _read_lockstep(ls: Section, source: str) -> LockstepSettings:
+    """The ``lockstep`` section: the timeouts (s, positive) and ``realtime``, each defaulting to PlanOptions'."""
     ls.unknown_keys({"timeout", "neighbour_timeout", "startup_timeout", "realtime"})
     realtime = ls.raw("realtime", DEFAULTS.realtime)
     if not isinstance(realtime, bool):
         raise PlanError(source, "lockstep.realtime", f"expected true or false, got {realtime!r}")
-    lockstep = LockstepSettings(*(_number(ls, key, getattr(DEFAULTS, key))
-                                  for key in ("timeout", "neighbour_timeout", "startup_timeout")), realtime)
+    return LockstepSettings(*(_number(ls, key, getattr(DEFAULTS, key))
+                              for key in ("timeout", "neighbour_timeout", "startup_timeout")), realtime)
 
-    hosts_s = _section(top.raw("hosts"), source, "hosts")
+
+def _read_hosts(hosts_s: Section, source: str) -> dict[str, HostSpec]:
+    """The ``hosts`` section, name -> :class:`HostSpec`: at least one, each with an optional address."""
     hosts = {}
     for name in hosts_s.data:
         h = _section(hosts_s.data[name] or {}, source, hosts_s.key(name))
@@ -506,9 +536,20 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
         hosts[str(name)] = HostSpec(str(name), None if address is None else str(address))
     if not hosts:
         raise PlanError(source, "hosts", "a plan needs at least one host")
+    return hosts
 
-    nodes_s = _section(top.raw("nodes"), source, "nodes")
-    procs_s = _section(top.raw("processes"), source, "processes")
+
+def _read_processes(procs_s: Section, node_names, hosts: dict, source: str) -> tuple[dict, dict[str, str]]:
+    """The ``processes`` section: each process on a host of ``hosts``, with at least one node of ``node_names``,
+    none held by another.
+
+    Returns
+    -------
+    processes : dict of str to ProcessSpec
+        By name, in the file's order.
+    home : dict of str to str
+        Node -> the process that holds it.
+    """
     home: dict[str, str] = {}
     processes = {}
     for name in procs_s.data:
@@ -517,7 +558,7 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
         host = p.raw("host")
         if not isinstance(host, str) or host not in hosts:
             raise PlanError(source, p.key("host"), f"unknown host {host!r}; the plan has: {', '.join(hosts)}")
-        members = _names(p, "nodes", nodes_s.data, "node")
+        members = _names(p, "nodes", node_names, "node")
         if not members:
             raise PlanError(source, p.key("nodes"), "a process hosts at least one node")
         for n in members:
@@ -525,7 +566,12 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
                 raise PlanError(source, p.key("nodes"), f"node {n} is already in process {home[n]}")
             home[n] = str(name)
         processes[str(name)] = ProcessSpec(str(name), host, members)
+    return processes, home
 
+
+def _read_nodes(nodes_s: Section, home: dict[str, str], source: str) -> dict[str, NodeSpec]:
+    """The ``nodes`` section, name -> :class:`NodeSpec`: each in a process (``home``), one plant, distinct DER
+    ids."""
     nodes = {}
     for name in nodes_s.data:
         n = _section(nodes_s.data[name], source, nodes_s.key(name))
@@ -541,38 +587,14 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
                 raise PlanError(source, n.key("der_id"), f"a DER id is a whole number >= 1, got {der_id!r}")
             spec["der_id"] = der_id
         if role in ("eavesdropper", "recorder"):
-            spec["file"] = n.raw("file")
-            if not isinstance(spec["file"], str) or not re.fullmatch(r"[\w.-]+", spec["file"]) or \
-                    spec["file"] in (".", ".."):
-                raise PlanError(source, n.key("file"), f"a recording is a name in the run's output folder (letters, "
-                                                       f"digits, '.', '-', '_'), got {spec['file']!r}")
-            spec["intercept_resend"] = bool(n.raw("intercept_resend", False))
-            if spec["intercept_resend"]:
-                spec["attacker"] = _choice(n, "attacker", INTERCEPT_ATTACKERS, "measure")
-                links = n.raw("links", []) or []
-                if not isinstance(links, list):
-                    raise PlanError(source, n.key("links"), f"expected a list of links I>J, got {links!r}")
-                try:
-                    spec["links"] = tuple(Link.parse(x) for x in links)
-                except ValueError as exc:
-                    raise PlanError(source, n.key("links"), str(exc)) from None
-                fraction = n.raw("fraction", 1.0)
-                if isinstance(fraction, bool) or not isinstance(fraction, (int, float)) or not 0 < fraction <= 1:
-                    raise PlanError(source, n.key("fraction"), f"the attacked share of packets lies in (0, 1], got "
-                                                               f"{fraction!r}")
-                spec["fraction"] = float(fraction)
+            spec.update(_read_recording(n, source))
         if role == "recorder" and n.has("foxglove"):
             try:
                 spec["foxglove"] = parse_foxglove(n.raw("foxglove"))
             except ValueError as exc:
                 raise PlanError(source, n.key("foxglove"), str(exc)) from None
         if role == "forger":
-            value = n.raw("value", None)
-            if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))
-                                      or not math.isfinite(value)):
-                raise PlanError(source, n.key("value"), f"expected a number (phase in rad, or lag in steps), got "
-                                                        f"{value!r}")
-            spec.update(attack=_choice(n, "attack", ATTACKS), link=_link(n, "link"), value=value)
+            spec.update(_read_forger(n, source))
         nodes[str(name)] = NodeSpec(**spec)
     plants = [n for n in nodes.values() if n.role == "plant"]
     if len(plants) != 1:
@@ -580,8 +602,46 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
     ders = [n.der_id for n in nodes.values() if n.role == "der"]
     if len(set(ders)) != len(ders):
         raise PlanError(source, "nodes", "two nodes claim the same der_id")
+    return nodes
 
-    topics_s = _section(top.raw("topics"), source, "topics")
+
+def _read_recording(n: Section, source: str) -> dict:
+    """The fields of an eavesdropper or recorder node: its bag ``file`` and, for intercept-resend, the
+    ``attacker``, the attacked ``links`` and the ``fraction`` of their packets (in (0, 1])."""
+    spec = {"file": n.raw("file")}
+    if not isinstance(spec["file"], str) or not re.fullmatch(r"[\w.-]+", spec["file"]) or spec["file"] in (".", ".."):
+        raise PlanError(source, n.key("file"), f"a recording is a name in the run's output folder (letters, "
+                                               f"digits, '.', '-', '_'), got {spec['file']!r}")
+    spec["intercept_resend"] = bool(n.raw("intercept_resend", False))
+    if spec["intercept_resend"]:
+        spec["attacker"] = _choice(n, "attacker", INTERCEPT_ATTACKERS, "measure")
+        links = n.raw("links", []) or []
+        if not isinstance(links, list):
+            raise PlanError(source, n.key("links"), f"expected a list of links I>J, got {links!r}")
+        try:
+            spec["links"] = tuple(Link.parse(x) for x in links)
+        except ValueError as exc:
+            raise PlanError(source, n.key("links"), str(exc)) from None
+        fraction = n.raw("fraction", 1.0)
+        if isinstance(fraction, bool) or not isinstance(fraction, (int, float)) or not 0 < fraction <= 1:
+            raise PlanError(source, n.key("fraction"), f"the attacked share of packets lies in (0, 1], got "
+                                                       f"{fraction!r}")
+        spec["fraction"] = float(fraction)
+    return spec
+
+
+def _read_forger(n: Section, source: str) -> dict:
+    """The fields of a forger node: its ``attack``, ``link`` and ``value`` (phase in rad, or lag in steps)."""
+    value = n.raw("value", None)
+    if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))
+                              or not math.isfinite(value)):
+        raise PlanError(source, n.key("value"), f"expected a number (phase in rad, or lag in steps), got "
+                                                f"{value!r}")
+    return {"attack": _choice(n, "attack", ATTACKS), "link": _link(n, "link"), "value": value}
+
+
+def _read_topics(topics_s: Section, nodes: dict, source: str) -> dict[str, TopicSpec]:
+    """The ``topics`` section, name -> :class:`TopicSpec`; its writers and readers are nodes of ``nodes``."""
     topics = {}
     for name in topics_s.data:
         t = _section(topics_s.data[name], source, topics_s.key(name))
@@ -594,9 +654,7 @@ def _plan_from_dict(data: Any, source: str) -> RunPlan:
             str(name), _text(t, "type", ""), _choice(t, "qos", QOS_NAMES, "lockstep"), kind,
             _names(t, "writers", nodes, "node"), _names(t, "readers", nodes, "node"),
             der=der, link=_link(t, "link") if t.has("link") else None)
-    return RunPlan(run_id=run_id, scenario=str(top.raw("scenario")), controller=str(top.raw("controller")),
-                   settings=settings, ros=ros, lockstep=lockstep, hosts=hosts, processes=processes, nodes=nodes,
-                   topics=topics, keystore=_text(top, "keystore"), output=_text(top, "output"), source=source)
+    return topics
 
 
 def load_plan(path) -> RunPlan:
