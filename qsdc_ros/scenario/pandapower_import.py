@@ -178,6 +178,28 @@ def island(net, name: str, description: str = "") -> Island:
     description : str
         One line for the files' heads.
     """
+    units = _units(net, name)
+    vn_kv = _der_voltage_level(net.bus, units, name)
+    removed = _removed_at_the_substation(net, vn_kv)
+    _refuse_unmodelled(net, name)
+    kept, dropped = _kept_buses(net.bus, vn_kv)
+    union, merged_note = _close_switches(net, kept)
+    removed += merged_note
+    lines, skipped = _lines(net, union, name)
+    if skipped:
+        dropped.append(f"{skipped} lines out of service, off the MV level or inside merged buses")
+    ders = _ders(units, union, name)
+    loads_raw = _loads_at_buses(net, union)
+    shipped = _shipped_parts(net, kept, [int(row["bus"]) for _, _, row in units])
+    buses, part_drops, parts_note = _the_part_with_generation(kept, union, lines, ders, loads_raw, shipped, name)
+    dropped += part_drops
+    loads, scale, before = _scaled_loads(loads_raw, buses, ders, name)
+    return Island(name, description, float(net.f_hz), vn_kv * 1e3, buses, ders, lines, loads, scale, before,
+                  removed, dropped, parts_note)
+
+
+def _units(net, name: str) -> list[tuple]:
+    """(table, index, row) of every in-service ``sgen``, ``gen`` and ``storage``, table by table in index order."""
     units = []
     for table_name in ("sgen", "gen", "storage"):
         for index, row in _rows(_table(net, table_name)):
@@ -185,31 +207,69 @@ def island(net, name: str, description: str = "") -> Island:
                 units.append((table_name, int(index), row))
     if not units:
         raise ImportRefused(f"{name}: no generator: the network has no sgen, gen or storage in service")
-    bus_table = net.bus
+    return units
+
+
+def _der_voltage_level(bus_table, units, name: str) -> float:
+    """The one nominal voltage (kV) of the units' buses; refused when they sit at several."""
     level = sorted({float(bus_table.at[int(row["bus"]), "vn_kv"]) for _, _, row in units})
     if len(level) != 1:
         raise ImportRefused(f"{name}: the generators sit at several voltage levels ({level} kV); "
                             "the importer takes one MV level")
-    vn_kv = level[0]
-    removed, dropped = [], []
+    return level[0]
+
+
+def _removed_at_the_substation(net, vn_kv: float) -> list[str]:
+    """What islanding at the substation removes, one line each: transformers, external grids and the buses of
+    another voltage level than ``vn_kv`` (kV)."""
+    removed = []
     for table_name in ("trafo", "trafo3w", "ext_grid"):
         table = _table(net, table_name)
         if table is not None:
             removed.append(f"{len(table)} {table_name} ({table_name} indices {_ids(table.index)})")
-    other = sorted(int(b) for b, v in bus_table.vn_kv.items() if float(v) != vn_kv)
+    other = sorted(int(b) for b, v in net.bus.vn_kv.items() if float(v) != vn_kv)
     if other:
         removed.append(f"{len(other)} buses of another voltage level (the HV side): {_ids(other)}")
+    return removed
+
+
+def _refuse_unmodelled(net, name: str) -> None:
+    """Refuse a network that holds elements the AC plant does not model (impedances, wards, DC lines, ...)."""
     for table_name in ("impedance", "ward", "xward", "dcline", "shunt", "motor", "asymmetric_load"):
         table = _table(net, table_name)
         if table is not None:
             raise ImportRefused(f"{name}: holds {len(table)} {table_name} element(s), which the AC plant does not "
                                 "model")
+
+
+def _kept_buses(bus_table, vn_kv: float) -> tuple[list[int], list[str]]:
+    """The buses islanding keeps: those in service at the DERs' voltage ``vn_kv`` (kV).
+
+    Returns
+    -------
+    kept : list of int
+        Their pandapower indices, sorted.
+    dropped : list of str
+        The buses of that level out of service, in one line (none when there are none).
+    """
     kept = sorted(int(b) for b, row in bus_table.iterrows()
                   if float(row.vn_kv) == vn_kv and bool(row.get("in_service", True)))
     out_of_service = sorted(int(b) for b, row in bus_table.iterrows()
                             if float(row.vn_kv) == vn_kv and not bool(row.get("in_service", True)))
-    if out_of_service:
-        dropped.append(f"{len(out_of_service)} buses out of service: {_ids(out_of_service)}")
+    dropped = [f"{len(out_of_service)} buses out of service: {_ids(out_of_service)}"] if out_of_service else []
+    return kept, dropped
+
+
+def _close_switches(net, kept) -> tuple[_Union, list[str]]:
+    """Every switch closed: the bus-bus switches between two ``kept`` buses merge them.
+
+    Returns
+    -------
+    union : _Union
+        The ``kept`` buses, each merged with those its closed switches join.
+    removed : list of str
+        One line saying how many switches were open and how many merge buses (none without switches).
+    """
     union = _Union(kept)
     switches = _table(net, "switch")
     merged = 0
@@ -217,10 +277,28 @@ def island(net, name: str, description: str = "") -> Island:
         if row.et == "b" and int(row.bus) in union.parent and int(row.element) in union.parent:
             union.join(int(row.bus), int(row.element))
             merged += 1
-    if switches is not None:
-        opened = int((~switches.closed.astype(bool)).sum())
-        removed.append(f"every switch closed ({opened} of {len(switches)} were open; {merged} bus-bus switches "
-                       "merge their buses)")
+    if switches is None:
+        return union, []
+    opened = int((~switches.closed.astype(bool)).sum())
+    return union, [f"every switch closed ({opened} of {len(switches)} were open; {merged} bus-bus switches merge "
+                   "their buses)"]
+
+
+def _lines(net, union: _Union, name: str) -> tuple[list[Line], int]:
+    """The lines of the island: in service, between two different merged buses of ``union``.
+
+    Returns
+    -------
+    lines : list of Line
+        In index order, R and X (Ohm) = the per-km values x length (km) / parallel.
+    skipped : int
+        The lines left out: out of service, off the level, or inside a merged bus.
+
+    Raises
+    ------
+    ImportRefused
+        For a line with a negative R or X, or R = X = 0.
+    """
     lines, skipped = [], 0
     for index, row in _rows(_table(net, "line")):
         a, b = int(row.from_bus), int(row.to_bus)
@@ -239,8 +317,11 @@ def island(net, name: str, description: str = "") -> Island:
             raise ImportRefused(f"{name}: line {index} has R = {r:g} Ohm, X = {x:g} Ohm (not a line)")
         lines.append(Line(int(index), a, b, r, x, length, float(row.r_ohm_per_km), float(row.x_ohm_per_km),
                           parallel))
-    if skipped:
-        dropped.append(f"{skipped} lines out of service, off the MV level or inside merged buses")
+    return lines, skipped
+
+
+def _ders(units, union: _Union, name: str) -> list[Der]:
+    """A :class:`Der` of each unit, at its merged bus, rated ``sn_mva`` (VA); refused for a unit without rating."""
     ders = []
     for table_name, index, row in units:
         rating = _number(row.get("sn_mva")) * 1e6
@@ -250,16 +331,51 @@ def island(net, name: str, description: str = "") -> Island:
                                 "needs one")
         ders.append(Der(table_name, index, str(row.get("name")), union.find(int(row.bus)), rating,
                         str(row.get("type", "") or "")))
+    return ders
+
+
+def _loads_at_buses(net, union: _Union) -> dict:
+    """Merged bus -> (W, var) of the in-service loads on it, ``p_mw`` and ``q_mvar`` times ``scaling``."""
     loads_raw: dict = {}
-    for index, row in _rows(_table(net, "load")):
+    for _, row in _rows(_table(net, "load")):
         if not bool(row.in_service) or int(row.bus) not in union.parent:
             continue
         scaling = _number(row.get("scaling", 1.0))
         bus = union.find(int(row.bus))
         p, q = loads_raw.get(bus, (0.0, 0.0))
         loads_raw[bus] = (p + float(row.p_mw) * scaling * 1e6, q + float(row.q_mvar) * scaling * 1e6)
-    shipped = _shipped_parts(net, kept, [int(row["bus"]) for _, _, row in units])
-    # the parts
+    return loads_raw
+
+
+def _the_part_with_generation(kept, union: _Union, lines, ders, loads_raw: dict, shipped, name: str):
+    """The one part of the network with generation, every switch closed.
+
+    Parameters
+    ----------
+    kept : list of int
+        The buses kept; ``union`` merges them, ``lines`` join the merged ones.
+    ders : list of Der
+    loads_raw : dict of int to (float, float)
+        Merged bus -> load (W, var).
+    shipped : list of (int, int)
+        (buses, DERs) of each part with the switches as shipped (:func:`_shipped_parts`).
+    name : str
+        The network's name, for the messages.
+
+    Returns
+    -------
+    buses : list of int
+        The merged buses of the part with generation, sorted.
+    dropped : list of str
+        One line per part with neither generation nor load.
+    parts : str
+        The parts as shipped against those with every switch closed, in one line.
+
+    Raises
+    ------
+    ImportRefused
+        For a part with load and no generation, or several parts with generation.
+    """
     parts = _Union(sorted({union.find(b) for b in kept}))
     for ln in lines:
         parts.join(ln.a, ln.b)
@@ -267,6 +383,7 @@ def island(net, name: str, description: str = "") -> Island:
     for bus in parts.parent:
         part_of.setdefault(parts.find(bus), []).append(bus)
     with_der = {parts.find(d.bus) for d in ders}
+    dropped = []
     for root, members in sorted(part_of.items()):
         if root in with_der:
             continue
@@ -284,7 +401,21 @@ def island(net, name: str, description: str = "") -> Island:
     if len(with_der) > 1:
         raise ImportRefused(f"{name}: falls into {len(with_der)} parts with generation even with every switch "
                             "closed; the importer makes one microgrid")
-    buses = sorted(b for root in with_der for b in part_of[root])
+    return sorted(b for root in with_der for b in part_of[root]), dropped, parts_note
+
+
+def _scaled_loads(loads_raw: dict, buses, ders, name: str) -> tuple[dict, float, tuple[float, float]]:
+    """The loads on ``buses`` scaled so that their active power is :data:`LOAD_FRACTION` of the DERs' rating.
+
+    Returns
+    -------
+    loads : dict of int to (float, float)
+        Bus -> (W, var) after scaling, in bus order.
+    scale : float
+        The one factor of every load.
+    before : (float, float)
+        The loads' total (W, var) before scaling.
+    """
     loads_raw = {b: v for b, v in loads_raw.items() if b in set(buses)}
     total_p = sum(p for p, _ in loads_raw.values())
     total_q = sum(q for _, q in loads_raw.values())
@@ -292,9 +423,7 @@ def island(net, name: str, description: str = "") -> Island:
     if not total_p > 0:
         raise ImportRefused(f"{name}: no load left to share")
     scale = LOAD_FRACTION * capacity / total_p
-    loads = {b: (p * scale, q * scale) for b, (p, q) in sorted(loads_raw.items())}
-    return Island(name, description, float(net.f_hz), vn_kv * 1e3, buses, ders, lines, loads, scale,
-                  (total_p, total_q), removed, dropped, parts_note)
+    return {b: (p * scale, q * scale) for b, (p, q) in sorted(loads_raw.items())}, scale, (total_p, total_q)
 
 
 def _shipped_parts(net, kept, unit_buses) -> list[tuple[int, int]]:
