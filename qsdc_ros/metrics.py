@@ -144,8 +144,6 @@ def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
     t = traj["t"]
     value_names = [f"{'f' if ac else 'v'}_{i}" for i in ids]
     share_index = traj.index([f"{'nP' if ac else 'mI'}_{i}" for i in ids])
-    value_index = traj.index(value_names)
-    share_at = lambda k: traj.row(k)[share_index]  # noqa: E731  (the sharing terms of row k)
     nominal = params.frequency if ac else params.voltage
     if ac:
         deviation = traj.reduce(value_names, lambda b: np.nanmax(np.abs(b - nominal), axis=1))
@@ -155,12 +153,7 @@ def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
         deviation = np.abs(mean_value - nominal) / nominal
         band = DC_RESTORE_BAND
     segs = segments(scenario.spec.events, float(t[-1]))
-    by_segment = []
-    for start, end, what in segs:
-        k = min(np.searchsorted(t, end - 1e-9), len(t) - 1)
-        share = share_at(k)
-        by_segment.append({"t_event": start, "events": what, "restore_s": restore_time(t, deviation, band, start, end),
-                           "sharing_at_end": float(np.nanmean(share)), "sharing_spread_at_end": spread(share)})
+    by_segment = _segment_metrics(traj, t, share_index, deviation, band, segs)
     last = traj.row(-1)
     out = {
         "final_sharing_spread": spread(last[share_index]),
@@ -168,35 +161,120 @@ def grid_metrics(scenario, columns: dict, ac: bool) -> dict:
         "events": by_segment,
         "restore_time_s": [s["restore_s"] for s in by_segment],
     }
-    after0 = t > 0
     if ac:
-        out["final_freq_dev_hz"] = float(np.nanmax(np.abs(last[value_index] - nominal)))
-        low = traj.reduce(value_names, lambda b: np.nanmin(b, axis=1))[after0]
-        if np.isfinite(low).any():  # rows with no DER connected are NaN and no nadir
-            k = int(np.nanargmin(low))
-            out["freq_nadir_hz"], out["freq_nadir_time_s"] = float(low[k]), float(t[after0][k])
-        else:
-            out["freq_nadir_hz"] = out["freq_nadir_time_s"] = float("nan")
-        out["freq_nadir_dev_hz"] = float(nominal - out["freq_nadir_hz"])
-        out["final_sharing_hz"] = float(np.nanmean(last[share_index]))
-        droops = [s for s in segs if any(w.startswith("droop") for w in s[2])]
-        out["sharing_change_at_droop_events"] = []
-        for start, _end, what in droops:
-            k = [s["t_event"] for s in by_segment].index(start)
-            before = by_segment[k - 1]["sharing_at_end"] if k > 0 else float(np.nanmean(share_at(0)))
-            after = by_segment[k]["sharing_at_end"]
-            out["sharing_change_at_droop_events"].append(
-                {"t_event": start, "events": what, "before_hz": before, "after_hz": after,
-                 "relative_change": abs(after - before) / before})
+        out.update(_ac_metrics(traj, t, last, value_names, share_index, nominal, segs, by_segment))
     else:
-        bus = last[traj.index([f"vbus_{b}" for b in params.bus_ids])]
-        out["final_voltage_dev"] = float(abs(np.nanmean(last[value_index]) - nominal) / nominal)
-        out["final_bus_voltage_dev"] = float(np.max(np.abs(bus - nominal)) / nominal)
-        out["final_mean_voltage_v"] = float(np.nanmean(last[value_index]))
-        out["voltage_nadir_v"] = float(np.nanmin(mean_value[after0])) if np.isfinite(mean_value[after0]).any() \
-            else float("nan")
-        out["droop_to_resistance"] = {str(i): params.droop[i] / params.resistance[i] for i in ids}
+        out.update(_dc_metrics(params, traj, t, last, value_names, mean_value))
     return out
+
+
+def _segment_metrics(traj, t: np.ndarray, share_index, deviation: np.ndarray, band: float, segs) -> list[dict]:
+    """The metrics of each interval between events.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run; ``t`` its times (s).
+    share_index : ndarray of int
+        The positions of the sharing columns (``nP_<i>``, Hz, or ``mI_<i>``, V).
+    deviation : ndarray
+        Per row, what must come back within ``band`` (Hz for AC, a fraction of V* for DC).
+    segs : list of (float, float, list of str)
+        The intervals (:func:`segments`).
+
+    Returns
+    -------
+    list of dict
+        Per interval: ``t_event`` (s), ``events``, ``restore_s`` (s after ``t_event``, None when not restored by
+        the interval's end), ``sharing_at_end`` (mean of the sharing signal) and ``sharing_spread_at_end``.
+    """
+    by_segment = []
+    for start, end, what in segs:
+        k = min(np.searchsorted(t, end - 1e-9), len(t) - 1)
+        share = traj.row(k)[share_index]
+        by_segment.append({"t_event": start, "events": what, "restore_s": restore_time(t, deviation, band, start, end),
+                           "sharing_at_end": float(np.nanmean(share)), "sharing_spread_at_end": spread(share)})
+    return by_segment
+
+
+def _ac_metrics(traj, t: np.ndarray, last: np.ndarray, value_names, share_index, nominal: float, segs,
+                by_segment: list[dict]) -> dict:
+    """The AC criteria of :func:`grid_metrics`.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run; ``t`` its times (s), ``last`` its last row.
+    value_names : list of str
+        The DERs' frequency columns ``f_<i>`` (Hz).
+    share_index : ndarray of int
+        The positions of the sharing columns ``nP_<i>`` (Hz).
+    nominal : float
+        The nominal frequency (Hz).
+    segs, by_segment : list
+        The intervals between events (:func:`segments`) and their metrics (:func:`_segment_metrics`).
+
+    Returns
+    -------
+    dict
+        ``final_freq_dev_hz``, the nadir after t = 0 (``freq_nadir_hz``, ``freq_nadir_time_s``,
+        ``freq_nadir_dev_hz``; NaN when no DER is ever connected), ``final_sharing_hz`` and
+        ``sharing_change_at_droop_events``.
+    """
+    after0 = t > 0
+    out = {"final_freq_dev_hz": float(np.nanmax(np.abs(last[traj.index(value_names)] - nominal)))}
+    low = traj.reduce(value_names, lambda b: np.nanmin(b, axis=1))[after0]
+    if np.isfinite(low).any():  # rows with no DER connected are NaN and no nadir
+        k = int(np.nanargmin(low))
+        out["freq_nadir_hz"], out["freq_nadir_time_s"] = float(low[k]), float(t[after0][k])
+    else:
+        out["freq_nadir_hz"] = out["freq_nadir_time_s"] = float("nan")
+    out["freq_nadir_dev_hz"] = float(nominal - out["freq_nadir_hz"])
+    out["final_sharing_hz"] = float(np.nanmean(last[share_index]))
+    droops = [s for s in segs if any(w.startswith("droop") for w in s[2])]
+    out["sharing_change_at_droop_events"] = []
+    for start, _end, what in droops:
+        k = [s["t_event"] for s in by_segment].index(start)
+        before = by_segment[k - 1]["sharing_at_end"] if k > 0 else float(np.nanmean(traj.row(0)[share_index]))
+        after = by_segment[k]["sharing_at_end"]
+        out["sharing_change_at_droop_events"].append(
+            {"t_event": start, "events": what, "before_hz": before, "after_hz": after,
+             "relative_change": abs(after - before) / before})
+    return out
+
+
+def _dc_metrics(params, traj, t: np.ndarray, last: np.ndarray, value_names, mean_value: np.ndarray) -> dict:
+    """The DC criteria of :func:`grid_metrics`.
+
+    Parameters
+    ----------
+    params : DcParameters
+        The grid's parameters (nominal voltage V*, droops, resistances, bus ids).
+    traj : Trajectory
+        The run; ``t`` its times (s), ``last`` its last row.
+    value_names : list of str
+        The DERs' voltage columns ``v_<i>`` (V).
+    mean_value : ndarray
+        The mean DER voltage of each row (V).
+
+    Returns
+    -------
+    dict
+        ``final_voltage_dev`` and ``final_bus_voltage_dev`` (fractions of V*), ``final_mean_voltage_v`` and
+        ``voltage_nadir_v`` (V, after t = 0), ``droop_to_resistance`` (n_i / r_i per DER).
+    """
+    nominal = params.voltage
+    value_index = traj.index(value_names)
+    bus = last[traj.index([f"vbus_{b}" for b in params.bus_ids])]
+    after0 = t > 0
+    return {
+        "final_voltage_dev": float(abs(np.nanmean(last[value_index]) - nominal) / nominal),
+        "final_bus_voltage_dev": float(np.max(np.abs(bus - nominal)) / nominal),
+        "final_mean_voltage_v": float(np.nanmean(last[value_index])),
+        "voltage_nadir_v": float(np.nanmin(mean_value[after0])) if np.isfinite(mean_value[after0]).any()
+        else float("nan"),
+        "droop_to_resistance": {str(i): params.droop[i] / params.resistance[i] for i in params.ids},
+    }
 
 
 def compute(scenario, columns: dict) -> dict:
