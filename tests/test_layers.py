@@ -8,6 +8,8 @@ top (module body, class bodies, ``if``/``try`` blocks) or inside a function. Thr
     no circle;
 (c) an import inside a function is of a :data:`~qsdc_ros.layers.LAZY` module, or of a module of ours whose
     top-level imports reach one.
+
+And the size rule: no function or method of ``qsdc_ros/`` or ``testbed/`` is longer than :data:`MAX_FUNCTION_LINES`.
 """
 
 from __future__ import annotations
@@ -31,6 +33,12 @@ ROS_FUNCTION_IMPORTS_PENDING: frozenset = frozenset()
 #: front-end modules whose every function-level import rule (c) leaves alone (console.py's entry points move to
 #: the node modules' main())
 FRONT_END_PENDING = frozenset({"qsdc_ros.demo"})
+
+#: the longest a function or method may be, in lines from its ``def`` to its last line (docstring included)
+MAX_FUNCTION_LINES = 80
+#: (file, qualified name) of the functions the size rule leaves alone: chaos.py's check is due to be split (its
+#: file is being edited elsewhere); an entry that is no longer too long fails the check, so this only shrinks
+LONG_FUNCTIONS_PENDING = frozenset({("testbed/chaos.py", "check")})
 
 RULE_A = "rule (a): imports only from its own layer or below, qsdc_ros/layers.py"
 RULE_B = "rule (b): no import circles"
@@ -263,6 +271,66 @@ def test_docs_architecture_shows_the_layer_table():
     assert [name for name, _ in rows] == [layer.name for layer in LAYERS], rows
     for (name, cell), layer in zip(rows, LAYERS):
         assert re.findall(r"`([^`]+)`", cell) == list(layer.modules), name
+
+
+def long_functions(root: Path, packages=("qsdc_ros", "testbed"), limit: int = MAX_FUNCTION_LINES,
+                   allowed=frozenset()) -> list[str]:
+    """Every function and method under ``root/<package>`` longer than ``limit`` lines, one line each.
+
+    A function's length is ``end_lineno - lineno + 1``: from its ``def`` (decorators not counted) to its last line,
+    docstring and nested functions included. ``allowed``: (file relative to ``root``, qualified name) pairs left
+    out; each must still name a function over the limit (else it is reported as stale).
+    """
+    problems, excused = [], set()
+    for package in packages:
+        for path in sorted((root / package).rglob("*.py")):
+            where = path.relative_to(root).as_posix()
+
+            def visit(node, prefix: str) -> None:
+                for child in ast.iter_child_nodes(node):
+                    if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                        name = prefix + child.name
+                        lines = child.end_lineno - child.lineno + 1
+                        if not isinstance(child, ast.ClassDef) and lines > limit:
+                            if (where, name) in allowed:
+                                excused.add((where, name))
+                            else:
+                                problems.append(f"{where}:{child.lineno}: {name} is {lines} lines, over {limit}")
+                        visit(child, name + ".")
+                    else:
+                        visit(child, prefix)
+
+            visit(ast.parse(path.read_text(), str(path)), "")
+    problems += [f"allowed long function {where} {name} is no longer over {limit} lines: delete it"
+                 for where, name in sorted(set(allowed) - excused)]
+    return problems
+
+
+def test_no_function_is_longer_than_80_lines():
+    problems = long_functions(ROOT, allowed=LONG_FUNCTIONS_PENDING)
+    assert not problems, (f"{len(problems)} functions over {MAX_FUNCTION_LINES} lines (split them into functions "
+                          "named for what they do):\n" + "\n".join(problems))
+
+
+def test_the_size_check_names_each_long_function_with_its_file_and_line(tmp_path):
+    def body(indent: int) -> str:  # four lines: with its def, a function of 5
+        return "".join(f"{' ' * indent}x = {k}\n" for k in range(4))
+
+    _plant(tmp_path, {
+        "qsdc_ros/a.py": f"def short():\n    pass\n\n\nclass C:\n    @staticmethod\n    def long():\n{body(8)}",
+        "testbed/b.py": f"async def outer():\n    def inner():\n{body(8)}    return inner\n",
+        "other/c.py": f"def elsewhere():\n{body(4)}",
+    })
+    assert long_functions(tmp_path, limit=4) == [
+        "qsdc_ros/a.py:7: C.long is 5 lines, over 4",
+        "testbed/b.py:1: outer is 7 lines, over 4",
+        "testbed/b.py:2: outer.inner is 5 lines, over 4",
+    ]
+    assert long_functions(tmp_path, limit=4, allowed={("testbed/b.py", "outer"), ("qsdc_ros/a.py", "short")}) == [
+        "qsdc_ros/a.py:7: C.long is 5 lines, over 4",
+        "testbed/b.py:2: outer.inner is 5 lines, over 4",
+        "allowed long function qsdc_ros/a.py short is no longer over 4 lines: delete it",
+    ]
 
 
 def _plant(root: Path, files: dict[str, str]) -> None:
