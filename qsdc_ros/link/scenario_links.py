@@ -23,12 +23,17 @@ def _profile(name: str) -> LinkProfile:
     return load_profile(name)
 
 
+def link_profile(settings: Mapping) -> LinkProfile:
+    """The hardware profile of every link of a scenario (its setting ``link``), loaded once per name."""
+    return _profile(settings.get("link", "ideal"))
+
+
 def link_model(settings: Mapping, source: int, destination: int,
                lengths: Mapping[tuple[int, int], float] | None = None) -> LinkModel:
     """The physics of directed link ``source``>``destination`` under a scenario's ``settings`` and its table of
     ``lengths`` (km, by undirected (i, j), i < j)."""
     km = (lengths or {}).get(tuple(sorted((source, destination))), settings.get("fiber_km", 0.0))
-    return _profile(settings.get("link", "ideal")).at(km)
+    return link_profile(settings).at(km)
 
 
 def lossy(settings: Mapping, lengths: Mapping[tuple[int, int], float] | None = None) -> bool:
