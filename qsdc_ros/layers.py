@@ -30,8 +30,11 @@ LAYERS: tuple[Layer, ...] = (
           "the kinds' specs"),
     Layer("security", ("qsdc_ros.security",),
           "the links' defences: link keys and keystores, check pairs, CUSUM, the estimation bound, BB84"),
-    Layer("control, grid, link", ("qsdc_ros.control", "qsdc_ros.grid", "qsdc_ros.link"),
-          "controllers and their registry; plants; physical quantum links and their key rates"),
+    Layer("link", ("qsdc_ros.link",), "physical quantum links and their key rates"),
+    Layer("otp", ("qsdc_ros.otp",),
+          "the one-time-pad mode: key pools and the BB84 blocks that refill them, what a step takes, "
+          "Wegman-Carter tags, what a link spends"),
+    Layer("control, grid", ("qsdc_ros.control", "qsdc_ros.grid"), "controllers and their registry; plants"),
     Layer("scenario", ("qsdc_ros.scenario",),
           "scenario files loaded into a Scenario: settings, overrides, the kinds, the ring families"),
     Layer("metrics, plots", ("qsdc_ros.metrics", "qsdc_ros.plots"), "metrics of a run; matplotlib plots"),

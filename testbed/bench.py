@@ -493,8 +493,8 @@ def bench_keys(t_end: float = 10.0, scenario_name: str = "ac-step-load", repeats
     """
     import hmac as _hmac
 
-    from qsdc_ros.security.otp import OtpLinkKeys
-    from qsdc_ros.security.wegman_carter import tag as wc_tag
+    from qsdc_ros.otp import OtpLinkKeys
+    from qsdc_ros.otp.wegman_carter import tag as wc_tag
 
     modes = {"stream": {}, "otp": {"key_mode": "otp"}, "stream, checks 0.1": {"check_fraction": "0.1"},
              "otp, checks 0.1": {"key_mode": "otp", "check_fraction": "0.1"}}

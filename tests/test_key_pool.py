@@ -8,11 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from qsdc_ros.link.key_supply import block_refills
 from qsdc_ros.link.profiles import load_profile
-from qsdc_ros.security.key_pool import KeyPool, PoolEmpty, Refill, pool_rng
-from qsdc_ros.security.otp import OtpLayout, OtpLinkKeys, copies_per_step, phase_bits
-from qsdc_ros.security.wegman_carter import PRIME, forgery_bound, poly_hash, tag
+from qsdc_ros.otp.keyring import OtpLinkKeys
+from qsdc_ros.otp.layout import OtpLayout, copies_per_step, phase_bits
+from qsdc_ros.otp.pool import KeyPool, PoolEmpty, Refill, pool_rng
+from qsdc_ros.otp.supply import block_refills
+from qsdc_ros.otp.wegman_carter import PRIME, forgery_bound, poly_hash, tag
 
 
 def reference_bits(seed, link, block, offset, count):
@@ -210,7 +211,7 @@ def test_qsdc_link_consumption_gives_the_spending_and_where_a_profile_stops_sust
 
 
 def test_per_pulse_blocks_add_the_exchanges_own_final_keys():
-    from qsdc_ros.link.key_supply import perpulse_refills
+    from qsdc_ros.otp.supply import perpulse_refills
 
     model = load_profile("snspd-ull").at(10.0)
     blocks = list(itertools.islice(perpulse_refills(model, 100_000, 3, 1, 2), 3))

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from qsdc_ros.engine import run_inproc
+from qsdc_ros.otp.layout import OtpLayout, copies_per_step
 from qsdc_ros.scenario import load_scenario
-from qsdc_ros.security.otp import OtpLayout, copies_per_step
 from qsdc_ros.spec.errors import ScenarioError
 
 SHORT = {"t_end": "1", "key_mode": "otp"}
@@ -113,7 +113,7 @@ def test_an_otp_setting_without_effect_is_one_warning_line(sets, notes):
 
 
 def test_copy_attempts_size_the_pads_on_the_ideal_link_so_otp_has_no_note_of_them():
-    from qsdc_ros.control.otp_keys import otp_link_keys
+    from qsdc_ros.otp.keyring import otp_link_keys
 
     once, thrice = (load_scenario("three-node", {"key_mode": "otp", "copy_attempts": a}) for a in ("1", "3"))
     assert not thrice.notes

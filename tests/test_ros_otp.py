@@ -10,9 +10,9 @@ import pytest
 
 from helpers import assert_bit_identical, ros_runs
 from qsdc_ros.engine import run_inproc
+from qsdc_ros.otp.layout import OtpLayout, copies_per_step
+from qsdc_ros.otp.pool import ledger_digest
 from qsdc_ros.scenario import load_scenario
-from qsdc_ros.security.key_pool import ledger_digest
-from qsdc_ros.security.otp import OtpLayout, copies_per_step
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 KEYED = "qsdc-keyed"

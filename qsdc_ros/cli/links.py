@@ -8,10 +8,10 @@ import json
 from pathlib import Path
 
 from ..engine.link_reach import FINAL_DEVIATION, reach_study
-from ..link.consumption import DISTANCES_KM as CONSUMPTION_KM
-from ..link.consumption import consumption_report
 from ..link.profiles import load_profiles
 from ..link.report import DISTANCES_KM, link_report
+from ..otp.consumption import DISTANCES_KM as CONSUMPTION_KM
+from ..otp.consumption import consumption_report
 from ..scenario import load_scenario
 from ..scenario.loader import COMMON_SETTINGS, MAX_FIBER_KM
 from .arguments import numbers, real, whole

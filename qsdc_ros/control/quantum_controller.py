@@ -31,11 +31,11 @@ from typing import Mapping
 import numpy as np
 
 from ..link.arrivals import CopyArrival, arrival_rng, sample_pair
+from ..otp.layout import THETA_BITS, theta_on_grid
 from ..quantum.measurement import measure_expectation, readout_qdc, readout_qsdc
 from ..quantum.register import LocalRegister
 from ..quantum.states import depolarize, qubit_state
 from ..security.link_keys import LinkKeys
-from ..security.otp import THETA_BITS, theta_on_grid
 from ..security.sequential_test import CusumDesign
 from .links import IncomingLink, link_pair
 from .lossy_register import lossy_readout

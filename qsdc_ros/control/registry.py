@@ -16,15 +16,14 @@ from typing import Callable
 import numpy as np
 
 from ..link.scenario_links import incoming_arrivals
+from ..otp import OtpLinkKeys, otp_link_keys
 from ..quantum.states import qubit_state
 from ..security.link_keys import LinkKeys
-from ..security.otp import OtpLinkKeys
 from ..security.sequential_test import design_cusum
 from ..spec.errors import ScenarioError
 from ..spec.graph import neighbours
 from .classical_batch import DapiBatch, DroopBatch
 from .dapi import DapiController, DroopOnly
-from .otp_keys import otp_link_keys
 from .quantum_batch import QuantumBatch
 from .quantum_controller import QuantumController
 from .signals import Command, Measurement, Telemetry, TwinPair

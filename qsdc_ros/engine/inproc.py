@@ -15,12 +15,12 @@ cannot reproduce it (:func:`per_der_reason`) or when asked for (``path="per-der"
 from __future__ import annotations
 
 from ..control.registry import controller_kind
-from ..control.otp_keys import pool_sizes, pool_summaries
 from ..link.scenario_links import lossy
+from ..otp import OtpLinkKeys
+from ..otp.summary import pool_sizes, pool_summaries
 from ..scenario.loader import Scenario
 from ..security.key_exchange import exchange_keys, refused_line
 from ..security.link_keys import LinkKeys
-from ..security.otp import OtpLinkKeys
 from .batched import run_batched
 from .factory import build_controller, build_plant, check_controller
 from .result import RunResult, TelemetryLog

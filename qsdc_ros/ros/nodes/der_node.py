@@ -27,9 +27,9 @@ from collections import Counter, defaultdict
 
 from std_msgs.msg import String
 
-from ...control.otp_keys import otp_link_keys
 from ...control.registry import build_controller, controller_kind
 from ...control.signals import Command, Measurement
+from ...otp import otp_link_keys
 from ...plan.model import RunPlan
 from ...security.keystore import Keystore
 from ...security.link_keys import LinkKeys

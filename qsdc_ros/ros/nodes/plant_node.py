@@ -19,10 +19,10 @@ from collections import Counter
 
 from std_msgs.msg import String
 
-from ...control.otp_keys import scenario_pools
 from ...control.registry import controller_kind
 from ...engine.factory import build_plant, check_controller
 from ...engine.result import RunResult, TelemetryLog
+from ...otp import scenario_pools
 from ...plan.model import RunPlan
 from ...plan.run_end import RunEnd
 from ...security.key_exchange import refused_line, settle

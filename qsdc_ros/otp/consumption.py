@@ -1,7 +1,7 @@
 """What a link spends in the one-time-pad mode against what its BB84 makes (``qsdc link --consumption``).
 
 A directed link in ``key_mode = otp`` takes a fixed number of pool bits per step
-(:class:`~qsdc_ros.security.otp.OtpLayout`: the phase key, with check pairs the
+(:class:`~qsdc_ros.otp.layout.OtpLayout`: the phase key, with check pairs the
 check decision and state, and the 61-bit pad of the packet's Wegman-Carter tag), so
 bits/s = bits per step / dt. A profile sustains it at a fiber length when its
 finite-key rate at the profile's block size is at least that; the crossover is the
@@ -17,9 +17,9 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Sequence
 
-from ..security.otp import OtpLayout, copies_per_step
-from .keyrate import max_distance
-from .profiles import load_profiles
+from ..link.keyrate import max_distance
+from ..link.profiles import load_profiles
+from .layout import OtpLayout, copies_per_step
 
 #: the fiber lengths of the default table (km)
 DISTANCES_KM = (1.0, 10.0, 25.0, 50.0, 100.0, 150.0, 200.0, 250.0, 300.0)

@@ -1,4 +1,4 @@
-"""What a link's BB84 adds to its key pool, in simulated time: one block-level block after another.
+"""What a link's BB84 adds to its key pool (:mod:`.pool`), in simulated time: one block after another.
 
 The source of link i>j sends block after block of N pulses (the profile's block
 size at the link's length) at its clock, without pause: block b completes at
@@ -10,7 +10,7 @@ say -- the reason kept with the block. The ideal channel (``link = ideal``)
 makes no blocks: the pre-shared pool is all its links have.
 
 With ``key_blocks = per-pulse`` each block is instead the project's per-pulse BB84
-on ``key_block_pulses`` pulses (one intensity, no decoys: :mod:`.perpulse`), and
+on ``key_block_pulses`` pulses (one intensity, no decoys: :mod:`qsdc_ros.link.perpulse`), and
 adds the exchange's real final key; it costs about a second of CPU per 10^6
 pulses, so it suits slow clocks (gys: 10^6 pulses are 0.5 s of source time).
 """
@@ -24,12 +24,12 @@ from typing import Iterator, Mapping
 
 import numpy as np
 
-from ..security.key_pool import Refill
-from .block import block_rng, simulate_block
-from .model import LinkModel
-from .perpulse import lossy_exchange
-from .profiles import LinkProfile
-from .scenario_links import _profile, link_model
+from ..link.block import block_rng, simulate_block
+from ..link.model import LinkModel
+from ..link.perpulse import lossy_exchange
+from ..link.profiles import LinkProfile
+from ..link.scenario_links import link_model, link_profile
+from .pool import Refill
 
 #: tag of the per-pulse blocks' seeds
 PERPULSE_BLOCKS = 0x9B10
@@ -108,11 +108,6 @@ def scenario_refills(settings: Mapping, source: int, destination: int,
         return iter(())
     if settings.get("key_blocks", "block-level") == "per-pulse":
         return perpulse_refills(model, settings["key_block_pulses"], settings["seed"], source, destination)
-    return block_refills(_profile(settings.get("link", "ideal")), model, settings["seed"], source, destination,
+    return block_refills(link_profile(settings), model, settings["seed"], source, destination,
                          settings.get("key_pool_intercept", 0.0))
 
-
-def block_seconds(profile: LinkProfile, model: LinkModel) -> float:
-    """Time (s) between two blocks of the link (inf when it detects nothing)."""
-    pulses = profile.pulses(model)
-    return pulses / model.clock_hz if math.isfinite(pulses) else math.inf

@@ -16,9 +16,14 @@ tags (each padded anew), a forgery succeeds with probability at most (l + 1)/p
 (Wegman and Carter, JCSS 22 (1981); for a channel packet of ~150 bytes, about 1e-17).
 The hash key may be reused; the pad may not. The pad is drawn from 61 key bits,
 and drawn again when they spell p itself (probability 2^-61), so that it is uniform.
+
+:class:`WegmanCarterTags` tags and checks the packets of a DER's links with the hash
+key and the step pads of their streams (:mod:`.stream`).
 """
 
 from __future__ import annotations
+
+import hmac
 
 #: the Mersenne prime 2^61 - 1
 PRIME = (1 << 61) - 1
@@ -49,3 +54,30 @@ def tag(key: int, pad: int, data: bytes) -> bytes:
 def forgery_bound(data_bytes: int) -> float:
     """The probability (dimensionless) that a forged message of ``data_bytes`` bytes passes: (l + 1)/p."""
     return (-(-data_bytes // _WORD) + 1) / PRIME
+
+
+class WegmanCarterTags:
+    """Packet tags of a DER's links, with the interface of :class:`~qsdc_ros.security.keystore.Keystore`
+    (``tag``, ``verify``) plus the step whose pad a tag uses.
+
+    Parameters
+    ----------
+    keys : OtpLinkKeys
+        The DER's pools (:class:`~qsdc_ros.otp.keyring.OtpLinkKeys`): ``keys.stream(i, j)`` gives a link's pads.
+    """
+
+    per_step = True
+
+    def __init__(self, keys):
+        self.keys = keys
+
+    def tag(self, source: int, destination: int, data: bytes, step: int) -> bytes:
+        """The tag of ``data`` on link source>destination at ``step``; KeyError when the step has no pad."""
+        out = self.keys.stream(source, destination).tag(step, data)
+        if out is None:
+            raise KeyError(f"link {source}>{destination} has no key bits for step {step}")
+        return out
+
+    def verify(self, source: int, destination: int, data: bytes, tag: bytes, step: int) -> bool:
+        """True when ``tag`` is the tag of ``data`` at ``step`` (KeyError when the step has no pad)."""
+        return hmac.compare_digest(self.tag(source, destination, data, step), bytes(tag))

@@ -4,8 +4,8 @@ The pool starts with a pre-shared block of ``initial_bits`` (block 0) and grows 
 the BB84 blocks of the link (:class:`Refill`, blocks 1, 2, ...): a block that
 completes by time t adds its final key length; an aborted block adds nothing and
 its reason is kept in :attr:`KeyPool.refills`. What supplies the refills (the
-block-level simulation of the link's decoy-state BB84) lives with the link
-model (:mod:`qsdc_ros.link.key_supply`); the pool only takes them in time order.
+block-level simulation of the link's decoy-state BB84, or its per-pulse
+exchanges) is :mod:`.supply`; the pool only takes them in time order.
 
 The bits of block b of link i>j are drawn from the generator :func:`pool_rng`
 (seed, i, j, b): a stand-in for the distilled key of that block, which both ends

@@ -1,0 +1,29 @@
+"""The one-time-pad key mode (``key_mode = otp``): key pools, the pads a step takes, Wegman-Carter tags. No ROS.
+
+Every key bit of a link is taken once from the link's pool, refilled by the link's
+BB84 in simulated time; nothing rests on a hash function (docs/keys.md).
+
+- :mod:`.pool`: :class:`KeyPool`, the FIFO of bits of one directed link (pre-shared block 0, then BB84 blocks
+  as :class:`Refill`), with the ledger of every take;
+- :mod:`.supply`: the BB84 blocks that refill a link's pool (block-level or per-pulse), from the link models;
+- :mod:`.layout`: what one step takes (:class:`OtpLayout`: check decision, check theta, phase key, tag pad) and
+  so the bits per step; the theta grid;
+- :mod:`.stream`: :class:`OtpStream`, one end's draws of a link per step, or starved;
+- :mod:`.wegman_carter`: the polynomial hash, its one-time-padded tag, and :class:`WegmanCarterTags`, the
+  packet tags of a DER's links;
+- :mod:`.keyring`: :class:`OtpLinkKeys`, a DER's pools and streams, and :func:`otp_link_keys`, built from a
+  scenario;
+- :mod:`.summary`: what the pools of a run did (``key_pools``, ``key_pool_sizes``);
+- :mod:`.consumption`: what a link spends against what each hardware profile makes (``qsdc link
+  --consumption``).
+"""
+
+from .keyring import OtpLinkKeys, otp_link_keys
+from .layout import OtpLayout, copies_per_step
+from .pool import KeyPool, Refill
+from .stream import OtpStream
+from .summary import scenario_pools
+from .wegman_carter import WegmanCarterTags
+
+__all__ = ["KeyPool", "OtpLayout", "OtpLinkKeys", "OtpStream", "Refill", "WegmanCarterTags", "copies_per_step",
+           "otp_link_keys", "scenario_pools"]

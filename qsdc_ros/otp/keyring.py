@@ -1,0 +1,107 @@
+"""A DER's one-time-pad keys (``key_mode = otp``): a pool and a stream per directed link of the DER.
+
+Every DER builds its own :class:`OtpLinkKeys` from the scenario alone
+(:func:`otp_link_keys`: seed, ``key_pool_bits``, the links' hardware and lengths,
+which give the BB84 blocks of :mod:`.supply`), so the two ends of a link hold the
+same pool in every engine without exchanging a bit. The controller asks it what it
+asks the stream mode's :class:`~qsdc_ros.security.link_keys.LinkKeys` (``usable``,
+``refused``, ``stream``); the DER node signs and checks its packets with
+:meth:`OtpLinkKeys.tag_keystore`.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Iterable, Iterator, Mapping
+
+from ..spec.errors import ScenarioError
+from ..spec.graph import neighbours
+from .layout import CHECK_BITS, OtpLayout, copies_per_step
+from .pool import KeyPool, Refill
+from .stream import OtpStream
+from .supply import scenario_refills
+from .wegman_carter import WegmanCarterTags
+
+
+class OtpLinkKeys:
+    """The otp keys of one DER's links: a pool and a stream per directed link, built on first use.
+
+    It answers what :class:`~qsdc_ros.security.link_keys.LinkKeys` answers the keyed controller (``usable``,
+    ``refused``, ``stream``); every link of the graph is usable (a starved step is left out step by step).
+
+    Parameters
+    ----------
+    links : iterable of (int, int)
+        The directed links (source, destination).
+    seed : int
+        Run seed of the pools' bits.
+    initial_bits : int
+        Pre-shared bits per link.
+    refills : callable
+        ``refills(source, destination)`` -> iterator of :class:`Refill` in completion order.
+    copies : int
+        Copies per step on a link (:func:`~qsdc_ros.otp.layout.copies_per_step`).
+    dt : float
+        Control step (s).
+    check_fraction : float
+        f of every link (the controller asks for the same).
+    """
+
+    origin = "the one-time-pad pools"
+
+    def __init__(self, links: Iterable[tuple[int, int]], seed: int, initial_bits: int,
+                 refills: Callable[[int, int], Iterator[Refill]], copies: int, dt: float,
+                 check_fraction: float = 0.0):
+        self.links = frozenset(links)
+        self.seed, self.initial_bits, self.refills, self.copies, self.dt = seed, initial_bits, refills, copies, dt
+        self.layout = OtpLayout(check_fraction, copies)
+        self.refused: Mapping[tuple[int, int], str] = {}
+        self.streams: dict[tuple[int, int], OtpStream] = {}
+
+    def usable(self, source: int, destination: int) -> bool:
+        """True for a link of the graph."""
+        return (source, destination) in self.links
+
+    def stream(self, source: int, destination: int, check_fraction: float | None = None) -> OtpStream:
+        """Link ``source``>``destination``'s stream (one per link: the controller and the tags share it)."""
+        if check_fraction is not None and round(check_fraction * (1 << CHECK_BITS)) != self.layout.check_threshold:
+            raise ValueError(f"these pools draw check_fraction {self.layout.check_fraction:g}, not {check_fraction:g}")
+        link = (source, destination)
+        if link not in self.streams:
+            if link not in self.links:
+                raise KeyError(f"link {source}>{destination} has no key pool: not a link of the graph")
+            pool = KeyPool(source, destination, self.seed, self.initial_bits, self.refills(source, destination))
+            self.streams[link] = OtpStream(pool, self.layout, self.dt)
+        return self.streams[link]
+
+    def tag_keystore(self) -> WegmanCarterTags:
+        """What signs and checks the packet tags of these links."""
+        return WegmanCarterTags(self)
+
+
+def check_otp(scenario) -> None:
+    """Raise ScenarioError for settings the one-time-pad mode cannot run with."""
+    s = scenario.settings
+    if s["link_keys"] != "pre-shared":
+        raise ScenarioError(*scenario.culprit("link_keys"),
+                            "key_mode=otp takes its keys from the link's pool (pre-shared bits, then the link's BB84 "
+                            "blocks); use link_keys=pre-shared")
+    if s["key_blocks"] == "per-pulse" and s["key_pool_intercept"]:
+        raise ScenarioError(*scenario.culprit("key_pool_intercept"),
+                            "an intercept-resend eavesdropper on the key exchange is modelled on block-level blocks; "
+                            "use key_blocks=block-level (qsdc keys SCENARIO --intercept-resend LINKS attacks the "
+                            "project's BB84 exchange)")
+    if s["check_fraction"] and round(s["check_fraction"] * 1024) == 0:
+        raise ScenarioError(*scenario.culprit("check_fraction"),
+                            "key_mode=otp draws the check step from 10 key bits: check_fraction must be 0 or at "
+                            "least 2^-10")
+
+
+def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:
+    """The pools of DER ``der_id``'s links of ``scenario``, both directions (its outgoing and incoming links),
+    refilled by the links' BB84 blocks; ScenarioError for settings the mode cannot run with."""
+    check_otp(scenario)
+    s = scenario.settings
+    links = [link for j in neighbours(scenario.communication_edges, der_id) for link in ((der_id, j), (j, der_id))]
+    return OtpLinkKeys(links, s["seed"], s["key_pool_bits"],
+                       lambda i, j: scenario_refills(s, i, j, scenario.link_lengths),
+                       copies_per_step(s["shots"], s["copy_attempts"]), s["dt"], s["check_fraction"])

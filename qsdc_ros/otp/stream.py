@@ -1,0 +1,100 @@
+"""One end's draws of a directed link in the one-time-pad mode: per step, its keys and its tag pad, or starved.
+
+Every step takes :attr:`~qsdc_ros.otp.layout.OtpLayout.bits` bits from the link's
+pool, in step order from step 0, whether or not a packet is sent: what a step takes
+depends on the step alone, so both ends draw the same. A step the pool cannot
+cover is *starved*: nothing is taken, the sender sends nothing on the link and the
+receiver leaves it out of that step.
+"""
+
+from __future__ import annotations
+
+from ..security.link_keys import LinkDraw
+from .layout import OtpLayout
+from .pool import KeyPool, PoolEmpty
+from .wegman_carter import KEY_BITS, PRIME, tag as wc_tag
+
+#: steps a stream keeps its draws for after it has moved past them (tags of late or replayed packets)
+KEEP_STEPS = 256
+
+
+class OtpStream:
+    """One end's view of link i>j in otp mode: a :class:`LinkDraw` per step, or None when the step is starved.
+
+    Draws are made in step order from step 0 (a step no one asked for still takes its bits), so they depend on
+    the step alone and both ends draw the same; a draw is kept :data:`KEEP_STEPS` steps.
+
+    Parameters
+    ----------
+    pool : KeyPool
+    layout : OtpLayout
+    dt : float
+        Control step (s): step t draws at simulated time t dt, after the blocks completed by then.
+    """
+
+    def __init__(self, pool: KeyPool, layout: OtpLayout, dt: float):
+        self.pool, self.layout, self.dt = pool, layout, dt
+        self.check_fraction = layout.check_fraction
+        self.hash_key = self._uniform(-1, "hash key")
+        if self.hash_key is None:
+            raise ValueError(f"link {pool.source}>{pool.destination}: the pre-shared pool holds fewer than "
+                             f"{KEY_BITS} bits, the Wegman-Carter hash key")
+        self.next_step = 0
+        self._draws: dict[int, tuple[LinkDraw, int] | None] = {}
+        self.sizes: list[int] = []  # pool size at each step, its blocks taken in, before its draw (bits)
+        self.starved: list[int] = []  # the starved steps
+
+    def _uniform(self, step: int, purpose: str) -> int | None:
+        """A uniform value in [0, p) from the pool (61 bits, again while they spell p); None when it runs dry."""
+        while True:
+            try:
+                value = self.pool.take(KEY_BITS, step, purpose)
+            except PoolEmpty:
+                return None
+            if value != PRIME:
+                return value
+
+    def _draw_next(self) -> None:
+        step, layout = self.next_step, self.layout
+        self.pool.advance(step * self.dt)
+        self.sizes.append(self.pool.size)
+        entry = None
+        if self.pool.size >= layout.bits:
+            value = self.pool.take(layout.bits, step, "step")
+            check, theta_c, phase, pad = layout.fields(value)
+            if pad == PRIME:
+                pad = self._uniform(step, "pad")
+            if pad is not None:
+                draw = LinkDraw(check, theta_c, phase, 0.0) if check else LinkDraw(False, 0.0, 0.0, phase)
+                entry = (draw, pad)
+        if entry is None:
+            self.starved.append(step)
+        self._draws[step] = entry
+        self._draws.pop(step - KEEP_STEPS, None)
+        self.next_step = step + 1
+
+    def _entry(self, step: int):
+        while self.next_step <= step:
+            self._draw_next()
+        if step not in self._draws:
+            raise KeyError(f"link {self.pool.source}>{self.pool.destination}: the keys of step {step} are gone "
+                           f"(kept {KEEP_STEPS} steps)")
+        return self._draws[step]
+
+    def draw(self, step: int) -> LinkDraw | None:
+        """The keys of ``step`` (phase key, or the check state), or None when the pool could not cover it."""
+        entry = self._entry(step)
+        return None if entry is None else entry[0]
+
+    def pad(self, step: int) -> int | None:
+        """The tag pad of ``step`` in [0, p), or None (starved, or older than :data:`KEEP_STEPS`). Asking for a
+        step ahead draws the pool up to it: whoever asks bounds how far (the DER node: its packets' lead)."""
+        if step < 0 or step <= self.next_step - KEEP_STEPS:
+            return None
+        entry = self._entry(step)
+        return None if entry is None else entry[1]
+
+    def tag(self, step: int, data: bytes) -> bytes | None:
+        """The Wegman-Carter tag of ``data`` sent at ``step``, or None when the step has no pad."""
+        pad = self.pad(step)
+        return None if pad is None else wc_tag(self.hash_key, pad, data)

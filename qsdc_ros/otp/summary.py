@@ -1,0 +1,51 @@
+"""What the pools of a one-time-pad run did: ``key_pools`` of ``summary.json`` and ``key_pool_sizes``
+(``key_pools.csv``), per directed link from its sender's end.
+
+Every pool depends on the step alone, so the in-process engine's DERs and the
+scenario by itself (:func:`scenario_pools`, what the ROS plant writes) give the
+same.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+from ..spec.graph import neighbours
+from .keyring import OtpLinkKeys, otp_link_keys
+
+
+def pool_summaries(link_keys_by_der: Mapping[int, OtpLinkKeys]) -> dict[str, dict]:
+    """``"i>j"`` -> what link i>j's pool did, from the sender's end (``link_keys_by_der``: DER id -> its
+    :class:`OtpLinkKeys`): steps starved, bits taken and added, blocks taken in and aborted (with the reasons),
+    bits left."""
+    out = {}
+    for der, keys in sorted(link_keys_by_der.items()):
+        for (i, j), stream in sorted(keys.streams.items()):
+            if i != der:
+                continue
+            pool = stream.pool
+            out[f"{i}>{j}"] = {"starved_steps": len(stream.starved), "steps_drawn": stream.next_step,
+                               "bits_per_step": stream.layout.bits, "bits_taken": pool.taken,
+                               "bits_added": pool.added, "pre_shared_bits": keys.initial_bits,
+                               "blocks": len(pool.refills), "blocks_aborted": len(pool.aborted),
+                               "aborted": [r.reason for r in pool.aborted][:10], "bits_left": pool.size}
+    return out
+
+
+def pool_sizes(link_keys_by_der: Mapping[int, OtpLinkKeys], steps: int) -> dict[str, list[int]]:
+    """``"i>j"`` -> link i>j's pool size (bits) at each of the first ``steps`` steps, before its draw (sender's end)."""
+    return {f"{i}>{j}": stream.sizes[:steps] for der, keys in sorted(link_keys_by_der.items())
+            for (i, j), stream in sorted(keys.streams.items()) if i == der}
+
+
+def scenario_pools(scenario, steps: int | None = None) -> dict:
+    """``key_pools`` and ``key_pool_sizes`` of ``scenario`` in otp mode through ``steps`` steps (all by default),
+    computed from the scenario alone: what the DERs of any engine draw (the ROS plant writes it in
+    ``summary.json``)."""
+    steps = scenario.n_steps if steps is None else steps
+    keys = {}
+    for der in scenario.der_ids:
+        keys[der] = otp_link_keys(scenario, der)
+        for j in neighbours(scenario.communication_edges, der):
+            keys[der].stream(der, j).draw(steps - 1)
+    return {"key_pools": pool_summaries(keys), "key_pool_sizes": pool_sizes(keys, steps)}
