@@ -31,7 +31,7 @@ from typing import Mapping
 import numpy as np
 
 from ..link.arrivals import CopyArrival, arrival_rng, sample_pair
-from ..otp.layout import THETA_BITS, theta_on_grid
+from ..otp.layout import grid_theta
 from ..quantum.measurement import measure_expectation, readout_qdc, readout_qsdc
 from ..quantum.register import LocalRegister
 from ..quantum.states import depolarize, qubit_state
@@ -155,7 +155,7 @@ class QuantumController:
             theta, self._theta0 = self._theta0, None
             return theta
         if self.theta_grid:
-            return theta_on_grid(int(self.rng.integers(1 << THETA_BITS)))
+            return grid_theta(self.rng)
         theta = 0.0
         while theta == 0.0:  # open interval (0, pi)
             theta = self.rng.uniform(0.0, np.pi)

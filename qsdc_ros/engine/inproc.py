@@ -16,8 +16,7 @@ from __future__ import annotations
 
 from ..control.registry import controller_kind
 from ..link.scenario_links import lossy
-from ..otp import OtpLinkKeys
-from ..otp.summary import pool_sizes, pool_summaries
+from ..otp import OtpLinkKeys, run_pools
 from ..scenario.loader import Scenario
 from ..security.key_exchange import exchange_keys, refused_line
 from ..security.link_keys import LinkKeys
@@ -112,21 +111,15 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
                        warnings=warnings, events=plant.fired_events(), alarms=[a.as_dict() for a in alarms],
                        engine_path=f"per-der ({reason or 'asked for'})", setup_s=steps.setup_s,
                        key_exchange=key_exchange, silent_copies=silent_copies(controllers),
-                       **otp_pools(controllers, scenario.n_steps))
-    result.key_ledgers = {(i, link): stream.pool.ledger for i, c in controllers.items()
-                          for link, stream in getattr(getattr(c, "link_keys", None), "streams", {}).items()
-                          if hasattr(stream, "pool")}
+                       **run_pools(otp_keys(controllers), scenario.n_steps))
+    result.key_ledgers = {(i, link): ledger for i, keys in otp_keys(controllers).items()
+                          for link, ledger in keys.ledgers().items()}
     return result
 
 
-def otp_pools(controllers, steps: int) -> dict:
-    """``key_pools`` (per link: starved steps, bits, blocks) and ``key_pool_sizes`` (per link and step) of a
-    run in ``key_mode = otp``, every link's stream drawn through the last step; {} in any other mode."""
-    keys = {i: c.link_keys for i, c in controllers.items() if isinstance(getattr(c, "link_keys", None), OtpLinkKeys)}
-    for k in keys.values():
-        for stream in k.streams.values():
-            stream.draw(steps - 1)
-    return {"key_pools": pool_summaries(keys), "key_pool_sizes": pool_sizes(keys, steps)} if keys else {}
+def otp_keys(controllers) -> dict[int, OtpLinkKeys]:
+    """DER id -> its controller's one-time-pad keys (``key_mode = otp``); {} in any other mode."""
+    return {i: c.link_keys for i, c in controllers.items() if isinstance(getattr(c, "link_keys", None), OtpLinkKeys)}
 
 
 def silent_copies(controllers) -> dict[str, int]:

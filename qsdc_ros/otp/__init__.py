@@ -16,14 +16,18 @@ BB84 in simulated time; nothing rests on a hash function (docs/keys.md).
 - :mod:`.summary`: what the pools of a run did (``key_pools``, ``key_pool_sizes``);
 - :mod:`.consumption`: what a link spends against what each hardware profile makes (``qsdc link
   --consumption``).
+
+The controller builds a DER's keys with :func:`otp_link_keys` and draws from their streams as from the stream
+mode's keys; the DER node signs and checks its packets with :meth:`OtpLinkKeys.tag_keystore`; the engines
+write :func:`run_pools` or :func:`scenario_pools`.
 """
 
 from .keyring import OtpLinkKeys, otp_link_keys
-from .layout import OtpLayout, copies_per_step
+from .layout import OtpLayout, copies_per_step, grid_theta
 from .pool import KeyPool, Refill
 from .stream import OtpStream
-from .summary import scenario_pools
+from .summary import run_pools, scenario_pools
 from .wegman_carter import WegmanCarterTags
 
 __all__ = ["KeyPool", "OtpLayout", "OtpLinkKeys", "OtpStream", "Refill", "WegmanCarterTags", "copies_per_step",
-           "otp_link_keys", "scenario_pools"]
+           "grid_theta", "otp_link_keys", "run_pools", "scenario_pools"]

@@ -15,8 +15,8 @@ from typing import Callable, Iterable, Iterator, Mapping
 
 from ..spec.errors import ScenarioError
 from ..spec.graph import neighbours
-from .layout import CHECK_BITS, OtpLayout, copies_per_step
-from .pool import KeyPool, Refill
+from .layout import CHECK_BITS, OtpLayout, check_threshold, copies_per_step
+from .pool import KeyPool, Refill, Take
 from .stream import OtpStream
 from .supply import scenario_refills
 from .wegman_carter import WegmanCarterTags
@@ -56,6 +56,7 @@ class OtpLinkKeys:
         self.layout = OtpLayout(check_fraction, copies)
         self.refused: Mapping[tuple[int, int], str] = {}
         self.streams: dict[tuple[int, int], OtpStream] = {}
+        self.tags = WegmanCarterTags(self)
 
     def usable(self, source: int, destination: int) -> bool:
         """True for a link of the graph."""
@@ -63,7 +64,7 @@ class OtpLinkKeys:
 
     def stream(self, source: int, destination: int, check_fraction: float | None = None) -> OtpStream:
         """Link ``source``>``destination``'s stream (one per link: the controller and the tags share it)."""
-        if check_fraction is not None and round(check_fraction * (1 << CHECK_BITS)) != self.layout.check_threshold:
+        if check_fraction is not None and check_threshold(check_fraction) != self.layout.check_threshold:
             raise ValueError(f"these pools draw check_fraction {self.layout.check_fraction:g}, not {check_fraction:g}")
         link = (source, destination)
         if link not in self.streams:
@@ -74,8 +75,17 @@ class OtpLinkKeys:
         return self.streams[link]
 
     def tag_keystore(self) -> WegmanCarterTags:
-        """What signs and checks the packet tags of these links."""
-        return WegmanCarterTags(self)
+        """What signs and checks the packet tags of these links (one object, which counts the tags it checked)."""
+        return self.tags
+
+    def ledgers(self) -> dict[tuple[int, int], list[Take]]:
+        """(source, destination) -> every take of that link's pool so far, of the links drawn from."""
+        return {link: stream.pool.ledger for link, stream in self.streams.items()}
+
+    def digests(self, through_step: int) -> dict[tuple[int, int], tuple[int, str]]:
+        """(source, destination) -> (bits taken, ledger SHA-256) through ``through_step``, links in order: what
+        two ends, or two engines, compare (:func:`~qsdc_ros.otp.pool.ledger_digest`)."""
+        return {link: self.streams[link].pool.digest(through_step) for link in sorted(self.streams)}
 
 
 def check_otp(scenario) -> None:
@@ -90,10 +100,10 @@ def check_otp(scenario) -> None:
                             "an intercept-resend eavesdropper on the key exchange is modelled on block-level blocks; "
                             "use key_blocks=block-level (qsdc keys SCENARIO --intercept-resend LINKS attacks the "
                             "project's BB84 exchange)")
-    if s["check_fraction"] and round(s["check_fraction"] * 1024) == 0:
+    if s["check_fraction"] and check_threshold(s["check_fraction"]) == 0:
         raise ScenarioError(*scenario.culprit("check_fraction"),
-                            "key_mode=otp draws the check step from 10 key bits: check_fraction must be 0 or at "
-                            "least 2^-10")
+                            f"key_mode=otp draws the check step from {CHECK_BITS} key bits: check_fraction must be 0 "
+                            f"or at least 2^-{CHECK_BITS}")
 
 
 def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:

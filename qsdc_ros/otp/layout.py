@@ -29,13 +29,15 @@ which carries no phi: the key-averaged state of the step's copies is the same fo
 every phi, exactly. So b = n.bit_length() bits (the least b with 2^b > n): 2 bits
 for two copies, ceil(log2(2N + 1)) for N shots. A check state's phi_c is uniform on
 the same phases, so its key-averaged state is a data state's with theta = theta_c;
-the DER's own theta is drawn on the same grid of 2^8 values in this mode, so a
-check step and a data step send the same average state.
+the DER's own theta is drawn on the same grid of 2^8 values in this mode
+(:func:`grid_theta`), so a check step and a data step send the same average state.
 """
 
 from __future__ import annotations
 
 import math
+
+import numpy as np
 
 from .wegman_carter import KEY_BITS
 
@@ -55,9 +57,19 @@ def phase_bits(copies: int) -> int:
     return int(copies).bit_length()
 
 
+def check_threshold(check_fraction: float) -> int:
+    """round(f 2^10): a step is a check step when its 10 check bits read below it (0: no check step)."""
+    return round(check_fraction * (1 << CHECK_BITS))
+
+
 def theta_on_grid(m: int) -> float:
     """The polar angle pi (m + 1/2) / 2^8 (rad) of grid point ``m`` in [0, 256)."""
     return math.pi * (m + 0.5) / (1 << THETA_BITS)
+
+
+def grid_theta(rng: np.random.Generator) -> float:
+    """A DER's own polar angle in this mode (rad): a uniform point of the check states' grid, drawn from ``rng``."""
+    return theta_on_grid(int(rng.integers(1 << THETA_BITS)))
 
 
 class OtpLayout:
@@ -76,7 +88,7 @@ class OtpLayout:
     def __init__(self, check_fraction: float, copies: int):
         if not 0.0 <= check_fraction < 1.0:
             raise ValueError(f"check_fraction must lie in [0, 1), got {check_fraction}")
-        self.check_threshold = round(check_fraction * (1 << CHECK_BITS))
+        self.check_threshold = check_threshold(check_fraction)
         if check_fraction and self.check_threshold == 0:
             raise ValueError(f"check_fraction {check_fraction:g} is below 2^-{CHECK_BITS}, the least the "
                              "one-time-pad mode draws")

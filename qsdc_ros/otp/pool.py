@@ -14,7 +14,8 @@ key (a per-pulse exchange's final key, :attr:`Refill.key`) gives that key instea
 pool from the same seed and take bits in the same order, so they hold the same
 bits without communicating; no bit is ever taken twice (the FIFO only moves on),
 and every take is written in :attr:`KeyPool.ledger` with its step and purpose so
-that a test can reconstruct each bit's use.
+that a test can reconstruct each bit's use, and a run can say which blocks' bits
+it spent (:attr:`KeyPool.bits_by_block`).
 """
 
 from __future__ import annotations
@@ -200,6 +201,14 @@ class KeyPool:
     def digest(self, through_step: int) -> tuple[int, str]:
         """:func:`ledger_digest` of this pool's ledger."""
         return ledger_digest(self.ledger, through_step)
+
+    @property
+    def bits_by_block(self) -> dict[int, int]:
+        """Block -> bits taken from it so far (0: the pre-shared pool), for the blocks any bit was taken from."""
+        out: dict[int, int] = {}
+        for take in self.ledger:
+            out[take.block] = out.get(take.block, 0) + take.bits
+        return out
 
     @property
     def aborted(self) -> list[Refill]:

@@ -1,9 +1,9 @@
 """What the pools of a one-time-pad run did: ``key_pools`` of ``summary.json`` and ``key_pool_sizes``
 (``key_pools.csv``), per directed link from its sender's end.
 
-Every pool depends on the step alone, so the in-process engine's DERs and the
-scenario by itself (:func:`scenario_pools`, what the ROS plant writes) give the
-same.
+Every pool depends on the step alone, so the in-process engine's DERs
+(:func:`run_pools`) and the scenario by itself (:func:`scenario_pools`, what the
+ROS plant writes) give the same.
 """
 
 from __future__ import annotations
@@ -38,6 +38,18 @@ def pool_sizes(link_keys_by_der: Mapping[int, OtpLinkKeys], steps: int) -> dict[
             for (i, j), stream in sorted(keys.streams.items()) if i == der}
 
 
+def run_pools(link_keys_by_der: Mapping[int, OtpLinkKeys], steps: int) -> dict:
+    """``key_pools`` and ``key_pool_sizes`` of a run of ``steps`` steps, every stream the DERs built drawn
+    through the last step first (a DER that left early still moves through the steps it missed); {} without
+    pools."""
+    for keys in link_keys_by_der.values():
+        for stream in keys.streams.values():
+            stream.draw(steps - 1)
+    if not link_keys_by_der:
+        return {}
+    return {"key_pools": pool_summaries(link_keys_by_der), "key_pool_sizes": pool_sizes(link_keys_by_der, steps)}
+
+
 def scenario_pools(scenario, steps: int | None = None) -> dict:
     """``key_pools`` and ``key_pool_sizes`` of ``scenario`` in otp mode through ``steps`` steps (all by default),
     computed from the scenario alone: what the DERs of any engine draw (the ROS plant writes it in
@@ -47,5 +59,5 @@ def scenario_pools(scenario, steps: int | None = None) -> dict:
     for der in scenario.der_ids:
         keys[der] = otp_link_keys(scenario, der)
         for j in neighbours(scenario.communication_edges, der):
-            keys[der].stream(der, j).draw(steps - 1)
-    return {"key_pools": pool_summaries(keys), "key_pool_sizes": pool_sizes(keys, steps)}
+            keys[der].stream(der, j)
+    return run_pools(keys, steps)

@@ -18,12 +18,13 @@ The hash key may be reused; the pad may not. The pad is drawn from 61 key bits,
 and drawn again when they spell p itself (probability 2^-61), so that it is uniform.
 
 :class:`WegmanCarterTags` tags and checks the packets of a DER's links with the hash
-key and the step pads of their streams (:mod:`.stream`).
+key and the step pads of their streams (:mod:`.stream`), and counts the tags it checked.
 """
 
 from __future__ import annotations
 
 import hmac
+from collections import Counter
 
 #: the Mersenne prime 2^61 - 1
 PRIME = (1 << 61) - 1
@@ -64,12 +65,18 @@ class WegmanCarterTags:
     ----------
     keys : OtpLinkKeys
         The DER's pools (:class:`~qsdc_ros.otp.keyring.OtpLinkKeys`): ``keys.stream(i, j)`` gives a link's pads.
+
+    Attributes
+    ----------
+    verified : Counter
+        (source, destination) -> tags checked on that link (each one a forgery's chance, :func:`forgery_bound`).
     """
 
     per_step = True
 
     def __init__(self, keys):
         self.keys = keys
+        self.verified: Counter = Counter()
 
     def tag(self, source: int, destination: int, data: bytes, step: int) -> bytes:
         """The tag of ``data`` on link source>destination at ``step``; KeyError when the step has no pad."""
@@ -80,4 +87,6 @@ class WegmanCarterTags:
 
     def verify(self, source: int, destination: int, data: bytes, tag: bytes, step: int) -> bool:
         """True when ``tag`` is the tag of ``data`` at ``step`` (KeyError when the step has no pad)."""
-        return hmac.compare_digest(self.tag(source, destination, data, step), bytes(tag))
+        expected = self.tag(source, destination, data, step)
+        self.verified[(source, destination)] += 1
+        return hmac.compare_digest(expected, bytes(tag))

@@ -29,7 +29,7 @@ from std_msgs.msg import String
 
 from ...control.registry import build_controller, controller_kind
 from ...control.signals import Command, Measurement
-from ...otp import otp_link_keys
+from ...otp import OtpLinkKeys, otp_link_keys
 from ...plan.model import RunPlan
 from ...security.keystore import Keystore
 from ...security.link_keys import LinkKeys
@@ -279,8 +279,8 @@ class DerNode(PlanNode):
         for j, count in sorted(self.published.items()):
             self.get_logger().info(f"published {count} packets on {self.link_pubs[j].topic_name}")
         self.get_logger().info(f"rejected {sum(self.rejected.values())} packets: {dict(self.rejected)}")
-        for (i, j), stream in sorted(getattr(self.link_keys, "streams", {}).items()):  # key_mode = otp
-            bits, digest = stream.pool.digest(self.answered_step)
+        digests = self.link_keys.digests(self.answered_step) if isinstance(self.link_keys, OtpLinkKeys) else {}
+        for (i, j), (bits, digest) in digests.items():
             self.get_logger().info(f"key pool {i}>{j}: {bits} bits taken through step {self.answered_step}, "
                                    f"ledger {digest}")
 
