@@ -189,6 +189,25 @@ def test_wegman_carter_tags_verify_and_reject_forgeries_and_replays():
     assert tag(key, 0, data) != tag(key, 1, data)
 
 
+def test_the_keys_count_the_blocks_they_spent_and_the_tags_they_checked():
+    keys = otp_keys(initial_bits=500, refills=[Refill(1, 0.05, 0, "block 1 aborted"), Refill(2, 0.1, 3000)],
+                    check_fraction=0.0)
+    stream = keys.stream(1, 2)
+    stream.draw(29)
+    pool = stream.pool
+    # every bit of block 0 (a FIFO: the first step after block 2 came in ends block 0), then block 2's; block 1
+    # added nothing
+    assert stream.starved == list(range((500 - 61) // 63, 10))
+    assert pool.bits_by_block == {0: 500, 2: pool.taken - 500}
+    assert sum(pool.bits_by_block.values()) == pool.taken == sum(t.bits for t in pool.ledger)
+    tags, data = keys.tag_keystore(), b"a packet"
+    assert tags is keys.tag_keystore()  # one counter for every check of these links
+    good = tags.tag(1, 2, data, 12)
+    assert tags.verify(1, 2, data, good, 12) and not tags.verify(1, 2, data + b"!", good, 12)
+    assert tags.verified == {(1, 2): 2} and keys.digests(29) == {(1, 2): pool.digest(29)}
+    assert keys.ledgers() == {(1, 2): pool.ledger}
+
+
 def test_qsdc_link_consumption_gives_the_spending_and_where_a_profile_stops_sustaining_it(tmp_path, capsys):
     from qsdc_ros.cli import main
     from qsdc_ros.link.profiles import load_profile
