@@ -172,3 +172,23 @@ def test_a_recording_made_of_times_and_gaps_is_split_into_lives():
     assert [(life.start_ns, life.end_ns, life.closed) for life in held.lives] == [(0, 9 * S, False),
                                                                                   (20 * S, 29 * S, True)]
     assert [life.topics[T].steps.text() for life in held.lives] == ["0-9", "20-29"]
+
+
+def test_topics_that_lack_the_same_steps_for_the_same_reasons_are_one_line():
+    """After a recorder's down time every link lacks the same steps: one line for them all, not one per link; a
+    topic that lacks something else keeps its own line, and past ``groups`` lines the rest are counted."""
+    links = [f"/qsdc/channel/der{i}_to_der{i + 1}" for i in range(1, 6)]
+    held = Held({})
+    held.new_life()
+    for k in range(100):
+        for t in links:
+            if not 40 <= k < 60 and not (t == links[4] and k == 80):
+                held.add(t, k, k * S)
+    held.end_life(True)
+    result = audit(held, reports_of(**{f"der{i}": [{"life": "1", "final": "true", steps_key(t): "0-99"}]
+                                        for i, t in enumerate(links, 1)}),
+                   {t: (f"der{i}",) for i, t in enumerate(links, 1)})
+    assert result.lines() == [
+        f"4 topics ({links[0]}, {links[1]}, {links[2]} and 1 more): 20 missing each: steps 40-59 (dropped)",
+        f"{links[4]}: 21 missing: steps 40-59, 80 (dropped)"]
+    assert result.lines(groups=1) == [result.lines()[0], "... and 1 more topic lacking messages"]

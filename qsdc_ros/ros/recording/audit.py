@@ -537,12 +537,26 @@ class Audit:
             line += f"; {_many(len(self.unverified()), 'topic')} not checked in full: {unknown}"
         return line
 
-    def lines(self, most: int = 8) -> list[str]:
-        """One line per topic that lacks messages: how many, which steps (at most ``most`` ranges per reason) and
-        why."""
-        return [f"{name}: {t.lost} missing: " + "; ".join(f"steps {steps.text(', ', most)} ({reason})"
-                                                          for reason, steps in t.missing.items())
-                for name, t in sorted(self.topics.items(), key=lambda item: _natural(item[0])) if t.lost]
+    def lines(self, most: int = 8, groups: int = 20) -> list[str]:
+        """One line per group of topics that lack the same steps for the same reasons (one topic, or all links
+        after a recorder's down time): the topics, how many each lacks, which steps (at most ``most`` ranges per
+        reason) and why; at most ``groups`` lines, then one line counting the rest."""
+        grouped: dict[tuple, list[str]] = {}
+        for name, t in sorted(self.topics.items(), key=lambda item: _natural(item[0])):
+            if t.lost:
+                key = tuple((reason, steps.text(", ", most)) for reason, steps in t.missing.items())
+                grouped.setdefault((t.lost, key), []).append(name)
+        out = []
+        for (lost, key), names in list(grouped.items())[:groups]:
+            what = names[0] if len(names) == 1 else (f"{len(names)} topics ({', '.join(names[:3])}"
+                                                     + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+                                                     + ")")
+            out.append(f"{what}: {lost} missing{' each' if len(names) > 1 else ''}: "
+                       + "; ".join(f"steps {steps} ({reason})" for reason, steps in key))
+        rest = list(grouped.values())[groups:]
+        if rest:
+            out.append(f"... and {_many(sum(len(n) for n in rest), 'more topic')} lacking messages")
+        return out
 
 
 def audit(held: Held, reports: Reports, writers: dict[str, Iterable[str]], when=None) -> Audit:
