@@ -65,3 +65,56 @@ def test_a_file_that_is_not_mcap_is_named_not_read_as_empty(tmp_path, capsys):
     for command in (["plot", str(bogus)], ["attack", str(bogus)], ["replay", str(bogus)]):
         assert main(command) == 2, command
         assert "is not an MCAP file" in capsys.readouterr().err
+
+
+def _write_chunked(path, chunks: int, topics: int = 8) -> RosbagMcapWriter:
+    """A file of ``chunks`` flushed chunks, each with one packet on each of ``topics`` topics (not closed)."""
+    names = [f"/qsdc/channel/der1_to_der{k}" for k in range(2, 2 + topics)]
+    writer = RosbagMcapWriter(path, [(t, "qsdc_msgs/msg/ChannelPacket") for t in names], qos_yaml(LOCKSTEP),
+                              {"role": "test"})
+    data = packet(3)
+    for chunk in range(chunks):
+        for k, topic in enumerate(names):
+            writer.add(topic, data, 1_000_000 + 100 * chunk + k)
+        writer.flush()
+    return writer
+
+
+def test_the_chunk_indexes_wait_on_disk_and_the_file_is_the_same(tmp_path, monkeypatch):
+    """The Writer's chunk indexes are spooled to a temporary file, not kept in memory: the recorder's memory stays
+    flat however many chunks it writes (one a second), and the file is byte for byte what it was without."""
+    import tracemalloc
+
+    from mcap.reader import make_reader
+
+    from qsdc_ros.ros.recording import mcap_writer
+
+    writer = _write_chunked(tmp_path / "warm.mcap", 50)
+    assert isinstance(getattr(writer._writer, mcap_writer._CHUNK_INDEXES), mcap_writer.SpooledIndexes)
+    tracemalloc.start()
+    try:
+        for chunk in range(2000):
+            for k in range(8):
+                writer.add(f"/qsdc/channel/der1_to_der{2 + k}", b"\0\1\0\0" + bytes(200), 2_000_000 + 10 * chunk + k)
+            writer.flush()
+            if chunk == 199:
+                after_200 = tracemalloc.get_traced_memory()[0]
+        grown = tracemalloc.get_traced_memory()[0] - after_200
+    finally:
+        tracemalloc.stop()
+    writer.close()
+    # 1.6 MB when the Writer kept them
+    assert grown < 20_000, f"{grown} bytes more Python memory after 1800 more chunks"
+    assert len(Recording(tmp_path / "warm.mcap").messages) == 8 * 2050
+
+    spooled = _write_chunked(tmp_path / "spooled.mcap", 30)
+    spooled.close()
+    kept_in_memory = type("Kept", (), {"close": lambda self: None})
+    monkeypatch.setattr(mcap_writer, "spool_chunk_indexes", lambda writer: kept_in_memory())
+    kept = _write_chunked(tmp_path / "kept.mcap", 30)
+    assert isinstance(getattr(kept._writer, mcap_writer._CHUNK_INDEXES), list)
+    kept.close()
+    assert (tmp_path / "spooled.mcap").read_bytes() == (tmp_path / "kept.mcap").read_bytes()
+    with open(tmp_path / "spooled.mcap", "rb") as fh:
+        summary = make_reader(fh).get_summary()
+    assert len(summary.chunk_indexes) == 30 and summary.statistics.message_count == 8 * 30

@@ -10,6 +10,7 @@ and ``topic_type_hash``; a Statistics record.
 from __future__ import annotations
 
 import os
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -20,6 +21,67 @@ from mcap.stream_reader import StreamReader, breakup_chunk
 from mcap.writer import CompressionType, Writer
 
 from ..transport.message_types import message_definition, type_hash
+
+
+class SpooledIndexes:
+    """The chunk indexes of an MCAP file being written, kept in a temporary file as the bytes of their records
+    instead of in memory.
+
+    ``mcap``'s Writer keeps one :class:`~mcap.records.ChunkIndex` per chunk until :meth:`~mcap.writer.Writer.finish`
+    writes them into the summary: about 2.8 kB of Python objects per chunk with 40 channels, and a recorder ends
+    a chunk at every flush (once a second), so the recorder's memory grew by ~10 MB an hour for as long as it ran.
+    This holds what the Writer appends (``append``) as the records' bytes on disk (~0.5 kB a chunk), and hands
+    them back to the summary in one piece (iteration), so the file is byte for byte what the Writer writes
+    without it.
+    """
+
+    def __init__(self):
+        self._file = tempfile.TemporaryFile(prefix="qsdc-mcap-index-")
+        self._builder = RecordBuilder()
+        self._count = 0
+
+    def append(self, record) -> None:
+        record.write(self._builder)
+        self._file.write(self._builder.end())
+        self._count += 1
+
+    def __len__(self) -> int:
+        return self._count
+
+    def __iter__(self):
+        self._file.seek(0)
+        data = self._file.read()
+        self._file.seek(0, os.SEEK_END)
+        if data:
+            yield _RawRecords(data)
+
+    def close(self) -> None:
+        self._file.close()
+
+
+class _RawRecords:
+    """Records already serialized, written as they are into a :class:`~mcap.data_stream.RecordBuilder`."""
+
+    def __init__(self, data: bytes):
+        self.data = data
+
+    def write(self, builder: RecordBuilder) -> None:
+        builder.write(self.data)
+
+
+#: where mcap's Writer (1.x, pinned in constraints.txt) keeps its chunk indexes until it writes the summary
+_CHUNK_INDEXES = "_Writer__chunk_indices"
+
+
+def spool_chunk_indexes(writer: Writer) -> SpooledIndexes:
+    """Make ``writer`` keep its chunk indexes in a :class:`SpooledIndexes` (before its first chunk); the spool.
+    A Writer without the list where 1.x keeps them is refused (a newer mcap: check how it keeps them)."""
+    if not isinstance(getattr(writer, _CHUNK_INDEXES, None), list) or getattr(writer, _CHUNK_INDEXES):
+        raise RuntimeError("this mcap Writer keeps no empty list of chunk indexes where mcap 1.x does "
+                           f"({_CHUNK_INDEXES}); qsdc_ros's MCAP writer needs one to spool it")
+    spool = SpooledIndexes()
+    setattr(writer, _CHUNK_INDEXES, spool)
+    return spool
 
 
 class RosbagMcapWriter:
@@ -41,6 +103,7 @@ class RosbagMcapWriter:
         self.path = Path(path)
         self._file = open(self.path, "wb")
         self._writer = Writer(self._file, compression=CompressionType.ZSTD, chunk_size=512 * 1024)
+        self._indexes = spool_chunk_indexes(self._writer)  # memory flat however long the recording
         self._writer.start(profile="ros2", library="qsdc_ros")
         self.channels: dict[str, int] = {}
         self.counts: dict[str, int] = {}
@@ -79,6 +142,7 @@ class RosbagMcapWriter:
                 self._writer.add_metadata(AUDIT_RECORD, {k: str(v) for k, v in audit.items()})
             self._writer.finish()
             self._file.close()
+            self._indexes.close()
             self.closed = True
 
 
