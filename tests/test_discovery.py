@@ -64,3 +64,25 @@ def test_runs_over_hosts_use_udp_only_too(no_profile):
     env = discovery_environment(build_plan("three-node", hosts=["A=plant,der1", "B=der2,der3"]))
     assert {env[v] for v in PROFILE_VARIABLES} == {str(HOSTS_PROFILE)}
     assert [t.findtext("f:type", namespaces=NS) for t in transports(HOSTS_PROFILE).values()] == ["UDPv4"]
+
+
+@pytest.mark.parametrize("hosts", [None, ["A=plant,der1", "B=der2,der3"]])
+def test_our_profiles_free_history_memory_and_rmw_takes_it_from_them(no_profile, hosts):
+    """Every writer and reader of a run frees a sample's memory when it leaves the history (DYNAMIC), and
+    rmw_fastrtps is told to take that from the profile (it sets PREALLOCATED_WITH_REALLOC otherwise); what rmw
+    would set besides is set as it would: synchronous publishing, no data sharing, discovery's histories
+    reallocating. A profile of the user's own gets neither."""
+    env = discovery_environment(build_plan("three-node", hosts=hosts))
+    assert env["RMW_FASTRTPS_USE_QOS_FROM_XML"] == "1"
+    root = ET.parse(env["FASTRTPS_DEFAULT_PROFILES_FILE"]).getroot()
+    writer = root.find("f:profiles/f:data_writer[@is_default_profile='true']", NS)
+    reader = root.find("f:profiles/f:data_reader[@is_default_profile='true']", NS)
+    for endpoint in (writer, reader):
+        assert endpoint.findtext("f:historyMemoryPolicy", namespaces=NS) == "DYNAMIC"
+        assert endpoint.findtext("f:qos/f:data_sharing/f:kind", namespaces=NS) == "OFF"
+    assert writer.findtext("f:qos/f:publishMode/f:kind", namespaces=NS) == "SYNCHRONOUS"
+    builtin = root.find(".//f:participant[@is_default_profile='true']/f:rtps/f:builtin", NS)
+    assert builtin.findtext("f:readerHistoryMemoryPolicy", namespaces=NS) == "PREALLOCATED_WITH_REALLOC"
+    assert builtin.findtext("f:writerHistoryMemoryPolicy", namespaces=NS) == "PREALLOCATED_WITH_REALLOC"
+    no_profile.setenv("FASTRTPS_DEFAULT_PROFILES_FILE", "/somewhere/mine.xml")
+    assert "RMW_FASTRTPS_USE_QOS_FROM_XML" not in discovery_environment(build_plan("three-node", hosts=hosts))

@@ -22,7 +22,8 @@ from ...plan.model import STOP_STAGE
 from ...scenario import ScenarioError
 from ..transport.discovery import discovery_environment
 from .command import NodeCommand
-from .runtime import StopFlag, init_context, make_executor, shutdown, spin_until_quiet, wait_for_acks
+from .runtime import (StopFlag, init_context, make_executor, shutdown, spin_until_quiet, start_releasing_memory,
+                      wait_for_acks)
 from .stdout_lines import PLANT_GONE, PLANT_HEARD, RUN_END_PREFIX, print_progress
 
 EXIT_CONFIG = 2
@@ -59,6 +60,7 @@ def host(command: NodeCommand, classes: Mapping[str, type]) -> int:
         print(f"{me}: error: {exc}", file=sys.stderr, flush=True)
         return EXIT_CONFIG
     stop = StopFlag()
+    releasing = start_releasing_memory()  # memory flat through faults (see runtime.py)
     nodes, executor, status = [], None, 0
     try:
         scenario = plan.load_scenario()
@@ -85,6 +87,8 @@ def host(command: NodeCommand, classes: Mapping[str, type]) -> int:
         for node in nodes:
             node.close()
         shutdown(ctx, executor, nodes)
+        if releasing is not None:
+            releasing.set()
 
 
 def run_lockstep(plant, executor, stop: StopFlag, out_dir) -> int:

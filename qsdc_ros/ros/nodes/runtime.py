@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import signal
+import threading
 import time
 from typing import Callable
 
@@ -18,6 +21,52 @@ from ...spec.errors import one_line
 
 #: node options that keep discovery light: no parameter services, no /rosout publisher
 LIGHT_NODE = {"start_parameter_services": False, "enable_rosout": False}
+
+
+#: how often (s) a node process gives the memory malloc holds free back to the system
+RELEASE_PERIOD_S = 5.0
+
+
+def _malloc_trim():
+    """glibc's ``malloc_trim``, or None (another C library: nothing to call)."""
+    try:
+        return ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").malloc_trim
+    except (OSError, AttributeError):
+        return None
+
+
+_MALLOC_TRIM = _malloc_trim()
+
+
+def release_free_memory() -> bool:
+    """Give the memory malloc holds free back to the system (glibc ``malloc_trim(0)``: every arena's free pages, not
+    only the top of the heap); False where the C library has no such call."""
+    if _MALLOC_TRIM is None:
+        return False
+    _MALLOC_TRIM(0)
+    return True
+
+
+def start_releasing_memory(period_s: float = RELEASE_PERIOD_S) -> threading.Event | None:
+    """Call :func:`release_free_memory` every ``period_s`` in a thread of its own until the returned event is set
+    (None where there is nothing to call).
+
+    Fast DDS's histories free a sample's memory when it leaves (the profiles' DYNAMIC memory policy), but glibc keeps
+    what is freed for reuse, in an arena per thread that allocated it, and gives back by itself only what lies at the
+    top of a heap: without this, what the histories took while a reader was dead stayed with the process (measured:
+    12 writers whose reader was killed every 25 s grew 15 MB and kept it; released every 5 s, they came back to
+    within 2.5 MB). A call took up to 21 ms on a loaded 2-core host: in its own thread (ctypes lets the GIL go), not
+    the executor's, it holds up no callback."""
+    if _MALLOC_TRIM is None:
+        return None
+    stop = threading.Event()
+
+    def loop() -> None:
+        while not stop.wait(period_s):
+            release_free_memory()
+
+    threading.Thread(target=loop, name="qsdc-release-memory", daemon=True).start()
+    return stop
 
 
 class StopFlag:

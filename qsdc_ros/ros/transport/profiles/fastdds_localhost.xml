@@ -28,6 +28,22 @@
     every run. With 4 MiB: no drop, every packet recorded (docs/ros.md). The
     kernel caps it at net.core.rmem_max (4 MiB here; the launcher warns when it
     is lower).
+  * Memory (with RMW_FASTRTPS_USE_QOS_FROM_XML=1, which the launcher and every
+    node process set with this profile: rmw_fastrtps otherwise overrides these
+    three settings with its own): the history of every writer and reader is
+    DYNAMIC, Fast DDS's DYNAMIC_RESERVE: a sample's memory is allocated when it
+    enters the history and freed when it leaves. rmw_fastrtps's own choice,
+    PREALLOCATED_WITH_REALLOC, keeps every pool at the largest size it ever grew
+    to: a lockstep writer keeps up to 1000 samples (its depth) for a reader that
+    stopped acknowledging (a killed process, until its lease expires; a host cut
+    off), and each fault that filled a history added to the process's memory for
+    good (measured in a chaos run: the plant +5.5 MB after its warm-up; 12
+    writers whose reader was killed: +28 MB, kept). Freed, that memory goes back
+    to malloc, and every node process gives what malloc holds free back to the
+    system every few seconds (qsdc_ros.ros.nodes.runtime.start_releasing_memory).
+    The rest is what rmw_fastrtps sets when it is left to choose: synchronous
+    publishing, no data sharing, PREALLOCATED_WITH_REALLOC for discovery (its
+    messages outgrow 5000 bytes).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -55,8 +71,23 @@
           <initialPeersList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
+          <readerHistoryMemoryPolicy>PREALLOCATED_WITH_REALLOC</readerHistoryMemoryPolicy>
+          <writerHistoryMemoryPolicy>PREALLOCATED_WITH_REALLOC</writerHistoryMemoryPolicy>
         </builtin>
       </rtps>
     </participant>
+    <data_writer profile_name="qsdc_writer" is_default_profile="true">
+      <qos>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="qsdc_reader" is_default_profile="true">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
+    </data_reader>
   </profiles>
 </dds>
