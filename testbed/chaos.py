@@ -43,11 +43,19 @@ LENGTH_S = {"der_kill": (2.0, 8.0), "host_kill": (3.0, 10.0), "partition": (3.0,
 LIFE_S = 15.0
 #: the frequency every DER is back within (Hz) after the faults, and how long that may take (s of wall time)
 F_NOMINAL, F_TOLERANCE, RESTORE_LIMIT_S = 60.0, 0.01, 60.0
-#: each process's resident memory at the end may differ from its start by this much (MB)
-RSS_LIMIT_MB = 20.0
-#: a process's "start" memory: its first sample once it has run this long (s; imports, discovery and the first
-#: steps done, on a loaded machine); a life shorter than this is not measured
+#: a process's warm-up (s after its start): imports, discovery, the first steps, and its DDS histories and malloc
+#: arenas taking their size with the first faults. The memory invariant measures each life of a process from the end
+#: of its own warm-up to its end
+RSS_WARMUP_S = 120.0
+#: how much a process's resident memory may grow after its warm-up (MB)
+RSS_LIMIT_MB = 5.0
+#: a life is measured when it lived at least this long after its warm-up (s): a shorter one shows no trend
+RSS_WINDOW_MIN_S = 60.0
+#: a process's "start" memory for the figure of growth from the start: its first sample once it has run this long
+#: (s; imports and discovery done)
 RSS_SETTLE_S = 30.0
+#: the period (s) of the resident memory series of every life (the report's, the soak benchmark's plot)
+RSS_EVERY_S = 10.0
 #: what a writer had on its way to the eavesdropper when a partition cut her off (s): a frame lost just before
 #: it is resent after a heartbeat (20 ms) and a NACK, a round trip over a relay with up to 50 ms of delay
 CUT_SLACK_S = 1.0
@@ -196,16 +204,15 @@ def _pids(logs: Path) -> list[tuple[str, str, int]]:
 
 
 class Memory:
-    """Resident memory of every process of the run, sampled: each life's first sample once settled, its first
-    sample after :meth:`mark` (the middle of the fault window) and its last before the plant's last step (then the
-    plant writes its outputs and plots, and the others drain and close: not the run's steady state).
+    """Resident memory of every life of every process of the run (a process restarted is a new life), sampled:
+    each life's series every :data:`RSS_EVERY_S`, its first sample once settled (:data:`RSS_SETTLE_S`), its first
+    once warmed up (:data:`RSS_WARMUP_S`) and its last before the plant's last step (then the plant writes its
+    outputs and plots, and the others drain and close: not the run's steady state) or before it died.
 
-    Memory that grows with the faults and then stays is not a leak: Fast DDS keeps the samples a reliable writer
-    holds for a reader that stopped acknowledging (a killed process until its lease expires, a partitioned host),
-    up to the history depth of each writer (:data:`qsdc_ros.ros.transport.qos.LOCKSTEP`: 1000), and never gives
-    the pools it grew for them back; the first kill of a reader of every writer (the run recorder reads them all)
-    fills them. What a leak does, grow with every fault, shows from the middle of the fault window on
-    (:meth:`late_changes`), with as many faults to come as went before.
+    What a process takes to start and to meet its peers, and what Fast DDS takes for its histories with the first
+    faults, is its warm-up; a leak keeps growing after it (:meth:`window_changes`: from the end of the warm-up to
+    the end). A process restarted during the run has a warm-up of its own, counted from its own start: it imports,
+    discovers and fills its histories anew, as the others did at the start of the run.
 
     Parameters
     ----------
@@ -217,20 +224,10 @@ class Memory:
 
     def __init__(self, logs: Path, plant_output: Path):
         self.logs, self.plant_output = logs, plant_output
-        self.born: dict[int, float] = {}
-        self.first: dict[int, float] = {}
-        self.last: dict[int, float] = {}
-        self.names: dict[int, str] = {}
-        self.series: dict[str, list[tuple[float, float]]] = {}  # process -> (s since sampling began, MB)
         self.started = time.monotonic()
         self.frozen = False
-        self.marked_at: float | None = None  # time.monotonic() of the middle of the fault window
-        self.after: dict[int, float] = {}  # pid -> its first settled sample from marked_at on
-
-    def mark(self, at: float) -> None:
-        """From ``at`` (``time.monotonic()``: the middle of the fault window) on, each life's next settled sample is
-        its memory before the second half of the faults (:meth:`late_changes`)."""
-        self.marked_at = at
+        self.order: list[int] = []  # pids in the order they were first seen
+        self.life: dict[int, dict] = {}  # pid -> its record (see lives())
 
     def sample(self) -> None:
         if self.frozen:
@@ -242,46 +239,70 @@ class Memory:
         if self.frozen:
             return
         now = time.monotonic()
-        for _host, name, pid in _pids(self.logs):
-            self.names[pid] = name
-            self.born.setdefault(pid, now)
+        for host, name, pid in _pids(self.logs):
+            life = self.life.get(pid)
+            if life is None:
+                self.order.append(pid)
+                life = self.life[pid] = {"process": name, "host": host, "pid": pid, "born": now, "series": [],
+                                         "settled": None, "warm": None, "last": None}
             rss = _rss_mb(pid)
             if rss is None:
                 continue
-            if pid not in self.first and now - self.born[pid] >= RSS_SETTLE_S:
-                self.first[pid] = rss
-            if pid in self.first:
-                self.last[pid] = rss
-                if self.marked_at is not None and now >= self.marked_at:
-                    self.after.setdefault(pid, rss)
-            series = self.series.setdefault(name, [])
-            if not series or now - self.started - series[-1][0] >= 10.0:
-                series.append((round(now - self.started, 1), round(rss, 1)))
+            point = (round(now - self.started, 1), round(rss, 1))
+            age = now - life["born"]
+            if life["settled"] is None and age >= RSS_SETTLE_S:
+                life["settled"] = point
+            if life["warm"] is None and age >= RSS_WARMUP_S:
+                life["warm"] = point
+            life["last"] = point
+            series = life["series"]
+            if not series or point[0] - series[-1][0] >= RSS_EVERY_S:
+                series.append(point)
 
-    def changes(self) -> dict[str, list[float]]:
-        """Process -> the change (MB) of each of its incarnations that lived long enough to be measured."""
-        out: dict[str, list[float]] = {}
-        for pid, first in self.first.items():
-            out.setdefault(self.names[pid], []).append(round(self.last[pid] - first, 1))
+    def lives(self) -> list[dict]:
+        """Every life seen, in order: ``process``, ``host``, ``pid``, ``born_s`` (s after sampling began),
+        ``settled``, ``warm`` and ``last`` ([s, MB] or None), ``growth_mb`` (last - warm, None for a life not
+        measured: fewer than :data:`RSS_WINDOW_MIN_S` after its warm-up) and ``series`` ([s, MB] every
+        :data:`RSS_EVERY_S`)."""
+        out = []
+        for pid in self.order:
+            life = self.life[pid]
+            warm, last = life["warm"], life["last"]
+            measured = warm is not None and last[0] - warm[0] >= RSS_WINDOW_MIN_S
+            out.append({"process": life["process"], "host": life["host"], "pid": pid,
+                        "born_s": round(life["born"] - self.started, 1), "settled": life["settled"], "warm": warm,
+                        "last": last, "growth_mb": round(last[1] - warm[1], 1) if measured else None,
+                        "series": life["series"]})
         return out
 
-    def late_changes(self) -> dict[str, list[float]]:
-        """Process -> the change (MB) of each measured incarnation from its first settled sample in the second half
-        of the fault window (from its settled start if it died before) to its last."""
+    def window_changes(self) -> dict[str, list[float]]:
+        """Process -> the growth (MB) of each of its lives from the end of its warm-up to its end (lives measured
+        only: at least :data:`RSS_WINDOW_MIN_S` after the warm-up)."""
         out: dict[str, list[float]] = {}
-        for pid, first in self.first.items():
-            out.setdefault(self.names[pid], []).append(round(self.last[pid] - self.after.get(pid, first), 1))
+        for life in self.lives():
+            if life["growth_mb"] is not None:
+                out.setdefault(life["process"], []).append(life["growth_mb"])
+        return out
+
+    def changes(self) -> dict[str, list[float]]:
+        """Process -> the change (MB) of each of its lives from its settled sample (:data:`RSS_SETTLE_S` after its
+        start) to its end."""
+        out: dict[str, list[float]] = {}
+        for life in self.lives():
+            if life["settled"] is not None:
+                out.setdefault(life["process"], []).append(round(life["last"][1] - life["settled"][1], 1))
         return out
 
 
 class ChaosRun:
     """One chaos run: the network, the hosts, the schedule carried out, and what was measured."""
 
-    def __init__(self, plan, duration_s: float, seed: int, out: Path, say=print, kinds=None):
+    def __init__(self, plan, duration_s: float, seed: int, out: Path, say=print, kinds=None, faults: bool = True):
         self.duration_s, self.seed, self.out, self.say = duration_s, seed, Path(out), say
         # the hosts are namespaces of their own: no other run shares their network, whatever the domain
         self.plan = chaos_plan(plan, duration_s, plan.ros.domain_id if plan.ros.domain_id is not None else 42)
-        self.schedule = make_schedule(self.plan, duration_s, seed, kinds=kinds)
+        # faults=False: the same run without a fault (the soak benchmark's quiet run)
+        self.schedule = make_schedule(self.plan, duration_s, seed, kinds=kinds) if faults else []
         self.logs = self.out / "logs"
         self.done: list[dict] = []  # what was carried out, with wall times
         self.codes: dict[str, int | None] = {}
@@ -333,8 +354,6 @@ class ChaosRun:
                                                str(self.logs / f"control-{host}.txt")],
                                         env=env, stdout=log, stderr=subprocess.STDOUT)
             t0 = self._wait_lockstep(procs, memory)
-            if self.schedule:
-                memory.mark(t0 + (self.schedule[0].start_s + max(f.end_s for f in self.schedule)) / 2)
             self.say(f"qsdc chaos: the lockstep is under way ({time.monotonic() - started:.0f} s after the start)")
             actions = sorted([(f.start_s, 1, i, True) for i, f in enumerate(self.schedule)] +
                              [(f.end_s, 0, i, False) for i, f in enumerate(self.schedule)])
@@ -724,6 +743,32 @@ def partitions(run) -> list[tuple[str, int, int]]:
     return out + [(run.schedule[i].target, t, time.time_ns()) for i, t in begun.items()]
 
 
+def memory_verdict(memory: Memory) -> tuple[bool, str, dict]:
+    """The memory invariant: no life of a process grew by more than :data:`RSS_LIMIT_MB` from the end of its
+    warm-up (:data:`RSS_WARMUP_S` after its own start) to its end (the plant's last step, or its death). A run in
+    which no life lived :data:`RSS_WINDOW_MIN_S` past its warm-up (shorter than their sum) measures nothing and
+    says so: it holds, not judged.
+
+    Returns
+    -------
+    (ok, text, figures)
+        ``figures``: ``rss_growth_mb`` (process -> the growth of each measured life), ``rss_change_from_start_mb``
+        (from :data:`RSS_SETTLE_S` after each start) and ``lives`` (:meth:`Memory.lives`).
+    """
+    window, changes = memory.window_changes(), memory.changes()
+    figures = {"rss_growth_mb": window, "rss_change_from_start_mb": changes, "lives": memory.lives()}
+    growths = [(g, name) for name, gs in window.items() for g in gs]
+    if not growths:
+        return True, (f"not judged: no process life ran {RSS_WARMUP_S:g} s of warm-up and {RSS_WINDOW_MIN_S:g} s "
+                      f"after it (the run is too short to show a trend)"), figures
+    worst, name = max(growths)
+    start = max(((abs(c), n) for n, cs in changes.items() for c in cs), default=(0.0, "-"))
+    return worst <= RSS_LIMIT_MB, (
+        f"{len(growths)} process lives measured, largest RSS growth {worst:.1f} MB ({name}) from the end of each "
+        f"life's warm-up ({RSS_WARMUP_S:g} s after its own start) to its end (limit {RSS_LIMIT_MB:g} MB); "
+        f"{start[0]:.1f} MB ({start[1]}) from {RSS_SETTLE_S:g} s after each start, the warm-up included"), figures
+
+
 def check(run: ChaosRun) -> dict:
     """The invariants of a finished chaos run, each a line and a field of the report."""
     import warnings
@@ -792,12 +837,16 @@ def check(run: ChaosRun) -> dict:
     # longer than the limit (then it fails)
     late = [r for r in restore if not r["judged"] and r["quiet_s"] >= RESTORE_LIMIT_S]
     worst = max((r["restore_s"] for r in judged), default=float("inf"))
-    verdict("frequency_restored", bool(judged) and worst <= RESTORE_LIMIT_S and not late,
-            f"every DER connected and within {F_TOLERANCE} Hz of {F_NOMINAL:g} Hz at most {worst:.1f} s after "
-            f"each group of overlapping faults ended (limit {RESTORE_LIMIT_S:g} s; {len(judged)} of "
-            f"{len(restore)} groups judged, the others followed by the next group before they settled"
-            + (f", {len(late)} not restored in a quiet time of {RESTORE_LIMIT_S:g} s" if late else "") + ")",
-            worst_restore_s=worst, groups=restore)
+    if not run.schedule:
+        verdict("frequency_restored", True, "no faults in this run: nothing to restore", worst_restore_s=None,
+                groups=[])
+    else:
+        verdict("frequency_restored", bool(judged) and worst <= RESTORE_LIMIT_S and not late,
+                f"every DER connected and within {F_TOLERANCE} Hz of {F_NOMINAL:g} Hz at most {worst:.1f} s after "
+                f"each group of overlapping faults ended (limit {RESTORE_LIMIT_S:g} s; {len(judged)} of "
+                f"{len(restore)} groups judged, the others followed by the next group before they settled"
+                + (f", {len(late)} not restored in a quiet time of {RESTORE_LIMIT_S:g} s" if late else "") + ")",
+                worst_restore_s=worst, groups=restore)
 
     alive = [f"{name} ({pid})" for _h, name, pid in run.pids if os.path.exists(f"/proc/{pid}")]
     names = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
@@ -806,15 +855,8 @@ def check(run: ChaosRun) -> dict:
             f"{len(run.pids)} processes ended, {len(run.namespaces)} namespaces removed"
             + (f"; still there: {alive + left}" if alive or left else ""))
 
-    changes, late = run.memory.changes(), run.memory.late_changes()
-    flat = [abs(c) for cs in late.values() for c in cs]
-    grown = max((abs(c) for cs in changes.values() for c in cs), default=0.0)
-    verdict("memory", bool(flat) and max(flat) <= RSS_LIMIT_MB,
-            f"{len(flat)} process lives measured, largest RSS change {max(flat, default=0):.1f} MB over the second "
-            f"half of the faults (limit ±{RSS_LIMIT_MB:g} MB; from each life's first sample after the middle of the "
-            f"fault window, {RSS_SETTLE_S:g} s after its start at the earliest, to the plant's last step), "
-            f"{grown:.1f} MB from {RSS_SETTLE_S:g} s after each start (the DDS histories filling with the first "
-            f"faults)", rss_change_mb=late, rss_change_from_start_mb=changes, rss_mb_every_10_s=run.memory.series)
+    ok, text, figures = memory_verdict(run.memory)
+    verdict("memory", ok, text, **figures)
 
     report = {"seed": run.seed, "duration_s": run.duration_s, "wall_s": round(run.wall_s, 1),
               "plan": {"scenario": plan.scenario, "hosts": {h: [p.name for p in plan.processes_on(h)]

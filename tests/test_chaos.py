@@ -53,10 +53,10 @@ def test_a_schedule_of_some_kinds_has_only_those(ring_plan):
         make_schedule(ring_plan, 600, 1, kinds=["der_kill", "meteor"])
 
 
-def test_memory_counts_growth_from_the_middle_of_the_faults(tmp_path, monkeypatch):
-    """A life that grows in the first half of the fault window and then stays (DDS histories filling) passes; one
-    that keeps growing fails on its second half; a life that died before the middle is measured from its
-    start."""
+def test_memory_measures_each_life_from_the_end_of_its_warm_up(tmp_path, monkeypatch):
+    """A life that grows during its warm-up and then stays (DDS histories filling) passes; one that keeps growing
+    fails; a life that died before its warm-up ended is not measured; a process restarted during the run is
+    measured from the end of its own warm-up."""
     logs = tmp_path / "logs"
     logs.mkdir()
     (logs / "pids-A.txt").write_text("plant 11\nrecorder 12\n")
@@ -66,21 +66,40 @@ def test_memory_counts_growth_from_the_middle_of_the_faults(tmp_path, monkeypatc
     clock = {"now": 0.0}
     monkeypatch.setattr(chaos.time, "monotonic", lambda: clock["now"])
 
-    def rss(pid):  # MB at clock["now"]: 11 grows 30 MB by t = 100 s and stays, 12 grows 0.3 MB/s throughout
+    def rss(pid):  # MB at clock["now"]
         t = clock["now"]
-        return {11: 100.0 + min(t, 100.0) * 0.3, 12: 50.0 + 0.3 * t, 13: 60.0 + 0.3 * t if t < 120 else None}[pid]
+        return {11: 100.0 + min(t, 100.0) * 0.3,  # grows 30 MB in its first 100 s, then stays
+                12: 50.0 + 0.3 * t,  # grows 0.3 MB/s throughout
+                13: 60.0 + 0.3 * t if t < 120 else None,  # killed at 120 s
+                14: 80.0 + min(t - 150.0, 100.0) * 0.2}[pid]  # its restart at 150 s: 20 MB in its first 100 s
 
     monkeypatch.setattr(chaos, "_rss_mb", rss)
     memory = chaos.Memory(logs, plant_output)
-    memory.mark(150.0)
-    for t in range(0, 301, 5):
+    for t in range(0, 401, 5):
         clock["now"] = float(t)
+        if t == 150:
+            (logs / "pids-B.txt").write_text("ders1-3 13\nders1-3 14\n")
         memory.sample()
     plant_output.write_text("step 100/100 (100%)\n")
-    clock["now"] = 400.0
+    clock["now"] = 500.0
     memory.sample()  # after the plant's last step: not counted
-    assert memory.changes() == {"plant": [21.0], "recorder": [81.0], "ders1-3": [25.5]}
-    assert memory.late_changes() == {"plant": [0.0], "recorder": [45.0], "ders1-3": [25.5]}
+    assert memory.window_changes() == {"plant": [0.0], "recorder": [84.0], "ders1-3": [0.0]}
+    assert memory.changes() == {"plant": [21.0], "recorder": [111.0], "ders1-3": [25.5, 14.0]}
+    lives = memory.lives()
+    assert [(life["pid"], life["born_s"], life["warm"]) for life in lives] == [
+        (11, 0.0, (120.0, 130.0)), (12, 0.0, (120.0, 86.0)), (13, 0.0, None), (14, 150.0, (270.0, 100.0))]
+    assert [len(life["series"]) for life in lives] == [41, 41, 12, 26]  # every 10 s of each life
+    ok, text, figures = chaos.memory_verdict(memory)
+    assert not ok and figures["rss_growth_mb"] == memory.window_changes()
+    assert text.startswith("3 process lives measured, largest RSS growth 84.0 MB (recorder) from the end of each "
+                           "life's warm-up (120 s after its own start) to its end (limit 5 MB)")
+    monkeypatch.setattr(chaos, "_rss_mb", lambda pid: 100.0)
+    short = chaos.Memory(logs, tmp_path / "host-B.txt")
+    for t in (0.0, 100.0, 170.0):  # warmed up at 120 s, but 50 s after it is too short to judge
+        clock["now"] = t
+        short.sample()
+    ok, text, _ = chaos.memory_verdict(short)
+    assert ok and text.startswith("not judged: no process life ran 120 s of warm-up and 60 s after it")
 
 
 def test_an_unknown_kind_of_fault_is_one_line(ring_plan, tmp_path, capsys):
