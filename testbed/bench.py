@@ -28,7 +28,7 @@ from qsdc_ros.scenario import load_scenario
 
 from .netns import LinkShape, NetnsError, TestNetwork, measure_relay, measure_rtt, ros_env, skip_reason
 from .results import (GridBench, HostsBench, KeysBench, LinkBench, MemoryBench, NetnsBench, QuantumBench, RosBench,
-                      RosMemoryBench, ScaleBench)
+                      RosMemoryBench, ScaleBench, SoakBench)
 from .scale_worker import rss_mb
 
 #: the source tree this package lives in: the fresh processes of the benchmarks import it from there
@@ -523,3 +523,142 @@ def bench_keys(t_end: float = 10.0, scenario_name: str = "ac-step-load", repeats
     return KeysBench({"scenario": scenario_name, "sim_s": t_end, "steps": steps, "links": links,
                       "step_us": step_us, "link_step_us": {k: v / links for k, v in step_us.items()},
                       "wc_tag_us": wc_us, "hmac_tag_us": hmac_us})
+
+
+#: the soak benchmark's plan: the chaos runs' (docs/chaos.md): ac-ring of three microgrids, 9 DERs three to a
+#: process, A: plant and recorder, B: der1-5, C: der6-9 and the eavesdropper
+SOAK_HOSTS = ["A=plant,recorder", "B=der1-5", "C=der6-9,eavesdropper"]
+#: the times (s after the run's start) at which the soak reports every process's resident memory (the last one:
+#: its end, the plant's last step, when the run lasts longer)
+SOAK_AT_S = (60.0, 600.0)
+
+
+def soak_plan():
+    """The soak benchmark's default plan (:data:`SOAK_HOSTS`)."""
+    return build_plan("ac-ring", "qsdc", {"microgrids": "3"}, ders_per_process=3, hosts=SOAK_HOSTS, domain_id=7)
+
+
+def _rss_at(lives: list[dict], t: float) -> float | None:
+    """The resident memory (MB) of the life alive at ``t`` (s after the run's start): its sample nearest to ``t``;
+    None when no life of the process was alive then."""
+    best = None
+    for life in lives:
+        for at, mb in life["series"] + ([life["last"]] if life["last"] else []):
+            if best is None or abs(at - t) < abs(best[0] - t):
+                best = (at, mb)
+    return None if best is None or abs(best[0] - t) > 15.0 else best[1]
+
+
+def soak_figures(lives: list[dict]) -> dict:
+    """Per process, from :meth:`testbed.chaos.Memory.lives`: ``rss_60_s_mb``, ``rss_end_mb`` and ``end_s`` (its
+    last sample before the plant's last step), ``growth_mb`` (the largest growth of its measured lives from the end
+    of their warm-up to their end; None if none was measured), ``lives`` and ``lives_measured``."""
+    from .chaos import RSS_LIMIT_MB
+
+    out = {}
+    for name in dict.fromkeys(life["process"] for life in lives):
+        own = [life for life in lives if life["process"] == name]
+        last = max((life["last"] for life in own if life["last"]), default=None)
+        growths = [life["growth_mb"] for life in own if life["growth_mb"] is not None]
+        out[name] = {"rss_60_s_mb": _rss_at(own, SOAK_AT_S[0]), "rss_end_mb": last[1] if last else None,
+                     "end_s": last[0] if last else None, "rss_600_s_mb": _rss_at(own, SOAK_AT_S[1]),
+                     "growth_mb": max(growths) if growths else None, "lives": len(own),
+                     "lives_measured": len(growths), "ok": max(growths) <= RSS_LIMIT_MB if growths else None}
+    return out
+
+
+def plot_soak(runs: dict, path) -> Path:
+    """One panel per run (``runs``: label -> lives), one line per process (each life a segment of its colour),
+    resident memory against time since the run's start; the run's warm-up boundary a dashed line, each restarted
+    life's own a dot."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .chaos import RSS_SETTLE_S, RSS_WARMUP_S
+
+    fig, axes = plt.subplots(1, len(runs), figsize=(7 * len(runs), 4.8), sharey=True, squeeze=False)
+    settled = [mb for lives in runs.values() for life in lives for t, mb in life["series"]
+               if t >= life["born_s"] + RSS_SETTLE_S]
+    for ax, (label, lives) in zip(axes[0], runs.items()):
+        colours = {}
+        for life in lives:
+            if not life["series"]:
+                continue
+            name = life["process"]
+            first = name not in colours
+            colour = colours.setdefault(name, f"C{len(colours) % 10}")
+            t, mb = zip(*life["series"])
+            ax.plot(t, mb, color=colour, lw=1.2, label=name if first else None)
+            if life["warm"] and not first:  # a restarted life: where its own warm-up ends
+                ax.plot(*life["warm"], "o", color=colour, ms=3)
+        ax.axvline(RSS_WARMUP_S, color="k", ls="--", lw=0.8)
+        ax.set_title(label)
+        ax.set_xlabel("time since the run's start (s)")
+        ax.grid(alpha=0.3)
+    if settled:  # the scale of the settled memory (a process starting from nothing would flatten it)
+        axes[0][0].set_ylim(min(settled) - 10.0, max(settled) + 5.0)
+    for ax in axes[0]:
+        ax.text(RSS_WARMUP_S, ax.get_ylim()[1], " warm-up ends (restarts: their own, a dot)", va="top", fontsize=8)
+    axes[0][0].set_ylabel("resident memory (MB)")
+    axes[0][-1].legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def bench_soak(plan_path=None, duration_s: float = 600.0, seed: int = 5, modes=("quiet", "chaos"), out=None,
+               say=print) -> SoakBench:
+    """Resident memory of every process of a long ROS run across hosts (network namespaces, root), sampled every
+    10 s, without faults (``quiet``) and under a chaos schedule (``chaos``, seed ``seed``), one run after the other.
+
+    Each run is :class:`testbed.chaos.ChaosRun` of the plan (default :func:`soak_plan`) for ``duration_s`` s of
+    real time; ``quiet`` is the same run with no fault. Into ``out`` (default a folder ``soak`` here) go each run's
+    folder, ``soak.csv`` (mode, process, pid, s since the run's start, MB: every sample), ``soak.json`` (the
+    figures and every life) and ``soak.png`` (:func:`plot_soak`).
+
+    Returns
+    -------
+    SoakBench
+        Per mode: ``processes`` (:func:`soak_figures`), ``memory`` (the chaos report's memory invariant: the
+        same window and limit), ``ok`` (every invariant of the run), ``wall_s``.
+    """
+    import csv
+
+    from . import chaos
+
+    reason = skip_reason()
+    if reason:
+        raise NetnsError(f"cannot emulate hosts here: {reason}")
+    plan = load_plan(plan_path) if plan_path else soak_plan()
+    out = Path(out or "soak")
+    out.mkdir(parents=True, exist_ok=True)
+    figures, lives = {"duration_s": duration_s, "seed": seed, "warmup_s": chaos.RSS_WARMUP_S,
+                      "limit_mb": chaos.RSS_LIMIT_MB, "modes": {}}, {}
+    for mode in modes:
+        say(f"qsdc bench soak: {mode} run of {duration_s:g} s")
+        run = chaos.ChaosRun(plan, duration_s, seed, out / mode, say=say, faults=mode == "chaos")
+        report = run.run()
+        for line in report["lines"]:
+            say(line)
+        lives[mode] = run.memory.lives()
+        memory = report["invariants"]["memory"]
+        figures["modes"][mode] = {"processes": soak_figures(lives[mode]), "faults": len(run.schedule),
+                                  "wall_s": report["wall_s"], "ok": report["ok"],
+                                  "memory": {"ok": memory["ok"], "detail": memory["detail"]},
+                                  "failed": [k for k, v in report["invariants"].items() if not v["ok"]]}
+    with open(out / "soak.csv", "w", newline="") as fh:
+        rows = csv.writer(fh)
+        rows.writerow(["mode", "process", "pid", "t_s", "rss_mb"])
+        for mode, ls in lives.items():
+            for life in ls:
+                for t, mb in life["series"]:
+                    rows.writerow([mode, life["process"], life["pid"], t, mb])
+    (out / "soak.json").write_text(json.dumps({**figures, "lives": lives}, indent=1) + "\n")
+    plot_soak({f"{m} ({figures['modes'][m]['faults']} faults, seed {seed})" if m == "chaos" else "no faults": ls
+               for m, ls in lives.items()}, out / "soak.png")
+    figures["out"] = str(out)
+    return SoakBench(figures)

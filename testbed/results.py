@@ -202,3 +202,30 @@ class KeysBench(BenchResult):
         lines.append(f"  one tag of a 150-byte packet: Wegman-Carter {r['wc_tag_us']:.1f} us, HMAC-SHA256 "
                      f"{r['hmac_tag_us']:.1f} us")
         return "\n".join(lines)
+
+
+def _cell(value, width: int) -> str:
+    return f"{value:{width}.1f}" if value is not None else f"{'-':>{width}}"
+
+
+class SoakBench(BenchResult):
+    """:func:`testbed.bench.bench_soak`: every process's resident memory through long ROS runs across hosts,
+    without faults and under chaos."""
+
+    def table(self) -> str:
+        r = self.figures
+        lines = [f"soak: {r['duration_s']:g} s runs across hosts, resident memory of every process (MB); growth "
+                 f"after warm-up: from {r['warmup_s']:g} s after each life's start to its end (limit "
+                 f"{r['limit_mb']:g} MB); figures, samples and plot in {r['out']}"]
+        for mode, m in r["modes"].items():
+            lines.append(f"  {mode} ({m['faults']} faults, {m['wall_s']:.0f} s of wall time"
+                         + (f"; invariants failed: {', '.join(m['failed'])}" if m["failed"] else "") + "):")
+            lines.append(f"    {'process':<14} {'at 60 s':>8} {'at 600 s':>9} {'at end':>8} {'end at':>7} "
+                         f"{'growth':>7}  lives (measured)")
+            for name, p in m["processes"].items():
+                lines.append(f"    {name:<14} {_cell(p['rss_60_s_mb'], 8)} {_cell(p['rss_600_s_mb'], 9)} "
+                             f"{_cell(p['rss_end_mb'], 8)} {_cell(p['end_s'], 6)}s {_cell(p['growth_mb'], 7)}  "
+                             f"{p['lives']} ({p['lives_measured']})"
+                             + {True: "", False: "  <- over the limit", None: "  (no life measured)"}[p["ok"]])
+            lines.append(f"    memory invariant: {'ok' if m['memory']['ok'] else 'FAIL'}: {m['memory']['detail']}")
+        return "\n".join(lines)

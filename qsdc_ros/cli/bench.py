@@ -11,8 +11,8 @@ from .arguments import real, whole
 from .errors import RunFailed, UsageError
 from .output import Progress
 
-#: the simulated seconds of the benchmarks without --t-end: the ROS and scale runs, the long memory runs
-T_END, LONG_T_END = 10.0, 300.0
+#: the simulated seconds of the benchmarks without --t-end: the ROS and scale runs, the long memory runs, the soak
+T_END, LONG_T_END, SOAK_T_END = 10.0, 300.0, 600.0
 
 
 def testbed_module(load, name: str, what: str):
@@ -60,6 +60,10 @@ def cmd_bench(args) -> int:
             scenario = args.scenario if args.scenario != "ac-step-load" else "ac-plug-and-play"
             result = bench.bench_memory_ros(scenario, long_t_end, max(args.ders_per_process, 1),
                                             progress=Progress("bench memory --ros"))
+        elif args.what == "soak":
+            modes = {"none": ("quiet",), "chaos": ("chaos",), "both": ("quiet", "chaos")}[args.faults]
+            result = bench.bench_soak(args.plan, SOAK_T_END if args.t_end is None else args.t_end, args.seed, modes,
+                                      args.out, say=lambda s: print(s, flush=True))
         elif args.what == "netns":
             result = bench.bench_netns()
         elif args.what == "link":
@@ -93,15 +97,21 @@ def _bench_arguments(p) -> None:
                      "     and a 5 ms relay, and the frames per second one relay forwards.\n"
                      "link: the quantum links' simulation: CPU time of one block-level block of 1e10\n"
                      "     pulses, the per-pulse path's pulses per CPU second, 40 GHz links for 30 s.\n"
+                     "soak: resident memory of every process of a 600 s ROS run across three hosts\n"
+                     "     (network namespaces, root), sampled every 10 s, without faults and under\n"
+                     "     chaos (qsdc chaos's schedule, --seed): RSS at 60 s and 600 s, growth after\n"
+                     "     the warm-up (120 s after each process's start) against 5 MB; samples (CSV,\n"
+                     "     JSON) and a plot into --out.\n"
                      "keys: ac-step-load with qsdc-keyed in process, 10 s: CPU per step with the stream\n"
                      "     keys and with one-time pads (key_mode=otp), with and without check pairs; one\n"
                      "     Wegman-Carter tag against one HMAC.\n"
                      "The benchmarks are testbed/bench.py of the source tree: run them from a checkout.")
-    p.add_argument("what", choices=["quantum", "grid", "ros", "scale", "memory", "netns", "link", "keys"])
+    p.add_argument("what", choices=["quantum", "grid", "ros", "scale", "memory", "soak", "netns", "link", "keys"])
     p.add_argument("--t-end", type=real(above=0), help=f"grid: simulated seconds (default 60); ros: simulated "
                                                       f"seconds per run (default {T_END:g}); scale: "
                                                       f"per size (default {T_END:g}); keys: default 10; memory: "
-                                                      f"simulated seconds (default {LONG_T_END:g})")
+                                                      f"simulated seconds (default {LONG_T_END:g}); soak: seconds "
+                                                      f"of each run (real time, default {SOAK_T_END:g})")
     p.add_argument("--microgrids", type=whole(3), default=500, help="memory: M of the ac-ring run (default 500)")
     p.add_argument("--ros", action="store_true",
                    help="memory: a long ROS run instead (default ac-plug-and-play, 300 s, all DERs in one process "
@@ -114,12 +124,17 @@ def _bench_arguments(p) -> None:
     p.add_argument("--compose", action="append", metavar="NAME=NODES",
                    help="ros: one process for NODES, e.g. lockstep=plant,der1-15 (as qsdc plan --compose)")
     p.add_argument("--scenario", default="ac-step-load", help="grid, ros: the scenario (default ac-step-load)")
-    p.add_argument("--plan", help="ros: measure this plan file instead (its t_end is replaced by --t-end); a plan "
-                                  "over several hosts runs them in network namespaces on this machine (root)")
+    p.add_argument("--plan", help="ros, soak: measure this plan file instead (its t_end is replaced by --t-end); a "
+                                  "plan over several hosts runs them in network namespaces on this machine (root)")
     p.add_argument("--delay", type=real(low=0), default=0.0, metavar="MS",
                    help="ros, several hosts: one-way delay between every two hosts (ms)")
     p.add_argument("--loss", type=real(low=0, high=1), default=0.0, metavar="P",
                    help="ros, several hosts: probability that a frame between two hosts is lost")
+    p.add_argument("--faults", choices=["none", "chaos", "both"], default="both",
+                   help="soak: the run without faults, the run under chaos, or both one after the other (default)")
+    p.add_argument("--seed", type=whole(0), default=5, metavar="S", help="soak: seed of the chaos schedule (default 5)")
+    p.add_argument("--out", default="soak", metavar="DIR",
+                   help="soak: where the runs, soak.csv, soak.json and soak.png go (default ./soak)")
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     p.set_defaults(func=cmd_bench)
 
