@@ -102,6 +102,22 @@ def test_memory_measures_each_life_from_the_end_of_its_warm_up(tmp_path, monkeyp
     assert ok and text.startswith("not judged: no process life ran 120 s of warm-up and 60 s after it")
 
 
+def test_the_soak_figures_of_a_process_come_from_its_lives():
+    """Per process: RSS near 60 s and 600 s from whichever life was alive then, at its last sample, and the largest
+    growth of its measured lives (None when none was measured)."""
+    from testbed.bench import soak_figures
+
+    lives = [{"process": "plant", "series": [[10.0, 100.0], [60.0, 110.0], [600.0, 120.0]], "last": [640.0, 121.0],
+              "growth_mb": 1.5},
+             {"process": "der9", "series": [[10.0, 100.0], [60.0, 101.0]], "last": [65.0, 101.0], "growth_mb": None},
+             {"process": "der9", "series": [[300.0, 90.0], [600.0, 104.0]], "last": [640.0, 104.5], "growth_mb": 6.0}]
+    figures = soak_figures(lives)
+    assert figures["plant"] == {"rss_60_s_mb": 110.0, "rss_600_s_mb": 120.0, "rss_end_mb": 121.0, "end_s": 640.0,
+                                "growth_mb": 1.5, "lives": 1, "lives_measured": 1, "ok": True}
+    assert figures["der9"]["rss_60_s_mb"] == 101.0 and figures["der9"]["rss_600_s_mb"] == 104.0
+    assert figures["der9"]["growth_mb"] == 6.0 and not figures["der9"]["ok"] and figures["der9"]["lives"] == 2
+
+
 def test_an_unknown_kind_of_fault_is_one_line(ring_plan, tmp_path, capsys):
     from qsdc_ros.cli import main
 
