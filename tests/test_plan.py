@@ -22,15 +22,18 @@ def test_every_link_of_the_graph_is_a_topic_written_by_its_sender_and_read_by_it
     for (i, j), topic in links.items():
         assert topic.writers == (f"der{i}",) and set(topic.readers) == {f"der{j}", "eavesdropper"}
         assert topic.type == "qsdc_msgs/msg/ChannelPacket" and topic.name == f"/qsdc/channel/der{i}_to_der{j}"
-    # the recorder reads everything but the links; the plant reads every command and the readiness topic
+    # the recorder reads everything but the links; the plant reads every command, the readiness topic and the
+    # DERs' lifecycle notes (an AC scenario: a deactivated DER leaves the grid)
     assert {t.kind for t in plan.reads("recorder")} == {"measurement", "command", "clock", "state", "diagnostics",
-                                                         "run_end"}
-    assert len(plan.reads("recorder")) == 15 * 2 + 4
+                                                         "run_end", "plug"}
+    assert len(plan.reads("recorder")) == 15 * 2 + 5
     # every node reports its health on /diagnostics, the recorder records it, the eavesdropper checks her
     # recording against the counts in it
     (diagnostics,) = [t for t in plan.topics.values() if t.kind == "diagnostics"]
     assert set(diagnostics.writers) == set(plan.nodes) and diagnostics.readers == ("recorder", "eavesdropper")
-    assert sorted(t.kind for t in plan.reads("plant")) == ["command"] * 15 + ["ready"]
+    assert sorted(t.kind for t in plan.reads("plant")) == ["command"] * 15 + ["plug", "ready"]
+    assert "plug" not in {t.kind for t in build_plan("ac-step-load", "qsdc", lifecycle=False).topics.values()}
+    assert "plug" not in {t.kind for t in build_plan("three-node", "qsdc").topics.values()}  # no grid to leave
     assert set(plan.announcers()) == {f"der{i}" for i in range(1, 16)} | {"eavesdropper", "recorder"}
 
 

@@ -185,8 +185,9 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
     assert re.search(rf"^run: {sum(rec.missing.values())} of \d+ published messages not recorded, on "
                      rf"{len(rec.missing)} of \d+ topics \(\d+ reader down", said, re.M), said
     assert re.search(rf"^eve: {sum(eve.missing.values())} of \d+ published messages not recorded", said, re.M), said
-    state_line = f"  {topics.PLANT_STATE}: {len(lost_states)} missing: steps "
-    assert any(line.startswith(state_line) and "(reader down)" in line for line in said.splitlines()), said
+    # the plant state's line, alone or in the line of the topics that lack the same steps for the same reasons
+    assert re.search(rf"^  ({re.escape(topics.PLANT_STATE)}|\d+ topics \(.*\)): {len(lost_states)} missing"
+                     rf"( each)?: steps .*\(reader down\)", said, re.M), said
     assert "(dropped)" not in said
 
     capsys.readouterr()

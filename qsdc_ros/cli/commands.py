@@ -33,6 +33,7 @@ COMMANDS = {
     "recorder": Command("nodes", "(ROS) records measurements, commands, plant state, /clock, /diagnostics to "
                                  "DIR/run"),
     "forger": Command("nodes", "(ROS) false data injection on the link the plan names: forged or replayed packets"),
+    "lifecycle": Command("nodes", "a running node's lifecycle state, or a transition (deactivate a DER: it unplugs)"),
     "plot": Command("recordings", "redraw a run's plots (and CSV, metrics) from its recording"),
     "replay": Command("recordings", "republish a recording's messages on their topics"),
     "health": Command("recordings", "summarise what every node of a ROS run reported on /diagnostics"),

@@ -22,7 +22,8 @@ from .output import Progress, output_dir, print_alarms, print_metrics, print_ref
 #: the options of ``qsdc run`` (besides those of :class:`PlanOptions`) that a plan file fixes
 PLAN_FIXES = ("controller", "seed", "set")
 #: the flag of each :class:`PlanOptions` field whose flag is not ``--field-name``
-FLAGS = {"eavesdropper": "--no-eavesdropper", "recorder": "--no-recorder", "hosts": "--host"}
+FLAGS = {"eavesdropper": "--no-eavesdropper", "recorder": "--no-recorder", "hosts": "--host",
+         "lifecycle": "--no-lifecycle"}
 
 
 def add_plan_options(p) -> None:
@@ -36,6 +37,9 @@ def add_plan_options(p) -> None:
                         "--ders-per-process says")
     p.add_argument("--executor", choices=["events", "single"], default=d.executor,
                    help=f"ros: rclpy executor of every process (default {d.executor})")
+    p.add_argument("--no-lifecycle", action="store_true",
+                   help="ros: no lifecycle_msgs services on the nodes (and no unplugging a DER by deactivating it): "
+                        "fewer endpoints for DDS to discover in large runs")
     p.add_argument("--no-eavesdropper", action="store_true", help="ros: do not tap the links")
     p.add_argument("--no-recorder", action="store_true", help="ros: no run recorder (the bag DIR/run)")
     p.add_argument("--links", help="ros: links the eavesdropper taps, e.g. 1-2,3>4 (default all)")
@@ -67,7 +71,8 @@ def plan_options(args) -> PlanOptions:
     """The :class:`PlanOptions` of a command line (``qsdc plan``'s host options where it has them)."""
     return PlanOptions(
         ders_per_process=args.ders_per_process, compose=args.compose, executor=args.executor,
-        eavesdropper=not args.no_eavesdropper, recorder=not args.no_recorder, links=args.links,
+        lifecycle=not args.no_lifecycle, eavesdropper=not args.no_eavesdropper, recorder=not args.no_recorder,
+        links=args.links,
         realtime=args.realtime, timeout=args.timeout, startup_timeout=args.startup_timeout, keystore=args.keystore,
         attack=args.attack, intercept_resend=args.intercept_resend, attacker=args.attacker,
         intercept_links=args.intercept_links, fraction=args.fraction, foxglove=args.foxglove,

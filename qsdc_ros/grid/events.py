@@ -21,6 +21,13 @@ class EventQueue:
         self.dt = dt
         self.fired: list[tuple[float, object]] = []
 
+    def add(self, event) -> None:
+        """Queue one more event (one that comes while the run goes on: a DER's lifecycle unplugging it), in time
+        order after those of the same time."""
+        at = event.at
+        k = next((n for n, e in enumerate(self.pending) if e.at > at), len(self.pending))
+        self.pending.insert(k, event)
+
     def due(self, t: float) -> list:
         """Pop and return the events that fire at time ``t`` (s), recording them as fired."""
         out = []

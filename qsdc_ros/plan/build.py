@@ -154,7 +154,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         links=tuple(chosen.directed), tapped=frozenset(chosen.tapped),
         attacked=(chosen.attack.link.source, chosen.attack.link.destination) if chosen.attack else None,
         link_kind=kind.link, keyed=kind.keyed, bb84=kind.keyed and sc.settings["link_keys"] == "bb84",
-        intercept_resend=o.intercept_resend)
+        intercept_resend=o.intercept_resend, pluggable=o.lifecycle and sc.model in ("ac", "dc"))
     return RunPlan(
         run_id=o.run_id or secrets.token_hex(4), scenario=scenario, controller=controller,
         settings={k: str(v) for k, v in (settings or {}).items()}, ros=ros,
@@ -296,7 +296,7 @@ def _place_on_hosts(o: PlanOptions, present: list[str], ids) -> tuple[dict, dict
     first_host = next(iter(hosts))
     for node in present:
         home.setdefault(node, first_host)
-    return hosts, home, RosSettings(domain_id, mode, peers, o.executor)
+    return hosts, home, RosSettings(domain_id, mode, peers, o.executor, o.lifecycle)
 
 
 def _processes(o: PlanOptions, roles: dict[str, str], hosts: dict, home: dict[str, str], ids) -> dict:

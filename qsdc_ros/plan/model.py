@@ -181,12 +181,16 @@ class RosSettings:
         Addresses of the hosts (discovery ``peers``).
     executor : {"events", "single"}
         The rclpy executor of every process.
+    lifecycle : bool
+        The nodes offer the lifecycle_msgs services, and the DERs write the plug topic
+        (:attr:`~qsdc_ros.plan.options.PlanOptions.lifecycle`).
     """
 
     domain_id: int | None = None
     discovery: str = "localhost"
     peers: tuple[str, ...] = ()
     executor: str = DEFAULTS.executor
+    lifecycle: bool = DEFAULTS.lifecycle
 
 
 @dataclass(frozen=True)
@@ -349,7 +353,7 @@ class RunPlan:
             return out
 
         ros: dict[str, Any] = {"domain_id": self.ros.domain_id, "discovery": self.ros.discovery,
-                               "executor": self.ros.executor}
+                               "executor": self.ros.executor, "lifecycle": self.ros.lifecycle}
         if self.ros.peers:
             ros["peers"] = list(self.ros.peers)
         return {
@@ -499,8 +503,8 @@ def _read_settings(top: Section, source: str) -> dict[str, str]:
 
 
 def _read_ros(ros_s: Section, source: str) -> RosSettings:
-    """The ``ros`` section: domain id (0-101 or null), discovery and its peers, executor."""
-    ros_s.unknown_keys({"domain_id", "discovery", "peers", "executor"})
+    """The ``ros`` section: domain id (0-101 or null), discovery and its peers, executor, lifecycle."""
+    ros_s.unknown_keys({"domain_id", "discovery", "peers", "executor", "lifecycle"})
     domain_id = ros_s.raw("domain_id", None)
     if domain_id is not None and (isinstance(domain_id, bool) or not isinstance(domain_id, int)
                                   or not 0 <= domain_id <= 101):
@@ -509,8 +513,11 @@ def _read_ros(ros_s: Section, source: str) -> RosSettings:
     peers = ros_s.raw("peers", []) or []
     if not isinstance(peers, list) or not all(isinstance(p, str) for p in peers):
         raise PlanError(source, "ros.peers", f"expected a list of addresses, got {peers!r}")
+    lifecycle = ros_s.raw("lifecycle", DEFAULTS.lifecycle)
+    if not isinstance(lifecycle, bool):
+        raise PlanError(source, "ros.lifecycle", f"expected true or false, got {lifecycle!r}")
     ros = RosSettings(domain_id, _choice(ros_s, "discovery", DISCOVERY, "localhost"), tuple(peers),
-                      _choice(ros_s, "executor", EXECUTORS, DEFAULTS.executor))
+                      _choice(ros_s, "executor", EXECUTORS, DEFAULTS.executor), lifecycle)
     if ros.discovery == "peers" and not ros.peers:
         raise PlanError(source, "ros.peers", "discovery 'peers' needs the peers' addresses")
     return ros

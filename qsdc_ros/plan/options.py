@@ -24,6 +24,10 @@ class PlanOptions:
         named are grouped by ``ders_per_process``, every other node not named gets a process of its own.
     executor : {"events", "single"}
         The rclpy executor of every process.
+    lifecycle : bool
+        The nodes offer the standard lifecycle_msgs services (``ros2 lifecycle``, ``qsdc lifecycle``), and the
+        DERs a plug topic to the plant: a DER deactivated mid-run leaves the grid and rejoins on activate.
+        Without, the nodes are managed as well, by their process only (no services: fewer endpoints to discover).
     eavesdropper : bool
         Tap the links (all, or ``links``) and record what passes to the bag ``eve``.
     recorder : bool
@@ -70,6 +74,7 @@ class PlanOptions:
     ders_per_process: int = 1
     compose: Sequence[str] | None = None
     executor: str = "events"
+    lifecycle: bool = True
     eavesdropper: bool = True
     recorder: bool = True
     links: str | None = None

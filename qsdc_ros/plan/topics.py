@@ -94,6 +94,9 @@ BLOCKS = ((
                ("all",), ("recorder", "eavesdropper"),
                carries="one status a second (each writer's final one lists the steps it published on each of "
                        "its topics, `published_steps:<topic>`: the recorders check their bags against them)"),
+    TopicEntry("plug", "plug", "/qsdc/plug", STRING, "lockstep", ("ders",), ("plant", "recorder"), "pluggable",
+               carries="JSON: a DER leaving the grid (deactivated) or rejoining it (activated): der, plugged, "
+                       "after_step"),
     TopicEntry("alarm", "alarm", "/qsdc/alarms", STRING, "lockstep", ("ders",), ("plant", "recorder"), "keyed",
                carries="JSON: a DER's eavesdropping alarm (link, t, receiver, checks, failures)"),
 ), (
@@ -157,6 +160,8 @@ class RunShape:
         The link keys come from BB84 exchanges before the run.
     intercept_resend : bool
         The eavesdropper intercepts and resends on every link.
+    pluggable : bool
+        The DERs' lifecycle can unplug them from the grid (lifecycle services, a microgrid plant).
     """
 
     ders: dict
@@ -169,6 +174,7 @@ class RunShape:
     keyed: bool = False
     bb84: bool = False
     intercept_resend: bool = False
+    pluggable: bool = False
 
     def has(self, role: str) -> bool:
         return role in self.nodes
@@ -201,6 +207,7 @@ CONDITIONS: dict[str, tuple[Callable[[RunShape], bool], str]] = {
     "intercept_resend": (lambda s: s.intercept_resend, "`--intercept-resend`"),
     "bb84": (lambda s: s.bb84, "`link_keys = bb84`, before step 0"),
     "bb84_intercept_resend": (lambda s: s.bb84 and s.intercept_resend, "`link_keys = bb84` with `--intercept-resend`"),
+    "pluggable": (lambda s: s.pluggable, "AC and DC scenarios with lifecycle services (not `--no-lifecycle`)"),
 }
 
 
@@ -222,7 +229,7 @@ def instances(shape: RunShape) -> list[tuple[TopicEntry, int | None, int | None]
 
 READY, RUN_END, CLOCK = CATALOGUE["ready"].pattern, CATALOGUE["run_end"].pattern, CATALOGUE["clock"].pattern
 PLANT_STATE, DIAGNOSTICS = CATALOGUE["state"].pattern, CATALOGUE["diagnostics"].pattern
-ALARMS, BB84_RESULTS = CATALOGUE["alarm"].pattern, CATALOGUE["bb84_results"].pattern
+ALARMS, BB84_RESULTS, PLUG = CATALOGUE["alarm"].pattern, CATALOGUE["bb84_results"].pattern, CATALOGUE["plug"].pattern
 #: the first part of the names of the channel links (``/qsdc/channel/der<i>_to_der<j>``)
 CHANNEL_PREFIX = CATALOGUE["channel"].pattern.split("/der")[0]
 

@@ -106,6 +106,8 @@ class DerNode(PlanNode):
         self.new_rejections, self.new_misses, self.new_starved = Changes(), Changes(), Changes()
 
         self.link_pubs, self.link_subs, self.link_topics = {}, {}, {}
+        self.plug_pub = None  # the plug notes to the plant (a microgrid plant, lifecycle services)
+        self.unplugged = False  # deactivated mid-run: off the grid until activated
         #: topic -> the steps this DER published on it (its links and its command), for its final status
         self.sent_steps: dict[str, StepRanges] = {}
         self.link_steps: dict[int, StepRanges] = {}  # destination -> its link topic's entry of sent_steps
@@ -115,6 +117,8 @@ class DerNode(PlanNode):
                 self.command_steps = self.sent_steps[topic.name] = StepRanges()
             elif topic.kind == "alarm":
                 self.alarm_pub = self.publisher(topic)
+            elif topic.kind == "plug":
+                self.plug_pub = self.publisher(topic)
             elif topic.kind == "link":
                 self.link_pubs[topic.link.destination] = self.publisher(topic)
                 self.link_steps[topic.link.destination] = self.sent_steps[topic.name] = StepRanges()
@@ -255,7 +259,8 @@ class DerNode(PlanNode):
         if m.step <= self.answered_step:
             return  # already answered (a late duplicate)
         if not m.connected:
-            self._answer(Command(m.step, self.der_id, math.nan, math.nan), m.t, None)
+            if not self.unplugged:  # unplugged by the scenario: a heartbeat; by its lifecycle: the plant waits for none
+                self._answer(Command(m.step, self.der_id, math.nan, math.nan), m.t, None)
             return
         if self.controller is None:
             self.controller = build_controller(self.scenario, self.controller_name, self.der_id, m, self.link_keys)
@@ -263,6 +268,29 @@ class DerNode(PlanNode):
         if self.link_codec is not None:
             self._send_links(m)
         self.try_step()
+
+    # --- lifecycle ----------------------------------------------------------------
+    def leave(self) -> str | None:
+        """Deactivated mid-run: tell the plant, which unplugs this DER from the grid at its next step (as a
+        plug-and-play ``disconnect`` event); the steps already measured are still answered, then none."""
+        if self.plug_pub is None:
+            return ("the plant cannot unplug a DER: " + ("a phase scenario has no grid" if self.scenario.model not in
+                                                          ("ac", "dc") else "the plan has no lifecycle services"))
+        self.unplugged = True
+        self._plug(False)
+        return None
+
+    def rejoin(self) -> str | None:
+        """Activated after :meth:`leave`: ask the plant to plug this DER in again at its next step."""
+        self.unplugged = False
+        self._plug(True)
+        return None
+
+    def _plug(self, plugged: bool) -> None:
+        self.plug_pub.publish(String(data=json.dumps({"der": self.der_id, "plugged": plugged,
+                                                      "after_step": self.answered_step})))
+        self.get_logger().info(f"{'activated: asks to rejoin' if plugged else 'deactivated: leaves'} the grid after "
+                               f"step {self.answered_step}")
 
     def _send_links(self, m: Measurement) -> None:
         link, me = self.link_codec, self.der_id

@@ -7,7 +7,9 @@ ros2/demos: init a context, build the nodes, spin, and tear down in
 run's outputs; every other process spins until SIGINT/SIGTERM. On the way out
 each node finishes in the run's stop order (attackers, then DERs and the plant,
 recorders last): a DER handles the packets already queued, a recorder records
-its backlog, then files are closed.
+its backlog, then files are closed. Every node is a lifecycle node
+(:mod:`.plan_node`): the process configures and activates it once built, and
+deactivates and shuts it down once its stage is done.
 """
 
 from __future__ import annotations
@@ -69,6 +71,8 @@ def host(command: NodeCommand, classes: Mapping[str, type]) -> int:
                                                                 resume=command.resume))
         executor = make_executor(ctx, plan.ros.executor)
         for node in nodes:
+            node.trigger_configure()
+            node.trigger_activate()
             executor.add_node(node)
         plant = next((n for n in nodes if n.spec.role == "plant"), None)
         if plant is not None:
@@ -133,6 +137,7 @@ def finish(executor, nodes) -> None:
     queued packets, a recorder its backlog) until its input falls quiet, then finishes (waits for the
     acknowledgements of what it sent) and reports."""
     for node in nodes:
+        node.leaving = True
         node.stopping()
     for stage in sorted({STOP_STAGE[n.spec.role] for n in nodes}):
         group = [n for n in nodes if STOP_STAGE[n.spec.role] == stage]
@@ -156,3 +161,4 @@ def finish(executor, nodes) -> None:
                 if id(pub) in late:
                     n.get_logger().warning(f"not every reader acknowledged {pub.topic_name} before shutdown")
             n.report()
+            n.take_down()

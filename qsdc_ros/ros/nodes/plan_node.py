@@ -10,11 +10,22 @@ are left out of readiness: a late reader still gets what matters.
 
 A node the plan lists as a writer of the diagnostics topic publishes its
 :meth:`PlanNode.status` there once a second (:mod:`.diagnostics`).
+
+Every plan node is a managed (lifecycle) node. Built from its plan, it holds
+its endpoints: configuring it has nothing more to do, and its process
+configures and activates it at once (:func:`.hosting.host`), and deactivates
+and shuts it down on the way out. With the plan's ``ros.lifecycle`` it offers
+the standard ``lifecycle_msgs`` services (``/qsdc_<name>/change_state``, ...),
+so an operator can deactivate a node of a running network: a DER then leaves
+the grid as a plug-and-play unplug and rejoins when activated again
+(:meth:`PlanNode.leave`, :meth:`PlanNode.rejoin`); the plant pauses its
+lockstep; a recorder refuses (it records the whole run). Cleanup is refused:
+a plan node's endpoints are its plan's.
 """
 
 from __future__ import annotations
 
-from rclpy.node import Node
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from std_msgs.msg import String
 
 from ...plan.model import UNGATED_KINDS, RunPlan, TopicSpec
@@ -24,8 +35,8 @@ from ..transport.qos import NEWEST, PROFILES, READER_PROFILES, RECORDING
 from .diagnostics import Diagnostics, Status
 from .runtime import LIGHT_NODE, unmatched
 
-class PlanNode(Node):
-    """Base of every qsdc_ros node: its endpoints from ``plan``, its readiness from their matches.
+class PlanNode(LifecycleNode):
+    """Base of every qsdc_ros node: its endpoints from ``plan``, its readiness from their matches, its lifecycle.
 
     Parameters
     ----------
@@ -36,8 +47,12 @@ class PlanNode(Node):
     """
 
     def __init__(self, context, plan: RunPlan, name: str, **node_options):
-        super().__init__(f"qsdc_{name}", context=context, **{**LIGHT_NODE, **node_options})
+        super().__init__(f"qsdc_{name}", context=context, enable_communication_interface=plan.ros.lifecycle,
+                         **{**LIGHT_NODE, **node_options})
         self.plan, self.plan_name = plan, name
+        #: the node does its job (lifecycle state ``active``); ``activations`` counts how often it became so, and
+        #: ``leaving`` is set when its run ends (a deactivation then is the way out, not a leave)
+        self.active, self.activations, self.leaving = False, 0, False
         self.spec = plan.node(name)
         self._expected_readers: list = []
         self._expected_writers: list = []
@@ -160,6 +175,53 @@ class PlanNode(Node):
 
     def close(self) -> None:
         """After the stop order, before the node is destroyed: close its files."""
+
+    # --- lifecycle ------------------------------------------------------------------------
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Built from its plan, the node is configured: nothing more to do."""
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Refused: the node's endpoints are its plan's; shut it down instead."""
+        self.get_logger().warning("cleanup refused: a plan node keeps its plan's endpoints (shut it down instead)")
+        return TransitionCallbackReturn.FAILURE
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Active: the first time, as its process starts it; later, :meth:`rejoin`."""
+        if self.activations and not self.leaving:
+            refusal = self.rejoin()
+            if refusal:
+                self.get_logger().warning(f"activation refused: {refusal}")
+                return TransitionCallbackReturn.FAILURE
+        self.active, self.activations = True, self.activations + 1
+        return super().on_activate(state)
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Inactive: on the way out of the run, or mid-run by an operator (:meth:`leave`, which may refuse)."""
+        if not self.leaving:
+            refusal = self.leave()
+            if refusal:
+                self.get_logger().warning(f"deactivation refused: {refusal}")
+                return TransitionCallbackReturn.FAILURE
+        self.active = False
+        return super().on_deactivate(state)
+
+    def leave(self) -> str | None:
+        """Deactivated mid-run: stop doing the node's job; why it cannot (the transition fails), or None."""
+        return f"a {self.spec.role} works from its run's start to its end"
+
+    def rejoin(self) -> str | None:
+        """Activated again after :meth:`leave`: resume; why it cannot, or None."""
+        return None
+
+    def take_down(self) -> None:
+        """The way out of the run (its process ends): deactivate, then shut down, whatever the state."""
+        self.leaving = True
+        state = self._state_machine.current_state[1]
+        if state == "active":
+            self.trigger_deactivate()
+        if self._state_machine.current_state[1] in ("unconfigured", "inactive", "active"):
+            self.trigger_shutdown()
 
     # --- /diagnostics ---------------------------------------------------------------------
     def status(self) -> Status:

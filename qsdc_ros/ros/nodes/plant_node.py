@@ -25,6 +25,7 @@ from ...engine.result import RunResult, TelemetryLog
 from ...otp import scenario_pools
 from ...plan.model import RunPlan
 from ...plan.run_end import RunEnd
+from ...spec.events import Connection
 from ...security.key_exchange import refused_line, settle
 from ..recording.audit import StepRanges, steps_key
 from ..transport import wire
@@ -83,7 +84,8 @@ class PlantNode(PlanNode):
             elif topic.kind == "run_end":
                 self.run_end_pub = self.publisher(topic)
         callbacks = {"command": (self.on_command, True), "ready": (self.on_announcement, False),
-                     "alarm": (self.on_alarm, False), "bb84_result": (self.on_key_result, False)}
+                     "alarm": (self.on_alarm, False), "bb84_result": (self.on_key_result, False),
+                     "plug": (self.on_plug, False)}
         for topic in plan.reads(name):
             callback, raw = callbacks[topic.kind]
             self.subscription(topic, callback, raw=raw)
@@ -93,6 +95,9 @@ class PlantNode(PlanNode):
         self.step = -1
         self.answering = {i: True for i in self.ids}
         self.counted_out: dict[int, int] = {}  # DER -> the step it last failed to answer
+        self.plugs: list[tuple[int, bool]] = []  # (DER, plugged) notes of DERs' lifecycles, for the next step
+        self.unplugged: set[int] = set()  # DERs their lifecycle took off the grid: not waited for
+        self.paused = False  # deactivated mid-run: the lockstep waits before its next step
         self.telemetry = TelemetryLog(self.ids)
         self.notes: list[str] = []
         self.rejected = Counter()  # kind of unreadable input -> how many were ignored
@@ -198,6 +203,42 @@ class PlantNode(PlanNode):
         except (ValueError, KeyError, TypeError) as exc:
             self._reject("alarm", exc)
 
+    def on_plug(self, msg: String) -> None:
+        """A DER's lifecycle note (JSON ``{"der", "plugged", "after_step"}``): it leaves or rejoins the grid from
+        the plant's next step."""
+        try:
+            note = json.loads(msg.data)
+            der, plugged = int(note["der"]), note["plugged"]
+            if der not in self.answering or not isinstance(plugged, bool):
+                raise ValueError(f"no DER {der} in this run" if der not in self.answering else
+                                 f"plugged is true or false, got {plugged!r}")
+        except (ValueError, KeyError, TypeError) as exc:
+            self._reject("plug note", exc)
+            return
+        self.plugs.append((der, plugged))
+
+    def _apply_plugs(self, step: int) -> None:
+        """The DERs' lifecycle notes since the last step, as the grid's disconnect/reconnect events at ``step``."""
+        for der, plugged in self.plugs:
+            if plugged == (der not in self.unplugged):
+                continue  # as it is already
+            self.plant.events.add(Connection(step * self.scenario.settings["dt"], der, plugged))
+            (self.unplugged.discard if plugged else self.unplugged.add)(der)
+            self._note(f"DER {der} {'rejoins' if plugged else 'leaves'} the grid at step {step} "
+                       f"({'activated' if plugged else 'deactivated'} by its lifecycle)")
+        self.plugs.clear()
+
+    def leave(self) -> str | None:
+        """Deactivated mid-run: the lockstep pauses before its next step (:meth:`rejoin` resumes it)."""
+        self.paused = True
+        self.get_logger().info(f"deactivated: the lockstep pauses before step {self.step + 1}")
+        return None
+
+    def rejoin(self) -> str | None:
+        self.paused = False
+        self.get_logger().info(f"activated: the lockstep resumes at step {self.step + 1}")
+        return None
+
     def on_command(self, data: bytes) -> None:
         try:
             command, telemetry = wire.decode_report(data)
@@ -264,7 +305,11 @@ class PlantNode(PlanNode):
         started = time.perf_counter()
         self._publish_state(0)
         for step in range(n_steps):
+            if self.paused:
+                spin_until(executor, lambda: not self.paused, None, stop)
             self.step, self.commands = step, {}
+            if self.plugs:
+                self._apply_plugs(step)
             measurements = self.plant.measurements(step)
             t = step * dt
             self.clock_pub.publish(wire.encode_clock(t))
@@ -272,7 +317,7 @@ class PlantNode(PlanNode):
             for i, m in measurements.items():
                 self.measurement_pubs[i].publish(wire.encode_measurement(m))
                 self.measurement_steps[i].add(step)
-            waiting = [i for i in self.ids if self.answering[i]]
+            waiting = [i for i in self.ids if self.answering[i] and i not in self.unplugged]
             self.pending = set(waiting)  # on_command takes each DER out as it answers: an O(1) test per callback
             spin_until(executor, lambda: not self.pending, self.timeout, stop, slice_s=0.02)
             if stop.stopped:
