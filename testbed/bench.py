@@ -264,7 +264,7 @@ def bench_scale_ros(microgrids: int, t_end: float = 2.0) -> dict:
 
 def plan_scenario_dt(plan) -> float:
     """The control step of a plan's scenario (s)."""
-    return plan.load_scenario().settings["dt"]
+    return plan.load_scenario().settings.dt
 
 
 def bench_scale(t_end: float = 10.0, microgrids=SCALE_MICROGRIDS, controller: str = "qsdc",

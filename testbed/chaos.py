@@ -639,7 +639,7 @@ def packets_verdict(run, out: Path, columns: dict, eve, rec) -> tuple[bool, str,
     telemetry = read_columns_csv(out / "telemetry.csv") if (out / "telemetry.csv").is_file() else {}
     events = json.loads((out / "summary.json").read_text()).get("events", []) \
         if (out / "summary.json").is_file() else []
-    dt = float(run.plan.load_scenario().settings["dt"])
+    dt = float(run.plan.load_scenario().settings.dt)
     packets = packet_accounting(run.plan, eve, rec, columns, telemetry, [round(e["t"] / dt) for e in events],
                                 partitions(run), kills_of(run)) \
         if columns and telemetry else {"lost_otherwise": None, "reported_exceeds": ["no trajectories"]}

@@ -339,7 +339,7 @@ def inproc_run():
 
     def run(scenario: str, controller: str, traffic: bool = True, path: str | None = None, **settings):
         loaded = load_scenario(scenario, {k: str(v) for k, v in settings.items()})
-        key = (loaded.source, controller, tuple(sorted(loaded.settings.items())))
+        key = (loaded.source, controller, loaded.settings)
         if path is not None:
             assert not traffic, "a traffic capture takes the per-DER path"
             if (key, path) not in plain:

@@ -139,11 +139,11 @@ def _der_exchanges(scenario, eve=None, order_seed=0):
     from qsdc_ros.spec.graph import neighbours
 
     s, edges = scenario.settings, scenario.communication_edges
-    auth = LinkKeys.pre_shared(s["key_seed"], edges)
-    config = Bb84Config(qubits=s["bb84_qubits"], channel_noise=s["channel_noise"])
+    auth = LinkKeys.pre_shared(s.key_seed, edges)
+    config = Bb84Config(qubits=s.bb84_qubits, channel_noise=s.channel_noise)
     ids = sorted({i for e in edges for i in e})
     def make(i, session="first"):
-        return DerKeyExchange(i, neighbours(edges, i), neighbours(edges, i), config, s["seed"], auth,
+        return DerKeyExchange(i, neighbours(edges, i), neighbours(edges, i), config, s.seed, auth,
                               session=session)
 
     ders = {i: make(i) for i in ids}
@@ -173,7 +173,7 @@ def _carry(ders, rng, eve=None, now=0.0):
 @pytest.mark.parametrize("attacked", [False, True])
 def test_der_exchanges_in_any_order_give_the_in_process_keys(attacked):
     scenario = load_scenario("three-node", {"bb84_qubits": "4096"})
-    eve = (lambda: Bb84InterceptResend({(1, 2)}, seed=scenario.settings["seed"])) if attacked else (lambda: None)
+    eve = (lambda: Bb84InterceptResend({(1, 2)}, seed=scenario.settings.seed)) if attacked else (lambda: None)
     report = exchange_keys(scenario, eve())
     ders, _ = _der_exchanges(scenario, eve(), order_seed=7)
     assert all(d.done for d in ders.values())

@@ -131,7 +131,7 @@ def test_the_steady_state_agrees_with_pandapowers_power_flow(name, nets):
     """The plant's droop equilibrium (its DER angles) given to pandapower as slack buses behind each DER's
     coupling branch (0.015 + j0.15 pu on its rating): bus voltages and line flows agree within 1e-6."""
     scenario = load_scenario(name)
-    plant = AcPlant(scenario.spec, scenario.settings["dt"], 1, secondary=True)
+    plant = AcPlant(scenario.spec, scenario.settings.dt, 1, secondary=True)
     net, units = _islanded_as_pandapower(nets(name))
     buses = sorted(int(b) for b in net.bus.index)  # the scenario's bus k is the k-th 20 kV bus by index
     lines = sorted(int(i) for i in net.line.index)

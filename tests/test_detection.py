@@ -12,7 +12,7 @@ from qsdc_ros.scenario import load_scenario
 
 def attacked(attacker: str, fraction: float = 1.0, **settings):
     scenario = load_scenario("ac-step-load", {"check_fraction": "0.1", **settings})
-    eve = ATTACKERS[attacker]({(1, 2)}, seed=scenario.settings["seed"], fraction=fraction)
+    eve = ATTACKERS[attacker]({(1, 2)}, seed=scenario.settings.seed, fraction=fraction)
     return run_inproc(scenario, "qsdc-keyed", channel=eve), eve
 
 

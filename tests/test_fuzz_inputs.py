@@ -14,6 +14,7 @@ their own at the end, which check the error text.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import subprocess
 import sys
@@ -28,9 +29,10 @@ from hypothesis import given, strategies as st
 from qsdc_ros.cli import UsageError, build_parser, main
 from qsdc_ros.plan import PlanError, build_plan, check_plan, load_plan
 from qsdc_ros.scenario import ScenarioError, load_scenario
-from qsdc_ros.scenario.loader import COMMON_SETTINGS, KINDS, MAX_STEPS, SCENARIO_DIR
+from qsdc_ros.scenario.loader import KINDS, SCENARIO_DIR
 from qsdc_ros.security.keystore import Keystore
 from qsdc_ros.spec.params import PARAMS_DIR
+from qsdc_ros.spec.settings import MAX_STEPS, RunSettings
 
 BUILTIN = {p.stem: yaml.safe_load(p.read_text()) for p in sorted(SCENARIO_DIR.glob("*.yaml"))}
 PARAMS = {p.stem: yaml.safe_load(p.read_text()) for p in sorted(PARAMS_DIR.glob("*.yaml"))}
@@ -45,9 +47,9 @@ def documents(*written) -> Documents:
 
 def assert_sensible(sc) -> None:
     """What a loaded scenario promises: finite settings, and 1 to MAX_STEPS steps if it is time-stepped."""
-    for value in sc.settings.values():
+    for value in dataclasses.asdict(sc.settings).values():
         assert not isinstance(value, float) or math.isfinite(value)
-    if "dt" in sc.settings:
+    if isinstance(sc.settings, RunSettings):
         assert 1 <= sc.n_steps <= MAX_STEPS
 
 
@@ -92,7 +94,7 @@ def test_a_broken_scenario_or_parameter_file_gives_one_line_naming_file_and_key(
 
 
 # --- --set values ----------------------------------------------------------------------------------------------
-SETTING_NAMES = sorted({n for n in COMMON_SETTINGS} | {n for k in KINDS.values() for n in k[0]})
+SETTING_NAMES = sorted({n for k in KINDS.values() for n in k.settings.names()})
 SET_VALUES = ["0", "1", "-1", "3", "7", "0.004", "0.006", "1e-300", "1e300", "1e400", "nan", "inf", "-inf", "5 ms",
               "10 s", "1 min", "2 parsecs", "", " ", "+7", "--5", "٣", "²", "1_0", "9" * 30, "0.5", "1.5", "exact",
               "first-order", "bb84", "pre-shared", "qkd", "30 deg", "10 %", "a\nb", "\x00", "2", "0.02", "20 ms",

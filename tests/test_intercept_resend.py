@@ -60,7 +60,7 @@ def test_ros_eavesdropper_intercept_resend_mode(tmp_path, inproc_run):
                   compose=["network=plant,der1-3,eavesdropper"], recorder=False)
     assert_nobody_silent(out)
     cols = read_columns_csv(out / "trajectories.csv")
-    attacked = run_inproc(scenario, "qsdc", channel=InterceptResend(seed=scenario.settings["seed"]))
+    attacked = run_inproc(scenario, "qsdc", channel=InterceptResend(seed=scenario.settings.seed))
     for name, values in attacked.columns.items():  # her draws do not depend on arrival order
         np.testing.assert_allclose(cols[name], values, atol=1e-9, rtol=0, err_msg=name)
     clean = inproc_run("three-node", "qsdc", traffic=False, **settings)[0].metrics["final_phase_error"]

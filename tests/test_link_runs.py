@@ -1,5 +1,7 @@
 """Runs over physical links: the ideal default unchanged bit for bit, loss in expectation and with shots, silence."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -13,6 +15,11 @@ from qsdc_ros.quantum.register import LocalRegister
 from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.spec.errors import ScenarioError
 from qsdc_ros.scenario.loader import load_scenario
+
+
+def _over(profile: str, km: float):
+    """three-node's settings with every link ``profile`` at ``km`` of fiber."""
+    return replace(load_scenario("three-node").settings, link=profile, fiber_km=km)
 
 
 def _columns_equal(a, b) -> bool:
@@ -77,7 +84,7 @@ def test_lossy_runs_reach_the_end_and_count_silence_as_the_arrival_streams_say()
     scenario = load_scenario("three-node", {**sets, "shots": str(shots)})
     run = run_inproc(scenario, "qsdc")
     assert np.all(np.isfinite(np.asarray(run.columns["t"])))
-    seed, expected = scenario.settings["seed"], {}
+    seed, expected = scenario.settings.seed, {}
     for i, j in [(1, 2), (2, 1), (2, 3), (3, 2), (1, 3), (3, 1)]:
         arrival = copy_arrival(link_model(scenario.settings, i, j))
         n = sum(sample_pair(arrival, shots, arrival_rng(seed, i, j, step)).silent for step in range(200))
@@ -125,7 +132,7 @@ def test_the_link_report_agrees_with_each_profiles_reach():
             assert (r.asymptotic_bps > 0) == (r.length_km < reach.asymptotic_km), r
             assert (r.finite_bps > 0) == (r.length_km < reach.finite_km), r
             assert r.copies_per_step == pytest.approx(2 * (r.transmittance + (1 - r.transmittance) *
-                                                            link_model({"link": r.profile, "fiber_km": r.length_km},
+                                                            link_model(_over(r.profile, r.length_km),
                                                                        1, 2).dark_count))
             assert r.photons_per_s == pytest.approx(2 * 10 / 0.01)
     assert len(json.loads(report.to_json())["rows"]) == 10
@@ -133,7 +140,7 @@ def test_the_link_report_agrees_with_each_profiles_reach():
 
 
 def test_attempts_per_copy_raise_the_herald_probability_as_independent_tries():
-    model = link_model({"link": "snspd-ull", "fiber_km": 100.0}, 1, 2)
+    model = link_model(_over("snspd-ull", 100.0), 1, 2)
     once = copy_arrival(model)
     for attempts in (1, 7, 1000):
         got = copy_arrival(model, attempts)
@@ -163,9 +170,9 @@ def test_a_scenario_files_fiber_table_gives_each_link_its_length(tmp_path):
     assert scenario.link_lengths == {(1, 2): 50.0, (2, 3): 120.0}
     got = incoming_arrivals(scenario.settings, 2, (1, 3), scenario.link_lengths)
     for source, km in ((1, 50.0), (3, 120.0)):
-        assert got[source] == copy_arrival(link_model({"link": "gys", "fiber_km": km}, source, 2))
+        assert got[source] == copy_arrival(link_model(_over("gys", km), source, 2))
     assert incoming_arrivals(scenario.settings, 3, (1,), scenario.link_lengths)[1] == \
-        copy_arrival(link_model({"link": "gys", "fiber_km": 10.0}, 1, 3))  # not in the table: the setting
+        copy_arrival(link_model(_over("gys", 10.0), 1, 3))  # not in the table: the setting
     for table, text in (('{"1-9": 5}', "fiber_km.1-9.*no communication link"), ('{"12": 5}', "written 'i-j'"),
                         ('{"1-2": -3}', "fiber_km.1-2.*must lie in")):
         path.write_text((SCENARIO_DIR / "three-node.yaml").read_text() + f"\nfiber_km: {table}\n")

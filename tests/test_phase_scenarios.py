@@ -12,7 +12,7 @@ from qsdc_ros.scenario import load_scenario
 def test_three_node_converges_to_pi_over_3(controller, inproc_run):
     result = inproc_run("three-node", controller, traffic=False)[0]
     scenario = result.scenario
-    assert scenario.settings["t_end"] == 10.0 and scenario.spec.target_phase == pytest.approx(np.pi / 3)
+    assert scenario.settings.t_end == 10.0 and scenario.spec.target_phase == pytest.approx(np.pi / 3)
     assert result.metrics["final_phase_error"] < 1e-3
     assert result.metrics["final_phase_spread"] < 1e-3
     # exponential convergence at a rate of at least ~1/s (paper Appendix B)
@@ -66,8 +66,8 @@ def test_finite_shots_set_a_noise_floor_and_random_theta_raises_it():
 def test_eve_single_qubit_paper_attacker_fails_two_axis_succeeds():
     scenario = load_scenario("eve-single-qubit")
     s = scenario.settings
-    assert s["shots"] == 2000 and s["phase"] == pytest.approx(np.pi / 6)
-    m = run_eve_experiment(s["phase"], s["shots"], s["trials"], s["seed"]).metrics()
+    assert s.shots == 2000 and s.phase == pytest.approx(np.pi / 6)
+    m = run_eve_experiment(s.phase, s.shots, s.trials, s.seed).metrics()
     rnd, eq = m["random_theta"], m["equator"]
     assert rnd["paper_error"] > 0.2 and rnd["paper_mae"] > 0.2
     assert rnd["two_axis_error"] < 0.1 and rnd["two_axis_mae"] < 0.1

@@ -88,7 +88,7 @@ def test_with_a_keystore_the_packet_tags_are_keyed_by_the_bb84_keys_not_the_keys
 def test_intercept_resend_on_the_exchange_refuses_that_link_over_ros_as_in_process(runs):
     _, attacked = runs
     scenario = load_scenario("three-node", SETTINGS)
-    seed = scenario.settings["seed"]
+    seed = scenario.settings.seed
     inproc = run_inproc(scenario, KEYED, channel=ATTACKERS["measure"]({(1, 2)}, seed=seed),
                         key_exchange_eve=Bb84InterceptResend({(1, 2)}, seed=seed))
     assert_same_run(attacked, inproc)

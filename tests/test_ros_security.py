@@ -39,7 +39,7 @@ def attacked(tmp_path_factory):
 def test_check_pairs_catch_intercept_resend_over_ros_as_in_process(attacked, attacker):
     out = attacked[attacker]
     scenario = load_scenario("three-node", CHECKED)
-    inproc = run_inproc(scenario, KEYED, channel=ATTACKERS[attacker]({(1, 2)}, seed=scenario.settings["seed"]))
+    inproc = run_inproc(scenario, KEYED, channel=ATTACKERS[attacker]({(1, 2)}, seed=scenario.settings.seed))
     assert_bit_identical(out, inproc)
     alarms = json.loads((out / "summary.json").read_text())["alarms"]
     assert alarms == inproc.alarms and [a["link"] for a in alarms] == ["1>2"]

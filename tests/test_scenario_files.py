@@ -36,7 +36,7 @@ def error_of(path, overrides=None) -> ScenarioError:
 
 def test_good_file_loads_with_canonical_units(tmp_path):
     s = load_scenario(write(tmp_path, GOOD))
-    assert s.settings["dt"] == pytest.approx(0.01) and s.n_steps == 100 and s.spec.ids == [1, 2]
+    assert s.settings.dt == pytest.approx(0.01) and s.n_steps == 100 and s.spec.ids == [1, 2]
 
 
 def test_every_builtin_scenario_loads():
@@ -80,7 +80,7 @@ def test_unknown_scenario_lists_the_known_ones():
 def test_overrides(tmp_path):
     path = write(tmp_path, GOOD)
     s = load_scenario(path, {"t_end": "2", "dt": "5 ms", "shots": "100"})
-    assert (s.settings["t_end"], s.settings["dt"], s.settings["shots"]) == (2.0, 0.005, 100)
+    assert (s.settings.t_end, s.settings.dt, s.settings.shots) == (2.0, 0.005, 100)
     assert error_of(path, {"bogus": "1"}).key == "bogus"
     assert "whole number" in str(error_of(path, {"shots": "1.5"}))
     assert "not one of" in str(error_of(path, {"integrator": "rk4"}))

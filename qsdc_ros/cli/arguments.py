@@ -7,7 +7,8 @@ import argparse
 
 from ..control.registry import names, quantum_names
 from ..scenario import load_scenario
-from ..scenario.loader import COMMON_SETTINGS, parse_assignments
+from ..scenario.loader import parse_assignments, settings_help
+from ..spec.settings import RunSettings
 from ..spec.quantities import parse_number, parse_quantity
 from .errors import UsageError
 
@@ -67,8 +68,23 @@ duration = _argument_type(_time)
 
 def add_settings(p, what: str = "override a setting; repeatable") -> None:
     """``--seed N`` and ``--set KEY=VALUE`` (repeatable): the scenario's settings, read by :func:`settings_of`."""
-    p.add_argument("--seed", type=whole(*COMMON_SETTINGS["seed"][2]), help="seed (same as --set seed=N)")
+    p.add_argument("--seed", type=whole(*RunSettings.setting("seed").bounds), help="seed (same as --set seed=N)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help=what)
+
+
+class _AsWritten(argparse.HelpFormatter):
+    """argparse's help formatter, but a text of several lines (the settings list) is printed as written."""
+
+    def _fill_text(self, text, width, indent):
+        if "\n" not in text:
+            return super()._fill_text(text, width, indent)
+        return "".join(indent + line for line in text.splitlines(keepends=True))
+
+
+def add_settings_help(p) -> None:
+    """The settings ``--set`` takes, with their units and defaults (:func:`~qsdc_ros.scenario.loader.settings_help`),
+    as the epilog of ``p``'s help."""
+    p.epilog, p.formatter_class = settings_help(), _AsWritten
 
 
 def add_quiet(p) -> None:

@@ -13,13 +13,13 @@ from ..link.report import DISTANCES_KM, link_report
 from ..otp.consumption import DISTANCES_KM as CONSUMPTION_KM
 from ..otp.consumption import consumption_report
 from ..scenario import load_scenario
-from ..scenario.loader import COMMON_SETTINGS, MAX_FIBER_KM
+from ..spec.settings import MAX_FIBER_KM, RunSettings
 from .arguments import numbers, real, whole
 from .errors import UsageError
 from .output import Progress
 
 #: the copies a sender may prepare per step (the setting copy_attempts, which --reach sets)
-ATTEMPTS = COMMON_SETTINGS["copy_attempts"][2]
+ATTEMPTS = RunSettings.setting("copy_attempts").bounds
 
 
 def _profiles(text: str | None) -> list[str] | None:
@@ -116,7 +116,7 @@ def _link_arguments(p) -> None:
                         "0,10,25,50,100)")
     p.add_argument("--dt", type=real(above=0), default=0.01, help="QSDC control step for the photon rates (s, "
                                                                   "default 0.01)")
-    p.add_argument("--shots", type=whole(*COMMON_SETTINGS["shots"][2]), default=0,
+    p.add_argument("--shots", type=whole(*RunSettings.setting("shots").bounds), default=0,
                    help="QSDC shots per step (default 0: exact expectations; --consumption: the shots column, "
                         "default 1000)")
     p.add_argument("--attempts", type=whole(*ATTEMPTS), default=1,

@@ -15,7 +15,7 @@ from ..plan.options import DEFAULTS
 from ..ros.launch.launcher import LaunchError, run_ros
 from ..ros.live.live_view import check_address
 from ..ros.tools.collect import collect
-from .arguments import add_quiet, add_settings, controller_choices, real, settings_of, whole
+from .arguments import add_quiet, add_settings, add_settings_help, controller_choices, real, settings_of, whole
 from .errors import RunFailed, UsageError
 from .output import Progress, output_dir, print_alarms, print_metrics, print_refusals
 
@@ -204,6 +204,7 @@ def _plan_arguments(p) -> None:
                    help="ROS domain of the run (0-101; default: a free one at run time for one host, a random "
                         "one written into the plan for several)")
     p.add_argument("--output", metavar="DIR", help="the run's output folder every host writes to by default")
+    add_settings_help(p)
     p.set_defaults(func=cmd_plan)
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -13,9 +12,8 @@ from ..engine.sweep import size_setting, sweep
 from ..eve.single_qubit import run_eve_experiment
 from ..ros.launch.launcher import LaunchError
 from ..scenario import ScenarioError, available_scenarios, load_scenario
-from ..scenario.loader import COMMON_SETTINGS, SETTING_DEFAULTS
 from . import plans
-from .arguments import add_quiet, add_settings, controller_choices, numbers, scenario_of, settings_of
+from .arguments import add_quiet, add_settings, add_settings_help, controller_choices, numbers, scenario_of, settings_of
 from .errors import RunFailed, UsageError
 from .output import RUNS, Progress, output_dir, print_alarms, print_metrics, print_refusals, progress
 
@@ -41,7 +39,7 @@ def cmd_run(args) -> int:
     scenario = scenario_of(args)
     if scenario.kind == "eve":
         s = scenario.settings
-        result = run_eve_experiment(s["phase"], s["shots"], s["trials"], s["seed"])
+        result = run_eve_experiment(s.phase, s.shots, s.trials, s.seed)
         controller = "qsdc+qdc"
     elif args.engine == "ros":
         return plans.run_plan(args, plans.plan_from_args(args))
@@ -113,14 +111,6 @@ def cmd_demo(args) -> int:
         raise RunFailed(exc) from None
 
 
-def _run_epilog() -> str:
-    """``qsdc run --help``'s list of the settings ``--set`` takes, with their defaults."""
-    return ("Settings for --set (bare numbers are in s or rad; units allowed, e.g. dt='5 ms'):\n"
-            + "".join(f"  {name:<15}{spec[1]}" + (f" (default {SETTING_DEFAULTS[name]})" if name in SETTING_DEFAULTS
-                                                    else "") + "\n" for name, spec in COMMON_SETTINGS.items())
-            + "eve-single-qubit takes: phase (rad), shots, trials, seed.")
-
-
 def _scenarios_arguments(p) -> None:
     p.description = "List the built-in scenarios with their paper figure."
     p.set_defaults(func=cmd_scenarios)
@@ -130,7 +120,7 @@ def _run_arguments(p) -> None:
     p.description = ("Run SCENARIO (a name from `qsdc scenarios` or a .yaml path) in process and write "
                      "DIR/summary.json, DIR/trajectories.csv (t, then phi_<id> ...), DIR/telemetry.csv and PNG "
                      "plots.")
-    p.epilog, p.formatter_class = _run_epilog(), argparse.RawDescriptionHelpFormatter
+    add_settings_help(p)
     p.add_argument("scenario", metavar="SCENARIO", nargs="?", help="a name from `qsdc scenarios` or a .yaml path")
     p.add_argument("--plan", help="run this plan (qsdc plan writes one) as a ROS run on this host")
     p.add_argument("--controller", choices=controller_choices(),

@@ -58,7 +58,7 @@ def _attack_inproc(args) -> int:
         raise UsageError(f"--links: {exc}") from None
     report, _ = attack_inproc(scenario, controller, links, args.copies, args.window, args.seed)
     outdir = output_dir(args.out, scenario.name, controller, "attack")
-    notes = [f"traffic captured in process ({scenario.name}, {controller}, seed {scenario.settings['seed']})"]
+    notes = [f"traffic captured in process ({scenario.name}, {controller}, seed {scenario.settings.seed})"]
     files = write_attack_report(report, outdir, notes)
     print(report.markdown())
     print(f"wrote {', '.join(str(f) for f in files)}")
@@ -85,7 +85,7 @@ def cmd_intercept(args) -> int:
     print_refusals(result.attacked.warnings)
     if result.attacked.alarms:
         print_alarms(result.attacked.alarms)
-    elif scenario.settings["check_fraction"]:
+    elif scenario.settings.check_fraction:
         print("no alarm: the check pairs did not reveal her")
     else:
         print("no alarm: no check pairs (run with --controller qsdc-keyed --set check_fraction=0.1)")
@@ -104,7 +104,7 @@ def cmd_keys(args) -> int:
             else None
     except ValueError as exc:
         raise UsageError(f"--intercept-resend: {exc}") from None
-    eve = Bb84InterceptResend(attacked, seed=scenario.settings["seed"]) if attacked else None
+    eve = Bb84InterceptResend(attacked, seed=scenario.settings.seed) if attacked else None
     keystore = Keystore.load(args.keystore) if args.keystore else None
     report = exchange_keys(scenario, eve, keystore, progress(args, f"{scenario.name} BB84"))
     path = report.write(args.out)

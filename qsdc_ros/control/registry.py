@@ -81,7 +81,7 @@ def _initial_secondary(measurement: Measurement) -> float:
 def _quantum_arguments(scenario, mode: str, der_id: int, initial_secondary: float) -> dict:
     """Keyword arguments of DER ``der_id``'s quantum controller (per DER and batched alike)."""
     s = scenario.settings
-    common = dict(mode=mode, seed=s["seed"], shots=s["shots"])
+    common = dict(mode=mode, seed=s.seed, shots=s.shots)
     if scenario.model == "phase":
         node = next(n for n in scenario.spec.nodes if n.der_id == der_id)
         return dict(common, phase0=node.phase0, pinner_gain=1.0, theta0=node.theta0, check_pinner_range=False)
@@ -94,32 +94,32 @@ def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
     mode);
     link secrets, check fraction, the sequential test and the DER's neighbours (keyed mode)."""
     s = scenario.settings
-    out = {"channel_noise": s["channel_noise"],
+    out = {"channel_noise": s.channel_noise,
            "arrivals": incoming_arrivals(s, der_id, neighbours(scenario.communication_edges, der_id),
                                          scenario.link_lengths)}
     if keyed:
-        if s["check_fraction"] and any(not a.certain for a in out["arrivals"].values()):
+        if s.check_fraction and any(not a.certain for a in out["arrivals"].values()):
             raise ScenarioError(*scenario.culprit("check_fraction"),
                                 "check pairs over links that lose copies are not modelled (a lost check copy "
-                                f"cannot be measured); use check_fraction=0 or link=ideal (link={s['link']}, "
-                                f"fiber_km={s['fiber_km']:g})")
-        otp = s.get("key_mode", "stream") == "otp"
+                                f"cannot be measured); use check_fraction=0 or link=ideal (link={s.link}, "
+                                f"fiber_km={s.fiber_km:g})")
+        otp = s.key_mode == "otp"
         if otp and not isinstance(link_keys, OtpLinkKeys):
             link_keys = otp_link_keys(scenario, der_id)
         if link_keys is None:
-            if s["link_keys"] == "bb84":
+            if s.link_keys == "bb84":
                 raise ValueError("BB84 link keys come out of the key exchange: run it first "
                                  "(qsdc_ros.security.key_exchange.exchange_keys) and pass its link_keys")
-            link_keys = LinkKeys.pre_shared(s["key_seed"], scenario.communication_edges)
-        out.update(link_keys=link_keys, check_fraction=s["check_fraction"], theta_grid=otp,
-                   cusum=design_cusum(s["channel_noise"], s["check_fraction"], s["dt"]) if s["check_fraction"]
+            link_keys = LinkKeys.pre_shared(s.key_seed, scenario.communication_edges)
+        out.update(link_keys=link_keys, check_fraction=s.check_fraction, theta_grid=otp,
+                   cusum=design_cusum(s.channel_noise, s.check_fraction, s.dt) if s.check_fraction
                    else None, neighbours=neighbours(scenario.communication_edges, der_id))
     return out
 
 
 def _build_quantum(mode: str, keyed: bool = False):
     def build(scenario, der_id: int, measurement: Measurement, link_keys=None) -> QuantumController:
-        return QuantumController(der_id, integrator=scenario.settings["integrator"],
+        return QuantumController(der_id, integrator=scenario.settings.integrator,
                                  **_quantum_arguments(scenario, mode, der_id, _initial_secondary(measurement)),
                                  **_security_arguments(scenario, keyed, der_id, link_keys))
     return build

@@ -53,9 +53,9 @@ class Comparison:
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
         md, js = outdir / "comparison.md", outdir / "comparison.json"
-        header = f"{self.scenario.name}, seed {self.scenario.settings['seed']}: {self.scenario.title}\n\n"
+        header = f"{self.scenario.name}, seed {self.scenario.settings.seed}: {self.scenario.title}\n\n"
         md.write_text(header + self.markdown())
-        js.write_text(json.dumps({"scenario": self.scenario.name, "seed": self.scenario.settings["seed"],
+        js.write_text(json.dumps({"scenario": self.scenario.name, "seed": self.scenario.settings.seed,
                                   "metrics": self.table(),
                                   "full_metrics": {c: r.metrics for c, r in self.results.items()}}, indent=2) + "\n")
         paths = [md, js]

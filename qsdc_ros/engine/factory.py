@@ -13,6 +13,7 @@ from ..grid.base import Plant
 from ..grid.dc_plant import DcPlant
 from ..grid.phase_target import PhaseTargetPlant
 from ..scenario.loader import Scenario
+from ..spec.settings import RunSettings
 
 
 class UnsupportedController(ValueError):
@@ -33,16 +34,18 @@ def check_controller(scenario: Scenario, controller: str) -> None:
             f"controller {controller!r} does not apply to {scenario.name}; "
             f"it runs with: {', '.join(scenario.controllers)}")
     s = scenario.settings
+    if not isinstance(s, RunSettings):
+        raise UnsupportedController(f"{scenario.name} is not time-stepped; run it with `qsdc run {scenario.name}`")
     keyed = [n for n in scenario.controllers if controller_kind(n).keyed] or ["a keyed controller"]
-    if s.get("check_fraction") and not kind.keyed:
+    if s.check_fraction and not kind.keyed:
         raise UnsupportedController(
-            f"check pairs (check_fraction = {s['check_fraction']:g}) need --controller {keyed[0]}: without a phase "
+            f"check pairs (check_fraction = {s.check_fraction:g}) need --controller {keyed[0]}: without a phase "
             f"key on the link an eavesdropper could tell a check state from data")
-    if s.get("link_keys") == "bb84" and not kind.keyed:
+    if s.link_keys == "bb84" and not kind.keyed:
         raise UnsupportedController(f"BB84 link keys (link_keys = bb84) feed the per-link keys of {keyed[0]}, "
                                     f"not {controller}")
-    if s.get("key_mode", "stream") != "stream" and not kind.keyed:
-        raise UnsupportedController(f"key_mode = {s['key_mode']} sets how {keyed[0]} spends its per-link keys; "
+    if s.key_mode != "stream" and not kind.keyed:
+        raise UnsupportedController(f"key_mode = {s.key_mode} sets how {keyed[0]} spends its per-link keys; "
                                     f"{controller} has none")
 
 
@@ -51,11 +54,11 @@ def build_plant(scenario: Scenario, controller: str) -> Plant:
     s = scenario.settings
     secondary = controller_kind(controller).secondary
     if scenario.model == "phase":
-        return PhaseTargetPlant(scenario.spec, s["dt"], s["seed"])
+        return PhaseTargetPlant(scenario.spec, s.dt, s.seed)
     if scenario.model == "ac":
-        return AcPlant(scenario.spec, s["dt"], s["seed"], secondary=secondary)
+        return AcPlant(scenario.spec, s.dt, s.seed, secondary=secondary)
     if scenario.model == "dc":
-        return DcPlant(scenario.spec, s["dt"], s["seed"], secondary=secondary)
+        return DcPlant(scenario.spec, s.dt, s.seed, secondary=secondary)
     raise ValueError(f"scenario kind {scenario.kind!r} has no time-stepped plant")
 
 

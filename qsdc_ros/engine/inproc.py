@@ -35,11 +35,11 @@ def per_der_reason(scenario: Scenario, controller: str, channel=None) -> str | N
         return "an attacker acts on each channel packet"
     if kind.keyed:
         return "per-link keys and check pairs are not batched"
-    if kind.link == "quantum" and s.get("channel_noise"):
+    if kind.link == "quantum" and s.channel_noise:
         return "channel noise is not batched"
     if kind.link == "quantum" and lossy(s, scenario.link_lengths):
         return "physical links (fiber, detectors) are not batched"
-    if s.get("integrator") == "exact" and kind.link == "quantum":
+    if s.integrator == "exact" and kind.link == "quantum":
         return "the exact Lindblad integrator is not batched"
     return None
 
@@ -87,11 +87,11 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     steps = TimedSteps(scenario.n_steps, progress)
     plant = build_plant(scenario, controller)
     notes, key_exchange = [], None
-    if controller_kind(controller).keyed and link_keys is None and scenario.settings["link_keys"] == "bb84":
+    if controller_kind(controller).keyed and link_keys is None and scenario.settings.link_keys == "bb84":
         link_keys, notes, key_exchange = bb84_link_keys(scenario, key_exchange_eve)
     controllers = {}  # built at each DER's first connected step, as a DER node does
     telemetry = TelemetryLog(plant.ids)
-    dt = scenario.settings["dt"]
+    dt = scenario.settings.dt
     for step in steps:
         measurements = plant.measurements(step)
         live = [i for i in plant.ids if measurements[i].connected]

@@ -169,11 +169,11 @@ class RunResult:
             "scenario": self.scenario.name,
             "engine": self.engine,
             "controller": self.controller,
-            "seed": s["seed"],
-            "dt": s["dt"],
-            "t_end": s["t_end"],
-            "shots": s["shots"],
-            "integrator": s["integrator"],
+            "seed": s.seed,
+            "dt": s.dt,
+            "t_end": s.t_end,
+            "shots": s.shots,
+            "integrator": s.integrator,
             "overrides": self.scenario.overrides,
             "wall_s": self.wall_s,
             "setup_s": self.setup_s,
@@ -200,7 +200,7 @@ class RunResult:
             paths[-1].write_text(json.dumps(self.key_exchange, indent=2) + "\n")
         if self.key_pool_sizes:
             paths.append(outdir / "key_pools.csv")
-            write_columns_csv(paths[-1], pool_columns(self.key_pool_sizes, self.scenario.settings["dt"]))
+            write_columns_csv(paths[-1], pool_columns(self.key_pool_sizes, self.scenario.settings.dt))
         return paths
 
     def plot(self, outdir: Path) -> list[Path]:
@@ -211,7 +211,7 @@ class RunResult:
         if self.key_pool_sizes:
             from ..plots.key_pools import plot_key_pools
 
-            paths.append(plot_key_pools(self.key_pool_sizes, self.scenario.settings["dt"],
+            paths.append(plot_key_pools(self.key_pool_sizes, self.scenario.settings.dt,
                                         {k: v["bits_per_step"] for k, v in self.key_pools.items()}, Path(outdir),
                                         f"{self.scenario.name}, {self.controller}, key_mode=otp"))
         return paths

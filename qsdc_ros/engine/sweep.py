@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..scenario.loader import KINDS, Scenario, load_scenario
+from ..scenario.loader import Scenario, load_scenario
 from .factory import check_controller
 from .inproc import run_inproc
 
@@ -28,10 +28,10 @@ COLUMNS = {
 
 def size_setting(scenario: Scenario) -> str:
     """The name of the family's size setting (the one of type ``ring_size``); ValueError for other kinds."""
-    for name, (kind, *_) in KINDS[scenario.kind][0].items():
-        if kind == "ring_size":
-            return name
-    raise ValueError(f"{scenario.name} is not a scenario family: it has no size setting")
+    name = type(scenario.settings).size_setting()
+    if name is None:
+        raise ValueError(f"{scenario.name} is not a scenario family: it has no size setting")
+    return name
 
 
 def _row(result, size: int) -> dict:
@@ -84,7 +84,7 @@ class Sweep:
         outdir.mkdir(parents=True, exist_ok=True)
         js, md = outdir / "sweep.json", outdir / "sweep.md"
         js.write_text(json.dumps({"scenario": self.scenario.name, "setting": self.setting,
-                                  "seed": self.scenario.settings["seed"], "rows": self.rows}, indent=2) + "\n")
+                                  "seed": self.scenario.settings.seed, "rows": self.rows}, indent=2) + "\n")
         md.write_text(self.markdown())
         return [js, md]
 

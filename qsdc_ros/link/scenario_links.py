@@ -13,6 +13,7 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Iterable, Mapping
 
+from ..spec.settings import RunSettings
 from .arrivals import CopyArrival, copy_arrival
 from .model import LinkModel
 from .profiles import LinkProfile, load_profile
@@ -23,30 +24,30 @@ def _profile(name: str) -> LinkProfile:
     return load_profile(name)
 
 
-def link_profile(settings: Mapping) -> LinkProfile:
+def link_profile(settings: RunSettings) -> LinkProfile:
     """The hardware profile of every link of a scenario (its setting ``link``), loaded once per name."""
-    return _profile(settings.get("link", "ideal"))
+    return _profile(settings.link)
 
 
-def link_model(settings: Mapping, source: int, destination: int,
+def link_model(settings: RunSettings, source: int, destination: int,
                lengths: Mapping[tuple[int, int], float] | None = None) -> LinkModel:
     """The physics of directed link ``source``>``destination`` under a scenario's ``settings`` and its table of
     ``lengths`` (km, by undirected (i, j), i < j)."""
-    km = (lengths or {}).get(tuple(sorted((source, destination))), settings.get("fiber_km", 0.0))
+    km = (lengths or {}).get(tuple(sorted((source, destination))), settings.fiber_km)
     return link_profile(settings).at(km)
 
 
-def lossy(settings: Mapping, lengths: Mapping[tuple[int, int], float] | None = None) -> bool:
+def lossy(settings: RunSettings, lengths: Mapping[tuple[int, int], float] | None = None) -> bool:
     """True when some link of the scenario is not the ideal channel (copies may not arrive, or arrive noisy)."""
     return any(not link_model(settings, i, j, lengths).ideal for i, j in [(0, 0), *(lengths or {})])
 
 
-def incoming_arrivals(settings: Mapping, destination: int, sources: Iterable[int],
+def incoming_arrivals(settings: RunSettings, destination: int, sources: Iterable[int],
                       lengths: Mapping[tuple[int, int], float] | None = None) -> dict[int, CopyArrival]:
     """How copies from each of ``sources`` reach DER ``destination``; {} over the ideal channel."""
     out = {}
     for source in sources:
         model = link_model(settings, source, destination, lengths)
         if not model.ideal:
-            out[source] = copy_arrival(model, settings.get("copy_attempts", 1))
+            out[source] = copy_arrival(model, settings.copy_attempts)
     return out

@@ -91,16 +91,16 @@ class OtpLinkKeys:
 def check_otp(scenario) -> None:
     """Raise ScenarioError for settings the one-time-pad mode cannot run with."""
     s = scenario.settings
-    if s["link_keys"] != "pre-shared":
+    if s.link_keys != "pre-shared":
         raise ScenarioError(*scenario.culprit("link_keys"),
                             "key_mode=otp takes its keys from the link's pool (pre-shared bits, then the link's BB84 "
                             "blocks); use link_keys=pre-shared")
-    if s["key_blocks"] == "per-pulse" and s["key_pool_intercept"]:
+    if s.key_blocks == "per-pulse" and s.key_pool_intercept:
         raise ScenarioError(*scenario.culprit("key_pool_intercept"),
                             "an intercept-resend eavesdropper on the key exchange is modelled on block-level blocks; "
                             "use key_blocks=block-level (qsdc keys SCENARIO --intercept-resend LINKS attacks the "
                             "project's BB84 exchange)")
-    if s["check_fraction"] and check_threshold(s["check_fraction"]) == 0:
+    if s.check_fraction and check_threshold(s.check_fraction) == 0:
         raise ScenarioError(*scenario.culprit("check_fraction"),
                             f"key_mode=otp draws the check step from {CHECK_BITS} key bits: check_fraction must be 0 "
                             f"or at least 2^-{CHECK_BITS}")
@@ -112,6 +112,6 @@ def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:
     check_otp(scenario)
     s = scenario.settings
     links = [link for j in neighbours(scenario.communication_edges, der_id) for link in ((der_id, j), (j, der_id))]
-    return OtpLinkKeys(links, s["seed"], s["key_pool_bits"],
+    return OtpLinkKeys(links, s.seed, s.key_pool_bits,
                        lambda i, j: scenario_refills(s, i, j, scenario.link_lengths),
-                       copies_per_step(s["shots"], s["copy_attempts"]), s["dt"], s["check_fraction"])
+                       copies_per_step(s.shots, s.copy_attempts), s.dt, s.check_fraction)

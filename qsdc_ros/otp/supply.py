@@ -29,6 +29,7 @@ from ..link.model import LinkModel
 from ..link.perpulse import lossy_exchange
 from ..link.profiles import LinkProfile
 from ..link.scenario_links import link_model, link_profile
+from ..spec.settings import RunSettings
 from .pool import Refill
 
 #: tag of the per-pulse blocks' seeds
@@ -98,7 +99,7 @@ def perpulse_outcome(model: LinkModel, pulses: int, seed: int, source: int, dest
     return Refill(block, 0.0, min(int(r.final_bits), 8 * len(r.key)), "", r.qber, bytes(r.key))
 
 
-def scenario_refills(settings: Mapping, source: int, destination: int,
+def scenario_refills(settings: RunSettings, source: int, destination: int,
                      lengths: Mapping[tuple[int, int], float] | None = None) -> Iterator[Refill]:
     """The blocks of link ``source``>``destination`` of a scenario (its ``link``, fiber length, ``seed`` and
     ``key_pool_intercept``); none over the ideal channel, which has no BB84 hardware to model (its error-free
@@ -106,8 +107,8 @@ def scenario_refills(settings: Mapping, source: int, destination: int,
     model = link_model(settings, source, destination, lengths)
     if model.ideal:
         return iter(())
-    if settings.get("key_blocks", "block-level") == "per-pulse":
-        return perpulse_refills(model, settings["key_block_pulses"], settings["seed"], source, destination)
-    return block_refills(link_profile(settings), model, settings["seed"], source, destination,
-                         settings.get("key_pool_intercept", 0.0))
+    if settings.key_blocks == "per-pulse":
+        return perpulse_refills(model, settings.key_block_pulses, settings.seed, source, destination)
+    return block_refills(link_profile(settings), model, settings.seed, source, destination,
+                         settings.key_pool_intercept)
 

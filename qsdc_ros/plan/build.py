@@ -153,7 +153,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         ders={i: f"der{i}" for i in sc.der_ids}, nodes=tuple(roles), process_heads=run_end_readers(processes),
         links=tuple(chosen.directed), tapped=frozenset(chosen.tapped),
         attacked=(chosen.attack.link.source, chosen.attack.link.destination) if chosen.attack else None,
-        link_kind=kind.link, keyed=kind.keyed, bb84=kind.keyed and sc.settings["link_keys"] == "bb84",
+        link_kind=kind.link, keyed=kind.keyed, bb84=kind.keyed and sc.settings.link_keys == "bb84",
         intercept_resend=o.intercept_resend)
     return RunPlan(
         run_id=o.run_id or secrets.token_hex(4), scenario=scenario, controller=controller,

@@ -61,7 +61,7 @@ def plot_grid_run(result, outdir: Path) -> list[Path]:
         _event_lines(ax, result)
         mark_alarms(ax, result)
     if quantum and len(result.telemetry["step"]):
-        dt = result.scenario.settings["dt"]
+        dt = result.scenario.settings.dt
         tt = result.telemetry["step"] * dt
         centre = event_time(result.scenario.spec.events[0]) if result.scenario.spec.events else tt[len(tt) // 2]
         window = (tt >= centre - 0.3) & (tt <= centre + 0.3)

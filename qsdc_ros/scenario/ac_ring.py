@@ -15,18 +15,25 @@ gets id (m - 1) B + b.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..spec.ac import AcLine, AcParameters, AcSpec, parse_ac_parameters
 from ..spec.errors import ScenarioError
 from ..spec.events import LoadStep, parse_grid_event, sort_events
 from ..spec.params import GRID_SCENARIO_KEYS, read_yaml, resolve_params
 from ..spec.reader import Section
+from ..spec.settings import RunSettings, about, documented
 from .loader import MAX_DERS
 
-#: microgrids of the ring: at least 3, and at most MAX_DERS (the DER count, checked after, is the real bound)
-RING_SETTINGS = {"microgrids": ("ring_size", "microgrids in the ring (at least 3); M = 5 is the paper's network",
-                                (3, MAX_DERS))}
+
+@documented
+@dataclass(frozen=True, kw_only=True)
+class AcRingSettings(RunSettings):
+    """The settings of an ``ac-ring`` run: a run's, and the ring's size."""
+
+    # at most MAX_DERS microgrids: the DER count, checked after, is the real bound
+    microgrids: int = field(metadata=about("ring_size", "microgrids M in the ring (M = 5 is the paper's network)",
+                                           bounds=(3, MAX_DERS)))
 
 
 @dataclass(frozen=True)
@@ -185,19 +192,19 @@ def _microgrid_load_step(event: Section, params: AcParameters, microgrids: int) 
             for bus, (power, reactive) in params.loads.items() if bus in buses]
 
 
-def parse_ac_ring_spec(top: Section, settings: dict) -> AcSpec:
-    """An ``ac-ring`` scenario: the template parameter file, M = ``settings["microgrids"]``, and its events.
+def parse_ac_ring_spec(top: Section, settings: AcRingSettings) -> AcSpec:
+    """An ``ac-ring`` scenario: the template parameter file, M = ``settings.microgrids``, and its events.
 
     Events are those of an AC scenario (ids and buses of the ring), plus a load step on a whole
     microgrid: ``{type: load_step, at: 5 s, microgrid: 2, fraction: 10 %}`` scales every load of
     microgrid 2 (power and reactive power) by 1.1 at 5 s.
     """
     top.unknown_keys(GRID_SCENARIO_KEYS)
-    params = ring_parameters(parse_ac_parameters(read_yaml(resolve_params(top))), settings["microgrids"])
+    params = ring_parameters(parse_ac_parameters(read_yaml(resolve_params(top))), settings.microgrids)
     events = []
     for event in top.sections("events"):
         if event.raw("type", None) == "load_step" and event.has("microgrid"):
-            events += _microgrid_load_step(event, params, settings["microgrids"])
+            events += _microgrid_load_step(event, params, settings.microgrids)
         else:
             events.append(parse_grid_event(event, params.ids, params.bus_ids, "droop_ac", ac=True))
     return AcSpec(params, sort_events(events))

@@ -5,15 +5,16 @@ from __future__ import annotations
 
 from ..spec.ac import parse_ac_spec
 from ..spec.dc import parse_dc_spec
-from ..spec.eve import EVE_SETTINGS, parse_eve_spec
+from ..spec.eve import EveSettings, parse_eve_spec
 from ..spec.phase import parse_phase_spec
-from .ac_ring import RING_SETTINGS as AC_RING_SETTINGS, parse_ac_ring_spec
+from ..spec.settings import RunSettings
+from .ac_ring import AcRingSettings, parse_ac_ring_spec
 from .loader import register_kind
-from .phase_ring import RING_SETTINGS as PHASE_RING_SETTINGS, parse_phase_ring_spec
+from .phase_ring import PhaseRingSettings, parse_phase_ring_spec
 
-register_kind("phase", {}, parse_phase_spec)
-register_kind("eve", EVE_SETTINGS, parse_eve_spec)
-register_kind("ac", {}, parse_ac_spec)
-register_kind("dc", {}, parse_dc_spec)
-register_kind("ac-ring", AC_RING_SETTINGS, parse_ac_ring_spec, model="ac")
-register_kind("phase-ring", PHASE_RING_SETTINGS, parse_phase_ring_spec, model="phase")
+register_kind("phase", RunSettings, parse_phase_spec)
+register_kind("eve", EveSettings, parse_eve_spec)
+register_kind("ac", RunSettings, parse_ac_spec)
+register_kind("dc", RunSettings, parse_dc_spec)
+register_kind("ac-ring", AcRingSettings, parse_ac_ring_spec, model="ac")
+register_kind("phase-ring", PhaseRingSettings, parse_phase_ring_spec, model="phase")

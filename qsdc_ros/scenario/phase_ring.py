@@ -9,13 +9,22 @@ template itself.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 from ..spec.errors import ScenarioError
 from ..spec.events import parse_mixing_event
 from ..spec.phase import PhaseNode, PhaseSpec
 from ..spec.reader import Section, load_yaml
+from ..spec.settings import RunSettings, about, documented
 from .loader import MAX_DERS, load_scenario, resolve_scenario_path
 
-RING_SETTINGS = {"nodes": ("ring_size", "quantum nodes on the ring (at least 3)", (3, MAX_DERS))}
+
+@documented
+@dataclass(frozen=True, kw_only=True)
+class PhaseRingSettings(RunSettings):
+    """The settings of a ``phase-ring`` run: a run's, and the ring's size."""
+
+    nodes: int = field(metadata=about("ring_size", "quantum nodes N on the ring", bounds=(3, MAX_DERS)))
 
 
 def ring_edges(n: int) -> tuple[tuple[int, int], ...]:
@@ -23,8 +32,8 @@ def ring_edges(n: int) -> tuple[tuple[int, int], ...]:
     return tuple(sorted({(min(k, k % n + 1), max(k, k % n + 1)) for k in range(1, n + 1)}))
 
 
-def parse_phase_ring_spec(top: Section, settings: dict) -> PhaseSpec:
-    """A ``phase-ring`` scenario: ``template`` (a phase scenario), N = ``settings["nodes"]``, mixing ``events``."""
+def parse_phase_ring_spec(top: Section, settings: PhaseRingSettings) -> PhaseSpec:
+    """A ``phase-ring`` scenario: ``template`` (a phase scenario), N = ``settings.nodes``, mixing ``events``."""
     top.unknown_keys({"name", "title", "paper", "kind", "controllers", "settings", "template", "events", "fiber_km"})
     try:
         path = resolve_scenario_path(top.text("template"))
@@ -36,7 +45,7 @@ def parse_phase_ring_spec(top: Section, settings: dict) -> PhaseSpec:
         raise top.error("template", f"{path} is a {kind!r} scenario; the template must be a phase one")
     template = load_scenario(str(path))
     pattern = template.spec.nodes
-    n = settings["nodes"]
+    n = settings.nodes
     nodes = tuple(PhaseNode(k, pattern[(k - 1) % len(pattern)].phase0, pattern[(k - 1) % len(pattern)].theta0)
                   for k in range(1, n + 1))
     ids = list(range(1, n + 1))

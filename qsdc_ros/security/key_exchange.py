@@ -131,12 +131,12 @@ def exchange_keys(scenario, eve=None, keystore=None, progress=None) -> KeyExchan
 
     s = scenario.settings
     auth = LinkKeys.from_keystore(keystore) if keystore is not None else \
-        LinkKeys.pre_shared(scenario.settings["key_seed"], scenario.communication_edges)
-    config = Bb84Config(qubits=s["bb84_qubits"], channel_noise=s["channel_noise"])
+        LinkKeys.pre_shared(s.key_seed, scenario.communication_edges)
+    config = Bb84Config(qubits=s.bb84_qubits, channel_noise=s.channel_noise)
     links = sorted({link for i, j in scenario.communication_edges for link in ((i, j), (j, i))})
     report = KeyExchangeReport()
     for k, link in enumerate(links):
-        report.results[f"{link[0]}>{link[1]}"] = exchange_link(link, config, s["seed"], auth.auth_key(*link), eve)
+        report.results[f"{link[0]}>{link[1]}"] = exchange_link(link, config, s.seed, auth.auth_key(*link), eve)
         if progress:
             progress(k + 1, len(links))
     return report

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from .graph import check_connected, check_electrically_connected, parse_edges
 from .params import der_sections, parse_grid_spec
 from .reader import Section
+from .settings import RunSettings
 
 
 @dataclass(frozen=True)
@@ -117,6 +118,6 @@ def parse_ac_parameters(p: Section) -> AcParameters:
     return params
 
 
-def parse_ac_spec(top: Section, settings: dict | None = None) -> AcSpec:
+def parse_ac_spec(top: Section, settings: RunSettings | None = None) -> AcSpec:
     """Read the AC part of a scenario file: its parameter file and its events."""
     return parse_grid_spec(top, parse_ac_parameters, AcSpec, "droop_ac", ac=True)

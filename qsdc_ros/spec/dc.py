@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from .graph import check_connected, check_electrically_connected, parse_edges
 from .params import der_sections, parse_grid_spec
 from .reader import Section
+from .settings import RunSettings
 
 
 @dataclass(frozen=True)
@@ -81,6 +82,6 @@ def parse_dc_parameters(p: Section) -> DcParameters:
     return params
 
 
-def parse_dc_spec(top: Section, settings: dict | None = None) -> DcSpec:
+def parse_dc_spec(top: Section, settings: RunSettings | None = None) -> DcSpec:
     """Read the DC part of a scenario file: its parameter file and its events."""
     return parse_grid_spec(top, parse_dc_parameters, DcSpec, "resistance", ac=False)

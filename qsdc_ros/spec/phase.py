@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from .events import MixingEvent, parse_mixing_event
 from .graph import check_connected, parse_edges
 from .reader import Section
+from .settings import RunSettings
 
 
 @dataclass(frozen=True)
@@ -33,7 +34,7 @@ class PhaseSpec:
         return [n.der_id for n in self.nodes]
 
 
-def parse_phase_spec(top: Section, settings: dict | None = None) -> PhaseSpec:
+def parse_phase_spec(top: Section, settings: RunSettings | None = None) -> PhaseSpec:
     """Read the nodes (initial phases, rad), the communication graph, the target phase (rad) and mixing events."""
     top.unknown_keys({"name", "title", "paper", "kind", "controllers", "settings", "target_phase", "nodes", "edges",
                       "events", "fiber_km"})

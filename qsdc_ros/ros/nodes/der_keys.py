@@ -52,7 +52,7 @@ class DerKeys:
         self.node = node
         s = scenario.settings
         auth = LinkKeys.from_keystore(keystore) if keystore is not None else \
-            LinkKeys.pre_shared(s["key_seed"], scenario.communication_edges)
+            LinkKeys.pre_shared(s.key_seed, scenario.communication_edges)
         self.qubit_pubs, self.message_pubs, self.result_pub = {}, {}, None
         for topic in plan.writes(name):
             if topic.kind == "bb84_qubits":
@@ -72,8 +72,8 @@ class DerKeys:
         if self.result_pub is None:
             raise ValueError(f"the plan gives {name} no bb84_result topic to report its exchanges on")
         self.exchange = DerKeyExchange(node.der_id, self.qubit_pubs, senders,
-                                       Bb84Config(qubits=s["bb84_qubits"], channel_noise=s["channel_noise"]),
-                                       s["seed"], auth, timeout_s=0.5 * plan.lockstep.startup_timeout,
+                                       Bb84Config(qubits=s.bb84_qubits, channel_noise=s.channel_noise),
+                                       s.seed, auth, timeout_s=0.5 * plan.lockstep.startup_timeout,
                                        session=secrets.token_hex(8))
         self.link_keys: LinkKeys | None = None  # once every exchange ended
         self.sent = 0

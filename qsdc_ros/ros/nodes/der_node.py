@@ -77,12 +77,12 @@ class DerNode(PlanNode):
         self.kind = controller_kind(plan.controller)
         self.link_codec = codec.LINK_CODECS.get(self.kind.link)
         self.controller = None  # built at the first connected measurement
-        self.dt = self.scenario.settings["dt"]
+        self.dt = self.scenario.settings.dt
         self.neighbour_timeout = plan.lockstep.neighbour_timeout
         self.keystore = self.link_keys = self.keys = None
         self.tag_keys = None  # what signs and checks the packet tags: the keystore's keys, or the BB84 keys
-        bb84 = self.kind.keyed and self.scenario.settings["link_keys"] == "bb84"
-        otp = self.kind.keyed and self.scenario.settings["key_mode"] == "otp"
+        bb84 = self.kind.keyed and self.scenario.settings.link_keys == "bb84"
+        otp = self.kind.keyed and self.scenario.settings.key_mode == "otp"
         if otp:  # the pools key the links and their Wegman-Carter tags, with or without a keystore
             self.link_keys = otp_link_keys(self.scenario, self.der_id)
             self.tag_keys = self.link_keys.tag_keystore()

@@ -68,7 +68,7 @@ class EavesdropperNode(RecorderNode):
         link and kind that the plan has this node write."""
         spec = self.spec
         links = {(link.source, link.destination) for link in spec.links} or None
-        seed = self.scenario.settings["seed"]
+        seed = self.scenario.settings.seed
         self.interceptor = ATTACKERS[spec.attacker or "measure"](links, seed=seed, fraction=spec.fraction)
         self.exchange_interceptor = Bb84InterceptResend(links, seed=seed)
         out = {(t.kind, t.link): t for t in plan.writes(self.plan_name) if t.kind in FORWARDED}

@@ -71,7 +71,7 @@ class RecorderNode(PlanNode):
         statuses = [t for t in self.recorded if t.kind == "diagnostics"]
         self._status_topic = statuses[0].name if statuses else None
         self._status_type = message_class(statuses[0].type) if statuses else None
-        self.held = Held(step_readers({t.name: t.kind for t in self.recorded}, self.scenario.settings["dt"]),
+        self.held = Held(step_readers({t.name: t.kind for t in self.recorded}, self.scenario.settings.dt),
                          also=self._statuses_in if statuses else None)
         self.audit_result: Audit | None = None
         self.writer = BagWriter(path, [(t.name, t.type) for t in self.recorded], qos_yaml(LOCKSTEP), self.metadata(),
@@ -134,7 +134,7 @@ class RecorderNode(PlanNode):
         to rebuild the scenario (its YAML text is stored) and score against it."""
         s, plan = self.scenario.settings, self.plan
         return {"scenario": self.scenario.name, "scenario_yaml": Path(self.scenario.source).read_text(),
-                "controller": plan.controller, "seed": s["seed"], "dt": s["dt"], "t_end": s["t_end"],
+                "controller": plan.controller, "seed": s.seed, "dt": s.dt, "t_end": s.t_end,
                 "settings": json.dumps(plan.settings), "role": self.spec.role,
                 "intercept_resend": str(self.spec.intercept_resend), "run_id": plan.run_id}
 

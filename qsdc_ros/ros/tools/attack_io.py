@@ -35,7 +35,7 @@ def _truth_tables(run_path: Path, scenario, controller: str):
     first = plant.measurements(0)
     keys = None
     if controller_kind(controller).keyed:  # the initial phases do not depend on the keys (BB84 ones included)
-        keys = LinkKeys.pre_shared(scenario.settings["key_seed"], scenario.communication_edges)
+        keys = LinkKeys.pre_shared(scenario.settings.key_seed, scenario.communication_edges)
     initial = {i: getattr(build_controller(scenario, controller, i, first[i], keys), "phase", None)
                for i in plant.ids}
     phases, secondaries = {i: {} for i in plant.ids}, {i: {} for i in plant.ids}
