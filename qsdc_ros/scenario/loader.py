@@ -23,7 +23,7 @@ from ..spec.errors import ScenarioError, located
 from ..spec.eve import EveSettings
 from ..spec.quantities import QuantityError
 from ..spec.reader import Section, load_yaml
-from ..spec.settings import RunSettings, Settings, help_lines
+from ..spec.settings import RunSettings, Settings, help_lines, markdown_rows
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 
@@ -142,6 +142,19 @@ def settings_help() -> str:
                          else f"{kinds} scenarios take only:")
         lines += help_lines(cls, names)
     return "\n".join(lines)
+
+
+def settings_table() -> str:
+    """The settings as Markdown: a table of the time-stepped kinds' settings (a kind's own marked), then one per
+    kind with other settings (docs/cli.md holds it; tests/test_cli.py checks that it is this)."""
+    head = ["| key | unit | takes | default | meaning |", "|---|---|---|---|---|"]
+    lines = list(head)
+    for kinds, cls, names in settings_groups():
+        if issubclass(cls, RunSettings):
+            lines += markdown_rows(cls, names, "" if cls is RunSettings else f"{kinds} only: ")
+        else:
+            lines += ["", f"A scenario of kind `{kinds}` takes only these:", "", *head, *markdown_rows(cls, names)]
+    return "\n".join(lines) + "\n"
 
 
 def parse_assignments(items) -> dict[str, str]:
