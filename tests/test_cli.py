@@ -154,6 +154,28 @@ def test_help_of_every_subcommand(capsys):
         assert stop.value.code == 0 and words in capsys.readouterr().out
 
 
+@pytest.mark.parametrize("argv, line", [
+    (["run", "three-node", "--set", "fibre_km=5"],
+     "qsdc: error: --set: key 'fibre_km': unknown setting (did you mean fiber_km?); a phase scenario takes dt, "),
+    (["plan", "ac-ring", "--set", "Microgrid=4"],
+     "qsdc: error: --set: key 'Microgrid': unknown setting (did you mean microgrids?); an ac-ring scenario takes dt, "),
+    (["run", "eve-single-qubit", "--set", "trails=3"],
+     "qsdc: error: --set: key 'trails': unknown setting (did you mean trials?); an eve scenario takes phase, shots, "
+     "trials, seed\n"),
+    (["run", "three-node", "--set", "nodes=5"],  # phase-ring's: unknown to a phase scenario, and nothing is near
+     "qsdc: error: --set: key 'nodes': unknown setting; a phase scenario takes dt, "),
+    (["run", "three-node", "--set", "shots=many"], "qsdc: error: --set: key 'shots': expected a whole number, got "
+                                                  "'many'\n"),
+    (["run", "three-node", "--set", "dt=3 rad"], "qsdc: error: --set: key 'dt': "),
+    (["run", "three-node", "--set", "key_mode=pad"], "qsdc: error: --set: key 'key_mode': 'pad' is not one of stream, "
+                                                    "otp\n"),
+])
+def test_a_misspelt_or_mistyped_setting_is_one_line_naming_the_nearest_key(argv, line, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(line) and err.count("\n") == 1, err
+
+
 def test_the_settings_table_of_the_docs_and_the_help_come_from_the_settings_metadata(capsys):
     from pathlib import Path
 

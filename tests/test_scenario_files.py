@@ -1,10 +1,15 @@
-"""Broken scenario files give one clear message naming the file and the key."""
+"""Broken scenario files give one clear message naming the file and the key; the settings are one typed, frozen
+dataclass read by attribute."""
 
+import dataclasses
+import re
 import textwrap
+from pathlib import Path
 
 import pytest
 
 from qsdc_ros.scenario import ScenarioError, available_scenarios, load_scenario
+from qsdc_ros.spec.settings import RunSettings
 from qsdc_ros.spec.quantities import QuantityError, parse_quantity
 
 GOOD = """
@@ -59,6 +64,9 @@ def test_every_builtin_scenario_loads():
     (GOOD.replace("kind: phase", "kind: teleport"), "kind", "not one of"),
     (GOOD.replace("controllers: [qsdc, qdc]", "controllers: [qsdc, magic]"), "controllers", "unknown controller"),
     (GOOD.replace("seed: 3", "seed: 3, colour: red"), "settings.colour", "unknown key"),
+    (GOOD.replace("seed: 3", "seed: 3, chanel_noise: 0.1"), "settings.chanel_noise",
+     "unknown key (did you mean channel_noise?); a phase scenario takes dt, t_end"),
+    (GOOD.replace("shots: 0", "shots: lots"), "settings.shots", "expected a whole number, got 'lots'"),
 ])
 def test_each_defect_names_file_and_key(tmp_path, broken, key, words):
     path = write(tmp_path, broken)
@@ -93,3 +101,24 @@ def test_quantity_parser():
     assert parse_quantity(2, "time", bare_ok=True) == 2.0
     with pytest.raises(QuantityError, match="is a angle|is a time"):
         parse_quantity("3 s", "angle")
+
+
+def test_the_settings_are_one_frozen_typed_dataclass(tmp_path):
+    s = load_scenario(write(tmp_path, GOOD), {"fiber_km": "25 km", "link": "gys"})
+    assert type(s.settings) is RunSettings and s.overrides == {"fiber_km": 25.0, "link": "gys"}
+    assert (s.settings.dt, s.settings.shots, s.settings.fiber_km, s.settings.key_mode) == (0.01, 0, 25.0, "stream")
+    assert s.settings.changed() == {"fiber_km", "link"} and s.settings.n_steps == s.n_steps == 100
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        s.settings.dt = 1.0
+    ring = load_scenario("ac-ring", {"microgrids": "3"}).settings
+    assert isinstance(ring, RunSettings) and ring.microgrids == 3 and type(ring).size_setting() == "microgrids"
+    assert RunSettings.size_setting() is None and not hasattr(s.settings, "microgrids")
+
+
+def test_no_module_reads_the_settings_by_key_but_their_constructor():
+    """``grep -rn 'settings\\[\\|settings.get(' qsdc_ros`` finds nothing outside RunSettings' constructor module."""
+    root = Path(__file__).resolve().parent.parent / "qsdc_ros"
+    read = re.compile(r"settings\[|settings\.get\(")
+    found = [f"{path.relative_to(root)}:{n}: {line.strip()}" for path in sorted(root.rglob("*.py"))
+             for n, line in enumerate(path.read_text().splitlines(), 1) if read.search(line)]
+    assert all(hit.startswith("spec/settings.py:") for hit in found), "\n".join(found)
