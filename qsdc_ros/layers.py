@@ -27,7 +27,7 @@ LAYERS: tuple[Layer, ...] = (
     Layer("quantum", ("qsdc_ros.quantum",), "qubit states, validation, registers, measurement, channel noise"),
     Layer("spec", ("qsdc_ros.spec",),
           "what scenario and parameter files describe: typed YAML with units and ScenarioError, graphs, events, "
-          "the kinds' specs"),
+          "the run settings (RunSettings), the kinds' specs"),
     Layer("security", ("qsdc_ros.security",),
           "the links' defences: link keys and keystores, check pairs, CUSUM, the estimation bound, BB84"),
     Layer("link", ("qsdc_ros.link",), "physical quantum links and their key rates"),
