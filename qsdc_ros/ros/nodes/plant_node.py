@@ -222,7 +222,7 @@ class PlantNode(PlanNode):
         for der, plugged in self.plugs:
             if plugged == (der not in self.unplugged):
                 continue  # as it is already
-            self.plant.events.add(Connection(step * self.scenario.settings["dt"], der, plugged))
+            self.plant.events.add(Connection(step * self.scenario.settings.dt, der, plugged))
             (self.unplugged.discard if plugged else self.unplugged.add)(der)
             self._note(f"DER {der} {'rejoins' if plugged else 'leaves'} the grid at step {step} "
                        f"({'activated' if plugged else 'deactivated'} by its lifecycle)")
