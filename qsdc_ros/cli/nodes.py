@@ -7,8 +7,9 @@ from __future__ import annotations
 
 import argparse
 
-from ..plan import PlanError
+from ..plan import PlanError, load_plan
 from ..ros.nodes.command import ABOUT, add_arguments, description, resolve_or_say
+from .arguments import real
 from .errors import EXIT_USAGE, UsageError
 
 
@@ -33,7 +34,6 @@ def _arguments(name: str):
 def cmd_lifecycle(args) -> int:
     """``qsdc lifecycle PLAN NODE [TRANSITION]``: print the node's state (after the transition, if one is given);
     1 when the node refused it or could not be reached."""
-    from ..plan import load_plan
     from ..ros.tools.lifecycle_client import TRANSITIONS, LifecycleClient, LifecycleError  # rclpy
 
     if args.transition is not None and args.transition not in TRANSITIONS:
@@ -62,8 +62,6 @@ def cmd_lifecycle(args) -> int:
 
 
 def _lifecycle_arguments(p) -> None:
-    from .arguments import real
-
     p.formatter_class = argparse.RawDescriptionHelpFormatter
     p.description = ("The lifecycle state of a node of a running ROS run, or a transition of it, through the\n"
                      "lifecycle_msgs services every node offers (ros2 lifecycle get|set). Deactivating a DER of\n"

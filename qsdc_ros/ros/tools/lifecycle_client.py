@@ -7,6 +7,8 @@ from __future__ import annotations
 import os
 
 import rclpy
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetState
 
 from ...plan.model import RunPlan
 from ..nodes.runtime import LIGHT_NODE, init_context, make_executor, shutdown, spin_until
@@ -31,8 +33,6 @@ class LifecycleClient:
     """
 
     def __init__(self, plan: RunPlan, wait_s: float = 30.0):
-        from lifecycle_msgs.srv import ChangeState, GetState
-
         if not plan.ros.lifecycle:
             raise LifecycleError("the plan's nodes offer no lifecycle services (it was made with --no-lifecycle)")
         os.environ.update(discovery_environment(plan))
@@ -66,8 +66,6 @@ class LifecycleClient:
     def change(self, name: str, transition: str) -> str:
         """Ask node ``name`` for ``transition`` (one of :data:`TRANSITIONS`); its state after it. LifecycleError
         when it refused (its log says why)."""
-        from lifecycle_msgs.msg import Transition
-
         if transition not in TRANSITIONS:
             raise LifecycleError(f"unknown transition {transition!r}; the transitions are {', '.join(TRANSITIONS)}")
         request = self.types["change_state"].Request()
