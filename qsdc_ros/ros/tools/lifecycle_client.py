@@ -16,6 +16,8 @@ from ..transport.discovery import discovery_environment
 
 #: the transitions an operator asks for by name (lifecycle_msgs/msg/Transition labels)
 TRANSITIONS = ("activate", "deactivate", "shutdown")
+#: the states each transition starts from
+FROM = {"activate": ("inactive",), "deactivate": ("active",), "shutdown": ("unconfigured", "inactive", "active")}
 
 
 class LifecycleError(RuntimeError):
@@ -68,6 +70,10 @@ class LifecycleClient:
         when it refused (its log says why)."""
         if transition not in TRANSITIONS:
             raise LifecycleError(f"unknown transition {transition!r}; the transitions are {', '.join(TRANSITIONS)}")
+        before = self.state(name)
+        if before not in FROM[transition]:
+            raise LifecycleError(f"node {name} is {before}: no {transition} from there (only from "
+                                 f"{' or '.join(FROM[transition])})")
         request = self.types["change_state"].Request()
         request.transition = Transition(label=transition)
         if not self._call(name, "change_state", request).success:
