@@ -346,3 +346,31 @@ def test_every_benchmark_result_prints_its_table_and_writes_its_figures(tmp_path
         assert words in result.table()
         path = result.write_json(tmp_path / "figures.json")
         assert json.loads(path.read_text()) == json.loads(json.dumps(result.figures))
+
+
+def test_qsdc_lifecycle_refuses_what_it_cannot_ask_in_one_line(tmp_path, capsys):
+    from qsdc_ros.plan import build_plan
+
+    played = build_plan("ac-step-load", "qsdc", domain_id=17).save(tmp_path / "plan.yaml")
+    unplanned = build_plan("ac-step-load", "qsdc").save(tmp_path / "no-domain.yaml")
+    cases = [(["lifecycle", str(played), "der3", "pause"],
+              "qsdc lifecycle: error: unknown transition 'pause'; the transitions are activate, deactivate, shutdown"),
+             (["lifecycle", str(played), "der99"],
+              f"qsdc lifecycle: error: no node 'der99' in {played}; nodes: plant, der1, der2, der3, der4, der5, der6, "
+              f"der7 ..."),
+             (["lifecycle", str(unplanned), "der3"],
+              f"qsdc lifecycle: error: {unplanned} names no ROS domain; give the plan.yaml the run wrote "
+              f"(RUN/plan.yaml)")]
+    for argv, line in cases:
+        assert main(argv) == 2
+        assert capsys.readouterr().err == line + "\n"
+
+
+@pytest.mark.ros
+def test_qsdc_lifecycle_of_a_plan_without_lifecycle_services_says_so(tmp_path, capsys):
+    from qsdc_ros.plan import build_plan
+
+    plan = build_plan("ac-step-load", "qsdc", domain_id=17, lifecycle=False).save(tmp_path / "plan.yaml")
+    assert main(["lifecycle", str(plan), "der3", "deactivate"]) == 1
+    assert capsys.readouterr().out == ("qsdc lifecycle: the plan's nodes offer no lifecycle services (it was made "
+                                       "with --no-lifecycle)\n")

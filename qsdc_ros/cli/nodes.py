@@ -31,22 +31,25 @@ def _arguments(name: str):
     return add
 
 
+ME = "qsdc lifecycle"
+
+
 def cmd_lifecycle(args) -> int:
     """``qsdc lifecycle PLAN NODE [TRANSITION]``: print the node's state (after the transition, if one is given);
     1 when the node refused it or could not be reached."""
     from ..ros.tools.lifecycle_client import TRANSITIONS, LifecycleClient, LifecycleError  # rclpy
 
     if args.transition is not None and args.transition not in TRANSITIONS:
-        raise UsageError(f"unknown transition {args.transition!r}; the transitions are {', '.join(TRANSITIONS)}")
+        raise UsageError(f"unknown transition {args.transition!r}; the transitions are {', '.join(TRANSITIONS)}", ME)
     try:
         plan = load_plan(args.plan)
     except (PlanError, OSError) as exc:
-        raise UsageError(exc) from None
+        raise UsageError(exc, ME) from None
     if plan.ros.domain_id is None:
-        raise UsageError(f"{args.plan} names no ROS domain; give the plan.yaml the run wrote (RUN/plan.yaml)")
+        raise UsageError(f"{args.plan} names no ROS domain; give the plan.yaml the run wrote (RUN/plan.yaml)", ME)
     if args.node not in plan.nodes:
         raise UsageError(f"no node {args.node!r} in {args.plan}; nodes: {', '.join(list(plan.nodes)[:8])}"
-                         + (" ..." if len(plan.nodes) > 8 else ""))
+                         + (" ..." if len(plan.nodes) > 8 else ""), ME)
     client = None
     try:
         client = LifecycleClient(plan, args.wait)
