@@ -14,13 +14,17 @@ from rclpy.context import Context
 from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
+from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
 from ...plan.model import EXECUTORS
 from ...spec.errors import one_line
 
-#: node options that keep discovery light: no parameter services, no /rosout publisher
-LIGHT_NODE = {"start_parameter_services": False, "enable_rosout": False}
+#: node options that keep discovery light: no parameter services, no /rosout publisher, no type description
+#: service (Jazzy's ``~/get_type_description``: two endpoints a node that every participant discovers; the types
+#: of a run are in its bags' schemas)
+LIGHT_NODE = {"start_parameter_services": False, "enable_rosout": False,
+              "parameter_overrides": [Parameter("start_type_description_service", Parameter.Type.BOOL, False)]}
 
 
 #: how often (s) a node process gives the memory malloc holds free back to the system
