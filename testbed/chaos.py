@@ -767,24 +767,21 @@ def memory_verdict(memory: Memory) -> tuple[bool, str, dict]:
         f"{start[0]:.1f} MB ({start[1]}) from {RSS_SETTLE_S:g} s after each start, the warm-up included"), figures
 
 
-def check(run: ChaosRun) -> dict:
-    """The invariants of a finished chaos run, each a line and a field of the report."""
-    import warnings
+class Verdicts:
+    """The invariants of a chaos run as they are judged: each a line for a person and a field of the report."""
 
-    from rosbags.rosbag2 import Reader
+    def __init__(self):
+        self.lines: list[str] = []
+        self.invariants: dict[str, dict] = {}
 
-    from qsdc_ros.engine.result import read_columns_csv
-    from qsdc_ros.ros.recording.errors import IncompleteRecording
-    from qsdc_ros.ros.recording.mcap_reader import Recording
+    def __call__(self, name: str, ok: bool, text: str, **figures) -> None:
+        self.invariants[name] = {"ok": bool(ok), "detail": text, **figures}
+        self.lines.append(f"{'ok  ' if ok else 'FAIL'} {name}: {text}")
 
+
+def _run_verdicts(run: ChaosRun, verdict: Verdicts) -> None:
+    """``run_completes`` (the plant's host exited 0 after "run complete") and ``every_host_reports``."""
     out, plan = run.out, run.plan
-    lines, inv = [], {}
-
-    def verdict(name: str, ok: bool, text: str, **figures) -> None:
-        inv[name] = {"ok": bool(ok), "detail": text, **figures}
-        lines.append(f"{'ok  ' if ok else 'FAIL'} {name}: {text}")
-
-    kinds = {k: sum(1 for f in run.schedule if f.kind == k) for k in KINDS}
     texts = {h: (out / f"host-{h}.txt").read_text(errors="replace") for h in plan.hosts}
     plant_host = plan.host_of(plan.plant.name)
     complete = run.codes.get(plant_host) == 0 and "run complete" in texts[plant_host]
@@ -795,17 +792,16 @@ def check(run: ChaosRun) -> dict:
     verdict("every_host_reports", all(run.codes[h] == 0 and reports[h] for h in plan.hosts),
             "; ".join(f"{h}: exit {run.codes[h]}, {reports[h] or 'no report'}" for h in plan.hosts))
 
-    columns = read_columns_csv(out / "trajectories.csv") if (out / "trajectories.csv").is_file() else {}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", IncompleteRecording)
-        eve, rec = Recording(out / "eve"), Recording(out / "run")
-    ok, text, packets = packets_verdict(run, out, columns, eve, rec)
-    verdict("packets", ok, text, **packets)
 
-    bags = {}
-    for name, recording in (("eve", eve), ("run", rec)):
+def _bag_verdict(run: ChaosRun, recordings: dict, verdict: Verdicts) -> None:
+    """``bags_open``: rosbags reads every bag as we do, at most one file per kill of its recorder (and one more),
+    every killed file marked incomplete, the last closed cleanly."""
+    from rosbags.rosbag2 import Reader
+
+    plan, bags = run.plan, {}
+    for name, recording in recordings.items():
         try:
-            with Reader(out / name) as reader:
+            with Reader(run.out / name) as reader:
                 opened = sum(1 for _ in reader.messages())
         except Exception as exc:  # noqa: BLE001  (whatever rosbags raises is the finding)
             opened = f"{exc.__class__.__name__}: {exc}"
@@ -829,6 +825,10 @@ def check(run: ChaosRun) -> dict:
                       f"{'closed cleanly' if b['last_file_clean'] else 'NOT closed cleanly'}"
                       for n, b in bags.items()), bags=bags)
 
+
+def _restore_verdict(run: ChaosRun, columns, rec, verdict: Verdicts) -> None:
+    """``frequency_restored``: every DER back within F_TOLERANCE of F_NOMINAL at most RESTORE_LIMIT_S after each
+    group of overlapping faults."""
     restore = restore_times(run, columns, rec) if columns else []
     judged = [r for r in restore if r["judged"]]
     # a group whose frequency was not back before the next group began is judged only if that quiet time was
@@ -838,14 +838,17 @@ def check(run: ChaosRun) -> dict:
     if not run.schedule:
         verdict("frequency_restored", True, "no faults in this run: nothing to restore", worst_restore_s=None,
                 groups=[])
-    else:
-        verdict("frequency_restored", bool(judged) and worst <= RESTORE_LIMIT_S and not late,
-                f"every DER connected and within {F_TOLERANCE} Hz of {F_NOMINAL:g} Hz at most {worst:.1f} s after "
-                f"each group of overlapping faults ended (limit {RESTORE_LIMIT_S:g} s; {len(judged)} of "
-                f"{len(restore)} groups judged, the others followed by the next group before they settled"
-                + (f", {len(late)} not restored in a quiet time of {RESTORE_LIMIT_S:g} s" if late else "") + ")",
-                worst_restore_s=worst, groups=restore)
+        return
+    verdict("frequency_restored", bool(judged) and worst <= RESTORE_LIMIT_S and not late,
+            f"every DER connected and within {F_TOLERANCE} Hz of {F_NOMINAL:g} Hz at most {worst:.1f} s after "
+            f"each group of overlapping faults ended (limit {RESTORE_LIMIT_S:g} s; {len(judged)} of "
+            f"{len(restore)} groups judged, the others followed by the next group before they settled"
+            + (f", {len(late)} not restored in a quiet time of {RESTORE_LIMIT_S:g} s" if late else "") + ")",
+            worst_restore_s=worst, groups=restore)
 
+
+def _left_verdict(run: ChaosRun, verdict: Verdicts) -> None:
+    """``nothing_left``: every process of the run ended, every namespace removed."""
     alive = [f"{name} ({pid})" for _h, name, pid in run.pids if os.path.exists(f"/proc/{pid}")]
     names = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
     left = [ns for ns in run.namespaces if ns in names]
@@ -853,17 +856,37 @@ def check(run: ChaosRun) -> dict:
             f"{len(run.pids)} processes ended, {len(run.namespaces)} namespaces removed"
             + (f"; still there: {alive + left}" if alive or left else ""))
 
+
+def check(run: ChaosRun) -> dict:
+    """The invariants of a finished chaos run, each a line and a field of the report."""
+    import warnings
+
+    from qsdc_ros.engine.result import read_columns_csv
+    from qsdc_ros.ros.recording.errors import IncompleteRecording
+    from qsdc_ros.ros.recording.mcap_reader import Recording
+
+    out, plan, verdict = run.out, run.plan, Verdicts()
+    _run_verdicts(run, verdict)
+    columns = read_columns_csv(out / "trajectories.csv") if (out / "trajectories.csv").is_file() else {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IncompleteRecording)
+        eve, rec = Recording(out / "eve"), Recording(out / "run")
+    ok, text, packets = packets_verdict(run, out, columns, eve, rec)
+    verdict("packets", ok, text, **packets)
+    _bag_verdict(run, {"eve": eve, "run": rec}, verdict)
+    _restore_verdict(run, columns, rec, verdict)
+    _left_verdict(run, verdict)
     ok, text, figures = memory_verdict(run.memory)
     verdict("memory", ok, text, **figures)
-
-    report = {"seed": run.seed, "duration_s": run.duration_s, "wall_s": round(run.wall_s, 1),
-              "plan": {"scenario": plan.scenario, "hosts": {h: [p.name for p in plan.processes_on(h)]
-                                                             for h in plan.hosts}},
-              "faults": [asdict(f) for f in run.schedule], "faults_by_kind": kinds,
-              "overlapping": overlapping(run.schedule), "carried_out": run.done,
-              "lost_otherwise": packets.get("lost_otherwise"), "invariants": inv,
-              "ok": all(v["ok"] for v in inv.values()), "lines": lines}
-    return report
+    inv = verdict.invariants
+    return {"seed": run.seed, "duration_s": run.duration_s, "wall_s": round(run.wall_s, 1),
+            "plan": {"scenario": plan.scenario, "hosts": {h: [p.name for p in plan.processes_on(h)]
+                                                           for h in plan.hosts}},
+            "faults": [asdict(f) for f in run.schedule],
+            "faults_by_kind": {k: sum(1 for f in run.schedule if f.kind == k) for k in KINDS},
+            "overlapping": overlapping(run.schedule), "carried_out": run.done,
+            "lost_otherwise": packets.get("lost_otherwise"), "invariants": inv,
+            "ok": all(v["ok"] for v in inv.values()), "lines": verdict.lines}
 
 
 def run_chaos(plan, duration_s: float, seed: int, out, report_path=None, say=print, kinds=None) -> dict:

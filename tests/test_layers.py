@@ -36,9 +36,9 @@ FRONT_END_PENDING = frozenset({"qsdc_ros.demo"})
 
 #: the longest a function or method may be, in lines from its ``def`` to its last line (docstring included)
 MAX_FUNCTION_LINES = 80
-#: (file, qualified name) of the functions the size rule leaves alone: chaos.py's check is due to be split (its
-#: file is being edited elsewhere); an entry that is no longer too long fails the check, so this only shrinks
-LONG_FUNCTIONS_PENDING = frozenset({("testbed/chaos.py", "check")})
+#: (file, qualified name) of the functions the size rule leaves alone (none now); an entry that is no longer too
+#: long fails the check, so this only shrinks
+LONG_FUNCTIONS_PENDING: frozenset = frozenset()
 
 RULE_A = "rule (a): imports only from its own layer or below, qsdc_ros/layers.py"
 RULE_B = "rule (b): no import circles"
