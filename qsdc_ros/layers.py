@@ -25,7 +25,7 @@ class Layer(NamedTuple):
 LAYERS: tuple[Layer, ...] = (
     Layer("base", ("qsdc_ros", "qsdc_ros.layers"), "the version; this table"),
     Layer("quantum", ("qsdc_ros.quantum",), "qubit states, validation, registers, measurement, channel noise"),
-    Layer("spec", ("qsdc_ros.spec",),
+    Layer("schema", ("qsdc_ros.schema",),
           "what scenario and parameter files describe: typed YAML with units and ScenarioError, graphs, events, "
           "the run settings (RunSettings), the kinds' specs"),
     Layer("security", ("qsdc_ros.security",),

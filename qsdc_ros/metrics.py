@@ -6,7 +6,7 @@ import numpy as np
 
 from .control.convergence_bound import appendix_b_rate
 from .grid.trajectory import Trajectory
-from .spec.events import Connection, DroopChange, LoadStep, MixingEvent
+from .schema.events import Connection, DroopChange, LoadStep, MixingEvent
 
 #: AC restoration band: every connected DER within this of the nominal frequency (Hz)
 AC_RESTORE_BAND_HZ = 0.01

@@ -17,7 +17,7 @@ from collections import Counter
 import yaml
 from hypothesis import HealthCheck, settings, strategies as st
 
-from qsdc_ros.spec.quantities import UNITS
+from qsdc_ros.schema.quantities import UNITS
 
 #: cases each fuzz test must have run; hypothesis may stop short of max_examples, so each test counts its own
 CASES = 2000
@@ -34,7 +34,7 @@ def assert_one_line(message: str) -> None:
 def has_key(doc, key: str) -> bool:
     """True when the parsed YAML document ``doc`` has the key path ``key``, as the scenario reader names keys in
     messages: ``a.b`` inside a mapping, ``a[3]`` inside a list, ``""`` for the document itself."""
-    from qsdc_ros.spec.errors import one_line
+    from qsdc_ros.schema.errors import one_line
 
     if key == "":
         return True

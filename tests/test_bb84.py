@@ -136,7 +136,7 @@ def _der_exchanges(scenario, eve=None, order_seed=0):
     with per-link order only may deliver them); the DERs by id."""
     from qsdc_ros.security.der_exchange import DerKeyExchange
     from qsdc_ros.security.link_keys import LinkKeys
-    from qsdc_ros.spec.graph import neighbours
+    from qsdc_ros.schema.graph import neighbours
 
     s, edges = scenario.settings, scenario.communication_edges
     auth = LinkKeys.pre_shared(s.key_seed, edges)

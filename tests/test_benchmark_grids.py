@@ -16,8 +16,8 @@ from qsdc_ros.grid.ac_plant import AcPlant
 from qsdc_ros.metrics import AC_RESTORE_BAND_HZ
 from qsdc_ros.scenario import load_scenario
 from qsdc_ros.scenario import pandapower_import as importer
-from qsdc_ros.spec.events import Connection, LoadStep
-from qsdc_ros.spec.params import PARAMS_DIR
+from qsdc_ros.schema.events import Connection, LoadStep
+from qsdc_ros.schema.params import PARAMS_DIR
 
 pp = pytest.importorskip("pandapower")  # a dev dependency (pyproject.toml); the import alone needs it
 logging.getLogger("pandapower").setLevel(logging.ERROR)

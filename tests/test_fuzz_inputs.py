@@ -31,8 +31,8 @@ from qsdc_ros.plan import PlanError, build_plan, check_plan, load_plan
 from qsdc_ros.scenario import ScenarioError, load_scenario
 from qsdc_ros.scenario.loader import KINDS, SCENARIO_DIR
 from qsdc_ros.security.keystore import Keystore
-from qsdc_ros.spec.params import PARAMS_DIR
-from qsdc_ros.spec.settings import MAX_STEPS, RunSettings
+from qsdc_ros.schema.params import PARAMS_DIR
+from qsdc_ros.schema.settings import MAX_STEPS, RunSettings
 
 BUILTIN = {p.stem: yaml.safe_load(p.read_text()) for p in sorted(SCENARIO_DIR.glob("*.yaml"))}
 PARAMS = {p.stem: yaml.safe_load(p.read_text()) for p in sorted(PARAMS_DIR.glob("*.yaml"))}

@@ -385,13 +385,13 @@ def test_a_circle_through_a_package_init_counts(tmp_path):
     """Importing a submodule runs its package's ``__init__`` first: a circle through one is a circle."""
     _plant(tmp_path, {
         "qsdc_ros/__init__.py": "",
-        "qsdc_ros/spec/__init__.py": "from ..grid.plant import Plant\n",
-        "qsdc_ros/spec/events.py": "",
+        "qsdc_ros/schema/__init__.py": "from ..grid.plant import Plant\n",
+        "qsdc_ros/schema/events.py": "",
         "qsdc_ros/grid/__init__.py": "",
-        "qsdc_ros/grid/plant.py": "from ..spec.events import Event\n",
+        "qsdc_ros/grid/plant.py": "from ..schema.events import Event\n",
     })
     problems = check(tmp_path)
-    assert any(p.startswith("import circle qsdc_ros.grid.plant -> qsdc_ros.spec -> qsdc_ros.grid.plant: ")
-               and "(runs qsdc_ros.spec: qsdc_ros.grid.plant imports qsdc_ros.spec.events)" in p
+    assert any(p.startswith("import circle qsdc_ros.grid.plant -> qsdc_ros.schema -> qsdc_ros.grid.plant: ")
+               and "(runs qsdc_ros.schema: qsdc_ros.grid.plant imports qsdc_ros.schema.events)" in p
                for p in problems), "\n".join(problems)
-    assert any("(a)" in p and "qsdc_ros/spec/__init__.py:1" in p for p in problems), "\n".join(problems)
+    assert any("(a)" in p and "qsdc_ros/schema/__init__.py:1" in p for p in problems), "\n".join(problems)

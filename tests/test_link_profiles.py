@@ -8,7 +8,7 @@ from qsdc_ros.link.bench import bench
 from qsdc_ros.link.keyrate import asymptotic_max_distance
 from qsdc_ros.link.profiles import PROFILES_FILE, load_profile, load_profiles, parse_link_quantity
 from qsdc_ros.scenario import ScenarioError
-from qsdc_ros.spec.quantities import QuantityError
+from qsdc_ros.schema.quantities import QuantityError
 
 TEXT = PROFILES_FILE.read_text()
 

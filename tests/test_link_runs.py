@@ -13,7 +13,7 @@ from qsdc_ros.link.scenario_links import link_model
 from qsdc_ros.quantum.measurement import readout_qsdc
 from qsdc_ros.quantum.register import LocalRegister
 from qsdc_ros.quantum.states import qubit_state
-from qsdc_ros.spec.errors import ScenarioError
+from qsdc_ros.schema.errors import ScenarioError
 from qsdc_ros.scenario.loader import load_scenario
 
 

@@ -10,7 +10,7 @@ import pytest
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.otp.layout import OtpLayout, copies_per_step
 from qsdc_ros.scenario import load_scenario
-from qsdc_ros.spec.errors import ScenarioError
+from qsdc_ros.schema.errors import ScenarioError
 
 SHORT = {"t_end": "1", "key_mode": "otp"}
 

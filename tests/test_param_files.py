@@ -6,7 +6,7 @@ import pytest
 
 from qsdc_ros.cli import main
 from qsdc_ros.scenario import ScenarioError, load_scenario
-from qsdc_ros.spec.params import PARAMS_DIR
+from qsdc_ros.schema.params import PARAMS_DIR
 
 
 def make(tmp_path, kind="ac", params_edit=None, scenario_edit=None):

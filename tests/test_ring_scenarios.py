@@ -6,9 +6,9 @@ import pytest
 
 from qsdc_ros.cli import main
 from qsdc_ros.scenario import ScenarioError, load_scenario
-from qsdc_ros.spec.graph import is_connected
-from qsdc_ros.spec.params import PARAMS_DIR
-from qsdc_ros.spec.quantities import parse_quantity
+from qsdc_ros.schema.graph import is_connected
+from qsdc_ros.schema.params import PARAMS_DIR
+from qsdc_ros.schema.quantities import parse_quantity
 
 
 def test_ac_ring_of_five_is_the_papers_network():

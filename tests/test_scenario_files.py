@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from qsdc_ros.scenario import ScenarioError, available_scenarios, load_scenario
-from qsdc_ros.spec.settings import RunSettings
-from qsdc_ros.spec.quantities import QuantityError, parse_quantity
+from qsdc_ros.schema.settings import RunSettings
+from qsdc_ros.schema.quantities import QuantityError, parse_quantity
 
 GOOD = """
 name: tiny

@@ -3,7 +3,7 @@ into the exit status."""
 
 from __future__ import annotations
 
-from ..spec.errors import one_line
+from ..schema.errors import one_line
 
 #: the exit status of a command line, file or setting the command refuses
 EXIT_USAGE = 2

@@ -8,7 +8,7 @@ import warnings
 from pathlib import Path
 
 from ..scenario import pandapower_import as importer
-from ..spec.params import PARAMS_DIR
+from ..schema.params import PARAMS_DIR
 from .errors import UsageError
 
 #: where the shipped scenarios live (``--ship`` writes there)
@@ -57,7 +57,7 @@ def _import_arguments(p) -> None:
     p.add_argument("--out", default="runs/import", metavar="DIR",
                    help="folder for NAME.yaml and NAME.params.yaml (default runs/import)")
     p.add_argument("--ship", action="store_true",
-                   help="write a built-in network into the package's scenarios/ and params/ (maintainers)")
+                   help="write a built-in network into the package's data/scenarios/ and data/params/ (maintainers)")
     p.set_defaults(func=cmd_import)
 
 

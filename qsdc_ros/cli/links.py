@@ -4,6 +4,7 @@ how far a microgrid scenario still meets its criteria (``--reach``)."""
 from __future__ import annotations
 
 import argparse
+import textwrap
 import json
 from pathlib import Path
 
@@ -13,7 +14,7 @@ from ..link.report import DISTANCES_KM, link_report
 from ..otp.consumption import DISTANCES_KM as CONSUMPTION_KM
 from ..otp.consumption import consumption_report
 from ..scenario import load_scenario
-from ..spec.settings import MAX_FIBER_KM, RunSettings
+from ..schema.settings import MAX_FIBER_KM, RunSettings
 from .arguments import numbers, real, whole
 from .errors import UsageError
 from .output import Progress
@@ -96,15 +97,15 @@ def _reach(args, profiles) -> int:
 
 def _link_arguments(p) -> None:
     p.formatter_class = argparse.RawDescriptionHelpFormatter
-    p.description = ("Per hardware profile (params/link-profiles.yaml) and fiber length: transmittance, QBER, the\n"
-                     "asymptotic decoy-state BB84 key rate and the finite-key rate at the profile's block size\n"
-                     "(bit/s), the time to fill one block, and what one QSDC link needs: the heralded copies per\n"
-                     "step and the photons per second at the control step; per profile, the longest fiber with a\n"
-                     "key. --reach SCENARIO runs a microgrid scenario over every profile and length in process\n"
-                     "against the paper's criteria (final deviation, sharing spread, restore times).\n"
-                     "--consumption: the bits one link spends in key_mode=otp (bits/step, bit/s; without and with\n"
-                     "check pairs, with shots) against each profile's finite-key rate per length, and the longest\n"
-                     "fiber that sustains each.")
+    p.description = textwrap.fill(
+        "Per hardware profile (data/params/link-profiles.yaml) and fiber length: transmittance, QBER, the asymptotic "
+        "decoy-state BB84 key rate and the finite-key rate at the profile's block size (bit/s), the time to fill one "
+        "block, and what one QSDC link needs: the heralded copies per step and the photons per second at the control "
+        "step; per profile, the longest fiber with a key. --reach SCENARIO runs a microgrid scenario over every "
+        "profile and length in process against the paper's criteria (final deviation, sharing spread, restore "
+        "times). --consumption: the bits one link spends in key_mode=otp (bits/step, bit/s; without and with check "
+        "pairs, with shots) against each profile's finite-key rate per length, and the longest fiber that sustains "
+        "each.", 88)
     p.epilog = ("Examples:\n  qsdc link\n  qsdc link --profiles gys --distances 0,50,100,142 --json link.json\n"
                 "  qsdc link --consumption --profiles snspd-ull,ghz-ingaas\n"
                 "  qsdc link --list\n  qsdc link --reach ac-step-load --profiles snspd-ull --distances 0,10 "

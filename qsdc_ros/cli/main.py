@@ -8,7 +8,7 @@ import warnings
 from ..engine.factory import UnsupportedController
 from ..quantum.register import StepTooLargeError
 from ..scenario import ScenarioError
-from ..spec.errors import one_line
+from ..schema.errors import one_line
 from .errors import EXIT_USAGE, CommandError, UsageError
 from .parser import build_parser, command_of
 

@@ -16,7 +16,7 @@ from ..scenario import load_scenario
 from ..scenario.loader import parse_assignments
 from ..security.key_exchange import exchange_keys
 from ..security.keystore import Keystore
-from ..spec.graph import parse_links
+from ..schema.graph import parse_links
 from .arguments import (add_quiet, add_settings, controller_choices, duration, has_links, numbers, real, scenario_of,
                         whole)
 from .errors import UsageError

@@ -20,8 +20,8 @@ from ..otp import OtpLinkKeys, otp_link_keys
 from ..quantum.states import qubit_state
 from ..security.link_keys import LinkKeys
 from ..security.sequential_test import design_cusum
-from ..spec.errors import ScenarioError
-from ..spec.graph import neighbours
+from ..schema.errors import ScenarioError
+from ..schema.graph import neighbours
 from .classical_batch import DapiBatch, DroopBatch
 from .dapi import DapiController, DroopOnly
 from .quantum_batch import QuantumBatch

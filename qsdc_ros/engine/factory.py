@@ -13,7 +13,7 @@ from ..grid.base import Plant
 from ..grid.dc_plant import DcPlant
 from ..grid.phase_target import PhaseTargetPlant
 from ..scenario.loader import Scenario
-from ..spec.settings import RunSettings
+from ..schema.settings import RunSettings
 
 
 class UnsupportedController(ValueError):

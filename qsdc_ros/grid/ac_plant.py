@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..spec.ac import AcSpec
-from ..spec.errors import ScenarioError
-from ..spec.events import LoadStep
+from ..schema.ac import AcSpec
+from ..schema.errors import ScenarioError
+from ..schema.events import LoadStep
 from .ac_equilibrium import droop_equilibrium
 from .microgrid import MicrogridPlant
 from .network import FactorizedNetwork, ReducedNetwork, factorize_network, kron_reduce

@@ -20,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-from ..spec.dc import DcSpec, parallel
-from ..spec.events import LoadStep
+from ..schema.dc import DcSpec, parallel
+from ..schema.events import LoadStep
 from .microgrid import MicrogridPlant
 from .network import ReducedNetwork, kron_reduce
 

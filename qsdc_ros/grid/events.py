@@ -6,7 +6,7 @@ from typing import Iterable
 
 import numpy as np
 
-from ..spec.events import MixingEvent
+from ..schema.events import MixingEvent
 
 
 class EventQueue:

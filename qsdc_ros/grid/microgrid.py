@@ -5,8 +5,8 @@ from __future__ import annotations
 from abc import abstractmethod
 import numpy as np
 
-from ..spec.events import Connection, DroopChange, LoadStep
-from ..spec.graph import neighbour_lists
+from ..schema.events import Connection, DroopChange, LoadStep
+from ..schema.graph import neighbour_lists
 from .base import Plant, Readings
 from .events import EventQueue, MixingSchedule, plant_rng
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..spec.graph import neighbour_lists
-from ..spec.phase import PhaseSpec
+from ..schema.graph import neighbour_lists
+from ..schema.phase import PhaseSpec
 from .base import Plant, Readings
 from .events import MixingSchedule, plant_rng
 

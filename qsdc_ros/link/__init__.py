@@ -1,7 +1,7 @@
 """Physical quantum links: fiber, detectors and photons; the key rate each link makes. No ROS, seeded.
 
 - :mod:`.model`: :class:`LinkModel` (transmittance, delay, gains and error rates per intensity);
-- :mod:`.profiles`: named hardware profiles of ``params/link-profiles.yaml``;
+- :mod:`.profiles`: named hardware profiles of ``data/params/link-profiles.yaml``;
 - :mod:`.keyrate`: asymptotic decoy-state BB84 (GLLP; infinite, or vacuum + weak decoys), optimal signal,
   maximum distance;
 - :mod:`.finite_key`: the finite-key bound of Lim et al. (2014) for a block of N pulses;

@@ -1,9 +1,9 @@
-"""Named link hardware profiles, read from ``qsdc_ros/params/link-profiles.yaml``.
+"""Named link hardware profiles, read from ``qsdc_ros/data/params/link-profiles.yaml``.
 
 Values are written as "<number> <unit>" like the grid parameters (lengths in km or m,
 attenuation in dB/km, loss in dB, the clock in Hz, kHz, MHz or GHz, probabilities in %
 or as bare numbers, photons per pulse as bare numbers), each with its source in a
-comment. A broken file raises :class:`~qsdc_ros.spec.errors.ScenarioError` naming
+comment. A broken file raises :class:`~qsdc_ros.schema.errors.ScenarioError` naming
 the file and the key.
 """
 
@@ -12,9 +12,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..spec.params import PARAMS_DIR, read_yaml
-from ..spec.quantities import QuantityError, parse_quantity
-from ..spec.reader import MISSING, Section
+from ..schema.params import PARAMS_DIR, read_yaml
+from ..schema.quantities import QuantityError, parse_quantity
+from ..schema.reader import MISSING, Section
 from .finite_key import FiniteKeyParameters, FiniteKeyRate, finite_key_rate, optimise, pulses_for_key_bits
 from .keyrate import max_distance
 from .model import Intensities, LinkModel
@@ -39,7 +39,7 @@ def parse_link_quantity(value, dimension: str) -> float:
     """``value`` ("0.21 dB/km", "2.5 GHz", "3.3 %") in the canonical unit of ``dimension``.
 
     The link dimensions (length, attenuation, loss, frequency) use :data:`LINK_UNITS`; any other
-    dimension is the grid parameters' (:func:`~qsdc_ros.spec.quantities.parse_quantity`).
+    dimension is the grid parameters' (:func:`~qsdc_ros.schema.quantities.parse_quantity`).
 
     Raises
     ------

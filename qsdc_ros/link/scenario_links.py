@@ -1,6 +1,6 @@
 """A scenario's quantum links as physics: the hardware profile and fiber length of each directed link.
 
-The setting ``link`` (a profile of ``params/link-profiles.yaml``) gives every communication link
+The setting ``link`` (a profile of ``data/params/link-profiles.yaml``) gives every communication link
 of the scenario its hardware; a link's length is the one the scenario file's ``fiber_km`` table
 gives it (``{"1-2": 12 km}``), else the setting ``fiber_km``; ``copy_attempts`` is how many
 times a sender prepares each copy in a step (the receiver keeps the first heralded one). The default, ``ideal`` at
@@ -13,7 +13,7 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Iterable, Mapping
 
-from ..spec.settings import RunSettings
+from ..schema.settings import RunSettings
 from .arrivals import CopyArrival, copy_arrival
 from .model import LinkModel
 from .profiles import LinkProfile, load_profile

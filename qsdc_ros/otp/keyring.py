@@ -13,8 +13,8 @@ from __future__ import annotations
 
 from typing import Callable, Iterable, Iterator, Mapping
 
-from ..spec.errors import ScenarioError
-from ..spec.graph import neighbours
+from ..schema.errors import ScenarioError
+from ..schema.graph import neighbours
 from .layout import CHECK_BITS, OtpLayout, check_threshold, copies_per_step
 from .pool import KeyPool, Refill, Take
 from .stream import OtpStream

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from ..spec.graph import neighbours
+from ..schema.graph import neighbours
 from .keyring import OtpLinkKeys, otp_link_keys
 
 

@@ -29,7 +29,7 @@ from ..link.model import LinkModel
 from ..link.perpulse import lossy_exchange
 from ..link.profiles import LinkProfile
 from ..link.scenario_links import link_model, link_profile
-from ..spec.settings import RunSettings
+from ..schema.settings import RunSettings
 from .pool import Refill
 
 #: tag of the per-pulse blocks' seeds

@@ -11,10 +11,10 @@ from ..control.registry import controller_kind
 from ..engine.factory import UnsupportedController, build_plant, check_controller
 from ..scenario.loader import load_scenario
 from ..security.keystore import Keystore
-from ..spec.errors import ScenarioError
-from ..spec.graph import parse_links
-from ..spec.quantities import parse_number
-from ..spec.reader import id_ranges
+from ..schema.errors import ScenarioError
+from ..schema.graph import parse_links
+from ..schema.quantities import parse_number
+from ..schema.reader import id_ranges
 from .model import (ATTACKS, DISCOVERY, EXECUTORS, INTERCEPT_ATTACKERS, HostSpec, Link, LockstepSettings, NodeSpec,
                     PlanError, ProcessSpec, RosSettings, RunPlan, TopicSpec, parse_foxglove)
 from .options import DEFAULTS, PlanOptions

@@ -20,8 +20,8 @@ from typing import Any
 import yaml
 
 from ..scenario.loader import load_scenario
-from ..spec.errors import ScenarioError
-from ..spec.reader import MISSING, Section, load_yaml
+from ..schema.errors import ScenarioError
+from ..schema.reader import MISSING, Section, load_yaml
 from .options import DEFAULTS
 from .topics import QOS_NAMES, TOPIC_KINDS
 

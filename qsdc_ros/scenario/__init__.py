@@ -4,7 +4,7 @@ units, the kind's spec), and the ring families. No ROS.
 Importing the package registers the built-in kinds (:mod:`.kinds`).
 """
 
-from ..spec.errors import ScenarioError
+from ..schema.errors import ScenarioError
 from . import kinds  # noqa: F401  (registers the built-in kinds)
 from .loader import Scenario, available_scenarios, load_scenario
 

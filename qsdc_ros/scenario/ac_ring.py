@@ -17,12 +17,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..spec.ac import AcLine, AcParameters, AcSpec, parse_ac_parameters
-from ..spec.errors import ScenarioError
-from ..spec.events import LoadStep, parse_grid_event, sort_events
-from ..spec.params import GRID_SCENARIO_KEYS, read_yaml, resolve_params
-from ..spec.reader import Section
-from ..spec.settings import RunSettings, about, documented
+from ..schema.ac import AcLine, AcParameters, AcSpec, parse_ac_parameters
+from ..schema.errors import ScenarioError
+from ..schema.events import LoadStep, parse_grid_event, sort_events
+from ..schema.params import GRID_SCENARIO_KEYS, read_yaml, resolve_params
+from ..schema.reader import Section
+from ..schema.settings import RunSettings, about, documented
 from .loader import MAX_DERS
 
 

@@ -3,11 +3,11 @@ scenario file of a built-in kind loads)."""
 
 from __future__ import annotations
 
-from ..spec.ac import parse_ac_spec
-from ..spec.dc import parse_dc_spec
-from ..spec.eve import EveSettings, parse_eve_spec
-from ..spec.phase import parse_phase_spec
-from ..spec.settings import RunSettings
+from ..schema.ac import parse_ac_spec
+from ..schema.dc import parse_dc_spec
+from ..schema.eve import EveSettings, parse_eve_spec
+from ..schema.phase import parse_phase_spec
+from ..schema.settings import RunSettings
 from .ac_ring import AcRingSettings, parse_ac_ring_spec
 from .loader import register_kind
 from .phase_ring import PhaseRingSettings, parse_phase_ring_spec

@@ -2,9 +2,9 @@
 
 A scenario file is YAML with ``name``, ``title``, ``paper``, ``kind``,
 ``controllers``, ``settings`` (run settings, each overridable by ``--set``) and
-the kind's own keys. Built-in scenarios live in ``qsdc_ros/scenarios/``; any
+the kind's own keys. Built-in scenarios live in ``qsdc_ros/data/scenarios/``; any
 path to a ``.yaml`` file works too. The settings load once, into the kind's
-settings class (:class:`~qsdc_ros.spec.settings.RunSettings`, or a subclass
+settings class (:class:`~qsdc_ros.schema.settings.RunSettings`, or a subclass
 with the kind's own), which every reader takes as attributes.
 """
 
@@ -19,13 +19,13 @@ import yaml
 
 from ..control.registry import names as controller_names
 from ..link.scenario_links import link_model, lossy
-from ..spec.errors import ScenarioError, located
-from ..spec.eve import EveSettings
-from ..spec.quantities import QuantityError
-from ..spec.reader import Section, load_yaml
-from ..spec.settings import RunSettings, Settings, help_lines, markdown_rows
+from ..schema.errors import ScenarioError, located
+from ..schema.eve import EveSettings
+from ..schema.quantities import QuantityError
+from ..schema.reader import Section, load_yaml
+from ..schema.settings import RunSettings, Settings, help_lines, markdown_rows
 
-SCENARIO_DIR = Path(__file__).resolve().parent.parent / "scenarios"
+SCENARIO_DIR = Path(__file__).resolve().parent.parent / "data" / "scenarios"
 
 #: the most DERs a scenario may have: the largest shipped and benchmarked network has 1500 (``ac-ring``,
 #: M = 500); the AC plant is dense in the buses (10 000 buses: 1.6 GB per complex matrix)
@@ -53,8 +53,8 @@ def register_kind(kind: str, settings: type[Settings], parser: Callable[[Section
     kind : str
         The value of a scenario file's ``kind`` key.
     settings : type
-        The kind's settings: :class:`~qsdc_ros.spec.settings.RunSettings` for a time-stepped kind, or a subclass
-        that adds the kind's own (a family's size), or another :class:`~qsdc_ros.spec.settings.Settings` for an
+        The kind's settings: :class:`~qsdc_ros.schema.settings.RunSettings` for a time-stepped kind, or a subclass
+        that adds the kind's own (a family's size), or another :class:`~qsdc_ros.schema.settings.Settings` for an
         experiment that is not time-stepped (``eve``).
     parser : callable
         ``parser(top, settings)`` reads the kind's own keys; ``settings`` are the run's settings (an instance of
@@ -97,7 +97,7 @@ class Scenario:
 
     @property
     def n_steps(self) -> int:
-        """Number of control steps, round(t_end / dt) (1 to :data:`~qsdc_ros.spec.settings.MAX_STEPS`, as the
+        """Number of control steps, round(t_end / dt) (1 to :data:`~qsdc_ros.schema.settings.MAX_STEPS`, as the
         loader checks); ValueError for a scenario that is not time-stepped."""
         if not isinstance(self.settings, RunSettings):
             raise ValueError(f"{self.name} is not time-stepped: it has no control steps")

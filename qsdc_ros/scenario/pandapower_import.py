@@ -546,7 +546,7 @@ def events(grid: Island) -> tuple[dict, dict]:
 
 
 def parameter_text(grid: Island) -> str:
-    """The parameter file (``qsdc_ros/params`` format), every value with its unit and source."""
+    """The parameter file (``qsdc_ros/data/params`` format), every value with its unit and source."""
     omega = 2 * math.pi * grid.frequency
     vn = grid.voltage_ll
     ids = _bus_ids(grid)

@@ -11,11 +11,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..spec.errors import ScenarioError
-from ..spec.events import parse_mixing_event
-from ..spec.phase import PhaseNode, PhaseSpec
-from ..spec.reader import Section, load_yaml
-from ..spec.settings import RunSettings, about, documented
+from ..schema.errors import ScenarioError
+from ..schema.events import parse_mixing_event
+from ..schema.phase import PhaseNode, PhaseSpec
+from ..schema.reader import Section, load_yaml
+from ..schema.settings import RunSettings, about, documented
 from .loader import MAX_DERS, load_scenario, resolve_scenario_path
 
 

@@ -20,8 +20,8 @@ import re
 import secrets
 from pathlib import Path
 
-from ..spec.errors import ScenarioError
-from ..spec.reader import load_yaml
+from ..schema.errors import ScenarioError
+from ..schema.reader import load_yaml
 
 TAG_BYTES = 32
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 from ...control.registry import names as controller_names
 from ...plan import PlanError, RunPlan, build_plan, load_plan
-from ...spec.errors import one_line
+from ...schema.errors import one_line
 from ...scenario.loader import parse_assignments
 
 EXIT_USAGE = 2

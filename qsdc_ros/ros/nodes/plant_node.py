@@ -25,7 +25,7 @@ from ...engine.result import RunResult, TelemetryLog
 from ...otp import scenario_pools
 from ...plan.model import RunPlan
 from ...plan.run_end import RunEnd
-from ...spec.events import Connection
+from ...schema.events import Connection
 from ...security.key_exchange import refused_line, settle
 from ..recording.audit import StepRanges, steps_key
 from ..transport import wire

@@ -18,7 +18,7 @@ from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
 from ...plan.model import EXECUTORS
-from ...spec.errors import one_line
+from ...schema.errors import one_line
 
 #: node options that keep discovery light: no parameter services, no /rosout publisher, no type description
 #: service (Jazzy's ``~/get_type_description``: two endpoints a node that every participant discovers; the types

@@ -29,8 +29,8 @@ from pathlib import Path
 
 import yaml
 
-from ...spec.errors import ScenarioError, one_line
-from ...spec.reader import load_yaml
+from ...schema.errors import ScenarioError, one_line
+from ...schema.reader import load_yaml
 from ..transport.message_types import type_hash
 from .audit import Held
 from .errors import NoRecording, NotARecording

@@ -18,7 +18,7 @@ from mcap.opcode import Opcode
 from mcap.records import Channel, Chunk, ChunkIndex, Footer, Message, Metadata, MetadataIndex, Schema, Statistics
 from mcap.stream_reader import StreamReader, breakup_chunk
 
-from ...spec.errors import one_line
+from ...schema.errors import one_line
 from ..transport.message_types import message_class
 from .audit import Held, StepRanges
 from .bag_dir import bag_contents

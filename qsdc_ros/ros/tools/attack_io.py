@@ -16,7 +16,7 @@ import numpy as np
 from ...control.registry import controller_kind
 from ...engine.factory import build_controller, build_plant
 from ...metrics import wrap_angle
-from ...spec.graph import parse_links
+from ...schema.graph import parse_links
 from ...eve.attacks import AttackReport, LinkTraffic, run_attacks
 from ...security.link_keys import LinkKeys
 from ..recording.bag_dir import sibling

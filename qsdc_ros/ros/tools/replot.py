@@ -10,7 +10,7 @@ import numpy as np
 
 from ...engine.result import RunResult, TelemetryLog
 from ...plan import topics as topic_names
-from ...spec.errors import one_line
+from ...schema.errors import one_line
 from ...scenario.loader import SCENARIO_DIR, load_scenario
 from ..recording.audit import Reports
 from ..recording.errors import NotARecording

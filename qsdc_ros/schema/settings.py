@@ -10,7 +10,7 @@ from the same metadata (:func:`help_lines`, :func:`markdown_rows`).
 A kind with settings of its own subclasses :class:`RunSettings` and registers the subclass with the kind (the
 ring families: ``ac-ring``'s ``microgrids``, ``phase-ring``'s ``nodes``), so a key of one kind is an unknown
 setting of every other. The single-qubit experiment (kind ``eve``) is not time-stepped: it has
-:class:`~qsdc_ros.spec.eve.EveSettings` instead, on the same base :class:`Settings`.
+:class:`~qsdc_ros.schema.eve.EveSettings` instead, on the same base :class:`Settings`.
 """
 
 from __future__ import annotations
@@ -171,7 +171,7 @@ def about(type_: str, help_: str, *, unit: str | None = None, bounds: tuple[int 
 
 
 def link_profile_names() -> tuple[str, ...]:
-    """The names of the link hardware profiles (``params/link-profiles.yaml``), in file order."""
+    """The names of the link hardware profiles (``data/params/link-profiles.yaml``), in file order."""
     data = load_yaml(PARAMS_DIR / "link-profiles.yaml", "link profile file") or {}
     return tuple(str(name) for name in (data.get("profiles") or {}))
 
@@ -379,8 +379,8 @@ class RunSettings(Settings):
         "count", "times a sender prepares each twin copy per step on a physical link; the receiver keeps the first "
                  "heralded one (every attempt is a copy on the fiber)", bounds=(1, 10 ** 9)))
     link: str = field(default="ideal", metadata=about(
-        "link_profile", "hardware of every quantum link: a profile of params/link-profiles.yaml (qsdc link --list); "
-                        "ideal is the lossless channel"))
+        "link_profile", "hardware of every quantum link: a profile of data/params/link-profiles.yaml (qsdc link "
+                        "--list); ideal is the lossless channel"))
 
     @property
     def n_steps(self) -> int:

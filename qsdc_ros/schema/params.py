@@ -7,7 +7,7 @@ from pathlib import Path
 from .events import parse_grid_events
 from .reader import Section, load_yaml
 
-PARAMS_DIR = Path(__file__).resolve().parent.parent / "params"
+PARAMS_DIR = Path(__file__).resolve().parent.parent / "data" / "params"
 
 #: top-level keys of an AC or DC scenario file
 GRID_SCENARIO_KEYS = {"name", "title", "paper", "kind", "controllers", "settings", "parameters", "events", "fiber_km"}

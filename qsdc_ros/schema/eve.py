@@ -12,7 +12,7 @@ from .settings import Settings, about, documented
 @dataclass(frozen=True, kw_only=True)
 class EveSettings(Settings):
     """The settings of the single-qubit experiment (kind ``eve``), in place of a run's
-    :class:`~qsdc_ros.spec.settings.RunSettings`: it is not time-stepped."""
+    :class:`~qsdc_ros.schema.settings.RunSettings`: it is not time-stepped."""
 
     phase: float = field(metadata=about("angle", "phase phi encoded in the qubit"))
     # every shot is a few numbers in memory; every trial measures shots copies thrice per family
