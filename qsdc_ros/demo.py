@@ -15,7 +15,6 @@ import numpy as np
 
 from .engine.result import read_columns_csv
 
-
 #: the demo's composition: every DER its own node, five per process
 DEMO_DERS_PER_PROCESS = 5
 
@@ -44,9 +43,9 @@ def ros_demo(outdir: Path, progress_factory) -> int:
     m = ros_summary["metrics"]
     ros_cols = read_columns_csv(ros_dir / "trajectories.csv")
     diff = max(float(np.nanmax(np.abs(ros_cols[k] - v))) for k, v in inproc.columns.items())
+    from .ros.recording.mcap_reader import Recording
     from .ros.tools.bag_audit import audit_run
     from .ros.tools.health import summary_line
-    from .ros.recording.mcap_reader import Recording
 
     eve = Recording(ros_dir / "eve")
     rows = [

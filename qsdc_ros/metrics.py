@@ -29,7 +29,7 @@ def phase_metrics(ids, columns, target: float, edges=None) -> dict:
         "final_phase_error": float(np.max(np.abs(wrap_angle(final - target)))),
         "final_phase_spread": float(np.max(final) - np.min(final)),
         "target_phase": float(target),
-        "final_phases": {str(i): float(v) for i, v in zip(ids, final)},
+        "final_phases": {str(i): float(v) for i, v in zip(ids, final, strict=True)},
     }
     if edges is not None:
         out["convergence"] = convergence_metrics(traj, ids, target, edges)

@@ -27,8 +27,19 @@ from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.scenario import load_scenario
 
 from .netns import LinkShape, NetnsError, TestNetwork, measure_relay, measure_rtt, ros_env, skip_reason
-from .results import (GridBench, HostsBench, KeysBench, LinkBench, MemoryBench, NetnsBench, QuantumBench, RosBench,
-                      RosMemoryBench, ScaleBench, SoakBench)
+from .results import (
+    GridBench,
+    HostsBench,
+    KeysBench,
+    LinkBench,
+    MemoryBench,
+    NetnsBench,
+    QuantumBench,
+    RosBench,
+    RosMemoryBench,
+    ScaleBench,
+    SoakBench,
+)
 from .scale_worker import rss_mb
 
 #: the source tree this package lives in: the fresh processes of the benchmarks import it from there
@@ -422,9 +433,10 @@ def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: flo
     from dataclasses import replace
     from pathlib import Path
 
-    from .netns import LinkShape, TestNetwork, skip_reason
     from qsdc_ros.plan import load_plan
     from qsdc_ros.ros.launch.isolation import free_domain
+
+    from .netns import LinkShape, TestNetwork, skip_reason
 
     reason = skip_reason()
     if reason:
@@ -624,7 +636,7 @@ def plot_soak(runs: dict, path) -> Path:
     fig, axes = plt.subplots(1, len(runs), figsize=(7 * len(runs), 4.8), sharey=True, squeeze=False)
     settled = [mb for lives in runs.values() for life in lives for t, mb in life["series"]
                if t >= life["born_s"] + RSS_SETTLE_S]
-    for ax, (label, lives) in zip(axes[0], runs.items()):
+    for ax, (label, lives) in zip(axes[0], runs.items(), strict=True):
         colours = {}
         for life in lives:
             if not life["series"]:
@@ -632,7 +644,7 @@ def plot_soak(runs: dict, path) -> Path:
             name = life["process"]
             first = name not in colours
             colour = colours.setdefault(name, f"C{len(colours) % 10}")
-            t, mb = zip(*life["series"])
+            t, mb = zip(*life["series"], strict=True)
             ax.plot(t, mb, color=colour, lw=1.2, label=name if first else None)
             if life["warm"] and not first:  # a restarted life: where its own warm-up ends
                 ax.plot(*life["warm"], "o", color=colour, ms=3)

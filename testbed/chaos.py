@@ -21,6 +21,7 @@ duration and the seed (:func:`make_schedule`), printed before the run. At the en
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import random
@@ -233,10 +234,8 @@ class Memory:
     def sample(self) -> None:
         if self.frozen:
             return
-        try:
+        with contextlib.suppress(OSError):
             self.frozen = "(100%)" in self.plant_output.read_text(errors="replace")
-        except OSError:
-            pass
         if self.frozen:
             return
         now = time.monotonic()
@@ -349,7 +348,7 @@ class ChaosRun:
             procs = {}
             for host in hosts:
                 (self.logs / f"control-{host}.txt").write_text("")
-                log = open(self.out / f"host-{host}.txt", "w")
+                log = open(self.out / f"host-{host}.txt", "w")  # noqa: SIM115 (the host's output, while it runs)
                 procs[host] = net.popen(host, [sys.executable, "-m", "qsdc_ros.cli", "host", "--plan",
                                                str(plan_path), "--name", host, "--out", str(self.out), "--control",
                                                str(self.logs / f"control-{host}.txt")],
@@ -389,7 +388,7 @@ class ChaosRun:
                 if any(t["topic_metadata"]["name"] == "/qsdc/plant/state" and t["message_count"] > 0
                        for t in info["topics_with_message_count"]):
                     return time.monotonic()
-            except Exception:  # noqa: BLE001  (not written yet)
+            except Exception:
                 pass
             dead = {h: p.returncode for h, p in procs.items() if p.poll() is not None}
             if dead:
@@ -571,7 +570,7 @@ def link_accounting(published, held: dict[int, int], when: tuple[np.ndarray, np.
     named = {**{r: why[r] for r in (DOWN, LATE) if r in why}, "cut off": StepRanges.of(listened[cut_off]),
              "with its killed writer": StepRanges.of(listened[~cut_off & died]),
              DROPPED: StepRanges.of(listened[other])}
-    return {"published": int(len(published)) + unanswered, "recorded": int(len(keys)), "unanswered": unanswered,
+    return {"published": len(published) + unanswered, "recorded": len(keys), "unanswered": unanswered,
             "lost_while_down": down + late, "lost_matched_late": late,
             "lost_while_cut_off": int(np.count_nonzero(cut_off)),
             "lost_with_writer": int(np.count_nonzero(~cut_off & died)),
@@ -803,7 +802,7 @@ def _bag_verdict(run: ChaosRun, recordings: dict, verdict: Verdicts) -> None:
         try:
             with Reader(run.out / name) as reader:
                 opened = sum(1 for _ in reader.messages())
-        except Exception as exc:  # noqa: BLE001  (whatever rosbags raises is the finding)
+        except Exception as exc:
             opened = f"{exc.__class__.__name__}: {exc}"
         marked = sum(1 for p in recording.problems if ": incomplete: its writer was killed" in p)
         kills = sum(1 for f in run.schedule if (f.kind == "eve_kill" and name == "eve")

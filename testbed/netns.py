@@ -953,9 +953,9 @@ class TestNetwork:
             self._end(proc, signal.SIGTERM, 0.0)
         deadline = time.monotonic() + self.grace_s
         for proc in procs:
-            if not self._end(proc, None, max(0.0, deadline - time.monotonic())):
-                if not self._end(proc, signal.SIGKILL, 5.0):
-                    problems.append(f"process {proc.pid} did not end")
+            if not self._end(proc, None, max(0.0, deadline - time.monotonic())) \
+                    and not self._end(proc, signal.SIGKILL, 5.0):
+                problems.append(f"process {proc.pid} did not end")
         for sock in self._sockets:
             sock.close()
         self._sockets.clear()

@@ -43,9 +43,10 @@ def scale_worker(microgrids: int, t_end: float, controller: str = "qsdc", sample
 def rss_mb(pid: int | str = "self") -> float | None:
     """Resident set of process ``pid`` (MB; this process by default), None once it has gone."""
     try:
-        for line in open(f"/proc/{pid}/status"):
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024.0
+        with open(f"/proc/{pid}/status") as fh:
+            for line in fh:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024.0
     except OSError:
         return None
     return None

@@ -8,8 +8,8 @@ import argparse
 from ..control.registry import names, quantum_names
 from ..scenario import load_scenario
 from ..scenario.loader import parse_assignments, settings_help
-from ..schema.settings import RunSettings
 from ..schema.quantities import parse_number, parse_quantity
+from ..schema.settings import RunSettings
 from .errors import UsageError
 
 

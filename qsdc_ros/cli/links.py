@@ -4,8 +4,8 @@ how far a microgrid scenario still meets its criteria (``--reach``)."""
 from __future__ import annotations
 
 import argparse
-import textwrap
 import json
+import textwrap
 from pathlib import Path
 
 from ..engine.link_reach import FINAL_DEVIATION, reach_study
@@ -87,7 +87,7 @@ def _reach(args, profiles) -> int:
                         attempts, progress=None if args.quiet else Progress(f"link --reach {args.reach}"))
     print(study.markdown())
     out = Path(args.out)
-    paths = study.write(out) + [study.plot(out)]
+    paths = [*study.write(out), study.plot(out)]
     print("wrote " + "  ".join(str(p) for p in paths))
     if args.json:
         Path(args.json).write_text(json.dumps(study.as_dict(), indent=2) + "\n")

@@ -26,7 +26,7 @@ EXAMPLES = """Examples:
   qsdc detect"""
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The parser of the ``qsdc`` command line (built once per process, and parsing leaves it unchanged).
 

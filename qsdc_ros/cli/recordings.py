@@ -9,8 +9,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..ros.recording.bag_dir import bag_root
 from ..ros.live.foxglove_layout import layout_text
+from ..ros.recording.bag_dir import bag_root
 from ..ros.tools.health import NoDiagnostics, audit_report, read_run, report
 from .arguments import add_quiet, has_links, real, scenario_of, whole
 from .errors import UsageError

@@ -14,11 +14,20 @@ from ..eve.intercept_resend import Bb84InterceptResend
 from ..ros.recording.bag_dir import bag_root
 from ..scenario import load_scenario
 from ..scenario.loader import parse_assignments
+from ..schema.graph import parse_links
 from ..security.key_exchange import exchange_keys
 from ..security.keystore import Keystore
-from ..schema.graph import parse_links
-from .arguments import (add_quiet, add_settings, controller_choices, duration, has_links, numbers, real, scenario_of,
-                        whole)
+from .arguments import (
+    add_quiet,
+    add_settings,
+    controller_choices,
+    duration,
+    has_links,
+    numbers,
+    real,
+    scenario_of,
+    whole,
+)
 from .errors import UsageError
 from .output import RUNS, Progress, output_dir, print_alarms, print_refusals, progress
 

@@ -64,8 +64,18 @@ class IncomingLink:
         How a copy crosses the physical link (fiber, detectors); None for the ideal channel.
     """
 
-    __slots__ = ("source", "destination", "seed", "stream", "noise", "monitor", "refused", "raised", "arrival",
-                 "starved")
+    __slots__ = (
+        "arrival",
+        "destination",
+        "monitor",
+        "noise",
+        "raised",
+        "refused",
+        "seed",
+        "source",
+        "starved",
+        "stream",
+    )
 
     def __init__(self, source: int, destination: int, seed: int, stream: LinkKeyStream | None = None,
                  channel_noise: float = 0.0, design: CusumDesign | None = None, refused: str | None = None,

@@ -17,8 +17,8 @@ A neighbour none of whose copies arrived in any repetition is silent for the ste
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -70,11 +70,11 @@ def expected_register(own: np.ndarray, copies: Sequence[np.ndarray], probabiliti
         As :meth:`~qsdc_ros.quantum.register.LocalRegister.evolve` (rad, s) and the mixing fault's purity.
     """
     if integrator == "first-order":
-        mixed = [p * c + (1.0 - p) * own for c, p in zip(copies, probabilities)]
+        mixed = [p * c + (1.0 - p) * own for c, p in zip(copies, probabilities, strict=True)]
         return _evolve(own, mixed, rotation, dt, integrator, purity)
     out = np.zeros((2, 2), dtype=complex)
     for pattern, weight in arrival_patterns(probabilities):
-        present = [c for c, got in zip(copies, pattern) if got]
+        present = [c for c, got in zip(copies, pattern, strict=True) if got]
         out += weight * _evolve(own, present, rotation, dt, integrator, purity)
     return out
 
@@ -84,7 +84,7 @@ def _sampled(own, copies, masks, axis, rotation, dt, integrator, purity, rng) ->
     shots = masks.shape[0]
     estimate, state = 0.0, np.zeros((2, 2), dtype=complex)
     for pattern, count in sorted(pattern_counts(masks).items(), reverse=True):
-        rho = _evolve(own, [c for c, got in zip(copies, pattern) if got], rotation, dt, integrator, purity)
+        rho = _evolve(own, [c for c, got in zip(copies, pattern, strict=True) if got], rotation, dt, integrator, purity)
         estimate += count * measure_expectation(rho, axis, count, rng)
         state += count * rho
     return estimate / shots, state / shots

@@ -198,7 +198,7 @@ class QuantumBatch:
     def _readout(self, ex: np.ndarray, ey: np.ndarray) -> list[float]:
         if self.mode == "qdc":
             return [math.acos(min(1.0, max(-1.0, x))) for x in ex.tolist()]
-        return [math.atan2(y, x) for x, y in zip(ex.tolist(), ey.tolist())]
+        return [math.atan2(y, x) for x, y in zip(ex.tolist(), ey.tolist(), strict=True)]
 
     def _warn(self, live: np.ndarray, pinner: np.ndarray, t: float) -> None:
         bad = live[~self._warned[live] & ~((pinner[live] >= 0.0) & (pinner[live] < 0.5 * np.pi))]

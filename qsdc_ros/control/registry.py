@@ -10,18 +10,18 @@ state with u_i = the DER's sharing term, which the measurement carries.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
 from ..link.scenario_links import incoming_arrivals
 from ..otp import OtpLinkKeys, otp_link_keys
 from ..quantum.states import qubit_state
-from ..security.link_keys import LinkKeys
-from ..security.sequential_test import design_cusum
 from ..schema.errors import ScenarioError
 from ..schema.graph import neighbours
+from ..security.link_keys import LinkKeys
+from ..security.sequential_test import design_cusum
 from .classical_batch import DapiBatch, DroopBatch
 from .dapi import DapiController, DroopOnly
 from .quantum_batch import QuantumBatch

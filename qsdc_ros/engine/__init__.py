@@ -3,4 +3,4 @@
 from .inproc import run_inproc
 from .result import RunResult
 
-__all__ = ["run_inproc", "RunResult"]
+__all__ = ["RunResult", "run_inproc"]

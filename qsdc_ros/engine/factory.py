@@ -62,4 +62,4 @@ def build_plant(scenario: Scenario, controller: str) -> Plant:
     raise ValueError(f"scenario kind {scenario.kind!r} has no time-stepped plant")
 
 
-__all__ = ["UnsupportedController", "check_controller", "build_plant", "build_controller", "build_batch"]
+__all__ = ["UnsupportedController", "build_batch", "build_controller", "build_plant", "check_controller"]

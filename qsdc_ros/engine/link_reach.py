@@ -13,9 +13,9 @@ from __future__ import annotations
 import json
 import math
 import warnings
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Callable, Sequence
 
 from ..scenario.loader import SettingWithoutEffect, load_scenario
 from .inproc import run_inproc

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import csv
 import json
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
 
@@ -53,10 +53,10 @@ class TelemetryLog:
         """Keep one DER's Telemetry of one step (phase in rad, pinner in rad, Bloch vector); None is ignored."""
         if telemetry is None:
             return
-        values = (telemetry.phase, telemetry.pinner) + tuple(telemetry.bloch)
+        values = (telemetry.phase, telemetry.pinner, *tuple(telemetry.bloch))
         step = int(telemetry.step)
         if step <= self._written_through:
-            self.late.append((step, telemetry.der_id) + values)
+            self.late.append((step, telemetry.der_id, *values))
             return
         block = self._pending.get(step)
         if block is None:
@@ -102,7 +102,7 @@ class TelemetryLog:
                 for name in table:
                     table[name] = np.insert(table[name], k, float(step) if name == "step" else np.nan)
             k = steps.index(step)
-            for name, value in zip(self.FIELDS, values):
+            for name, value in zip(self.FIELDS, values, strict=True):
                 table[f"{name}_{der}"][k] = value
         return Trajectory.from_columns(table)
 

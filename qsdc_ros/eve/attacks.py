@@ -217,7 +217,7 @@ def run_attacks(mode: str, links: list[LinkTraffic], n_copies: int = 2000, windo
             errors.append(float(np.mean(link_errors)))
             used.append(copies)
         out[attacker] = {"copies": int(min(used)), "mae_rad": float(np.mean(errors)),
-                         "per_link": dict(zip((t.link for t in links), errors))}
+                         "per_link": dict(zip((t.link for t in links), errors, strict=True))}
     track_errors = []
     for k, traffic in enumerate(links):
         steps, est, truth = track(traffic, window_copies, rng)
@@ -225,7 +225,7 @@ def run_attacks(mode: str, links: list[LinkTraffic], n_copies: int = 2000, windo
         if k == 0:
             report.tracking[mode] = (traffic.link, steps, est, truth)
     out["tracking"] = {"copies": window_copies, "mae_rad": float(np.mean(track_errors)),
-                       "per_link": dict(zip((t.link for t in links), track_errors))}
+                       "per_link": dict(zip((t.link for t in links), track_errors, strict=True))}
     pairs = [(x, y) for k, x in enumerate(links) for y in links[k + 1:]
              if x.link.split(">")[0] != y.link.split(">")[0]][:10]
     if pairs:
@@ -235,7 +235,7 @@ def run_attacks(mode: str, links: list[LinkTraffic], n_copies: int = 2000, windo
             diffs.append(abs(float(wrap_angle(est - truth))))
             used.append(n)
         out["difference"] = {"copies": int(2 * min(used)), "mae_rad": float(np.mean(diffs)),
-                             "per_link": {f"{x.link} - {y.link}": d for (x, y), d in zip(pairs, diffs)}}
+                             "per_link": {f"{x.link} - {y.link}": d for (x, y), d in zip(pairs, diffs, strict=True)}}
     report.results[mode] = out
     max_copies = 2 * min(len(t.steps) for t in links)
     grid = sorted({int(c) for c in np.logspace(1, math.log10(max_copies), 12)})
@@ -261,4 +261,4 @@ def write_attack_report(report: AttackReport, outdir, notes=()) -> list:
                               "per_link": {m: {a: r["per_link"] for a, r in att.items()}
                                            for m, att in report.results.items()}}, indent=2) + "\n")
     md.write_text(report.markdown() + ("\n" + "\n".join(f"- {n}" for n in notes) + "\n" if notes else ""))
-    return [js, md] + plot_attack(report, outdir)
+    return [js, md, *plot_attack(report, outdir)]

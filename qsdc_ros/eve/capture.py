@@ -49,7 +49,7 @@ class TrafficCapture:
             kept = [(step, copies, phases[row[step - 1]]) for step, copies in packets
                     if step - 1 in row and np.isfinite(phases[row[step - 1]])]
             if kept:
-                steps, copies, truth = zip(*kept)
+                steps, copies, truth = zip(*kept, strict=True)
                 out.append(LinkTraffic(f"{source}>{destination}", np.array(steps), np.array(copies), np.array(truth)))
         return out
 

@@ -169,7 +169,7 @@ def detection_report(fractions, channel_noise: float = 0.01, dt: float = 0.01, t
     report = DetectionReport(channel_noise, dt)
     report.failures = {a or "honest": failure_rates(a, failure_pairs, seed, channel_noise)
                        for a in (None, *ATTACK_FAILURE)}
-    hour_steps = int(round(3600.0 / dt))
+    hour_steps = round(3600.0 / dt)
     total = len(fractions) * (math.ceil(link_hours) + 2 * trials)
     done = 0
     for f in fractions:

@@ -75,7 +75,7 @@ class InterceptComparison:
         paths = self.attacked.write(outdir) + self.clean.write(outdir / "clean")
         report = outdir / "intercept.json"
         report.write_text(json.dumps(self.as_json(), indent=2) + "\n")
-        return paths + [report]
+        return [*paths, report]
 
     def plot(self, outdir) -> list[Path]:
         """The attacked run's plots (alarms as red dashed lines); the paths."""

@@ -72,7 +72,7 @@ class DcPlant(MicrogridPlant):
         p = self.params
         v = self.output_voltage()
         i = self.network().source_currents(v)
-        vb = dict(zip(p.bus_ids, self.bus_voltages()))
+        vb = dict(zip(p.bus_ids, self.bus_voltages(), strict=True))
         loads = sum(vb[b] ** 2 / r for b, r in self.loads.items())
         losses = sum((vb[a] - vb[b]) ** 2 / r for a, b, r in p.lines)
         losses += sum((v[k] - vb[p.der_bus[d]]) ** 2 / p.resistance[d]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 import numpy as np
 
@@ -65,7 +65,7 @@ class MixingSchedule:
 
     def purities(self, t: float) -> dict[int, float]:
         """:meth:`purity_array` as DER id -> purity."""
-        return dict(zip(self.ids, self.purity_array(t).tolist()))
+        return dict(zip(self.ids, self.purity_array(t).tolist(), strict=True))
 
 
 def plant_rng(seed: int) -> np.random.Generator:

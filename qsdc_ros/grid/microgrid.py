@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from abc import abstractmethod
+
 import numpy as np
 
 from ..schema.events import Connection, DroopChange, LoadStep

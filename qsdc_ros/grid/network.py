@@ -19,12 +19,13 @@ m x n solve at set-up (1500 DERs: 18 ms to factorize against seconds to reduce).
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
+
 
 @dataclass
 class ReducedNetwork:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import os
 import struct
 import tempfile
-from typing import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 
 import numpy as np
 
@@ -32,7 +32,7 @@ BUFFER_BYTES = 2 ** 20              # rows a sink holds before writing them
 
 
 def _npy_header(rows: int, cols: int) -> bytes:
-    text = "{'descr': '<f8', 'fortran_order': False, 'shape': (%d, %d), }" % (rows, cols)
+    text = f"{{'descr': '<f8', 'fortran_order': False, 'shape': ({rows}, {cols}), }}"
     body = text.ljust(HEADER_BYTES - 10 - 1) + "\n"
     return b"\x93NUMPY\x01\x00" + struct.pack("<H", len(body)) + body.encode("latin1")
 
@@ -53,7 +53,8 @@ class TrajectorySink:
     def __init__(self, names: Sequence[str], path=None, buffer_bytes: int = BUFFER_BYTES):
         self.names = list(names)
         self.path = None if path is None else str(path)
-        self._file = open(path, "w+b") if path is not None else tempfile.TemporaryFile(prefix="qsdc-trajectory-")
+        # held open for the sink's life (rows are appended as they come; close() or the sink's end closes it)
+        self._file = open(path, "w+b") if path is not None else tempfile.TemporaryFile(prefix="qsdc-trajectory-")  # noqa: SIM115
         self._cols = len(self.names)
         self._buffer = np.empty((max(1, buffer_bytes // (8 * self._cols)), self._cols))
         self._buffered = 0
@@ -92,7 +93,7 @@ class TrajectorySink:
             self._buffered = 0
             os.pwrite(self._file.fileno(), _npy_header(self._written, self._cols), 0)
 
-    def trajectory(self) -> "Trajectory":
+    def trajectory(self) -> Trajectory:
         """A reader of every row recorded so far (later rows are not part of it)."""
         self.flush()
         return Trajectory(self.names, self._written, file=self._file)
@@ -127,7 +128,7 @@ class Trajectory(Mapping):
             self._data = self._read(0, n_rows)
 
     @classmethod
-    def from_columns(cls, columns: Mapping[str, np.ndarray]) -> "Trajectory":
+    def from_columns(cls, columns: Mapping[str, np.ndarray]) -> Trajectory:
         """A trajectory in memory from equal-length columns (a Trajectory is returned as it is)."""
         if isinstance(columns, Trajectory):
             return columns

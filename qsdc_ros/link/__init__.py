@@ -19,7 +19,23 @@ from .keyrate import asymptotic_max_distance, asymptotic_rate, optimal_signal
 from .model import IDEAL, Intensities, LinkModel
 from .profiles import LinkProfile, load_profile, load_profiles
 
-__all__ = ["BlockResult", "CopyArrival", "FiniteKeyParameters", "IDEAL", "Intensities", "LinkModel", "LinkProfile",
-           "asymptotic_max_distance", "asymptotic_rate", "block_rng", "copy_arrival", "expected_copy",
-           "finite_key_rate", "load_profile", "load_profiles", "optimal_signal", "sample_pair",
-           "simulate_block"]
+__all__ = [
+           "IDEAL",
+           "BlockResult",
+           "CopyArrival",
+           "FiniteKeyParameters",
+           "Intensities",
+           "LinkModel",
+           "LinkProfile",
+           "asymptotic_max_distance",
+           "asymptotic_rate",
+           "block_rng",
+           "copy_arrival",
+           "expected_copy",
+           "finite_key_rate",
+           "load_profile",
+           "load_profiles",
+           "optimal_signal",
+           "sample_pair",
+           "simulate_block",
+]

@@ -43,8 +43,8 @@ from __future__ import annotations
 import itertools
 import math
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -156,7 +156,7 @@ def arrival_patterns(probabilities: Sequence[float]) -> list[tuple[tuple[bool, .
     """Every pattern of d independent arrivals with its probability (2^d of them; those of probability 0 left out)."""
     out = []
     for pattern in itertools.product((True, False), repeat=len(probabilities)):
-        weight = float(np.prod([p if got else 1.0 - p for got, p in zip(pattern, probabilities)]))
+        weight = float(np.prod([p if got else 1.0 - p for got, p in zip(pattern, probabilities, strict=True)]))
         if weight > 0.0:
             out.append((pattern, weight))
     return out

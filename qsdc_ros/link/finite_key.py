@@ -157,12 +157,14 @@ def expected_counts(model: LinkModel, params: FiniteKeyParameters, pulses: float
     errors = [model.error_gain(k) for k in params.levels(model)]
     scale = 1.0 if math.isinf(pulses) else float(pulses)
     per = [scale * p for p in params.probabilities]
-    return Counts(pulses, tuple(w * qx * g for w, g in zip(per, gains)), tuple(w * qx * e for w, e in zip(per, errors)),
-                  tuple(w * qz * g for w, g in zip(per, gains)), tuple(w * qz * e for w, e in zip(per, errors)))
+    def weighted(basis: float, values) -> tuple:
+        return tuple(w * basis * v for w, v in zip(per, values, strict=True))
+
+    return Counts(pulses, weighted(qx, gains), weighted(qx, errors), weighted(qz, gains), weighted(qz, errors))
 
 
 def _tau(levels, probabilities, n: int) -> float:
-    return sum(p * math.exp(-k) * k ** n / math.factorial(n) for k, p in zip(levels, probabilities))
+    return sum(p * math.exp(-k) * k ** n / math.factorial(n) for k, p in zip(levels, probabilities, strict=True))
 
 
 def _bounded(counts, levels, probabilities, deviation: float, sign: int) -> list[float]:
@@ -172,7 +174,7 @@ def _bounded(counts, levels, probabilities, deviation: float, sign: int) -> list
     bound max(0, n - deviation) holds with the same probability (Lim et al. do not write it).
     """
     return [math.exp(k) / p * max(0.0, n + sign * deviation) if p > 0.0 else math.inf
-            for n, k, p in zip(counts, levels, probabilities)]
+            for n, k, p in zip(counts, levels, probabilities, strict=True)]
 
 
 def _vacuum_and_single(n, levels, probabilities, deviation: float) -> tuple[float, float]:

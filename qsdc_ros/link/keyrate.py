@@ -24,8 +24,8 @@ The maximum distance does not depend on q; f_EC and e_det decide it.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 from scipy.optimize import brentq, minimize_scalar
 

@@ -119,7 +119,7 @@ class LinkModel:
             raise ValueError(f"ec_efficiency is at least 1 (the Shannon limit), got {self.ec_efficiency}")
 
     # --- the link ------------------------------------------------------------
-    def at(self, length_km: float) -> "LinkModel":
+    def at(self, length_km: float) -> LinkModel:
         """The same hardware over ``length_km`` (km) of fiber."""
         return replace(self, length_km=float(length_km))
 

@@ -10,8 +10,8 @@ without this module, bit for bit.
 
 from __future__ import annotations
 
-from functools import lru_cache
-from typing import Iterable, Mapping
+from collections.abc import Iterable, Mapping
+from functools import cache
 
 from ..schema.settings import RunSettings
 from .arrivals import CopyArrival, copy_arrival
@@ -19,7 +19,7 @@ from .model import LinkModel
 from .profiles import LinkProfile, load_profile
 
 
-@lru_cache(maxsize=None)
+@cache
 def _profile(name: str) -> LinkProfile:
     return load_profile(name)
 

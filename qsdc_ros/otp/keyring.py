@@ -11,7 +11,7 @@ asks the stream mode's :class:`~qsdc_ros.security.link_keys.LinkKeys` (``usable`
 
 from __future__ import annotations
 
-from typing import Callable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 
 from ..schema.errors import ScenarioError
 from ..schema.graph import neighbours

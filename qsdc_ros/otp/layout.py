@@ -83,7 +83,7 @@ class OtpLayout:
         Copies per step on the link (:func:`copies_per_step`).
     """
 
-    __slots__ = ("check_threshold", "check_bits", "theta_bits", "phase_bits", "pad_bits", "bits")
+    __slots__ = ("bits", "check_bits", "check_threshold", "pad_bits", "phase_bits", "theta_bits")
 
     def __init__(self, check_fraction: float, copies: int):
         if not 0.0 <= check_fraction < 1.0:

@@ -23,8 +23,9 @@ from __future__ import annotations
 import hashlib
 import logging
 from collections import deque
+from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Iterator, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
@@ -99,7 +100,7 @@ class BlockBits:
     """The bits of one block, drawn from :func:`pool_rng` in chunks as they are taken, or the block's own final
     key when it has one (bit k of the block is bit k % 8 of byte k // 8)."""
 
-    __slots__ = ("block", "size", "_seed", "_rng", "_bytes")
+    __slots__ = ("_bytes", "_rng", "_seed", "block", "size")
 
     def __init__(self, seed: int, source: int, destination: int, block: int, size: int, key: bytes | None = None):
         self.block, self.size = block, int(size)

@@ -12,7 +12,8 @@ from __future__ import annotations
 from ..security.link_keys import LinkDraw
 from .layout import OtpLayout
 from .pool import KeyPool, PoolEmpty
-from .wegman_carter import KEY_BITS, PRIME, tag as wc_tag
+from .wegman_carter import KEY_BITS, PRIME
+from .wegman_carter import tag as wc_tag
 
 #: steps a stream keeps its draws for after it has moved past them (tags of late or replayed packets)
 KEEP_STEPS = 256

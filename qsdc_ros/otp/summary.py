@@ -8,7 +8,7 @@ ROS plant writes) give the same.
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from ..schema.graph import neighbours
 from .keyring import OtpLinkKeys, otp_link_keys

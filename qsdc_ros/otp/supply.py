@@ -18,9 +18,9 @@ pulses, so it suits slow clocks (gys: 10^6 pulses are 0.5 s of source time).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Mapping
 from dataclasses import replace
 from functools import lru_cache
-from typing import Iterator, Mapping
 
 import numpy as np
 

@@ -10,15 +10,30 @@ from dataclasses import dataclass
 from ..control.registry import controller_kind
 from ..engine.factory import UnsupportedController, build_plant, check_controller
 from ..scenario.loader import load_scenario
-from ..security.keystore import Keystore
 from ..schema.errors import ScenarioError
 from ..schema.graph import parse_links
 from ..schema.quantities import parse_number
 from ..schema.reader import id_ranges
-from .model import (ATTACKS, DISCOVERY, EXECUTORS, INTERCEPT_ATTACKERS, HostSpec, Link, LockstepSettings, NodeSpec,
-                    PlanError, ProcessSpec, RosSettings, RunPlan, TopicSpec, parse_foxglove)
+from ..security.keystore import Keystore
+from .model import (
+    ATTACKS,
+    DISCOVERY,
+    EXECUTORS,
+    INTERCEPT_ATTACKERS,
+    HostSpec,
+    Link,
+    LockstepSettings,
+    NodeSpec,
+    PlanError,
+    ProcessSpec,
+    RosSettings,
+    RunPlan,
+    TopicSpec,
+    parse_foxglove,
+)
 from .options import DEFAULTS, PlanOptions
 from .topics import MESSAGE_TYPES, TYPES_OF_KIND, RunShape, instances, members
+
 #: the recording (a rosbag2 bag directory, relative to the output folder) each recorder role writes
 FILES = {"eavesdropper": "eve", "recorder": "run"}
 
@@ -32,7 +47,7 @@ class Attack:
     value: float | None = None
 
     @classmethod
-    def parse(cls, text: str) -> "Attack":
+    def parse(cls, text: str) -> Attack:
         """``forge:1>2:0.3`` or ``replay:1>2:50``; ValueError naming the form otherwise."""
         parts = text.split(":")
         if len(parts) not in (2, 3) or parts[0] not in ATTACKS or ">" not in parts[1]:

@@ -58,7 +58,7 @@ class Link:
         return f"{self.source}>{self.destination}"
 
     @classmethod
-    def parse(cls, text: str) -> "Link":
+    def parse(cls, text: str) -> Link:
         """``"1>2"`` -> Link(1, 2); ValueError otherwise."""
         try:
             i, j = (int(x) for x in str(text).split(">"))
@@ -316,7 +316,7 @@ class RunPlan:
         """The plan's scenario with the plan's settings applied (as every process of the run loads it)."""
         return load_scenario(self.scenario, self.settings)
 
-    def with_ros(self, **changes) -> "RunPlan":
+    def with_ros(self, **changes) -> RunPlan:
         """A copy with ROS settings changed (e.g. the domain id a launcher chose)."""
         return replace(self, ros=replace(self.ros, **changes))
 

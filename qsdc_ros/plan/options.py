@@ -4,8 +4,8 @@ file leaves out. No ROS."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
-from typing import Sequence
 
 
 @dataclass(frozen=True)
@@ -95,7 +95,7 @@ class PlanOptions:
     output: str | None = None
     run_id: str | None = None
 
-    def with_changes(self, **changes) -> "PlanOptions":
+    def with_changes(self, **changes) -> PlanOptions:
         """A copy with ``changes`` (field name -> value); TypeError naming an unknown field."""
         unknown = sorted(set(changes) - {f.name for f in fields(self)})
         if unknown:

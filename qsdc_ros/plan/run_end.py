@@ -36,7 +36,7 @@ class RunEnd:
                            "lost": list(self.lost)})
 
     @classmethod
-    def loads(cls, text: str) -> "RunEnd":
+    def loads(cls, text: str) -> RunEnd:
         """Read a run end; ValueError for text that is not one."""
         try:
             data = json.loads(text)

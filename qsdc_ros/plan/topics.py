@@ -14,8 +14,8 @@ of a run it names for one topic; a condition is a key of :data:`CONDITIONS`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 #: the QoS profiles a topic's writers may offer (recorders read keep-all whatever the topic's profile)
 QOS_NAMES = ("lockstep", "latched")

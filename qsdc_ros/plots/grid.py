@@ -38,7 +38,7 @@ def plot_grid_run(result, outdir: Path) -> list[Path]:
     value_names = [f"{lab['value'][0]}_{i}" for i in ids]
     share_names = [f"{lab['share'][0]}_{i}" for i in ids]
     if len(ids) <= LINES_UP_TO:
-        for i, value, share in zip(ids, value_names, share_names):
+        for i, value, share in zip(ids, value_names, share_names, strict=True):
             ax_v.plot(t, result.columns[value], lw=1)
             ax_s.plot(t, result.columns[share], lw=1, label=f"DER {i}")
         ax_s.legend(fontsize=6, ncol=3, loc="best")
@@ -66,7 +66,7 @@ def plot_grid_run(result, outdir: Path) -> list[Path]:
         centre = event_time(result.scenario.spec.events[0]) if result.scenario.spec.events else tt[len(tt) // 2]
         window = (tt >= centre - 0.3) & (tt <= centre + 0.3)
         bloch = result.telemetry.reduce([f"bloch_{a}_{der}" for a in "xyz"], lambda block: block)
-        for k, (axis, color) in enumerate(zip("xyz", ("C0", "C1", "C2"))):
+        for k, (axis, color) in enumerate(zip("xyz", ("C0", "C1", "C2"), strict=True)):
             ax_b.plot(tt[window], bloch[window, k], ".-", ms=3, lw=0.6,
                       color=color, label=f"$\\langle\\sigma_{axis}\\rangle$")
         ax_b.set(xlabel="t (s)", ylabel="Bloch component", ylim=(-1.05, 1.05),

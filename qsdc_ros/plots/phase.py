@@ -24,9 +24,9 @@ def plot_phase_run(result, outdir: Path) -> list[Path]:
     ax, ax_err = axes[0]
     names = [f"phi_{i}" for i in ids]
     if len(ids) <= LINES_UP_TO:
-        for i, name in zip(ids, names):
+        for i, name in zip(ids, names, strict=True):
             ax.plot(t, result.columns[name], label=f"$\\phi_{i}$")
-        for i, name in zip(ids, names):
+        for i, name in zip(ids, names, strict=True):
             err = np.abs(result.columns[name] - target)
             ax_err.semilogy(t, np.maximum(err, 1e-16), label=f"node {i}")
     else:
@@ -67,7 +67,7 @@ def plot_bloch(result, path: Path) -> Path:
     stride = max(1, len(result.telemetry["step"]) // 200)
     names = [f"bloch_{a}_{i}" for i in ids for a in "xyz"]
     bloch = result.telemetry.reduce(names, lambda block: block)[::stride]  # one pass over a long run
-    for k, i in enumerate(ids):
+    for k, _i in enumerate(ids):
         sphere.add_points([bloch[:, 3 * k + a] for a in range(3)], colors=colors[k % len(colors)])
     sphere.render()
     ax.set_title(f"{result.scenario.name} ({result.controller}): qubit states")

@@ -6,7 +6,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
 
 def new_figure(rows: int = 1, cols: int = 1, width: float = 7.0, height: float = 3.6, **kwargs):

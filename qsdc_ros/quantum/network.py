@@ -7,7 +7,7 @@ operators that touch i, i.e. on node i's local register.
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 

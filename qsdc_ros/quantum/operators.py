@@ -7,8 +7,8 @@ The per-step hot path does not use them (see :mod:`qsdc_ros.quantum.register`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from functools import reduce
-from typing import Sequence
 
 import numpy as np
 

@@ -17,7 +17,7 @@ the 2^(d+1)-dimensional density matrix. :meth:`LocalRegister.dense_state` and
 from __future__ import annotations
 
 import cmath
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 from scipy.linalg import expm
@@ -130,7 +130,7 @@ class LocalRegister:
         # entries by phases and swaps only move whole factors.
         d = len(self.copies)
         k = self.jump_count
-        stack = np.stack([self.own] + self.copies)  # (d+1, 2, 2)
+        stack = np.stack([self.own, *self.copies])  # (d+1, 2, 2)
         gen = -np.eye(d + 1, dtype=complex)
         gen[0, 1:] = 1.0
         gen[1:, 0] = 1.0
@@ -148,7 +148,7 @@ class LocalRegister:
     # --- dense picture, for checks and reference solvers -------------------
     def dense_state(self) -> np.ndarray:
         """The register's full 2^(d+1)-dimensional density matrix (own qubit leftmost)."""
-        return kron_all([self.own] + self.copies)
+        return kron_all([self.own, *self.copies])
 
     def jump_operators(self, rotation: float) -> list[np.ndarray]:
         """Dense unitary jump operators: Rz(rotation) on position 0, then S_0j for j = 1..d."""

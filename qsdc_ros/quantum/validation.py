@@ -7,7 +7,7 @@ message, so a receiver can log and count rejections by reason.
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

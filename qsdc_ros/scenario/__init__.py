@@ -8,4 +8,4 @@ from ..schema.errors import ScenarioError
 from . import kinds  # noqa: F401  (registers the built-in kinds)
 from .loader import Scenario, available_scenarios, load_scenario
 
-__all__ = ["ScenarioError", "Scenario", "available_scenarios", "load_scenario"]
+__all__ = ["Scenario", "ScenarioError", "available_scenarios", "load_scenario"]

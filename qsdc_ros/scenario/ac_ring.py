@@ -109,11 +109,11 @@ def ring_blocks(params: AcParameters) -> list[MicrogridBlock]:
         ga, gb = bus_group[line.a], bus_group[line.b]
         values = (line.resistance, line.inductance)
         if ga == gb:
-            lines[ga].append((bus_pos[line.a], bus_pos[line.b]) + values)
+            lines[ga].append((bus_pos[line.a], bus_pos[line.b], *values))
         elif following[ga] == gb:
-            ties[ga].append((bus_pos[line.a], bus_pos[line.b]) + values)
+            ties[ga].append((bus_pos[line.a], bus_pos[line.b], *values))
         elif following[gb] == ga:
-            ties[gb].append((bus_pos[line.b], bus_pos[line.a]) + values)
+            ties[gb].append((bus_pos[line.b], bus_pos[line.a], *values))
         else:
             raise _error(params, f"lines[{k}]", f"line {line.a}-{line.b} joins microgrids {ga} and {gb}, "
                                                 "which are not neighbours on the ring")

@@ -11,9 +11,10 @@ with the kind's own), which every reader takes as attributes.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping, NamedTuple
+from typing import Any, NamedTuple
 
 import yaml
 
@@ -232,7 +233,7 @@ def load_scenario(name_or_path: str, overrides: Mapping[str, str] | None = None)
     # warned from this line, not the caller's: Python shows a warning once per line and text, so a command that
     # loads the scenario again (a sweep, a ROS run's plan) says it once
     for note in scenario.notes:
-        warnings.warn(note, SettingWithoutEffect)
+        warnings.warn(note, SettingWithoutEffect, stacklevel=1)
     return scenario
 
 

@@ -688,5 +688,17 @@ def import_network(network: str, out: Path) -> tuple[Island, Path, Path]:
     return grid, scenario, params
 
 
-__all__ = ["NETWORKS", "ImportRefused", "Island", "load_network", "island", "communication", "events",
-           "parameter_text", "scenario_text", "report", "write", "import_network"]
+__all__ = [
+    "NETWORKS",
+    "ImportRefused",
+    "Island",
+    "communication",
+    "events",
+    "import_network",
+    "island",
+    "load_network",
+    "parameter_text",
+    "report",
+    "scenario_text",
+    "write",
+]

@@ -7,8 +7,9 @@ so a broken file always gives one clear message.
 from __future__ import annotations
 
 import functools
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 import yaml
 
@@ -86,7 +87,7 @@ def id_ranges(ids: Iterable[int]) -> str:
     """Ids for a one-line message, runs of consecutive ids shortened: [1, 2, 3, 7] -> '1-3, 7'."""
     out, ids = [], sorted(ids)
     start = prev = None
-    for i in ids + [None]:
+    for i in [*ids, None]:
         if start is not None and i == prev + 1:
             prev = i
             continue
@@ -180,7 +181,7 @@ class Section:
             raise self.error(name, f"{value!r} is not one of {', '.join(choices)}")
         return value
 
-    def section(self, name, default: Any = _MISSING) -> "Section":
+    def section(self, name, default: Any = _MISSING) -> Section:
         """The mapping ``name`` as a Section of its own."""
         return Section(self.raw(name, default), self.source, self.key(name))
 
@@ -193,7 +194,7 @@ class Section:
             raise self.error(name, f"expected a list, got {type(value).__name__}")
         return value
 
-    def sections(self, name) -> list["Section"]:
+    def sections(self, name) -> list[Section]:
         """Each mapping of the list ``name`` as a Section."""
         return [Section(item, self.source, f"{self.key(name)}[{k}]") for k, item in enumerate(self.items(name))]
 

@@ -18,14 +18,16 @@ from __future__ import annotations
 import difflib
 import re
 import textwrap
+from collections.abc import Callable, Mapping
 from dataclasses import MISSING, Field, dataclass, field, fields
-from typing import Any, Callable, Mapping, TypeVar
+from typing import Any, TypeVar
 
 from ..quantum.register import INTEGRATORS
 from .errors import ScenarioError
 from .params import PARAMS_DIR
 from .quantities import CANONICAL, QuantityError, parse_quantity
-from .reader import MISSING as REQUIRED, Section, load_yaml
+from .reader import MISSING as REQUIRED
+from .reader import Section, load_yaml
 
 LINK_KEY_SOURCES = ("pre-shared", "bb84")
 #: how qsdc-keyed spends its keys: a stream expanded from the link secret, or one-time pads from a key pool per link
@@ -385,7 +387,7 @@ class RunSettings(Settings):
     @property
     def n_steps(self) -> int:
         """Number of control steps, round(t_end / dt) (1 to :data:`MAX_STEPS`, as :meth:`check` makes sure)."""
-        return int(round(self.t_end / self.dt))
+        return round(self.t_end / self.dt)
 
     def check(self, culprit: Culprit, applied: Mapping[str, Any]) -> None:
         """Refuse a dt or t_end that is not > 0 s, or that makes fewer than 1 or more than :data:`MAX_STEPS` steps

@@ -104,7 +104,7 @@ class ClassicalMessage:
                 "payload": self.payload}
         return b"qsdc bb84 " + json.dumps(body, sort_keys=True, separators=(",", ":")).encode()
 
-    def sign(self, key: bytes) -> "ClassicalMessage":
+    def sign(self, key: bytes) -> ClassicalMessage:
         """Set the tag under ``key``; returns self."""
         self.tag = hmac.new(key, self.signed_bytes(), hashlib.sha256).digest()
         return self

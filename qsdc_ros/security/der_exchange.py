@@ -34,7 +34,7 @@ outcomes are drawn per batch, so arrival order does not matter.
 from __future__ import annotations
 
 import math
-from typing import Iterable
+from collections.abc import Iterable
 
 from ..quantum.validation import DensityMatrixError, validate_qubit_batch
 from .bb84 import Bb84Alice, Bb84Bob, Bb84Config, Bb84Result

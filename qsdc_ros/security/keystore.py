@@ -48,7 +48,7 @@ class Keystore:
         return hmac.compare_digest(self.tag(source, destination, data), bytes(tag))
 
     @classmethod
-    def load(cls, path) -> "Keystore":
+    def load(cls, path) -> Keystore:
         """Read a keystore file (``links: {"i>j": hex key}``, keys of at least 16 bytes).
 
         Raises
@@ -76,7 +76,7 @@ class Keystore:
         return cls(keys, str(path))
 
     @classmethod
-    def generate(cls, edges) -> "Keystore":
+    def generate(cls, edges) -> Keystore:
         """Fresh random 32-byte keys (``secrets``) for both directions of every edge in ``edges``."""
         keys = {}
         for i, j in edges:

@@ -26,7 +26,8 @@ import hashlib
 import hmac
 import math
 import struct
-from typing import Iterable, Mapping, NamedTuple
+from collections.abc import Iterable, Mapping
+from typing import NamedTuple
 
 from .keystore import Keystore
 
@@ -64,7 +65,7 @@ class LinkKeyStream:
         Probability f in [0, 1) that a step is a check step (dimensionless).
     """
 
-    __slots__ = ("_key", "check_fraction", "_last")
+    __slots__ = ("_key", "_last", "check_fraction")
 
     def __init__(self, secret: bytes, check_fraction: float = 0.0):
         if not 0.0 <= check_fraction < 1.0:
@@ -106,7 +107,7 @@ class LinkKeys:
         self.origin = origin
 
     @classmethod
-    def pre_shared(cls, key_seed: int, edges: Iterable[tuple[int, int]]) -> "LinkKeys":
+    def pre_shared(cls, key_seed: int, edges: Iterable[tuple[int, int]]) -> LinkKeys:
         """Secrets SHA-256("qsdc link secret", key_seed, i, j) for both directions of every edge (simulation only)."""
         secrets = {}
         for i, j in edges:
@@ -115,7 +116,7 @@ class LinkKeys:
         return cls(secrets, origin=f"key_seed {key_seed}")
 
     @classmethod
-    def from_keystore(cls, keystore: Keystore) -> "LinkKeys":
+    def from_keystore(cls, keystore: Keystore) -> LinkKeys:
         """The keystore's per-link keys as link secrets (streams and tags then derive from them)."""
         return cls(keystore.keys, origin=keystore.source)
 

@@ -74,7 +74,7 @@ class Cascade:
     def answers(self, parities: np.ndarray) -> None:
         """Take the sender's parities of the asked halves: keep the half holding the error of each span."""
         kept = []
-        for (k, s, e, whole), theirs in zip(self.spans, parities):
+        for (k, s, e, whole), theirs in zip(self.spans, parities, strict=True):
             m = (s + e) // 2
             if self._parity(k, s, m) != theirs:
                 kept.append([k, s, m, int(theirs)])
@@ -101,7 +101,7 @@ class Cascade:
                     touched.add(q)
                     if self._parity(q, a, b) == theirs:
                         self.spans.remove(span)
-            for q, (order, inverse, block, parities) in enumerate(self.passes):
+            for q, (_order, inverse, block, parities) in enumerate(self.passes):
                 if q in touched:
                     continue
                 b = int(inverse[position]) // block

@@ -145,7 +145,7 @@ class CusumMonitor:
     design : CusumDesign
     """
 
-    __slots__ = ("design", "statistic", "copies", "failures", "alarmed")
+    __slots__ = ("alarmed", "copies", "design", "failures", "statistic")
 
     def __init__(self, design: CusumDesign):
         self.design = design

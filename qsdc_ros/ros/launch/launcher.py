@@ -14,6 +14,7 @@ the PIDs of a run are listed in ``DIR/logs/pids.txt``.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import os
 import queue
@@ -134,7 +135,7 @@ class RosRun:
         self.restart(self.process_of_der(der_id))
 
     def _spawn(self, process: str, resume: bool = False) -> None:
-        log = open(self.logs / f"{process}.log", "a")
+        log = open(self.logs / f"{process}.log", "a")  # noqa: SIM115 (the child's stderr; its pump thread closes it)
         cmd = [sys.executable, "-m", "qsdc_ros.ros.nodes.process", "--plan", str(self.plan_path), "--name", process,
                "--out", str(self.outdir)] + (["--resume"] if resume else [])
         # every process's stdout is read: the plant's progress and run end, and on a host without the plant the
@@ -203,10 +204,8 @@ class RosRun:
     def _signal_and_wait(self, names, grace_s: float = STOP_GRACE_S) -> None:
         procs = [(n, p) for n, p in self.children.items() if n in names and p.poll() is None]
         for _, proc in procs:
-            try:
+            with contextlib.suppress(ProcessLookupError):
                 proc.send_signal(signal.SIGINT)
-            except ProcessLookupError:
-                pass
         deadline = time.monotonic() + grace_s
         for _, proc in procs:
             try:

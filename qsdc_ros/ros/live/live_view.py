@@ -52,7 +52,7 @@ class LiveView:
         self.context = foxglove.Context()
         try:
             self.server = foxglove.start_server(name=name, host=host, port=int(port), context=self.context)
-        except Exception as exc:  # noqa: BLE001 - the SDK raises its own error types for a bind failure
+        except Exception as exc:
             raise ValueError(f"--foxglove: cannot serve on {address}: {exc}") from None
         schemas = {t: foxglove.Schema(name=t, encoding="ros2msg", data=message_definition(t).encode())
                    for t in {type_name for _, type_name in topics}}

@@ -24,8 +24,8 @@ from dataclasses import dataclass
 
 from ...control.registry import names as controller_names
 from ...plan import PlanError, RunPlan, build_plan, load_plan
-from ...schema.errors import one_line
 from ...scenario.loader import parse_assignments
+from ...schema.errors import one_line
 
 EXIT_USAGE = 2
 #: the run id of plans built for nodes started by hand (they must agree without a plan file)

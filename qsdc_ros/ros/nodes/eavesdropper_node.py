@@ -17,9 +17,9 @@ from __future__ import annotations
 from qsdc_msgs.msg import ChannelPacket
 from rclpy.serialization import deserialize_message
 
+from ...eve.intercept_resend import ATTACKERS, Bb84InterceptResend
 from ...plan.model import RunPlan
 from ...security.der_exchange import ExchangeRejected
-from ...eve.intercept_resend import ATTACKERS, Bb84InterceptResend
 from ..transport import bb84_codec, codec
 from .command import parse
 from .hosting import host
@@ -88,7 +88,7 @@ class EavesdropperNode(RecorderNode):
         try:
             msg = deserialize_message(data, ChannelPacket)
             pair = codec.decode_channel_packet(msg)
-        except Exception:  # noqa: BLE001 - Eve forwards what she cannot read unchanged
+        except Exception:
             self.forward_pubs[topic].publish(data)
             return
         out = self.interceptor(int(msg.step), int(msg.source_der), int(msg.destination_der), pair)

@@ -67,7 +67,7 @@ class ForgerNode(PlanNode):
         self.create_timer(0.05, self.check_ready)
 
     @classmethod
-    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario, resume: bool = False) -> "ForgerNode":
+    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario, resume: bool = False) -> ForgerNode:
         """The forger ``name`` of ``plan`` (it needs neither the output folder nor the scenario)."""
         return cls(context, plan, name)
 

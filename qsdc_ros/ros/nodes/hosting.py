@@ -16,16 +16,23 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 from ...engine.factory import UnsupportedController
 from ...plan.model import STOP_STAGE
 from ...scenario import ScenarioError
 from ..transport.discovery import discovery_environment
 from .command import NodeCommand
-from .runtime import (StopFlag, init_context, make_executor, shutdown, spin_until_quiet, start_releasing_memory,
-                      wait_for_acks)
+from .runtime import (
+    StopFlag,
+    init_context,
+    make_executor,
+    shutdown,
+    spin_until_quiet,
+    start_releasing_memory,
+    wait_for_acks,
+)
 from .stdout_lines import PLANT_GONE, PLANT_HEARD, RUN_END_PREFIX, print_progress
 
 EXIT_CONFIG = 2
@@ -142,8 +149,8 @@ def finish(executor, nodes) -> None:
     for stage in sorted({STOP_STAGE[n.spec.role] for n in nodes}):
         group = [n for n in nodes if STOP_STAGE[n.spec.role] == stage]
         quiet, limit = max(n.QUIET_S for n in group), max(n.DRAIN_LIMIT_S for n in group)
-        if not spin_until_quiet(executor, lambda: max(n.last_activity() for n in group), quiet, limit,
-                                busy=lambda: any(n.busy() for n in group)):
+        if not spin_until_quiet(executor, lambda group=group: max(n.last_activity() for n in group), quiet, limit,
+                                busy=lambda group=group: any(n.busy() for n in group)):
             for n in group:
                 n.get_logger().warning(f"still receiving after {limit:g} s of shutdown; going anyway")
         # every node's complete counts first: a final status may wait a writer's heartbeat period (3 s) for its

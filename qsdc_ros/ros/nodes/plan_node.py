@@ -35,6 +35,7 @@ from ..transport.qos import NEWEST, PROFILES, READER_PROFILES, RECORDING
 from .diagnostics import Diagnostics, Status
 from .runtime import LIGHT_NODE, unmatched
 
+
 class PlanNode(LifecycleNode):
     """Base of every qsdc_ros node: its endpoints from ``plan``, its readiness from their matches, its lifecycle.
 
@@ -73,7 +74,7 @@ class PlanNode(LifecycleNode):
             self.diagnostics = Diagnostics(self, self.publisher(diagnostics[0]))
 
     @classmethod
-    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario, resume: bool = False) -> "PlanNode":
+    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario, resume: bool = False) -> PlanNode:
         """The node ``name`` of ``plan`` as a process hosts it: ``out_dir`` is the run's output folder (or None),
         ``scenario`` the plan's, already loaded; ``resume`` when its process is restarted in a run (recorders
         then add to their bags)."""
@@ -164,7 +165,7 @@ class PlanNode(LifecycleNode):
         loaded machine."""
         publishers = self.lockstep_publishers()
         if self.diagnostics is not None:
-            publishers = publishers + [self.diagnostics.publisher]
+            publishers = [*publishers, self.diagnostics.publisher]
         return publishers
 
     def report(self) -> None:

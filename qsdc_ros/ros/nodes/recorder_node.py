@@ -99,7 +99,7 @@ class RecorderNode(PlanNode):
         self.create_timer(0.05, self.check_ready)
 
     @classmethod
-    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario, resume: bool = False) -> "RecorderNode":
+    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario, resume: bool = False) -> RecorderNode:
         """The recorder ``name`` of ``plan``, writing its bag into the run's output folder ``out_dir`` (adding a
         file to it with ``resume``)."""
         if out_dir is None:
@@ -112,7 +112,7 @@ class RecorderNode(PlanNode):
         if topic == self._status_topic:
             try:
                 msg = deserialize_message(data, self._status_type)
-            except Exception:  # noqa: BLE001 - rclpy's RMWError: bytes that are not one; it says nothing then
+            except Exception:
                 return
             self.take_statuses(msg)
 

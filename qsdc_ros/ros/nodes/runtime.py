@@ -7,7 +7,7 @@ import ctypes.util
 import signal
 import threading
 import time
-from typing import Callable
+from collections.abc import Callable
 
 import rclpy
 from rclpy.context import Context

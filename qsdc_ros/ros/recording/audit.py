@@ -29,12 +29,13 @@ plot`` and ``qsdc bench ros`` on the bags read back, and the chaos harness's pac
 from __future__ import annotations
 
 import bisect
+import contextlib
 import json
 import math
 import re
 from array import array
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import Callable, Iterable
 
 import numpy as np
 
@@ -95,7 +96,7 @@ class StepRanges:
         self.ranges = merged
 
     @classmethod
-    def of(cls, steps: Iterable[int]) -> "StepRanges":
+    def of(cls, steps: Iterable[int]) -> StepRanges:
         """The ranges of the steps in ``steps`` (any order, repeats allowed)."""
         out = cls()
         for k in sorted(set(int(s) for s in steps)):
@@ -103,7 +104,7 @@ class StepRanges:
         return out
 
     @classmethod
-    def parse(cls, text: str) -> "StepRanges":
+    def parse(cls, text: str) -> StepRanges:
         """The ranges :meth:`text` wrote (``""`` is none); ValueError for anything else."""
         pairs = []
         for part in filter(None, (p.strip() for p in str(text).split(","))):
@@ -146,10 +147,10 @@ class StepRanges:
         else:
             ranges.insert(i, [step, step])
 
-    def union(self, other: "StepRanges") -> "StepRanges":
+    def union(self, other: StepRanges) -> StepRanges:
         return StepRanges(self.ranges + other.ranges)
 
-    def difference(self, other: "StepRanges") -> "StepRanges":
+    def difference(self, other: StepRanges) -> StepRanges:
         """The steps of this set that ``other`` lacks."""
         out, theirs, j = [], other.ranges, 0
         for a, b in self.ranges:
@@ -254,10 +255,8 @@ class Held:
         read = self.readers.get(topic)
         step = None
         if read is not None:
-            try:
-                step = read(data)
-            except (WireError, ValueError, OverflowError):  # not a message of its type: it proves nothing
-                pass
+            with contextlib.suppress(WireError, ValueError, OverflowError):  # not a message of its type: it proves
+                step = read(data)  # nothing
         self.add(topic, step, log_ns)
 
     def add(self, topic: str, step: int | None, log_ns: int, life: Life | None = None) -> None:
@@ -304,7 +303,7 @@ class Held:
         return steps, np.minimum.accumulate(times[steps][::-1].astype(float))[::-1]
 
     @classmethod
-    def from_times(cls, by_topic: dict[str, dict[int, int]], gaps=()) -> "Held":
+    def from_times(cls, by_topic: dict[str, dict[int, int]], gaps=()) -> Held:
         """What a recording holds, from topic -> {step: log time (ns)} and its recorder's down times ``gaps``
         (:attr:`~.mcap_reader.Recording.gaps`: the last log time of one file, the first of the next): a message
         belongs to the life its log time falls in. The last life counts as closed cleanly."""

@@ -191,7 +191,7 @@ class BagWriter:
                 "message_count": total, "topics_with_message_count": topics,
                 "compression_format": "", "compression_mode": "",
                 "relative_file_paths": [f["path"] for f in self.earlier] + [self.path.name],
-                "files": self.earlier + [{"path": self.path.name,
+                "files": [*self.earlier, {"path": self.path.name,
                                           "starting_time": {"nanoseconds_since_epoch": own_start},
                                           "duration": {"nanoseconds": own_duration}, "message_count": own}],
                 "custom_data": dict(self.audit) if self.audit else None, "ros_distro": ROS_DISTRO}

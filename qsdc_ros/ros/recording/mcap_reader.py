@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import datetime
 import io
+import itertools
 import json
 import os
 import struct
 import warnings
 import zlib
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Iterator
 
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import RecordLengthLimitExceeded
@@ -69,7 +70,7 @@ class _Records:
         self.chunks += 1
         try:
             inner = breakup_chunk(chunk, validate_crc=True)
-        except Exception as exc:  # noqa: BLE001  (a bad checksum, or bytes that do not decompress)
+        except Exception as exc:
             self.problems.append(f"the chunk at byte {offset} is damaged ({exc.__class__.__name__}); its messages "
                                  f"are left out")
             return False
@@ -111,7 +112,7 @@ def _read_indexed(fh, size: int, summary: list) -> _Records:
             fh.seek(record.offset)
             try:
                 out.take(next(StreamReader(io.BytesIO(fh.read(record.length)), skip_magic=True).records))
-            except Exception as exc:  # noqa: BLE001
+            except Exception as exc:
                 out.problems.append(f"its {record.name} metadata at byte {record.offset} is damaged "
                                     f"({exc.__class__.__name__})")
     for index in sorted((r for r in summary if isinstance(r, ChunkIndex)), key=lambda r: r.chunk_start_offset):
@@ -121,7 +122,7 @@ def _read_indexed(fh, size: int, summary: list) -> _Records:
             if data[0] != Opcode.CHUNK or len(data) != index.chunk_length:
                 raise ValueError("not a chunk")
             chunk = Chunk.read(ReadDataStream(io.BytesIO(data[9:])))
-        except Exception as exc:  # noqa: BLE001
+        except Exception as exc:
             out.chunks += 1
             out.problems.append(f"the chunk at byte {index.chunk_start_offset} is damaged "
                                 f"({exc.__class__.__name__}); its messages are left out")
@@ -147,7 +148,7 @@ def _read_stream(fh, size: int) -> _Records:
         try:
             record = next(records)
         # the parser of arbitrary bytes fails in many ways (struct, EOF, UTF-8, MCAP errors): each is damage here
-        except Exception as exc:  # noqa: BLE001
+        except Exception as exc:
             n = len(out.messages) + len(out.loose)
             if offset >= size:
                 out.problems.append(f"ends at byte {size} without a footer (its writer did not finish it); read the "
@@ -251,7 +252,7 @@ class Recording:
             times = [m.log_time for _, m in self.messages[before:]]
             if times:
                 spans.append((file, min(times), max(times)))
-        for (a, _, end), (b, start, _) in zip(spans, spans[1:]):
+        for (a, _, end), (b, start, _) in itertools.pairwise(spans):
             self.gaps.append((end, start))
             self.problems.append(one_line(f"{self.path}: nothing recorded from {clock(end)} to {clock(start)} "
                                           f"({(start - end) / 1e9:.3f} s, between {a.name} and {b.name}: its "
@@ -266,7 +267,7 @@ class Recording:
     def _read(self, file: Path) -> bool:
         """Read one file into the recording; whether it was closed cleanly."""
         try:
-            fh = open(file, "rb")
+            fh = open(file, "rb")  # noqa: SIM115 (the with below; open's own OSError is the one refused here)
         except OSError as exc:
             raise NotARecording(one_line(f"{file}: cannot read the recording: {exc.strerror or exc}")) from None
         with fh:

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
@@ -37,7 +37,7 @@ class SpooledIndexes:
     """
 
     def __init__(self):
-        self._file = tempfile.TemporaryFile(prefix="qsdc-mcap-index-")
+        self._file = tempfile.TemporaryFile(prefix="qsdc-mcap-index-")  # noqa: SIM115 (the spool's life)
         self._builder = RecordBuilder()
         self._count = 0
 
@@ -102,7 +102,7 @@ class RosbagMcapWriter:
 
     def __init__(self, path, topics: list[tuple[str, str]], qos_yaml: str, metadata: dict | None = None):
         self.path = Path(path)
-        self._file = open(self.path, "wb")
+        self._file = open(self.path, "wb")  # noqa: SIM115 (open while recording; close() closes it)
         self._writer = Writer(self._file, compression=CompressionType.ZSTD, chunk_size=512 * 1024)
         self._indexes = spool_chunk_indexes(self._writer)  # memory flat however long the recording
         self._writer.start(profile="ros2", library="qsdc_ros")
@@ -206,7 +206,7 @@ def finish_killed(path, each: Callable[[str, bytes, int], None] | None = None) -
             try:
                 record = next(records)
                 inner = breakup_chunk(record, validate_crc=True) if isinstance(record, Chunk) else [record]
-            except Exception:  # noqa: BLE001  (the record cut off by the kill, or the end)
+            except Exception:
                 break
             if isinstance(record, (DataEnd, Footer)):
                 break

@@ -15,9 +15,9 @@ import numpy as np
 
 from ...control.registry import controller_kind
 from ...engine.factory import build_controller, build_plant
+from ...eve.attacks import AttackReport, LinkTraffic, run_attacks
 from ...metrics import wrap_angle
 from ...schema.graph import parse_links
-from ...eve.attacks import AttackReport, LinkTraffic, run_attacks
 from ...security.link_keys import LinkKeys
 from ..recording.bag_dir import sibling
 from ..recording.mcap_reader import Recording
@@ -143,7 +143,7 @@ def write_report(report: AttackReport, outdir: Path, notes) -> list[Path]:
                               "per_link": {m: {a: r["per_link"] for a, r in att.items()}
                                            for m, att in report.results.items()}}, indent=2) + "\n")
     md.write_text(report.markdown() + ("\n" + "\n".join(f"- {n}" for n in notes) + "\n" if notes else ""))
-    return [js, md] + plot_attack(report, outdir)
+    return [js, md, *plot_attack(report, outdir)]
 
 
-__all__ = ["attack_recordings", "write_report", "load_traffic", "wrap_angle"]
+__all__ = ["attack_recordings", "load_traffic", "wrap_angle", "write_report"]

@@ -80,7 +80,7 @@ def audit_run(path, reports: Reports | None = None, read: Recording | None = Non
             recordings.append(Recording(bag))
     if reports is None:
         reports = next((reports_of(r) for r in recordings if names.DIAGNOSTICS in r.topics()), Reports())
-    return [(bag, audit_recording(r, reports, plan)) for bag, r in zip(bags, recordings)]
+    return [(bag, audit_recording(r, reports, plan)) for bag, r in zip(bags, recordings, strict=True)]
 
 
 def audit_lines(audits: list[tuple[Path, Audit]], most: int = 8) -> list[str]:

@@ -18,8 +18,8 @@ from ...plan import load_plan
 from ...plan import topics as names
 from ...plan.build import FILES
 from ..nodes.diagnostics import ERROR, LEVEL_NAMES, OK, PERIOD_S, STALE, WARN, level_of
-from ..recording.bag_dir import bag_root
 from ..recording.audit import DROPPED, Audit, Reports
+from ..recording.bag_dir import bag_root
 from ..recording.mcap_reader import Recording
 from .bag_audit import audit_lines, audit_run, take_statuses
 
@@ -128,7 +128,7 @@ def read_run(path, audits: bool = True) -> tuple[dict[str, NodeHealth], list[str
                                  f"{node.final_message}"
         node.last_s -= start
         if node.first_problem is not None:
-            node.first_problem = (node.first_problem[0] - start,) + node.first_problem[1:]
+            node.first_problem = (node.first_problem[0] - start, *node.first_problem[1:])
     missing = []
     if plan_path is not None:
         plan = load_plan(plan_path)
@@ -146,7 +146,7 @@ def report(nodes: dict[str, NodeHealth], missing: list[str]) -> tuple[str, bool]
         rows.append((node.name, node.hardware_id, str(node.statuses), LEVEL_NAMES[node.worst_level],
                      LEVEL_NAMES[node.final_level], node.final_message))
     widths = [max(len(r[k]) for r in rows) for k in range(5)]
-    lines = ["  ".join(c.ljust(w) for c, w in zip(r[:5], widths)) + "  " + r[5] for r in rows]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(r[:5], widths, strict=True)) + "  " + r[5] for r in rows]
     for node in nodes.values():
         if node.first_problem is not None:
             at, level, message = node.first_problem

@@ -11,7 +11,6 @@ from ..recording.mcap_reader import Recording
 from ..transport.message_types import message_class
 from ..transport.qos import LOCKSTEP
 
-
 #: longest wait (s) after the last message for every reader's acknowledgement (it returns as soon as they all came)
 ACK_WAIT_S = 30.0
 

@@ -10,8 +10,8 @@ import numpy as np
 
 from ...engine.result import RunResult, TelemetryLog
 from ...plan import topics as topic_names
-from ...schema.errors import one_line
 from ...scenario.loader import SCENARIO_DIR, load_scenario
+from ...schema.errors import one_line
 from ..recording.audit import Reports
 from ..recording.errors import NotARecording
 from ..recording.mcap_reader import Recording

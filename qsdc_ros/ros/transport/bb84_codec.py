@@ -78,7 +78,7 @@ def read(data: bytes, msg_type):
     """Deserialize raw CDR bytes as ``msg_type``; ExchangeRejected ``undecodable`` if they are not one."""
     try:
         return deserialize_message(data, msg_type)
-    except Exception as exc:  # noqa: BLE001 - rclpy raises RMWError (or others) for bytes that are not the type
+    except Exception as exc:
         raise ExchangeRejected("undecodable", f"{type(exc).__name__}: {exc}".strip()) from None
 
 

@@ -30,7 +30,7 @@ class PacketRejected(ValueError):
 
 def stamp_of(t: float) -> Time:
     """A ``builtin_interfaces/Time`` for simulated time ``t`` (s)."""
-    ns = int(round(t * 1e9))
+    ns = round(t * 1e9)
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
@@ -218,7 +218,7 @@ class LinkCodec:
     receiving side ``read(bytes)`` (WireError) and ``check(fields, source, destination)`` (PacketRejected).
     """
 
-    __slots__ = ("prepare", "encode", "fields", "read", "check")
+    __slots__ = ("check", "encode", "fields", "prepare", "read")
 
     def __init__(self, prepare, encode, fields, read, check):
         self.prepare, self.encode, self.fields, self.read, self.check = prepare, encode, fields, read, check

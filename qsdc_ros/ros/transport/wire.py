@@ -27,7 +27,7 @@ _NS = 1_000_000_000
 
 
 def _stamp(t: float) -> tuple[int, int]:
-    ns = int(round(t * 1e9))
+    ns = round(t * 1e9)
     return ns // _NS, ns % _NS
 
 
@@ -47,7 +47,7 @@ _CHANNEL = struct.Struct("<iIQHH" "II4x4d" "I4x4d" "II4d" "I4x4d" "I")
 class Twin:
     """A DensityMatrix as read off the wire: ``dim``, ``real``, ``imag`` (the message's field names)."""
 
-    __slots__ = ("dim", "real", "imag")
+    __slots__ = ("dim", "imag", "real")
 
     def __init__(self, dim, real, imag):
         self.dim, self.real, self.imag = dim, real, imag
@@ -56,7 +56,7 @@ class Twin:
 class Stamp:
     """A builtin_interfaces/Time as read off the wire."""
 
-    __slots__ = ("sec", "nanosec")
+    __slots__ = ("nanosec", "sec")
 
     def __init__(self, sec, nanosec):
         self.sec, self.nanosec = sec, nanosec
@@ -66,7 +66,7 @@ class ChannelFields:
     """A ChannelPacket as read off the wire, with the message's attribute names (so the codec's checks and the
     HMAC read it like a message)."""
 
-    __slots__ = ("stamp", "step", "source_der", "destination_der", "first_twin", "second_twin", "auth_tag")
+    __slots__ = ("auth_tag", "destination_der", "first_twin", "second_twin", "source_der", "stamp", "step")
 
     def __init__(self, stamp, step, source, destination, first, second, tag):
         self.stamp, self.step, self.source_der, self.destination_der = stamp, step, source, destination
@@ -114,7 +114,7 @@ _CLASSICAL = struct.Struct("<iIQHH4xdI")
 class ClassicalFields:
     """A ClassicalPacket as read off the wire, with the message's attribute names."""
 
-    __slots__ = ("stamp", "step", "source_der", "destination_der", "value", "auth_tag")
+    __slots__ = ("auth_tag", "destination_der", "source_der", "stamp", "step", "value")
 
     def __init__(self, stamp, step, source, destination, value, tag):
         self.stamp, self.step, self.source_der, self.destination_der = stamp, step, source, destination
