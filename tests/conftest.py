@@ -114,7 +114,7 @@ def pytest_make_collect_report(collector):
 
 # --- no process left behind --------------------------------------------------------------------------------------
 #: what the processes of a run (qsdc run, qsdc process, qsdc host) and the tests' own child scripts run
-RUN_PROCESS_WORDS = ("qsdc_ros", "ros_channel_publisher.py", "ros_state_watcher.py")
+RUN_PROCESS_WORDS = ("qsdc_ros", "ros_channel_publisher.py", "ros_state_watcher.py", "burst_peers.py")
 LEFT_GRACE_S = deadline(15.0)
 
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from timing import deadline
 
-ROS = Path(__file__).resolve().parent.parent / "qsdc_ros" / "ros"
+ROS = Path(__file__).resolve().parents[2] / "qsdc_ros" / "ros"
 #: the subpackages from the bottom up; one may import from its own and from those of a lower rank
 RANK = {"transport": 0, "recording": 1, "live": 2, "nodes": 3, "launch": 4, "tools": 4}
 #: modules that import where rclpy and the ROS message packages are missing

@@ -20,7 +20,7 @@ import pytest
 from helpers import stop_process
 from timing import deadline
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_both_manifests_are_valid_ros_packages():

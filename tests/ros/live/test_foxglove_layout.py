@@ -11,7 +11,7 @@ from qsdc_ros.plan import build_plan
 from qsdc_ros.ros.live.foxglove_layout import layout, layout_text, message_paths
 from qsdc_ros.scenario import load_scenario
 
-SHIPPED = Path(__file__).resolve().parent.parent / "foxglove" / "qsdc-layout.json"
+SHIPPED = Path(__file__).resolve().parents[3] / "foxglove" / "qsdc-layout.json"
 
 
 def panels_of(tree) -> list[str]:

@@ -30,7 +30,7 @@ pytestmark = pytest.mark.ros
 def test_channel_packet_crosses_processes_unchanged(ros_domain):
     domain_id, env = ros_domain
     seed = 4242
-    child = subprocess.Popen([sys.executable, str(Path(__file__).parent / "ros_channel_publisher.py"),
+    child = subprocess.Popen([sys.executable, str(Path(__file__).parents[2] / "support" / "ros_channel_publisher.py"),
                               str(domain_id), str(seed)], env=env, stdin=subprocess.PIPE)
     try:
         ctx = Context()

@@ -197,7 +197,7 @@ def test_the_cli_says_what_of_a_recording_is_lost_and_still_reads_the_rest(tmp_p
     """``qsdc plot`` of a cut run recording: one warning line per loss on stderr, and the plot of what is intact."""
 
     run = tmp_path / "three-node-qsdc"
-    shutil.copytree(Path(__file__).resolve().parent.parent / "bags" / "three-node-qsdc", run)
+    shutil.copytree(Path(__file__).resolve().parents[3] / "bags" / "three-node-qsdc", run)
     mcap = run / "run" / "run_0.mcap"
     data = mcap.read_bytes()
     mcap.write_bytes(data[:len(data) // 2])

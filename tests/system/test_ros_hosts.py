@@ -178,7 +178,7 @@ class StateLines:
         import threading
 
         self.rows: list[dict] = []
-        script = Path(__file__).resolve().parent / "ros_state_watcher.py"
+        script = Path(__file__).resolve().parents[1] / "support" / "ros_state_watcher.py"
         self.proc = net.popen(host, [sys.executable, str(script), str(domain_id), str(limit_s)],
                               env=ros_env(domain_id), stdout=subprocess.PIPE, text=True)
         self._thread = threading.Thread(target=lambda: [self.rows.append(json.loads(line)) for line in

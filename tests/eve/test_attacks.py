@@ -12,7 +12,7 @@ from qsdc_ros.eve.attacks import LinkTraffic, measure_copies, run_attacks
 from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.security.link_keys import LinkKeys
 
-BAGS = Path(__file__).resolve().parent.parent / "bags"
+BAGS = Path(__file__).resolve().parents[2] / "bags"
 
 
 def synthetic(phi: float, packets: int, theta: str, key_seed: int | None = None, seed: int = 0) -> LinkTraffic:

@@ -25,7 +25,8 @@ from qsdc_ros.ros.transport.udp_sockets import RMEM_MAX, dropped_datagrams, prof
 from helpers import wait_for
 from timing import deadline
 
-SOURCE_TREE = Path(__file__).resolve().parent.parent
+SOURCE_TREE = Path(__file__).resolve().parents[3]
+SUPPORT = SOURCE_TREE / "tests" / "support"  # burst_peers.py, beside the timing.py it imports
 
 
 def test_the_kernel_count_of_dropped_datagrams_is_read_for_the_sockets_this_process_holds():
@@ -116,9 +117,9 @@ class Peer:
 
     def __init__(self, *args):
         env = {k: v for k, v in os.environ.items() if not k.startswith(("FASTRTPS_", "FASTDDS_", "ROS_AUTOMATIC"))}
-        env["PYTHONPATH"] = os.pathsep.join([str(SOURCE_TREE), str(SOURCE_TREE / "tests"),
+        env["PYTHONPATH"] = os.pathsep.join([str(SOURCE_TREE), str(SUPPORT),
                                              *filter(None, [os.environ.get("PYTHONPATH")])])
-        self.proc = subprocess.Popen([sys.executable, str(SOURCE_TREE / "tests" / "burst_peers.py"), *map(str, args)],
+        self.proc = subprocess.Popen([sys.executable, str(SUPPORT / "burst_peers.py"), *map(str, args)],
                                      env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
         self.lines: list[str] = []
         threading.Thread(target=lambda: self.lines.extend(line.strip() for line in self.proc.stdout),

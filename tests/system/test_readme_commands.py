@@ -17,7 +17,7 @@ import pytest
 
 from qsdc_ros.cli import UsageError, build_parser
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 #: the documents whose commands are checked: the README and every page of docs/
 DOCUMENTS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 PLACEHOLDER = re.compile(r"\[|\||\.\.\.|<|…|\b[A-Z][A-Z_]*\b")

@@ -479,7 +479,7 @@ PING_PONG = textwrap.dedent("""
 def test_two_rclpy_processes_on_two_hosts_talk_across_the_relay(tmp_path):
     from qsdc_ros.ros.launch.isolation import free_domain
 
-    python = Path(__file__).resolve().parents[1] / ".venv" / "bin" / "python"
+    python = Path(__file__).resolve().parents[2] / ".venv" / "bin" / "python"
     if not python.exists():
         python = Path(sys.executable)
     script = tmp_path / "ping_pong.py"

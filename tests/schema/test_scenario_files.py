@@ -117,7 +117,7 @@ def test_the_settings_are_one_frozen_typed_dataclass(tmp_path):
 
 def test_no_module_reads_the_settings_by_key_but_their_constructor():
     """``grep -rn 'settings\\[\\|settings.get(' qsdc_ros`` finds nothing outside RunSettings' constructor module."""
-    root = Path(__file__).resolve().parent.parent / "qsdc_ros"
+    root = Path(__file__).resolve().parents[2] / "qsdc_ros"
     read = re.compile(r"settings\[|settings\.get\(")
     found = [f"{path.relative_to(root)}:{n}: {line.strip()}" for path in sorted(root.rglob("*.py"))
              for n, line in enumerate(path.read_text().splitlines(), 1) if read.search(line)]

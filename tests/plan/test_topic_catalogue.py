@@ -10,7 +10,7 @@ import pytest
 
 from qsdc_ros.plan import build_plan, topics
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 #: the pages that name topics
 PAGES = [ROOT / "README.md", ROOT / "bags" / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 #: a topic name in backticks: `/qsdc/...`, `/clock`, `/diagnostics` (with <i>, <j> or DER ids)

@@ -20,7 +20,7 @@ from qsdc_ros.ros.transport.qos import LOCKSTEP
 from qsdc_ros.ros.tools.replay import replay
 
 pytestmark = pytest.mark.ros
-BAG = Path(__file__).resolve().parent.parent / "bags" / "three-node-qsdc" / "eve"
+BAG = Path(__file__).resolve().parents[3] / "bags" / "three-node-qsdc" / "eve"
 TOPIC = "/qsdc/channel/der1_to_der2"
 
 

@@ -10,7 +10,7 @@ import pytest
 
 from qsdc_ros.ros.recording.mcap_reader import Recording
 
-BAGS = Path(__file__).resolve().parent.parent / "bags"
+BAGS = Path(__file__).resolve().parents[3] / "bags"
 SAMPLES = {"three-node-qsdc": ("three-node", 1000, 6),
            "ac-step-load-short-qsdc": (str(BAGS / "ac-step-load-short.yaml"), 600, 40)}
 
