@@ -1,7 +1,8 @@
 """Shared fixtures: seeded random states, an isolated ROS domain per test, in-process and ROS runs computed once per
 session; the skips of the markers (``ros``, ``netns``); and the check that no test leaves a run's process behind.
 
-Helpers the tests call are in helpers.py (tests import them from there, never from this file).
+Helpers the tests call are in support/helpers.py (tests import them from there, never from this file; tests/support/
+is on pytest's pythonpath, so ``from helpers import ...`` works from every folder).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from timing import HEAVY_SLOTS, SLOTS_VARIABLE, deadline, heavy_slot, host_speed
 
 
 def pytest_configure(config):
-    """The suite's host speed and heavy-run slots (tests/timing.py), once, in the controlling process: its xdist
+    """The suite's host speed and heavy-run slots (tests/support/timing.py), once, in the controlling process: its xdist
     workers inherit both through the environment."""
     if not hasattr(config, "workerinput"):
         host_speed_s()
@@ -41,7 +42,7 @@ def pytest_report_header(config):
 
 @pytest.fixture(autouse=True)
 def _heavy_slot(request):
-    """A test marked ``heavy`` holds a heavy-run slot while it runs (tests/timing.py)."""
+    """A test marked ``heavy`` holds a heavy-run slot while it runs (tests/support/timing.py)."""
     if request.node.get_closest_marker("heavy") is None:
         yield
         return
@@ -225,7 +226,7 @@ def three_node_live_run(tmp_path_factory) -> LiveRun:
     """three-node QSDC, a process per node (plant, three DERs, eavesdropper, recorder), paced to the wall clock for
     helpers.LIVE_T_END s and served live (the plan's --foxglove) while a WebSocket client subscribes to everything:
     `qsdc run --plan` of a plan with the patient timeouts. Its bags, /diagnostics and live view are checked in
-    tests/test_ros_native.py, its trajectories, recordings and pacing in tests/test_ros_run.py."""
+    tests/ros/test_ros_native.py, its trajectories, recordings and pacing in tests/ros/launch/test_ros_run.py."""
     from qsdc_ros.plan import build_plan
     from qsdc_ros.ros.live.live_view import free_port
 
@@ -236,7 +237,7 @@ def three_node_live_run(tmp_path_factory) -> LiveRun:
 
 #: how the session's ROS run of the short ac-step-load lays out its 15 DERs: four to a process, so that some links
 #: stay inside a process and others cross between processes (one DER per process: the three-node live run;
-#: everything in one process: the three-node run of tests/test_ros_composition.py)
+#: everything in one process: the three-node run of tests/ros/nodes/test_ros_composition.py)
 SHORT_AC_DERS_PER_PROCESS = 4
 
 
@@ -281,7 +282,7 @@ def composed_ros_runs(request, tmp_path_factory, short_ac_step_load, ring_scenar
         return dict(zip(chosen, ros_runs([runs[name] for name in chosen], return_errors=True)))
 
 
-#: the composed runs of the session that are heavy runs (tests/timing.py): 150 and 153 DERs
+#: the composed runs of the session that are heavy runs (tests/support/timing.py): 150 and 153 DERs
 HEAVY_COMPOSED = ("ring_150_ros", "mv_oberrhein_ros")
 
 
@@ -302,8 +303,8 @@ def _composed(runs: dict, name: str) -> Path:
 @pytest.fixture(scope="session")
 def short_ac_step_load_ros(composed_ros_runs) -> Path:
     """The output folder of the session's ROS run of :func:`short_ac_step_load` (QSDC, eavesdropper and recorder,
-    :data:`SHORT_AC_DERS_PER_PROCESS` DERs to a process). Checked by tests/test_ros_run.py (trajectories) and
-    tests/test_ros_composition.py (layout, recordings)."""
+    :data:`SHORT_AC_DERS_PER_PROCESS` DERs to a process). Checked by tests/ros/launch/test_ros_run.py (trajectories) and
+    tests/ros/nodes/test_ros_composition.py (layout, recordings)."""
     return _composed(composed_ros_runs, "short_ac_step_load_ros")
 
 
@@ -327,7 +328,7 @@ def inproc_run():
 
     With ``traffic`` (the default) the channel traffic is captured (the per-DER path, as over ROS); with
     ``traffic=False`` the capture is None and the run takes the engine's default path, unless the captured run is
-    already at hand (the two give the same trajectories bit for bit: tests/test_batched_engine.py). ``path``
+    already at hand (the two give the same trajectories bit for bit: tests/engine/test_batched_engine.py). ``path``
     (``"batched"`` or ``"per-der"``, with ``traffic=False``) asks for that path of the engine. A run that several
     modules need (the 30 s ac-step-load QSDC run) is asked for with the default, so whichever test comes first
     computes it for all."""
