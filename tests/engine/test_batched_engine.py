@@ -39,7 +39,7 @@ def test_full_runs_equal_the_per_der_path(inproc_run, name):
     # the session's per-DER run (its traffic capture hands every pair on unchanged): the 30 s ac-step-load QSDC
     # run is computed once for this, the attack and the intercept-resend tests
     per_der, _traffic = inproc_run(name, "qsdc")
-    batched = inproc_run(name, "qsdc", traffic=False, path="batched")[0]  # ac-ring's: tests/test_scale_family.py's
+    batched = inproc_run(name, "qsdc", traffic=False, path="batched")[0]  # ac-ring's: scenario/test_scale_family.py's
     assert_same_run(batched, per_der)
     assert batched.metrics == per_der.metrics
 

@@ -63,7 +63,7 @@ def recordings(tmp_path_factory):
     from helpers import ros_runs
 
     root = tmp_path_factory.mktemp("attack-recordings")
-    # qsdc-keyed's ROS recording is attacked in tests/test_ros_security.py
+    # qsdc-keyed's ROS recording is attacked in tests/ros/test_ros_security.py
     runs = {"qdc": ("three-node", {"t_end": "6"}, [1, 2, 3]),
             "dapi": (str(BAGS / "ac-step-load-short.yaml"), {"t_end": "1"}, list(range(1, 16)))}
     paths = {"qsdc": BAGS / "ac-step-load-short-qsdc" / "eve"}

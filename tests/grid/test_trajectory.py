@@ -45,7 +45,7 @@ def test_large_trajectories_are_read_in_chunks(monkeypatch):
 
 
 def test_metrics_and_csv_from_chunks_equal_those_in_memory(monkeypatch, tmp_path, inproc_run):
-    # the session's batched run (tests/test_batched_engine.py compares it with the per-DER path)
+    # the session's batched run (tests/engine/test_batched_engine.py compares it with the per-DER path)
     result = inproc_run("ac-plug-and-play", "qsdc", traffic=False, path="batched", t_end=32)[0]
     scenario = result.scenario
     in_memory = {name: result.columns[name] for name in result.columns}

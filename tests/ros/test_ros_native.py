@@ -5,7 +5,7 @@ live client sees it step) and started as ``qsdc run --plan`` of a plan with
 ``--foxglove``, while a WebSocket client (the ``websockets`` package, offering
 Foxglove's subprotocol) subscribes to every channel the server advertises:
 tests/conftest.py ``three_node_live_run``, whose trajectories and recordings
-tests/test_ros_run.py checks.
+tests/ros/launch/test_ros_run.py checks.
 """
 
 from __future__ import annotations

@@ -26,7 +26,7 @@ CHECKED = {"t_end": "3", "check_fraction": "0.1"}
 def attacked(tmp_path_factory):
     """attacker -> the output folder of its intercept-resend run on link 1>2 (both runs at once). Plant, DERs and
     the attacker (the eavesdropper) in one process: what is checked does not depend on the layout (a process per
-    node: the attacked BB84 run of tests/test_ros_bb84.py)."""
+    node: the attacked BB84 run of tests/ros/test_ros_bb84.py)."""
     root = tmp_path_factory.mktemp("check-pairs")
     outs = ros_runs([("three-node", KEYED, CHECKED, root / attacker,
                       dict(intercept_resend=True, attacker=attacker, intercept_links="1>2",
@@ -51,7 +51,7 @@ def test_per_link_keys_leave_an_eavesdropper_guessing_on_the_ros_recording(tmp_p
     from qsdc_ros.cli import main
 
     settings = {"t_end": "6"}
-    # the whole run in one process (a process per node: tests/test_ros_bb84.py); `qsdc attack` takes the true
+    # the whole run in one process (a process per node: tests/ros/test_ros_bb84.py); `qsdc attack` takes the true
     # phases from the run recording
     run = ros_run("three-node", KEYED, settings, tmp_path / "keyed",
                   compose=["network=plant,der1-3,eavesdropper,recorder"])

@@ -17,7 +17,7 @@ from qsdc_ros.scenario.phase_ring import ring_edges
 
 @pytest.fixture(scope="session")
 def ac_ring_runs(inproc_run):
-    """The batched runs of ac-ring at M = 5, 50, 500 (M = 5, ac-ring's default, is tests/test_batched_engine.py's
+    """The batched runs of ac-ring at M = 5, 50, 500 (M = 5, ac-ring's default, is tests/engine/test_batched_engine.py's
     too)."""
     return {m: inproc_run("ac-ring", "qsdc", traffic=False, path="batched", microgrids=m)[0] for m in (5, 50, 500)}
 

@@ -1,4 +1,4 @@
-"""The two processes of tests/test_udp_sockets.py's burst test: ``writer TOPICS DOMAIN`` and ``reader TOPICS DOMAIN
+"""The two processes of test_udp_sockets.py's burst test: ``writer TOPICS DOMAIN`` and ``reader TOPICS DOMAIN
 COUNT``, each with a run's discovery environment on one host (the loopback profile) and the run's QoS (the
 writers' ``lockstep``, the recorders' keep-all ``RECORDING``).
 
@@ -13,7 +13,7 @@ import os
 import sys
 import time
 
-from timing import deadline  # this script runs from tests/ (its folder is on sys.path)
+from timing import deadline  # this script runs from tests/support/ (its folder is on sys.path)
 
 
 def main(role: str, topics: int, domain_id: int, count: int = 0) -> None:

@@ -26,7 +26,7 @@ from qsdc_ros.quantum.states import qubit_state
 from timing import deadline
 
 #: Lockstep timeouts of the ROS runs whose trajectories a test compares with the in-process engine's (s), scaled
-#: by the host speed (tests/timing.py). A DER the plant waits for in vain (``timeout``), or a neighbour a DER steps
+#: by the host speed (timing.py). A DER the plant waits for in vain (``timeout``), or a neighbour a DER steps
 #: without (``neighbour_timeout``), changes the trajectories; on a loaded machine a step can take over a second, so
 #: these are far beyond any step and a run only ever reaches them when something is broken (which
 #: :func:`assert_nobody_silent` then names). The start-up limit leaves room for several runs starting at once

@@ -11,7 +11,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.serialization import deserialize_message
 
-from helpers import wait_for  # (tests/test_ros_hosts.py imports it from here too)
+from helpers import wait_for  # (tests/system/test_ros_hosts.py imports it from here too)
 from qsdc_msgs.msg import PlantState
 from qsdc_ros.plan import topics
 from qsdc_ros.ros.nodes.runtime import init_context

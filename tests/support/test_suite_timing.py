@@ -1,4 +1,4 @@
-"""The suite's timing model (tests/timing.py): deadlines scale with the host speed, heavy runs share the slots."""
+"""The suite's timing model (timing.py): deadlines scale with the host speed, heavy runs share the slots."""
 
 from __future__ import annotations
 

@@ -1,9 +1,9 @@
 """Multi-process ROS runs: agreement with the in-process engine, the recordings, interruption, pacing.
 
 Most tests here check runs the session shares (tests/conftest.py): the three-node run, a process per node,
-paced and served live (``three_node_live_run``; its bags, /diagnostics and live view: tests/test_ros_native.py),
+paced and served live (``three_node_live_run``; its bags, /diagnostics and live view: tests/ros/test_ros_native.py),
 and the short ac-step-load, four DERs to a process (``short_ac_step_load_ros``; its recordings:
-tests/test_ros_composition.py).
+tests/ros/nodes/test_ros_composition.py).
 """
 
 from __future__ import annotations

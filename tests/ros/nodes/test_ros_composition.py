@@ -19,7 +19,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 
 def test_composed_short_ac_step_load_records_every_packet_and_state(short_ac_step_load_ros, short_ac_step_load):
-    """The session's short ac-step-load run, four DERs to a process (its trajectories: tests/test_ros_run.py):
+    """The session's short ac-step-load run, four DERs to a process (its trajectories: ros/launch/test_ros_run.py):
     the processes the plan composed, and every packet and plant state recorded."""
     out = short_ac_step_load_ros
     plan = load_plan(out / "plan.yaml")

@@ -113,7 +113,7 @@ def test_a_process_of_a_run_on_one_host_gets_the_profiles_receive_buffers(ros_do
 
 
 class Peer:
-    """A process of tests/burst_peers.py whose stdout lines a thread collects."""
+    """A process of tests/support/burst_peers.py whose stdout lines a thread collects."""
 
     def __init__(self, *args):
         env = {k: v for k, v in os.environ.items() if not k.startswith(("FASTRTPS_", "FASTDDS_", "ROS_AUTOMATIC"))}
