@@ -8,6 +8,7 @@ is on pytest's pythonpath, so ``from helpers import ...`` works from every folde
 from __future__ import annotations
 
 import ast
+import contextlib
 import os
 import shutil
 import signal
@@ -169,10 +170,8 @@ def no_process_left(tmp_path_factory):
             return
         time.sleep(0.2)
     for pid in left:
-        try:
+        with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
     pytest.fail(f"{len(left)} process(es) this test started were still running {LEFT_GRACE_S:g} s after it "
                 f"(now killed):\n" + "\n".join(f"  {pid}: {c[:200]}" for pid, c in left.items()), pytrace=False)
 
@@ -279,7 +278,7 @@ def composed_ros_runs(request, tmp_path_factory, short_ac_step_load, ring_scenar
     asked = {name for item in request.session.items for name in getattr(item, "fixturenames", ())}
     chosen = [name for name in runs if name in asked] or list(runs)
     with heavy_slot(sum(name in HEAVY_COMPOSED for name in chosen)):  # the others are light beside them
-        return dict(zip(chosen, ros_runs([runs[name] for name in chosen], return_errors=True)))
+        return dict(zip(chosen, ros_runs([runs[name] for name in chosen], return_errors=True), strict=True))
 
 
 #: the composed runs of the session that are heavy runs (tests/support/timing.py): 150 and 153 DERs

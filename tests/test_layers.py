@@ -15,6 +15,7 @@ And the size rule: no function or method of ``qsdc_ros/`` or ``testbed/`` is lon
 from __future__ import annotations
 
 import ast
+import itertools
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -168,10 +169,10 @@ def _circle_in(graph, component: set[str]) -> list[str]:
         path = paths.pop(0)
         for nxt in sorted(graph.get(path[-1], {})):
             if nxt == first:
-                return path + [first]
+                return [*path, first]
             if nxt in component and nxt not in seen:
                 seen.add(nxt)
-                paths.append(path + [nxt])
+                paths.append([*path, nxt])
     raise AssertionError(f"no circle in {component}")
 
 
@@ -210,7 +211,7 @@ def check(root: Path, allowed_edges=frozenset(), allowed_lazy=frozenset(), lazy_
                  sorted(set(allowed_edges) - edges)]
     for circle in _cycles(graph):
         steps = []
-        for a, b in zip(circle, circle[1:]):
+        for a, b in itertools.pairwise(circle):
             imp = graph[a][b]
             how = " in a function" if imp.in_function else ""
             via = f" (runs {b}: {a} imports {imp.target})" if imp.target != b else ""
@@ -269,7 +270,7 @@ def test_docs_architecture_shows_the_layer_table():
     text = (ROOT / "docs" / "architecture.md").read_text()
     rows = re.findall(r"^\| (?!layer |---)(.+?) \| (.+?) \| .+ \|$", text, re.M)
     assert [name for name, _ in rows] == [layer.name for layer in LAYERS], rows
-    for (name, cell), layer in zip(rows, LAYERS):
+    for (name, cell), layer in zip(rows, LAYERS, strict=True):
         assert re.findall(r"`([^`]+)`", cell) == list(layer.modules), name
 
 

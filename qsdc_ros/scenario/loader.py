@@ -147,7 +147,7 @@ def settings_help() -> str:
 
 def settings_table() -> str:
     """The settings as Markdown: a table of the time-stepped kinds' settings (a kind's own marked), then one per
-    kind with other settings (docs/cli.md holds it; tests/test_cli.py checks that it is this)."""
+    kind with other settings (docs/cli.md holds it; tests/cli/test_cli.py checks that it is this)."""
     head = ["| key | unit | takes | default | meaning |", "|---|---|---|---|---|"]
     lines = list(head)
     for kinds, cls, names in settings_groups():

@@ -7,9 +7,10 @@ import subprocess
 import sys
 
 import pytest
-from timing import deadline
 
 from qsdc_ros.cli import main
+
+from timing import deadline
 
 
 def test_run_writes_summary_trajectories_and_plots(tmp_path, capsys):

@@ -1,5 +1,7 @@
 """The batched in-process path against the per-DER path (the one the ROS DER nodes run)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -62,10 +64,11 @@ def test_every_batched_feature_equals_the_per_der_path(both_paths, name, control
 def test_pinner_warnings_are_the_same(both_paths, tmp_path):
     scenario = load_scenario("ac-step-load", {"t_end": "11"})
     params = tmp_path / "p.yaml"
-    params.write_text(open(scenario.spec.params.source).read()
+    params.write_text(Path(scenario.spec.params.source).read_text()
                       .replace("pinner_gain: 3 rad/Hz", "pinner_gain: 5.5 rad/Hz"))
     path = tmp_path / "s.yaml"
-    path.write_text(open(scenario.source).read().replace("parameters: ac-networked-microgrid", "parameters: p.yaml"))
+    path.write_text(Path(scenario.source).read_text()
+                    .replace("parameters: ac-networked-microgrid", "parameters: p.yaml"))
     s = load_scenario(str(path), {"t_end": "11"})
     batched, per_der = run_inproc(s, "qsdc", path="batched"), run_inproc(s, "qsdc", path="per-der")
     assert batched.warnings and batched.warnings == per_der.warnings

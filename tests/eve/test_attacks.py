@@ -44,7 +44,7 @@ def test_random_theta_does_not_hide_phi_from_the_tomographic_attacker(phi):
     assert r["tomographic"]["mae_rad"] < 0.1
     expected_paper_bias = abs(np.arccos(2 / np.pi * np.cos(phi)) - phi)
     assert r["paper"]["mae_rad"] == pytest.approx(expected_paper_bias, abs=0.06)
-    grid, maes = report.scaling["qsdc"]["tomographic"]
+    _grid, maes = report.scaling["qsdc"]["tomographic"]
     assert maes[-1] < maes[0] / 5  # error falls with the number of copies (~1/sqrt(N))
 
 
@@ -71,7 +71,7 @@ def recordings(tmp_path_factory):
     outs = ros_runs([(scenario, mode, settings, root / mode,
                       dict(compose=[f"network=plant,der1-{len(ids)},eavesdropper,recorder"]))
                      for mode, (scenario, settings, ids) in runs.items()])
-    paths.update({mode: out / "eve" for mode, out in zip(runs, outs)})
+    paths.update({mode: out / "eve" for mode, out in zip(runs, outs, strict=True)})
     return paths
 
 
@@ -84,7 +84,7 @@ def test_attack_command_on_recorded_runs_of_every_mode(recordings, tmp_path):
     assert main(["attack", *map(str, recordings.values()), "--out", str(out)]) == 0
     modes = json.loads((out / "attack.json").read_text())["modes"]
     assert set(modes) == {"qsdc", "qdc", "dapi"}
-    for mode, attackers in modes.items():
+    for attackers in modes.values():
         assert {"paper", "tomographic", "tracking"} <= set(attackers)
     assert modes["qsdc"]["tomographic"]["copies"] >= 1000 and modes["qsdc"]["tomographic"]["mae_rad"] < 0.1
     assert modes["qsdc"]["paper"]["mae_rad"] > 0.2

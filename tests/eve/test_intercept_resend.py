@@ -49,9 +49,10 @@ def test_intercept_resend_wrecks_control_and_only_on_the_chosen_links(inproc_run
 @pytest.mark.ros
 @pytest.mark.slow
 def test_ros_eavesdropper_intercept_resend_mode(tmp_path, inproc_run):
-    from helpers import assert_nobody_silent, ros_run
     from qsdc_ros.engine.result import read_columns_csv
     from qsdc_ros.ros.recording.mcap_reader import Recording
+
+    from helpers import assert_nobody_silent, ros_run
 
     settings = {"t_end": "2"}
     scenario = load_scenario("three-node", settings)

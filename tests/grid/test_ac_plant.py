@@ -1,5 +1,7 @@
 """The AC plant: power balance, the analytic droop solution, disconnection, event timing."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -82,7 +84,8 @@ def test_pinner_outside_range_warns_once(step_load, tmp_path):
     shutil.copy(step_load.spec.params.source, params)
     params.write_text(params.read_text().replace("pinner_gain: 3 rad/Hz", "pinner_gain: 5.5 rad/Hz"))
     scen = tmp_path / "s.yaml"
-    scen.write_text(open(step_load.source).read().replace("parameters: ac-networked-microgrid", "parameters: p.yaml"))
+    scen.write_text(Path(step_load.source).read_text()
+                    .replace("parameters: ac-networked-microgrid", "parameters: p.yaml"))
     scenario = load_scenario(str(scen), {"t_end": "11"})  # through the step at 10 s
     assert scenario.spec.params.pinner_gain == 5.5
     result = run_inproc(scenario, "qsdc")

@@ -19,7 +19,7 @@ def test_sink_streams_rows_and_reads_them_back(tmp_path):
     rows = rng.normal(size=(1000, 7))
     rows[5, 2] = np.nan
     sink = TrajectorySink([f"c{k}" for k in range(7)], path=tmp_path / "rows.npy", buffer_bytes=8 * 7 * 64)
-    for k, row in enumerate(rows):
+    for row in rows:
         sink.append(row)
         np.testing.assert_array_equal(sink.last_row(), row)
     assert len(sink) == 1000 and sink.memory_bytes == 8 * 7 * 64  # 64 rows in memory, whatever the length
@@ -53,7 +53,7 @@ def test_metrics_and_csv_from_chunks_equal_those_in_memory(monkeypatch, tmp_path
     monkeypatch.setattr(trajectory, "LOAD_LIMIT_BYTES", 0)
     monkeypatch.setattr(trajectory, "CHUNK_BYTES", 8 * 200 * len(in_memory))  # 200 rows per chunk
     sink = TrajectorySink(list(in_memory))
-    for row in zip(*in_memory.values()):
+    for row in zip(*in_memory.values(), strict=True):
         sink.append(row)
     chunked = sink.trajectory()
     assert chunked._data is None

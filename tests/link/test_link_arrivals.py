@@ -5,8 +5,14 @@ import pytest
 
 from qsdc_ros.control.links import IncomingLink, received_pair
 from qsdc_ros.control.signals import TwinPair, identical_twins
-from qsdc_ros.link.arrivals import (arrival_patterns, arrival_rng, copy_arrival, expected_copy, pattern_counts,
-                                    sample_pair)
+from qsdc_ros.link.arrivals import (
+    arrival_patterns,
+    arrival_rng,
+    copy_arrival,
+    expected_copy,
+    pattern_counts,
+    sample_pair,
+)
 from qsdc_ros.link.model import IDEAL, LinkModel
 from qsdc_ros.quantum.register import LocalRegister
 from qsdc_ros.quantum.states import qubit_state
@@ -64,18 +70,19 @@ def test_exact_expectation_equals_the_mean_over_sampled_arrivals(rng):
     own = qubit_state(1.1, 0.4)
     sent = [random_qubit(rng, False) for _ in LINKS]
     arrivals = [copy_arrival(model) for model in LINKS]
-    held = [a.state(s) for a, s in zip(arrivals, sent)]
+    held = [a.state(s) for a, s in zip(arrivals, sent, strict=True)]
     rotation, dt = 0.3, 0.05
-    exact = LocalRegister(own, [expected_copy(own, s, a) for s, a in zip(sent, arrivals)]).evolve(rotation, dt)
+    copies = [expected_copy(own, s, a) for s, a in zip(sent, arrivals, strict=True)]
+    exact = LocalRegister(own, copies).evolve(rotation, dt)
     # the same expectation from the 2^3 patterns (linearity of the first-order step)
     probabilities = [a.probability for a in arrivals]
-    mixture = sum(w * LocalRegister(own, [h for h, got in zip(held, pattern) if got]).evolve(rotation, dt)
+    mixture = sum(w * LocalRegister(own, [h for h, got in zip(held, pattern, strict=True) if got]).evolve(rotation, dt)
                   for pattern, w in arrival_patterns(probabilities))
     assert np.allclose(mixture, exact, atol=1e-14)
     # sampled: each repetition its own arrivals, each pattern evolved once; then sampled sigma_x outcomes
     shots = 40_000
     masks = np.column_stack([sample_pair(a, shots, arrival_rng(9, j, 0, 17)).first for j, a in enumerate(arrivals)])
-    outs = {pattern: LocalRegister(own, [h for h, got in zip(held, pattern) if got]).evolve(rotation, dt)
+    outs = {pattern: LocalRegister(own, [h for h, got in zip(held, pattern, strict=True) if got]).evolve(rotation, dt)
             for pattern in pattern_counts(masks)}
     counts = pattern_counts(masks)
     mean = sum(n * outs[pattern] for pattern, n in counts.items()) / shots

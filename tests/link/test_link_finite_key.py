@@ -1,11 +1,20 @@
 """The finite-key bound of Lim, Curty, Walenta, Xu, Zbinden, PRA 89, 022307 (2014), against their Sec. IV."""
 
+import itertools
 import math
 
 import pytest
 
-from qsdc_ros.link.finite_key import (FiniteKeyParameters, expected_counts, finite_key_rate, gamma, key_length,
-                                      lim_kappa_length, optimise, pulses_for_key_bits)
+from qsdc_ros.link.finite_key import (
+    FiniteKeyParameters,
+    expected_counts,
+    finite_key_rate,
+    gamma,
+    key_length,
+    lim_kappa_length,
+    optimise,
+    pulses_for_key_bits,
+)
 from qsdc_ros.link.keyrate import binary_entropy
 from qsdc_ros.link.model import Intensities, LinkModel
 
@@ -40,7 +49,7 @@ def test_finite_key_rate_grows_with_the_block_towards_the_asymptotic_rate():
     model, params = GYS.at(50.0), FiniteKeyParameters()
     rates = [finite_key_rate(model, params, n).result.per_pulse for n in (1e9, 1e10, 1e11, 1e13, 1e15)]
     limit = finite_key_rate(model, params, math.inf).result.per_pulse
-    assert all(a < b for a, b in zip(rates, rates[1:])) and rates[-1] < limit
+    assert all(a < b for a, b in itertools.pairwise(rates)) and rates[-1] < limit
     assert rates[-1] == pytest.approx(limit, rel=0.01)
 
 
@@ -49,7 +58,7 @@ def test_asymptotic_bound_at_expected_counts_is_the_decoy_formula_with_near_vacu
     model = GYS.at(30.0)
     params = FiniteKeyParameters(Intensities(0.48, 1e-4, 0.0), probabilities=(0.98, 0.01, 0.01), basis_x=0.9)
     got = key_length(expected_counts(model, params, math.inf), params.levels(model), params, 0.0)
-    tau1 = sum(p * math.exp(-k) * k for k, p in zip(params.levels(model), params.probabilities))
+    tau1 = sum(p * math.exp(-k) * k for k, p in zip(params.levels(model), params.probabilities, strict=True))
     q = params.basis_x ** 2
     assert got.s_x1 == pytest.approx(q * tau1 * model.yield_n(1), rel=1e-3)
     assert got.v_z1 / got.s_z1 == pytest.approx(model.error_n(1), rel=1e-2)

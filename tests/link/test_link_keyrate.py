@@ -5,8 +5,13 @@ from dataclasses import replace
 import pytest
 from scipy.stats import poisson
 
-from qsdc_ros.link.keyrate import (asymptotic_max_distance, asymptotic_rate, exact_single_photon, optimal_signal,
-                                   vacuum_weak_bounds)
+from qsdc_ros.link.keyrate import (
+    asymptotic_max_distance,
+    asymptotic_rate,
+    exact_single_photon,
+    optimal_signal,
+    vacuum_weak_bounds,
+)
 from qsdc_ros.link.model import FIBER_DELAY_S_PER_KM, IDEAL, Intensities, LinkModel
 
 #: the GYS row of Ma et al.'s Table 1 with f(e) = 1.22 (their text)
@@ -54,7 +59,7 @@ def test_gain_and_qber_are_the_photon_number_averages_of_the_yields():
 def test_transmittance_delay_and_the_ideal_default():
     assert GYS.at(50.0).transmittance == pytest.approx(0.045 * 10 ** (-1.05), rel=1e-12)
     assert LinkModel(detector_efficiency=0.5, length_km=10.0).transmittance == pytest.approx(0.5 * 10 ** -0.2)
-    assert FIBER_DELAY_S_PER_KM == pytest.approx(4.9e-6, rel=0.01)  # c / n, n ~ 1.47: ~5 us/km
+    assert pytest.approx(4.9e-6, rel=0.01) == FIBER_DELAY_S_PER_KM  # c / n, n ~ 1.47: ~5 us/km
     assert LinkModel(length_km=100.0).delay_s == pytest.approx(4.9e-4, rel=0.01)
     assert IDEAL.ideal and IDEAL.transmittance == 1.0 and IDEAL.qber(0.5) == 0.0
     assert asymptotic_max_distance(IDEAL) == 2000.0  # no noise: no cut-off within the search range

@@ -13,8 +13,8 @@ from qsdc_ros.link.scenario_links import link_model
 from qsdc_ros.quantum.measurement import readout_qsdc
 from qsdc_ros.quantum.register import LocalRegister
 from qsdc_ros.quantum.states import qubit_state
-from qsdc_ros.schema.errors import ScenarioError
 from qsdc_ros.scenario.loader import load_scenario
+from qsdc_ros.schema.errors import ScenarioError
 
 
 def _over(profile: str, km: float):
@@ -50,7 +50,7 @@ def test_exact_expectation_over_arrivals_is_the_weighted_mixture_of_registers():
         own = c.outgoing(0).first
         c.update(_measurement(0, (2, 3)), sent, 0.01)
         held = {j: arrivals[j].state(sent[j].first) for j in sent}
-        rho = sum(w * LocalRegister(own, [held[j] for j, got in zip((2, 3), pattern) if got])
+        rho = sum(w * LocalRegister(own, [held[j] for j, got in zip((2, 3), pattern, strict=True) if got])
                   .evolve(0.3 - 0.1, 0.01, integrator)
                   for pattern, w in [((True, True), 0.24), ((True, False), 0.06), ((False, True), 0.56),
                                      ((False, False), 0.14)])
@@ -104,7 +104,7 @@ def test_loss_costs_accuracy_and_distance_costs_more():
 
 def test_check_pairs_over_lossy_links_are_refused_with_one_line():
     scenario = load_scenario("three-node", {"link": "gys", "fiber_km": "10", "check_fraction": "0.1"})
-    with pytest.raises(ScenarioError, match="check_fraction.*check pairs over links that lose copies"):
+    with pytest.raises(ScenarioError, match=r"check_fraction.*check pairs over links that lose copies"):
         run_inproc(scenario, "qsdc-keyed")
 
 

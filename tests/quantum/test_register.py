@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 import qutip
 
-from helpers import random_qubit
 from qsdc_ros.quantum.network import NetworkRegister
 from qsdc_ros.quantum.operators import mixture_of_unitaries_step, reduced_state
 from qsdc_ros.quantum.register import LocalRegister, StepTooLargeError
+
+from helpers import random_qubit
 
 GRAPHS = {
     2: [[(0, 1)]],

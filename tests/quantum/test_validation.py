@@ -87,8 +87,9 @@ def test_scalar_qubit_path_agrees_with_the_numpy_validator():
             rho = rho.copy()
             rho[rng.integers(2), rng.integers(2)] = np.nan
         outcomes = []
-        for check in (lambda: validate_density_matrix(rho),
-                      lambda: density_matrix_from_parts(2, rho.real.ravel().tolist(), rho.imag.ravel().tolist())):
+        for check in (lambda rho=rho: validate_density_matrix(rho),
+                      lambda rho=rho: density_matrix_from_parts(2, rho.real.ravel().tolist(),
+                                                                rho.imag.ravel().tolist())):
             try:
                 outcomes.append(("ok", check()))
             except DensityMatrixError as exc:

@@ -13,18 +13,17 @@ import json
 
 import numpy as np
 import pytest
-
-from timing import deadline
-
 import rclpy
 
-from helpers import assert_bit_identical, ros_runs
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.eve.intercept_resend import ATTACKERS, Bb84InterceptResend
 from qsdc_ros.scenario import load_scenario
 from qsdc_ros.security.key_exchange import exchange_keys
 from qsdc_ros.security.keystore import Keystore
+
+from helpers import assert_bit_identical, ros_runs
+from timing import deadline
 
 pytestmark = pytest.mark.ros
 KEYED = "qsdc-keyed"
@@ -69,8 +68,8 @@ def test_bb84_keys_over_ros_give_the_in_process_run_bit_for_bit(runs):
 @pytest.mark.slow
 def test_with_a_keystore_the_packet_tags_are_keyed_by_the_bb84_keys_not_the_keystore(runs):
     from qsdc_ros.plan.topics import channel_topic
-    from qsdc_ros.ros.transport import codec
     from qsdc_ros.ros.recording.mcap_reader import Recording
+    from qsdc_ros.ros.transport import codec
 
     clean, _ = runs
     keystore = Keystore.load(clean.parent / "keys.yaml")
@@ -119,9 +118,9 @@ def test_the_eavesdropper_recording_holds_the_exchange_and_still_attacks(runs, t
 @pytest.fixture
 def der2(ros_domain):
     """DER 2 of a BB84 run, in this process, with a driver publishing on its incoming exchange topics."""
+    from qsdc_msgs.msg import KeyExchangeMessage, QubitBatch
     from rclpy.executors import SingleThreadedExecutor
 
-    from qsdc_msgs.msg import KeyExchangeMessage, QubitBatch
     from qsdc_ros.plan import build_plan, topics
     from qsdc_ros.ros.nodes.der_node import DerNode
     from qsdc_ros.ros.nodes.runtime import init_context, spin_until
@@ -147,8 +146,8 @@ def der2(ros_domain):
 
 
 def test_malformed_exchange_packets_are_rejected_and_counted(der2, capfd):
-    from qsdc_ros.ros.transport import bb84_codec
     from qsdc_ros.ros.nodes.runtime import spin_until
+    from qsdc_ros.ros.transport import bb84_codec
     from qsdc_ros.security.bb84 import Bb84Alice, Bb84Config
     from qsdc_ros.security.bb84_messages import ClassicalMessage, QubitBatch
 
@@ -187,8 +186,9 @@ def test_malformed_exchange_packets_are_rejected_and_counted(der2, capfd):
 
 @pytest.mark.slow
 def test_a_restarted_der_asks_for_its_keys_again_and_rejoins_with_the_ones_in_use(tmp_path):
-    from plant_watcher import wait_for, watched_run
     from qsdc_ros.plan import build_plan
+
+    from plant_watcher import wait_for, watched_run
 
     out = tmp_path / "restart"
     # long enough never to end first: the test stops the run once it has seen what it checks

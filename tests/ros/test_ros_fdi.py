@@ -7,9 +7,10 @@ import re
 import numpy as np
 import pytest
 
-from helpers import assert_nobody_silent, assert_same_columns, ros_runs
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.security.keystore import Keystore
+
+from helpers import assert_nobody_silent, assert_same_columns, ros_runs
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 SETTINGS = {"t_end": "3"}

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+
 from timing import deadline
 
 ROS = Path(__file__).resolve().parents[2] / "qsdc_ros" / "ros"
@@ -34,7 +35,7 @@ def _imports(path: Path) -> set[str]:
             if node.level - 1 > len(package):
                 continue  # above qsdc_ros.ros: the core
             target = base + (node.module.split(".") if node.module else [])
-            names = [target + [alias.name] for alias in node.names]
+            names = [[*target, alias.name] for alias in node.names]
             for name in names:  # ``from . import codec`` imports a module, ``from .codec import x`` the module
                 dotted = ".".join(name)
                 found.add(dotted if (ROS / Path(*name)).with_suffix(".py").is_file() else ".".join(target))
@@ -54,9 +55,9 @@ def test_no_module_of_the_ros_shell_is_in_an_import_circle():
     def circle_from(start: str, path: list[str]) -> list[str] | None:
         for target in sorted(MODULES.get(path[-1], ())):
             if target == start:
-                return path + [start]
+                return [*path, start]
             if target not in path:
-                found = circle_from(start, path + [target])
+                found = circle_from(start, [*path, target])
                 if found:
                     return found
         return None

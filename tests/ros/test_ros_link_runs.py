@@ -25,7 +25,7 @@ def lossy_ros_runs(tmp_path_factory):
     root = tmp_path_factory.mktemp("lossy-ros")
     outs = ros_runs([(scenario, "qsdc", settings, root / name, {"ders_per_process": 5})
                      for name, scenario, settings in LOSSY_RUNS])
-    return {name: out for (name, *_), out in zip(LOSSY_RUNS, outs)}
+    return {name: out for (name, *_), out in zip(LOSSY_RUNS, outs, strict=True)}
 
 
 @pytest.mark.parametrize("name, scenario, settings", LOSSY_RUNS, ids=[r[0] for r in LOSSY_RUNS])

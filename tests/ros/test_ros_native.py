@@ -16,10 +16,13 @@ from pathlib import Path
 
 import pytest
 
-from helpers import FOXGLOVE_SUBPROTOCOL, LIVE_STEPS as STEPS, LIVE_T_END as T_END
 from qsdc_ros.plan import load_plan, topics
 from qsdc_ros.ros.nodes.diagnostics import ERROR, OK, WARN, level_of
 from qsdc_ros.ros.recording.mcap_reader import Recording
+
+from helpers import FOXGLOVE_SUBPROTOCOL
+from helpers import LIVE_STEPS as STEPS
+from helpers import LIVE_T_END as T_END
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 

@@ -8,11 +8,12 @@ import re
 
 import pytest
 
-from helpers import assert_bit_identical, ros_runs
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.otp.layout import OtpLayout, copies_per_step
 from qsdc_ros.otp.pool import ledger_digest
 from qsdc_ros.scenario import load_scenario
+
+from helpers import assert_bit_identical, ros_runs
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 KEYED = "qsdc-keyed"
@@ -35,7 +36,7 @@ def runs(tmp_path_factory):
             "forge": dict(attack="forge:1>2:0.3", eavesdropper=False, recorder=False, compose=[COMPOSED]),
             "replay": dict(attack="replay:1>2:50", eavesdropper=False, recorder=False, compose=[COMPOSED])}
     outs = ros_runs([("three-node", KEYED, RUNS[name][0], root / name, options) for name, options in plan.items()])
-    return dict(zip(plan, outs))
+    return dict(zip(plan, outs, strict=True))
 
 
 @pytest.fixture(scope="module")

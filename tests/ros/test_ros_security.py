@@ -9,11 +9,12 @@ import re
 import numpy as np
 import pytest
 
-from helpers import assert_bit_identical, assert_nobody_silent, ros_run, ros_runs
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.eve.intercept_resend import ATTACKERS
 from qsdc_ros.scenario import load_scenario
+
+from helpers import assert_bit_identical, assert_nobody_silent, ros_run, ros_runs
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 KEYED = "qsdc-keyed"
@@ -32,7 +33,7 @@ def attacked(tmp_path_factory):
                       dict(intercept_resend=True, attacker=attacker, intercept_links="1>2",
                            compose=["network=plant,der1-3,eavesdropper"], recorder=False))
                      for attacker in sorted(ATTACKERS)])
-    return dict(zip(sorted(ATTACKERS), outs))
+    return dict(zip(sorted(ATTACKERS), outs, strict=True))
 
 
 @pytest.mark.parametrize("attacker", sorted(ATTACKERS))

@@ -70,5 +70,5 @@ def test_dc_microgrid(runs):
 def test_unsupported_controller_is_refused():
     from qsdc_ros.engine.factory import UnsupportedController
 
-    with pytest.raises(UnsupportedController, match="dapi.*dc-microgrid"):
+    with pytest.raises(UnsupportedController, match=r"dapi.*dc-microgrid"):
         run_inproc(load_scenario("dc-microgrid"), "dapi")

@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from testbed import bench
 from qsdc_ros.cli import main
 from qsdc_ros.control.convergence_bound import appendix_b_rate, sinc
 from qsdc_ros.engine.sweep import sweep
-from qsdc_ros.metrics import convergence_metrics
 from qsdc_ros.grid.trajectory import Trajectory
+from qsdc_ros.metrics import convergence_metrics
 from qsdc_ros.scenario.phase_ring import ring_edges
+from testbed import bench
 
 
 @pytest.fixture(scope="session")

@@ -20,19 +20,31 @@ import subprocess
 import sys
 
 import pytest
-from timing import deadline
 import yaml
-from fuzz_contract import (CASES, FUZZ, Documents, Tally, assert_names_the_culprit, assert_one_line,  # noqa: F401
-                           broken, damage, damages, dump)
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from qsdc_ros.cli import UsageError, build_parser, main
 from qsdc_ros.plan import PlanError, build_plan, check_plan, load_plan
 from qsdc_ros.scenario import ScenarioError, load_scenario
 from qsdc_ros.scenario.loader import KINDS, SCENARIO_DIR
-from qsdc_ros.security.keystore import Keystore
 from qsdc_ros.schema.params import PARAMS_DIR
 from qsdc_ros.schema.settings import MAX_STEPS, RunSettings
+from qsdc_ros.security.keystore import Keystore
+
+from fuzz_contract import (
+    CASES,
+    FUZZ,
+    Documents,
+    Tally,
+    assert_names_the_culprit,
+    assert_one_line,
+    broken,
+    damage,
+    damages,
+    dump,
+)
+from timing import deadline
 
 BUILTIN = {p.stem: yaml.safe_load(p.read_text()) for p in sorted(SCENARIO_DIR.glob("*.yaml"))}
 PARAMS = {p.stem: yaml.safe_load(p.read_text()) for p in sorted(PARAMS_DIR.glob("*.yaml"))}
@@ -100,7 +112,7 @@ SET_VALUES = ["0", "1", "-1", "3", "7", "0.004", "0.006", "1e-300", "1e300", "1e
               "first-order", "bb84", "pre-shared", "qkd", "30 deg", "10 %", "a\nb", "\x00", "2", "0.02", "20 ms",
               "4096", "100000000000000000000", "-0", "0.1", "1 kW"]
 #: a --set item: KEY=VALUE from the pools, or a malformed one; up to three per case (None: fewer)
-assignment = st.tuples(st.sampled_from(SETTING_NAMES + ["", "typo", " dt"]), st.sampled_from(SET_VALUES)).map(
+assignment = st.tuples(st.sampled_from([*SETTING_NAMES, "", "typo", " dt"]), st.sampled_from(SET_VALUES)).map(
     lambda kv: f"{kv[0]}={kv[1]}") | st.sampled_from(["t_end", "=3", "==", "dt=="])
 assignments = st.tuples(assignment, st.none() | assignment, st.none() | assignment).map(
     lambda items: [i for i in items if i is not None])

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from qsdc_ros.scenario import ScenarioError, available_scenarios, load_scenario
-from qsdc_ros.schema.settings import RunSettings
 from qsdc_ros.schema.quantities import QuantityError, parse_quantity
+from qsdc_ros.schema.settings import RunSettings
 
 GOOD = """
 name: tiny
@@ -99,7 +99,7 @@ def test_quantity_parser():
     assert parse_quantity("60 deg", "angle") == pytest.approx(1.0471975511965976)
     assert parse_quantity("1.5e3 W", "power") == 1500.0
     assert parse_quantity(2, "time", bare_ok=True) == 2.0
-    with pytest.raises(QuantityError, match="is a angle|is a time"):
+    with pytest.raises(QuantityError, match=r"is a angle|is a time"):
         parse_quantity("3 s", "angle")
 
 

@@ -134,9 +134,9 @@ def test_keys_of_a_scenario_feed_a_run_that_controls_like_qsdc():
 def _der_exchanges(scenario, eve=None, order_seed=0):
     """Every DER's DerKeyExchange of ``scenario``, their messages carried in a shuffled order (as a transport
     with per-link order only may deliver them); the DERs by id."""
+    from qsdc_ros.schema.graph import neighbours
     from qsdc_ros.security.der_exchange import DerKeyExchange
     from qsdc_ros.security.link_keys import LinkKeys
-    from qsdc_ros.schema.graph import neighbours
 
     s, edges = scenario.settings, scenario.communication_edges
     auth = LinkKeys.pre_shared(s.key_seed, edges)
@@ -178,7 +178,7 @@ def test_der_exchanges_in_any_order_give_the_in_process_keys(attacked):
     ders, _ = _der_exchanges(scenario, eve(), order_seed=7)
     assert all(d.done for d in ders.values())
     expected = report.link_keys()
-    for i, der in ders.items():
+    for der in ders.values():
         keys = der.link_keys()
         for link, r in der.results().items():
             assert r.as_dict() == report.results[f"{link[0]}>{link[1]}"].as_dict()

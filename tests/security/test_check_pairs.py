@@ -8,6 +8,7 @@ probability < 1e-6; the seeds are fixed, so the outcome is deterministic.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -41,7 +42,7 @@ def test_check_steps_and_check_states_have_the_advertised_distribution():
     for values, span in (([x.theta_c for x in d], math.pi), ([x.phi_c for x in d], 2 * math.pi),
                          ([x.phase_key for x in d], 2 * math.pi)):
         u = np.sort(np.asarray(values) / span)
-        assert 0 < u[0] and u[-1] < 1
+        assert u[0] > 0 and u[-1] < 1
         assert np.max(np.abs(u - np.arange(1, n + 1) / n)) < critical
 
 
@@ -113,7 +114,7 @@ def test_receiver_takes_the_key_off_and_leaves_check_pairs_out():
 def test_link_keys_name_why_a_link_has_none():
     keys = LinkKeys({(1, 2): b"s" * 32}, refused={(2, 1): "BB84 aborted: QBER 0.25"})
     assert keys.usable(1, 2) and not keys.usable(2, 1)
-    with pytest.raises(KeyError, match="2>1 has no key: BB84 aborted: QBER 0.25"):
+    with pytest.raises(KeyError, match=re.escape("2>1 has no key: BB84 aborted: QBER 0.25")):
         keys.secret(2, 1)
     with pytest.raises(KeyError, match="no key for it"):
         keys.secret(3, 1)

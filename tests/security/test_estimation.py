@@ -6,8 +6,14 @@ import numpy as np
 import pytest
 
 from qsdc_ros.quantum.states import qubit_state
-from qsdc_ros.security.estimation import (CHECK_FAILURE_BOUND, PRIOR_MOMENTS, dual_certificate, optimal_fidelity,
-                                          optimal_povm, spin1_operators)
+from qsdc_ros.security.estimation import (
+    CHECK_FAILURE_BOUND,
+    PRIOR_MOMENTS,
+    dual_certificate,
+    optimal_fidelity,
+    optimal_povm,
+    spin1_operators,
+)
 
 
 def prior_grid(n_theta: int = 64, n_phi: int = 16):
@@ -15,7 +21,7 @@ def prior_grid(n_theta: int = 64, n_phi: int = 16):
     x, w = np.polynomial.legendre.leggauss(n_theta)
     theta, wt = 0.5 * np.pi * (x + 1.0), 0.5 * w
     phi = 2 * np.pi * (np.arange(n_phi) + 0.5) / n_phi
-    return [(t, p, a / n_phi) for t, a in zip(theta, wt) for p in phi]
+    return [(t, p, a / n_phi) for t, a in zip(theta, wt, strict=True) for p in phi]
 
 
 def bloch(theta, phi):
@@ -25,7 +31,7 @@ def bloch(theta, phi):
 def test_closed_form_gives_the_haar_value_and_ours():
     assert optimal_fidelity(1 / 3, 1 / 3) == pytest.approx(3 / 4)      # (N+1)/(N+2) for N = 2
     assert optimal_fidelity(0.25, 0.5) == pytest.approx(25 / 32)
-    assert CHECK_FAILURE_BOUND == pytest.approx(7 / 32)
+    assert pytest.approx(7 / 32) == CHECK_FAILURE_BOUND
     with pytest.raises(ValueError, match="b >= a/sqrt"):
         optimal_fidelity(0.5, 0.1)
 
@@ -47,7 +53,7 @@ def test_dual_certificate_bounds_every_estimate():
     worst = np.inf
     for g in np.linspace(0, np.pi, 181):
         for h in np.linspace(0, 2 * np.pi, 37):
-            a = sum(c * j for c, j in zip(m @ bloch(g, h), jops))
+            a = sum(c * j for c, j in zip(m @ bloch(g, h), jops, strict=True))
             worst = min(worst, np.linalg.eigvalsh(y - a).min())
     assert worst > -1e-12
     assert 0.5 + np.trace(y).real / 4 == pytest.approx(25 / 32)

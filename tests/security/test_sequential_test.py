@@ -7,8 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from qsdc_ros.security.sequential_test import (FALSE_ALARMS_PER_LINK_HOUR, CusumDesign, CusumMonitor,
-                                               average_run_length, design_cusum)
+from qsdc_ros.security.sequential_test import (
+    FALSE_ALARMS_PER_LINK_HOUR,
+    CusumDesign,
+    CusumMonitor,
+    average_run_length,
+    design_cusum,
+)
 
 
 @pytest.mark.parametrize("failure,weight,threshold", [(0.08, 5, 12), (0.03, 15, 30), (0.3, 2, 3)])

@@ -15,7 +15,8 @@ import math
 from collections import Counter
 
 import yaml
-from hypothesis import HealthCheck, settings, strategies as st
+from hypothesis import HealthCheck, settings
+from hypothesis import strategies as st
 
 from qsdc_ros.schema.quantities import UNITS
 
@@ -99,15 +100,14 @@ class Tally(Counter):
 NUMBERS = [0, 1, -1, 2, 3, 5, 16, 100, 10 ** 6, 10 ** 30, 10 ** 400, 0.5, -0.0, 1e-300, 1e300, math.nan, math.inf,
            -math.inf, 7, -5, 0.001]
 QUANTITIES = [f"{x} {u}" for x in (0, -1, 1, 0.001, 1e-300, 1e300, 1e400, "nan", 3) for u in
-              sorted(UNITS) + ["parsec", "", "s s"]]
+              [*sorted(UNITS), "parsec", "", "s s"]]
 WORDS = ["", "qsdc", "qdc", "dapi", "three-node", "phase", "ac", "dc", "ac-ring", "phase-ring", "eve", "mixing",
          "load_step", "disconnect", "reconnect", "droop_change", "ac-networked-microgrid", "dc-microgrid",
          "missing.yaml", "/", "first-order", "exact", "bb84", "pre-shared", "1>2", "a\nb", "\x00", "\u2028", "é",
          "ders", "x" * 200]
 SCALARS = NUMBERS + QUANTITIES + WORDS + [True, False, None]
-JUNK = SCALARS + [[], [1, 2], [1], ["1 s"], [[1, 2]], [None], {}, {"type": "mixing"}, {"at": "1 s", "bus": 1},
-                  {1: {"bus": 1}}, {"from": 1, "to": 1}, [{"type": "load_step", "at": "1 s", "bus": 99,
-                                                           "power": "1 kW"}]]
+JUNK = [*SCALARS, [], [1, 2], [1], ["1 s"], [[1, 2]], [None], {}, {"type": "mixing"}, {"at": "1 s", "bus": 1},
+        {1: {"bus": 1}}, {"from": 1, "to": 1}, [{"type": "load_step", "at": "1 s", "bus": 99, "power": "1 kW"}]]
 #: what an edit does at its node (``keep`` leaves it: a case makes one to three edits)
 EDITS = ["replace", "replace", "tweak", "delete", "add", "wrap", "keep"]
 #: one edit, drawn as one number: which node of the document (an index into its nodes), what to do there, and
@@ -122,7 +122,7 @@ def _nodes(doc, path=()):
     out = [path]
     items = doc.items() if isinstance(doc, dict) else enumerate(doc) if isinstance(doc, list) else ()
     for key, value in items:
-        out += _nodes(value, path + (key,))
+        out += _nodes(value, (*path, key))
     return out
 
 

@@ -7,12 +7,13 @@ from here, never from conftest.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
-import struct
 import queue
 import re
 import signal
+import struct
 import subprocess
 import threading
 import time
@@ -23,6 +24,7 @@ import numpy as np
 import pytest
 
 from qsdc_ros.quantum.states import qubit_state
+
 from timing import deadline
 
 #: Lockstep timeouts of the ROS runs whose trajectories a test compares with the in-process engine's (s), scaled
@@ -50,7 +52,7 @@ def compressed_scenario(path, name: str, times: tuple[float, ...], t_end: str):
     data = yaml.safe_load(Path(load_scenario(name).source).read_text())
     events = data["events"]
     assert len(events) == len(times), f"{name} has {len(events)} events, not {len(times)}"
-    for event, at in zip(events, times):
+    for event, at in zip(events, times, strict=True):
         event["at"] = f"{at} s"
     data["name"], data["settings"]["t_end"] = f"{name}-short", t_end
     path.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -130,7 +132,7 @@ def ros_runs(runs: list[tuple], return_errors: bool = False) -> list:
     def finish(k: int) -> None:
         try:
             launched[k].wait()
-        except BaseException as exc:  # noqa: BLE001 - raised below, in the test's thread
+        except BaseException as exc:
             errors[k] = exc
         finally:
             launched[k].stop()
@@ -152,7 +154,7 @@ def ros_runs(runs: list[tuple], return_errors: bool = False) -> list:
                 run.close()
     outs = [out for *_, out, _options in runs]
     if return_errors:
-        return [error if error is not None else out for error, out in zip(errors, outs)]
+        return [error if error is not None else out for error, out in zip(errors, outs, strict=True)]
     for error in errors:
         if error is not None:
             raise error
@@ -229,7 +231,7 @@ def run_live(root: Path, plan) -> LiveRun:
             seen, error = None, None
             try:
                 seen = asyncio.run(watch_live_view(f"ws://127.0.0.1:{port}", proc, time.monotonic() + deadline(240)))
-            except Exception as exc:  # noqa: BLE001 - the live view's own test reports it
+            except Exception as exc:
                 error = f"{type(exc).__name__}: {exc}"
             proc.wait(timeout=deadline(120))
         finally:
@@ -291,20 +293,16 @@ def stop_process(proc: subprocess.Popen, sig: int = signal.SIGINT, grace_s: floa
     ``group`` (a child started with ``start_new_session=True``) SIGKILL to what is left of its process group; its
     exit status. For a test's ``finally``: whatever state the child is in, it is gone afterwards."""
     if proc.poll() is None:
-        try:
+        with contextlib.suppress(ProcessLookupError):
             proc.send_signal(sig)
-        except ProcessLookupError:
-            pass
         try:
             proc.wait(timeout=deadline(grace_s))
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
     if group:
-        try:
+        with contextlib.suppress(ProcessLookupError, PermissionError):
             os.killpg(proc.pid, signal.SIGKILL)
-        except (ProcessLookupError, PermissionError):
-            pass
     return proc.returncode
 
 

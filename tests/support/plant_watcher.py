@@ -8,14 +8,15 @@ import threading
 import time
 
 import rclpy
+from qsdc_msgs.msg import PlantState
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.serialization import deserialize_message
 
-from helpers import wait_for  # (tests/system/test_ros_hosts.py imports it from here too)
-from qsdc_msgs.msg import PlantState
 from qsdc_ros.plan import topics
 from qsdc_ros.ros.nodes.runtime import init_context
 from qsdc_ros.ros.transport.qos import LOCKSTEP
+
+from helpers import wait_for  # (tests/system/test_ros_hosts.py imports it from here too)
 
 
 class PlantStateWatcher:
@@ -36,7 +37,7 @@ class PlantStateWatcher:
     def _on_state(self, data: bytes) -> None:
         msg = deserialize_message(data, PlantState)
         self.seen.setdefault(int(msg.step), time.time_ns())
-        self.latest = dict(zip(msg.names, msg.values), step=msg.step)
+        self.latest = dict(zip(msg.names, msg.values, strict=True), step=msg.step)
 
     def _spin(self) -> None:
         while not self._stop.is_set():

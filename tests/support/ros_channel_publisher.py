@@ -7,14 +7,14 @@ import sys
 
 import numpy as np
 import rclpy
+from qsdc_msgs.msg import ChannelPacket
 from rclpy.context import Context
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from qsdc_msgs.msg import ChannelPacket
 
 from qsdc_ros.control.signals import TwinPair
+from qsdc_ros.plan.topics import channel_topic
 from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.ros.transport.codec import encode_channel_packet
-from qsdc_ros.plan.topics import channel_topic
 
 
 def sample_pair(seed: int) -> TwinPair:

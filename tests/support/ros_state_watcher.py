@@ -10,10 +10,10 @@ import sys
 import time
 
 import rclpy
+from qsdc_msgs.msg import PlantState
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.serialization import deserialize_message
-from qsdc_msgs.msg import PlantState
 
 from qsdc_ros.plan import topics
 from qsdc_ros.ros.transport.qos import LOCKSTEP
@@ -30,7 +30,7 @@ def main() -> int:
     def on_state(data: bytes) -> None:
         msg = deserialize_message(data, PlantState)
         if msg.step % 10 == 0:
-            print(json.dumps({"step": msg.step, **dict(zip(msg.names, msg.values))}), flush=True)
+            print(json.dumps({"step": msg.step, **dict(zip(msg.names, msg.values, strict=True))}), flush=True)
 
     node.create_subscription(PlantState, topics.PLANT_STATE, on_state, LOCKSTEP, raw=True)
     executor = SingleThreadedExecutor(context=ctx)

@@ -94,7 +94,7 @@ def _try_slots(folder: Path, wanted: int) -> list:
             break
         if slot in _held:
             continue
-        fh = open(folder / f"slot-{slot}", "a")
+        fh = open(folder / f"slot-{slot}", "a")  # noqa: SIM115 - held (and locked) until the slot is released
         try:
             fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

@@ -7,6 +7,7 @@ which removes them, and every process it started, when the test ends, also when 
 
 from __future__ import annotations
 
+import itertools
 import re
 import subprocess
 import sys
@@ -18,13 +19,14 @@ import pytest
 
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.engine.result import read_columns_csv
-from testbed.netns import LinkShape, TestNetwork, ros_env
 from qsdc_ros.plan import build_plan
 from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.scenario import load_scenario
+from testbed.netns import LinkShape, TestNetwork, ros_env
+
 from helpers import compressed_scenario, wait_for
-from timing import deadline
 from process_stacks import stack_report
+from timing import deadline
 
 pytestmark = [pytest.mark.ros, pytest.mark.netns, pytest.mark.slow, pytest.mark.heavy]
 HOSTS = ["A", "B", "C"]
@@ -42,7 +44,7 @@ class Hosts:
         env = ros_env(load_plan_domain(plan_path))
         for host in hosts:
             self.logs[host] = out.parent / f"{out.name}-{host}.txt"
-            log = open(self.logs[host], "w")
+            log = open(self.logs[host], "w")  # noqa: SIM115 - the host's output, open while it runs
             self.procs[host] = net.popen(host, [sys.executable, "-m", "qsdc_ros.cli", "host", "--plan", str(plan_path),
                                                 "--name", host, "--out", str(out)], env=env, stdout=log,
                                          stderr=subprocess.STDOUT)
@@ -153,7 +155,7 @@ def test_delay_and_loss_between_the_hosts(tmp_path, delay_ms, loss, exact, t_end
         # (~20 datagrams lost in a run: at the default heartbeat as many steps would take 3 s; a loaded host may
         # stall a step or two for its own reasons)
         stamps = sorted(m.log_time for _, m in Recording(out / "run").iter(["/qsdc/plant/state"]))
-        long = [(b - a) / 1e9 for a, b in zip(stamps, stamps[1:]) if b - a > 2.5e9]
+        long = [(b - a) / 1e9 for a, b in itertools.pairwise(stamps) if b - a > 2.5e9]
         assert len(long) <= 2, f"{len(long)} steps took over 2.5 s ({long}): lost samples waited for a slow heartbeat"
         assert_bit_identical(out, "three-node", settings)
         assert_recordings_complete(out, 100 * t_end, 6)

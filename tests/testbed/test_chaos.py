@@ -10,7 +10,6 @@ from qsdc_ros.plan import build_plan
 from testbed import chaos
 from testbed.chaos import KINDS, LENGTH_S, LIFE_S, make_schedule, overlapping, processes_hit, run_chaos
 
-
 HOSTS = ["A=plant,recorder", "B=der1-5", "C=der6-9,eavesdropper"]
 
 
@@ -26,7 +25,7 @@ def test_the_schedule_is_the_seeds_and_keeps_its_bounds(ring_plan):
     assert one == again and one != other
     assert len(one) >= 80 and overlapping(one) >= len(one) // 2 and {f.kind for f in one} == set(KINDS)
     for f in one:
-        assert LENGTH_S[f.kind][0] <= f.length_s <= LENGTH_S[f.kind][1] and 30.0 <= f.start_s and f.end_s <= 450.0
+        assert LENGTH_S[f.kind][0] <= f.length_s <= LENGTH_S[f.kind][1] and f.start_s >= 30.0 and f.end_s <= 450.0
         assert f.target != "A" and f.target not in ("plant",)
         if f.kind == "loss":
             assert 0.01 <= f.value <= 0.10

@@ -19,10 +19,11 @@ import time
 from pathlib import Path
 
 import pytest
-from timing import deadline
 
 from testbed import netns
 from testbed.netns import LinkShape, NetnsError, TestNetwork, reap_stale, ros_env
+
+from timing import deadline
 
 pytestmark = pytest.mark.netns
 

@@ -18,9 +18,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from qsdc_ros.ros.recording.mcap_reader import Recording
+
 from helpers import LIVE_STEPS, LIVE_T_END, assert_bit_identical, kill_listed, stop_process, wait_for
 from timing import deadline
-from qsdc_ros.ros.recording.mcap_reader import Recording
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 

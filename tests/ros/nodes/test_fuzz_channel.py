@@ -13,18 +13,18 @@ from __future__ import annotations
 from collections import Counter
 
 import pytest
-
 import rclpy
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from qsdc_msgs.msg import ChannelPacket
 from rclpy.serialization import serialize_message
 
-from qsdc_msgs.msg import ChannelPacket
 from qsdc_ros.control.signals import TwinPair
-from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.plan import build_plan
-from qsdc_ros.ros.transport import codec
+from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.ros.nodes.der_node import DerNode
 from qsdc_ros.ros.nodes.runtime import init_context
+from qsdc_ros.ros.transport import codec
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]  # 6,000 packets a test
 REASONS = {"size", "shape", "not_finite", "not_hermitian", "trace", "not_positive", "wrong_source",

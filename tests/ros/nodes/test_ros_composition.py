@@ -8,12 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from helpers import assert_bit_identical
-from plant_watcher import watched_run
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.plan import build_plan, load_plan, topics
 from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.scenario import load_scenario
+
+from helpers import assert_bit_identical
+from plant_watcher import watched_run
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 

@@ -6,19 +6,20 @@ import signal
 
 import numpy as np
 import pytest
-
-from timing import deadline
-
 import rclpy
+from qsdc_msgs.msg import ChannelPacket
+from qsdc_msgs.msg import Command as CommandMsg
+from qsdc_msgs.msg import Measurement as MeasurementMsg
 from rclpy.executors import SingleThreadedExecutor
 
-from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg
 from qsdc_ros.control.signals import Measurement
 from qsdc_ros.plan import build_plan, topics
-from qsdc_ros.ros.transport import codec
 from qsdc_ros.ros.nodes.der_node import DerNode
 from qsdc_ros.ros.nodes.runtime import init_context, spin_until
+from qsdc_ros.ros.transport import codec
 from qsdc_ros.ros.transport.qos import LOCKSTEP
+
+from timing import deadline
 
 pytestmark = pytest.mark.ros
 
@@ -89,7 +90,7 @@ def test_der_node_answers_with_the_expected_command(der1, three_node_step_zero):
     """Fed the measurement and the pairs DER 1 got at step 0 of the in-process run, the node answers what the
     engine computed: the same phase, pinner and own-qubit Bloch vector, bit for bit, and the phase the engine's
     plant then took."""
-    der, pubs, commands, executor = der1
+    _der, pubs, commands, executor = der1
     step_zero = three_node_step_zero
     pubs["meas"].publish(codec.encode_measurement(step_zero.measurements[1]))
     for j, pair in step_zero.pairs_to(1).items():
@@ -98,7 +99,8 @@ def test_der_node_answers_with_the_expected_command(der1, three_node_step_zero):
     got = codec.decode_command(commands[0])
     assert (got.step, got.der_id) == (0, 1)
     tel = codec.decode_telemetry(commands[0])
-    assert {"phase": tel.phase, "pinner": tel.pinner, **dict(zip(("bloch_x", "bloch_y", "bloch_z"), tel.bloch))} \
+    bloch = dict(zip(("bloch_x", "bloch_y", "bloch_z"), tel.bloch, strict=True))
+    assert {"phase": tel.phase, "pinner": tel.pinner, **bloch} \
         == step_zero.telemetry[1]
     assert got.phase == step_zero.telemetry[1]["phase"] == step_zero.result.columns["phi_1"][1]
 
@@ -200,7 +202,7 @@ def test_packet_tags_cover_every_field_and_ignore_cdr_padding(tmp_path, three_no
                  lambda m: setattr(m.first_twin, "real", [0.5, 0.0, 0.0, 0.5])):
         tampered = deserialize_message(serialize_message(msg), ChannelPacket)
         edit(tampered)
-        with pytest.raises(codec.PacketRejected, match="bad_tag|does not match"):
+        with pytest.raises(codec.PacketRejected, match=r"bad_tag|does not match"):
             codec.check_tag(tampered, keys, 1, 2)
     with pytest.raises(codec.PacketRejected) as info:
         codec.check_tag(codec.encode_channel_packet(pair, 1, 2, 7, 0.07), keys, 1, 2)
@@ -302,7 +304,7 @@ def test_the_plant_keeps_every_ready_announcement_that_came_before_it_took_any(r
     executor = Executor(context=ctx)
     executor.add_node(driver)
     try:
-        for pub, token in zip(pubs, tokens):
+        for pub, token in zip(pubs, tokens, strict=True):
             pub.publish(String(data=token))
         acked = lambda: all(p.get_subscription_count() >= 1 and p.wait_for_all_acked(Duration(nanoseconds=0))  # noqa
                             for p in pubs)

@@ -8,21 +8,22 @@ for the status it checks, with a generous deadline.
 from __future__ import annotations
 
 import pytest
-
-from timing import deadline
-
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from qsdc_msgs.msg import ChannelPacket
+from qsdc_msgs.msg import Command as CommandMsg
+from qsdc_msgs.msg import Measurement as MeasurementMsg
 from rclpy.executors import SingleThreadedExecutor
 
-from diagnostic_msgs.msg import DiagnosticArray
-from qsdc_msgs.msg import ChannelPacket, Command as CommandMsg, Measurement as MeasurementMsg
 from qsdc_ros.plan import build_plan, topics
-from qsdc_ros.ros.transport import codec
 from qsdc_ros.ros.nodes.der_node import DerNode
 from qsdc_ros.ros.nodes.diagnostics import ERROR, OK, WARN, level_of
 from qsdc_ros.ros.nodes.runtime import init_context, spin_until
+from qsdc_ros.ros.transport import codec
 from qsdc_ros.ros.transport.qos import LOCKSTEP
 from qsdc_ros.scenario import load_scenario
+
+from timing import deadline
 
 pytestmark = pytest.mark.ros
 
@@ -84,7 +85,7 @@ def wait_for_status(executor, statuses, accept, after=None):
 
 
 def test_malformed_packets_and_a_silent_neighbour_make_the_der_warn_then_it_recovers(der1, three_node_step_zero):
-    der, pubs, statuses, executor = der1()
+    _der, pubs, statuses, executor = der1()
     first = wait_for_status(executor, statuses, lambda s: True)
     assert level_of(first) == OK and values(first)["steps_answered"] == "0"
     meas, pairs = three_node_step_zero.measurements[1], three_node_step_zero.pairs_to(1)
@@ -111,7 +112,7 @@ def test_a_packet_failing_authentication_is_an_error(der1, tmp_path, three_node_
 
     path = tmp_path / "keys.yaml"
     Keystore.generate(load_scenario("three-node").communication_edges).save(path)
-    der, pubs, statuses, executor = der1(keystore=str(path))
+    _der, pubs, statuses, executor = der1(keystore=str(path))
     pair = three_node_step_zero.sent[2, 1]
     pubs[2].publish(codec.encode_channel_packet(pair, 2, 1, 0, 0.0))  # no tag: a forger's packet
     error = wait_for_status(executor, statuses, lambda s: level_of(s) == ERROR)

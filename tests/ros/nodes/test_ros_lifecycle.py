@@ -5,16 +5,18 @@ from __future__ import annotations
 
 import json
 import re
+from pathlib import Path
 
 import pytest
 import yaml
 
-from helpers import assert_bit_identical, wait_for
-from plant_watcher import watched_run
 from qsdc_ros.engine import run_inproc
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.plan import build_plan
 from qsdc_ros.scenario import load_scenario
+
+from helpers import assert_bit_identical, wait_for
+from plant_watcher import watched_run
 from timing import deadline
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.heavy]
@@ -26,7 +28,7 @@ LEAVE_STEP, BACK_STEP, T_END = 500, 1200, "19 s"
 
 def scenario_file(path, extra_events=()) -> str:
     """ac-plug-and-play ending at :data:`T_END`, with ``extra_events`` (dicts of its ``events`` list) added."""
-    data = yaml.safe_load(open(load_scenario("ac-plug-and-play").source).read())
+    data = yaml.safe_load(Path(load_scenario("ac-plug-and-play").source).read_text())
     data["settings"]["t_end"] = T_END
     data["events"] = list(extra_events) + data["events"]
     path.write_text(yaml.safe_dump(data, sort_keys=False))

@@ -5,22 +5,21 @@ from __future__ import annotations
 import time
 
 import pytest
-
-from timing import deadline
-
 import rclpy
+from qsdc_msgs.msg import ChannelPacket
 from rclpy.executors import SingleThreadedExecutor
 
-from qsdc_msgs.msg import ChannelPacket
-from qsdc_ros.plan import build_plan, topics
-from qsdc_ros.ros.transport import codec
-from qsdc_ros.ros.nodes.hosting import finish
-from qsdc_ros.ros.recording.mcap_reader import Recording
-from qsdc_ros.ros.nodes.runtime import init_context, spin_until
-from qsdc_ros.ros.transport.qos import LOCKSTEP
-from qsdc_ros.ros.nodes.eavesdropper_node import EavesdropperNode
-from qsdc_ros.quantum.states import qubit_state
 from qsdc_ros.control.signals import TwinPair
+from qsdc_ros.plan import build_plan, topics
+from qsdc_ros.quantum.states import qubit_state
+from qsdc_ros.ros.nodes.eavesdropper_node import EavesdropperNode
+from qsdc_ros.ros.nodes.hosting import finish
+from qsdc_ros.ros.nodes.runtime import init_context, spin_until
+from qsdc_ros.ros.recording.mcap_reader import Recording
+from qsdc_ros.ros.transport import codec
+from qsdc_ros.ros.transport.qos import LOCKSTEP
+
+from timing import deadline
 
 pytestmark = pytest.mark.ros
 

@@ -6,17 +6,16 @@ import shutil
 
 import pytest
 import yaml
-
 from rclpy.serialization import serialize_message
 
 from qsdc_ros.control.signals import TwinPair
 from qsdc_ros.quantum.states import qubit_state
-from qsdc_ros.ros.transport import codec
 from qsdc_ros.ros.recording.audit import Held, StepRanges, step_readers
-from qsdc_ros.ros.recording.errors import IncompleteRecording, NotARecording
 from qsdc_ros.ros.recording.bag_dir import BagWriter, bag_files, bag_root, sibling
+from qsdc_ros.ros.recording.errors import IncompleteRecording, NotARecording
 from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.ros.recording.mcap_writer import RosbagMcapWriter
+from qsdc_ros.ros.transport import codec
 from qsdc_ros.ros.transport.qos import LOCKSTEP, qos_yaml
 
 pytestmark = pytest.mark.ros
@@ -118,7 +117,7 @@ def test_what_is_not_a_recording_gets_one_clear_line(tmp_path, capsys):
     empty.mkdir()
     with pytest.raises(NotARecording, match="photos is a directory but not a recording"):
         Recording(empty)
-    with pytest.raises(FileNotFoundError, match="no recording at .*nowhere"):
+    with pytest.raises(FileNotFoundError, match=r"no recording at .*nowhere"):
         Recording(tmp_path / "nowhere")
     for command in (["plot", str(empty)], ["attack", str(empty)], ["replay", str(empty)], ["health", str(empty)]):
         assert main(command) == 2, command

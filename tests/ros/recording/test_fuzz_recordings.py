@@ -16,19 +16,20 @@ import warnings
 from pathlib import Path
 
 import pytest
+import yaml
+from hypothesis import given
+from hypothesis import strategies as st
+from qsdc_msgs.msg import PlantState
+from rclpy.serialization import serialize_message
+
+from qsdc_ros.ros.recording.bag_dir import METADATA, BagWriter
+from qsdc_ros.ros.recording.errors import IncompleteRecording, NotARecording
+from qsdc_ros.ros.recording.mcap_reader import Recording
+from qsdc_ros.ros.transport.qos import LOCKSTEP, qos_yaml
+
+from fuzz_contract import BYTES as TEXT_BYTES
+from fuzz_contract import CASES, FUZZ, JUNK, Tally, assert_one_line, flow_yaml, mutate
 from timing import deadline
-
-import yaml  # noqa: E402
-from fuzz_contract import (BYTES as TEXT_BYTES, CASES, FUZZ, JUNK, Tally, assert_one_line,  # noqa: E402,F401
-                           flow_yaml, mutate)
-from hypothesis import given, strategies as st  # noqa: E402
-from rclpy.serialization import serialize_message  # noqa: E402
-
-from qsdc_msgs.msg import PlantState  # noqa: E402
-from qsdc_ros.ros.recording.bag_dir import METADATA, BagWriter  # noqa: E402
-from qsdc_ros.ros.recording.errors import IncompleteRecording, NotARecording  # noqa: E402
-from qsdc_ros.ros.recording.mcap_reader import Recording  # noqa: E402
-from qsdc_ros.ros.transport.qos import LOCKSTEP, qos_yaml  # noqa: E402
 
 pytestmark = pytest.mark.ros
 TOPICS = [("/qsdc/plant/state", "qsdc_msgs/msg/PlantState"), ("/qsdc/other/state", "qsdc_msgs/msg/PlantState")]

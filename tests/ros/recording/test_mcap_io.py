@@ -5,14 +5,13 @@ from __future__ import annotations
 import shutil
 
 import pytest
-
 from rclpy.serialization import serialize_message
 
 from qsdc_ros.control.signals import TwinPair
 from qsdc_ros.quantum.states import qubit_state
-from qsdc_ros.ros.transport import codec
 from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.ros.recording.mcap_writer import RosbagMcapWriter
+from qsdc_ros.ros.transport import codec
 from qsdc_ros.ros.transport.message_types import message_definition
 from qsdc_ros.ros.transport.qos import LOCKSTEP, qos_yaml
 
@@ -60,7 +59,7 @@ def test_a_file_that_is_not_mcap_is_named_not_read_as_empty(tmp_path, capsys):
 
     bogus = tmp_path / "notes.mcap"
     bogus.write_text("these are not the bytes of a recording\n")
-    with pytest.raises(NotAnMcapFile, match="notes.mcap is not an MCAP file"):
+    with pytest.raises(NotAnMcapFile, match=r"notes\.mcap is not an MCAP file"):
         Recording(bogus)
     for command in (["plot", str(bogus)], ["attack", str(bogus)], ["replay", str(bogus)]):
         assert main(command) == 2, command

@@ -8,8 +8,19 @@ import sys
 
 import pytest
 
-from qsdc_ros.ros.recording.audit import (DOWN, DROPPED, LATE, Held, Reports, StepRanges, audit, classify,
-                                          step_topics, steps_key, windows)
+from qsdc_ros.ros.recording.audit import (
+    DOWN,
+    DROPPED,
+    LATE,
+    Held,
+    Reports,
+    StepRanges,
+    audit,
+    classify,
+    step_topics,
+    steps_key,
+    windows,
+)
 
 S = 10**9  # ns per s: step k of the synthetic runs happens at k seconds
 T, A = "/qsdc/channel/der1_to_der2", "/qsdc/plant/state"

@@ -11,9 +11,6 @@ import warnings
 import numpy as np
 import pytest
 
-from plant_watcher import watched_run
-from helpers import wait_for
-from timing import deadline
 from qsdc_ros.cli import main
 from qsdc_ros.engine.result import read_columns_csv
 from qsdc_ros.plan import build_plan, topics
@@ -22,6 +19,10 @@ from qsdc_ros.ros.recording.bag_dir import read_metadata
 from qsdc_ros.ros.recording.errors import IncompleteRecording
 from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.ros.tools.gaps import missing_ranges
+
+from helpers import wait_for
+from plant_watcher import watched_run
+from timing import deadline
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.heavy]
 #: generous deadlines for a loaded 2-core machine; each wait ends at its event
@@ -56,7 +57,7 @@ def flushed_count(bag, index: int) -> int:
     """Messages the bag's metadata counts in its file ``index`` (0 before it is listed)."""
     try:
         files = read_metadata(bag).get("files") or []
-    except Exception:  # noqa: BLE001  (not written yet)
+    except Exception:
         return 0
     return int(files[index]["message_count"]) if len(files) > index else 0
 
@@ -109,7 +110,7 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
         watcher.wait_for("the run going on, recorded", lambda r: r["step"] >= step_back + 50, EVENT_S)
     # the run as the plant had it: every step from 0 to where it was stopped
     truth = read_columns_csv(out / "trajectories.csv")
-    last = int(round(truth["t"][-1] / 0.01))
+    last = round(truth["t"][-1] / 0.01)
     assert len(truth["t"]) == last + 1
 
     with pytest.warns(IncompleteRecording):
@@ -140,7 +141,7 @@ def test_recorders_killed_and_restarted_lose_exactly_their_down_time(tmp_path, c
     assert kill_sent_ns - lag_s * 1e9 <= seen[first] <= killed_ns + WITNESS_LAG_S * 1e9, (seen[first] - killed_ns) / 1e9
     assert seen[lost_last] <= writing_ns
     assert max(states) >= lost_last + 50
-    names = list(rec.decoded([topics.PLANT_STATE]))[0][1].names
+    names = next(iter(rec.decoded([topics.PLANT_STATE])))[1].names
     for step, (values, _) in states.items():  # what the bag holds is what the plant had, bit for bit
         if step <= last:
             np.testing.assert_array_equal(values, [truth[n][step] for n in names], err_msg=f"step {step}")

@@ -8,16 +8,16 @@ import time
 from pathlib import Path
 
 import pytest
-from timing import deadline
-
 import rclpy
+from qsdc_msgs.msg import ChannelPacket
 from rclpy.executors import SingleThreadedExecutor
 
-from qsdc_msgs.msg import ChannelPacket
-from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.ros.nodes.runtime import init_context
-from qsdc_ros.ros.transport.qos import LOCKSTEP
+from qsdc_ros.ros.recording.mcap_reader import Recording
 from qsdc_ros.ros.tools.replay import replay
+from qsdc_ros.ros.transport.qos import LOCKSTEP
+
+from timing import deadline
 
 pytestmark = pytest.mark.ros
 BAG = Path(__file__).resolve().parents[3] / "bags" / "three-node-qsdc" / "eve"
@@ -93,7 +93,7 @@ def test_replay_publishes_every_message_with_the_recorded_timing(ros_domain, mon
     # on replay's clock each message goes out at its recorded offset from the first, over the rate
     assert [t - published[0] for t in published] == pytest.approx(due, abs=1e-6)
     # and on the wall clock never earlier (replay really slept that long), however late the machine ran it
-    assert all(arrived - called >= offset - 1e-3 for (arrived, _s), offset in zip(arrivals, due))
+    assert all(arrived - called >= offset - 1e-3 for (arrived, _s), offset in zip(arrivals, due, strict=True))
 
 
 def test_replay_refuses_an_unknown_topic():

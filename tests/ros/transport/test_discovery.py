@@ -5,8 +5,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from qsdc_ros.plan.build import build_plan
-from qsdc_ros.ros.transport.discovery import HOSTS_PROFILE, LOCALHOST_PROFILE, PROFILE_VARIABLES, \
-    discovery_environment
+from qsdc_ros.ros.transport.discovery import HOSTS_PROFILE, LOCALHOST_PROFILE, PROFILE_VARIABLES, discovery_environment
 
 NS = {"f": "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"}
 

@@ -10,19 +10,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 import rclpy
+from qsdc_msgs.msg import ChannelPacket
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from qsdc_msgs.msg import ChannelPacket
-from qsdc_ros.ros.transport.codec import decode_channel_packet, seconds_of
 from qsdc_ros.plan.topics import channel_topic
+from qsdc_ros.ros.transport.codec import decode_channel_packet, seconds_of
 
 from helpers import stop_process
-from timing import deadline
 from ros_channel_publisher import sample_pair
+from timing import deadline
 
 pytestmark = pytest.mark.ros
 

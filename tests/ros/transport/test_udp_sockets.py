@@ -19,8 +19,13 @@ from pathlib import Path
 import pytest
 
 from qsdc_ros.ros.transport.discovery import HOSTS_PROFILE, LOCALHOST_PROFILE
-from qsdc_ros.ros.transport.udp_sockets import RMEM_MAX, dropped_datagrams, profile_receive_buffer, \
-    receive_buffer_shortfall, socket_inodes
+from qsdc_ros.ros.transport.udp_sockets import (
+    RMEM_MAX,
+    dropped_datagrams,
+    profile_receive_buffer,
+    receive_buffer_shortfall,
+    socket_inodes,
+)
 
 from helpers import wait_for
 from timing import deadline

@@ -6,12 +6,12 @@ import math
 
 import numpy as np
 import pytest
-
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from qsdc_msgs.msg import ChannelPacket, ClassicalPacket, PlantState
+from qsdc_msgs.msg import Command as CommandMsg
+from qsdc_msgs.msg import Measurement as MeasurementMsg
 from rclpy.serialization import deserialize_message, serialize_message
-
-from qsdc_msgs.msg import ChannelPacket, ClassicalPacket, Command as CommandMsg
-from qsdc_msgs.msg import Measurement as MeasurementMsg, PlantState
 from rosgraph_msgs.msg import Clock
 
 from qsdc_ros.control.signals import Command, Measurement, Telemetry, TwinPair
@@ -118,7 +118,7 @@ def test_plant_state_and_clock_match_rclpy(names, step, t, data):
     values = data.draw(st.lists(finite | st.just(math.nan), min_size=len(names), max_size=len(names)))
     back = deserialize_message(wire.PlantStateEncoder(names).encode(step, t, values), PlantState)
     assert list(back.names) == names and back.step == step and back.stamp == codec.stamp_of(t)
-    assert all(same(a, b) for a, b in zip(back.values, values)) and len(back.values) == len(values)
+    assert all(same(a, b) for a, b in zip(back.values, values, strict=True)) and len(back.values) == len(values)
     assert deserialize_message(wire.encode_clock(t), Clock).clock == codec.stamp_of(t)
 
 
