@@ -167,8 +167,11 @@ def _read_stream(fh, size: int) -> _Records:
                 break
         else:
             out.take(record)
-        if isinstance(record, Footer):  # every chunk read intact: only the summary was damaged, or absent
-            break
+        if isinstance(record, Footer):
+            if fh.tell() != size - len(MCAP_MAGIC):  # not the file's end: damage made a footer of other bytes
+                out.problems.append(f"damaged at byte {offset} (a footer record before the end of the file); read "
+                                    f"the {len(out.messages) + len(out.loose)} messages before it")
+            break  # else every chunk was read intact: only the summary was damaged, or absent
     return out
 
 

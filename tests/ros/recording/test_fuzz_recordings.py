@@ -94,6 +94,21 @@ def check_read(recording, originals, ends, first_damage: int | None, whole=(MESS
     return len(got)
 
 
+def test_a_footer_made_of_the_header_with_the_real_footer_damaged_is_not_a_complete_empty_file(bag, scratch):
+    # found by the fuzz test below: byte 8 (the header's opcode) read as a footer ended the file there
+    folder, originals, ends = bag
+    data = bytearray((folder / "rec_0.mcap").read_bytes())
+    data[8] = 0x02  # the footer's opcode
+    data[-12] ^= 0xFF  # the real footer's checksum, so its summary is not used
+    path = scratch / "early-footer.mcap"
+    path.write_bytes(bytes(data))
+    recording = read(path)
+    assert not recording.complete
+    assert any("a footer record before the end" in p and str(path) in p for p in recording.problems), \
+        recording.problems
+    check_read(recording, originals, ends, 8)
+
+
 @pytest.mark.slow  # 2 000 cases: the full suite (CI) runs it, --fast leaves it out
 def test_an_mcap_file_cut_or_damaged_anywhere_gives_what_is_intact(bag, scratch):
     folder, originals, ends = bag
