@@ -2,7 +2,7 @@
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
   <name>qsdc_ros</name>
-  <version>0.1.0</version>
+  <version>0.5.0</version>
   <description>Quantum-secure distributed control (QSDC) of microgrids as a ROS 2 system: one node per DER with its quantum register, the plant, an eavesdropper, recorders (rosbag2 bags), /diagnostics, a live Foxglove view.</description>
   <maintainer email="maintainers@qsdc-ros.org">qsdc_ros maintainers</maintainer>
   <license>Apache-2.0</license>

@@ -5,4 +5,4 @@ and is deterministic for a seed; ``qsdc_ros.ros`` is the thin ROS 2 shell that
 moves the core's inputs and outputs between processes.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.5.0"

@@ -2,7 +2,7 @@
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
   <name>qsdc_msgs</name>
-  <version>0.1.0</version>
+  <version>0.5.0</version>
   <description>Interfaces of qsdc_ros: density matrices, quantum-channel packets, plant measurements and DER commands, classical DAPI packets, DER telemetry, BB84 qubit batches and key-exchange messages.</description>
   <maintainer email="maintainers@qsdc-ros.org">qsdc_ros maintainers</maintainer>
   <license>Apache-2.0</license>
