@@ -19,6 +19,7 @@ from qsdc_ros.ros.nodes.runtime import init_context, spin_until
 from qsdc_ros.ros.transport import codec
 from qsdc_ros.ros.transport.qos import LOCKSTEP
 
+from der_harness import stand_in_for_der1_neighbours
 from timing import deadline
 
 pytestmark = pytest.mark.ros
@@ -31,12 +32,7 @@ def der1(ros_domain):
     der = DerNode(ctx, build_plan("three-node", "qsdc", eavesdropper=False, recorder=False), "der1")
     driver = rclpy.create_node("test_driver", context=ctx)
     commands = []
-    driver.create_subscription(CommandMsg, topics.command_topic(1), commands.append, LOCKSTEP)
-    for j in (2, 3):  # stand-ins for the neighbours' subscriptions to DER 1's links
-        driver.create_subscription(ChannelPacket, topics.channel_topic(1, j), lambda msg: None, LOCKSTEP)
-    pubs = {"meas": driver.create_publisher(MeasurementMsg, topics.measurement_topic(1), LOCKSTEP),
-            2: driver.create_publisher(ChannelPacket, topics.channel_topic(2, 1), LOCKSTEP),
-            3: driver.create_publisher(ChannelPacket, topics.channel_topic(3, 1), LOCKSTEP)}
+    pubs = stand_in_for_der1_neighbours(driver, commands.append)
     executor = SingleThreadedExecutor(context=ctx)
     executor.add_node(der)
     executor.add_node(driver)

@@ -10,9 +10,6 @@ from __future__ import annotations
 import pytest
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from qsdc_msgs.msg import ChannelPacket
-from qsdc_msgs.msg import Command as CommandMsg
-from qsdc_msgs.msg import Measurement as MeasurementMsg
 from rclpy.executors import SingleThreadedExecutor
 
 from qsdc_ros.plan import build_plan, topics
@@ -23,6 +20,7 @@ from qsdc_ros.ros.transport import codec
 from qsdc_ros.ros.transport.qos import LOCKSTEP
 from qsdc_ros.scenario import load_scenario
 
+from der_harness import stand_in_for_der1_neighbours
 from timing import deadline
 
 pytestmark = pytest.mark.ros
@@ -45,12 +43,7 @@ def der1(ros_domain, tmp_path):
         statuses = []
         driver.create_subscription(DiagnosticArray, topics.DIAGNOSTICS,
                                    lambda msg: statuses.extend(s for s in msg.status if s.name == "der1"), LOCKSTEP)
-        driver.create_subscription(CommandMsg, topics.command_topic(1), lambda msg: None, LOCKSTEP)
-        for j in (2, 3):  # stand-ins for the neighbours' subscriptions to DER 1's links
-            driver.create_subscription(ChannelPacket, topics.channel_topic(1, j), lambda msg: None, LOCKSTEP)
-        pubs = {"meas": driver.create_publisher(MeasurementMsg, topics.measurement_topic(1), LOCKSTEP),
-                2: driver.create_publisher(ChannelPacket, topics.channel_topic(2, 1), LOCKSTEP),
-                3: driver.create_publisher(ChannelPacket, topics.channel_topic(3, 1), LOCKSTEP)}
+        pubs = stand_in_for_der1_neighbours(driver)
         executor = SingleThreadedExecutor(context=ctx)
         executor.add_node(der)
         executor.add_node(driver)
