@@ -34,7 +34,7 @@ def ros_demo(outdir: Path, progress_factory) -> int:
     der_processes = len({plan.node(n).process for n in plan.ders().values()})
     print(f"ac-step-load with QSDC as a multi-process ROS run: {len(plan.ders())} DER nodes in {der_processes} "
           f"processes, plant, eavesdropper, recorder ({scenario.n_steps} lockstep steps of "
-          f"{scenario.settings.dt * 1e3:g} ms; about two minutes)")
+          f"{scenario.run_settings.dt * 1e3:g} ms; about two minutes)")
     run_ros(plan, ros_dir, progress_factory("ros run"))
     inproc = run_inproc(scenario, "qsdc", progress_factory("in-process run"))
     inproc.write(in_dir)
@@ -54,7 +54,7 @@ def ros_demo(outdir: Path, progress_factory) -> int:
         ("frequency nadir after the 40 kW step", f"{m['freq_nadir_hz']:.3f} Hz at {m['freq_nadir_time_s']:.2f} s", ""),
         ("restore time after each event", ", ".join(f"{r:.2f} s" for r in m["restore_time_s"]), "within 0.01 Hz"),
         ("ROS run vs in-process run", f"max |difference| {diff:.1e}", "<= 1e-9"),
-        ("wall time of the lockstep", f"{ros_summary['wall_s']:.1f} s for {scenario.settings.t_end:g} s simulated",
+        ("wall time of the lockstep", f"{ros_summary['wall_s']:.1f} s for {scenario.run_settings.t_end:g} s simulated",
          ""),
         ("channel packets the eavesdropper recorded", f"{len(eve.messages)} on {len(eve.topics())} links", ""),
     ]
@@ -96,7 +96,7 @@ def paper_demo(outdir: Path) -> int:
             result.write(outdir / f"{name}-{controller}")
             result.plot(outdir / f"{name}-{controller}")
             print(f"{name} {controller}: final_phase_error {result.metrics['final_phase_error']:.3g} rad")
-    s = load_scenario("eve-single-qubit").settings
+    s = load_scenario("eve-single-qubit").eve_settings
     eve = run_eve_experiment(s.phase, s.shots, s.trials, s.seed)
     eve.write(outdir / "eve-single-qubit")
     eve.plot(outdir / "eve-single-qubit")

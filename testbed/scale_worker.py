@@ -26,7 +26,7 @@ def scale_worker(microgrids: int, t_end: float, controller: str = "qsdc", sample
     imported = time.perf_counter()
     scenario = load_scenario("ac-ring", {"microgrids": str(microgrids), "t_end": str(t_end)})
     loaded = time.perf_counter()
-    dt = scenario.settings.dt
+    dt = scenario.run_settings.dt
     trace = []
 
     def on_progress(done, total):

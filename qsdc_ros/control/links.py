@@ -110,20 +110,27 @@ class IncomingLink:
 
     def check(self, step: int, pair: TwinPair) -> tuple[bool, bool]:
         """(first failed, second failed): both received copies measured against the check state of ``step``."""
+        if self.stream is None:
+            raise ValueError(f"link {self.source}>{self.destination} has no key stream: it sends no check pairs")
         draw = self.stream.draw(step)
+        if draw is None:
+            raise ValueError(f"link {self.source}>{self.destination}: no key for step {step}")
         return measure_check_pair(pair.first, pair.second, draw.theta_c, draw.phi_c, self.seed, step,
                                   self.source, self.destination)
 
-    def accept(self, step: int, pair: TwinPair) -> TwinPair | None:
-        """The copies to evolve with (key taken off), or None on a check step or when not listening."""
+    def accept(self, step: int, pair: TwinPair | None) -> TwinPair | None:
+        """The copies to evolve with (key taken off), or None on a check step or when not listening; ``pair`` is
+        None only for a step the link does not expect (:meth:`expects`)."""
         if not self.listening:
             return None
         draw = None if self.stream is None else self.stream.draw(step)
         if self.stream is not None and draw is None:  # starved: the sender sent nothing
             self.starved += 1
             return None
+        if pair is None:
+            raise KeyError(f"link {self.source}>{self.destination} step {step}: no pair")
         pair = self.through_channel(pair)
-        if self.stream is None:
+        if self.stream is None or draw is None:  # draw is None only without a stream (see above)
             return pair
         if draw.check:
             for failed in self.check(step, pair):

@@ -120,6 +120,8 @@ def lossy_readout(own: TwinPair, pairs: Sequence[TwinPair], probabilities: Seque
                                                           rotation, dt, integrator, purity)
         return LossyReadout(measure_expectation(rho_x, 0, 0, None), measure_expectation(rho_y, 1, 0, None),
                             rho_x, ())
+    if arrivals is None:
+        raise ValueError("sampled shots (shots > 0) need the pairs' arrivals")
     first = np.stack([a.first for a in arrivals], axis=1) if pairs else np.zeros((shots, 0), dtype=bool)
     second = np.stack([a.second for a in arrivals], axis=1) if pairs else np.zeros((shots, 0), dtype=bool)
     ex, rho_x = _sampled(own.first, [p.first for p in pairs], first, 0, rotation, dt, integrator, purity, rng)

@@ -35,7 +35,7 @@ from ..otp.layout import grid_theta
 from ..quantum.measurement import measure_expectation, readout_qdc, readout_qsdc
 from ..quantum.register import LocalRegister
 from ..quantum.states import depolarize, qubit_state
-from ..security.link_keys import LinkKeys
+from ..security.link_keys import LinkKeys, LinkKeyStream
 from ..security.sequential_test import CusumDesign
 from .links import IncomingLink, link_pair
 from .lossy_register import lossy_readout
@@ -142,7 +142,7 @@ class QuantumController:
         self.link_keys, self.check_fraction, self.channel_noise, self.cusum = \
             link_keys, check_fraction, channel_noise, cusum
         self.neighbours = tuple(sorted(neighbours))
-        self._streams = {}
+        self._streams: dict[tuple[int, int], LinkKeyStream] = {}
         self._incoming: dict[int, IncomingLink] = {}
         self.alarms: list[Alarm] = []
         self.arrivals = dict(arrivals or {})
@@ -184,7 +184,7 @@ class QuantumController:
         if destination is None:
             raise ValueError("the keyed mode prepares one pair per link: call outgoing(step, destination)")
         if destination not in self._sent:
-            if not self.link_keys.usable(self.der_id, destination):
+            if not self._keys.usable(self.der_id, destination):
                 self._sent[destination] = None
             else:
                 self._sent[destination] = link_pair(self._stream(self.der_id, destination), step, theta, phase)
@@ -193,15 +193,22 @@ class QuantumController:
     def _check_theta(self, step: int, theta: float) -> float:
         """The theta of the first outgoing check pair of ``step`` (in neighbour order), else ``theta`` (rad)."""
         for j in self.neighbours:
-            if self.link_keys.usable(self.der_id, j):
+            if self._keys.usable(self.der_id, j):
                 draw = self._stream(self.der_id, j).draw(step)
                 if draw is not None and draw.check:
                     return draw.theta_c
         return theta
 
-    def _stream(self, source: int, destination: int):
+    @property
+    def _keys(self) -> LinkKeys:
+        """The link secrets, which the keyed mode (the only reader) always has."""
+        if self.link_keys is None:
+            raise ValueError(f"DER {self.der_id}: mode {self.mode} has no link keys")
+        return self.link_keys
+
+    def _stream(self, source: int, destination: int) -> LinkKeyStream:
         if (source, destination) not in self._streams:
-            self._streams[(source, destination)] = self.link_keys.stream(source, destination, self.check_fraction)
+            self._streams[(source, destination)] = self._keys.stream(source, destination, self.check_fraction)
         return self._streams[(source, destination)]
 
     def incoming(self, source: int) -> IncomingLink:
@@ -210,10 +217,10 @@ class QuantumController:
         if link is None:
             stream = refused = None
             if self.mode == "qsdc-keyed":
-                if self.link_keys.usable(source, self.der_id):
+                if self._keys.usable(source, self.der_id):
                     stream = self._stream(source, self.der_id)
                 else:
-                    refused = self.link_keys.refused.get((source, self.der_id), "no key")
+                    refused = self._keys.refused.get((source, self.der_id), "no key")
             link = IncomingLink(source, self.der_id, self.seed, stream, self.channel_noise,
                                 self.cusum if self.check_fraction else None, refused, self.arrivals.get(source))
             self._incoming[source] = link
@@ -296,6 +303,7 @@ class QuantumController:
 
     def _alarm(self, link: IncomingLink, measurement: Measurement) -> None:
         monitor = link.monitor
+        assert monitor is not None  # an alarm is raised by the link's monitor
         alarm = Alarm(link.source, self.der_id, measurement.step, measurement.t, monitor.copies, monitor.failures)
         self.alarms.append(alarm)
         log.warning(f"DER {self.der_id}: eavesdropper alarm on link {alarm.link} at t = {alarm.t:.2f} s "

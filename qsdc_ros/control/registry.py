@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -94,12 +95,13 @@ def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
     mode);
     link secrets, check fraction, the sequential test and the DER's neighbours (keyed mode)."""
     s = scenario.settings
-    out = {"channel_noise": s.channel_noise,
+    out: dict[str, Any] = {"channel_noise": s.channel_noise,
            "arrivals": incoming_arrivals(s, der_id, neighbours(scenario.communication_edges, der_id),
                                          scenario.link_lengths)}
     if keyed:
         if s.check_fraction and any(not a.certain for a in out["arrivals"].values()):
-            raise ScenarioError(*scenario.culprit("check_fraction"),
+            source, key = scenario.culprit("check_fraction")
+            raise ScenarioError(source, key,
                                 "check pairs over links that lose copies are not modelled (a lost check copy "
                                 f"cannot be measured); use check_fraction=0 or link=ideal (link={s.link}, "
                                 f"fiber_km={s.fiber_km:g})")

@@ -25,7 +25,7 @@ def run_batched(scenario: Scenario, controller: str, progress=None) -> RunResult
     batch = build_batch(scenario, controller, plant)
     table = NeighbourTable(plant.ids, {i: plant.neighbours_of(i) for i in plant.ids})
     telemetry = TelemetryLog(plant.ids)
-    dt = scenario.settings.dt
+    dt = scenario.run_settings.dt
     for step in steps:
         readings = plant.read(step)
         table.update(readings.connected)

@@ -52,6 +52,8 @@ def check_controller(scenario: Scenario, controller: str) -> None:
 def build_plant(scenario: Scenario, controller: str) -> Plant:
     """The scenario's plant, in its initial steady state for ``controller``."""
     s = scenario.settings
+    if not isinstance(s, RunSettings):
+        raise ValueError(f"scenario kind {scenario.kind!r} has no time-stepped plant")
     secondary = controller_kind(controller).secondary
     if scenario.model == "phase":
         return PhaseTargetPlant(scenario.spec, s.dt, s.seed)

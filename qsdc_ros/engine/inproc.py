@@ -30,11 +30,12 @@ PATHS = ("auto", "batched", "per-der")
 
 def per_der_reason(scenario: Scenario, controller: str, channel=None) -> str | None:
     """Why this run needs the per-DER path, or None when the batched path reproduces it."""
-    kind, s = controller_kind(controller), scenario.settings
+    kind = controller_kind(controller)
     if channel is not None:
         return "an attacker acts on each channel packet"
     if kind.keyed:
         return "per-link keys and check pairs are not batched"
+    s = scenario.run_settings
     if kind.link == "quantum" and s.channel_noise:
         return "channel noise is not batched"
     if kind.link == "quantum" and lossy(s, scenario.link_lengths):
@@ -87,11 +88,11 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     steps = TimedSteps(scenario.n_steps, progress)
     plant = build_plant(scenario, controller)
     notes, key_exchange = [], None
-    if controller_kind(controller).keyed and link_keys is None and scenario.settings.link_keys == "bb84":
+    if controller_kind(controller).keyed and link_keys is None and scenario.run_settings.link_keys == "bb84":
         link_keys, notes, key_exchange = bb84_link_keys(scenario, key_exchange_eve)
     controllers = {}  # built at each DER's first connected step, as a DER node does
     telemetry = TelemetryLog(plant.ids)
-    dt = scenario.settings.dt
+    dt = scenario.run_settings.dt
     for step in steps:
         measurements = plant.measurements(step)
         live = [i for i in plant.ids if measurements[i].connected]

@@ -164,7 +164,7 @@ class RunResult:
         """What ``summary.json`` holds: scenario, engine, controller, settings (dt and t_end in s), wall time of
         the steps and set-up time before them (s), the in-process path, warnings, fired events, eavesdropper
         alarms (t in s), the steps without any copy of a neighbour (lossy links) and metrics."""
-        s = self.scenario.settings
+        s = self.scenario.run_settings
         return {
             "scenario": self.scenario.name,
             "engine": self.engine,
@@ -200,7 +200,7 @@ class RunResult:
             paths[-1].write_text(json.dumps(self.key_exchange, indent=2) + "\n")
         if self.key_pool_sizes:
             paths.append(outdir / "key_pools.csv")
-            write_columns_csv(paths[-1], pool_columns(self.key_pool_sizes, self.scenario.settings.dt))
+            write_columns_csv(paths[-1], pool_columns(self.key_pool_sizes, self.scenario.run_settings.dt))
         return paths
 
     def plot(self, outdir: Path) -> list[Path]:
@@ -211,7 +211,7 @@ class RunResult:
         if self.key_pool_sizes:
             from ..plots.key_pools import plot_key_pools
 
-            paths.append(plot_key_pools(self.key_pool_sizes, self.scenario.settings.dt,
+            paths.append(plot_key_pools(self.key_pool_sizes, self.scenario.run_settings.dt,
                                         {k: v["bits_per_step"] for k, v in self.key_pools.items()}, Path(outdir),
                                         f"{self.scenario.name}, {self.controller}, key_mode=otp"))
         return paths

@@ -114,7 +114,7 @@ def intercept(scenario: Scenario, controller: str, links=None, attacker: str = "
     seed = scenario.settings.seed
     eve = ATTACKERS[attacker](links, seed=seed, fraction=fraction)
     exchange_eve = None
-    if controller_kind(controller).keyed and scenario.settings.link_keys == "bb84":
+    if controller_kind(controller).keyed and scenario.run_settings.link_keys == "bb84":
         exchange_eve = Bb84InterceptResend(links, seed=seed)
 
     def progress(label):

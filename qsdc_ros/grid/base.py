@@ -87,8 +87,10 @@ class Plant(ABC):
 
     ids: list[int]
     dt: float
+    #: DER id -> its position in ``ids`` (set by each plant)
+    index: dict[int, int]
 
-    def __init__(self):
+    def __init__(self) -> None:
         self._sink: TrajectorySink | None = None
         self._neighbours: dict[int, tuple[int, ...]] = {}
         self.connected = np.ones(0, dtype=bool)
@@ -113,18 +115,23 @@ class Plant(ABC):
             self._sink = TrajectorySink(self.column_names())
         self._sink.append(values)
 
+    def _recorded(self) -> TrajectorySink:
+        if self._sink is None:
+            raise ValueError("the plant has recorded no row yet")
+        return self._sink
+
     def last_row(self) -> np.ndarray:
         """The trajectory row recorded last (values in ``column_names()`` order, read-only)."""
-        return self._sink.last_row()
+        return self._recorded().last_row()
 
     @property
     def rows(self) -> RecordedRows:
         """The recorded rows as a read-only sequence; prefer :meth:`last_row` and :meth:`columns`."""
-        return RecordedRows(self._sink)
+        return RecordedRows(self._recorded())
 
     def columns(self) -> Trajectory:
         """The recorded trajectory: column name (``column_names()``) -> one value per recorded step."""
-        return self._sink.trajectory()
+        return self._recorded().trajectory()
 
     @property
     def trajectory_memory_bytes(self) -> int:

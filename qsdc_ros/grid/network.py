@@ -102,7 +102,7 @@ class FactorizedNetwork:
         n, m = len(source_admittance), ybb.shape[0]
         self._inject = sp.csr_matrix((source_admittance, (source_bus_index, np.arange(n))), shape=(m, n))
         self._lu = splu(ybb.tocsc())
-        self._y_red = None
+        self._y_red: np.ndarray | None = None
 
     def bus_voltages(self, e: np.ndarray) -> np.ndarray:
         """Voltages (V) of every bus at source voltages ``e`` (V)."""

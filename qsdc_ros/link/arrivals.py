@@ -142,6 +142,8 @@ def sample_pair(arrival: CopyArrival, shots: int, rng: np.random.Generator | Non
     if arrival.certain:
         everything = np.ones(shots, dtype=bool)
         return PairArrivals(everything, everything)
+    if rng is None:
+        raise ValueError("lossy arrivals need a random generator (rng)")
     heralds = rng.random((2, shots)) < arrival.probability
     return PairArrivals(heralds[0], heralds[1])
 

@@ -305,6 +305,8 @@ def lim_kappa_length(model: LinkModel, params: FiniteKeyParameters, pulses: floa
         if result.length == length:
             break
         length = result.length
+    if result is None:
+        raise ValueError(f"iterations must be at least 1, got {iterations}")
     return result
 
 
@@ -348,8 +350,9 @@ def optimise(model: LinkModel, evaluate, start: FiniteKeyParameters) -> Optimum:
         x = np.clip(x, -20.0, 20.0)
         w = np.exp(np.array([0.0, x[1], x[2]]) - max(0.0, x[1], x[2]))
         mu2 = mu3 + math.exp(min(x[4], 2.0))
+        p1, p2, p3 = (float(v) for v in w / w.sum())
         return replace(start, intensities=Intensities(mu2 + mu3 + math.exp(min(x[3], 2.0)), mu2, mu3),
-                       probabilities=tuple(float(v) for v in w / w.sum()), basis_x=1.0 / (1.0 + math.exp(-x[0])))
+                       probabilities=(p1, p2, p3), basis_x=1.0 / (1.0 + math.exp(-x[0])))
 
     def objective(x) -> float:
         try:
@@ -366,5 +369,6 @@ def optimise(model: LinkModel, evaluate, start: FiniteKeyParameters) -> Optimum:
                                                                        "maxiter": 2000})
         if best is None or found.fun < best.fun:
             best = found
+    assert best is not None  # STARTS is not empty
     params = decode(best.x)
     return Optimum(params, evaluate(params))

@@ -113,6 +113,6 @@ def lossy_exchange(model: LinkModel, pulses: int, seed: int, mu: float | None = 
     mu = model.intensities.signal if mu is None else float(mu)
     detections = draw_detections(model, pulses, mu, np.random.default_rng([seed, PULSE_STREAM, *link]))
     if detections.detections == 0:
-        return PerPulseResult(detections, Bb84Result(tuple(link), "aborted", "no detections"))
+        return PerPulseResult(detections, Bb84Result((link[0], link[1]), "aborted", "no detections"))
     config = Bb84Config(qubits=detections.detections, channel_noise=0.0)
     return PerPulseResult(detections, exchange_link(link, config, seed, auth_key, LossyChannel(model, detections)))

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from ..schema.params import PARAMS_DIR, read_yaml
 from ..schema.quantities import QuantityError, parse_quantity
@@ -63,7 +64,7 @@ def parse_link_quantity(value, dimension: str) -> float:
     return number * factor
 
 
-def _quantity(section: Section, name: str, dimension: str, default=MISSING) -> float:
+def _quantity(section: Section, name: str | int, dimension: str, default: Any = MISSING) -> float:
     if not section.has(name) and default is not MISSING:
         return default
     try:
@@ -72,7 +73,7 @@ def _quantity(section: Section, name: str, dimension: str, default=MISSING) -> f
         raise section.error(name, str(exc)) from None
 
 
-def _probability(section: Section, name: str, default=MISSING) -> float:
+def _probability(section: Section, name: str | int, default: Any = MISSING) -> float:
     """A probability written in % or as a bare number in [0, 1]."""
     if not section.has(name) and default is not MISSING:
         return default
@@ -118,6 +119,7 @@ class LinkProfile:
         """N, pulses per block on ``model`` with ``params`` (the profile's own when omitted)."""
         if self.block_pulses is not None:
             return self.block_pulses
+        assert self.block_key_bits is not None  # a profile gives one of the two (_finite)
         return pulses_for_key_bits(model or self.model, params or self.finite, self.block_key_bits)
 
     def finite_key(self, length_km: float, optimised: bool = False) -> FiniteKeyRate:
@@ -170,7 +172,8 @@ def _finite(p: Section) -> tuple[FiniteKeyParameters, float | None, float | None
         raise f.error("probabilities", "three probabilities: signal, decoy, vacuum")
     probs = Section({k: v for k, v in enumerate(probabilities)}, f.source, f.key("probabilities"))
     try:
-        params = FiniteKeyParameters(probabilities=tuple(_probability(probs, k) for k in range(3)),
+        signal, decoy, vacuum = (_probability(probs, k) for k in range(3))
+        params = FiniteKeyParameters(probabilities=(signal, decoy, vacuum),
                                      basis_x=_probability(f, "basis_x"), eps_sec=f.number("eps_sec"),
                                      eps_cor=f.number("eps_cor"))
     except ValueError as exc:

@@ -33,7 +33,7 @@ def link_model(settings: RunSettings, source: int, destination: int,
                lengths: Mapping[tuple[int, int], float] | None = None) -> LinkModel:
     """The physics of directed link ``source``>``destination`` under a scenario's ``settings`` and its table of
     ``lengths`` (km, by undirected (i, j), i < j)."""
-    km = (lengths or {}).get(tuple(sorted((source, destination))), settings.fiber_km)
+    km = (lengths or {}).get((min(source, destination), max(source, destination)), settings.fiber_km)
     return link_profile(settings).at(km)
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 
 from ..link.keyrate import max_distance
@@ -126,6 +126,10 @@ def consumption_report(profiles: Sequence[str] | None = None, distances_km: Sequ
             r = profile.finite_key(km)
             rows.append(SupplyRow(name, float(km), r.per_second, r.block_time_s,
                                   {s.name: r.per_second / s.bits_per_s for s in spendings}))
-        crossover[name] = {s.name: max_distance(lambda km, need=s.bits_per_s: rate(km) - need, high_km=1000.0,
+
+        def shortfall(need: float, rate: Callable[[float], float] = rate) -> Callable[[float], float]:
+            return lambda length_km: rate(length_km) - need
+
+        crossover[name] = {s.name: max_distance(shortfall(s.bits_per_s), high_km=1000.0,
                                                 tol_km=0.1) for s in spendings}
     return ConsumptionReport(dt, spendings, rows, crossover)

@@ -92,16 +92,19 @@ def check_otp(scenario) -> None:
     """Raise ScenarioError for settings the one-time-pad mode cannot run with."""
     s = scenario.settings
     if s.link_keys != "pre-shared":
-        raise ScenarioError(*scenario.culprit("link_keys"),
+        source, key = scenario.culprit("link_keys")
+        raise ScenarioError(source, key,
                             "key_mode=otp takes its keys from the link's pool (pre-shared bits, then the link's BB84 "
                             "blocks); use link_keys=pre-shared")
     if s.key_blocks == "per-pulse" and s.key_pool_intercept:
-        raise ScenarioError(*scenario.culprit("key_pool_intercept"),
+        source, key = scenario.culprit("key_pool_intercept")
+        raise ScenarioError(source, key,
                             "an intercept-resend eavesdropper on the key exchange is modelled on block-level blocks; "
                             "use key_blocks=block-level (qsdc keys SCENARIO --intercept-resend LINKS attacks the "
                             "project's BB84 exchange)")
     if s.check_fraction and check_threshold(s.check_fraction) == 0:
-        raise ScenarioError(*scenario.culprit("check_fraction"),
+        source, key = scenario.culprit("check_fraction")
+        raise ScenarioError(source, key,
                             f"key_mode=otp draws the check step from {CHECK_BITS} key bits: check_fraction must be 0 "
                             f"or at least 2^-{CHECK_BITS}")
 

@@ -104,7 +104,8 @@ class BlockBits:
 
     def __init__(self, seed: int, source: int, destination: int, block: int, size: int, key: bytes | None = None):
         self.block, self.size = block, int(size)
-        self._seed, self._rng = (seed, source, destination, block), None  # the generator made on first use
+        self._seed = (seed, source, destination, block)
+        self._rng: np.random.Generator | None = None  # made on first use
         self._bytes = bytearray()
         if key is not None:
             if 8 * len(key) < self.size:

@@ -36,10 +36,11 @@ class OtpStream:
     def __init__(self, pool: KeyPool, layout: OtpLayout, dt: float):
         self.pool, self.layout, self.dt = pool, layout, dt
         self.check_fraction = layout.check_fraction
-        self.hash_key = self._uniform(-1, "hash key")
-        if self.hash_key is None:
+        hash_key = self._uniform(-1, "hash key")
+        if hash_key is None:
             raise ValueError(f"link {pool.source}>{pool.destination}: the pre-shared pool holds fewer than "
                              f"{KEY_BITS} bits, the Wegman-Carter hash key")
+        self.hash_key = hash_key
         self.next_step = 0
         self._draws: dict[int, tuple[LinkDraw, int] | None] = {}
         self.sizes: list[int] = []  # pool size at each step, its blocks taken in, before its draw (bits)
@@ -62,9 +63,8 @@ class OtpStream:
         entry = None
         if self.pool.size >= layout.bits:
             value = self.pool.take(layout.bits, step, "step")
-            check, theta_c, phase, pad = layout.fields(value)
-            if pad == PRIME:
-                pad = self._uniform(step, "pad")
+            check, theta_c, phase, drawn = layout.fields(value)
+            pad = self._uniform(step, "pad") if drawn == PRIME else drawn
             if pad is not None:
                 draw = LinkDraw(check, theta_c, phase, 0.0) if check else LinkDraw(False, 0.0, 0.0, phase)
                 entry = (draw, pad)

@@ -168,7 +168,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         ders={i: f"der{i}" for i in sc.der_ids}, nodes=tuple(roles), process_heads=run_end_readers(processes),
         links=tuple(chosen.directed), tapped=frozenset(chosen.tapped),
         attacked=(chosen.attack.link.source, chosen.attack.link.destination) if chosen.attack else None,
-        link_kind=kind.link, keyed=kind.keyed, bb84=kind.keyed and sc.settings.link_keys == "bb84",
+        link_kind=kind.link, keyed=kind.keyed, bb84=kind.keyed and sc.run_settings.link_keys == "bb84",
         intercept_resend=o.intercept_resend, pluggable=o.lifecycle and sc.model in ("ac", "dc"))
     return RunPlan(
         run_id=o.run_id or secrets.token_hex(4), scenario=scenario, controller=controller,
@@ -283,7 +283,8 @@ def _place_on_hosts(o: PlanOptions, present: list[str], ids) -> tuple[dict, dict
     PlanError
         At ``--host``, ``--discovery`` or ``--domain-id``.
     """
-    hosts, home = {}, {}
+    hosts: dict[str, HostSpec] = {}
+    home: dict[str, str] = {}  # node -> host
     for text in o.hosts or ["local="]:
         try:
             name, address, patterns = parse_host(text)
@@ -339,7 +340,8 @@ def _processes(o: PlanOptions, roles: dict[str, str], hosts: dict, home: dict[st
         At ``--compose``: a process that spans hosts, takes a node's name or names a node twice.
     """
     present = list(roles)
-    processes, grouped = {}, {}
+    processes: dict[str, ProcessSpec] = {}
+    grouped: dict[str, str] = {}  # node -> process
     for text in o.compose or []:
         try:
             pname, _, patterns = parse_host(text)
@@ -382,6 +384,7 @@ def _node_specs(o: PlanOptions, roles: dict[str, str], processes: dict, chosen: 
                 spec.update(intercept_resend=True, attacker=o.attacker, links=chosen.attacked,
                             fraction=float(o.fraction))
         if role == "forger":
+            assert chosen.attack is not None  # _node_roles gives a forger only with an attack
             spec.update(attack=chosen.attack.kind, link=chosen.attack.link, value=chosen.attack.value)
         if role == "recorder" and chosen.foxglove is not None:
             spec["foxglove"] = chosen.foxglove
@@ -394,11 +397,18 @@ def run_end_readers(processes: dict) -> tuple[str, ...]:
     return tuple(p.nodes[0] for p in processes.values() if "plant" not in p.nodes)
 
 
+def _link(i: int | None, j: int | None) -> Link:
+    """The link of a per-link topic instance (:func:`~.topics.instances` gives both ends)."""
+    if i is None or j is None:
+        raise ValueError(f"a per-link topic needs both ends, got ({i}, {j})")
+    return Link(i, j)
+
+
 def plan_topics(shape: RunShape) -> list[TopicSpec]:
     """Every topic of a run of ``shape`` with its writers and readers, as the catalogue (:mod:`.topics`) says."""
     return [TopicSpec(entry.name(i, j), entry.type, entry.qos, entry.kind, members(entry.writers, shape, i, j),
                       members(entry.readers, shape, i, j), der=i if entry.scope == "der" else None,
-                      link=Link(i, j) if entry.scope == "link" else None)
+                      link=_link(i, j) if entry.scope == "link" else None)
             for entry, i, j in instances(shape)]
 
 

@@ -226,12 +226,13 @@ class RunPlan:
     keystore: str | None = None
     output: str | None = None
     source: str = field(default="<plan>", compare=False)
-    _writes: dict = field(default=None, repr=False, compare=False)
-    _reads: dict = field(default=None, repr=False, compare=False)
+    #: node -> the topics it writes, and reads (made by __post_init__)
+    _writes: dict[str, list[TopicSpec]] = field(default_factory=dict, repr=False, compare=False)
+    _reads: dict[str, list[TopicSpec]] = field(default_factory=dict, repr=False, compare=False)
 
-    def __post_init__(self):
-        writes = {n: [] for n in self.nodes}
-        reads = {n: [] for n in self.nodes}
+    def __post_init__(self) -> None:
+        writes: dict[str, list[TopicSpec]] = {n: [] for n in self.nodes}
+        reads: dict[str, list[TopicSpec]] = {n: [] for n in self.nodes}
         for topic in self.topics.values():
             for n in topic.writers:
                 writes[n].append(topic)
@@ -289,7 +290,7 @@ class RunPlan:
 
     def ders(self) -> dict[int, str]:
         """DER id -> node name."""
-        return {n.der_id: n.name for n in self.nodes.values() if n.role == "der"}
+        return {n.der_id: n.name for n in self.nodes.values() if n.role == "der" and n.der_id is not None}
 
     def by_role(self, role: str) -> list[NodeSpec]:
         """The nodes of ``role``, in plan order."""
@@ -529,8 +530,9 @@ def _read_lockstep(ls: Section, source: str) -> LockstepSettings:
     realtime = ls.raw("realtime", DEFAULTS.realtime)
     if not isinstance(realtime, bool):
         raise PlanError(source, "lockstep.realtime", f"expected true or false, got {realtime!r}")
-    return LockstepSettings(*(_number(ls, key, getattr(DEFAULTS, key))
-                              for key in ("timeout", "neighbour_timeout", "startup_timeout")), realtime)
+    timeout, neighbour_timeout, startup_timeout = (_number(ls, key, getattr(DEFAULTS, key))
+                                                   for key in ("timeout", "neighbour_timeout", "startup_timeout"))
+    return LockstepSettings(timeout, neighbour_timeout, startup_timeout, realtime)
 
 
 def _read_hosts(hosts_s: Section, source: str) -> dict[str, HostSpec]:
@@ -658,7 +660,7 @@ def _read_topics(topics_s: Section, nodes: dict, source: str) -> dict[str, Topic
         if der is not None and (isinstance(der, bool) or not isinstance(der, int)):
             raise PlanError(source, t.key("der"), f"a DER id is a whole number, got {der!r}")
         topics[str(name)] = TopicSpec(
-            str(name), _text(t, "type", ""), _choice(t, "qos", QOS_NAMES, "lockstep"), kind,
+            str(name), _text(t, "type", "") or "", _choice(t, "qos", QOS_NAMES, "lockstep"), kind,
             _names(t, "writers", nodes, "node"), _names(t, "readers", nodes, "node"),
             der=der, link=_link(t, "link") if t.has("link") else None)
     return topics

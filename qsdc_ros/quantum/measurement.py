@@ -32,6 +32,8 @@ def measure_expectation(rho: np.ndarray, axis: int, shots: int, rng: np.random.G
         return exact
     if shots < 0:
         raise ValueError(f"shots must be >= 0, got {shots}")
+    if rng is None:
+        raise ValueError("shot outcomes need a random generator (rng)")
     ups = rng.binomial(shots, 0.5 * (1.0 + exact))
     return (2.0 * ups - shots) / shots
 

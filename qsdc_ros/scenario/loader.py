@@ -36,7 +36,7 @@ MAX_DERS = 10_000
 class Kind(NamedTuple):
     """A kind of scenario file: its settings' class, the parser of its own keys, its plant model."""
 
-    settings: type[Settings]
+    settings: type[RunSettings] | type[EveSettings]
     parser: Callable[[Section, Any], Any]
     model: str
 
@@ -45,7 +45,7 @@ class Kind(NamedTuple):
 KINDS: dict[str, Kind] = {}
 
 
-def register_kind(kind: str, settings: type[Settings], parser: Callable[[Section, Any], Any],
+def register_kind(kind: str, settings: type[RunSettings] | type[EveSettings], parser: Callable[[Section, Any], Any],
                   model: str | None = None) -> None:
     """Make scenario files of ``kind`` loadable.
 
@@ -55,7 +55,7 @@ def register_kind(kind: str, settings: type[Settings], parser: Callable[[Section
         The value of a scenario file's ``kind`` key.
     settings : type
         The kind's settings: :class:`~qsdc_ros.schema.settings.RunSettings` for a time-stepped kind, or a subclass
-        that adds the kind's own (a family's size), or another :class:`~qsdc_ros.schema.settings.Settings` for an
+        that adds the kind's own (a family's size), or :class:`~qsdc_ros.schema.eve.EveSettings` for the
         experiment that is not time-stepped (``eve``).
     parser : callable
         ``parser(top, settings)`` reads the kind's own keys; ``settings`` are the run's settings (an instance of
@@ -103,6 +103,20 @@ class Scenario:
         if not isinstance(self.settings, RunSettings):
             raise ValueError(f"{self.name} is not time-stepped: it has no control steps")
         return self.settings.n_steps
+
+    @property
+    def run_settings(self) -> RunSettings:
+        """:attr:`settings` of a time-stepped scenario (``dt``, ``t_end``, ...); ValueError for one that is not."""
+        if not isinstance(self.settings, RunSettings):
+            raise ValueError(f"{self.name} is not time-stepped: it has no run settings")
+        return self.settings
+
+    @property
+    def eve_settings(self) -> EveSettings:
+        """:attr:`settings` of an ``eve`` scenario (``phase``, ``shots``, ...); ValueError for another kind."""
+        if not isinstance(self.settings, EveSettings):
+            raise ValueError(f"{self.name} is not of kind eve: it has no eavesdropper-experiment settings")
+        return self.settings
 
     @property
     def der_ids(self) -> list[int]:

@@ -96,7 +96,7 @@ def parse_ac_parameters(p: Section) -> AcParameters:
     for line in p.sections("lines"):
         line.unknown_keys({"from", "to", "resistance", "inductance"})
         lines.append(AcLine(line.integer("from"), line.integer("to"), *_impedance(line)))
-    loads = {}
+    loads: dict[int, tuple[float, float]] = {}
     for load in p.sections("loads"):
         load.unknown_keys({"bus", "power", "reactive"})
         bus = load.integer("bus")

@@ -64,7 +64,7 @@ def parse_dc_parameters(p: Section) -> DcParameters:
     for line in p.sections("lines"):
         line.unknown_keys({"from", "to", "resistance"})
         lines.append((line.integer("from"), line.integer("to"), line.quantity("resistance", "resistance", above=0.0)))
-    loads = {}
+    loads: dict[int, float] = {}
     for load in p.sections("loads"):
         load.unknown_keys({"bus", "resistance"})
         bus, r = load.integer("bus"), load.quantity("resistance", "resistance", above=0.0)

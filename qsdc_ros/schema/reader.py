@@ -88,7 +88,7 @@ def id_ranges(ids: Iterable[int]) -> str:
     out, ids = [], sorted(ids)
     start = prev = None
     for i in [*ids, None]:
-        if start is not None and i == prev + 1:
+        if start is not None and prev is not None and i == prev + 1:
             prev = i
             continue
         if start is not None:

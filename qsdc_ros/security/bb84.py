@@ -127,7 +127,8 @@ class _Party:
     peer = ""
 
     def __init__(self, link: tuple[int, int], config: Bb84Config, auth_key: bytes):
-        self.link, self.config, self.auth_key = tuple(link), config, auth_key
+        self.link: tuple[int, int] = (link[0], link[1])
+        self.config, self.auth_key = config, auth_key
         self.result = Bb84Result(self.link)
         self._seq_out = self._seq_in = 0
         self.key: np.ndarray | None = None
@@ -165,7 +166,7 @@ class _Party:
         self._seq_in += 1
         return True
 
-    def _sift(self, mine: np.ndarray, theirs: np.ndarray, sample: np.ndarray) -> None:
+    def _sift(self, mine: np.ndarray, theirs: np.ndarray, sample: str) -> None:
         """Sifted positions, the sample among them, and the key bits that remain."""
         self.sifted = np.flatnonzero(mine == theirs)
         self.sample = unpack_bits(sample, len(self.sifted)).astype(bool)
@@ -182,9 +183,16 @@ class _Party:
             return False
         return True
 
+    @property
+    def _kept(self) -> np.ndarray:
+        """:attr:`key` once the sample passed (the messages after that, in sequence, are the only readers)."""
+        if self.key is None:
+            raise RuntimeError(f"link {self.link}: no sifted key yet")
+        return self.key
+
     def _finish(self, seed_hex: str, length: int) -> None:
-        seed = unpack_bits(seed_hex, length + len(self.key) - 1)
-        final = toeplitz_hash(seed, self.key, length)
+        seed = unpack_bits(seed_hex, length + len(self._kept) - 1)
+        final = toeplitz_hash(seed, self._kept, length)
         self.result.final_bits, self.result.key = length, np.packbits(final).tobytes()
         self.result.status = "ok"
 
@@ -204,6 +212,9 @@ class Bb84Alice(_Party):
     """
 
     role, peer = "alice", "bob"
+
+    #: the prefix sums of each pass's shuffled key, one row per pass (set by the first pass's parities)
+    _prefixes: np.ndarray
 
     def __init__(self, link, config: Bb84Config, seed: int, auth_key: bytes):
         super().__init__(link, config, auth_key)
@@ -246,12 +257,12 @@ class Bb84Alice(_Party):
             return [self._send("answer", **{"pass": self._pass, "parities": pack_bits(answers)})]
         if msg.kind == "pass_done":
             if self._pass < PASSES:
-                self._block = min(2 * self._block, len(self.key))
+                self._block = min(2 * self._block, len(self._kept))
                 return [self._parities()]
-            seed = self.rng.integers(0, 2, VERIFY_BITS + len(self.key) - 1, dtype=np.uint8)
+            seed = self.rng.integers(0, 2, VERIFY_BITS + len(self._kept) - 1, dtype=np.uint8)
             self.result.leaked_bits += VERIFY_BITS
             return [self._send("verify", seed=pack_bits(seed),
-                               hash=pack_bits(toeplitz_hash(seed, self.key, VERIFY_BITS)))]
+                               hash=pack_bits(toeplitz_hash(seed, self._kept, VERIFY_BITS)))]
         if msg.kind == "verified":
             if not p["ok"]:
                 return self._abort("error correction left errors (the verification hashes differ)")
@@ -261,15 +272,15 @@ class Bb84Alice(_Party):
                 return self._abort(f"privacy amplification would leave {max(0, length)} bits (< "
                                    f"{self.config.min_final_bits}) at QBER {r.qber:.3f} from {r.key_bits} key bits",
                                    tell=True)
-            seed = pack_bits(self.rng.integers(0, 2, length + len(self.key) - 1, dtype=np.uint8))
-            self._finish(seed, length)
-            return [self._send("amplify", seed=seed, length=length)]
+            seed_hex = pack_bits(self.rng.integers(0, 2, length + len(self._kept) - 1, dtype=np.uint8))
+            self._finish(seed_hex, length)
+            return [self._send("amplify", seed=seed_hex, length=length)]
         return self._abort(f"unexpected classical message {msg.kind!r} from the receiver", tell=True)
 
     def _parities(self) -> ClassicalMessage:
         self._pass += 1
         seed = int(self.rng.integers(0, 2 ** 63))
-        shuffled = self.key[permutation(seed, len(self.key))]
+        shuffled = self._kept[permutation(seed, len(self._kept))]
         prefix = np.concatenate([[0], np.cumsum(shuffled, dtype=np.int64)])
         self._prefixes = np.vstack([self._prefixes, prefix[None]]) if self._pass > 1 else prefix[None]
         parities = block_parities(shuffled, self._block)
@@ -303,7 +314,7 @@ class Bb84Bob(_Party):
         self.bits = np.zeros(config.qubits, dtype=np.uint8)
         self.measured = 0
 
-    def receive(self, msg) -> list[ClassicalMessage]:
+    def receive(self, msg: ClassicalMessage | QubitBatch) -> list[ClassicalMessage]:
         """Handle a :class:`QubitBatch` or a classical message from the sender; returns the replies."""
         if isinstance(msg, QubitBatch):
             return self._measure(msg)
@@ -322,8 +333,8 @@ class Bb84Bob(_Party):
             return [reply]
         if msg.kind == "parities":
             self._pass = p["pass"]
-            order = permutation(p["seed"], len(self.key))
-            parities = unpack_bits(p["parities"], -(-len(self.key) // p["block"]))
+            order = permutation(p["seed"], len(self._kept))
+            parities = unpack_bits(p["parities"], -(-len(self._kept) // p["block"]))
             self.result.leaked_bits += len(parities)
             self._cascade.start_pass(order, p["block"], parities)
             self._rounds = 0
@@ -338,8 +349,8 @@ class Bb84Bob(_Party):
             return [self._ask()]
         if msg.kind == "verify":
             self.result.leaked_bits += VERIFY_BITS
-            seed = unpack_bits(p["seed"], VERIFY_BITS + len(self.key) - 1)
-            ok = bool(np.array_equal(toeplitz_hash(seed, self.key, VERIFY_BITS), unpack_bits(p["hash"], VERIFY_BITS)))
+            seed = unpack_bits(p["seed"], VERIFY_BITS + len(self._kept) - 1)
+            ok = bool(np.array_equal(toeplitz_hash(seed, self._kept, VERIFY_BITS), unpack_bits(p["hash"], VERIFY_BITS)))
             reply = self._send("verified", ok=ok)
             if not ok:
                 self._abort("error correction left errors (the verification hashes differ)")

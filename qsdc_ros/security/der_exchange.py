@@ -163,7 +163,8 @@ class DerKeyExchange:
             out += [(j, self._hello(j)) for j in waiting]
         for p in self.parties:
             peer = p.link[1] if p.role == "alice" else p.link[0]
-            if now - self.renewing.get(peer, self.started_at) > self.timeout_s:
+            since = self.renewing.get(peer, self.started_at)  # every entry was set to a time above
+            if since is not None and now - since > self.timeout_s:
                 p.abort(f"the exchange did not end within {self.timeout_s:g} s (no answer from DER {peer})")
         return out
 
@@ -230,6 +231,7 @@ class DerKeyExchange:
             ``out_of_order`` (a replayed or skipped sequence number).
         """
         link = tuple(msg.link)
+        party: Bb84Alice | Bb84Bob | None
         if link == (self.der_id, peer):
             party, sender = self.alices.get(peer), "bob"
         elif link == (peer, self.der_id):

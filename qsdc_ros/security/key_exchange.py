@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .bb84 import Bb84Alice, Bb84Bob, Bb84Config, Bb84Result
-from .bb84_messages import QubitBatch
+from .bb84_messages import ClassicalMessage, QubitBatch
 from .der_exchange import refusal
 from .link_keys import LinkKeys
 
@@ -39,13 +39,16 @@ def exchange_link(link: tuple[int, int], config: Bb84Config, seed: int, auth_key
         ``eve(QubitBatch) -> QubitBatch``: what the quantum channel does to the qubits.
     """
     alice, bob = Bb84Alice(link, config, seed, auth_key), Bb84Bob(link, config, seed, auth_key)
-    queue = deque((bob, m) for m in alice.start())
+    queue: deque[tuple[Bb84Alice | Bb84Bob, QubitBatch | ClassicalMessage]] = deque((bob, m) for m in alice.start())
     while queue:
         party, msg = queue.popleft()
         if eve is not None and isinstance(msg, QubitBatch):
             msg = eve(msg)
-        other = alice if party is bob else bob
-        queue.extend((other, reply) for reply in party.receive(msg))
+        if party is bob:
+            queue.extend((alice, reply) for reply in bob.receive(msg))
+        else:
+            assert isinstance(msg, ClassicalMessage)  # the qubits go to Bob only
+            queue.extend((bob, reply) for reply in alice.receive(msg))
     a, b = alice.result, bob.result
     if a.status != b.status or a.key != b.key:
         a.reason = disagreement(a.status, b.status, a.reason or b.reason)
@@ -83,9 +86,11 @@ class KeyExchangeReport:
 
     def link_keys(self) -> LinkKeys:
         """The final keys as link secrets; aborted links refused, with their reason."""
-        secrets, refused = {}, {}
+        secrets: dict[tuple[int, int], bytes] = {}
+        refused: dict[tuple[int, int], str] = {}
         for r in self.results.values():
             if r.status == "ok":
+                assert r.key is not None  # an exchange ends ok with its key (Bb84Alice._finish)
                 secrets[r.link] = r.key
             else:
                 refused[r.link] = refusal(r.reason)
