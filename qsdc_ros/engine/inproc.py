@@ -87,7 +87,8 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
         return run_batched(scenario, controller, progress)
     steps = TimedSteps(scenario.n_steps, progress)
     plant = build_plant(scenario, controller)
-    notes, key_exchange = [], None
+    notes: list[str] = []
+    key_exchange = None
     if controller_kind(controller).keyed and link_keys is None and scenario.run_settings.link_keys == "bb84":
         link_keys, notes, key_exchange = bb84_link_keys(scenario, key_exchange_eve)
     controllers = {}  # built at each DER's first connected step, as a DER node does

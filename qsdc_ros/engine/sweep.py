@@ -123,7 +123,7 @@ def sweep(scenario_name: str, sizes: list[int], controllers: list[str], override
     setting = size_setting(base)
     for c in controllers:
         check_controller(base, c)
-    rows = {c: [] for c in controllers}
+    rows: dict[str, list[dict]] = {c: [] for c in controllers}
     for size in sizes:
         scenario = load_scenario(scenario_name, {**(overrides or {}), setting: str(size)})
         for c in controllers:

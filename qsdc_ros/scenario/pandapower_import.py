@@ -503,10 +503,10 @@ def communication(grid: Island) -> tuple[list, dict, dict]:
     def d(i, j):
         return dist[grid.ders[i - 1].bus][grid.ders[j - 1].bus]
 
-    edges = set()
+    edges: set[tuple[int, int]] = set()
     for i in ids:
         nearest = sorted((d(i, j), j) for j in ids if j != i)[:NEAREST]
-        edges.update(tuple(sorted((i, j))) for _, j in nearest)
+        edges.update((min(i, j), max(i, j)) for _, j in nearest)
     tree = _Union(list(ids))
     for _, i, j in sorted((d(i, j), i, j) for i in ids for j in ids if i < j):
         if tree.find(i) != tree.find(j):
@@ -530,7 +530,7 @@ def _bus_ids(grid: Island) -> dict:
     return {b: k + 1 for k, b in enumerate(grid.buses)}
 
 
-def events(grid: Island) -> tuple[dict, dict]:
+def events(grid: Island) -> tuple[dict, dict | None]:
     """(the load step, the lost DER) of the written scenario: {bus (pandapower), power W, reactive var},
     {der id, rating VA} (None where every DER is above :data:`LOSS_LIMIT` of the capacity)."""
     total_p = sum(p for p, _ in grid.loads.values())

@@ -36,7 +36,10 @@ class HostAgent:
     """
 
     def __init__(self, plan: RunPlan, host: str):
-        self.plan, self.end, self.last_clock, self.step_time = plan, None, None, None
+        self.plan = plan
+        self.end: RunEnd | None = None
+        self.last_clock: float | None = None
+        self.step_time: float | None = None
         self.started = time.monotonic()
         os.environ.update(discovery_environment(plan))
         self.ctx = init_context(domain_id=plan.ros.domain_id)

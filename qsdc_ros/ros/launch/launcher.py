@@ -24,6 +24,7 @@ import sys
 import threading
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ...plan import build_plan
 from ...plan.model import STOP_STAGE, RunPlan
@@ -32,6 +33,9 @@ from ..nodes.stdout_lines import PLANT_GONE, PLANT_HEARD, RUN_END_PREFIX, read_p
 from ..transport.discovery import PROFILE_VARIABLES, discovery_environment
 from ..transport.udp_sockets import receive_buffer_shortfall
 from .isolation import free_domain
+
+if TYPE_CHECKING:
+    from .host_agent import HostAgent  # imported where used: it needs rclpy
 
 #: the other stages: a DER drains its input (2 s at most) and waits for its acknowledgements (hosting.ACK_LIMIT_S)
 STOP_GRACE_S = 50.0
@@ -94,7 +98,7 @@ class RosRun:
         self._lines: queue.Queue = queue.Queue()
         self._stopping = False
         self.end: RunEnd | None = None
-        self.agent = None  # HostAgent, on a host without the plant
+        self.agent: HostAgent | None = None  # on a host without the plant
         self.lost: set[str] = set()
         #: on a host without the plant: this host's processes whose nodes hear the plant now, and since when
         #: (``time.monotonic()``) none has, once one had
@@ -152,6 +156,7 @@ class RosRun:
             self._pump_thread = pump
 
     def _pump(self, process: str, proc: subprocess.Popen, log) -> None:
+        assert proc.stdout is not None  # spawned with stdout=PIPE
         for line in proc.stdout:
             log.write(line)
             log.flush()
@@ -177,6 +182,8 @@ class RosRun:
         if self.plant_process is None:  # the run's end reaches this host as data
             from .host_agent import HostAgent
 
+            if self.host is None:
+                raise LaunchError("the plant's process is not among this launch's: give the host it runs on")
             self.agent = HostAgent(self.plan, self.host)
         for proc in sorted(self.processes, key=lambda p: -self.plan.stop_stage(p)):
             self._spawn(proc)
@@ -252,6 +259,7 @@ class RosRun:
         limit (plus 30 s) from the start. The run's end reaches the host through its processes too, so a host
         agent that never hears the plant costs nothing while they do."""
         agent, now = self.agent, time.monotonic()
+        assert agent is not None  # asked only on a host without the plant
         if agent.last_clock is not None and agent.silence() > self.peer_silence_limit():
             return f"no /clock for {agent.silence():.0f} s"
         if self.plant_gone_since is not None and now - self.plant_gone_since > self.peer_silence_limit():
@@ -273,7 +281,7 @@ class RosRun:
     def wait(self, progress=None) -> RunEnd:
         """Until the run ends (the plant's process says so, or on another host, the plant's announcement);
         raises LaunchError if the run failed, the plant vanished, or a process other than DERs dies first."""
-        plant = self.children.get(self.plant_process)
+        plant = self.children.get(self.plant_process) if self.plant_process is not None else None
         while self.end is None:
             try:
                 process, line = self._lines.get(timeout=0.2)
@@ -307,6 +315,7 @@ class RosRun:
         if self.end is None:
             if self._stopping:
                 return RunEnd(self.plan.run_id, "stopped", "stopped by the launcher")
+            assert plant is not None  # without the plant here, the loop ends only with the run's end
             plant.wait()
             raise LaunchError(f"the plant's process {self.plant_process} exited with status {plant.returncode}:\n"
                               f"{_tail(self.logs / f'{self.plant_process}.log')}")
@@ -316,6 +325,8 @@ class RosRun:
 
     def _obey(self) -> None:
         """Carry out the requests appended to the control file since it was read last."""
+        if self.control is None:
+            return
         try:
             with open(self.control) as fh:
                 fh.seek(self._control_at)

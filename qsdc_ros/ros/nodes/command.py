@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import sys
 from dataclasses import dataclass
+from typing import Any
 
 from ...control.registry import names as controller_names
 from ...plan import PlanError, RunPlan, build_plan, load_plan
@@ -40,7 +41,7 @@ ABOUT = {
     "forger": "false data injection on the link the plan names: forged or replayed packets",
 }
 #: the ROS parameters a DER started without --plan or --scenario reads (name -> default)
-PARAMETERS = {"plan": "", "node": "", "scenario": "", "der_id": 0, "controller": "", "settings": [""]}
+PARAMETERS: dict[str, Any] = {"plan": "", "node": "", "scenario": "", "der_id": 0, "controller": "", "settings": [""]}
 ROS_ARGS = ("Anything after --ros-args goes to ROS, e.g. --ros-args -p plan:=plan.yaml -p node:=der3, "
             "-p scenario:=three-node -p der_id:=3, or --ros-args --params-file f.yaml.")
 
@@ -122,7 +123,7 @@ def split_ros_args(argv: list[str]) -> tuple[list[str], list[str]]:
     return argv, []
 
 
-def _parameters(ros_args: list[str], names: dict) -> dict:
+def _parameters(ros_args: list[str], names: dict[str, Any]) -> dict[str, Any]:
     """ROS parameters ``names`` (name -> default) as given by ``--ros-args`` (-p or --params-file)."""
     import rclpy
     from rclpy.exceptions import ParameterException
@@ -156,10 +157,10 @@ def resolve(command: str, args: argparse.Namespace, ros_args: list[str]) -> Node
         One line: a plan that does not load, a process or node it lacks, a node of another role, a request
         that names no node.
     """
-    ros_args = tuple(ros_args)
+    given = tuple(ros_args)
     if command == "process":
         plan = load_plan(args.plan)
-        return NodeCommand(plan, plan.process(args.name).nodes, args.out, ros_args, args.resume)
+        return NodeCommand(plan, plan.process(args.name).nodes, args.out, given, args.resume)
     role = command
     if args.plan:
         plan = load_plan(args.plan)
@@ -172,7 +173,7 @@ def resolve(command: str, args: argparse.Namespace, ros_args: list[str]) -> Node
         plan = minimal_plan(args.scenario, args.controller, args.set)
         name = f"der{args.der_id}" if role == "der" else "plant"
     elif role == "der":
-        p = _parameters(list(ros_args), PARAMETERS) if ros_args else PARAMETERS
+        p = _parameters(list(given), PARAMETERS) if given else PARAMETERS
         if p["plan"]:
             plan = load_plan(p["plan"])
             name = p["node"] or f"der{p['der_id']}"
@@ -186,7 +187,7 @@ def resolve(command: str, args: argparse.Namespace, ros_args: list[str]) -> Node
         raise PlanError(f"qsdc {role}", "", "give --plan P (or, for a DER or the plant, --scenario S)")
     if plan.node(name).role != role:
         raise PlanError(plan.source, "nodes", f"node {name} is a {plan.node(name).role}, not a {role}")
-    return NodeCommand(plan, (name,), args.out, ros_args)
+    return NodeCommand(plan, (name,), args.out, given)
 
 
 def resolve_or_say(command: str, args: argparse.Namespace, ros_args: list[str], prog: str) -> NodeCommand | None:

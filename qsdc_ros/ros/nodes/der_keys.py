@@ -22,6 +22,7 @@ from __future__ import annotations
 import json
 import secrets
 import time
+from typing import Any
 
 from std_msgs.msg import String
 
@@ -53,7 +54,9 @@ class DerKeys:
         s = scenario.settings
         auth = LinkKeys.from_keystore(keystore) if keystore is not None else \
             LinkKeys.pre_shared(s.key_seed, scenario.communication_edges)
-        self.qubit_pubs, self.message_pubs, self.result_pub = {}, {}, None
+        self.qubit_pubs: dict[int, Any] = {}  # destination -> rclpy publisher
+        self.message_pubs: dict[int, Any] = {}
+        self.result_pub: Any = None
         for topic in plan.writes(name):
             if topic.kind == "bb84_qubits":
                 self.qubit_pubs[topic.link.destination] = node.publisher(topic)
@@ -61,10 +64,11 @@ class DerKeys:
                 self.message_pubs[topic.link.destination] = node.publisher(topic)
             elif topic.kind == "bb84_result":
                 self.result_pub = node.publisher(topic)
-        senders = []
+        senders: list[int] = []
         for topic in plan.reads(name):
             j = topic.link.source if topic.link is not None else None
             if topic.kind == "bb84_qubits":
+                assert j is not None  # a BB84 topic is a link's
                 senders.append(j)
                 node.subscription(topic, lambda data, j=j, t=topic.name: self.on_qubits(j, t, data), raw=True)
             elif topic.kind == "bb84_classical":
@@ -120,6 +124,7 @@ class DerKeys:
     def _renewed(self) -> None:
         """Log how the exchanges a restarted neighbour asked for ended; the keys in use stay as they are."""
         log = self.node.get_logger()
+        assert self.link_keys is not None  # poll() calls this once they are set
         for (i, j), r in self.exchange.take_renewed():
             if r.status != "ok":
                 log.error(f"BB84 again on link {i}>{j} at a restarted neighbour's request: aborted ({r.reason}); "

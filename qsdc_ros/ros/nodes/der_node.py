@@ -24,13 +24,14 @@ import json
 import math
 import time
 from collections import Counter, defaultdict
+from typing import Any
 
 from std_msgs.msg import String
 
 from ...control.registry import build_controller, controller_kind
 from ...control.signals import Command, Measurement
-from ...otp import OtpLinkKeys, otp_link_keys
-from ...plan.model import RunPlan
+from ...otp import OtpLinkKeys, WegmanCarterTags, otp_link_keys
+from ...plan.model import NodeSpec, RunPlan
 from ...security.keystore import Keystore
 from ...security.link_keys import LinkKeys
 from ..recording.audit import StepRanges, steps_key
@@ -52,6 +53,12 @@ REJECTION_LOG_PERIOD_S = 5.0
 WAITING_LOG_PERIOD_S = 10.0
 
 
+def _der_id(spec: NodeSpec) -> int:
+    if spec.der_id is None:
+        raise ValueError(f"node {spec.name} of the plan has no DER id")
+    return spec.der_id
+
+
 class DerNode(PlanNode):
     """A DER of a run plan: subscribes to its measurement and incoming links, publishes its links, command
     (with its telemetry).
@@ -68,7 +75,7 @@ class DerNode(PlanNode):
 
     def __init__(self, context, plan: RunPlan, name: str, scenario=None):
         super().__init__(context, plan, name)
-        self.der_id = self.spec.der_id
+        self.der_id = _der_id(self.spec)
         self.scenario = scenario or plan.load_scenario()
         if self.der_id not in self.scenario.der_ids:
             raise ValueError(f"unknown DER id {self.der_id} in {self.scenario.name}; the DERs are "
@@ -76,13 +83,16 @@ class DerNode(PlanNode):
         self.controller_name = plan.controller
         self.kind = controller_kind(plan.controller)
         self.link_codec = codec.LINK_CODECS.get(self.kind.link)
-        self.controller = None  # built at the first connected measurement
-        self.dt = self.scenario.settings.dt
+        self.controller: Any = None  # built at the first connected measurement (build_controller)
+        self.dt = self.scenario.run_settings.dt
         self.neighbour_timeout = plan.lockstep.neighbour_timeout
-        self.keystore = self.link_keys = self.keys = None
-        self.tag_keys = None  # what signs and checks the packet tags: the keystore's keys, or the BB84 keys
-        bb84 = self.kind.keyed and self.scenario.settings.link_keys == "bb84"
-        otp = self.kind.keyed and self.scenario.settings.key_mode == "otp"
+        self.keystore: Keystore | None = None
+        self.link_keys: LinkKeys | OtpLinkKeys | None = None
+        self.keys: DerKeys | None = None
+        #: what signs and checks the packet tags: the keystore's keys, or the BB84 keys
+        self.tag_keys: Keystore | WegmanCarterTags | None = None
+        bb84 = self.kind.keyed and self.scenario.run_settings.link_keys == "bb84"
+        otp = self.kind.keyed and self.scenario.run_settings.key_mode == "otp"
         if otp:  # the pools key the links and their Wegman-Carter tags, with or without a keystore
             self.link_keys = otp_link_keys(self.scenario, self.der_id)
             self.tag_keys = self.link_keys.tag_keystore()
@@ -97,16 +107,18 @@ class DerNode(PlanNode):
         self.measurement_since = 0.0
         self.answered_step = -1
         self.inbox: dict[int, dict[int, object]] = defaultdict(dict)
-        self.rejected = Counter()
+        self.rejected: Counter[str] = Counter()  # by reason
         self._rejection_lines: dict[tuple[str, str], tuple[float, int]] = {}  # (topic, reason) -> (logged, held)
         self.last_packet = 0.0  # time.monotonic() of the latest link callback
-        self.published = Counter()
-        self.early_measurement = None
-        self.missed = Counter()  # neighbour id -> steps taken without its packet
+        self.published: Counter[int] = Counter()
+        self.early_measurement: bytes | None = None
+        self.missed: Counter[int] = Counter()  # neighbour id -> steps taken without its packet
         self.new_rejections, self.new_misses, self.new_starved = Changes(), Changes(), Changes()
 
-        self.link_pubs, self.link_subs, self.link_topics = {}, {}, {}
-        self.plug_pub = None  # the plug notes to the plant (a microgrid plant, lifecycle services)
+        self.link_pubs: dict[int, Any] = {}  # destination -> its rclpy publisher
+        self.link_subs: dict[int, Any] = {}  # source -> its rclpy subscription
+        self.link_topics: dict[int, str] = {}
+        self.plug_pub: Any = None  # the plug notes to the plant (a microgrid plant, lifecycle services)
         self.unplugged = False  # deactivated mid-run: off the grid until activated
         #: topic -> the steps this DER published on it (its links and its command), for its final status
         self.sent_steps: dict[str, StepRanges] = {}
@@ -120,12 +132,14 @@ class DerNode(PlanNode):
             elif topic.kind == "plug":
                 self.plug_pub = self.publisher(topic)
             elif topic.kind == "link":
+                assert topic.link is not None  # a link topic names its link
                 self.link_pubs[topic.link.destination] = self.publisher(topic)
                 self.link_steps[topic.link.destination] = self.sent_steps[topic.name] = StepRanges()
         for topic in plan.reads(name):
             if topic.kind == "measurement":
                 self.subscription(topic, self.on_measurement, raw=True, newest=True)
             elif topic.kind == "link":
+                assert topic.link is not None
                 j = topic.link.source
                 self.link_topics[j] = topic.name
                 # raw: we deserialize ourselves, so bytes that are not a packet are a counted rejection
@@ -148,9 +162,11 @@ class DerNode(PlanNode):
             return True
         if not self.keys.poll():
             return False
-        self.link_keys = self.keys.link_keys
+        keys = self.keys.link_keys
+        assert keys is not None  # poll() is True once they are set
+        self.link_keys = keys
         if self.keystore is not None:  # with authentication on, the packet tags are keyed by the BB84 keys too
-            self.tag_keys = self.link_keys.tag_keystore()
+            self.tag_keys = keys.tag_keystore()
         return True
 
     def starting(self) -> str | None:
@@ -205,11 +221,18 @@ class DerNode(PlanNode):
         self.get_logger().warning(f"rejected packet on {topic}: {reason}: {detail} "
                                   f"(rejected so far: {sum(self.rejected.values())}{unlogged})")
 
+    @property
+    def _codec(self) -> codec.LinkCodec:
+        """The packet codec of the controller's links (a controller with links is the only one with link topics)."""
+        if self.link_codec is None:
+            raise ValueError(f"controller {self.controller_name} has no links")
+        return self.link_codec
+
     def on_link_bytes(self, source: int, data: bytes) -> None:
         """A packet as it came off the wire; undecodable bytes are rejected, never raised."""
         self.last_packet = time.monotonic()
         try:
-            msg = self.link_codec.read(data)
+            msg = self._codec.read(data)
         except wire.WireError as exc:
             self.reject(self.link_topics[source], "undecodable", str(exc))
             return
@@ -225,7 +248,7 @@ class DerNode(PlanNode):
         try:
             if self.tag_keys is not None:
                 codec.check_tag(msg, self.tag_keys, source, self.der_id)
-            payload = self.link_codec.check(msg, source, self.der_id)
+            payload = self._codec.check(msg, source, self.der_id)
         except codec.PacketRejected as exc:
             self.reject(topic, exc.reason, str(exc))
             return
@@ -293,8 +316,8 @@ class DerNode(PlanNode):
                                f"step {self.answered_step}")
 
     def _send_links(self, m: Measurement) -> None:
-        link, me = self.link_codec, self.der_id
-        prepared = {}  # a payload shared by several links is packed once; only the destination differs
+        link, me = self._codec, self.der_id
+        prepared: dict[int, Any] = {}  # a payload shared by several links is packed once; only the destination differs
         for j in m.neighbors:
             pub = self.link_pubs.get(j)
             payload = self.controller.outgoing(m.step, j)

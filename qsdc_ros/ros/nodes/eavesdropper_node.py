@@ -14,10 +14,12 @@ as ``qsdc keys --intercept-resend``).
 
 from __future__ import annotations
 
+from typing import Any
+
 from qsdc_msgs.msg import ChannelPacket
 from rclpy.serialization import deserialize_message
 
-from ...eve.intercept_resend import ATTACKERS, Bb84InterceptResend
+from ...eve.intercept_resend import ATTACKERS, Bb84InterceptResend, InterceptResend
 from ...plan.model import RunPlan
 from ...security.der_exchange import ExchangeRejected
 from ..transport import bb84_codec, codec
@@ -43,7 +45,8 @@ class EavesdropperNode(RecorderNode):
         for t in plan.reads(name):
             if t.kind == "diagnostics":
                 self.subscription(t, self.take_statuses)
-        self.interceptor, self.forward_pubs = None, {}
+        self.interceptor: InterceptResend | None = None
+        self.forward_pubs: dict[str, Any] = {}  # topic -> rclpy publisher
         self.held_back: list[tuple[str, bytes]] = []  # what came to forward before her publishers had readers
         if self.spec.intercept_resend:
             self._enable_intercept_resend(plan, self.recorded)
@@ -91,6 +94,7 @@ class EavesdropperNode(RecorderNode):
         except Exception:
             self.forward_pubs[topic].publish(data)
             return
+        assert self.interceptor is not None  # the channel topics are forwarded only with intercept-resend on
         out = self.interceptor(int(msg.step), int(msg.source_der), int(msg.destination_der), pair)
         if out is pair:  # not taken: forwarded as it came (its tag, if any, intact)
             self.forward_pubs[topic].publish(data)

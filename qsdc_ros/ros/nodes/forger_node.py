@@ -49,6 +49,8 @@ class ForgerNode(PlanNode):
         spec = self.spec
         if spec.attack not in KINDS:
             raise ValueError(f"unknown attack {spec.attack!r}; choose one of {KINDS}")
+        if spec.link is None:
+            raise ValueError(f"the plan gives {name} no link to attack")
         self.kind, self.source, self.destination = spec.attack, spec.link.source, spec.link.destination
         self.phase = float(spec.value) if spec.value is not None and self.kind == "forge" else 0.0
         self.lag = int(spec.value) if spec.value is not None and self.kind == "replay" else 50

@@ -17,6 +17,7 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Mapping
+from functools import partial
 from pathlib import Path
 
 from ...engine.factory import UnsupportedController
@@ -24,6 +25,7 @@ from ...plan.model import STOP_STAGE
 from ...scenario import ScenarioError
 from ..transport.discovery import discovery_environment
 from .command import NodeCommand
+from .plan_node import PlanNode
 from .runtime import (
     StopFlag,
     init_context,
@@ -44,7 +46,7 @@ EXIT_INTERRUPTED = 130
 ACK_IDLE_S, ACK_LIMIT_S = 6.0, 40.0
 
 
-def host(command: NodeCommand, classes: Mapping[str, type]) -> int:
+def host(command: NodeCommand, classes: Mapping[str, type[PlanNode]]) -> int:
     """Host the nodes of ``command`` in this process until the run is done or a signal stops it; exit status.
 
     Parameters
@@ -139,6 +141,14 @@ def spin_and_listen(executor, nodes, stop: StopFlag, tell: bool) -> None:
             heard = now
 
 
+def _last_activity(group: list[PlanNode]) -> float:
+    return max(n.last_activity() for n in group)
+
+
+def _busy(group: list[PlanNode]) -> bool:
+    return any(n.busy() for n in group)
+
+
 def finish(executor, nodes) -> None:
     """Take the nodes out in the run's stop order: each stage handles what already reached it (a DER its
     queued packets, a recorder its backlog) until its input falls quiet, then finishes (waits for the
@@ -149,8 +159,7 @@ def finish(executor, nodes) -> None:
     for stage in sorted({STOP_STAGE[n.spec.role] for n in nodes}):
         group = [n for n in nodes if STOP_STAGE[n.spec.role] == stage]
         quiet, limit = max(n.QUIET_S for n in group), max(n.DRAIN_LIMIT_S for n in group)
-        if not spin_until_quiet(executor, lambda group=group: max(n.last_activity() for n in group), quiet, limit,
-                                busy=lambda group=group: any(n.busy() for n in group)):
+        if not spin_until_quiet(executor, partial(_last_activity, group), quiet, limit, busy=partial(_busy, group)):
             for n in group:
                 n.get_logger().warning(f"still receiving after {limit:g} s of shutdown; going anyway")
         # every node's complete counts first: a final status may wait a writer's heartbeat period (3 s) for its

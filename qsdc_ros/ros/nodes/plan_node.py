@@ -25,6 +25,8 @@ a plan node's endpoints are its plan's.
 
 from __future__ import annotations
 
+from typing import Any
+
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from std_msgs.msg import String
 
@@ -64,7 +66,8 @@ class PlanNode(LifecycleNode):
         # gated at the plant's end only: its publisher must have matched this reader before the first step (then
         # the latched end reaches it, and the plant waits for its acknowledgement on the way out); a node alone
         # (a test's stand-ins around it) does not wait for a plant
-        self.run_end = self._run_end_sub = None
+        self.run_end: RunEnd | None = None
+        self._run_end_sub: Any = None
         for topic in plan.reads(name):
             if topic.kind == "run_end":
                 self._run_end_sub = self.subscription(topic, self._on_run_end, gated=False)
@@ -78,7 +81,7 @@ class PlanNode(LifecycleNode):
         """The node ``name`` of ``plan`` as a process hosts it: ``out_dir`` is the run's output folder (or None),
         ``scenario`` the plan's, already loaded; ``resume`` when its process is restarted in a run (recorders
         then add to their bags)."""
-        return cls(context, plan, name, scenario)
+        return cls(context, plan, name, scenario=scenario)  # the subclasses' scenario parameter
 
     def publisher(self, topic: TopicSpec):
         """A publisher of ``topic`` with the type and QoS the plan gives it (from the topic catalogue,

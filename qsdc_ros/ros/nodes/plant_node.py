@@ -16,12 +16,15 @@ from __future__ import annotations
 import json
 import time
 from collections import Counter
+from typing import Any
 
 from std_msgs.msg import String
 
 from ...control.registry import controller_kind
+from ...control.signals import Command
 from ...engine.factory import build_plant, check_controller
 from ...engine.result import RunResult, TelemetryLog
+from ...grid.microgrid import MicrogridPlant
 from ...otp import scenario_pools
 from ...plan.model import RunPlan
 from ...plan.run_end import RunEnd
@@ -67,12 +70,13 @@ class PlantNode(PlanNode):
         if planned != sorted(self.ids):
             raise ValueError(f"the plan's DERs {planned} are not the scenario's {self.ids}")
         self.expect = {plan.ready_token(n) for n in plan.announcers()}
-        self.measurement_pubs = {}
+        self.measurement_pubs: dict[int, Any] = {}  # DER -> rclpy publisher
         #: topic -> the steps published on it (measurements, states, clock), for the final status
         self.sent_steps: dict[str, StepRanges] = {}
         self.measurement_steps: dict[int, StepRanges] = {}  # DER -> its measurement topic's entry of sent_steps
         for topic in plan.writes(name):
             if topic.kind == "measurement":
+                assert topic.der is not None  # a measurement topic is a DER's
                 self.measurement_pubs[topic.der] = self.publisher(topic)
                 self.measurement_steps[topic.der] = self.sent_steps[topic.name] = StepRanges()
             elif topic.kind == "clock":
@@ -90,7 +94,7 @@ class PlantNode(PlanNode):
             callback, raw = callbacks[topic.kind]
             self.subscription(topic, callback, raw=raw)
         self.announced: set[str] = set()
-        self.commands: dict[int, object] = {}
+        self.commands: dict[int, Command] = {}
         self.pending: set[int] = set()  # DERs the step still waits for
         self.step = -1
         self.answering = {i: True for i in self.ids}
@@ -100,13 +104,13 @@ class PlantNode(PlanNode):
         self.paused = False  # deactivated mid-run: the lockstep waits before its next step
         self.telemetry = TelemetryLog(self.ids)
         self.notes: list[str] = []
-        self.rejected = Counter()  # kind of unreadable input -> how many were ignored
+        self.rejected: Counter[str] = Counter()  # kind of unreadable input -> how many were ignored
         self.names = self.plant.column_names()
-        self.end = None  # RunEnd, once announced
+        self.end: RunEnd | None = None  # once announced
         self.alarms: list[tuple] = []  # (step, der, arrival, alarm): in the in-process engine's order once sorted
         self.state_encoder = wire.PlantStateEncoder(self.names)
         #: links with a BB84 exchange ("i>j", in link order), each end's outcome of it, and the settled keys.json
-        exchanged = {t.link for t in plan.topics.values() if t.kind == "bb84_qubits"}
+        exchanged = {t.link for t in plan.topics.values() if t.kind == "bb84_qubits" and t.link is not None}
         self.exchanged = [str(link) for link in sorted(exchanged, key=lambda k: (k.source, k.destination))]
         self.key_ends: dict[tuple[str, str], dict] = {}
         self.key_exchange: dict | None = None
@@ -130,8 +134,8 @@ class PlantNode(PlanNode):
 
     def announce_end(self, status: str, detail: str, lost=()) -> None:
         """Tell every host how the run ended (transient local: a host that joins late still reads it)."""
-        self.end = RunEnd(self.plan.run_id, status, detail, tuple(lost))
-        self.run_end_pub.publish(String(data=self.end.dumps()))
+        self.end = end = RunEnd(self.plan.run_id, status, detail, tuple(lost))
+        self.run_end_pub.publish(String(data=end.dumps()))
 
     def starting(self) -> str | None:
         """What the plant still waits for before the first step (None once it steps)."""
@@ -222,7 +226,8 @@ class PlantNode(PlanNode):
         for der, plugged in self.plugs:
             if plugged == (der not in self.unplugged):
                 continue  # as it is already
-            self.plant.events.add(Connection(step * self.scenario.settings.dt, der, plugged))
+            assert isinstance(self.plant, MicrogridPlant)  # plug notes come from a microgrid's DERs only
+            self.plant.events.add(Connection(step * self.scenario.run_settings.dt, der, plugged))
             (self.unplugged.discard if plugged else self.unplugged.add)(der)
             self._note(f"DER {der} {'rejoins' if plugged else 'leaves'} the grid at step {step} "
                        f"({'activated' if plugged else 'deactivated'} by its lifecycle)")
@@ -329,7 +334,7 @@ class PlantNode(PlanNode):
                     self.answering[i], self.counted_out[i] = False, step
                     self._note(f"DER {i} did not answer step {step} within {self.timeout:g} s; "
                                f"it counts as disconnected")
-            if hasattr(self.plant, "set_available"):
+            if isinstance(self.plant, MicrogridPlant):  # the plant that models availability
                 for i in self.ids:
                     if bool(self.plant.available[self.plant.index[i]]) != self.answering[i]:
                         self.plant.set_available(i, self.answering[i])

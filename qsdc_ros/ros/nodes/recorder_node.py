@@ -104,7 +104,10 @@ class RecorderNode(PlanNode):
         file to it with ``resume``)."""
         if out_dir is None:
             raise ValueError(f"the {plan.node(name).role} needs an output folder (--out DIR)")
-        return cls(context, plan, name, Path(out_dir) / plan.node(name).file, scenario, resume=resume)
+        file = plan.node(name).file
+        if file is None:
+            raise ValueError(f"the plan gives {name} no bag file")
+        return cls(context, plan, name, Path(out_dir) / file, scenario, resume=resume)
 
     def _statuses_in(self, topic: str, data: bytes) -> None:
         """Keep the statuses of a /diagnostics message the bag holds (the writers' final ones list what they
@@ -164,10 +167,12 @@ class RecorderNode(PlanNode):
         (the run outpaces the recorder for good). ``udp_drops`` counts the datagrams its process's sockets
         dropped (:meth:`udp_drops`)."""
         total = sum(self.writer.counts.values())
-        elapsed = self.diagnostics.period_s + self.diagnostics.lateness_s
+        diagnostics = self.diagnostics
+        assert diagnostics is not None  # status() is what the diagnostics publish
+        elapsed = diagnostics.period_s + diagnostics.lateness_s
         rate = (total - self._written_before) / elapsed
         self._written_before = total
-        behind = self.diagnostics.lateness_s
+        behind = diagnostics.lateness_s
         level = ERROR if behind >= self.BEHIND_ERROR_S else WARN if behind >= self.BEHIND_S else OK
         message = f"wrote {total} messages on {len(self.writer.counts)} topics ({rate:.0f}/s) to "
         message += str(self.writer.directory)
@@ -221,6 +226,7 @@ class RecorderNode(PlanNode):
         serving the live view."""
         record = self.audit()
         result = self.audit_result
+        assert result is not None  # audit() sets it
         if result.count(DROPPED):
             self.get_logger().error(f"the recording lacks messages its writers published: {result.summary()}: "
                                     + "; ".join(result.lines(most=4)[:20]) + self._drops_phrase())

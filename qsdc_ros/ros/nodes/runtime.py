@@ -8,6 +8,7 @@ import signal
 import threading
 import time
 from collections.abc import Callable
+from typing import Any
 
 import rclpy
 from rclpy.context import Context
@@ -23,7 +24,7 @@ from ...schema.errors import one_line
 #: node options that keep discovery light: no parameter services, no /rosout publisher, no type description
 #: service (Jazzy's ``~/get_type_description``: two endpoints a node that every participant discovers; the types
 #: of a run are in its bags' schemas)
-LIGHT_NODE = {"start_parameter_services": False, "enable_rosout": False,
+LIGHT_NODE: dict[str, Any] = {"start_parameter_services": False, "enable_rosout": False,
               "parameter_overrides": [Parameter("start_type_description_service", Parameter.Type.BOOL, False)]}
 
 

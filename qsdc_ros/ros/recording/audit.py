@@ -34,7 +34,7 @@ import json
 import math
 import re
 from array import array
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -135,12 +135,11 @@ class StepRanges:
         left = ranges[i - 1] if i else None
         if left is not None and left[1] >= step:
             return
-        joins_left = left is not None and left[1] == step - 1
         joins_right = i < len(ranges) and ranges[i][0] == step + 1
-        if joins_left and joins_right:
+        if left is not None and left[1] == step - 1 and joins_right:
             left[1] = ranges[i][1]
             del ranges[i]
-        elif joins_left:
+        elif left is not None and left[1] == step - 1:
             left[1] = step
         elif joins_right:
             ranges[i][0] = step
@@ -332,8 +331,10 @@ def windows(held: Held, topic: str) -> list[tuple[float, float, float]]:
         to_the_end = index == last and life.closed
         one = life.topics.get(topic)
         if one is not None:
+            last_step = one.steps.last
+            assert last_step is not None  # a topic is in a life once a step of it was logged
             out.append((-math.inf if index == 0 else float(one.first_ns),
-                        math.inf if to_the_end else float(one.steps.last), math.inf))
+                        math.inf if to_the_end else float(last_step), math.inf))
         elif index == 0 and life.end_ns is not None:
             out.append((-math.inf, math.inf, math.inf if to_the_end else float(life.end_ns)))
     return out
@@ -345,7 +346,9 @@ def _alive(held: Held, topic: str) -> list[tuple[float, float]]:
     for life in held.lives:
         if life.start_ns is not None:
             one = life.topics.get(topic)
-            out.append((float(life.start_ns), float(one.first_ns if one is not None else life.end_ns)))
+            last_ns = one.first_ns if one is not None else life.end_ns
+            assert last_ns is not None  # a life that started has logged (start_ns is its first log time)
+            out.append((float(life.start_ns), float(last_ns)))
     return out
 
 
@@ -453,6 +456,8 @@ class Reports:
             told = True
             for values in lives.values():
                 try:
+                    if values is None:  # a life without a final status
+                        raise KeyError(key)
                     steps = steps.union(StepRanges.parse(values[key]))
                     checked = True
                 except (TypeError, KeyError, ValueError):  # no final status, none of this topic, or unreadable
@@ -558,7 +563,7 @@ class Audit:
         return out
 
 
-def audit(held: Held, reports: Reports, writers: dict[str, Iterable[str]], when=None) -> Audit:
+def audit(held: Held, reports: Reports, writers: Mapping[str, Iterable[str]], when=None) -> Audit:
     """What the recording ``held`` lacks of what ``reports`` say the writers of each of its topics published.
 
     Parameters

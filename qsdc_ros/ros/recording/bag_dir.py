@@ -43,7 +43,8 @@ STORAGE = "mcap"
 ROS_DISTRO = "jazzy"
 
 
-class _PlainDumper(getattr(yaml, "CSafeDumper", yaml.SafeDumper)):  # libyaml's: 6x faster, once a second
+# the base is chosen at run time (CSafeDumper where PyYAML has libyaml), which mypy cannot follow
+class _PlainDumper(getattr(yaml, "CSafeDumper", yaml.SafeDumper)):  # type: ignore[misc]  # libyaml's: 6x faster, once a second
     """Writes a shared QoS list out for every topic, as rosbag2 does, instead of YAML anchors and aliases."""
 
     def ignore_aliases(self, data) -> bool:
@@ -216,6 +217,7 @@ def read_metadata(directory) -> dict:
     if not isinstance(files, list) or not all(isinstance(f, str) and f for f in files):
         raise NotARecording(one_line(f"{path} is not rosbag2 bag metadata (no rosbag2_bagfile_information with a "
                                      f"list of relative_file_paths)"))
+    assert isinstance(info, dict)  # files came out of it
     return info
 
 

@@ -180,7 +180,7 @@ def _read_records(fh, size: int) -> _Records:
     summary = _summary(fh, size)
     fh.seek(0)
     indexed = summary is not None and any(isinstance(r, ChunkIndex) for r in summary)  # else no chunks to index
-    out = _read_indexed(fh, size, summary) if indexed else _read_stream(fh, size)
+    out = _read_indexed(fh, size, summary) if summary is not None and indexed else _read_stream(fh, size)
     if out.loose and out.chunks:
         # a chunked file has no messages outside its chunks: these are what damage made of other bytes
         out.problems.append(f"{len(out.loose)} messages outside its chunks are left out")

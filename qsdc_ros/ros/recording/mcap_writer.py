@@ -182,7 +182,8 @@ def finish_killed(path, each: Callable[[str, bytes, int], None] | None = None) -
     """
     path = Path(path)
     size = path.stat().st_size
-    held, channels = FileHeld(), {}
+    held = FileHeld()
+    channels: dict[int, str] = {}  # channel id -> topic
 
     def take(record) -> None:
         if isinstance(record, Channel):

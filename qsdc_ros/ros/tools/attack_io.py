@@ -38,7 +38,8 @@ def _truth_tables(run_path: Path, scenario, controller: str):
         keys = LinkKeys.pre_shared(scenario.settings.key_seed, scenario.communication_edges)
     initial = {i: getattr(build_controller(scenario, controller, i, first[i], keys), "phase", None)
                for i in plant.ids}
-    phases, secondaries = {i: {} for i in plant.ids}, {i: {} for i in plant.ids}
+    phases: dict[int, dict[int, float]] = {i: {} for i in plant.ids}  # DER -> step -> value
+    secondaries: dict[int, dict[int, float]] = {i: {} for i in plant.ids}
     if run_path.exists():
         for topic, msg in Recording(run_path).decoded():
             if topic.endswith("/command"):
@@ -67,7 +68,7 @@ def load_traffic(eve_path, links_text: str | None = None):
     initial, phases, secondaries = _truth_tables(run_path, scenario, mode)
     chosen = None
     if links_text:
-        chosen = {f"{i}>{j}" for i, j in parse_links(links_text, scenario.communication_edges)}
+        chosen = {f"{i}>{j}" for i, j in parse_links(links_text, scenario.communication_edges) or []}
     per_link: dict[str, dict] = {}
     logged: dict[str, dict[int, int]] = {t: {} for t in link_topics}
     for topic, msg, log_time in recording.decoded(link_topics, log_time=True):

@@ -58,7 +58,8 @@ def run_recordings(path) -> tuple[list[Path], object]:
     folder = bag_root(path).parent if bag else path
     if (folder / "plan.yaml").is_file():
         plan = load_plan(folder / "plan.yaml")
-        found = [folder / n.file for role in ("recorder", "eavesdropper") for n in plan.by_role(role)]
+        found = [folder / n.file for role in ("recorder", "eavesdropper") for n in plan.by_role(role)
+                 if n.file is not None]
         return [b for b in found if b.exists()], plan
     given = [bag_root(path)] if bag else []
     others = [sibling(folder / "run", name) for name in ("run", "eve")]

@@ -58,7 +58,8 @@ def gap_lines(recording, steps_by_topic: dict[str, dict[int, int]], what: str) -
     what : str
         What the topics are, for the lines (``plant state``, ``channel links``).
     """
-    lines, explained = [], {t: set() for t in steps_by_topic}
+    lines: list[str] = []
+    explained: dict[str, set[tuple[int, int]]] = {t: set() for t in steps_by_topic}
     for end, start in recording.gaps:
         lost: dict[tuple[int, int], list[str]] = {}
         for topic, ranges in ((t, missing_ranges(s)) for t, s in steps_by_topic.items()):

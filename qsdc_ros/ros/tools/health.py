@@ -77,8 +77,8 @@ def recording_of(path) -> tuple[Path, Path | None]:
         return path / recorders[0], path / "plan.yaml"
     if path.is_dir() and not (path / "metadata.yaml").is_file() and (path / FILES["recorder"]).is_dir():
         path = path / FILES["recorder"]  # a run folder without its plan (copied by hand, say)
-    plan = bag_root(path).parent / "plan.yaml"
-    return path, plan if plan.is_file() else None
+    plan_path = bag_root(path).parent / "plan.yaml"
+    return path, plan_path if plan_path.is_file() else None
 
 
 def read_health(path) -> tuple[dict[str, NodeHealth], list[str]]:
@@ -122,6 +122,7 @@ def read_run(path, audits: bool = True) -> tuple[dict[str, NodeHealth], list[str
                 if node.first_problem is None:
                     node.first_problem = (stamp, level, status.message)
     for node in nodes.values():
+        assert start is not None and end is not None  # a node is made from a status, which has a stamp
         if not node.final and end - node.last_s > STALE_PERIODS * PERIOD_S:
             node.final_level = STALE
             node.final_message = f"silent for the last {end - node.last_s:.0f} s of the recording; last: " \

@@ -9,6 +9,7 @@ import os
 import rclpy
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
+from rclpy.client import Client
 
 from ...plan.model import RunPlan
 from ..nodes.runtime import LIGHT_NODE, init_context, make_executor, shutdown, spin_until
@@ -44,7 +45,7 @@ class LifecycleClient:
         self.node = rclpy.create_node("qsdc_lifecycle_client", context=self.ctx, **LIGHT_NODE)
         self.executor = make_executor(self.ctx, "single")
         self.executor.add_node(self.node)
-        self.clients: dict[tuple[str, str], object] = {}
+        self.clients: dict[tuple[str, str], Client] = {}
 
     def _call(self, name: str, service: str, request):
         if name not in self.plan.nodes:

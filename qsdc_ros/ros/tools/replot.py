@@ -69,7 +69,8 @@ def result_from_recording(path, notes: list | None = None, audits: list | None =
     meta = recording.metadata
     scenario = scenario_of(meta, path)
 
-    rows, names = {}, None
+    rows: dict[int, list[float]] = {}
+    names: list[str] = []
     telemetry = TelemetryLog(scenario.der_ids)
     logged: dict[int, int] = {}
     reports = Reports()

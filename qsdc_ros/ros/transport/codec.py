@@ -237,7 +237,7 @@ def _classical_fields(value, source, destination, step, t):
 
 
 #: by the ``link`` of the controller registry
-LINK_CODECS = {
+LINK_CODECS: dict[str | None, LinkCodec] = {
     "quantum": LinkCodec(lambda pair: wire.channel_parts(pair.first, pair.second), wire.encode_channel,
                          _channel_fields, wire.decode_channel, decode_channel_packet),
     "classical": LinkCodec(float, wire.encode_classical, _classical_fields, wire.decode_classical,

@@ -25,7 +25,7 @@ _NS = {"f": "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"}
 def socket_inodes(pid: int | str = "self") -> set[str]:
     """The inodes of the sockets process ``pid`` holds open (empty if it is gone or not ours to read)."""
     fd_dir = Path(f"/proc/{pid}/fd")
-    inodes = set()
+    inodes: set[str] = set()
     try:
         names = os.listdir(fd_dir)
     except OSError:
