@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .control.convergence_bound import appendix_b_rate
@@ -60,7 +62,7 @@ def convergence_metrics(traj: Trajectory, ids, target: float, edges) -> dict:
     eps = float(np.max(np.abs(wrap_angle(traj.row(0)[traj.index([f"phi_{i}" for i in ids])] - target))))
     below = np.flatnonzero(norm < RATE_FLOOR * norm[0])
     end = int(below[0]) if len(below) else len(t) - 1
-    out = {"epsilon": eps, "rate_window_s": float(t[end] - t[0])}
+    out: dict[str, Any] = {"epsilon": eps, "rate_window_s": float(t[end] - t[0])}
     out.update(appendix_b_rate(ids, edges, eps))
     if end > 0 and norm[0] > 0:
         log_norm = np.log(norm[:end + 1])
@@ -222,7 +224,7 @@ def _ac_metrics(traj, t: np.ndarray, last: np.ndarray, value_names, share_index,
         ``sharing_change_at_droop_events``.
     """
     after0 = t > 0
-    out = {"final_freq_dev_hz": float(np.nanmax(np.abs(last[traj.index(value_names)] - nominal)))}
+    out: dict[str, Any] = {"final_freq_dev_hz": float(np.nanmax(np.abs(last[traj.index(value_names)] - nominal)))}
     low = traj.reduce(value_names, lambda b: np.nanmin(b, axis=1))[after0]
     if np.isfinite(low).any():  # rows with no DER connected are NaN and no nadir
         k = int(np.nanargmin(low))

@@ -30,7 +30,7 @@ def _argument_type(parse):
     return argument
 
 
-def whole(low: int, high: int | None = None):
+def whole(low: int | None, high: int | None = None):
     """An argparse ``type``: a whole number in [``low``, ``high``]; a usage error (status 2) saying so otherwise."""
     return _argument_type(lambda text: parse_number(text, whole=True, low=low, high=high))
 
@@ -68,7 +68,7 @@ duration = _argument_type(_time)
 
 def add_settings(p, what: str = "override a setting; repeatable") -> None:
     """``--seed N`` and ``--set KEY=VALUE`` (repeatable): the scenario's settings, read by :func:`settings_of`."""
-    p.add_argument("--seed", type=whole(*RunSettings.setting("seed").bounds), help="seed (same as --set seed=N)")
+    p.add_argument("--seed", type=whole(*RunSettings.setting("seed").whole_bounds), help="seed (same as --set seed=N)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help=what)
 
 

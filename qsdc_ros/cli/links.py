@@ -20,7 +20,7 @@ from .errors import UsageError
 from .output import Progress
 
 #: the copies a sender may prepare per step (the setting copy_attempts, which --reach sets)
-ATTEMPTS = RunSettings.setting("copy_attempts").bounds
+ATTEMPTS = RunSettings.setting("copy_attempts").whole_bounds
 
 
 def _profiles(text: str | None) -> list[str] | None:
@@ -117,7 +117,7 @@ def _link_arguments(p) -> None:
                         "0,10,25,50,100)")
     p.add_argument("--dt", type=real(above=0), default=0.01, help="QSDC control step for the photon rates (s, "
                                                                   "default 0.01)")
-    p.add_argument("--shots", type=whole(*RunSettings.setting("shots").bounds), default=0,
+    p.add_argument("--shots", type=whole(*RunSettings.setting("shots").whole_bounds), default=0,
                    help="QSDC shots per step (default 0: exact expectations; --consumption: the shots column, "
                         "default 1000)")
     p.add_argument("--attempts", type=whole(*ATTEMPTS), default=1,

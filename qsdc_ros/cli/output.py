@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 #: where the commands write by default (relative to the working directory)
 RUNS = Path("runs")
@@ -42,7 +43,7 @@ def progress(args, label: str) -> Progress | None:
 
 def headline(metrics: dict) -> dict:
     """The scalar metrics, for one printed line."""
-    out = {}
+    out: dict[str, Any] = {}
     for key, value in metrics.items():
         if isinstance(value, float):
             out[key] = float(f"{value:.6g}")

@@ -8,8 +8,9 @@ from pathlib import Path
 from .. import demo
 from ..engine import run_inproc
 from ..engine.compare import compare
+from ..engine.result import RunResult
 from ..engine.sweep import size_setting, sweep
-from ..eve.single_qubit import run_eve_experiment
+from ..eve.single_qubit import EveResult, run_eve_experiment
 from ..ros.launch.launcher import LaunchError
 from ..scenario import ScenarioError, available_scenarios, load_scenario
 from . import plans
@@ -37,8 +38,9 @@ def cmd_run(args) -> int:
     if not args.scenario:
         raise UsageError("which scenario? (qsdc run SCENARIO, or qsdc run --plan plan.yaml)")
     scenario = scenario_of(args)
+    result: EveResult | RunResult
     if scenario.kind == "eve":
-        s = scenario.settings
+        s = scenario.eve_settings
         result = run_eve_experiment(s.phase, s.shots, s.trials, s.seed)
         controller = "qsdc+qdc"
     elif args.engine == "ros":

@@ -220,10 +220,10 @@ def run_attacks(mode: str, links: list[LinkTraffic], n_copies: int = 2000, windo
                          "per_link": dict(zip((t.link for t in links), errors, strict=True))}
     track_errors = []
     for k, traffic in enumerate(links):
-        steps, est, truth = track(traffic, window_copies, rng)
-        track_errors.append(float(np.mean(np.abs(wrap_angle(est - truth)))))
+        track_steps, track_est, track_truth = track(traffic, window_copies, rng)
+        track_errors.append(float(np.mean(np.abs(wrap_angle(track_est - track_truth)))))
         if k == 0:
-            report.tracking[mode] = (traffic.link, steps, est, truth)
+            report.tracking[mode] = (traffic.link, track_steps, track_est, track_truth)
     out["tracking"] = {"copies": window_copies, "mae_rad": float(np.mean(track_errors)),
                        "per_link": dict(zip((t.link for t in links), track_errors, strict=True))}
     pairs = [(x, y) for k, x in enumerate(links) for y in links[k + 1:]

@@ -11,6 +11,8 @@ recordings.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from ..control.signals import TwinPair
@@ -36,7 +38,7 @@ class TrafficCapture:
             self.packets.setdefault((source, destination), []).append((step, np.stack([pair.first, pair.second])))
         return pair
 
-    def traffic(self, telemetry: dict) -> list[LinkTraffic]:
+    def traffic(self, telemetry: Mapping[str, np.ndarray]) -> list[LinkTraffic]:
         """The kept packets with their true phases (rad), from a run's telemetry columns (``step``, ``phase_<i>``).
 
         A packet of step k carries the sender's phase after step k - 1; packets of

@@ -87,6 +87,7 @@ def alarm_step(seed: int, check_fraction: float, channel_noise: float, dt: float
         receiver.accept(step, pair)
         if receiver.raised:
             return step
+    return None
 
 
 @dataclass

@@ -69,7 +69,7 @@ class InterceptResend:
         self.links = set(links) if links is not None else None
         self.seed, self.fraction = int(seed), float(fraction)
         self.intercepted = 0
-        self.detection = []  # swap-test failure probability of each forwarded pair
+        self.detection: list[float] = []  # swap-test failure probability of each forwarded pair
 
     def uniforms(self, step: int, source: int, destination: int) -> tuple[float, float, float]:
         """Her three uniform draws in [0, 1) for the pair sent on ``source``>``destination`` at ``step``:

@@ -15,6 +15,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -65,7 +66,7 @@ class EveResult:
     def metrics(self) -> dict:
         """Per state family: the X, Y, Z estimates and each attacker's phase estimate and error (rad), and the
         theory."""
-        out = {"phase": self.phase, "shots": self.shots, "trials": self.trials}
+        out: dict[str, Any] = {"phase": self.phase, "shots": self.shots, "trials": self.trials}
         for family in FAMILIES:
             out[family] = {**self.experiments[family], **self.statistics[family]}
         out["theory"] = {
@@ -127,7 +128,7 @@ def run_eve_experiment(phase: float, shots: int, trials: int, seed: int,
             f"{a}_mae": float(np.mean([r[f"{a}_error"] for r in runs])) for a in ("paper", "two_axis")}
         statistics[family].update({
             f"{a}_max_error": float(np.max([r[f"{a}_error"] for r in runs])) for a in ("paper", "two_axis")})
-    scaling = {"copies": list(copies)}
+    scaling: dict[str, Any] = {"copies": list(copies)}
     for family in FAMILIES:
         scaling[family] = {"paper": [], "two_axis": []}
         for n in copies:

@@ -10,6 +10,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: Default absolute tolerance for Hermiticity, trace and positivity checks.
 DEFAULT_ATOL = 1e-9
@@ -25,7 +26,7 @@ class DensityMatrixError(ValueError):
         self.defect = defect
 
 
-def validate_density_matrix(rho, dim: int = 2, atol: float = DEFAULT_ATOL) -> np.ndarray:
+def validate_density_matrix(rho: ArrayLike, dim: int = 2, atol: float = DEFAULT_ATOL) -> np.ndarray:
     """Check that ``rho`` is a ``dim`` x ``dim`` density matrix and return it as complex128.
 
     Parameters
@@ -111,7 +112,7 @@ def _qubit_from_parts(re: list, im: list, atol: float) -> np.ndarray:
     return np.array([[complex(re[0], im[0]), complex(re[1], im[1])], [complex(re[2], im[2]), complex(re[3], im[3])]])
 
 
-def validate_qubit_batch(states, atol: float = DEFAULT_ATOL) -> np.ndarray:
+def validate_qubit_batch(states: ArrayLike, atol: float = DEFAULT_ATOL) -> np.ndarray:
     """Check a stack of qubit density matrices at once and return it as complex128 of shape (n, 2, 2).
 
     The checks of :func:`validate_density_matrix`, vectorized (a BB84 batch holds thousands of qubits).

@@ -88,7 +88,7 @@ def ring_blocks(params: AcParameters) -> list[MicrogridBlock]:
     if groups != list(range(1, len(groups) + 1)) or len(groups) < 3:
         raise _error(params, "ders", f"microgrids must be numbered 1..T with T >= 3, got {groups}")
     ders = {g: sorted(i for i in params.ids if params.der_microgrid[i] == g) for g in groups}
-    bus_group = {}
+    bus_group: dict[int, int] = {}  # bus -> its microgrid
     for i in params.ids:
         bus = params.der_bus[i]
         if bus_group.setdefault(bus, params.der_microgrid[i]) != params.der_microgrid[i]:
@@ -103,8 +103,9 @@ def ring_blocks(params: AcParameters) -> list[MicrogridBlock]:
     bus_pos = {b: buses[g].index(b) for g in groups for b in buses[g]}
     der_pos = {i: ders[g].index(i) for g in groups for i in ders[g]}
     following = {g: g % len(groups) + 1 for g in groups}
-    lines = {g: [] for g in groups}
-    ties = {g: [] for g in groups}
+    # by microgrid: (bus, bus, resistance, inductance) of its lines and of its ties to the next
+    lines: dict[int, list[tuple[int, int, float, float]]] = {g: [] for g in groups}
+    ties: dict[int, list[tuple[int, int, float, float]]] = {g: [] for g in groups}
     for k, line in enumerate(params.lines):
         ga, gb = bus_group[line.a], bus_group[line.b]
         values = (line.resistance, line.inductance)
@@ -117,8 +118,8 @@ def ring_blocks(params: AcParameters) -> list[MicrogridBlock]:
         else:
             raise _error(params, f"lines[{k}]", f"line {line.a}-{line.b} joins microgrids {ga} and {gb}, "
                                                 "which are not neighbours on the ring")
-    comm = {g: [] for g in groups}
-    links = {g: [] for g in groups}
+    comm: dict[int, list[tuple[int, int]]] = {g: [] for g in groups}
+    links: dict[int, list[tuple[int, int]]] = {g: [] for g in groups}
     for i, j in params.communication:
         gi, gj = params.der_microgrid[i], params.der_microgrid[j]
         if gi == gj:
@@ -130,7 +131,7 @@ def ring_blocks(params: AcParameters) -> list[MicrogridBlock]:
         else:
             raise _error(params, "communication", f"link {i}-{j} joins microgrids {gi} and {gj}, "
                                                   "which are not neighbours on the ring")
-    loads = {g: [] for g in groups}
+    loads: dict[int, list[tuple[int, float, float]]] = {g: [] for g in groups}
     for bus, (power, reactive) in params.loads.items():
         loads[bus_group[bus]].append((bus_pos[bus], power, reactive))
     return [MicrogridBlock(len(buses[g]), tuple(params.droop[i] for i in ders[g]),
@@ -168,13 +169,13 @@ def ring_parameters(template: AcParameters, microgrids: int) -> AcParameters:
         nxt = (m + 1) % microgrids
         lines += [AcLine(bus_id(m, a), bus_id(nxt, b), r, ind) for a, b, r, ind in blk.ties]
         comm += [(der_id(m, a), der_id(nxt, b)) for a, b in blk.links]
-    comm = tuple(sorted({(min(i, j), max(i, j)) for i, j in comm}))
+    communication = tuple(sorted({(min(i, j), max(i, j)) for i, j in comm}))
     return AcParameters(
         source=template.source, frequency=template.frequency, voltage_ll=template.voltage_ll,
         filter_cutoff=template.filter_cutoff, coupling_resistance=template.coupling_resistance,
         coupling_inductance=template.coupling_inductance, pinner_gain=template.pinner_gain,
         dapi_gain=template.dapi_gain, der_bus=der_bus, der_microgrid=der_mg, droop=droop, lines=tuple(lines),
-        loads=loads, communication=comm)
+        loads=loads, communication=communication)
 
 
 def _microgrid_load_step(event: Section, params: AcParameters, microgrids: int) -> list[LoadStep]:

@@ -302,7 +302,8 @@ def _link_lengths(top: Section, edges) -> dict[tuple[int, int], float]:
         parts = str(name).split("-")
         if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
             raise table.error(name, "a link is written 'i-j' with two DER ids, e.g. '1-2'")
-        link = tuple(sorted(int(p) for p in parts))
+        low, high = sorted(int(p) for p in parts)
+        link = (low, high)
         if link not in known:
             raise table.error(name, f"DERs {link[0]} and {link[1]} have no communication link")
         try:

@@ -78,11 +78,16 @@ class Setting:
     bounds: tuple[int | None, int | None] | None = None
     choices: tuple[str, ...] = ()
 
+    @property
+    def whole_bounds(self) -> tuple[int | None, int | None]:
+        """(lowest, highest) of a whole-number setting: its bounds, else its type's lowest and no highest."""
+        return self.bounds or (LOWEST[self.type], None)
+
     def parse(self, value: Any, from_cli: bool) -> Any:
         """``value`` (from a file, or a ``--set`` text when ``from_cli``) as this setting's type, in its unit;
         QuantityError saying what it expects otherwise."""
         if self.type in LOWEST:
-            low, high = self.bounds or (LOWEST[self.type], None)
+            low, high = self.whole_bounds
             if isinstance(value, str) and _WHOLE.fullmatch(value):
                 value = int(value)
             if isinstance(value, bool) or not isinstance(value, int):
@@ -120,7 +125,7 @@ class Setting:
         """What the setting takes, in a few words (``a whole number 1 to 10^6``, ``stream or otp``); a link profile
         by name when not ``profiles`` (no file read)."""
         if self.type in LOWEST:
-            low, high = self.bounds or (LOWEST[self.type], None)
+            low, high = self.whole_bounds
             if low is not None and high is not None:
                 return f"a whole number {_bound(low)} to {_bound(high)}"
             return f"a whole number >= {_bound(low)}" if low is not None else "a whole number"
