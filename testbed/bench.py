@@ -16,6 +16,7 @@ import threading
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -141,7 +142,7 @@ def bags_audit(out, plan) -> dict:
                 recordings[node.file] = (node.role, Recording(out / node.file))
     runs = [r for role, r in recordings.values() if role == "recorder"]
     reports = reports_of(runs[0]) if runs else None
-    audits = {}
+    audits: dict[str, dict[str, Any]] = {}
     for name, (_role, recording) in recordings.items():
         result = audit_recording(recording, reports, plan) if reports is not None else None
         audits[name] = {"messages": len(recording.messages)}
@@ -452,7 +453,8 @@ def bench_hosts(plan_path, t_end: float = 10.0, delay_ms: float = 0.0, loss: flo
             procs = {h: net.popen(h, [sys.executable, "-m", "qsdc_ros.cli", "host", "--plan", str(path), "--name", h,
                                       "--out", str(out), "--quiet"], env=ros_env(domain_id),
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for h in hosts}
-            cpu, last = {}, {}
+            cpu: dict[str, float] = {}
+            last: dict[str, float] = {}
             while any(p.poll() is None for p in procs.values()):
                 last.update(_cpu_of_pid_files(out / "logs"))  # the latest reading of each before it goes
                 time.sleep(0.5)
@@ -566,7 +568,8 @@ def bench_keys(t_end: float = 10.0, scenario_name: str = "ac-step-load", repeats
     data = bytes(range(150))
     keys = OtpLinkKeys([(1, 2)], 1, 64 * (packets + 2), lambda i, j: iter(()), 2, 0.01)
     stream = keys.stream(1, 2)
-    pads = [stream.pad(s) for s in range(packets)]
+    pads = [pad for pad in (stream.pad(s) for s in range(packets)) if pad is not None]
+    assert len(pads) == packets  # the pool holds a pad for every packet
     cpu = time.process_time()
     for pad in pads:
         wc_tag(stream.hash_key, pad, data)
@@ -637,7 +640,7 @@ def plot_soak(runs: dict, path) -> Path:
     settled = [mb for lives in runs.values() for life in lives for t, mb in life["series"]
                if t >= life["born_s"] + RSS_SETTLE_S]
     for ax, (label, lives) in zip(axes[0], runs.items(), strict=True):
-        colours = {}
+        colours: dict[str, str] = {}  # process -> its line colour
         for life in lives:
             if not life["series"]:
                 continue
@@ -691,8 +694,9 @@ def bench_soak(plan_path=None, duration_s: float = 600.0, seed: int = 5, modes=(
     plan = load_plan(plan_path) if plan_path else soak_plan()
     out = Path(out or "soak")
     out.mkdir(parents=True, exist_ok=True)
-    figures, lives = {"duration_s": duration_s, "seed": seed, "warmup_s": chaos.RSS_WARMUP_S,
-                      "limit_mb": chaos.RSS_LIMIT_MB, "modes": {}}, {}
+    figures: dict[str, Any] = {"duration_s": duration_s, "seed": seed, "warmup_s": chaos.RSS_WARMUP_S,
+                               "limit_mb": chaos.RSS_LIMIT_MB, "modes": {}}
+    lives = {}
     for mode in modes:
         say(f"qsdc bench soak: {mode} run of {duration_s:g} s")
         run = chaos.ChaosRun(plan, duration_s, seed, out / mode, say=say, faults=mode == "chaos")

@@ -30,6 +30,7 @@ import sys
 import time
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -650,8 +651,8 @@ def packets_verdict(run, out: Path, columns: dict, eve, rec) -> tuple[bool, str,
             f"{packets.get('lost_while_eve_cut_off')} while a partition cut her off from their writers, "
             f"{packets.get('lost_with_killed_writer')} on their way when their writer was killed, "
             f"{packets.get('lost_otherwise')} lost otherwise (dropped)"
-            + "".join(f"; {w}" for w in packets.get("lost_otherwise_where", [])[:3])
-            + "".join(f"; more reported than seen: {w}" for w in packets.get("reported_exceeds", [])[:3]))
+            + "".join(f"; {w}" for w in (packets.get("lost_otherwise_where") or [])[:3])
+            + "".join(f"; more reported than seen: {w}" for w in (packets.get("reported_exceeds") or [])[:3]))
     return packets["lost_otherwise"] == 0 and not packets["reported_exceeds"], text, packets
 
 
@@ -797,8 +798,10 @@ def _bag_verdict(run: ChaosRun, recordings: dict, verdict: Verdicts) -> None:
     every killed file marked incomplete, the last closed cleanly."""
     from rosbags.rosbag2 import Reader
 
-    plan, bags = run.plan, {}
+    plan = run.plan
+    bags: dict[str, dict[str, Any]] = {}  # recording -> its figures
     for name, recording in recordings.items():
+        opened: int | str  # the messages read, or why the bag did not open
         try:
             with Reader(run.out / name) as reader:
                 opened = sum(1 for _ in reader.messages())

@@ -518,8 +518,9 @@ def _relay_main(cfg: dict) -> int:
     os.close(host_ns)
     os.close(switch_ns)
     seed = cfg["seed"]
-    to_switch = _Direction(host_tap, switch_tap, *cfg["to_switch"], seed=seed * 2 + 1, max_queue=cfg["max_queue"])
-    to_host = _Direction(switch_tap, host_tap, *cfg["to_host"], seed=seed * 2 + 2, max_queue=cfg["max_queue"])
+    (up_ms, up_loss), (down_ms, down_loss) = cfg["to_switch"], cfg["to_host"]  # [delay ms, loss] each
+    to_switch = _Direction(host_tap, switch_tap, up_ms, up_loss, seed=seed * 2 + 1, max_queue=cfg["max_queue"])
+    to_host = _Direction(switch_tap, host_tap, down_ms, down_loss, seed=seed * 2 + 2, max_queue=cfg["max_queue"])
     by_src = {host_tap: to_switch, switch_tap: to_host}
     os.set_blocking(0, False)
     out = os.fdopen(1, "w", buffering=1)
@@ -591,10 +592,13 @@ class _Relay:
         self.proc = subprocess.Popen([sys.executable, os.path.abspath(__file__), "relay", json.dumps(cfg)],
                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                      preexec_fn=_preexec(switch_ns_fd, os.getpid()), start_new_session=True)
+        stdin, stdout, stderr = self.proc.stdin, self.proc.stdout, self.proc.stderr
+        assert stdin is not None and stdout is not None and stderr is not None  # opened with PIPE
+        self._stdin, self._stdout, self._stderr = stdin, stdout, stderr
 
     def _readline(self, timeout_s: float) -> str:
         deadline = time.monotonic() + timeout_s
-        fd = self.proc.stdout.fileno()
+        fd = self._stdout.fileno()
         while b"\n" not in self._buf:
             left = deadline - time.monotonic()
             if left <= 0 or not select.select([fd], [], [], left)[0]:
@@ -604,7 +608,7 @@ class _Relay:
                 with contextlib.suppress(subprocess.TimeoutExpired):
                     self.proc.wait(2.0)
                 dead = self.proc.returncode is not None
-                err = self.proc.stderr.read().decode(errors="replace").strip() if dead else ""
+                err = self._stderr.read().decode(errors="replace").strip() if dead else ""
                 raise NetnsError(f"relay of {self.host} (pid {self.proc.pid}) exited "
                                  f"(status {self.proc.returncode}): {err.splitlines()[-1] if err else 'no message'}")
             self._buf += chunk
@@ -619,8 +623,8 @@ class _Relay:
     def request(self, line: str, timeout_s: float = 10.0) -> dict:
         with self._lock:
             try:
-                self.proc.stdin.write(line.encode() + b"\n")
-                self.proc.stdin.flush()
+                self._stdin.write(line.encode() + b"\n")
+                self._stdin.flush()
             except BrokenPipeError:
                 raise NetnsError(f"relay of {self.host} (pid {self.proc.pid}) is gone "
                                  f"(status {self.proc.poll()})") from None
@@ -641,13 +645,13 @@ class _Relay:
         """Close its stdin (it exits by itself), then SIGKILL it by PID if it has not after ``timeout_s``."""
         if self.proc.poll() is None:
             with contextlib.suppress(OSError):
-                self.proc.stdin.close()
+                self._stdin.close()
             try:
                 self.proc.wait(timeout_s)
             except subprocess.TimeoutExpired:
                 self.proc.kill()
                 self.proc.wait(timeout_s)
-        for stream in (self.proc.stdin, self.proc.stdout, self.proc.stderr):
+        for stream in (self._stdin, self._stdout, self._stderr):
             with contextlib.suppress(OSError):
                 stream.close()
 
@@ -772,10 +776,12 @@ class TestNetwork:
             sw_fd = os.open(NETNS_DIR / self._switch_ns, os.O_RDONLY | os.O_CLOEXEC)
             try:
                 for h in shaped:
+                    assert h.shape is not None
                     h.relay = _Relay(h.name, h.path, sw_fd, h.port, h.shape, lifetime_s, max_queue, relay_realtime)
             finally:
                 os.close(sw_fd)
             for h in shaped:
+                assert h.relay is not None
                 h.relay.wait_ready(30.0)
             _ip("-n", self._switch_ns, "-batch", "-",
                 stdin="".join(f"link set {h.port} mtu {self.mtu} txqueuelen {TAP_QUEUE} master {BRIDGE} up\n"
@@ -1040,7 +1046,8 @@ def measure_rtt(net: TestNetwork, src: str, dst: str, count: int = 200, port: in
                 if select.select([client], [], [], timeout_s)[0]:
                     reply, anc, _, _ = client.recvmsg(2048, space)
                     back = _rx_time_ns(anc)
-                    if reply == payload and data == payload:
+                    # without the kernel's receive timestamps (no SO_TIMESTAMPNS data) the round trip is unknown
+                    if reply == payload and data == payload and arrived is not None and back is not None:
                         rtt = ((back - sent) - (turned - arrived)) / 1e9
             rtts.append(rtt)
             for sock in (client, server):  # a late reply of a "lost" echo must not answer the next one
@@ -1114,6 +1121,7 @@ def measure_relay(net: TestNetwork, src: str, dst: str, rate_hz: float, duration
         rx.close()
     b, a = before.to_host, after.to_host
     forwarded = a.forwarded - b.forwarded
+    assert after.relay_cpu_s is not None and before.relay_cpu_s is not None  # dst has a relay (checked above)
     return dict(sent=sent, received=received, offered_hz=round(sent / send_s), achieved_hz=round(received / send_s),
                 lost=sum(getattr(a, k) - getattr(b, k) for k in ("dropped", "overflow", "kernel_dropped")),
                 late=a.late - b.late, late_ms_max=a.late_ms_max,
@@ -1143,6 +1151,7 @@ def _flood(net: TestNetwork, src: str, dst: str, duration_s: float, port: int = 
     sent = int(sender.communicate(timeout=duration_s + 30)[0])
     after = net.shape(dst)
     forwarded = after.to_host.forwarded - before.forwarded
+    assert after.relay_cpu_s is not None and start.relay_cpu_s is not None  # dst has a relay
     return dict(flood_sent_hz=round(sent / duration_s), forwarded_hz=round(forwarded / duration_s),
                 cpu_us_per_frame=round(1e6 * (after.relay_cpu_s - start.relay_cpu_s) / max(forwarded, 1), 2),
                 kernel_dropped=after.to_host.kernel_dropped - before.kernel_dropped,
