@@ -95,10 +95,12 @@ class LossyChannel:
 
 @dataclass(frozen=True)
 class PerPulseResult:
-    """A per-pulse exchange on a lossy link: the detections and the BB84 outcome of the detected qubits."""
+    """A per-pulse exchange on a lossy link: the detections, the BB84 outcome of the detected qubits, and the
+    classical messages the exchange sent (sender, kind, bytes its tag covers; in order, both directions)."""
 
     detections: PulseDetections
     result: Bb84Result
+    messages: tuple[tuple[str, str, int], ...] = ()
 
 
 def lossy_exchange(model: LinkModel, pulses: int, seed: int, mu: float | None = None,
@@ -115,4 +117,6 @@ def lossy_exchange(model: LinkModel, pulses: int, seed: int, mu: float | None = 
     if detections.detections == 0:
         return PerPulseResult(detections, Bb84Result(tuple(link), "aborted", "no detections"))
     config = Bb84Config(qubits=detections.detections, channel_noise=0.0)
-    return PerPulseResult(detections, exchange_link(link, config, seed, auth_key, LossyChannel(model, detections)))
+    transcript: list = []
+    result = exchange_link(link, config, seed, auth_key, LossyChannel(model, detections), transcript)
+    return PerPulseResult(detections, result, tuple(transcript))

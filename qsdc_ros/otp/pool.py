@@ -2,8 +2,16 @@
 
 The pool starts with a pre-shared block of ``initial_bits`` (block 0) and grows by
 the BB84 blocks of the link (:class:`Refill`, blocks 1, 2, ...): a block that
-completes by time t adds its final key length; an aborted block adds nothing and
-its reason is kept in :attr:`KeyPool.refills`. What supplies the refills (the
+completes by time t first pays the Wegman-Carter tags of its post-processing
+messages (:attr:`Refill.auth_bits`, a 61-bit pad per message) from the bits the
+pool holds, then adds its final key; its net gain is the difference
+(:attr:`Refill.net_bits`). An aborted block adds nothing (it still pays the tags of
+the messages it exchanged before it stopped), and a block whose tags the pool cannot
+pay cannot be authenticated and is aborted; the reasons are kept in
+:attr:`KeyPool.refills`. The steps take the pool's oldest bits (its head), the tags
+its newest (its tail): every bit is still used once and both ends agree on which,
+and the steps meet the bits they would meet without the tags until the head reaches
+what the tail took. What supplies the refills (the
 block-level simulation of the link's decoy-state BB84, or its per-pulse
 exchanges) is :mod:`.supply`; the pool only takes them in time order.
 
@@ -24,7 +32,7 @@ import hashlib
 import logging
 from collections import deque
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -60,6 +68,16 @@ class Refill:
         The block's observed QBER in the key basis (dimensionless).
     key : bytes, optional
         The block's final key itself (a per-pulse exchange's); None: its bits come from :func:`pool_rng`.
+    messages : tuple of int
+        Lengths (bytes, tagged header included) of the classical messages of its post-processing, each
+        authenticated by a Wegman-Carter tag the pool pays (:mod:`.supply`); () for a block that charges none.
+    auth_tags : int
+        Tags its messages take: one per message.
+    auth_bits : int
+        Pool bits the tags take (bits): a fresh 61-bit pad each; the hash key is the link's, reused.
+    auth_forgery : float
+        The sum of the tags' forgery bounds (dimensionless): :func:`~.wegman_carter.forgery_bound` of each
+        message's length.
     """
 
     block: int
@@ -68,11 +86,21 @@ class Refill:
     reason: str = ""
     qber: float = 0.0
     key: bytes | None = None
+    messages: tuple[int, ...] = ()
+    auth_tags: int = 0
+    auth_bits: int = 0
+    auth_forgery: float = 0.0
 
     @property
     def aborted(self) -> bool:
         """True when the block added no bits."""
         return self.bits <= 0
+
+    @property
+    def net_bits(self) -> int:
+        """What the block adds to its pool (bits): its final key less its tags' pads; negative for an aborted
+        block that paid the tags of the messages it exchanged before it stopped."""
+        return self.bits - self.auth_bits
 
 
 class Take(NamedTuple):
@@ -146,26 +174,45 @@ class KeyPool:
         if initial_bits < 0:
             raise ValueError(f"initial_bits must be >= 0, got {initial_bits}")
         self.source, self.destination, self.seed = source, destination, seed
-        self._segments: deque[list] = deque()  # [BlockBits, next offset]
+        self._segments: deque[list] = deque()  # [BlockBits, next offset, end]: the steps take from the head
+        # (the oldest bits), the tags of a block's messages from the tail (the newest)
         self.size = 0
-        self.added = 0
+        self.added = 0  # the pre-shared bits plus every block's net bits: size = added - taken
         self._append(0, initial_bits)
         self._refills = iter(refills or ())
         self._next: Refill | None = next(self._refills, None)
         self.refills: list[Refill] = []  # blocks taken in so far, aborted ones too
         self.ledger: list[Take] = []
-        self.taken = 0
+        self.taken = 0  # by the steps (take); the tags are counted apart
+        self.auth_tags = self.auth_bits = 0
+        self.auth_forgery = 0.0
 
     def _append(self, block: int, bits: int, key: bytes | None = None) -> None:
         if bits > 0:
-            self._segments.append([BlockBits(self.seed, self.source, self.destination, block, bits, key), 0])
+            self._segments.append([BlockBits(self.seed, self.source, self.destination, block, bits, key), 0, bits])
             self.size += bits
             self.added += bits
 
-    def advance(self, t: float) -> None:
-        """Take in every block that completes by simulated time ``t`` (s)."""
+    def advance(self, t: float, step: int = -1) -> None:
+        """Take in every block that completes by simulated time ``t`` (s), in the draw of ``step`` (the step the
+        ledger writes its tags' takes under).
+
+        A block's tags are paid first, from the bits the pool holds before the block's own come in (the first
+        block's from the pre-shared ones): a block whose tags the pool cannot pay cannot be authenticated, and is
+        aborted with that reason, paying nothing and adding nothing."""
         while self._next is not None and self._next.time_s <= t:
             refill = self._next
+            if refill.auth_bits > self.size:
+                refill = replace(refill, bits=0, key=None, auth_tags=0, auth_bits=0, auth_forgery=0.0,
+                                 reason=f"block {refill.block} aborted: its {refill.auth_tags} Wegman-Carter tags "
+                                        f"need {refill.auth_bits} bits, the pool holds {self.size}: its messages "
+                                        "cannot be authenticated")
+            elif refill.auth_bits:
+                self._take_tail(refill.auth_bits, step, f"tags of block {refill.block}")
+                self.auth_tags += refill.auth_tags
+                self.auth_bits += refill.auth_bits
+                self.auth_forgery += refill.auth_forgery
+                self.added -= refill.auth_bits
             self.refills.append(refill)
             if refill.aborted:
                 why = refill.reason or f"block {refill.block}: no key"
@@ -173,6 +220,21 @@ class KeyPool:
             else:
                 self._append(refill.block, refill.bits, refill.key)
             self._next = next(self._refills, None)
+
+    def _take_tail(self, bits: int, step: int, purpose: str) -> None:
+        """Spend the newest ``bits`` bits (the caller checked the pool holds them), written in the ledger. Their
+        values are not drawn: the block's messages are not simulated, only what their tags take."""
+        need = bits
+        while need:
+            segment = self._segments[-1]
+            source, offset, end = segment
+            n = min(need, end - offset)
+            segment[2] = end - n
+            self.ledger.append(Take(step, purpose, source.block, end - n, n))
+            need -= n
+            if segment[2] == offset:
+                self._segments.pop()
+        self.size -= bits
 
     def take(self, bits: int, step: int, purpose: str) -> int:
         """The next ``bits`` bits of the pool as an integer (first bit lowest), written in the ledger.
@@ -187,13 +249,13 @@ class KeyPool:
         out, shift, need = 0, 0, bits
         while need:
             segment = self._segments[0]
-            source, offset = segment
-            n = min(need, source.size - offset)
+            source, offset, end = segment
+            n = min(need, end - offset)
             out |= source.bits(offset, n) << shift
             self.ledger.append(Take(step, purpose, source.block, offset, n))
             shift, need = shift + n, need - n
             segment[1] = offset + n
-            if segment[1] == source.size:
+            if segment[1] == end:
                 self._segments.popleft()
         self.size -= bits
         self.taken += bits
@@ -205,7 +267,8 @@ class KeyPool:
 
     @property
     def bits_by_block(self) -> dict[int, int]:
-        """Block -> bits taken from it so far (0: the pre-shared pool), for the blocks any bit was taken from."""
+        """Block -> bits taken from it so far (0: the pre-shared pool), by the steps and by the tags, for the blocks
+        any bit was taken from."""
         out: dict[int, int] = {}
         for take in self.ledger:
             out[take.block] = out.get(take.block, 0) + take.bits

@@ -57,7 +57,7 @@ class OtpStream:
 
     def _draw_next(self) -> None:
         step, layout = self.next_step, self.layout
-        self.pool.advance(step * self.dt)
+        self.pool.advance(step * self.dt, step)
         self.sizes.append(self.pool.size)
         entry = None
         if self.pool.size >= layout.bits:

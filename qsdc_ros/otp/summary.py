@@ -16,8 +16,9 @@ from .keyring import OtpLinkKeys, otp_link_keys
 
 def pool_summaries(link_keys_by_der: Mapping[int, OtpLinkKeys]) -> dict[str, dict]:
     """``"i>j"`` -> what link i>j's pool did, from the sender's end (``link_keys_by_der``: DER id -> its
-    :class:`OtpLinkKeys`): steps starved, bits taken and added, blocks taken in and aborted (with the reasons),
-    bits left."""
+    :class:`OtpLinkKeys`): steps starved, bits taken (by the steps) and added (the pre-shared ones and every
+    block's net bits: its key less its tags), the tags of the blocks' messages and the bits they took, blocks taken
+    in and aborted (with the reasons), bits left (added - taken)."""
     out = {}
     for der, keys in sorted(link_keys_by_der.items()):
         for (i, j), stream in sorted(keys.streams.items()):
@@ -27,6 +28,7 @@ def pool_summaries(link_keys_by_der: Mapping[int, OtpLinkKeys]) -> dict[str, dic
             out[f"{i}>{j}"] = {"starved_steps": len(stream.starved), "steps_drawn": stream.next_step,
                                "bits_per_step": stream.layout.bits, "bits_taken": pool.taken,
                                "bits_added": pool.added, "pre_shared_bits": keys.initial_bits,
+                               "auth_tags": pool.auth_tags, "auth_bits": pool.auth_bits,
                                "blocks": len(pool.refills), "blocks_aborted": len(pool.aborted),
                                "aborted": [r.reason for r in pool.aborted][:10], "bits_left": pool.size}
     return out

@@ -9,10 +9,22 @@ bound is not positive -- at a QBER an intercept-resend eavesdropper raised,
 say -- the reason kept with the block. The ideal channel (``link = ideal``)
 makes no blocks: the pre-shared pool is all its links have.
 
+Authentication is charged: every classical message of a block's post-processing
+(:mod:`qsdc_ros.link.block_messages`: nine for a block that completes, the first
+five for one that aborts at the decision) takes a Wegman-Carter tag, a fresh 61-bit
+pad from the link's pool (the hash key is the link's, drawn once and reused, as for
+the packets' tags: :func:`tag_cost`); the pool pays them when the block completes,
+before the block's key comes in (:meth:`~qsdc_ros.otp.pool.KeyPool.advance`). A block
+whose key would not pay for its tags is aborted at the decision.
+
 With ``key_blocks = per-pulse`` each block is instead the project's per-pulse BB84
 on ``key_block_pulses`` pulses (one intensity, no decoys: :mod:`qsdc_ros.link.perpulse`), and
 adds the exchange's real final key; it costs about a second of CPU per 10^6
-pulses, so it suits slow clocks (gys: 10^6 pulses are 0.5 s of source time).
+pulses, so it suits slow clocks (gys: 10^6 pulses are 0.5 s of source time). Its
+messages are the exchange's own (:mod:`qsdc_ros.security.bb84`: sifting, estimate,
+every Cascade pass and bisection round in both directions, verification,
+amplification), each charged a tag at the length of what its tag covers; Cascade's
+~100 messages (6 kbit of pads) outweigh the key of a block of 10^5-10^6 pulses.
 """
 
 from __future__ import annotations
@@ -25,15 +37,37 @@ from functools import lru_cache
 import numpy as np
 
 from ..link.block import block_rng, simulate_block
+from ..link.block_messages import UNTIL_DECISION, block_messages
 from ..link.model import LinkModel
 from ..link.perpulse import lossy_exchange
 from ..link.profiles import LinkProfile
 from ..link.scenario_links import link_model, link_profile
 from ..schema.settings import RunSettings
 from .pool import Refill
+from .wegman_carter import KEY_BITS, forgery_bound
 
 #: tag of the per-pulse blocks' seeds
 PERPULSE_BLOCKS = 0x9B10
+
+
+def tag_cost(message_bytes) -> tuple[int, int, float]:
+    """(tags, pool bits, the sum of their forgery bounds) of authenticating messages of ``message_bytes`` bytes
+    each: one Wegman-Carter tag a message, a fresh :data:`~.wegman_carter.KEY_BITS`-bit pad per tag (the hash key
+    is the link's, reused), forgery bound :func:`~.wegman_carter.forgery_bound` of each length."""
+    lengths = tuple(message_bytes)
+    return len(lengths), KEY_BITS * len(lengths), sum(forgery_bound(n) for n in lengths)
+
+
+def charged(refill: Refill, message_bytes) -> Refill:
+    """``refill`` with its messages' lengths (bytes) and what their tags take (:func:`tag_cost`)."""
+    tags, bits, forgery = tag_cost(message_bytes)
+    return replace(refill, messages=tuple(message_bytes), auth_tags=tags, auth_bits=bits, auth_forgery=forgery)
+
+
+def unpaid(block: int, final_bits: int, message_bytes) -> str:
+    """The reason of a block whose ``final_bits`` would not pay the tags of its messages."""
+    tags, bits, _ = tag_cost(message_bytes)
+    return f"block {block} aborted: its {final_bits}-bit key would not pay the {bits} bits of its {tags} tags"
 
 
 def block_refills(profile: LinkProfile, model: LinkModel, seed: int, source: int, destination: int,
@@ -71,10 +105,13 @@ def block_outcome(profile: LinkProfile, model: LinkModel, pulses: int, seed: int
     (DERs that share a process) draw the same block."""
     result = simulate_block(model, profile.finite, pulses, block_rng(seed, source, destination, block),
                             intercept=intercept)
-    qber = result.counts.qber_x
-    reason = "" if result.final_bits > 0 else \
+    qber, final, f = result.counts.qber_x, result.final_bits, result.finite
+    messages = tuple(m.bytes for m in block_messages(f.counts, profile.finite, f.leaked_ec, final))
+    if final > tag_cost(messages)[1]:
+        return charged(Refill(block, 0.0, final, "", qber), messages)
+    reason = unpaid(block, final, messages) if final > 0 else \
         f"block {block} aborted: key-basis QBER {qber:.4f}, the finite-key bound leaves no secret bits"
-    return Refill(block, 0.0, result.final_bits, reason, qber)
+    return charged(Refill(block, 0.0, 0, reason, qber), messages[:UNTIL_DECISION])
 
 
 def perpulse_refills(model: LinkModel, pulses: int, seed: int, source: int, destination: int) -> Iterator[Refill]:
@@ -93,10 +130,14 @@ def perpulse_refills(model: LinkModel, pulses: int, seed: int, source: int, dest
 def perpulse_outcome(model: LinkModel, pulses: int, seed: int, source: int, destination: int, block: int) -> Refill:
     """Per-pulse block ``block`` of the link (its time left at 0), kept for the other end."""
     block_seed = int(np.random.SeedSequence([seed, PERPULSE_BLOCKS, source, destination, block]).generate_state(1)[0])
-    r = lossy_exchange(model, pulses, block_seed, link=(source, destination)).result
+    exchange = lossy_exchange(model, pulses, block_seed, link=(source, destination))
+    r, messages = exchange.result, tuple(n for _, _, n in exchange.messages)
     if r.status != "ok" or not r.key:
-        return Refill(block, 0.0, 0, f"block {block} aborted: {r.reason or r.status}", r.qber)
-    return Refill(block, 0.0, min(int(r.final_bits), 8 * len(r.key)), "", r.qber, bytes(r.key))
+        return charged(Refill(block, 0.0, 0, f"block {block} aborted: {r.reason or r.status}", r.qber), messages)
+    final = min(int(r.final_bits), 8 * len(r.key))
+    if final <= tag_cost(messages)[1]:
+        return charged(Refill(block, 0.0, 0, unpaid(block, final, messages), r.qber), messages)
+    return charged(Refill(block, 0.0, final, "", r.qber, bytes(r.key)), messages)
 
 
 def scenario_refills(settings: RunSettings, source: int, destination: int,

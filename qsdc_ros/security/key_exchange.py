@@ -23,7 +23,7 @@ from .link_keys import LinkKeys
 
 
 def exchange_link(link: tuple[int, int], config: Bb84Config, seed: int, auth_key: bytes,
-                  eve=None) -> Bb84Result:
+                  eve=None, transcript: list | None = None) -> Bb84Result:
     """Run BB84 on ``link`` to its end; the result as both ends agree on it.
 
     Parameters
@@ -37,13 +37,19 @@ def exchange_link(link: tuple[int, int], config: Bb84Config, seed: int, auth_key
         The link's pre-shared authentication key.
     eve : callable, optional
         ``eve(QubitBatch) -> QubitBatch``: what the quantum channel does to the qubits.
+    transcript : list, optional
+        Gets (sender, kind, bytes) of every classical message carried, in order (bytes: what its tag covers,
+        :meth:`~qsdc_ros.security.bb84_messages.ClassicalMessage.signed_bytes`).
     """
     alice, bob = Bb84Alice(link, config, seed, auth_key), Bb84Bob(link, config, seed, auth_key)
     queue = deque((bob, m) for m in alice.start())
     while queue:
         party, msg = queue.popleft()
-        if eve is not None and isinstance(msg, QubitBatch):
-            msg = eve(msg)
+        if isinstance(msg, QubitBatch):
+            if eve is not None:
+                msg = eve(msg)
+        elif transcript is not None:
+            transcript.append((msg.sender, msg.kind, len(msg.signed_bytes())))
         other = alice if party is bob else bob
         queue.extend((other, reply) for reply in party.receive(msg))
     a, b = alice.result, bob.result

@@ -229,24 +229,36 @@ def test_qsdc_link_consumption_gives_the_spending_and_where_a_profile_stops_sust
     assert "--check-fraction" in capsys.readouterr().err
 
 
-def test_per_pulse_blocks_add_the_exchanges_own_final_keys():
-    from qsdc_ros.otp.supply import perpulse_refills
+def test_per_pulse_blocks_add_the_exchanges_own_final_keys_less_their_tags():
+    from qsdc_ros.link.perpulse import lossy_exchange
+    from qsdc_ros.otp.supply import PERPULSE_BLOCKS, perpulse_refills
 
     model = load_profile("snspd-ull").at(10.0)
-    blocks = list(itertools.islice(perpulse_refills(model, 100_000, 3, 1, 2), 3))
-    assert blocks[2].time_s == pytest.approx(3 * 100_000 / model.clock_hz)
+    pulses, initial = 300_000, 20_000
+    blocks = list(itertools.islice(perpulse_refills(model, pulses, 3, 1, 2), 3))
+    assert blocks[2].time_s == pytest.approx(3 * pulses / model.clock_hz)
     good = [b for b in blocks if not b.aborted]
     assert len(good) >= 2 and all(b.key is not None and 8 * len(b.key) >= b.bits for b in good)
-    assert all(b.key is None and b.reason for b in blocks if b.aborted)  # a real exchange may abort (here: EC)
-    ends = [KeyPool(1, 2, 3, 0, perpulse_refills(model, 100_000, 3, 1, 2)) for _ in range(2)]
+    assert all(b.key is None and b.reason for b in blocks if b.aborted)  # a real exchange may abort
+    for b in blocks:  # a tag for every classical message the exchange sent, both directions, 61 bits each
+        seed = int(np.random.SeedSequence([3, PERPULSE_BLOCKS, 1, 2, b.block]).generate_state(1)[0])
+        sent = lossy_exchange(model, pulses, seed, link=(1, 2)).messages
+        assert {sender for sender, _, _ in sent} == {"alice", "bob"}
+        assert b.messages == tuple(n for _, _, n in sent) and b.auth_tags == len(sent)
+        assert b.auth_bits == 61 * len(sent) and b.net_bits == b.bits - 61 * len(sent)
+    ends = [KeyPool(1, 2, 3, initial, perpulse_refills(model, pulses, 3, 1, 2)) for _ in range(2)]
     taken = []
     for pool in ends:
         pool.advance(blocks[2].time_s)
-        assert pool.size == sum(b.bits for b in good)
+        assert pool.size == initial + sum(b.net_bits for b in blocks) == pool.added
         taken.append(pool.take(pool.size, 0, "all"))
-    assert taken[0] == taken[1]
+    assert taken[0] == taken[1] and ends[0].ledger == ends[1].ledger
+    # what the steps take: the bits left of each block, oldest first (the tags took each block's newest bits)
+    keys = {b.block: b.key for b in good}
     expected, shift = 0, 0
-    for b in good:  # the exchanges' final keys, in order
-        expected |= (int.from_bytes(b.key, "little") & ((1 << b.bits) - 1)) << shift
-        shift += b.bits
-    assert taken[0] == expected
+    for take in (t for t in ends[0].ledger if t.purpose == "all"):
+        bits = reference_bits(3, (1, 2), 0, take.offset, take.bits) if take.block == 0 else \
+            (int.from_bytes(keys[take.block], "little") >> take.offset) & ((1 << take.bits) - 1)
+        expected |= bits << shift
+        shift += take.bits
+    assert taken[0] == expected and shift == ends[0].taken

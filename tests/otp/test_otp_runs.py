@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 
 from qsdc_ros.engine import run_inproc
+from qsdc_ros.link.block_messages import MESSAGES, UNTIL_DECISION
 from qsdc_ros.otp.layout import OtpLayout, copies_per_step
+from qsdc_ros.otp.wegman_carter import KEY_BITS
 from qsdc_ros.scenario import load_scenario
 from qsdc_ros.schema.errors import ScenarioError
 
@@ -21,9 +23,10 @@ def otp_runs():
     that lasts, and pools of 50 and 40 steps refilled by snspd-ull at 50 km (sustainable) and at 300 km (not)."""
     step_bits = OtpLayout(0.0, copies_per_step(0)).bits
     dry = 61 + 40 * step_bits
+    first_tags = len(MESSAGES) * KEY_BITS  # the first block's nine messages, a 61-bit pad each
     settings = {"dry": {"key_pool_bits": dry}, "ample": {"key_pool_bits": 10 ** 6},
-                # the first block comes at 0.415 s (step 42): the pool has to last that long
-                "near": {"key_pool_bits": dry + 10 * step_bits, "link": "snspd-ull", "fiber_km": 50},
+                # the first block comes at 0.415 s (step 42): the pool has to last that long, and then pay its tags
+                "near": {"key_pool_bits": dry + 10 * step_bits + first_tags, "link": "snspd-ull", "fiber_km": 50},
                 "far": {"key_pool_bits": dry, "link": "snspd-ull", "fiber_km": 300}}
     return {name: run_inproc(load_scenario("ac-step-load", {**SHORT, **{k: str(v) for k, v in s.items()}}),
                              "qsdc-keyed") for name, s in settings.items()}
@@ -68,6 +71,10 @@ def test_blocks_refill_the_pool_at_a_sustainable_distance_and_not_at_an_unsustai
     n = near.scenario.n_steps
     assert all(p["starved_steps"] == 0 and p["blocks"] > 0 and p["bits_added"] > p["pre_shared_bits"]
                for p in near.key_pools.values())
+    # every block paid its nine tags; what the pool holds is what came in less what the steps took
+    assert all(p["blocks_aborted"] == 0 and p["auth_tags"] == len(MESSAGES) * p["blocks"]
+               and p["auth_bits"] == KEY_BITS * p["auth_tags"] and p["bits_left"] == p["bits_added"] - p["bits_taken"]
+               for p in near.key_pools.values())
     assert all(p["starved_steps"] == n - 40 and p["blocks"] == 0 for p in far.key_pools.values())
 
 
@@ -76,8 +83,10 @@ def test_an_intercept_resend_on_the_key_exchange_aborts_every_block():
                                                      "fiber_km": "10", "key_pool_intercept": "0.8",
                                                      "key_pool_bits": "3000"}), "qsdc-keyed")
     pools = result.key_pools.values()
-    assert all(p["blocks"] > 0 and p["blocks_aborted"] == p["blocks"] and p["bits_added"] == 3000
-               for p in pools)
+    # an aborted block adds nothing but pays the tags of the five messages it exchanged before its decision
+    assert all(p["blocks"] > 0 and p["blocks_aborted"] == p["blocks"] and p["auth_tags"] > 0
+               and p["auth_tags"] % UNTIL_DECISION == 0 and p["auth_bits"] == KEY_BITS * p["auth_tags"]
+               and p["bits_added"] == 3000 - p["auth_bits"] for p in pools)
     assert all("aborted" in reason for p in pools for reason in p["aborted"])
 
 
