@@ -1,0 +1,140 @@
+"""Authentication charged: every classical message of a BB84 block takes a Wegman-Carter tag from the link's pool."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pytest
+
+from qsdc_ros.link.block import block_rng, simulate_block
+from qsdc_ros.link.profiles import load_profile
+from qsdc_ros.otp.pool import KeyPool, Refill
+from qsdc_ros.otp.summary import pool_summaries
+from qsdc_ros.otp.supply import block_refills
+
+P = (1 << 61) - 1
+PAD_BITS = 61  # a fresh pad per tag; the hash key is the link's, reused
+HEADER = 16
+
+
+def expected_message_bits(counts, params, leaked, length):
+    """The payload bits of the nine messages, from the block's counts (the table of link/block_messages.py)."""
+    n_x, n_z = sum(counts.n_x), sum(counts.n_z)
+    d = math.ceil((n_x + n_z) / (params.basis_x ** 2 + (1 - params.basis_x) ** 2))
+    gap = math.ceil(math.log2(counts.pulses / d)) + 2
+    return [d * (gap + 1),  # detections: gaps and B's bases
+            d,  # sifting: A's bases
+            2 * (n_x + n_z),  # intensities of the sifted pulses
+            n_z,  # test bits (Z, all revealed)
+            9 * 64 + 8,  # estimate: nine counts and the decision
+            math.ceil(leaked),  # syndrome
+            math.ceil(math.log2(2 / params.eps_cor)) + 64,  # verification hash and its seed
+            8,  # verified
+            n_x + length - 1 + 64]  # Toeplitz seed and the final length
+
+
+def first_blocks(km=50.0, n=3, intercept=0.0):
+    profile = load_profile("snspd-ull")
+    return profile, list(itertools.islice(block_refills(profile, profile.at(km), 1, 1, 2, intercept), n))
+
+
+def test_a_blocks_net_key_is_its_gross_less_its_tags():
+    profile, blocks = first_blocks()
+    model = profile.at(50.0)
+    for b in blocks:
+        result = simulate_block(model, profile.finite, int(profile.pulses(model)), block_rng(1, 1, 2, b.block))
+        f = result.finite
+        lengths = [HEADER + -(-bits // 8)
+                   for bits in expected_message_bits(f.counts, profile.finite, f.leaked_ec, result.final_bits)]
+        assert b.bits == result.final_bits > 0 and not b.aborted  # the gross: the finite-key length
+        assert b.messages == tuple(lengths) and b.auth_tags == 9
+        assert b.auth_bits == 9 * PAD_BITS and b.net_bits == result.final_bits - 9 * PAD_BITS < b.bits
+        # the sum of the tags' forgery bounds, (words + 1)/p per message
+        assert b.auth_forgery == pytest.approx(sum((math.ceil(n / 7) + 1) / P for n in lengths), rel=1e-12)
+        assert 1e-13 < b.auth_forgery < 1e-10
+
+
+def test_the_pool_adds_the_blocks_net_bits_and_pays_the_tags_from_its_newest_bits():
+    _, blocks = first_blocks()
+    initial = 5000
+    pool = KeyPool(1, 2, 1, initial, iter(blocks))
+    pool.advance(blocks[-1].time_s, step=7)
+    assert pool.added == initial + sum(b.net_bits for b in blocks) == pool.size
+    assert (pool.auth_tags, pool.auth_bits) == (27, 27 * PAD_BITS)
+    assert pool.auth_forgery == pytest.approx(sum(b.auth_forgery for b in blocks))
+    tags = [t for t in pool.ledger if t.purpose.startswith("tags of block")]
+    assert sum(t.bits for t in tags) == pool.auth_bits and all(t.step == 7 for t in tags)
+    # block 1's tags are the last bits of the pre-shared pool, block b's the last of block b - 1
+    assert [(t.block, t.offset, t.bits) for t in tags] == \
+        [(0, initial - 549, 549)] + [(b.block, b.bits - 549, 549) for b in blocks[:-1]]
+
+
+
+def test_the_pool_summary_gives_the_tags_and_the_net_bits_added():
+    from qsdc_ros.otp.keyring import OtpLinkKeys
+
+    _, blocks = first_blocks()
+    keys = OtpLinkKeys([(1, 2), (2, 1)], 1, 20_000, lambda i, j: iter(blocks), 2, 0.01, 0.0)
+    stream = keys.stream(1, 2)
+    stream.draw(130)  # 1.31 s: the three blocks came in (one every 0.415 s)
+    p = pool_summaries({1: keys})["1>2"]
+    assert p["blocks"] == 3 and p["auth_tags"] == 27 and p["auth_bits"] == 27 * PAD_BITS
+    assert p["bits_added"] == 20_000 + sum(b.net_bits for b in blocks)
+    assert p["bits_taken"] == 61 + 131 * 63 and p["bits_left"] == p["bits_added"] - p["bits_taken"]
+
+
+def test_the_steps_meet_the_bits_they_met_before_tags_were_charged():
+    _, blocks = first_blocks()
+    plain = [Refill(b.block, b.time_s, b.bits, b.reason, b.qber) for b in blocks]
+    pools = [KeyPool(1, 2, 1, 20_000, iter(r)) for r in (blocks, plain)]
+    values = [[], []]
+    for step in range(300):
+        for pool, out in zip(pools, values, strict=True):
+            pool.advance(step * 0.01, step)
+            out.append(pool.take(63, step, "step"))
+    # 300 steps of 63 bits stay within the pre-shared bits the first block's tags left
+    assert 300 * 63 < 20_000 - 549 and values[0] == values[1]
+    steps = [[t for t in p.ledger if t.purpose == "step"] for p in pools]
+    assert steps[0] == steps[1]
+
+
+def test_a_pool_too_small_for_the_first_blocks_tags_aborts_it_and_stays_dry():
+    _, blocks = first_blocks()
+    pool = KeyPool(1, 2, 1, 9 * PAD_BITS - 1, iter(blocks))
+    pool.advance(blocks[-1].time_s)
+    assert pool.size == pool.added == 9 * PAD_BITS - 1 and pool.auth_bits == 0  # nothing paid, nothing added
+    assert len(pool.aborted) == 3
+    assert pool.aborted[0].reason == ("block 1 aborted: its 9 Wegman-Carter tags need 549 bits, the pool holds 548: "
+                                      "its messages cannot be authenticated")
+    just = KeyPool(1, 2, 1, 9 * PAD_BITS, iter(blocks))  # exactly the tags: the first block comes in
+    just.advance(blocks[0].time_s)
+    assert not just.aborted and just.size == blocks[0].bits
+
+
+def test_an_aborted_block_pays_the_tags_of_the_messages_before_its_decision():
+    _, blocks = first_blocks(intercept=0.9)
+    assert all(b.aborted and b.auth_tags == 5 and b.auth_bits == 5 * PAD_BITS for b in blocks)
+    assert all(len(b.messages) == 5 and "QBER" in b.reason for b in blocks)
+    pool = KeyPool(1, 2, 1, 1000, iter(blocks))
+    pool.advance(blocks[-1].time_s)
+    # 1000 bits pay three aborted blocks' five tags (915 bits); none of them adds a bit
+    assert pool.size == pool.added == 1000 - 3 * 5 * PAD_BITS and pool.auth_tags == 15
+
+
+def test_a_block_whose_key_would_not_pay_its_tags_is_aborted(monkeypatch):
+    from dataclasses import replace
+
+    from qsdc_ros.otp import supply
+
+    profile = load_profile("snspd-ull")
+    model = profile.at(50.0)
+    real = supply.simulate_block
+
+    def short(*args, **kwargs):  # the real block, its finite-key length cut to 549 bits: just its nine tags
+        return replace(real(*args, **kwargs), final_bits=9 * PAD_BITS)
+
+    monkeypatch.setattr(supply, "simulate_block", short)
+    b = supply.block_outcome.__wrapped__(profile, model, int(profile.pulses(model)), 1, 1, 2, 1, 0.0)
+    assert b.aborted and b.auth_tags == 5 and b.net_bits == -5 * PAD_BITS
+    assert b.reason == "block 1 aborted: its 549-bit key would not pay the 549 bits of its 9 tags"
