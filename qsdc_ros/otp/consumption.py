@@ -5,9 +5,12 @@ A directed link in ``key_mode = otp`` takes a fixed number of pool bits per step
 check decision and state, and the 61-bit pad of the packet's Wegman-Carter tag), so
 bits/s = bits per step / dt. A profile sustains it at a fiber length when its
 finite-key rate at the profile's block size is at least that; the crossover is the
-longest such fiber. Sustaining the rate is not all: the pre-shared pool must also
-bridge the first block, which at long fibers takes minutes to hours (the block
-column).
+longest such fiber. The rate is the net one: a block's finite-key length at the
+expected counts less the pads of the Wegman-Carter tags of its nine post-processing
+messages (:mod:`qsdc_ros.link.block_messages`, :func:`~.supply.tag_cost`; a block
+whose key would not pay them gives nothing). Sustaining the rate is not all: the
+pre-shared pool must also bridge the first block, which at long fibers takes
+minutes to hours (the block column).
 """
 
 from __future__ import annotations
@@ -17,9 +20,11 @@ import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 
+from ..link.block_messages import block_messages
 from ..link.keyrate import max_distance
-from ..link.profiles import load_profiles
+from ..link.profiles import LinkProfile, load_profiles
 from .layout import OtpLayout, copies_per_step
+from .supply import tag_cost
 
 #: the fiber lengths of the default table (km)
 DISTANCES_KM = (1.0, 10.0, 25.0, 50.0, 100.0, 150.0, 200.0, 250.0, 300.0)
@@ -44,14 +49,26 @@ def spending(name: str, check_fraction: float, shots: int, dt: float, attempts: 
 
 @dataclass(frozen=True)
 class SupplyRow:
-    """A profile at one fiber length: its finite-key rate (bit/s), the time between blocks (s), and the ratio of
-    the rate to each spending (>= 1: sustained)."""
+    """A profile at one fiber length: its net key rate (bit/s: the finite-key rate less the blocks' tags), the
+    finite-key rate before the tags (bit/s), the pool bits one block's tags take (bits), the time between blocks
+    (s), and the ratio of the net rate to each spending (>= 1: sustained)."""
 
     profile: str
     length_km: float
     key_bps: float
+    gross_bps: float
+    tag_bits: int
     block_s: float
     margins: dict
+
+
+def net_key_rate(profile: LinkProfile, length_km: float) -> tuple[float, float, int, float]:
+    """(net bit/s, finite-key bit/s, tag bits per block, block time in s) of ``profile`` over ``length_km`` km,
+    at the expected counts: the net rate is (l - tag bits) / block time, 0 when the tags would eat the key."""
+    r = profile.finite_key(length_km)
+    f = r.result
+    tags = tag_cost(m.bytes for m in block_messages(f.counts, r.params, f.leaked_ec, f.length))[1]
+    return max(0, f.length - tags) / r.block_time_s, r.per_second, tags, r.block_time_s
 
 
 @dataclass
@@ -70,12 +87,13 @@ class ConsumptionReport:
         lines += [f"| {s.name} | {s.check_fraction:g} | {s.shots} | {s.bits_per_step} | {s.bits_per_s:.4g} |"
                   for s in self.spendings]
         names = [s.name for s in self.spendings]
-        lines += ["", "| profile | fiber (km) | key rate (bit/s) | block every (s) | "
-                  + " | ".join(f"rate / {n}" for n in names) + " |", "|---|---|---|---|" + "---|" * len(names)]
+        lines += ["", "| profile | fiber (km) | net key rate (bit/s) | before tags (bit/s) | tags (bits/block) | "
+                  "block every (s) | " + " | ".join(f"rate / {n}" for n in names) + " |",
+                  "|---|---|---|---|---|---|" + "---|" * len(names)]
         for r in self.rows:
-            lines.append(f"| {r.profile} | {r.length_km:g} | {r.key_bps:.4g} | {r.block_s:.3g} | "
-                         + " | ".join(f"{r.margins[n]:.3g}" for n in names) + " |")
-        lines += ["", "Sustainable up to (km, the finite-key rate at least the spending):", "",
+            lines.append(f"| {r.profile} | {r.length_km:g} | {r.key_bps:.4g} | {r.gross_bps:.4g} | {r.tag_bits} | "
+                         f"{r.block_s:.3g} | " + " | ".join(f"{r.margins[n]:.3g}" for n in names) + " |")
+        lines += ["", "Sustainable up to (km, the net key rate at least the spending):", "",
                   "| profile | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
         for profile, by in self.crossover_km.items():
             lines.append(f"| {profile} | " + " | ".join(f"{by[n]:.1f}" for n in names) + " |")
@@ -100,7 +118,7 @@ def consumption_report(profiles: Sequence[str] | None = None, distances_km: Sequ
                        dt: float = 0.01, check_fraction: float = 0.1, shots: int = 1000,
                        attempts: int = 1) -> ConsumptionReport:
     """Spending in otp mode (without check pairs, with ``check_fraction``, with ``shots``) against each profile's
-    finite-key rate per fiber length (km), and the crossover lengths.
+    net key rate per fiber length (km), and the crossover lengths.
 
     Parameters
     ----------
@@ -120,12 +138,12 @@ def consumption_report(profiles: Sequence[str] | None = None, distances_km: Sequ
         profile = known[name]
 
         def rate(km: float, profile=profile) -> float:
-            return profile.finite_key(km).per_second
+            return net_key_rate(profile, km)[0]
 
         for km in distances_km:
-            r = profile.finite_key(km)
-            rows.append(SupplyRow(name, float(km), r.per_second, r.block_time_s,
-                                  {s.name: r.per_second / s.bits_per_s for s in spendings}))
+            net, gross, tags, block_s = net_key_rate(profile, km)
+            rows.append(SupplyRow(name, float(km), net, gross, tags, block_s,
+                                  {s.name: net / s.bits_per_s for s in spendings}))
         crossover[name] = {s.name: max_distance(lambda km, need=s.bits_per_s: rate(km) - need, high_km=1000.0,
                                                 tol_km=0.1) for s in spendings}
     return ConsumptionReport(dt, spendings, rows, crossover)

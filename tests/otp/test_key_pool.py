@@ -221,9 +221,17 @@ def test_qsdc_link_consumption_gives_the_spending_and_where_a_profile_stops_sust
     assert spend["shots 1000"]["bits_per_step"] == 61 + phase_bits(2000)
     assert spend["checks 0.1"]["bits_per_s"] == pytest.approx(100 * (61 + 2 + 10 + 8))
     profile = load_profile("snspd-ull")
+
+    def net(km):  # the finite-key length at the expected counts less the nine tags' 61-bit pads, per block time
+        r = profile.finite_key(km)
+        return max(0, r.result.length - 9 * 61) / r.block_time_s
+
     for name, s in spend.items():
         km = report["crossover_km"]["snspd-ull"][name]
-        assert profile.finite_key(km - 1.0).per_second > s["bits_per_s"] > profile.finite_key(km + 1.0).per_second
+        assert net(km - 1.0) > s["bits_per_s"] > net(km + 1.0)
+    for row in report["rows"]:
+        assert row["tag_bits"] == 9 * 61 and row["key_bps"] == pytest.approx(net(row["length_km"]), rel=1e-12)
+        assert row["key_bps"] < row["gross_bps"] == pytest.approx(profile.finite_key(row["length_km"]).per_second)
     assert "Sustainable up to" in capsys.readouterr().out
     assert main(["link", "--consumption", "--check-fraction", "0.0001"]) == 2
     assert "--check-fraction" in capsys.readouterr().err
