@@ -6,6 +6,8 @@
   maximum distance;
 - :mod:`.finite_key`: the finite-key bound of Lim et al. (2014) for a block of N pulses;
 - :mod:`.block`: block-level simulation of one block (drawn counts, Cascade leakage, finite-key length);
+- :mod:`.block_messages`: the classical messages of a block's post-processing and their lengths (what the
+  one-time-pad mode authenticates);
 - :mod:`.cascade_leak`: the project's Cascade measured on sampled sub-blocks;
 - :mod:`.arrivals`: the QSDC data copies on a lossy link (heralds, states, shots);
 - :mod:`.perpulse`: the per-pulse BB84 exchange driven through a lossy link;

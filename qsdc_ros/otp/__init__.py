@@ -4,8 +4,10 @@ Every key bit of a link is taken once from the link's pool, refilled by the link
 BB84 in simulated time; nothing rests on a hash function (docs/keys.md).
 
 - :mod:`.pool`: :class:`KeyPool`, the FIFO of bits of one directed link (pre-shared block 0, then BB84 blocks
-  as :class:`Refill`), with the ledger of every take;
-- :mod:`.supply`: the BB84 blocks that refill a link's pool (block-level or per-pulse), from the link models;
+  as :class:`Refill`), with the ledger of every take; it pays the tags of a block's messages before the block's
+  key comes in;
+- :mod:`.supply`: the BB84 blocks that refill a link's pool (block-level or per-pulse), from the link models,
+  with a Wegman-Carter tag charged for every classical message of their post-processing;
 - :mod:`.layout`: what one step takes (:class:`OtpLayout`: check decision, check theta, phase key, tag pad) and
   so the bits per step; the theta grid;
 - :mod:`.stream`: :class:`OtpStream`, one end's draws of a link per step, or starved;

@@ -78,6 +78,15 @@ def test_blocks_refill_the_pool_at_a_sustainable_distance_and_not_at_an_unsustai
     assert all(p["starved_steps"] == n - 40 and p["blocks"] == 0 for p in far.key_pools.values())
 
 
+def test_the_ros_plants_pools_equal_the_in_process_engines_with_tags_charged(otp_runs):
+    from qsdc_ros.otp.summary import scenario_pools
+
+    near = otp_runs["near"]
+    pools = scenario_pools(near.scenario)  # what the ROS plant writes, from the scenario alone
+    assert pools["key_pools"] == near.key_pools and pools["key_pool_sizes"] == near.key_pool_sizes
+    assert all(p["auth_tags"] > 0 for p in pools["key_pools"].values())
+
+
 def test_an_intercept_resend_on_the_key_exchange_aborts_every_block():
     result = run_inproc(load_scenario("three-node", {"t_end": "0.5", "key_mode": "otp", "link": "snspd-ull",
                                                      "fiber_km": "10", "key_pool_intercept": "0.8",
