@@ -237,16 +237,28 @@ class KeyPool:
                 self._segments.pop()
         self.size -= bits
 
+    @property
+    def reserve(self) -> int:
+        """Bits the steps leave in the pool (bits): what the tags of the next block's messages take. Without it a
+        pool the steps drained could never pay a block's tags again, and its link would stay dry for good."""
+        return 0 if self._next is None else self._next.auth_bits
+
+    @property
+    def available(self) -> int:
+        """Bits a step may take (bits): the pool's size less the :attr:`reserve`, never below 0."""
+        return max(0, self.size - self.reserve)
+
     def take(self, bits: int, step: int, purpose: str) -> int:
         """The next ``bits`` bits of the pool as an integer (first bit lowest), written in the ledger.
 
         Raises
         ------
         PoolEmpty
-            When the pool holds fewer than ``bits`` bits; nothing is taken then.
+            When the pool holds fewer than ``bits`` bits beside its :attr:`reserve`; nothing is taken then.
         """
-        if bits > self.size:
-            raise PoolEmpty(f"link {self.source}>{self.destination}: {bits} bits asked, {self.size} held")
+        if bits > self.available:
+            reserved = f" ({self.reserve} of them kept for the next block's tags)" if self.reserve else ""
+            raise PoolEmpty(f"link {self.source}>{self.destination}: {bits} bits asked, {self.size} held{reserved}")
         out, shift, need = 0, 0, bits
         while need:
             segment = self._segments[0]

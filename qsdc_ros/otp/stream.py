@@ -61,7 +61,7 @@ class OtpStream:
         self.pool.advance(step * self.dt, step)
         self.sizes.append(self.pool.size)
         entry = None
-        if self.pool.size >= layout.bits:
+        if self.pool.available >= layout.bits:
             value = self.pool.take(layout.bits, step, "step")
             check, theta_c, phase, drawn = layout.fields(value)
             pad = self._uniform(step, "pad") if drawn == PRIME else drawn

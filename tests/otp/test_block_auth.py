@@ -112,6 +112,24 @@ def test_a_pool_too_small_for_the_first_blocks_tags_aborts_it_and_stays_dry():
     assert not just.aborted and just.size == blocks[0].bits
 
 
+def test_steps_leave_the_next_blocks_tags_so_a_drained_pool_still_takes_its_blocks_in():
+    _, blocks = first_blocks()
+    pool = KeyPool(1, 2, 1, 2000, iter(blocks))
+    assert pool.reserve == blocks[0].auth_bits == 9 * PAD_BITS and pool.available == 2000 - 549
+    drained = 0
+    for step in range(10_000):  # steps of 63 bits every 10 ms, far more than the pool gets
+        pool.advance(step * 0.01, step)
+        assert pool.size >= pool.reserve  # never below what the next block's tags take
+        if pool.available >= 63:
+            pool.take(63, step, "step")
+        else:
+            drained += 1
+        if len(pool.refills) == len(blocks):
+            break
+    assert drained > 0 and not pool.aborted and len(pool.refills) == 3  # starved steps, yet every block came in
+    assert pool.reserve == 0 and pool.available == pool.size  # no block left to come: nothing kept back
+
+
 def test_an_aborted_block_pays_the_tags_of_the_messages_before_its_decision():
     _, blocks = first_blocks(intercept=0.9)
     assert all(b.aborted and b.auth_tags == 5 and b.auth_bits == 5 * PAD_BITS for b in blocks)

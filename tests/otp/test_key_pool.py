@@ -259,7 +259,7 @@ def test_per_pulse_blocks_add_the_exchanges_own_final_keys_less_their_tags():
     for pool in ends:
         pool.advance(blocks[2].time_s)
         assert pool.size == initial + sum(b.net_bits for b in blocks) == pool.added
-        taken.append(pool.take(pool.size, 0, "all"))
+        taken.append(pool.take(pool.available, 0, "all"))  # all but the next block's tag reserve
     assert taken[0] == taken[1] and ends[0].ledger == ends[1].ledger
     # what the steps take: the bits left of each block, oldest first (the tags took each block's newest bits)
     keys = {b.block: b.key for b in good}

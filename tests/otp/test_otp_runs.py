@@ -20,14 +20,16 @@ SHORT = {"t_end": "1", "key_mode": "otp"}
 @pytest.fixture(scope="module")
 def otp_runs():
     """ac-step-load for 1 s in otp mode: a pre-shared pool that runs dry at step 40 (ideal link, no refill), one
-    that lasts, and pools of 50 and 40 steps refilled by snspd-ull at 50 km (sustainable) and at 300 km (not)."""
+    that lasts, and pools of 50 and 40 steps (beside the first block's tags) refilled by snspd-ull at 50 km
+    (sustainable) and at 300 km (not)."""
     step_bits = OtpLayout(0.0, copies_per_step(0)).bits
     dry = 61 + 40 * step_bits
     first_tags = len(MESSAGES) * KEY_BITS  # the first block's nine messages, a 61-bit pad each
     settings = {"dry": {"key_pool_bits": dry}, "ample": {"key_pool_bits": 10 ** 6},
                 # the first block comes at 0.415 s (step 42): the pool has to last that long, and then pay its tags
                 "near": {"key_pool_bits": dry + 10 * step_bits + first_tags, "link": "snspd-ull", "fiber_km": 50},
-                "far": {"key_pool_bits": dry, "link": "snspd-ull", "fiber_km": 300}}
+                # the steps leave the first block's tags in the pool (its reserve), though that block is ~4 000 s away
+                "far": {"key_pool_bits": dry + first_tags, "link": "snspd-ull", "fiber_km": 300}}
     return {name: run_inproc(load_scenario("ac-step-load", {**SHORT, **{k: str(v) for k, v in s.items()}}),
                              "qsdc-keyed") for name, s in settings.items()}
 
