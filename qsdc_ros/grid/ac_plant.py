@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..schema.ac import AcSpec
+from ..schema.ac import AcParameters, AcSpec
 from ..schema.errors import ScenarioError
 from ..schema.events import LoadStep
 from .ac_equilibrium import droop_equilibrium
@@ -52,6 +52,8 @@ class AcPlant(MicrogridPlant):
     """
 
     VALUE_COLUMN, SHARE_COLUMN = "f", "nP"
+    spec: AcSpec
+    params: AcParameters
 
     def __init__(self, spec: AcSpec, dt: float, seed: int, secondary: bool = True, dense: bool | None = None):
         super().__init__(spec, dt, seed)  # droop in Hz/kW, loads bus -> (W, var)

@@ -13,6 +13,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..control.signals import Command, Measurement
 from .trajectory import Trajectory, TrajectorySink
@@ -110,7 +111,7 @@ class Plant(ABC):
         arrays in ``ids`` order), move from t_step to t_step+1 and record the row of t_step+1."""
 
     # --- recording -------------------------------------------------------------
-    def _record_row(self, values) -> None:
+    def _record_row(self, values: ArrayLike) -> None:
         if self._sink is None:
             self._sink = TrajectorySink(self.column_names())
         self._sink.append(values)

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-from ..schema.dc import DcSpec, parallel
+from ..schema.dc import DcParameters, DcSpec, parallel
 from ..schema.events import LoadStep
 from .microgrid import MicrogridPlant
 from .network import ReducedNetwork, kron_reduce
@@ -30,6 +30,8 @@ class DcPlant(MicrogridPlant):
     """The 9-DER DC plant of a :class:`DcSpec`; parameters as :class:`~qsdc_ros.grid.ac_plant.AcPlant`."""
 
     VALUE_COLUMN, SHARE_COLUMN = "v", "mI"
+    spec: DcSpec
+    params: DcParameters
 
     def __init__(self, spec: DcSpec, dt: float, seed: int, secondary: bool = True):
         super().__init__(spec, dt, seed)  # droop in V/A, loads bus -> Ohm

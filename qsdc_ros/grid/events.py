@@ -6,7 +6,7 @@ from collections.abc import Iterable
 
 import numpy as np
 
-from ..schema.events import MixingEvent
+from ..schema.events import Connection, DroopChange, LoadStep, MixingEvent
 
 
 class EventQueue:
@@ -21,7 +21,7 @@ class EventQueue:
         self.dt = dt
         self.fired: list[tuple[float, object]] = []
 
-    def add(self, event) -> None:
+    def add(self, event: LoadStep | DroopChange | Connection) -> None:
         """Queue one more event (one that comes while the run goes on: a DER's lifecycle unplugging it), in time
         order after those of the same time."""
         at = event.at

@@ -6,6 +6,8 @@ from abc import abstractmethod
 
 import numpy as np
 
+from ..schema.ac import AcSpec
+from ..schema.dc import DcSpec
 from ..schema.events import Connection, DroopChange, LoadStep
 from ..schema.graph import neighbour_lists
 from .base import Plant, Readings
@@ -32,7 +34,7 @@ class MicrogridPlant(Plant):
     VALUE_COLUMN = "f"
     SHARE_COLUMN = "nP"
 
-    def __init__(self, spec, dt: float, seed: int):
+    def __init__(self, spec: AcSpec | DcSpec, dt: float, seed: int):
         super().__init__()
         p = self.params = spec.params
         self.spec, self.dt = spec, dt
@@ -102,7 +104,7 @@ class MicrogridPlant(Plant):
         share = np.where(live, self.sharing(), np.nan)
         self._record_row(np.concatenate(([t], self.phase, value, share, live, self.u, self.extra_values())))
 
-    def _apply(self, event) -> None:
+    def _apply(self, event: LoadStep | DroopChange | Connection) -> None:
         if isinstance(event, LoadStep):
             self._add_load(event)
         elif isinstance(event, DroopChange):

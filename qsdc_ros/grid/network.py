@@ -97,7 +97,7 @@ class FactorizedNetwork:
         Row of Y_BB of each source's bus.
     """
 
-    def __init__(self, ybb, source_admittance: np.ndarray, source_bus_index: np.ndarray):
+    def __init__(self, ybb: sp.csc_matrix, source_admittance: np.ndarray, source_bus_index: np.ndarray):
         self.ybb, self.source_admittance, self.source_bus_index = ybb, source_admittance, source_bus_index
         n, m = len(source_admittance), ybb.shape[0]
         self._inject = sp.csr_matrix((source_admittance, (source_bus_index, np.arange(n))), shape=(m, n))

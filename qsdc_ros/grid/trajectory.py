@@ -22,8 +22,10 @@ import os
 import struct
 import tempfile
 from collections.abc import Callable, Iterator, Mapping, Sequence
+from typing import IO
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 HEADER_BYTES = 128                  # magic, version, length, and the dict padded with spaces
 LOAD_LIMIT_BYTES = 16 * 2 ** 20     # trajectories up to this size are read into memory once
@@ -50,7 +52,8 @@ class TrajectorySink:
         Rows held in memory before they are written (at least one row).
     """
 
-    def __init__(self, names: Sequence[str], path=None, buffer_bytes: int = BUFFER_BYTES):
+    def __init__(self, names: Sequence[str], path: str | os.PathLike[str] | None = None,
+                 buffer_bytes: int = BUFFER_BYTES):
         self.names = list(names)
         self.path = None if path is None else str(path)
         # held open for the sink's life (rows are appended as they come; close() or the sink's end closes it)
@@ -65,7 +68,7 @@ class TrajectorySink:
     def __len__(self) -> int:
         return self._written + self._buffered
 
-    def append(self, row) -> None:
+    def append(self, row: ArrayLike) -> None:
         """Record one row (``len(names)`` values)."""
         self._buffer[self._buffered] = row
         self._buffered += 1
@@ -119,7 +122,8 @@ class Trajectory(Mapping):
         The rows in memory instead, shape (n_rows, len(names)).
     """
 
-    def __init__(self, names: Sequence[str], n_rows: int, file=None, data: np.ndarray | None = None):
+    def __init__(self, names: Sequence[str], n_rows: int, file: IO[bytes] | None = None,
+                 data: np.ndarray | None = None):
         self.names = list(names)
         self.n_rows = n_rows
         self._index = {n: k for k, n in enumerate(self.names)}
@@ -151,7 +155,7 @@ class Trajectory(Mapping):
     def __len__(self) -> int:
         return len(self.names)
 
-    def __contains__(self, name) -> bool:
+    def __contains__(self, name: object) -> bool:
         return name in self._index
 
     # --- rows and chunks -------------------------------------------------------
@@ -165,6 +169,8 @@ class Trajectory(Mapping):
         return np.array([self._index[n] for n in names], dtype=int)
 
     def _read(self, start: int, stop: int) -> np.ndarray:
+        if self._file is None:
+            raise ValueError("a trajectory given neither a file nor its rows")
         cols = len(self.names)
         raw = os.pread(self._file.fileno(), 8 * cols * (stop - start), HEADER_BYTES + 8 * cols * start)
         return np.frombuffer(raw, dtype="<f8").reshape(stop - start, cols)
