@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -149,7 +150,7 @@ class _Party:
         if not self.done:
             self._abort(reason)
 
-    def _send(self, kind: str, **payload) -> ClassicalMessage:
+    def _send(self, kind: str, **payload: Any) -> ClassicalMessage:
         msg = ClassicalMessage(self.link, self.role, self._seq_out, kind, payload).sign(self.auth_key)
         self._seq_out += 1
         return msg
@@ -216,7 +217,7 @@ class Bb84Alice(_Party):
     #: the prefix sums of each pass's shuffled key, one row per pass (set by the first pass's parities)
     _prefixes: np.ndarray
 
-    def __init__(self, link, config: Bb84Config, seed: int, auth_key: bytes):
+    def __init__(self, link: tuple[int, int], config: Bb84Config, seed: int, auth_key: bytes):
         super().__init__(link, config, auth_key)
         self.rng = np.random.default_rng([seed, ALICE, *self.link])
         self.bits = self.rng.integers(0, 2, config.qubits, dtype=np.uint8)
@@ -307,7 +308,7 @@ class Bb84Bob(_Party):
 
     role, peer = "bob", "alice"
 
-    def __init__(self, link, config: Bb84Config, seed: int, auth_key: bytes):
+    def __init__(self, link: tuple[int, int], config: Bb84Config, seed: int, auth_key: bytes):
         super().__init__(link, config, auth_key)
         self.seed = seed
         self.bases = np.random.default_rng([seed, BOB, *self.link]).integers(0, 2, config.qubits, dtype=np.uint8)

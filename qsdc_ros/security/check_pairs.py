@@ -18,10 +18,12 @@ import hashlib
 import math
 import struct
 
+import numpy as np
+
 _TWO_64 = 2.0 ** 64
 
 
-def check_failure_probability(rho, theta_c: float, phi_c: float) -> float:
+def check_failure_probability(rho: np.ndarray, theta_c: float, phi_c: float) -> float:
     """Probability (dimensionless) that copy ``rho`` fails the check against (theta_c, phi_c) (rad)."""
     (r00, _), (r10, r11) = rho.tolist()
     st = math.sin(theta_c)
@@ -37,8 +39,8 @@ def check_uniforms(seed: int, step: int, source: int, destination: int) -> tuple
     return a / _TWO_64, b / _TWO_64
 
 
-def measure_check_pair(first, second, theta_c: float, phi_c: float, seed: int, step: int, source: int,
-                       destination: int) -> tuple[bool, bool]:
+def measure_check_pair(first: np.ndarray, second: np.ndarray, theta_c: float, phi_c: float, seed: int, step: int,
+                       source: int, destination: int) -> tuple[bool, bool]:
     """(first copy failed, second copy failed) for the two received copies (2x2 density matrices) of a check pair."""
     u1, u2 = check_uniforms(seed, step, source, destination)
     return (u1 < check_failure_probability(first, theta_c, phi_c),

@@ -12,18 +12,22 @@ run, and a link whose exchange aborted is refused.
 from __future__ import annotations
 
 import json
+import os
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..schema.protocols import RunScenario
 from .bb84 import Bb84Alice, Bb84Bob, Bb84Config, Bb84Result
 from .bb84_messages import ClassicalMessage, QubitBatch
 from .der_exchange import refusal
+from .keystore import Keystore
 from .link_keys import LinkKeys
 
 
 def exchange_link(link: tuple[int, int], config: Bb84Config, seed: int, auth_key: bytes,
-                  eve=None) -> Bb84Result:
+                  eve: Callable[[QubitBatch], QubitBatch] | None = None) -> Bb84Result:
     """Run BB84 on ``link`` to its end; the result as both ends agree on it.
 
     Parameters
@@ -100,7 +104,7 @@ class KeyExchangeReport:
         """``{"links": {"i>j": {"qber", "sifted_bits", "final_bits", "status", ...}}}`` (``keys.json``)."""
         return {"links": {name: r.as_dict() for name, r in self.results.items()}}
 
-    def write(self, outdir) -> Path:
+    def write(self, outdir: str | os.PathLike[str]) -> Path:
         """``keys.json`` in ``outdir`` (no key material in it); its path."""
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
@@ -118,7 +122,9 @@ class KeyExchangeReport:
         return "\n".join(lines) + "\n"
 
 
-def exchange_keys(scenario, eve=None, keystore=None, progress=None) -> KeyExchangeReport:
+def exchange_keys(scenario: RunScenario, eve: Callable[[QubitBatch], QubitBatch] | None = None,
+                  keystore: Keystore | None = None, progress: Callable[[int, int], object] | None = None
+                  ) -> KeyExchangeReport:
     """BB84 on every directed link of ``scenario``'s communication graph, in process.
 
     Parameters
@@ -134,7 +140,7 @@ def exchange_keys(scenario, eve=None, keystore=None, progress=None) -> KeyExchan
         Called as ``progress(done, total)`` after each link.
     """
 
-    s = scenario.settings
+    s = scenario.run_settings
     auth = LinkKeys.from_keystore(keystore) if keystore is not None else \
         LinkKeys.pre_shared(s.key_seed, scenario.communication_edges)
     config = Bb84Config(qubits=s.bb84_qubits, channel_noise=s.channel_noise)

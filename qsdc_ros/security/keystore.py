@@ -16,8 +16,10 @@ from __future__ import annotations
 
 import hashlib
 import hmac
+import os
 import re
 import secrets
+from collections.abc import Iterable
 from pathlib import Path
 
 from ..schema.errors import ScenarioError
@@ -48,7 +50,7 @@ class Keystore:
         return hmac.compare_digest(self.tag(source, destination, data), bytes(tag))
 
     @classmethod
-    def load(cls, path) -> Keystore:
+    def load(cls, path: str | os.PathLike[str]) -> Keystore:
         """Read a keystore file (``links: {"i>j": hex key}``, keys of at least 16 bytes).
 
         Raises
@@ -76,7 +78,7 @@ class Keystore:
         return cls(keys, str(path))
 
     @classmethod
-    def generate(cls, edges) -> Keystore:
+    def generate(cls, edges: Iterable[tuple[int, int]]) -> Keystore:
         """Fresh random 32-byte keys (``secrets``) for both directions of every edge in ``edges``."""
         keys = {}
         for i, j in edges:
@@ -84,7 +86,7 @@ class Keystore:
             keys[(j, i)] = secrets.token_bytes(32)
         return cls(keys)
 
-    def save(self, path) -> None:
+    def save(self, path: str | os.PathLike[str]) -> None:
         """Write the keys to ``path`` in the format ``load`` reads."""
         lines = ["# qsdc keystore: one secret per directed link (HMAC-SHA256 keys, hex). Keep it secret.",
                  "links:"]

@@ -27,7 +27,7 @@ import hmac
 import math
 import struct
 from collections.abc import Iterable, Mapping
-from typing import NamedTuple
+from typing import NamedTuple, Protocol
 
 from .keystore import Keystore
 
@@ -85,6 +85,29 @@ class LinkKeyStream:
                         phase_key=2.0 * math.pi * u[3] / _TWO_64)
         self._last = (step, draw)
         return draw
+
+
+class DrawStream(Protocol):
+    """What a keyed controller draws from a directed link's stream: a :class:`LinkKeyStream`, or the one-time-pad
+    mode's stream (:class:`~qsdc_ros.otp.stream.OtpStream`), whose draw is None on a step its pool cannot cover."""
+
+    def draw(self, step: int) -> LinkDraw | None:
+        """The draw of ``step``, or None when the step is starved."""
+
+
+class KeySource(Protocol):
+    """What a keyed controller asks of its link keys: :class:`LinkKeys`, or the one-time-pad mode's
+    :class:`~qsdc_ros.otp.keyring.OtpLinkKeys`."""
+
+    @property
+    def refused(self) -> Mapping[tuple[int, int], str]:
+        """Links without a key, with the reason."""
+
+    def usable(self, source: int, destination: int) -> bool:
+        """True when link ``source``>``destination`` has a key."""
+
+    def stream(self, source: int, destination: int, check_fraction: float = ...) -> DrawStream:
+        """The stream of link ``source``>``destination`` with check fraction f (dimensionless)."""
 
 
 class LinkKeys:
