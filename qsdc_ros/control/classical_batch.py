@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..grid.base import Readings
 from .neighbour_table import NeighbourTable
 
 
@@ -32,7 +33,7 @@ class DapiBatch:
             raise ValueError(f"DAPI gain must be > 0 s, got {gain}")
         self.omega, self.gain, self.nominal = np.array(omega0, dtype=float), gain, nominal
 
-    def step(self, readings, table: NeighbourTable, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    def step(self, readings: Readings, table: NeighbourTable, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """Secondary command Omega_i (Hz) and phase (NaN) of every DER; only the connected ones
         (``readings.connected``) step, on their local frequency ``readings.local_value`` (Hz)."""
         consensus = table.sum_differences(self.omega)
@@ -50,6 +51,6 @@ class DroopBatch:
     def __init__(self, n: int):
         self.n = n
 
-    def step(self, readings, table: NeighbourTable, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    def step(self, readings: Readings, table: NeighbourTable, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """Zero commands (plant units) and NaN phases."""
         return np.zeros(self.n), np.full(self.n, np.nan)

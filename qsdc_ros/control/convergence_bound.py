@@ -15,6 +15,7 @@ whatever the graph: the bound, as stated, does not depend on connectivity.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 import numpy as np
 from scipy.linalg import eigvalsh
@@ -25,7 +26,7 @@ def sinc(x: float) -> float:
     return 1.0 if x == 0 else math.sin(x) / x
 
 
-def laplacian(ids, edges) -> np.ndarray:
+def laplacian(ids: Iterable[int], edges: Iterable[tuple[int, int]]) -> np.ndarray:
     """Unit-weight graph Laplacian D - A over ``ids`` (dense, in ``ids`` order)."""
     index = {i: k for k, i in enumerate(ids)}
     lap = np.zeros((len(index), len(index)))
@@ -38,7 +39,7 @@ def laplacian(ids, edges) -> np.ndarray:
     return lap
 
 
-def appendix_b_rate(ids, edges, epsilon: float) -> dict:
+def appendix_b_rate(ids: Iterable[int], edges: Iterable[tuple[int, int]], epsilon: float) -> dict[str, float | None]:
     """mu = lambda_min(sinc(eps) I + sinc(2 eps) L) for the graph (``ids``, ``edges``) and eps = ``epsilon`` (rad).
 
     Returns

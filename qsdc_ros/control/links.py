@@ -21,12 +21,12 @@ from ..link.arrivals import CopyArrival
 from ..quantum.channel import depolarizing
 from ..quantum.states import qubit_state, rotate_phase
 from ..security.check_pairs import measure_check_pair
-from ..security.link_keys import LinkKeyStream
+from ..security.link_keys import DrawStream
 from ..security.sequential_test import CusumDesign, CusumMonitor
 from .signals import TwinPair, identical_twins
 
 
-def link_pair(stream: LinkKeyStream, step: int, theta: float, phase: float) -> TwinPair | None:
+def link_pair(stream: DrawStream, step: int, theta: float, phase: float) -> TwinPair | None:
     """The pair the sender puts on a keyed link at ``step``: its state (theta, phase + k) or the check pair (rad);
     None on a step the link's pool could not cover."""
     draw = stream.draw(step)
@@ -52,7 +52,7 @@ class IncomingLink:
         DER ids of the sender and of the receiver (this DER).
     seed : int
         Run seed; with (step, source, destination) it decides the check outcomes.
-    stream : LinkKeyStream, optional
+    stream : LinkKeyStream or OtpStream, optional
         The link's key stream (keyed mode); None for the unkeyed modes (noise only).
     channel_noise : float
         Depolarizing probability p per received qubit (dimensionless).
@@ -77,7 +77,7 @@ class IncomingLink:
         "stream",
     )
 
-    def __init__(self, source: int, destination: int, seed: int, stream: LinkKeyStream | None = None,
+    def __init__(self, source: int, destination: int, seed: int, stream: DrawStream | None = None,
                  channel_noise: float = 0.0, design: CusumDesign | None = None, refused: str | None = None,
                  arrival: CopyArrival | None = None):
         self.source, self.destination, self.seed = source, destination, seed

@@ -49,7 +49,8 @@ class LossyReadout:
     silent: tuple[int, ...]
 
 
-def _evolve(own, copies, rotation, dt, integrator, purity) -> np.ndarray:
+def _evolve(own: np.ndarray, copies: Sequence[np.ndarray], rotation: float, dt: float, integrator: str,
+            purity: float) -> np.ndarray:
     rho = LocalRegister(own, copies).evolve(rotation, dt, integrator)
     return depolarize(rho, purity) if purity < 1.0 else rho
 
@@ -79,7 +80,8 @@ def expected_register(own: np.ndarray, copies: Sequence[np.ndarray], probabiliti
     return out
 
 
-def _sampled(own, copies, masks, axis, rotation, dt, integrator, purity, rng) -> tuple[float, np.ndarray]:
+def _sampled(own: np.ndarray, copies: Sequence[np.ndarray], masks: np.ndarray, axis: int, rotation: float, dt: float,
+             integrator: str, purity: float, rng: np.random.Generator | None) -> tuple[float, np.ndarray]:
     """(estimate of <sigma_axis>, averaged state) of one twin register, its repetitions grouped by pattern."""
     shots = masks.shape[0]
     estimate, state = 0.0, np.zeros((2, 2), dtype=complex)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+
 import numpy as np
 
 
@@ -20,11 +22,11 @@ class NeighbourTable:
         Communication neighbours of each DER, sorted by id (connected or not).
     """
 
-    def __init__(self, ids, neighbours):
+    def __init__(self, ids: Sequence[int], neighbours: Mapping[int, Sequence[int]]) -> None:
         self.ids, self.n = list(ids), len(ids)
         self._position = {der: k for k, der in enumerate(self.ids)}
         self._neighbours = [[self._position[j] for j in neighbours[i]] for i in self.ids]
-        self._key = None
+        self._key: bytes | None = None
 
     def update(self, connected: np.ndarray) -> None:
         """Rebuild the table if ``connected`` (bool per DER) differs from the last call's."""

@@ -19,9 +19,11 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Iterable
 
 import numpy as np
 
+from ..grid.base import Readings
 from ..quantum.register import check_first_order_step
 from .neighbour_table import NeighbourTable
 from .quantum_controller import der_rng
@@ -41,7 +43,7 @@ class ThetaStreams:
     ``block`` must be 1 when the stream also feeds measurement shots (their draws interleave).
     """
 
-    def __init__(self, seed: int, ids, block: int = THETA_BLOCK):
+    def __init__(self, seed: int, ids: Iterable[int], block: int = THETA_BLOCK):
         self.rngs = [der_rng(seed, i) for i in ids]
         self.block = block
         self._buffer = np.empty((len(self.rngs), block))
@@ -87,8 +89,8 @@ class QuantumBatch:
         Warn once per DER when its pinner leaves [0, pi/2).
     """
 
-    def __init__(self, ids, mode: str, phase0: np.ndarray, seed: int, pinner_gain: float = 1.0, shots: int = 0,
-                 theta0: np.ndarray | None = None, check_pinner_range: bool = False):
+    def __init__(self, ids: Iterable[int], mode: str, phase0: np.ndarray, seed: int, pinner_gain: float = 1.0,
+                 shots: int = 0, theta0: np.ndarray | None = None, check_pinner_range: bool = False):
         if mode not in BATCHED_MODES:
             raise ValueError(f"quantum mode {mode!r} is not batched; batched are {BATCHED_MODES}")
         if pinner_gain <= 0:
@@ -120,7 +122,7 @@ class QuantumBatch:
         theta[drawn] = self.streams.draw(drawn)
         return theta
 
-    def step(self, readings, table: NeighbourTable, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    def step(self, readings: Readings, table: NeighbourTable, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """One control step of every connected DER.
 
         Parameters
@@ -185,7 +187,7 @@ class QuantumBatch:
         tel[2, live], tel[3, live], tel[4, live] = 2.0 * r10r[live], 2.0 * r10i[live], (r00 - r11)[live]
         return self.phase / self.pinner_gain, self.phase.copy()
 
-    def _sample(self, live, ex, ey) -> tuple[np.ndarray, np.ndarray]:
+    def _sample(self, live: np.ndarray, ex: np.ndarray, ey: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Shot estimates of <x> then <y> per DER, from its own stream, in the per-DER controller's order."""
         ex, ey = ex.copy(), ey.copy()
         shots = self.shots

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import logging
 from collections import Counter
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -35,7 +35,7 @@ from ..otp.layout import grid_theta
 from ..quantum.measurement import measure_expectation, readout_qdc, readout_qsdc
 from ..quantum.register import LocalRegister
 from ..quantum.states import depolarize, qubit_state
-from ..security.link_keys import LinkKeys, LinkKeyStream
+from ..security.link_keys import DrawStream, KeySource
 from ..security.sequential_test import CusumDesign
 from .links import IncomingLink, link_pair
 from .lossy_register import lossy_readout
@@ -81,7 +81,7 @@ class QuantumController:
         Warn once (logged, and kept in :attr:`warnings`) when the pinner leaves
         [0, pi/2), the range the gain k or c was chosen for (microgrid scenarios;
         0 is allowed: a DER that just rejoined carries no current yet).
-    link_keys : LinkKeys, optional
+    link_keys : LinkKeys or OtpLinkKeys, optional
         Secrets of this DER's links (keyed mode, required there).
     check_fraction : float
         Fraction f of steps per link that are check steps (keyed mode only).
@@ -114,9 +114,10 @@ class QuantumController:
 
     def __init__(self, der_id: int, mode: str, phase0: float, seed: int, pinner_gain: float = 1.0,
                  shots: int = 0, integrator: str = "first-order", theta0: float | None = None,
-                 check_pinner_range: bool = False, link_keys: LinkKeys | None = None,
+                 check_pinner_range: bool = False, link_keys: KeySource | None = None,
                  check_fraction: float = 0.0, channel_noise: float = 0.0, cusum: CusumDesign | None = None,
-                 neighbours=(), arrivals: Mapping[int, CopyArrival] | None = None, theta_grid: bool = False):
+                 neighbours: Iterable[int] = (), arrivals: Mapping[int, CopyArrival] | None = None,
+                 theta_grid: bool = False):
         if mode not in MODES:
             raise ValueError(f"unknown quantum controller mode {mode!r}; choose one of {MODES}")
         if pinner_gain <= 0:
@@ -142,7 +143,7 @@ class QuantumController:
         self.link_keys, self.check_fraction, self.channel_noise, self.cusum = \
             link_keys, check_fraction, channel_noise, cusum
         self.neighbours = tuple(sorted(neighbours))
-        self._streams: dict[tuple[int, int], LinkKeyStream] = {}
+        self._streams: dict[tuple[int, int], DrawStream] = {}
         self._incoming: dict[int, IncomingLink] = {}
         self.alarms: list[Alarm] = []
         self.arrivals = dict(arrivals or {})
@@ -200,13 +201,13 @@ class QuantumController:
         return theta
 
     @property
-    def _keys(self) -> LinkKeys:
+    def _keys(self) -> KeySource:
         """The link secrets, which the keyed mode (the only reader) always has."""
         if self.link_keys is None:
             raise ValueError(f"DER {self.der_id}: mode {self.mode} has no link keys")
         return self.link_keys
 
-    def _stream(self, source: int, destination: int) -> LinkKeyStream:
+    def _stream(self, source: int, destination: int) -> DrawStream:
         if (source, destination) not in self._streams:
             self._streams[(source, destination)] = self._keys.stream(source, destination, self.check_fraction)
         return self._streams[(source, destination)]
@@ -279,7 +280,8 @@ class QuantumController:
         ey = measure_expectation(rho_y, 1, self.shots, self.rng)
         return self._readout(measurement, ex, ey, rho_x, pinner)
 
-    def _lossy_update(self, measurement: Measurement, own: TwinPair, pairs, used, rotation: float, dt: float,
+    def _lossy_update(self, measurement: Measurement, own: TwinPair, pairs: Sequence[TwinPair],
+                      used: Sequence[IncomingLink], rotation: float, dt: float,
                       pinner: float) -> Command:
         """The step when some copies may not have arrived (physical links)."""
         probabilities = [link.arrival.probability if link.arrival is not None else 1.0 for link in used]
@@ -293,7 +295,7 @@ class QuantumController:
         self.silent_steps.update(used[k].source for k in out.silent)
         return self._readout(measurement, out.ex, out.ey, out.rho_x, pinner)
 
-    def _readout(self, measurement: Measurement, ex: float, ey: float, rho_x, pinner: float) -> Command:
+    def _readout(self, measurement: Measurement, ex: float, ey: float, rho_x: np.ndarray, pinner: float) -> Command:
         """The phase read from the expectations, the telemetry and the command."""
         self.phase = readout_qdc(ex, ey) if self.mode == "qdc" else readout_qsdc(ex, ey)
         (r00, _), (r10, r11) = rho_x.tolist()

@@ -10,18 +10,20 @@ state with u_i = the DER's sharing term, which the measurement carries.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ..grid.base import Plant
 from ..link.scenario_links import incoming_arrivals
 from ..otp import OtpLinkKeys, otp_link_keys
 from ..quantum.states import qubit_state
 from ..schema.errors import ScenarioError
 from ..schema.graph import neighbours
-from ..security.link_keys import LinkKeys
+from ..schema.protocols import RunScenario
+from ..security.link_keys import KeySource, LinkKeys
 from ..security.sequential_test import design_cusum
 from .classical_batch import DapiBatch, DroopBatch
 from .dapi import DapiController, DroopOnly
@@ -79,9 +81,9 @@ def _initial_secondary(measurement: Measurement) -> float:
     return float(measurement.sharing_signal)
 
 
-def _quantum_arguments(scenario, mode: str, der_id: int, initial_secondary: float) -> dict:
+def _quantum_arguments(scenario: RunScenario, mode: str, der_id: int, initial_secondary: float) -> dict[str, Any]:
     """Keyword arguments of DER ``der_id``'s quantum controller (per DER and batched alike)."""
-    s = scenario.settings
+    s = scenario.run_settings
     common = dict(mode=mode, seed=s.seed, shots=s.shots)
     if scenario.model == "phase":
         node = next(n for n in scenario.spec.nodes if n.der_id == der_id)
@@ -90,11 +92,12 @@ def _quantum_arguments(scenario, mode: str, der_id: int, initial_secondary: floa
     return dict(common, phase0=gain * initial_secondary, pinner_gain=gain, theta0=None, check_pinner_range=True)
 
 
-def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
+def _security_arguments(scenario: RunScenario, keyed: bool, der_id: int, link_keys: KeySource | None
+                        ) -> dict[str, Any]:
     """What a DER's quantum controller needs of the channel: channel noise and its links' arrivals (every quantum
     mode);
     link secrets, check fraction, the sequential test and the DER's neighbours (keyed mode)."""
-    s = scenario.settings
+    s = scenario.run_settings
     out: dict[str, Any] = {"channel_noise": s.channel_noise,
            "arrivals": incoming_arrivals(s, der_id, neighbours(scenario.communication_edges, der_id),
                                          scenario.link_lengths)}
@@ -119,21 +122,22 @@ def _security_arguments(scenario, keyed: bool, der_id: int, link_keys) -> dict:
     return out
 
 
-def _build_quantum(mode: str, keyed: bool = False):
-    def build(scenario, der_id: int, measurement: Measurement, link_keys=None) -> QuantumController:
-        return QuantumController(der_id, integrator=scenario.settings.integrator,
+def _build_quantum(mode: str, keyed: bool = False) -> Callable[..., QuantumController]:
+    def build(scenario: RunScenario, der_id: int, measurement: Measurement, link_keys: KeySource | None = None
+              ) -> QuantumController:
+        return QuantumController(der_id, integrator=scenario.run_settings.integrator,
                                  **_quantum_arguments(scenario, mode, der_id, _initial_secondary(measurement)),
                                  **_security_arguments(scenario, keyed, der_id, link_keys))
     return build
 
 
-def _initial_secondaries(plant):
+def _initial_secondaries(plant: Plant) -> np.ndarray:
     """u_i at step 0 of every DER (the steady state each first measurement shows); 0 for the phase plant."""
     return plant.u.copy() if hasattr(plant, "u") else np.zeros(len(plant.ids))
 
 
-def _batch_quantum(mode: str):
-    def build_batch(scenario, plant):
+def _batch_quantum(mode: str) -> Callable[[RunScenario, Plant], QuantumBatch]:
+    def build_batch(scenario: RunScenario, plant: Plant) -> QuantumBatch:
         u0 = _initial_secondaries(plant)
         per_der = [_quantum_arguments(scenario, mode, i, float(u0[k])) for k, i in enumerate(plant.ids)]
         first = per_der[0]
@@ -143,21 +147,23 @@ def _batch_quantum(mode: str):
     return build_batch
 
 
-def _batch_dapi(scenario, plant):
+def _batch_dapi(scenario: RunScenario, plant: Plant) -> DapiBatch:
     params = scenario.spec.params
     return DapiBatch(_initial_secondaries(plant), params.dapi_gain, params.frequency)
 
 
-def _batch_droop(scenario, plant):
+def _batch_droop(scenario: RunScenario, plant: Plant) -> DroopBatch:
     return DroopBatch(len(plant.ids))
 
 
-def _build_dapi(scenario, der_id: int, measurement: Measurement, link_keys=None) -> DapiController:
+def _build_dapi(scenario: RunScenario, der_id: int, measurement: Measurement, link_keys: KeySource | None = None
+                ) -> DapiController:
     params = scenario.spec.params
     return DapiController(der_id, _initial_secondary(measurement), params.dapi_gain, params.frequency)
 
 
-def _build_droop(scenario, der_id: int, measurement: Measurement, link_keys=None) -> DroopOnly:
+def _build_droop(scenario: RunScenario, der_id: int, measurement: Measurement, link_keys: KeySource | None = None
+                 ) -> DroopOnly:
     return DroopOnly(der_id)
 
 
@@ -176,17 +182,22 @@ class FloorController:
         self.telemetry = Telemetry(0, der_id, 0.0, 0.0, (1.0, 0.0, 0.0))
         self.warnings: list[str] = []
 
-    def outgoing(self, step: int, destination: int | None = None):
+    def outgoing(self, step: int, destination: int | None = None) -> TwinPair:
         """The same pair every step, for every destination."""
         return self._pair
 
-    def update(self, measurement: Measurement, received, dt: float) -> Command:
+    def update(self, measurement: Measurement, received: Mapping[int, TwinPair], dt: float) -> Command:
         """The initial command again; telemetry with the step number only."""
         self.telemetry.step = measurement.step
         return Command(measurement.step, self.der_id, self.secondary, 0.0)
 
 
-def _build_floor(scenario, der_id: int, measurement: Measurement, link_keys=None) -> FloorController:
+#: one DER's controller, of any kind (:func:`build_controller`)
+Controller = QuantumController | DapiController | DroopOnly | FloorController
+
+
+def _build_floor(scenario: RunScenario, der_id: int, measurement: Measurement, link_keys: KeySource | None = None
+                 ) -> FloorController:
     return FloorController(der_id, _initial_secondary(measurement))
 
 
@@ -225,7 +236,8 @@ def controller_kind(name: str) -> ControllerKind:
         raise ValueError(f"unknown controller {name!r}; known: {', '.join(names(True))}") from None
 
 
-def build_controller(scenario, name: str, der_id: int, measurement: Measurement, link_keys=None):
+def build_controller(scenario: RunScenario, name: str, der_id: int, measurement: Measurement,
+                     link_keys: KeySource | None = None) -> Controller:
     """The controller of DER ``der_id``, from the first (connected) measurement that DER sees.
 
     Parameters
@@ -245,7 +257,7 @@ def build_controller(scenario, name: str, der_id: int, measurement: Measurement,
     return controller_kind(name).build(scenario, der_id, measurement, link_keys)
 
 
-def build_batch(scenario, name: str, plant):
+def build_batch(scenario: RunScenario, name: str, plant: Plant) -> QuantumBatch | DapiBatch | DroopBatch:
     """Every DER's controller of kind ``name`` as one batched object (:mod:`.quantum_batch`,
     :mod:`.classical_batch`), with the parameters :func:`build_controller` gives each DER at step 0."""
     kind = controller_kind(name)
