@@ -5,11 +5,13 @@ from __future__ import annotations
 import random
 import re
 import secrets
+from collections.abc import Collection, Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
-from ..control.registry import controller_kind
+from ..control.registry import ControllerKind, controller_kind
 from ..engine.factory import UnsupportedController, build_plant, check_controller
-from ..scenario.loader import load_scenario
+from ..scenario.loader import Scenario, load_scenario
 from ..schema.errors import ScenarioError
 from ..schema.graph import parse_links
 from ..schema.quantities import parse_number
@@ -131,7 +133,7 @@ def _refuse(option: str, problem: str) -> PlanError:
 
 
 def build_plan(scenario: str, controller: str | None = None, settings: dict[str, str] | None = None,
-               options: PlanOptions = DEFAULTS, **changes) -> RunPlan:
+               options: PlanOptions = DEFAULTS, **changes: Any) -> RunPlan:
     """The plan of a ROS run of ``scenario``.
 
     Parameters
@@ -178,7 +180,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         topics={t.name: t for t in plan_topics(shape)}, keystore=o.keystore, output=o.output)
 
 
-def _check_options(o: PlanOptions, edges, controller: str, kind) -> _Choices:
+def _check_options(o: PlanOptions, edges: Sequence[tuple[int, int]], controller: str, kind: ControllerKind) -> _Choices:
     """The options of ``o`` that do not place nodes, checked and parsed: processes, links, attacks, keys, live view.
 
     Parameters
@@ -218,7 +220,8 @@ def _check_options(o: PlanOptions, edges, controller: str, kind) -> _Choices:
     return _Choices(directed, tapped, attack, attacked, foxglove)
 
 
-def _check_attack(text: str | None, directed, controller: str, kind) -> Attack | None:
+def _check_attack(text: str | None, directed: Collection[tuple[int, int]], controller: str, kind: ControllerKind
+                  ) -> Attack | None:
     """The forger's attack ``--attack`` (None: no forger), on a link of ``directed``, for quantum links only."""
     try:
         attack = Attack.parse(text) if text else None
@@ -231,7 +234,8 @@ def _check_attack(text: str | None, directed, controller: str, kind) -> Attack |
     return attack
 
 
-def _check_intercept_resend(o: PlanOptions, edges, controller: str, kind, attack: Attack | None) -> tuple:
+def _check_intercept_resend(o: PlanOptions, edges: Sequence[tuple[int, int]], controller: str, kind: ControllerKind,
+                            attack: Attack | None) -> tuple[Link, ...]:
     """The links intercept-resend attacks (``--intercept-links``; empty: every link), its other options checked.
 
     Intercept-resend needs quantum links, the eavesdropper on every link and no forger; ``--attacker`` and
@@ -253,7 +257,7 @@ def _check_intercept_resend(o: PlanOptions, edges, controller: str, kind, attack
         raise _refuse("--intercept-links", str(exc)) from None
 
 
-def _node_roles(ids, o: PlanOptions, chosen: _Choices) -> dict[str, str]:
+def _node_roles(ids: Iterable[int], o: PlanOptions, chosen: _Choices) -> dict[str, str]:
     """Node name -> role of every node of the run, in plan order: the plant, the DERs in id order, then the
     eavesdropper (where it taps a link), the recorder and the forger where the options ask for them."""
     roles = {"plant": "plant", **{f"der{i}": "der" for i in ids}}
@@ -266,7 +270,7 @@ def _node_roles(ids, o: PlanOptions, chosen: _Choices) -> dict[str, str]:
     return roles
 
 
-def _place_on_hosts(o: PlanOptions, present: list[str], ids) -> tuple[dict, dict, RosSettings]:
+def _place_on_hosts(o: PlanOptions, present: list[str], ids: list[int]) -> tuple[dict, dict, RosSettings]:
     """The hosts of ``--host``, the host of every node in ``present`` and the ROS settings that reach them all.
 
     Returns
@@ -315,7 +319,8 @@ def _place_on_hosts(o: PlanOptions, present: list[str], ids) -> tuple[dict, dict
     return hosts, home, RosSettings(domain_id, mode, peers, o.executor, o.lifecycle)
 
 
-def _processes(o: PlanOptions, roles: dict[str, str], hosts: dict, home: dict[str, str], ids) -> dict:
+def _processes(o: PlanOptions, roles: dict[str, str], hosts: dict, home: dict[str, str], ids: list[int]
+               ) -> dict:
     """The processes of the run: those of ``--compose`` first; then, host by host, a process of its own for
     every other node but the DERs, and the DERs not composed grouped by ``ders_per_process`` in id order.
 
@@ -412,7 +417,7 @@ def plan_topics(shape: RunShape) -> list[TopicSpec]:
             for entry, i, j in instances(shape)]
 
 
-def _check_keystore(path: str, links, source: str, key: str) -> None:
+def _check_keystore(path: str, links: Iterable[tuple[int, int]], source: str, key: str) -> None:
     """Refuse (PlanError at ``source`` and ``key``) a keystore that does not load or lacks a key of ``links``."""
     try:
         keystore = Keystore.load(path)
@@ -424,7 +429,7 @@ def _check_keystore(path: str, links, source: str, key: str) -> None:
                                      + (f" and {len(missing) - 5} more" if len(missing) > 5 else ""))
 
 
-def check_plan(plan: RunPlan):
+def check_plan(plan: RunPlan) -> Scenario:
     """Check a plan against its scenario, as every process of the run would, before any is started.
 
     :func:`~qsdc_ros.plan.model.load_plan` checks a plan in itself; this loads its scenario with its settings

@@ -12,14 +12,16 @@ hosts are the same code with a different plan.
 from __future__ import annotations
 
 import math
+import os
 import re
+from collections.abc import Collection
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from ..scenario.loader import load_scenario
+from ..scenario.loader import Scenario, load_scenario
 from ..schema.errors import ScenarioError
 from ..schema.reader import MISSING, Section, load_yaml
 from .options import DEFAULTS
@@ -124,7 +126,7 @@ class NodeSpec:
 FOXGLOVE_DEFAULT = "127.0.0.1:8765"
 
 
-def parse_foxglove(text) -> str:
+def parse_foxglove(text: str | int) -> str:
     """``8765``, ``0.0.0.0:8765`` or ``localhost:8765`` -> ``HOST:PORT`` (host 127.0.0.1 by default);
     ValueError naming the form otherwise."""
     text = str(text).strip()
@@ -313,11 +315,11 @@ class RunPlan:
         """What ``node`` announces on /qsdc/ready: ``node@run_id``."""
         return f"{node}@{self.run_id}"
 
-    def load_scenario(self):
+    def load_scenario(self) -> Scenario:
         """The plan's scenario with the plan's settings applied (as every process of the run loads it)."""
         return load_scenario(self.scenario, self.settings)
 
-    def with_ros(self, **changes) -> RunPlan:
+    def with_ros(self, **changes: Any) -> RunPlan:
         """A copy with ROS settings changed (e.g. the domain id a launcher chose)."""
         return replace(self, ros=replace(self.ros, **changes))
 
@@ -391,7 +393,7 @@ class RunPlan:
                 text += "  " + entry.strip()[1:-1] + "\n"
         return head + text
 
-    def save(self, path) -> Path:
+    def save(self, path: str | os.PathLike[str]) -> Path:
         """Write the YAML form to ``path``; returns the path."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -399,14 +401,14 @@ class RunPlan:
         return path
 
 
-def _section(data, source: str, key: str) -> Section:
+def _section(data: Any, source: str, key: str) -> Section:
     try:
         return Section(data, source, key)
     except ScenarioError as exc:
         raise PlanError(exc.source, exc.key, exc.problem) from None
 
 
-def _names(section: Section, key: str, known, what: str) -> tuple[str, ...]:
+def _names(section: Section, key: str, known: Collection[str], what: str) -> tuple[str, ...]:
     value = section.raw(key)
     if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
         raise PlanError(section.source, section.key(key), f"expected a list of {what} names, got {value!r}")
@@ -416,7 +418,7 @@ def _names(section: Section, key: str, known, what: str) -> tuple[str, ...]:
     return tuple(value)
 
 
-def _choice(section: Section, key: str, choices, default=MISSING):
+def _choice(section: Section, key: str, choices: Collection[object], default: Any = MISSING) -> Any:
     value = section.raw(key, default)
     if value not in choices:
         raise PlanError(section.source, section.key(key), f"{value!r} is not one of {', '.join(map(str, choices))}")
@@ -430,7 +432,7 @@ def _number(section: Section, key: str, default: float) -> float:
     return float(value)
 
 
-def _text(section: Section, key: str, default=None) -> str | None:
+def _text(section: Section, key: str, default: str | None = None) -> str | None:
     """``key`` as text (``default`` when absent or null); PlanError when it is something else."""
     value = section.raw(key, None)
     if value is None:
@@ -548,7 +550,8 @@ def _read_hosts(hosts_s: Section, source: str) -> dict[str, HostSpec]:
     return hosts
 
 
-def _read_processes(procs_s: Section, node_names, hosts: dict, source: str) -> tuple[dict, dict[str, str]]:
+def _read_processes(procs_s: Section, node_names: Collection[str], hosts: dict, source: str
+                    ) -> tuple[dict, dict[str, str]]:
     """The ``processes`` section: each process on a host of ``hosts``, with at least one node of ``node_names``,
     none held by another.
 
@@ -666,7 +669,7 @@ def _read_topics(topics_s: Section, nodes: dict, source: str) -> dict[str, Topic
     return topics
 
 
-def load_plan(path) -> RunPlan:
+def load_plan(path: str | os.PathLike[str]) -> RunPlan:
     """Read and check a plan file; PlanError naming the file and key of any defect.
 
     This checks the plan in itself; :func:`qsdc_ros.plan.check_plan` checks it against its scenario.

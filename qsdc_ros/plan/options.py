@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -95,7 +96,7 @@ class PlanOptions:
     output: str | None = None
     run_id: str | None = None
 
-    def with_changes(self, **changes) -> PlanOptions:
+    def with_changes(self, **changes: Any) -> PlanOptions:
         """A copy with ``changes`` (field name -> value); TypeError naming an unknown field."""
         unknown = sorted(set(changes) - {f.name for f in fields(self)})
         if unknown:

@@ -149,7 +149,7 @@ class PlantNode(PlanNode):
         then, before = self._last_look
         self._last_look = (now, done)
         rate = (done - before) / max(now - then, 1e-9)
-        rtf = rate * self.scenario.settings.dt
+        rtf = rate * self.scenario.run_settings.dt
         lost = [i for i in self.ids if not self.answering[i]]
         total = self.scenario.n_steps
         level = ERROR if len(lost) == len(self.ids) else WARN if lost else OK
@@ -202,7 +202,7 @@ class PlantNode(PlanNode):
         try:
             alarm = json.loads(msg.data)
             step = int(alarm["step"])
-            alarm["t"] = step * self.scenario.settings.dt  # the step's time as the plant computes it (the stamp
+            alarm["t"] = step * self.scenario.run_settings.dt  # the step's time as the plant computes it (the stamp
             self.alarms.append((step, int(alarm["der"]), len(self.alarms), alarm))  # rounds it to ns)
         except (ValueError, KeyError, TypeError) as exc:
             self._reject("alarm", exc)
@@ -306,7 +306,7 @@ class PlantNode(PlanNode):
             self.announce_end("stopped", "stopped before the first step")
             return None
         self._settle_keys()
-        n_steps, dt = self.scenario.n_steps, self.scenario.settings.dt
+        n_steps, dt = self.scenario.n_steps, self.scenario.run_settings.dt
         started = time.perf_counter()
         self._publish_state(0)
         for step in range(n_steps):
@@ -358,7 +358,7 @@ class PlantNode(PlanNode):
             self.announce_end("complete", f"{n_steps} steps", lost)
             spin_until(executor, lambda: False, 0.2, stop)  # let the last commands' echoes settle
         pools = scenario_pools(self.scenario) if controller_kind(self.controller).keyed and \
-            self.scenario.settings.key_mode == "otp" else {}
+            self.scenario.run_settings.key_mode == "otp" else {}
         return RunResult(self.scenario, "ros", self.controller, self.plant.columns(), self.telemetry.columns(),
                          alarms=[a for *_, a in sorted(self.alarms, key=lambda a: a[:3])],
                          wall_s=wall, warnings=self.notes, events=self.plant.fired_events(),

@@ -71,7 +71,7 @@ class RecorderNode(PlanNode):
         statuses = [t for t in self.recorded if t.kind == "diagnostics"]
         self._status_topic = statuses[0].name if statuses else None
         self._status_type = message_class(statuses[0].type) if statuses else None
-        self.held = Held(step_readers({t.name: t.kind for t in self.recorded}, self.scenario.settings.dt),
+        self.held = Held(step_readers({t.name: t.kind for t in self.recorded}, self.scenario.run_settings.dt),
                          also=self._statuses_in if statuses else None)
         self.audit_result: Audit | None = None
         self.writer = BagWriter(path, [(t.name, t.type) for t in self.recorded], qos_yaml(LOCKSTEP), self.metadata(),
@@ -132,10 +132,11 @@ class RecorderNode(PlanNode):
         if self.live is not None:
             self.live.log(topic, data, now)
 
-    def metadata(self) -> dict[str, str]:
+    def metadata(self) -> dict[str, object]:
         """What the file's ``qsdc_run`` record says about the run: enough for ``qsdc plot`` and ``qsdc attack``
-        to rebuild the scenario (its YAML text is stored) and score against it."""
-        s, plan = self.scenario.settings, self.plan
+        to rebuild the scenario (its YAML text is stored) and score against it; the writer stores each value as
+        its str."""
+        s, plan = self.scenario.run_settings, self.plan
         return {"scenario": self.scenario.name, "scenario_yaml": Path(self.scenario.source).read_text(),
                 "controller": plan.controller, "seed": s.seed, "dt": s.dt, "t_end": s.t_end,
                 "settings": json.dumps(plan.settings), "role": self.spec.role,
