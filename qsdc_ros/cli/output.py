@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from ..link.scenario_links import attempts_line
+
 #: where the commands write by default (relative to the working directory)
 RUNS = Path("runs")
 
@@ -61,6 +63,12 @@ def print_refusals(warnings) -> None:
     for line in warnings:
         if line.startswith("link ") and " refused: " in line:
             print(line)
+
+
+def print_attempts(summary: dict) -> None:
+    """With ``copy_attempts=auto``: the attempts chosen per link, on one line (from ``summary.json``)."""
+    if "copy_attempts" in summary:
+        print(attempts_line(summary["copy_miss_target"], summary["copy_attempts"].values()))
 
 
 def print_alarms(alarms) -> None:

@@ -17,7 +17,7 @@ from ..ros.live.live_view import check_address
 from ..ros.tools.collect import collect
 from .arguments import add_quiet, add_settings, add_settings_help, controller_choices, real, settings_of, whole
 from .errors import RunFailed, UsageError
-from .output import Progress, output_dir, print_alarms, print_metrics, print_refusals
+from .output import Progress, output_dir, print_alarms, print_attempts, print_metrics, print_refusals
 
 #: the options of ``qsdc run`` (besides those of :class:`PlanOptions`) that a plan file fixes
 PLAN_FIXES = ("controller", "seed", "set")
@@ -133,6 +133,7 @@ def run_plan(args, plan) -> int:
         if (outdir / name).exists():
             print(f"  {outdir / name}")
     print_refusals(summary["warnings"])
+    print_attempts(summary)
     print_alarms(summary["alarms"])
     print_metrics(summary["metrics"])
     return 0

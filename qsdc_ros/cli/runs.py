@@ -15,7 +15,7 @@ from ..scenario import ScenarioError, available_scenarios, load_scenario
 from . import plans
 from .arguments import add_quiet, add_settings, add_settings_help, controller_choices, numbers, scenario_of, settings_of
 from .errors import RunFailed, UsageError
-from .output import RUNS, Progress, output_dir, print_alarms, print_metrics, print_refusals, progress
+from .output import RUNS, Progress, output_dir, print_alarms, print_attempts, print_metrics, print_refusals, progress
 
 
 def cmd_scenarios(args) -> int:
@@ -51,9 +51,11 @@ def cmd_run(args) -> int:
     print(f"{scenario.name} ({controller}): wrote {len(files)} files to {outdir}/")
     for path in files:
         print(f"  {path}")
+    summary = result.summary()
     print_refusals(getattr(result, "warnings", []))
+    print_attempts(summary)
     print_alarms(getattr(result, "alarms", []))
-    print_metrics(result.summary()["metrics"])
+    print_metrics(summary["metrics"])
     return 0
 
 

@@ -11,7 +11,9 @@ import numpy as np
 
 from .. import metrics
 from ..grid.trajectory import Trajectory, TrajectorySink
+from ..link.scenario_links import scenario_attempts
 from ..scenario.loader import Scenario
+from ..schema.settings import RunSettings
 
 
 class TelemetryLog:
@@ -163,7 +165,8 @@ class RunResult:
     def summary(self) -> dict:
         """What ``summary.json`` holds: scenario, engine, controller, settings (dt and t_end in s), wall time of
         the steps and set-up time before them (s), the in-process path, warnings, fired events, eavesdropper
-        alarms (t in s), the steps without any copy of a neighbour (lossy links) and metrics."""
+        alarms (t in s), the attempts ``copy_attempts=auto`` chose per link, the steps without any copy of a
+        neighbour (lossy links) and metrics."""
         s = self.scenario.settings
         return {
             "scenario": self.scenario.name,
@@ -181,10 +184,19 @@ class RunResult:
             "warnings": self.warnings,
             "events": [{"t": t, "event": e} for t, e in self.events],
             "alarms": self.alarms,
+            **self._attempts(),
             **({"silent_copies": self.silent_copies} if self.silent_copies else {}),
             **({"key_pools": self.key_pools} if self.key_pools else {}),
             "metrics": self.metrics,
         }
+
+    def _attempts(self) -> dict:
+        """With ``copy_attempts=auto``: ``copy_attempts`` (``"i>j"`` -> the attempts chosen per copy and step) and
+        ``copy_miss_target``, from the scenario alone, as every engine's DERs choose them; {} otherwise."""
+        s = self.scenario.settings
+        chosen = scenario_attempts(s, self.scenario.communication_edges, self.scenario.link_lengths) \
+            if isinstance(s, RunSettings) else None
+        return {} if chosen is None else {"copy_attempts": chosen.as_dict(), "copy_miss_target": chosen.target}
 
     def write(self, outdir: Path) -> list[Path]:
         """Write ``summary.json``, ``trajectories.csv`` and ``telemetry.csv`` into ``outdir`` (and ``keys.json``

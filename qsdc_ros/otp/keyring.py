@@ -13,8 +13,10 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator, Mapping
 
+from ..link.scenario_links import link_attempts
 from ..schema.errors import ScenarioError
 from ..schema.graph import neighbours
+from ..schema.settings import AUTO
 from .layout import CHECK_BITS, OtpLayout, check_threshold, copies_per_step
 from .pool import KeyPool, Refill, Take
 from .stream import OtpStream
@@ -38,8 +40,9 @@ class OtpLinkKeys:
         Pre-shared bits per link.
     refills : callable
         ``refills(source, destination)`` -> iterator of :class:`Refill` in completion order.
-    copies : int
-        Copies per step on a link (:func:`~qsdc_ros.otp.layout.copies_per_step`).
+    copies : int or callable
+        Copies per step on every link (:func:`~qsdc_ros.otp.layout.copies_per_step`), or ``copies(source,
+        destination)`` -> those of each link (``copy_attempts=auto`` chooses the attempts per link).
     dt : float
         Control step (s).
     check_fraction : float
@@ -49,11 +52,15 @@ class OtpLinkKeys:
     origin = "the one-time-pad pools"
 
     def __init__(self, links: Iterable[tuple[int, int]], seed: int, initial_bits: int,
-                 refills: Callable[[int, int], Iterator[Refill]], copies: int, dt: float,
-                 check_fraction: float = 0.0):
+                 refills: Callable[[int, int], Iterator[Refill]], copies: int | Callable[[int, int], int],
+                 dt: float, check_fraction: float = 0.0):
         self.links = frozenset(links)
         self.seed, self.initial_bits, self.refills, self.copies, self.dt = seed, initial_bits, refills, copies, dt
-        self.layout = OtpLayout(check_fraction, copies)
+        self.check_fraction = check_fraction
+        #: the layout of every link when ``copies`` is one number (None when it is per link: :meth:`layout_of`)
+        self.layout = OtpLayout(check_fraction, copies) if isinstance(copies, int) else None
+        if self.layout is None:
+            OtpLayout(check_fraction, 2)  # refuses a check fraction the mode cannot draw, as one layout does
         self.refused: Mapping[tuple[int, int], str] = {}
         self.streams: dict[tuple[int, int], OtpStream] = {}
         self.tags = WegmanCarterTags(self)
@@ -62,16 +69,22 @@ class OtpLinkKeys:
         """True for a link of the graph."""
         return (source, destination) in self.links
 
+    def layout_of(self, source: int, destination: int) -> OtpLayout:
+        """What one step of link ``source``>``destination`` takes (its copies per step decide the phase key)."""
+        if self.layout is not None:
+            return self.layout
+        return OtpLayout(self.check_fraction, self.copies(source, destination))
+
     def stream(self, source: int, destination: int, check_fraction: float | None = None) -> OtpStream:
         """Link ``source``>``destination``'s stream (one per link: the controller and the tags share it)."""
-        if check_fraction is not None and check_threshold(check_fraction) != self.layout.check_threshold:
-            raise ValueError(f"these pools draw check_fraction {self.layout.check_fraction:g}, not {check_fraction:g}")
+        if check_fraction is not None and check_threshold(check_fraction) != check_threshold(self.check_fraction):
+            raise ValueError(f"these pools draw check_fraction {self.check_fraction:g}, not {check_fraction:g}")
         link = (source, destination)
         if link not in self.streams:
             if link not in self.links:
                 raise KeyError(f"link {source}>{destination} has no key pool: not a link of the graph")
             pool = KeyPool(source, destination, self.seed, self.initial_bits, self.refills(source, destination))
-            self.streams[link] = OtpStream(pool, self.layout, self.dt)
+            self.streams[link] = OtpStream(pool, self.layout_of(source, destination), self.dt)
         return self.streams[link]
 
     def tag_keystore(self) -> WegmanCarterTags:
@@ -112,6 +125,12 @@ def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:
     check_otp(scenario)
     s = scenario.settings
     links = [link for j in neighbours(scenario.communication_edges, der_id) for link in ((der_id, j), (j, der_id))]
-    return OtpLinkKeys(links, s.seed, s.key_pool_bits,
-                       lambda i, j: scenario_refills(s, i, j, scenario.link_lengths),
-                       copies_per_step(s.shots, s.copy_attempts), s.dt, s.check_fraction)
+    lengths = scenario.link_lengths
+
+    def per_link(i: int, j: int) -> int:
+        return copies_per_step(s.shots, link_attempts(s, i, j, lengths))
+
+    # a number of attempts is every link's: one layout, as before auto
+    copies = per_link if s.copy_attempts == AUTO else copies_per_step(s.shots, s.copy_attempts)
+    return OtpLinkKeys(links, s.seed, s.key_pool_bits, lambda i, j: scenario_refills(s, i, j, lengths),
+                       copies, s.dt, s.check_fraction)

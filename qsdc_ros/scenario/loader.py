@@ -19,12 +19,12 @@ from typing import Any, NamedTuple
 import yaml
 
 from ..control.registry import names as controller_names
-from ..link.scenario_links import link_model, lossy
+from ..link.scenario_links import link_model, lossy, scenario_attempts
 from ..schema.errors import ScenarioError, located
 from ..schema.eve import EveSettings
 from ..schema.quantities import QuantityError
 from ..schema.reader import Section, load_yaml
-from ..schema.settings import RunSettings, Settings, help_lines, markdown_rows
+from ..schema.settings import AUTO, RunSettings, Settings, help_lines, markdown_rows
 
 SCENARIO_DIR = Path(__file__).resolve().parent.parent / "data" / "scenarios"
 
@@ -230,15 +230,32 @@ def load_scenario(name_or_path: str, overrides: Mapping[str, str] | None = None)
     if "fiber_km" in top.data:
         scenario.link_lengths = _link_lengths(top, scenario.communication_edges)
     scenario.notes = settings_without_effect(scenario)
+    capped = attempts_capped(scenario)
     # warned from this line, not the caller's: Python shows a warning once per line and text, so a command that
     # loads the scenario again (a sweep, a ROS run's plan) says it once
     for note in scenario.notes:
         warnings.warn(note, SettingWithoutEffect, stacklevel=1)
+    for note in capped:
+        warnings.warn(note, AttemptsCapped, stacklevel=1)
+    scenario.notes += capped
     return scenario
 
 
 class SettingWithoutEffect(UserWarning):
     """A setting given that changes nothing under the scenario's other settings: the run goes on without it."""
+
+
+class AttemptsCapped(UserWarning):
+    """``copy_attempts=auto`` on a link where even the most attempts miss ``copy_miss_target``: the run goes on
+    with the most."""
+
+
+def attempts_capped(scenario: Scenario) -> list[str]:
+    """One line per link on which ``copy_attempts=auto`` took the most attempts and still misses the target."""
+    if not isinstance(scenario.settings, RunSettings):
+        return []
+    chosen = scenario_attempts(scenario.settings, scenario.communication_edges, scenario.link_lengths)
+    return chosen.warnings() if chosen is not None else []
 
 
 #: the settings of key_mode=otp, and of the BB84 blocks that refill its pools
@@ -268,6 +285,8 @@ def settings_without_effect(scenario: Scenario) -> list[str]:
         why["fiber_km"] = f"has no effect: the fiber_km table of {scenario.source} gives every link its length"
     if ideal and stream:
         why["copy_attempts"] = f"has no effect with {link} and key_mode=stream: every copy arrives at its first attempt"
+    if s.copy_attempts != AUTO:
+        why["copy_miss_target"] = "has no effect: it is a setting of copy_attempts=auto"
     for name in OTP_SETTINGS:
         if stream:
             why[name] = "has no effect with key_mode=stream: it is a setting of key_mode=otp"

@@ -20,7 +20,7 @@ import re
 import textwrap
 from collections.abc import Callable, Mapping
 from dataclasses import MISSING, Field, dataclass, field, fields
-from typing import Any, TypeVar
+from typing import Any, Literal, TypeVar
 
 from ..quantum.register import INTEGRATORS
 from .errors import ScenarioError
@@ -47,8 +47,11 @@ MAX_FIBER_KM = 1e4
 #: the types of whole-number settings, with their lowest value unless a setting's bounds say otherwise
 LOWEST = {"count": 0, "integer": None, "ring_size": 3}
 #: the types of settings: the whole numbers, one of a few words, a link profile's name, a fiber length (km, a bare
-#: number allowed in a file too), a share, and the dimensions of :mod:`.quantities` (``time``, ``angle``)
-TYPES = (*LOWEST, "choice", "link_profile", "fiber", "fraction", "probability", "time", "angle")
+#: number allowed in a file too), a share, a probability (in [0, 1], or a tail probability in (0, 1)), and the
+#: dimensions of :mod:`.quantities` (``time``, ``angle``)
+TYPES = (*LOWEST, "choice", "link_profile", "fiber", "fraction", "probability", "tail_probability", "time", "angle")
+#: the word a whole-number setting with ``auto=True`` takes instead of a number (``copy_attempts=auto``)
+AUTO = "auto"
 #: the key of a field's :class:`Setting` in its ``dataclasses.field`` metadata
 SETTING = "setting"
 _WHOLE = re.compile(r"\s*[-+]?[0-9]+\s*")
@@ -70,6 +73,9 @@ class Setting:
         (lowest, highest) of a whole number (None: no bound); default (:data:`LOWEST`, None).
     choices : tuple of str
         The words a ``choice`` takes.
+    auto : bool
+        A whole number that also takes the word :data:`AUTO` (kept as that string: the code that reads the
+        setting chooses the number).
     """
 
     type: str
@@ -77,21 +83,25 @@ class Setting:
     unit: str = ""
     bounds: tuple[int | None, int | None] | None = None
     choices: tuple[str, ...] = ()
+    auto: bool = False
 
     def parse(self, value: Any, from_cli: bool) -> Any:
         """``value`` (from a file, or a ``--set`` text when ``from_cli``) as this setting's type, in its unit;
         QuantityError saying what it expects otherwise."""
         if self.type in LOWEST:
             low, high = self.bounds or (LOWEST[self.type], None)
+            if self.auto and isinstance(value, str) and value.strip() == AUTO:
+                return AUTO
             if isinstance(value, str) and _WHOLE.fullmatch(value):
                 value = int(value)
+            word = f" or {AUTO}" if self.auto else ""
             if isinstance(value, bool) or not isinstance(value, int):
-                raise QuantityError(f"expected a whole number, got {value!r}")
+                raise QuantityError(f"expected a whole number{word}, got {value!r}")
             if low is not None and value < low:
                 raise QuantityError(f"a ring needs at least {low} members, got {value}" if self.type == "ring_size"
-                                    else f"must be >= {low}, got {value}")
+                                    else f"must be >= {low}{word}, got {value}")
             if high is not None and value > high:
-                raise QuantityError(f"must be <= {high}, got {value}")
+                raise QuantityError(f"must be <= {high}{word}, got {value}")
             return value
         if self.type == "choice":
             if not isinstance(value, str) or value not in self.choices:
@@ -107,12 +117,14 @@ class Setting:
             if not 0.0 <= out <= MAX_FIBER_KM:
                 raise QuantityError(f"must lie in [0, {MAX_FIBER_KM:g}] km, got {value!r}")
             return out
-        if self.type in ("fraction", "probability"):
+        if self.type in ("fraction", "probability", "tail_probability"):
             out = parse_quantity(value, "dimensionless")
             if self.type == "fraction" and not 0.0 <= out < 1.0:
                 raise QuantityError(f"must lie in [0, 1), got {value!r}")
             if self.type == "probability" and not 0.0 <= out <= 1.0:
                 raise QuantityError(f"must lie in [0, 1], got {value!r}")
+            if self.type == "tail_probability" and not 0.0 < out < 1.0:
+                raise QuantityError(f"must lie in (0, 1), got {value!r}")
             return out
         return parse_quantity(value, self.type, bare_ok=from_cli)
 
@@ -121,9 +133,10 @@ class Setting:
         by name when not ``profiles`` (no file read)."""
         if self.type in LOWEST:
             low, high = self.bounds or (LOWEST[self.type], None)
+            word = f" or {AUTO}" if self.auto else ""
             if low is not None and high is not None:
-                return f"a whole number {_bound(low)} to {_bound(high)}"
-            return f"a whole number >= {_bound(low)}" if low is not None else "a whole number"
+                return f"a whole number {_bound(low)} to {_bound(high)}{word}"
+            return (f"a whole number >= {_bound(low)}" if low is not None else "a whole number") + word
         if self.type == "choice":
             return _either(self.choices)
         if self.type == "link_profile":
@@ -134,6 +147,8 @@ class Setting:
             return "a share in [0, 1)"
         if self.type == "probability":
             return "a probability in [0, 1]"
+        if self.type == "tail_probability":
+            return "a probability in (0, 1)"
         return "a time > 0" if self.type == "time" else "an angle"
 
 
@@ -151,7 +166,7 @@ def _bound(value: int) -> str:
 
 
 def about(type_: str, help_: str, *, unit: str | None = None, bounds: tuple[int | None, int | None] | None = None,
-          choices: tuple[str, ...] = ()) -> dict[str, Setting]:
+          choices: tuple[str, ...] = (), auto: bool = False) -> dict[str, Setting]:
     """The ``metadata`` of a settings field: ``field(default=..., metadata=about("count", "shots ..."))``.
 
     Parameters
@@ -162,14 +177,16 @@ def about(type_: str, help_: str, *, unit: str | None = None, bounds: tuple[int 
         Its meaning.
     unit : str, optional
         Default: the canonical unit of a dimension (``time``: s, ``angle``: rad), km for ``fiber``, none else.
-    bounds, choices
-        As :class:`Setting`.
+    bounds, choices, auto
+        As :class:`Setting` (``auto`` only for a whole number).
     """
     if type_ not in TYPES:
         raise ValueError(f"unknown setting type {type_!r}; the types: {', '.join(TYPES)}")
+    if auto and type_ not in LOWEST:
+        raise ValueError(f"only a whole number takes {AUTO!r}, not a {type_}")
     if unit is None:
         unit = {"time": CANONICAL["time"], "angle": CANONICAL["angle"], "fiber": "km"}.get(type_, "")
-    return {SETTING: Setting(type_, help_, unit, bounds, choices)}
+    return {SETTING: Setting(type_, help_, unit, bounds, choices, auto)}
 
 
 def link_profile_names() -> tuple[str, ...]:
@@ -377,9 +394,13 @@ class RunSettings(Settings):
     fiber_km: float = field(default=0.0, metadata=about(
         "fiber", "fiber length of every communication link the scenario's fiber_km table does not name (bare or "
                  "'25 km'); with link=ideal (no loss at any length) it changes nothing"))
-    copy_attempts: int = field(default=1, metadata=about(
+    copy_attempts: int | Literal["auto"] = field(default=1, metadata=about(
         "count", "times a sender prepares each twin copy per step on a physical link; the receiver keeps the first "
-                 "heralded one (every attempt is a copy on the fiber)", bounds=(1, 10 ** 9)))
+                 "heralded one (every attempt is a copy on the fiber); auto: per link the fewest that miss a step's "
+                 "copy with probability <= copy_miss_target (docs/links.md)", bounds=(1, 10 ** 9), auto=True))
+    copy_miss_target: float = field(default=1e-6, metadata=about(
+        "tail_probability", "copy_attempts=auto: the probability that none of a copy's attempts arrives in a step, "
+                            "at most, on every link"))
     link: str = field(default="ideal", metadata=about(
         "link_profile", "hardware of every quantum link: a profile of data/params/link-profiles.yaml (qsdc link "
                         "--list); ideal is the lossless channel"))
