@@ -9,18 +9,49 @@ import textwrap
 from pathlib import Path
 
 from ..engine.link_reach import FINAL_DEVIATION, reach_study
+from ..link.attempts import MISS_TARGET
 from ..link.profiles import load_profiles
 from ..link.report import DISTANCES_KM, link_report
 from ..otp.consumption import DISTANCES_KM as CONSUMPTION_KM
 from ..otp.consumption import consumption_report
 from ..scenario import load_scenario
-from ..schema.settings import MAX_FIBER_KM, RunSettings
+from ..schema.quantities import parse_number
+from ..schema.settings import AUTO, MAX_FIBER_KM, RunSettings
 from .arguments import numbers, real, whole
 from .errors import UsageError
 from .output import Progress
 
 #: the copies a sender may prepare per step (the setting copy_attempts, which --reach sets)
 ATTEMPTS = RunSettings.setting("copy_attempts").bounds
+
+
+def _attempt(text: str) -> int | str:
+    """One attempt count: a whole number in :data:`ATTEMPTS`, or ``auto``; ValueError saying so otherwise."""
+    if text.strip() == AUTO:
+        return AUTO
+    try:
+        return parse_number(text, whole=True, low=ATTEMPTS[0], high=ATTEMPTS[1])
+    except ValueError:
+        raise ValueError(f"expected a whole number from {ATTEMPTS[0]} to {ATTEMPTS[1]} or {AUTO}, got "
+                         f"{text.strip()!r}") from None
+
+
+def _attempts_list(text: str) -> list[int | str]:
+    """Attempt counts separated by commas (``1,1000,auto``), each as :func:`_attempt` takes it; at least one."""
+    items = [item.strip() for item in text.split(",") if item.strip()]
+    if not items:
+        raise argparse.ArgumentTypeError(f"expected attempt counts separated by commas, got {text!r}")
+    try:
+        return [_attempt(item) for item in items]
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc) + (f" in {text!r}" if len(items) > 1 else "")) from None
+
+
+def _attempt_type(text: str) -> int | str:
+    try:
+        return _attempt(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _profiles(text: str | None) -> list[str] | None:
@@ -47,7 +78,7 @@ def cmd_link(args) -> int:
         return _consumption(args, profiles)
     distances = args.distances or list(DISTANCES_KM)
     report = link_report(profiles, distances, dt=args.dt, shots=args.shots, optimised=args.optimised,
-                         attempts=args.attempts)
+                         attempts=args.attempts, miss_target=args.miss_target)
     print(report.table())
     if args.json:
         Path(args.json).write_text(report.to_json() + "\n")
@@ -61,6 +92,9 @@ def _consumption(args, profiles) -> int:
     if not args.check_fraction or round(args.check_fraction * 1024) == 0 or args.check_fraction >= 1.0:
         raise UsageError(f"--check-fraction: expected a fraction in [2^-10, 1), got {args.check_fraction:g}",
                          "qsdc link")
+    if args.attempts == AUTO:
+        raise UsageError("--consumption: --attempts auto chooses per profile and length, and the spending table is "
+                         "one for every profile; give a number of attempts", "qsdc link")
     distances = args.distances or list(CONSUMPTION_KM)
     report = consumption_report(profiles, distances, dt=args.dt, check_fraction=args.check_fraction,
                                 shots=args.shots or 1000, attempts=args.attempts)
@@ -83,8 +117,9 @@ def _reach(args, profiles) -> int:
     distances = args.distances or [0.0, 10.0, 25.0, 50.0, 100.0]
     shots = [args.shots]
     attempts = args.attempts_list or [args.attempts]
+    overrides = {"copy_miss_target": repr(args.miss_target)} if AUTO in attempts else None
     study = reach_study(args.reach, args.controller, profiles or ["ghz-ingaas", "snspd-ull"], distances, shots,
-                        attempts, progress=None if args.quiet else Progress(f"link --reach {args.reach}"))
+                        attempts, overrides, progress=None if args.quiet else Progress(f"link --reach {args.reach}"))
     print(study.markdown())
     out = Path(args.out)
     paths = [*study.write(out), study.plot(out)]
@@ -108,8 +143,10 @@ def _link_arguments(p) -> None:
         "each.", 88)
     p.epilog = ("Examples:\n  qsdc link\n  qsdc link --profiles gys --distances 0,50,100,142 --json link.json\n"
                 "  qsdc link --consumption --profiles snspd-ull,ghz-ingaas\n"
+                "  qsdc link --attempts auto --profiles snspd-ull\n"
                 "  qsdc link --list\n  qsdc link --reach ac-step-load --profiles snspd-ull --distances 0,10 "
-                "--out runs/reach")
+                "--out runs/reach\n  qsdc link --reach ac-step-load --profiles snspd-ull --distances 100 "
+                "--attempts auto")
     p.add_argument("--list", action="store_true", help="list the profiles with their sources, and stop")
     p.add_argument("--profiles", metavar="NAMES", help="comma-separated profiles (default: all but ideal)")
     p.add_argument("--distances", type=numbers(low=0, high=MAX_FIBER_KM), metavar="KM",
@@ -120,9 +157,13 @@ def _link_arguments(p) -> None:
     p.add_argument("--shots", type=whole(*RunSettings.setting("shots").bounds), default=0,
                    help="QSDC shots per step (default 0: exact expectations; --consumption: the shots column, "
                         "default 1000)")
-    p.add_argument("--attempts", type=whole(*ATTEMPTS), default=1,
+    p.add_argument("--attempts", type=_attempt_type, default=1,
                    help="preparations of each QSDC copy per step, the receiver keeping the first heralded one "
-                        "(default 1)")
+                        "(default 1); auto: per profile and length the fewest that miss a step's copy with "
+                        "probability <= --miss-target (an attempts column)")
+    p.add_argument("--miss-target", type=real(above=0, below=1), default=MISS_TARGET, metavar="P",
+                   help=f"with auto attempts: the most a step's copy may miss (default {MISS_TARGET:g}; the setting "
+                        f"copy_miss_target)")
     p.add_argument("--optimised", action="store_true",
                    help="optimise the finite-key protocol parameters at each length (slower)")
     p.add_argument("--consumption", action="store_true",
@@ -131,8 +172,8 @@ def _link_arguments(p) -> None:
                    help="--consumption: the check fraction of the column with check pairs (default 0.1)")
     p.add_argument("--reach", metavar="SCENARIO", help="run this microgrid scenario over the links instead")
     p.add_argument("--controller", default="qsdc", help="--reach: the controller (default qsdc)")
-    p.add_argument("--attempts-list", type=numbers(whole=True, low=ATTEMPTS[0], high=ATTEMPTS[1]), metavar="COUNTS",
-                   help="--reach: several attempt counts, e.g. 1,1000")
+    p.add_argument("--attempts-list", type=_attempts_list, metavar="COUNTS",
+                   help="--reach: several attempt counts, e.g. 1,1000,auto")
     p.add_argument("--out", default="runs/reach", metavar="DIR", help="--reach: output folder (default runs/reach)")
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     p.add_argument("--plot", metavar="PNG", help="also plot the key rates against length")

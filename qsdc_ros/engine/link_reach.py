@@ -14,9 +14,10 @@ import json
 import math
 import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from ..link.scenario_links import scenario_attempts
 from ..scenario.loader import SettingWithoutEffect, load_scenario
 from .inproc import run_inproc
 
@@ -29,7 +30,7 @@ SHARING_SPREAD = 0.01
 @dataclass(frozen=True)
 class ReachRow:
     """One run: ``profile`` over ``fiber_km`` (km) with ``shots`` (0: exact expectations) and ``attempts``
-    preparations of each copy per step.
+    preparations of each copy per step (a number, or ``auto``).
 
     Attributes
     ----------
@@ -45,18 +46,29 @@ class ReachRow:
         Every criterion held.
     wall_s : float
         Wall-clock time of the run (s).
+    attempts_chosen : list of int
+        With ``attempts = auto``: the fewest and the most attempts it chose over the links ([] with a number).
     """
 
     profile: str
     fiber_km: float
     shots: int
-    attempts: int
+    attempts: int | str
     final_deviation: float
     sharing_spread: float
     restore_s: list
     silent_steps: int
     met: bool
     wall_s: float
+    attempts_chosen: list = field(default_factory=list)
+
+    @property
+    def attempts_shown(self) -> str:
+        """``1000``, or ``auto (1827)`` / ``auto (12-41)`` with what auto chose."""
+        if not self.attempts_chosen:
+            return str(self.attempts)
+        low, high = self.attempts_chosen
+        return f"{self.attempts} ({low})" if low == high else f"{self.attempts} ({low}-{high})"
 
 
 @dataclass
@@ -85,7 +97,7 @@ class ReachStudy:
                  f"restore (s) | silent steps | criteria |", "|---|---|---|---|---|---|---|---|---|"]
         for r in self.rows:
             restore = ", ".join("never" if x is None else f"{x:.2f}" for x in r.restore_s)
-            lines.append(f"| {r.profile} | {r.fiber_km:g} | {r.shots or 'exact'} | {r.attempts} | "
+            lines.append(f"| {r.profile} | {r.fiber_km:g} | {r.shots or 'exact'} | {r.attempts_shown} | "
                          f"{r.final_deviation:.2e} | "
                          f"{r.sharing_spread:.2e} | {restore} | {r.silent_steps} | {'met' if r.met else 'not met'} |")
         lines.append("")
@@ -143,9 +155,10 @@ class ReachStudy:
         return path
 
 
-def reach_row(scenario_name: str, controller: str, profile: str, fiber_km: float, shots: int, attempts: int = 1,
-              overrides: dict | None = None) -> ReachRow:
-    """One run of the study (in process) and its verdict."""
+def reach_row(scenario_name: str, controller: str, profile: str, fiber_km: float, shots: int,
+              attempts: int | str = 1, overrides: dict | None = None) -> ReachRow:
+    """One run of the study (in process) and its verdict; ``attempts`` a number or ``auto`` (the overrides'
+    ``copy_miss_target`` its target)."""
     settings = {**(overrides or {}), "link": profile, "fiber_km": str(fiber_km), "shots": str(shots),
                 "copy_attempts": str(attempts)}
     with warnings.catch_warnings():  # the study sets these itself: the ideal profile's row is the same at any length
@@ -159,17 +172,20 @@ def reach_row(scenario_name: str, controller: str, profile: str, fiber_km: float
     deviation, spread, restore = float(m[key]), float(m["final_sharing_spread"]), list(m["restore_time_s"])
     met = deviation < goal and spread < SHARING_SPREAD and all(r is not None for r in restore) \
         and math.isfinite(deviation) and math.isfinite(spread)
-    return ReachRow(profile, float(fiber_km), int(shots), int(attempts), deviation, spread, restore,
-                    sum(result.silent_copies.values()), met, result.wall_s)
+    chosen = scenario_attempts(scenario.settings, scenario.communication_edges, scenario.link_lengths)
+    counts = sorted(chosen.per_link.values()) if chosen is not None else []
+    return ReachRow(profile, float(fiber_km), int(shots), attempts if chosen is not None else int(attempts),
+                    deviation, spread, restore, sum(result.silent_copies.values()), met, result.wall_s,
+                    [counts[0], counts[-1]] if counts else [])
 
 
 def reach_study(scenario_name: str = "ac-step-load", controller: str = "qsdc",
                 profiles: Sequence[str] = ("ghz-ingaas", "snspd-ull"),
                 distances_km: Sequence[float] = (0.0, 10.0, 25.0, 50.0, 100.0, 150.0),
-                shots: Sequence[int] = (0,), attempts: Sequence[int] = (1,), overrides: dict | None = None,
+                shots: Sequence[int] = (0,), attempts: Sequence[int | str] = (1,), overrides: dict | None = None,
                 progress: Callable[[int, int], None] | None = None) -> ReachStudy:
-    """Run ``scenario_name`` with ``controller`` over every profile, shot count, attempt count and fiber length
-    (km)."""
+    """Run ``scenario_name`` with ``controller`` over every profile, shot count, attempt count (or ``auto``) and
+    fiber length (km)."""
     grid = [(p, km, n, a) for p in profiles for n in shots for a in attempts for km in distances_km]
     rows = []
     for k, (profile, km, n, a) in enumerate(grid):

@@ -15,6 +15,15 @@ from __future__ import annotations
 
 import math
 
+from ..schema.settings import RunSettings
+from .arrivals import copy_arrival
+from .model import LinkModel
+
+#: the most attempts ``copy_attempts=auto`` chooses: the setting's upper bound
+ATTEMPTS_CAP = RunSettings.setting("copy_attempts").bounds[1]
+#: the default target of ``copy_attempts=auto`` (the setting ``copy_miss_target``)
+MISS_TARGET = RunSettings.default("copy_miss_target")
+
 
 def miss_probability(arrival_probability: float, attempts: int) -> float:
     """(1 - p1)^A: the probability that none of ``attempts`` attempts of a copy heralds, each with probability
@@ -64,3 +73,9 @@ def auto_attempts(arrival_probability: float, target: float, cap: int) -> int:
 def misses_target(arrival_probability: float, attempts: int, target: float) -> bool:
     """True when ``attempts`` attempts still miss a step's copy more often than ``target``."""
     return miss_probability(arrival_probability, attempts) > target
+
+
+def model_attempts(model: LinkModel, target: float = MISS_TARGET, cap: int = ATTEMPTS_CAP) -> int:
+    """:func:`auto_attempts` on a link ``model``: its herald probability per attempt as
+    :func:`~.arrivals.copy_arrival` computes it (transmittance and dark counts)."""
+    return auto_attempts(copy_arrival(model).probability, target, cap)

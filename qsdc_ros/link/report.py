@@ -16,7 +16,9 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ..schema.settings import AUTO
 from .arrivals import copy_arrival
+from .attempts import MISS_TARGET, model_attempts
 from .keyrate import asymptotic_max_distance, optimal_signal
 from .profiles import LinkProfile, load_profiles
 
@@ -51,6 +53,8 @@ class LinkRow:
         Of the two copies a QSDC pair sends per link and step (per shot), how many are heralded (dimensionless).
     photons_per_s : float
         Single photons per second one QSDC link sends at the control step (1/s).
+    attempts : int
+        Preparations of each copy per step (the report's number, or what ``auto`` chose at this length).
     """
 
     profile: str
@@ -64,6 +68,7 @@ class LinkRow:
     block_time_s: float
     copies_per_step: float
     photons_per_s: float
+    attempts: int = 1
 
 
 @dataclass(frozen=True)
@@ -89,8 +94,11 @@ class LinkReport:
         Repetitions per step (0: one, exact expectations need a single copy per step in principle).
     optimised : bool
         Whether the finite-key parameters were optimised per length.
-    attempts : int
-        Preparations of each QSDC copy per step (the receiver keeps the first heralded one).
+    attempts : int or "auto"
+        Preparations of each QSDC copy per step (the receiver keeps the first heralded one); ``auto``: per row the
+        fewest that miss a step's copy with probability <= ``miss_target`` (the row's ``attempts``).
+    miss_target : float
+        With ``auto``: that probability (dimensionless).
     """
 
     rows: list[LinkRow]
@@ -98,13 +106,15 @@ class LinkReport:
     dt: float
     shots: int
     optimised: bool
-    attempts: int = 1
+    attempts: int | str = 1
+    miss_target: float = MISS_TARGET
 
     def as_dict(self) -> dict:
         """Everything, JSON-ready (inf as the string "inf")."""
         def clean(d: dict) -> dict:
             return {k: ("inf" if isinstance(v, float) and math.isinf(v) else v) for k, v in d.items()}
         return {"dt_s": self.dt, "shots": self.shots, "copy_attempts": self.attempts,
+                **({"copy_miss_target": self.miss_target} if self.attempts == AUTO else {}),
                 "finite_key_optimised": self.optimised,
                 "rows": [clean(asdict(r)) for r in self.rows], "reach": [clean(asdict(r)) for r in self.reach]}
 
@@ -113,19 +123,23 @@ class LinkReport:
 
     def table(self) -> str:
         """The rows and the reach as fixed-width text."""
+        auto = self.attempts == AUTO
         head = (f"{'profile':<11} {'km':>6} {'eta':>9} {'QBER':>6} {'mu':>5} {'key bit/s':>10} "
-                f"{'finite bit/s':>12} {'block':>9} {'copies/step':>11} {'photons/s':>9}")
+                f"{'finite bit/s':>12} {'block':>9} {'copies/step':>11} {'photons/s':>9}"
+                + (f" {'attempts':>10}" if auto else ""))
         lines = [head, "-" * len(head)]
         for r in self.rows:
             block = "never" if math.isinf(r.block_time_s) else _duration(r.block_time_s)
             lines.append(f"{r.profile:<11} {r.length_km:>6g} {r.transmittance:>9.3g} {100 * r.qber:>5.2f}% "
                          f"{r.mu:>5.2f} {r.asymptotic_bps:>10.3g} {r.finite_bps:>12.3g} {block:>9} "
-                         f"{r.copies_per_step:>11.3g} {r.photons_per_s:>9.3g}")
+                         f"{r.copies_per_step:>11.3g} {r.photons_per_s:>9.3g}" + (f" {r.attempts:>10}" if auto else ""))
         lines += ["", "longest fiber with a key: " + "; ".join(
             f"{r.profile} {r.asymptotic_km:.1f} km (finite-key {r.finite_km:.1f} km)" for r in self.reach)]
         lines.append(f"QSDC: 2 copies per pair, 1 pair per link and step of {1000 * self.dt:g} ms"
                      + (f", {self.shots} shots" if self.shots else "")
-                     + (f", each copy prepared {self.attempts} times" if self.attempts > 1 else "")
+                     + (f", each copy prepared as often as misses it with probability <= {self.miss_target:g} "
+                        "(attempts)" if auto else f", each copy prepared {self.attempts} times"
+                        if self.attempts > 1 else "")
                      + "; block = time to fill one finite-key "
                      "block" + (" (protocol parameters optimised per length)" if self.optimised else ""))
         return "\n".join(lines)
@@ -164,21 +178,25 @@ def _duration(seconds: float) -> str:
 
 
 def link_row(profile: LinkProfile, length_km: float, dt: float, shots: int, optimised: bool,
-             attempts: int = 1) -> LinkRow:
+             attempts: int | str = 1, miss_target: float = MISS_TARGET) -> LinkRow:
     """One row of the report: ``profile`` over ``length_km`` (km) for QSDC at step ``dt`` (s) with ``shots`` and
-    ``attempts`` preparations of each copy per step."""
+    ``attempts`` preparations of each copy per step (``auto``: the fewest that meet ``miss_target``)."""
     model = profile.at(length_km)
+    if attempts == AUTO:
+        attempts = model_attempts(model, miss_target)
     best = optimal_signal(model)
     finite = profile.finite_key(length_km, optimised)
     copies = max(1, shots)
     return LinkRow(profile.name, float(length_km), model.transmittance, model.qber(best.mu), best.mu,
                    best.per_second, finite.per_second, finite.pulses, finite.block_time_s,
-                   2.0 * copy_arrival(model, attempts).probability, 2.0 * copies * attempts / dt)
+                   2.0 * copy_arrival(model, attempts).probability, 2.0 * copies * attempts / dt, attempts)
 
 
 def link_report(profiles: Sequence[str] | None = None, distances_km: Sequence[float] = DISTANCES_KM,
-                dt: float = 0.01, shots: int = 0, optimised: bool = False, attempts: int = 1) -> LinkReport:
-    """The report for ``profiles`` (every profile but ``ideal`` when omitted) at ``distances_km`` (km).
+                dt: float = 0.01, shots: int = 0, optimised: bool = False, attempts: int | str = 1,
+                miss_target: float = MISS_TARGET) -> LinkReport:
+    """The report for ``profiles`` (every profile but ``ideal`` when omitted) at ``distances_km`` (km), each copy
+    prepared ``attempts`` times a step (``auto``: per row the fewest that meet ``miss_target``).
 
     Raises
     ------
@@ -190,7 +208,7 @@ def link_report(profiles: Sequence[str] | None = None, distances_km: Sequence[fl
     unknown = [n for n in names if n not in every]
     if unknown:
         raise KeyError(f"no link profile {unknown[0]!r}; the profiles are {', '.join(every)}")
-    rows = [link_row(every[n], km, dt, shots, optimised, attempts) for n in names for km in distances_km]
+    rows = [link_row(every[n], km, dt, shots, optimised, attempts, miss_target) for n in names for km in distances_km]
     reach = [LinkReach(n, asymptotic_max_distance(every[n].model), every[n].finite_max_distance(optimised))
              for n in names]
-    return LinkReport(rows, reach, dt, shots, optimised, attempts)
+    return LinkReport(rows, reach, dt, shots, optimised, attempts, miss_target)

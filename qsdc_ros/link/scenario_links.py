@@ -17,7 +17,7 @@ from functools import cache
 
 from ..schema.settings import AUTO, RunSettings
 from .arrivals import CopyArrival, copy_arrival
-from .attempts import auto_attempts, miss_probability
+from .attempts import ATTEMPTS_CAP, miss_probability, model_attempts
 from .model import LinkModel
 from .profiles import LinkProfile, load_profile
 
@@ -56,19 +56,15 @@ def incoming_arrivals(settings: RunSettings, destination: int, sources: Iterable
     return out
 
 
-#: the most attempts ``copy_attempts=auto`` chooses: the setting's upper bound
-ATTEMPTS_CAP = RunSettings.setting("copy_attempts").bounds[1]
-
-
 def link_attempts(settings: RunSettings, source: int, destination: int,
                   lengths: Mapping[tuple[int, int], float] | None = None) -> int:
     """The attempts per copy and step on directed link ``source``>``destination``: the setting ``copy_attempts``,
     or with ``auto`` the fewest whose miss probability is <= ``copy_miss_target`` at the link's herald probability
-    per attempt (:func:`~.attempts.auto_attempts`, at most :data:`ATTEMPTS_CAP`). Every engine asks this."""
+    per attempt (:func:`~.attempts.auto_attempts`, at most :data:`~.attempts.ATTEMPTS_CAP`). Every engine asks this."""
     if settings.copy_attempts != AUTO:
         return settings.copy_attempts
-    once = copy_arrival(link_model(settings, source, destination, lengths)).probability
-    return auto_attempts(once, settings.copy_miss_target, ATTEMPTS_CAP)
+    return model_attempts(link_model(settings, source, destination, lengths), settings.copy_miss_target,
+                          ATTEMPTS_CAP)
 
 
 @dataclass(frozen=True)
