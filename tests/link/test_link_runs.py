@@ -207,11 +207,15 @@ def test_qsdc_link_prints_the_table_writes_json_and_refuses_bad_arguments_in_one
     (["--reach", "ac-step-load", "--distances", "inf"],
      "argument --distances: expected a number >= 0 and <= 10000, got 'inf'"),
     (["--reach", "ac-step-load", "--attempts-list", "1,0"],
-     "argument --attempts-list: expected a whole number from 1 to 1000000000, got '0' in '1,0'"),
+     "argument --attempts-list: expected a whole number from 1 to 1000000000 or auto, got '0' in '1,0'"),
     (["--reach", "ac-step-load", "--attempts-list", "inf"],
-     "argument --attempts-list: expected a whole number from 1 to 1000000000, got 'inf'"),
-    (["--attempts", "2000000000"], "argument --attempts: expected a whole number from 1 to 1000000000, got "
+     "argument --attempts-list: expected a whole number from 1 to 1000000000 or auto, got 'inf'"),
+    (["--attempts", "2000000000"], "argument --attempts: expected a whole number from 1 to 1000000000 or auto, got "
                                    "'2000000000'"),
+    (["--attempts", "automatic"], "argument --attempts: expected a whole number from 1 to 1000000000 or auto, got "
+                                  "'automatic'"),
+    (["--reach", "ac-step-load", "--attempts-list", ","],
+     "argument --attempts-list: expected attempt counts separated by commas, got ','"),
     (["--shots", "10000000000000000000"], "argument --shots: expected a whole number from 0 to 1000000000000000000, "
                                           "got '10000000000000000000'"),
 ])
