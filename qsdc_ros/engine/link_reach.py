@@ -104,7 +104,7 @@ class ReachStudy:
         for profile, shots, attempts in dict.fromkeys((r.profile, r.shots, r.attempts) for r in self.rows):
             km = self.longest(profile, shots, attempts)
             lines.append(f"- {profile}, {'exact expectations' if not shots else f'{shots} shots'}, "
-                         f"{attempts} attempt(s) per copy: "
+                         f"{attempts} attempt{'s' if attempts != 1 else ''} per copy: "
                          + ("criteria not met at the shortest fiber" if km is None
                             else f"criteria met up to {km:g} km"))
         return "\n".join(lines)

@@ -268,7 +268,8 @@ def settings_without_effect(scenario: Scenario) -> list[str]:
 
     Those are: the fiber length (``fiber_km``) on a profile without fiber loss (``link=ideal``), and when the
     file's ``fiber_km`` table gives every link its length; ``copy_attempts`` over links that deliver every copy
-    (``link=ideal``) with ``key_mode=stream`` (with ``otp`` it sizes the pads); the settings of ``key_mode=otp``
+    (``link=ideal``) with ``key_mode=stream`` (with ``otp`` it sizes the pads); ``copy_miss_target`` without
+    ``copy_attempts=auto``; the settings of ``key_mode=otp``
     with ``stream``, and with ``otp`` those of the BB84 blocks over links that make none (``link=ideal``: the pools
     hold their pre-shared bits only).
     """
