@@ -14,6 +14,8 @@ from ..link.report import DISTANCES_KM, link_report
 from ..otp.consumption import DISTANCES_KM as CONSUMPTION_KM
 from ..otp.consumption import consumption_report
 from ..scenario import load_scenario
+from ..scenario.loader import parse_assignments
+from ..schema.quantities import QuantityError
 from ..schema.settings import MAX_FIBER_KM, RunSettings
 from .arguments import numbers, real, whole
 from .errors import UsageError
@@ -34,20 +36,38 @@ def _profiles(text: str | None) -> list[str] | None:
     return names
 
 
+#: the settings ``qsdc link --set`` takes: the finite-key bound's security parameters
+EPSILONS = ("eps_sec", "eps_cor")
+
+
+def _epsilon(assignments) -> dict[str, float]:
+    """``--set eps_sec=... --set eps_cor=...`` as numbers; UsageError for another key or a value outside (0, 1)."""
+    out = {}
+    for key, text in parse_assignments(assignments).items():
+        if key not in EPSILONS:
+            raise UsageError(f"--set {key}: qsdc link takes {' and '.join(EPSILONS)} (the finite-key bound's "
+                             "security parameters)", "qsdc link")
+        try:
+            out[key] = RunSettings.setting(key).parse(text, True)
+        except QuantityError as exc:
+            raise UsageError(f"--set {key}={text}: {exc}", "qsdc link") from None
+    return out
+
+
 def cmd_link(args) -> int:
     """``qsdc link``: the table (and ``--json``, ``--plot``), ``--list`` the profiles, or ``--reach`` a study."""
     if args.list:
         for name, profile in load_profiles().items():
             print(f"{name:<11} {profile.title}\n{'':<11} {profile.reference}")
         return 0
-    profiles = _profiles(args.profiles)
+    profiles, epsilon = _profiles(args.profiles), _epsilon(args.set)
     if args.reach:
         return _reach(args, profiles)
     if args.consumption:
-        return _consumption(args, profiles)
+        return _consumption(args, profiles, epsilon)
     distances = args.distances or list(DISTANCES_KM)
     report = link_report(profiles, distances, dt=args.dt, shots=args.shots, optimised=args.optimised,
-                         attempts=args.attempts)
+                         attempts=args.attempts, epsilon=epsilon)
     print(report.table())
     if args.json:
         Path(args.json).write_text(report.to_json() + "\n")
@@ -57,13 +77,13 @@ def cmd_link(args) -> int:
     return 0
 
 
-def _consumption(args, profiles) -> int:
+def _consumption(args, profiles, epsilon) -> int:
     if not args.check_fraction or round(args.check_fraction * 1024) == 0 or args.check_fraction >= 1.0:
         raise UsageError(f"--check-fraction: expected a fraction in [2^-10, 1), got {args.check_fraction:g}",
                          "qsdc link")
     distances = args.distances or list(CONSUMPTION_KM)
     report = consumption_report(profiles, distances, dt=args.dt, check_fraction=args.check_fraction,
-                                shots=args.shots or 1000, attempts=args.attempts)
+                                shots=args.shots or 1000, attempts=args.attempts, epsilon=epsilon)
     print(report.table())
     if args.json:
         Path(args.json).write_text(report.to_json() + "\n")
@@ -84,7 +104,8 @@ def _reach(args, profiles) -> int:
     shots = [args.shots]
     attempts = args.attempts_list or [args.attempts]
     study = reach_study(args.reach, args.controller, profiles or ["ghz-ingaas", "snspd-ull"], distances, shots,
-                        attempts, progress=None if args.quiet else Progress(f"link --reach {args.reach}"))
+                        attempts, overrides=parse_assignments(args.set) or None,
+                        progress=None if args.quiet else Progress(f"link --reach {args.reach}"))
     print(study.markdown())
     out = Path(args.out)
     paths = [*study.write(out), study.plot(out)]
@@ -134,6 +155,9 @@ def _link_arguments(p) -> None:
     p.add_argument("--attempts-list", type=numbers(whole=True, low=ATTEMPTS[0], high=ATTEMPTS[1]), metavar="COUNTS",
                    help="--reach: several attempt counts, e.g. 1,1000")
     p.add_argument("--out", default="runs/reach", metavar="DIR", help="--reach: output folder (default runs/reach)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="eps_sec or eps_cor of every profile's finite-key bound (default 1e-9 and 1e-15; --reach: "
+                        "of its runs); repeatable")
     p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     p.add_argument("--plot", metavar="PNG", help="also plot the key rates against length")
     p.add_argument("--quiet", action="store_true", help="--reach: no progress lines")

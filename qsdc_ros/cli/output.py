@@ -1,5 +1,5 @@
 """What the commands print and where they write: the default output folder, progress on stderr, and the lines a
-run's results give (metrics, alarms, refused links)."""
+run's results give (metrics, alarms, refused links, the security certificate)."""
 
 from __future__ import annotations
 
@@ -54,6 +54,14 @@ def headline(metrics: dict) -> dict:
 def print_metrics(metrics: dict) -> None:
     """``metrics: {...}``: the scalar metrics on one line."""
     print("metrics: " + json.dumps(headline(metrics)))
+
+
+def print_security(summary: dict) -> None:
+    """The run's security certificate in one line (``security: information-theoretic, ε ≤ ...``), when its
+    ``summary.json`` has one."""
+    line = (summary.get("security") or {}).get("line")
+    if line:
+        print(line)
 
 
 def print_refusals(warnings) -> None:

@@ -17,7 +17,7 @@ from ..ros.live.live_view import check_address
 from ..ros.tools.collect import collect
 from .arguments import add_quiet, add_settings, add_settings_help, controller_choices, real, settings_of, whole
 from .errors import RunFailed, UsageError
-from .output import Progress, output_dir, print_alarms, print_metrics, print_refusals
+from .output import Progress, output_dir, print_alarms, print_metrics, print_refusals, print_security
 
 #: the options of ``qsdc run`` (besides those of :class:`PlanOptions`) that a plan file fixes
 PLAN_FIXES = ("controller", "seed", "set")
@@ -134,6 +134,7 @@ def run_plan(args, plan) -> int:
             print(f"  {outdir / name}")
     print_refusals(summary["warnings"])
     print_alarms(summary["alarms"])
+    print_security(summary)
     print_metrics(summary["metrics"])
     return 0
 

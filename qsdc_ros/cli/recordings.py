@@ -11,10 +11,10 @@ from pathlib import Path
 
 from ..ros.live.foxglove_layout import layout_text
 from ..ros.recording.bag_dir import bag_root
-from ..ros.tools.health import NoDiagnostics, audit_report, read_run, report
+from ..ros.tools.health import NoDiagnostics, audit_report, read_run, report, run_summary
 from .arguments import add_quiet, has_links, real, scenario_of, whole
 from .errors import UsageError
-from .output import print_metrics, progress
+from .output import print_metrics, print_security, progress
 
 
 def cmd_plot(args) -> int:
@@ -63,6 +63,7 @@ def cmd_health(args) -> int:
     print(text)
     if said:
         print(said)
+    print_security(run_summary(args.run) or {})  # nothing when the run's summary.json is not beside its recordings
     return 0 if healthy and whole else 1
 
 
@@ -107,7 +108,8 @@ def _health_arguments(p) -> None:
                      "WARN or ERROR and why) and print, per node, where it ran, its worst and its final level, its "
                      "last status and its first problem; then, per recording of the run, what it lacks of the "
                      "messages the writers' final statuses say they published (how many, which steps and why: "
-                     "reader down, reader matched late, dropped), or that it holds every one. Exit status 0 when "
+                     "reader down, reader matched late, dropped), or that it holds every one; then the run's "
+                     "security certificate, when its summary.json is in the run's folder. Exit status 0 when "
                      "every node ended OK or WARN and no recording dropped a message, 1 otherwise (a node ended in "
                      "ERROR, fell silent (STALE) or never reported, or a message was dropped).")
     p.add_argument("run", metavar="RUN", help="a run's output folder, its recorder's bag (DIR/run) or an .mcap file")

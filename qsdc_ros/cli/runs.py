@@ -15,7 +15,7 @@ from ..scenario import ScenarioError, available_scenarios, load_scenario
 from . import plans
 from .arguments import add_quiet, add_settings, add_settings_help, controller_choices, numbers, scenario_of, settings_of
 from .errors import RunFailed, UsageError
-from .output import RUNS, Progress, output_dir, print_alarms, print_metrics, print_refusals, progress
+from .output import RUNS, Progress, output_dir, print_alarms, print_metrics, print_refusals, print_security, progress
 
 
 def cmd_scenarios(args) -> int:
@@ -53,7 +53,9 @@ def cmd_run(args) -> int:
         print(f"  {path}")
     print_refusals(getattr(result, "warnings", []))
     print_alarms(getattr(result, "alarms", []))
-    print_metrics(result.summary()["metrics"])
+    summary = result.summary()
+    print_security(summary)
+    print_metrics(summary["metrics"])
     return 0
 
 

@@ -12,6 +12,7 @@ import numpy as np
 from .. import metrics
 from ..grid.trajectory import Trajectory, TrajectorySink
 from ..scenario.loader import Scenario
+from .certificate import SecurityCertificate, certify
 
 
 class TelemetryLog:
@@ -154,6 +155,15 @@ class RunResult:
         #: key_mode = otp, in process: (DER, (i, j)) -> the ledger of that DER's pool of link i>j (not written)
         self.key_ledgers: dict = {}
         self.metrics = metrics.compute(scenario, columns)
+        self._certificate: SecurityCertificate | None = None
+
+    @property
+    def certificate(self) -> SecurityCertificate:
+        """The run's security certificate (:func:`~qsdc_ros.engine.certificate.certify`, from the scenario, the
+        controller and the key pools)."""
+        if self._certificate is None:
+            self._certificate = certify(self.scenario, self.controller, self.key_pools)
+        return self._certificate
 
     @property
     def t(self) -> np.ndarray:
@@ -163,7 +173,8 @@ class RunResult:
     def summary(self) -> dict:
         """What ``summary.json`` holds: scenario, engine, controller, settings (dt and t_end in s), wall time of
         the steps and set-up time before them (s), the in-process path, warnings, fired events, eavesdropper
-        alarms (t in s), the steps without any copy of a neighbour (lossy links) and metrics."""
+        alarms (t in s), the steps without any copy of a neighbour (lossy links), the key pools, the security
+        certificate (:attr:`certificate`) and metrics."""
         s = self.scenario.settings
         return {
             "scenario": self.scenario.name,
@@ -183,6 +194,7 @@ class RunResult:
             "alarms": self.alarms,
             **({"silent_copies": self.silent_copies} if self.silent_copies else {}),
             **({"key_pools": self.key_pools} if self.key_pools else {}),
+            "security": self.certificate.as_dict(),
             "metrics": self.metrics,
         }
 

@@ -9,7 +9,7 @@ the file and the key.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..schema.params import PARAMS_DIR, read_yaml
@@ -109,6 +109,15 @@ class LinkProfile:
     finite: FiniteKeyParameters
     block_pulses: float | None
     block_key_bits: float | None
+
+    def with_epsilon(self, eps_sec: float | None = None, eps_cor: float | None = None) -> LinkProfile:
+        """This profile with its finite-key bound at ``eps_sec`` and ``eps_cor`` (dimensionless; its own where
+        None); itself when they are its own."""
+        eps_sec = self.finite.eps_sec if eps_sec is None else eps_sec
+        eps_cor = self.finite.eps_cor if eps_cor is None else eps_cor
+        if (self.finite.eps_sec, self.finite.eps_cor) == (eps_sec, eps_cor):
+            return self
+        return replace(self, finite=replace(self.finite, eps_sec=eps_sec, eps_cor=eps_cor))
 
     def at(self, length_km: float) -> LinkModel:
         """The profile's hardware over ``length_km`` (km) of fiber."""

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -177,15 +177,17 @@ def link_row(profile: LinkProfile, length_km: float, dt: float, shots: int, opti
 
 
 def link_report(profiles: Sequence[str] | None = None, distances_km: Sequence[float] = DISTANCES_KM,
-                dt: float = 0.01, shots: int = 0, optimised: bool = False, attempts: int = 1) -> LinkReport:
-    """The report for ``profiles`` (every profile but ``ideal`` when omitted) at ``distances_km`` (km).
+                dt: float = 0.01, shots: int = 0, optimised: bool = False, attempts: int = 1,
+                epsilon: Mapping[str, float] | None = None) -> LinkReport:
+    """The report for ``profiles`` (every profile but ``ideal`` when omitted) at ``distances_km`` (km); ``epsilon``
+    (``eps_sec``, ``eps_cor``) sets the finite-key bound's parameters of every profile.
 
     Raises
     ------
     KeyError
         For a profile that does not exist (the message lists those that do).
     """
-    every = load_profiles()
+    every = {n: p.with_epsilon(**(epsilon or {})) for n, p in load_profiles().items()}
     names = [n for n in every if n != "ideal"] if profiles is None else list(profiles)
     unknown = [n for n in names if n not in every]
     if unknown:

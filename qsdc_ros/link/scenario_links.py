@@ -24,9 +24,15 @@ def _profile(name: str) -> LinkProfile:
     return load_profile(name)
 
 
+@cache
+def _profile_with(name: str, eps_sec: float, eps_cor: float) -> LinkProfile:
+    return _profile(name).with_epsilon(eps_sec, eps_cor)
+
+
 def link_profile(settings: RunSettings) -> LinkProfile:
-    """The hardware profile of every link of a scenario (its setting ``link``), loaded once per name."""
-    return _profile(settings.link)
+    """The hardware profile of every link of a scenario (its setting ``link``), loaded once per name, with the
+    run's ``eps_sec`` and ``eps_cor`` in its finite-key bound."""
+    return _profile_with(settings.link, settings.eps_sec, settings.eps_cor)
 
 
 def link_model(settings: RunSettings, source: int, destination: int,

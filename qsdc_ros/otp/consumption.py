@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 
 from ..link.keyrate import max_distance
@@ -98,7 +98,7 @@ class ConsumptionReport:
 
 def consumption_report(profiles: Sequence[str] | None = None, distances_km: Sequence[float] = DISTANCES_KM,
                        dt: float = 0.01, check_fraction: float = 0.1, shots: int = 1000,
-                       attempts: int = 1) -> ConsumptionReport:
+                       attempts: int = 1, epsilon: Mapping[str, float] | None = None) -> ConsumptionReport:
     """Spending in otp mode (without check pairs, with ``check_fraction``, with ``shots``) against each profile's
     finite-key rate per fiber length (km), and the crossover lengths.
 
@@ -109,8 +109,11 @@ def consumption_report(profiles: Sequence[str] | None = None, distances_km: Sequ
         leaves without a key).
     dt : float
         Control step (s).
+    epsilon : mapping, optional
+        ``eps_sec`` and ``eps_cor`` of every profile's finite-key bound (dimensionless; the profiles' own when
+        omitted).
     """
-    known = load_profiles()
+    known = {n: p.with_epsilon(**(epsilon or {})) for n, p in load_profiles().items()}
     names = list(profiles) if profiles else [n for n in known if n != "ideal"]
     spendings = [spending("no checks", 0.0, 0, dt, attempts), spending(f"checks {check_fraction:g}", check_fraction,
                                                                        0, dt, attempts),

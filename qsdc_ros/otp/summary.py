@@ -14,10 +14,16 @@ from ..schema.graph import neighbours
 from .keyring import OtpLinkKeys, otp_link_keys
 
 
+def blocks_spent(bits_by_block: Mapping[int, int]) -> int:
+    """How many BB84 blocks (1, 2, ...; not the pre-shared block 0) a pool took any bit from: each one's
+    eps_sec + eps_cor is part of the run's security certificate (:mod:`qsdc_ros.engine.certificate`)."""
+    return sum(1 for block, bits in bits_by_block.items() if block > 0 and bits > 0)
+
+
 def pool_summaries(link_keys_by_der: Mapping[int, OtpLinkKeys]) -> dict[str, dict]:
     """``"i>j"`` -> what link i>j's pool did, from the sender's end (``link_keys_by_der``: DER id -> its
-    :class:`OtpLinkKeys`): steps starved, bits taken and added, blocks taken in and aborted (with the reasons),
-    bits left."""
+    :class:`OtpLinkKeys`): steps starved, bits taken and added, BB84 blocks taken in, spent from
+    (:func:`blocks_spent`) and aborted (with the reasons), bits left."""
     out = {}
     for der, keys in sorted(link_keys_by_der.items()):
         for (i, j), stream in sorted(keys.streams.items()):
@@ -27,7 +33,8 @@ def pool_summaries(link_keys_by_der: Mapping[int, OtpLinkKeys]) -> dict[str, dic
             out[f"{i}>{j}"] = {"starved_steps": len(stream.starved), "steps_drawn": stream.next_step,
                                "bits_per_step": stream.layout.bits, "bits_taken": pool.taken,
                                "bits_added": pool.added, "pre_shared_bits": keys.initial_bits,
-                               "blocks": len(pool.refills), "blocks_aborted": len(pool.aborted),
+                               "blocks": len(pool.refills), "blocks_spent": blocks_spent(pool.bits_by_block),
+                               "blocks_aborted": len(pool.aborted),
                                "aborted": [r.reason for r in pool.aborted][:10], "bits_left": pool.size}
     return out
 

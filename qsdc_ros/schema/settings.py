@@ -47,8 +47,9 @@ MAX_FIBER_KM = 1e4
 #: the types of whole-number settings, with their lowest value unless a setting's bounds say otherwise
 LOWEST = {"count": 0, "integer": None, "ring_size": 3}
 #: the types of settings: the whole numbers, one of a few words, a link profile's name, a fiber length (km, a bare
-#: number allowed in a file too), a share, and the dimensions of :mod:`.quantities` (``time``, ``angle``)
-TYPES = (*LOWEST, "choice", "link_profile", "fiber", "fraction", "probability", "time", "angle")
+#: number allowed in a file too), a share, a probability, a security parameter (a small probability in (0, 1),
+#: ``1e-12``), and the dimensions of :mod:`.quantities` (``time``, ``angle``)
+TYPES = (*LOWEST, "choice", "link_profile", "fiber", "fraction", "probability", "epsilon", "time", "angle")
 #: the key of a field's :class:`Setting` in its ``dataclasses.field`` metadata
 SETTING = "setting"
 _WHOLE = re.compile(r"\s*[-+]?[0-9]+\s*")
@@ -107,8 +108,10 @@ class Setting:
             if not 0.0 <= out <= MAX_FIBER_KM:
                 raise QuantityError(f"must lie in [0, {MAX_FIBER_KM:g}] km, got {value!r}")
             return out
-        if self.type in ("fraction", "probability"):
+        if self.type in ("fraction", "probability", "epsilon"):
             out = parse_quantity(value, "dimensionless")
+            if self.type == "epsilon" and not 0.0 < out < 1.0:
+                raise QuantityError(f"must lie in (0, 1), exclusive, got {value!r}")
             if self.type == "fraction" and not 0.0 <= out < 1.0:
                 raise QuantityError(f"must lie in [0, 1), got {value!r}")
             if self.type == "probability" and not 0.0 <= out <= 1.0:
@@ -134,6 +137,8 @@ class Setting:
             return "a share in [0, 1)"
         if self.type == "probability":
             return "a probability in [0, 1]"
+        if self.type == "epsilon":
+            return "a probability in (0, 1), e.g. 1e-12"
         return "a time > 0" if self.type == "time" else "an angle"
 
 
@@ -370,6 +375,13 @@ class RunSettings(Settings):
     key_pool_intercept: float = field(default=0.0, metadata=about(
         "fraction", "key_mode=otp: share of each BB84 block's pulses an intercept-resend eavesdropper takes on "
                     "every link"))
+    eps_sec: float = field(default=1e-9, metadata=about(
+        "epsilon", "key_mode=otp: secrecy parameter of every block-level BB84 block (Lim et al. 2014): each block "
+                   "spent adds eps_sec + eps_cor to the run's epsilon (docs/keys.md); a smaller one costs a block at "
+                   "least 6 log2 of the ratio in bits"))
+    eps_cor: float = field(default=1e-15, metadata=about(
+        "epsilon", "key_mode=otp: correctness parameter of every BB84 block (its verification hash discloses "
+                   "log2(2/eps_cor) bits)"))
     check_fraction: float = field(default=0.0, metadata=about(
         "fraction", "share of the steps per link sent as check pairs (qsdc-keyed only)"))
     channel_noise: float = field(default=0.0, metadata=about(

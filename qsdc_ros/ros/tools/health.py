@@ -11,6 +11,7 @@ writers' final statuses list (:mod:`.bag_audit`).
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -79,6 +80,18 @@ def recording_of(path) -> tuple[Path, Path | None]:
         path = path / FILES["recorder"]  # a run folder without its plan (copied by hand, say)
     plan = bag_root(path).parent / "plan.yaml"
     return path, plan if plan.is_file() else None
+
+
+def run_summary(path) -> dict | None:
+    """The ``summary.json`` of the run whose recording ``path`` is (a run folder, its recorder's bag or MCAP file):
+    the one in the run's folder, beside its plan or its recordings; None when there is none (a bag copied alone,
+    a run stopped before the plant wrote it) or it cannot be read."""
+    bag, plan = recording_of(path)
+    folder = plan.parent if plan is not None else bag_root(bag).parent
+    try:
+        return json.loads((folder / "summary.json").read_text())
+    except (OSError, ValueError):
+        return None
 
 
 def read_health(path) -> tuple[dict[str, NodeHealth], list[str]]:
