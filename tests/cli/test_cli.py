@@ -2,6 +2,7 @@
 
 import csv
 import json
+import math
 import re
 import subprocess
 import sys
@@ -31,6 +32,33 @@ def test_run_writes_summary_trajectories_and_plots(tmp_path, capsys):
     assert (out / "phases.png").stat().st_size > 10_000 and (out / "bloch.png").is_file()
     printed = capsys.readouterr().out
     assert str(out) in printed and "final_phase_error" in printed
+    assert "\nsecurity: none (φ readable from the twin copies" in printed and summary["security"]["regime"] == "none"
+
+
+def test_run_prints_the_certificate_of_a_one_time_pad_run(tmp_path, capsys):
+    out = tmp_path / "otp"
+    assert main(["run", "three-node", "--controller", "qsdc-keyed", "--set", "key_mode=otp", "--set", "t_end=0.5",
+                 "--out", str(out), "-q"]) == 0
+    security = json.loads((out / "summary.json").read_text())["security"]
+    # 6 directed links, 50 steps each, one tag of a 179-byte packet a step: (26 + 1) / (2^61 - 1) each
+    epsilon = 6 * 50 * 27 / (2 ** 61 - 1)
+    assert security["regime"] == "information-theoretic" and security["epsilon"] == pytest.approx(epsilon, rel=1e-12)
+    line = f"security: information-theoretic, ε ≤ {epsilon:.2g} ({epsilon * 3600 / 0.5:.2g} per hour): 6 links, " \
+           "0 BB84 blocks spent, 300 tags; assumes 262144 pre-shared bits per link"
+    assert security["line"] == line and line in capsys.readouterr().out.splitlines()
+
+
+def test_link_tables_take_the_finite_key_epsilon(tmp_path):
+    rates = []
+    for extra in ([], ["--set", "eps_sec=1e-12"], ["--set", "eps_cor=1e-30"]):
+        path = tmp_path / f"link{len(rates)}.json"
+        assert main(["link", "--profiles", "snspd-ull", "--distances", "10", "--json", str(path), *extra]) == 0
+        rates.append(json.loads(path.read_text())["rows"][0]["finite_bps"])
+    block_s = 0.09838945977944885  # the block of snspd-ull at 10 km takes 98.4 ms whatever eps
+    # eps_cor enters Eq. (1) alone: log2(2/1e-30) - log2(2/1e-15) = 15 log2(10) bits a block (the key length is
+    # rounded down: within a bit)
+    assert abs((rates[0] - rates[2]) * block_s - 15 * math.log2(10)) < 1.0
+    assert (rates[0] - rates[1]) * block_s > 6 * math.log2(1000)  # and the bounds it loosens
 
 
 def test_eve_run_reports_both_attackers(tmp_path):
@@ -71,6 +99,9 @@ def test_scenarios_lists_one_line_each(capsys):
     (["keys", "three-node", "--intercept-resend", "1>5", "--out", "/tmp/x"], "no link 1>5"),
     (["detect", "--fractions", "0,0.1"], "argument --fractions: expected a number > 0 and < 1, got '0' in '0,0.1'"),
     (["attack"], "--inproc SCENARIO"),
+    (["run", "three-node", "--set", "eps_sec=1"], "must lie in (0, 1), exclusive"),
+    (["link", "--set", "eps_cor=0"], "--set eps_cor=0: must lie in (0, 1), exclusive"),
+    (["link", "--set", "t_end=3"], "qsdc link takes eps_sec and eps_cor"),
 ])
 def test_errors_exit_2_with_one_line(argv, words, capsys):
     assert main(argv) == 2
@@ -375,3 +406,22 @@ def test_qsdc_lifecycle_of_a_plan_without_lifecycle_services_says_so(tmp_path, c
     assert main(["lifecycle", str(plan), "der3", "deactivate"]) == 1
     assert capsys.readouterr().out == ("qsdc lifecycle: the plan's nodes offer no lifecycle services (it was made "
                                        "with --no-lifecycle)\n")
+
+
+@pytest.mark.ros  # qsdc health reads /diagnostics with rclpy's deserialization
+def test_health_prints_the_certificate_when_the_runs_summary_is_beside_its_recordings(tmp_path, capsys):
+    import shutil
+    from pathlib import Path
+
+    from qsdc_ros.engine import run_inproc
+    from qsdc_ros.scenario import load_scenario
+
+    run = tmp_path / "three-node-qsdc"
+    shutil.copytree(Path(__file__).resolve().parents[2] / "bags" / "three-node-qsdc", run)
+    assert main(["health", str(run)]) == 0
+    assert "security:" not in capsys.readouterr().out  # the sample has no summary.json: nothing to say
+    result = run_inproc(load_scenario("three-node", {"t_end": "0.1"}), "qsdc")
+    result.write(run)
+    for path in (run, run / "run"):
+        assert main(["health", str(path)]) == 0
+        assert capsys.readouterr().out.splitlines()[-1] == result.certificate.line()

@@ -58,6 +58,9 @@ def test_ros_takes_the_in_process_bits_and_trajectories(runs, inproc, name):
     summary = json.loads((out / "summary.json").read_text())
     n = reference.scenario.n_steps
     assert summary["key_pools"] == reference.key_pools
+    # the plant's certificate is the in-process run's (both from the scenario's pools): ε, every term, the line
+    assert summary["security"] == json.loads(json.dumps(reference.summary()["security"]))
+    assert summary["security"]["line"].startswith("security: information-theoretic, ε ≤ ")
     assert all(p["starved_steps"] == n - RUNS[name][1] for p in summary["key_pools"].values())
     log = network_log(out)
     # each DER's pools took, step for step, the bits the in-process run's took (both ends of every link)

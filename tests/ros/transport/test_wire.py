@@ -133,3 +133,11 @@ def test_padding_bytes_do_not_matter_to_the_decoders():
     a, b = wire.decode_channel(good), wire.decode_channel(bytes(noisy))
     assert np.array_equal(a.first_twin.real, b.first_twin.real) and a.step == b.step
     assert deserialize_message(bytes(noisy), ChannelPacket) == deserialize_message(good, ChannelPacket)
+
+
+def test_the_certificate_charges_the_bytes_a_channel_packets_tag_covers():
+    from qsdc_ros.engine.certificate import CHANNEL_PACKET_BYTES
+
+    pair = TwinPair(qubit_state(0.3, 1.1), qubit_state(0.3, 1.1))
+    msg = codec.encode_channel_packet(pair, 1, 2, 12345, 123.45)
+    assert len(codec._signed_bytes(msg)) == CHANNEL_PACKET_BYTES
