@@ -259,7 +259,9 @@ def certify(scenario, controller: str, key_pools: Mapping[str, Mapping] | None =
                   else "key_seed (a simulation's stand-in for a pre-shared secret)")
         return SecurityCertificate(REGIMES[1], STREAM_PRIMITIVE, s.t_end, (), (
             f"the link secrets S_ij come from {source} and stay secret",
-            "BLAKE2b and HMAC-SHA256 are pseudo-random functions to the eavesdropper"), tuple(trusted))
+            "BLAKE2b and HMAC-SHA256 are pseudo-random functions to the eavesdropper",
+            "the packets carry HMAC tags: over ROS only with a keystore (--keystore); without one they are not "
+            "authenticated"), tuple(trusted))
     why = {"quantum": "φ readable from the twin copies, nothing keys the links: docs/security.md",
            "classical": "every value travels in the clear"}.get(kind.link, "no control traffic (droop alone)")
     return SecurityCertificate(REGIMES[2], why, s.t_end)
