@@ -16,7 +16,17 @@ from ..scenario import ScenarioError, available_scenarios, load_scenario
 from . import plans
 from .arguments import add_quiet, add_settings, add_settings_help, controller_choices, numbers, scenario_of, settings_of
 from .errors import RunFailed, UsageError
-from .output import RUNS, Progress, output_dir, print_alarms, print_attempts, print_metrics, print_refusals, progress
+from .output import (
+    RUNS,
+    Progress,
+    output_dir,
+    print_alarms,
+    print_attempts,
+    print_metrics,
+    print_refusals,
+    print_security,
+    progress,
+)
 
 
 def cmd_scenarios(args) -> int:
@@ -57,6 +67,7 @@ def cmd_run(args) -> int:
     print_refusals(getattr(result, "warnings", []))
     print_attempts(summary)
     print_alarms(getattr(result, "alarms", []))
+    print_security(summary)
     print_metrics(summary["metrics"])
     return 0
 

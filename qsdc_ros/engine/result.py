@@ -14,6 +14,7 @@ from ..grid.trajectory import Trajectory, TrajectorySink
 from ..link.scenario_links import scenario_attempts
 from ..scenario.loader import Scenario
 from ..schema.settings import RunSettings
+from .certificate import SecurityCertificate, certify
 
 
 class TelemetryLog:
@@ -156,6 +157,15 @@ class RunResult:
         #: key_mode = otp, in process: (DER, (i, j)) -> the ledger of that DER's pool of link i>j (not written)
         self.key_ledgers: dict = {}
         self.metrics = metrics.compute(scenario, columns)
+        self._certificate: SecurityCertificate | None = None
+
+    @property
+    def certificate(self) -> SecurityCertificate:
+        """The run's security certificate (:func:`~qsdc_ros.engine.certificate.certify`, from the scenario, the
+        controller and the key pools)."""
+        if self._certificate is None:
+            self._certificate = certify(self.scenario, self.controller, self.key_pools)
+        return self._certificate
 
     @property
     def t(self) -> np.ndarray:
@@ -166,7 +176,7 @@ class RunResult:
         """What ``summary.json`` holds: scenario, engine, controller, settings (dt and t_end in s), wall time of
         the steps and set-up time before them (s), the in-process path, warnings, fired events, eavesdropper
         alarms (t in s), the attempts ``copy_attempts=auto`` chose per link, the steps without any copy of a
-        neighbour (lossy links) and metrics."""
+        neighbour (lossy links), the key pools, the security certificate (:attr:`certificate`) and metrics."""
         s = self.scenario.run_settings
         return {
             "scenario": self.scenario.name,
@@ -187,6 +197,7 @@ class RunResult:
             **self._attempts(),
             **({"silent_copies": self.silent_copies} if self.silent_copies else {}),
             **({"key_pools": self.key_pools} if self.key_pools else {}),
+            "security": self.certificate.as_dict(),
             "metrics": self.metrics,
         }
 

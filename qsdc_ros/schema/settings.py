@@ -392,6 +392,13 @@ class RunSettings(Settings):
     key_pool_intercept: float = field(default=0.0, metadata=about(
         "fraction", "key_mode=otp: share of each BB84 block's pulses an intercept-resend eavesdropper takes on "
                     "every link"))
+    eps_sec: float = field(default=1e-9, metadata=about(
+        "tail_probability", "key_mode=otp: secrecy parameter of every block-level BB84 block (Lim et al. 2014): "
+                            "each block spent adds eps_sec + eps_cor to the run's epsilon (docs/keys.md); a smaller "
+                            "one costs a block at least 6 log2 of the ratio in bits"))
+    eps_cor: float = field(default=1e-15, metadata=about(
+        "tail_probability", "key_mode=otp: correctness parameter of every BB84 block (its verification hash "
+                            "discloses log2(2/eps_cor) bits)"))
     check_fraction: float = field(default=0.0, metadata=about(
         "fraction", "share of the steps per link sent as check pairs (qsdc-keyed only)"))
     channel_noise: float = field(default=0.0, metadata=about(
