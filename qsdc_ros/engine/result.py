@@ -136,13 +136,16 @@ class RunResult:
         ``key_mode = otp``: ``"i>j"`` -> what its key pool did (``starved_steps``, bits taken and added, blocks).
     key_pool_sizes : dict of str to list of int, optional
         ``key_mode = otp``: ``"i>j"`` -> the pool's size (bits) at each step, before its draw (``key_pools.csv``).
+    key_relay : dict, optional
+        ``key_relay = on``: the trusted DERs, the relayed steps and the paths
+        (:func:`~qsdc_ros.otp.relay.plan_summary`; :func:`~qsdc_ros.otp.relay.trusted_ders` reads it).
     """
 
     def __init__(self, scenario: Scenario, engine: str, controller: str, columns, telemetry,
                  wall_s: float = float("nan"), warnings: list | None = None, events: list | None = None,
                  engine_path: str | None = None, setup_s: float = float("nan"), alarms: list | None = None,
                  key_exchange: dict | None = None, silent_copies: dict | None = None,
-                 key_pools: dict | None = None, key_pool_sizes: dict | None = None):
+                 key_pools: dict | None = None, key_pool_sizes: dict | None = None, key_relay: dict | None = None):
         self.scenario, self.engine, self.controller = scenario, engine, controller
         self.columns, self.telemetry = Trajectory.from_columns(columns), Trajectory.from_columns(telemetry)
         self.wall_s, self.engine_path, self.setup_s = wall_s, engine_path, setup_s
@@ -151,6 +154,7 @@ class RunResult:
         self.key_exchange = key_exchange
         self.silent_copies = dict(silent_copies or {})
         self.key_pools, self.key_pool_sizes = dict(key_pools or {}), dict(key_pool_sizes or {})
+        self.key_relay = dict(key_relay or {})
         #: key_mode = otp, in process: (DER, (i, j)) -> the ledger of that DER's pool of link i>j (not written)
         self.key_ledgers: dict = {}
         self.metrics = metrics.compute(scenario, columns)
@@ -183,6 +187,7 @@ class RunResult:
             "alarms": self.alarms,
             **({"silent_copies": self.silent_copies} if self.silent_copies else {}),
             **({"key_pools": self.key_pools} if self.key_pools else {}),
+            **({"key_relay": self.key_relay} if self.key_relay else {}),
             "metrics": self.metrics,
         }
 

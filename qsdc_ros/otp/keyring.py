@@ -17,6 +17,7 @@ from ..schema.errors import ScenarioError
 from ..schema.graph import neighbours
 from .layout import CHECK_BITS, OtpLayout, check_threshold, copies_per_step
 from .pool import KeyPool, Refill, Take
+from .relay import RelayPlan, relay_plan
 from .stream import OtpStream
 from .supply import scenario_refills
 from .wegman_carter import WegmanCarterTags
@@ -44,16 +45,20 @@ class OtpLinkKeys:
         Control step (s).
     check_fraction : float
         f of every link (the controller asks for the same).
+    plan : RelayPlan, optional
+        With key relay (``key_relay = on``): the plan of the whole graph, whose streams these links share; the
+        pools are then the plan's, not built here.
     """
 
     origin = "the one-time-pad pools"
 
     def __init__(self, links: Iterable[tuple[int, int]], seed: int, initial_bits: int,
                  refills: Callable[[int, int], Iterator[Refill]], copies: int, dt: float,
-                 check_fraction: float = 0.0):
+                 check_fraction: float = 0.0, plan: RelayPlan | None = None):
         self.links = frozenset(links)
+        self.plan = plan
         self.seed, self.initial_bits, self.refills, self.copies, self.dt = seed, initial_bits, refills, copies, dt
-        self.layout = OtpLayout(check_fraction, copies)
+        self.layout = OtpLayout(check_fraction, copies) if plan is None else plan.layout
         self.refused: Mapping[tuple[int, int], str] = {}
         self.streams: dict[tuple[int, int], OtpStream] = {}
         self.tags = WegmanCarterTags(self)
@@ -70,6 +75,9 @@ class OtpLinkKeys:
         if link not in self.streams:
             if link not in self.links:
                 raise KeyError(f"link {source}>{destination} has no key pool: not a link of the graph")
+            if self.plan is not None:
+                self.streams[link] = self.plan.streams[link]
+                return self.streams[link]
             pool = KeyPool(source, destination, self.seed, self.initial_bits, self.refills(source, destination))
             self.streams[link] = OtpStream(pool, self.layout, self.dt)
         return self.streams[link]
@@ -108,10 +116,12 @@ def check_otp(scenario) -> None:
 
 def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:
     """The pools of DER ``der_id``'s links of ``scenario``, both directions (its outgoing and incoming links),
-    refilled by the links' BB84 blocks; ScenarioError for settings the mode cannot run with."""
+    refilled by the links' BB84 blocks (with ``key_relay = on``: the streams of the scenario's
+    :func:`~qsdc_ros.otp.relay.relay_plan`); ScenarioError for settings the mode cannot run with."""
     check_otp(scenario)
     s = scenario.settings
     links = [link for j in neighbours(scenario.communication_edges, der_id) for link in ((der_id, j), (j, der_id))]
     return OtpLinkKeys(links, s.seed, s.key_pool_bits,
                        lambda i, j: scenario_refills(s, i, j, scenario.link_lengths),
-                       copies_per_step(s.shots, s.copy_attempts), s.dt, s.check_fraction)
+                       copies_per_step(s.shots, s.copy_attempts), s.dt, s.check_fraction,
+                       relay_plan(scenario) if s.key_relay == "on" else None)

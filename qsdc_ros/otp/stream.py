@@ -41,6 +41,7 @@ class OtpStream:
             raise ValueError(f"link {pool.source}>{pool.destination}: the pre-shared pool holds fewer than "
                              f"{KEY_BITS} bits, the Wegman-Carter hash key")
         self.next_step = 0
+        self.keep_steps = KEEP_STEPS
         self._draws: dict[int, tuple[LinkDraw, int] | None] = {}
         self.sizes: list[int] = []  # pool size at each step, its blocks taken in, before its draw (bits)
         self.starved: list[int] = []  # the starved steps
@@ -56,22 +57,33 @@ class OtpStream:
                 return value
 
     def _draw_next(self) -> None:
-        step, layout = self.next_step, self.layout
+        step = self.next_step
         self.pool.advance(step * self.dt)
         self.sizes.append(self.pool.size)
-        entry = None
-        if self.pool.size >= layout.bits:
-            value = self.pool.take(layout.bits, step, "step")
-            check, theta_c, phase, pad = layout.fields(value)
-            if pad == PRIME:
-                pad = self._uniform(step, "pad")
-            if pad is not None:
-                draw = LinkDraw(check, theta_c, phase, 0.0) if check else LinkDraw(False, 0.0, 0.0, phase)
-                entry = (draw, pad)
+        self._settle(step, self._own_entry(step))
+
+    def _own_entry(self, step: int) -> tuple[LinkDraw, int] | None:
+        """Step ``step``'s draw and pad from this link's own pool, or None when it cannot pay them."""
+        if self.pool.size < self.layout.bits:
+            return None
+        return self.entry_of(self.pool.take(self.layout.bits, step, "step"), lambda: self._uniform(step, "pad"))
+
+    def entry_of(self, value: int, retake) -> tuple[LinkDraw, int] | None:
+        """(draw, pad) of a step's bits read as ``value``; ``retake()`` gives the pad again when it spells p
+        (None: no bits for it)."""
+        check, theta_c, phase, pad = self.layout.fields(value)
+        if pad == PRIME:
+            pad = retake()
+        if pad is None:
+            return None
+        return (LinkDraw(check, theta_c, phase, 0.0) if check else LinkDraw(False, 0.0, 0.0, phase)), pad
+
+    def _settle(self, step: int, entry: tuple[LinkDraw, int] | None) -> None:
+        """Keep step ``step``'s entry (None: starved) and move on to the next step."""
         if entry is None:
             self.starved.append(step)
         self._draws[step] = entry
-        self._draws.pop(step - KEEP_STEPS, None)
+        self._draws.pop(step - self.keep_steps, None)
         self.next_step = step + 1
 
     def _entry(self, step: int):
@@ -79,7 +91,7 @@ class OtpStream:
             self._draw_next()
         if step not in self._draws:
             raise KeyError(f"link {self.pool.source}>{self.pool.destination}: the keys of step {step} are gone "
-                           f"(kept {KEEP_STEPS} steps)")
+                           f"(kept {self.keep_steps} steps)")
         return self._draws[step]
 
     def draw(self, step: int) -> LinkDraw | None:
@@ -90,7 +102,7 @@ class OtpStream:
     def pad(self, step: int) -> int | None:
         """The tag pad of ``step`` in [0, p), or None (starved, or older than :data:`KEEP_STEPS`). Asking for a
         step ahead draws the pool up to it: whoever asks bounds how far (the DER node: its packets' lead)."""
-        if step < 0 or step <= self.next_step - KEEP_STEPS:
+        if step < 0 or step <= self.next_step - self.keep_steps:
             return None
         entry = self._entry(step)
         return None if entry is None else entry[1]

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 
 from ..schema.graph import neighbours
 from .keyring import OtpLinkKeys, otp_link_keys
+from .relay import plan_summary
 
 
 def pool_summaries(link_keys_by_der: Mapping[int, OtpLinkKeys]) -> dict[str, dict]:
@@ -41,13 +42,20 @@ def pool_sizes(link_keys_by_der: Mapping[int, OtpLinkKeys], steps: int) -> dict[
 def run_pools(link_keys_by_der: Mapping[int, OtpLinkKeys], steps: int) -> dict:
     """``key_pools`` and ``key_pool_sizes`` of a run of ``steps`` steps, every stream the DERs built drawn
     through the last step first (a DER that left early still moves through the steps it missed); {} without
-    pools."""
+    pools. With key relay also ``key_relay`` (:func:`~qsdc_ros.otp.relay.plan_summary`), and every link's
+    ``relayed_steps`` and ``relay_bits_spent`` in ``key_pools``."""
     for keys in link_keys_by_der.values():
         for stream in keys.streams.values():
             stream.draw(steps - 1)
     if not link_keys_by_der:
         return {}
-    return {"key_pools": pool_summaries(link_keys_by_der), "key_pool_sizes": pool_sizes(link_keys_by_der, steps)}
+    out = {"key_pools": pool_summaries(link_keys_by_der), "key_pool_sizes": pool_sizes(link_keys_by_der, steps)}
+    plan = next((keys.plan for keys in link_keys_by_der.values() if keys.plan is not None), None)
+    if plan is not None:
+        out["key_relay"], per_link = plan_summary(plan, steps)
+        for name, pool in out["key_pools"].items():
+            pool.update(per_link[name])
+    return out
 
 
 def scenario_pools(scenario, steps: int | None = None) -> dict:

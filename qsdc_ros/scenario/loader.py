@@ -242,7 +242,7 @@ class SettingWithoutEffect(UserWarning):
 
 
 #: the settings of key_mode=otp, and of the BB84 blocks that refill its pools
-OTP_SETTINGS = ("key_pool_bits", "key_blocks", "key_block_pulses", "key_pool_intercept")
+OTP_SETTINGS = ("key_pool_bits", "key_blocks", "key_block_pulses", "key_pool_intercept", "key_relay")
 
 
 def settings_without_effect(scenario: Scenario) -> list[str]:
@@ -271,7 +271,7 @@ def settings_without_effect(scenario: Scenario) -> list[str]:
     for name in OTP_SETTINGS:
         if stream:
             why[name] = "has no effect with key_mode=stream: it is a setting of key_mode=otp"
-        elif ideal and name != "key_pool_bits":
+        elif ideal and name not in ("key_pool_bits", "key_relay"):
             why[name] = f"has no effect with {link}: no BB84 block refills the key pools (they hold the pre-shared " \
                         f"bits only)"
     # (a file's fiber_km table is not named: it is the grid's data, which takes effect with a lossy profile)

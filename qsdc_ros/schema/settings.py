@@ -34,6 +34,8 @@ LINK_KEY_SOURCES = ("pre-shared", "bb84")
 KEY_MODES = ("stream", "otp")
 #: what refills a key pool: block-level decoy-state BB84 blocks, or the project's per-pulse BB84
 KEY_BLOCKS = ("block-level", "per-pulse")
+#: whether a link whose pool is short draws its step's bits relayed over other links' pools (trusted DERs)
+KEY_RELAY = ("off", "on")
 
 #: the longest run a scenario may ask for: round(t_end / dt) steps. The longest shipped run is 30 000 steps
 #: (``qsdc bench memory``: 300 s of the 1500-DER ring at dt = 10 ms); 10^7 steps of 10 ms are 28 simulated hours
@@ -370,6 +372,10 @@ class RunSettings(Settings):
     key_pool_intercept: float = field(default=0.0, metadata=about(
         "fraction", "key_mode=otp: share of each BB84 block's pulses an intercept-resend eavesdropper takes on "
                     "every link"))
+    key_relay: str = field(default="off", metadata=about(
+        "choice", "key_mode=otp: a link whose pool cannot pay a step draws its bits relayed over a path of links "
+                  "whose pools can (every hop pays them; the path's DERs are trusted: docs/keys.md)",
+        choices=KEY_RELAY))
     check_fraction: float = field(default=0.0, metadata=about(
         "fraction", "share of the steps per link sent as check pairs (qsdc-keyed only)"))
     channel_noise: float = field(default=0.0, metadata=about(
