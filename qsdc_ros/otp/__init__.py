@@ -13,7 +13,9 @@ BB84 in simulated time; nothing rests on a hash function (docs/keys.md).
   packet tags of a DER's links;
 - :mod:`.keyring`: :class:`OtpLinkKeys`, a DER's pools and streams, and :func:`otp_link_keys`, built from a
   scenario;
-- :mod:`.summary`: what the pools of a run did (``key_pools``, ``key_pool_sizes``);
+- :mod:`.relay`: key relay through trusted DERs (``key_relay = on``): :class:`RelayPlan`, every link's pool and
+  draws in step order with the relays, built once per process by :func:`relay_plan`; :func:`trusted_ders`;
+- :mod:`.summary`: what the pools of a run did (``key_pools``, ``key_pool_sizes``, ``key_relay``);
 - :mod:`.consumption`: what a link spends against what each hardware profile makes (``qsdc link
   --consumption``).
 
@@ -25,9 +27,11 @@ write :func:`run_pools` or :func:`scenario_pools`.
 from .keyring import OtpLinkKeys, otp_link_keys
 from .layout import OtpLayout, copies_per_step, grid_theta
 from .pool import KeyPool, Refill
+from .relay import RelayPlan, relay_plan, trusted_ders
 from .stream import OtpStream
 from .summary import run_pools, scenario_pools
 from .wegman_carter import WegmanCarterTags
 
-__all__ = ["KeyPool", "OtpLayout", "OtpLinkKeys", "OtpStream", "Refill", "WegmanCarterTags", "copies_per_step",
-           "grid_theta", "otp_link_keys", "run_pools", "scenario_pools"]
+__all__ = ["KeyPool", "OtpLayout", "OtpLinkKeys", "OtpStream", "Refill", "RelayPlan", "WegmanCarterTags",
+           "copies_per_step", "grid_theta", "otp_link_keys", "relay_plan", "run_pools", "scenario_pools",
+           "trusted_ders"]
