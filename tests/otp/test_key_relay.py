@@ -201,7 +201,12 @@ def test_the_path_is_the_least_of_the_shortest_over_links_that_can_pay():
     assert plan.streams[(1, 2)].starved == [3]
 
 
-def test_a_bad_key_relay_is_one_line():
+def test_a_bad_key_relay_is_one_line(capsys):
+    from qsdc_ros.cli import main
+
+    assert main(["run", "three-node", "--controller", "qsdc-keyed", "--set", "key_mode=otp",
+                 "--set", "key_relay=maybe"]) == 2
+    assert capsys.readouterr().err == "qsdc: error: --set: key 'key_relay': 'maybe' is not one of off, on\n"
     with pytest.raises(ScenarioError, match=r"^--set: key 'key_relay': 'maybe' is not one of off, on$"):
         load_scenario("three-node", {"key_relay": "maybe"})
     with pytest.warns(SettingWithoutEffect):
