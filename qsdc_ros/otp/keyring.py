@@ -19,6 +19,7 @@ from ..schema.graph import neighbours
 from ..schema.settings import AUTO
 from .layout import CHECK_BITS, OtpLayout, check_threshold, copies_per_step
 from .pool import KeyPool, Refill, Take
+from .relay import RelayPlan, relay_plan
 from .stream import OtpStream
 from .supply import scenario_refills
 from .wegman_carter import WegmanCarterTags
@@ -47,18 +48,23 @@ class OtpLinkKeys:
         Control step (s).
     check_fraction : float
         f of every link (the controller asks for the same).
+    plan : RelayPlan, optional
+        With key relay (``key_relay = on``): the plan of the whole graph, whose streams these links share; the
+        pools are then the plan's, not built here.
     """
 
     origin = "the one-time-pad pools"
 
     def __init__(self, links: Iterable[tuple[int, int]], seed: int, initial_bits: int,
                  refills: Callable[[int, int], Iterator[Refill]], copies: int | Callable[[int, int], int],
-                 dt: float, check_fraction: float = 0.0):
+                 dt: float, check_fraction: float = 0.0, plan: RelayPlan | None = None):
         self.links = frozenset(links)
+        self.plan = plan
         self.seed, self.initial_bits, self.refills, self.copies, self.dt = seed, initial_bits, refills, copies, dt
         self.check_fraction = check_fraction
         #: the layout of every link when ``copies`` is one number (None when it is per link: :meth:`layout_of`)
-        self.layout = OtpLayout(check_fraction, copies) if isinstance(copies, int) else None
+        self.layout = plan.layout if plan is not None else \
+            OtpLayout(check_fraction, copies) if isinstance(copies, int) else None
         if self.layout is None:
             OtpLayout(check_fraction, 2)  # refuses a check fraction the mode cannot draw, as one layout does
         self.refused: Mapping[tuple[int, int], str] = {}
@@ -84,6 +90,9 @@ class OtpLinkKeys:
         if link not in self.streams:
             if link not in self.links:
                 raise KeyError(f"link {source}>{destination} has no key pool: not a link of the graph")
+            if self.plan is not None:
+                self.streams[link] = self.plan.streams[link]
+                return self.streams[link]
             pool = KeyPool(source, destination, self.seed, self.initial_bits, self.refills(source, destination))
             self.streams[link] = OtpStream(pool, self.layout_of(source, destination), self.dt)
         return self.streams[link]
@@ -116,6 +125,11 @@ def check_otp(scenario) -> None:
                             "an intercept-resend eavesdropper on the key exchange is modelled on block-level blocks; "
                             "use key_blocks=block-level (qsdc keys SCENARIO --intercept-resend LINKS attacks the "
                             "project's BB84 exchange)")
+    if s.key_relay == "on" and s.copy_attempts == AUTO:
+        source, key = scenario.culprit("key_relay")
+        raise ScenarioError(source, key,
+                            "key_relay=on charges every hop one step size, and copy_attempts=auto gives the links "
+                            "steps of different sizes; give copy_attempts a number")
     if s.check_fraction and check_threshold(s.check_fraction) == 0:
         source, key = scenario.culprit("check_fraction")
         raise ScenarioError(source, key,
@@ -125,7 +139,8 @@ def check_otp(scenario) -> None:
 
 def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:
     """The pools of DER ``der_id``'s links of ``scenario``, both directions (its outgoing and incoming links),
-    refilled by the links' BB84 blocks; ScenarioError for settings the mode cannot run with."""
+    refilled by the links' BB84 blocks (with ``key_relay = on``: the streams of the scenario's
+    :func:`~qsdc_ros.otp.relay.relay_plan`); ScenarioError for settings the mode cannot run with."""
     check_otp(scenario)
     s = scenario.settings
     links = [link for j in neighbours(scenario.communication_edges, der_id) for link in ((der_id, j), (j, der_id))]
@@ -137,4 +152,4 @@ def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:
     # a number of attempts is every link's: one layout, as before auto
     copies = per_link if s.copy_attempts == AUTO else copies_per_step(s.shots, s.copy_attempts)
     return OtpLinkKeys(links, s.seed, s.key_pool_bits, lambda i, j: scenario_refills(s, i, j, lengths),
-                       copies, s.dt, s.check_fraction)
+                       copies, s.dt, s.check_fraction, relay_plan(scenario) if s.key_relay == "on" else None)

@@ -8,10 +8,10 @@ pool holds, then adds its final key; its net gain is the difference
 (:attr:`Refill.net_bits`). An aborted block adds nothing (it still pays the tags of
 the messages it exchanged before it stopped), and a block whose tags the pool cannot
 pay cannot be authenticated and is aborted; the reasons are kept in
-:attr:`KeyPool.refills`. The steps take the pool's oldest bits (its head), the tags
-its newest (its tail): every bit is still used once and both ends agree on which,
-and the steps meet the bits they would meet without the tags until the head reaches
-what the tail took. What supplies the refills (the
+:attr:`KeyPool.refills`. The steps and the tags both take the pool's oldest bits, in the
+order they come: every bit is used once, both ends agree on which, and a block's
+bits are spent (its ε part of the run's certificate) only once the pool has used
+up the blocks before it. What supplies the refills (the
 block-level simulation of the link's decoy-state BB84, or its per-pulse
 exchanges) is :mod:`.supply`; the pool only takes them in time order.
 
@@ -175,8 +175,7 @@ class KeyPool:
         if initial_bits < 0:
             raise ValueError(f"initial_bits must be >= 0, got {initial_bits}")
         self.source, self.destination, self.seed = source, destination, seed
-        self._segments: deque[list] = deque()  # [BlockBits, next offset, end]: the steps take from the head
-        # (the oldest bits), the tags of a block's messages from the tail (the newest)
+        self._segments: deque[list] = deque()  # [BlockBits, next offset, end]: steps and tags take the oldest
         self.size = 0
         self.added = 0  # the pre-shared bits plus every block's net bits: size = added - taken
         self._append(0, initial_bits)
@@ -209,7 +208,7 @@ class KeyPool:
                                         f"need {refill.auth_bits} bits, the pool holds {self.size}: its messages "
                                         "cannot be authenticated")
             elif refill.auth_bits:
-                self._take_tail(refill.auth_bits, step, f"tags of block {refill.block}")
+                self._spend(refill.auth_bits, step, f"tags of block {refill.block}")
                 self.auth_tags += refill.auth_tags
                 self.auth_bits += refill.auth_bits
                 self.auth_forgery += refill.auth_forgery
@@ -222,19 +221,20 @@ class KeyPool:
                 self._append(refill.block, refill.bits, refill.key)
             self._next = next(self._refills, None)
 
-    def _take_tail(self, bits: int, step: int, purpose: str) -> None:
-        """Spend the newest ``bits`` bits (the caller checked the pool holds them), written in the ledger. Their
-        values are not drawn: the block's messages are not simulated, only what their tags take."""
+    def _spend(self, bits: int, step: int, purpose: str) -> None:
+        """Spend the oldest ``bits`` bits (the caller checked the pool holds them), as a step's take does, written in
+        the ledger. Their values are not drawn: the block's messages are not simulated, only what their tags
+        take."""
         need = bits
         while need:
-            segment = self._segments[-1]
+            segment = self._segments[0]
             source, offset, end = segment
             n = min(need, end - offset)
-            segment[2] = end - n
-            self.ledger.append(Take(step, purpose, source.block, end - n, n))
+            self.ledger.append(Take(step, purpose, source.block, offset, n))
+            segment[1] = offset + n
             need -= n
-            if segment[2] == offset:
-                self._segments.pop()
+            if segment[1] == end:
+                self._segments.popleft()
         self.size -= bits
 
     @property

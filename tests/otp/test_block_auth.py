@@ -9,7 +9,7 @@ import pytest
 
 from qsdc_ros.link.block import block_rng, simulate_block
 from qsdc_ros.link.profiles import load_profile
-from qsdc_ros.otp.pool import KeyPool, Refill
+from qsdc_ros.otp.pool import KeyPool
 from qsdc_ros.otp.summary import pool_summaries
 from qsdc_ros.otp.supply import block_refills
 
@@ -55,7 +55,7 @@ def test_a_blocks_net_key_is_its_gross_less_its_tags():
         assert 1e-13 < b.auth_forgery < 1e-10
 
 
-def test_the_pool_adds_the_blocks_net_bits_and_pays_the_tags_from_its_newest_bits():
+def test_the_pool_adds_the_blocks_net_bits_and_pays_the_tags_from_its_oldest_bits():
     _, blocks = first_blocks()
     initial = 5000
     pool = KeyPool(1, 2, 1, initial, iter(blocks))
@@ -65,10 +65,8 @@ def test_the_pool_adds_the_blocks_net_bits_and_pays_the_tags_from_its_newest_bit
     assert pool.auth_forgery == pytest.approx(sum(b.auth_forgery for b in blocks))
     tags = [t for t in pool.ledger if t.purpose.startswith("tags of block")]
     assert sum(t.bits for t in tags) == pool.auth_bits and all(t.step == 7 for t in tags)
-    # block 1's tags are the last bits of the pre-shared pool, block b's the last of block b - 1
-    assert [(t.block, t.offset, t.bits) for t in tags] == \
-        [(0, initial - 549, 549)] + [(b.block, b.bits - 549, 549) for b in blocks[:-1]]
-
+    # the three blocks' tags are the pre-shared pool's first bits, one block's after the other
+    assert [(t.block, t.offset, t.bits) for t in tags] == [(0, 549 * k, 549) for k in range(3)]
 
 
 def test_the_pool_summary_gives_the_tags_and_the_net_bits_added():
@@ -84,19 +82,21 @@ def test_the_pool_summary_gives_the_tags_and_the_net_bits_added():
     assert p["bits_taken"] == 61 + 131 * 63 and p["bits_left"] == p["bits_added"] - p["bits_taken"]
 
 
-def test_the_steps_meet_the_bits_they_met_before_tags_were_charged():
+def test_steps_and_tags_take_the_pool_as_one_fifo_so_a_block_is_spent_only_after_those_before_it():
     _, blocks = first_blocks()
-    plain = [Refill(b.block, b.time_s, b.bits, b.reason, b.qber) for b in blocks]
-    pools = [KeyPool(1, 2, 1, 20_000, iter(r)) for r in (blocks, plain)]
-    values = [[], []]
-    for step in range(300):
-        for pool, out in zip(pools, values, strict=True):
-            pool.advance(step * 0.01, step)
-            out.append(pool.take(63, step, "step"))
-    # 300 steps of 63 bits stay within the pre-shared bits the first block's tags left
-    assert 300 * 63 < 20_000 - 549 and values[0] == values[1]
-    steps = [[t for t in p.ledger if t.purpose == "step"] for p in pools]
-    assert steps[0] == steps[1]
+    pool = KeyPool(1, 2, 1, 20_000, iter(blocks))
+    for step in range(250):
+        pool.advance(step * 0.01, step)
+        pool.take(63, step, "step")
+    # every take begins where the one before it ended, block after block: no bit twice, none skipped
+    position = (0, 0)
+    for take in pool.ledger:
+        if take.offset == 0 and take.block > position[0]:
+            position = (take.block, 0)
+        assert (take.block, take.offset) == position, (take, position)
+        position = (take.block, take.offset + take.bits)
+    # 250 steps of 63 bits and three blocks' tags stay within the pre-shared bits: no BB84 block is spent yet
+    assert 250 * 63 + 3 * 549 < 20_000 and {t.block for t in pool.ledger} == {0}
 
 
 def test_a_pool_too_small_for_the_first_blocks_tags_aborts_it_and_stays_dry():
