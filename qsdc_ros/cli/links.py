@@ -8,7 +8,10 @@ import json
 import textwrap
 from pathlib import Path
 
+from ..control.registry import controller_kind
 from ..engine.link_reach import FINAL_DEVIATION, reach_study
+from ..engine.secure_reach import MAX_KM, secure_reach_study
+from ..engine.steady_state import EPSILON_PER_HOUR, SUPPLIES
 from ..link.attempts import MISS_TARGET
 from ..link.profiles import load_profiles
 from ..link.report import DISTANCES_KM, link_report
@@ -91,6 +94,10 @@ def cmd_link(args) -> int:
             print(f"{name:<11} {profile.title}\n{'':<11} {profile.reference}")
         return 0
     profiles, epsilon = _profiles(args.profiles), _epsilon(args.set)
+    if args.secure and not args.reach:
+        raise UsageError("--secure: give the scenario with --reach SCENARIO", "qsdc link")
+    if args.reach and args.secure:
+        return _secure_reach(args, profiles, epsilon)
     if args.reach:
         return _reach(args, profiles)
     if args.consumption:
@@ -124,14 +131,53 @@ def _consumption(args, profiles, epsilon) -> int:
     return 0
 
 
-def _reach(args, profiles) -> int:
+def _reach_scenario(args, controller: str):
+    """The scenario of ``--reach``; UsageError when it is no microgrid or does not run ``controller``."""
     scenario = load_scenario(args.reach)
     if scenario.model not in FINAL_DEVIATION:
         raise UsageError(f"--reach: {args.reach} is a {scenario.kind} scenario; the study checks a microgrid's "
                          f"criteria: give an AC or DC scenario, e.g. ac-step-load", "qsdc link")
-    if args.controller not in scenario.controllers:
-        raise UsageError(f"--controller: {args.reach} runs {', '.join(scenario.controllers)}, not {args.controller!r}",
+    if controller not in scenario.controllers:
+        raise UsageError(f"--controller: {args.reach} runs {', '.join(scenario.controllers)}, not {controller!r}",
                          "qsdc link")
+    return scenario
+
+
+def _secure_reach(args, profiles, epsilon) -> int:
+    """``--reach SCENARIO --secure``: the secure reach per profile (:mod:`qsdc_ros.engine.secure_reach`)."""
+    controller = args.controller or "qsdc-keyed"
+    scenario = _reach_scenario(args, controller)
+    if not controller_kind(controller).keyed:
+        raise UsageError(f"--secure: {controller} keys no link; the secure reach runs a keyed controller "
+                         "(qsdc-keyed) with key_mode=otp", "qsdc link")
+    if args.attempts_list or args.attempts != 1:
+        raise UsageError("--secure: the runs take copy_attempts=auto (--miss-target sets its target); drop "
+                         "--attempts and --attempts-list", "qsdc link")
+    if "eps_sec" in epsilon:
+        raise UsageError("--secure chooses eps_sec per length from 1e-9 down to 1e-15 (the largest that meets "
+                         "--epsilon-per-hour); give eps_cor only", "qsdc link")
+    if scenario.link_lengths:
+        raise UsageError(f"--secure: {args.reach} gives its links their own lengths (its fiber_km table); the "
+                         "secure reach puts one length on every link", "qsdc link")
+    overrides = {"shots": str(args.shots), "copy_miss_target": repr(args.miss_target),
+                 **{k: repr(v) for k, v in epsilon.items()}}
+    progress = None if args.quiet else (lambda what: print(f"link --reach {args.reach} --secure: {what}",
+                                                           flush=True))
+    study = secure_reach_study(args.reach, controller, profiles or ["ghz-ingaas", "snspd-ull"],
+                               args.epsilon_per_hour, args.supply, overrides, args.max_km, progress=progress)
+    print(study.markdown())
+    out = Path(args.out)
+    paths = [*study.write(out), study.plot(out)]
+    print("wrote " + "  ".join(str(p) for p in paths))
+    if args.json:
+        Path(args.json).write_text(json.dumps(study.as_dict(), indent=2) + "\n")
+        print(f"wrote {args.json}")
+    return 0
+
+
+def _reach(args, profiles) -> int:
+    args.controller = args.controller or "qsdc"
+    _reach_scenario(args, args.controller)
 
     distances = args.distances or [0.0, 10.0, 25.0, 50.0, 100.0]
     shots = [args.shots]
@@ -166,7 +212,7 @@ def _link_arguments(p) -> None:
                 "  qsdc link --attempts auto --profiles snspd-ull\n"
                 "  qsdc link --list\n  qsdc link --reach ac-step-load --profiles snspd-ull --distances 0,10 "
                 "--out runs/reach\n  qsdc link --reach ac-step-load --profiles snspd-ull --distances 100 "
-                "--attempts auto")
+                "--attempts auto\n  qsdc link --reach ac-step-load --profiles ghz-ingaas,snspd-ull --secure")
     p.add_argument("--list", action="store_true", help="list the profiles with their sources, and stop")
     p.add_argument("--profiles", metavar="NAMES", help="comma-separated profiles (default: all but ideal)")
     p.add_argument("--distances", type=numbers(low=0, high=MAX_FIBER_KM), metavar="KM",
@@ -191,7 +237,20 @@ def _link_arguments(p) -> None:
     p.add_argument("--check-fraction", type=real(above=0), default=0.1,
                    help="--consumption: the check fraction of the column with check pairs (default 0.1)")
     p.add_argument("--reach", metavar="SCENARIO", help="run this microgrid scenario over the links instead")
-    p.add_argument("--controller", default="qsdc", help="--reach: the controller (default qsdc)")
+    p.add_argument("--controller", help="--reach: the controller (default qsdc; with --secure qsdc-keyed)")
+    p.add_argument("--secure", action="store_true",
+                   help="--reach: per profile the secure reach, by bisection: the longest fiber on every link at "
+                        "which the run (key_mode=otp, copy_attempts=auto) meets the criteria, every link's net key "
+                        "rate covers its spending, and epsilon per hour is at most --epsilon-per-hour "
+                        "(docs/links.md, 'Secure reach')")
+    p.add_argument("--epsilon-per-hour", type=real(above=0, below=1), default=EPSILON_PER_HOUR, metavar="EPS",
+                   help=f"--secure: epsilon per hour of steady state over every link, at most (default "
+                        f"{EPSILON_PER_HOUR:g}); eps_sec is chosen per length from 1e-9 down to 1e-15")
+    p.add_argument("--supply", choices=SUPPLIES, default=SUPPLIES[0],
+                   help="--secure: continuous (every link makes block after block, as a run's pools do; every "
+                        "block's message tags count) or on-demand (a link makes only the blocks it spends)")
+    p.add_argument("--max-km", type=real(above=0, high=MAX_FIBER_KM), default=MAX_KM, metavar="KM",
+                   help=f"--secure: the longest fiber searched (km, default {MAX_KM:g})")
     p.add_argument("--attempts-list", type=_attempts_list, metavar="COUNTS",
                    help="--reach: several attempt counts, e.g. 1,1000,auto")
     p.add_argument("--out", default="runs/reach", metavar="DIR", help="--reach: output folder (default runs/reach)")
