@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -31,7 +32,7 @@ from pathlib import Path
 from ..link.profiles import load_profile
 from ..otp.layout import OtpLayout, copies_per_step
 from ..otp.wegman_carter import KEY_BITS
-from ..scenario.loader import load_scenario
+from ..scenario.loader import AttemptsCapped, load_scenario
 from ..schema.settings import AUTO, RunSettings
 from .link_reach import FINAL_DEVIATION, SHARING_SPREAD, ReachRow, reach_row
 from .steady_state import EPSILON_PER_HOUR, LinkUse, SecurePoint, choose_epsilon
@@ -407,7 +408,9 @@ def secure_reach_study(scenario_name: str = "ac-step-load", controller: str = "q
         if progress is not None:
             progress(f"{profile} at {km:.1f} km")
         settings = {**(overrides or {}), **run_settings(use, steps, eps_sec, use.eps_cor)}
-        return reach_row(scenario_name, controller, profile, km, scenario.settings.shots, AUTO, settings)
+        with warnings.catch_warnings():  # auto's cap is reached far out, on every link: the rows show it
+            warnings.simplefilter("ignore", AttemptsCapped)
+            return reach_row(scenario_name, controller, profile, km, scenario.settings.shots, AUTO, settings)
 
     rows = [profile_reach(p, use, run or default_run, target, max_km) for p in profiles]
     shown = max([1.0] + [x for r in rows for x in (r.km, r.sustainable_km, r.epsilon_from_km) if x is not None])
