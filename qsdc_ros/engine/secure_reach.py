@@ -283,7 +283,7 @@ class SecureReachStudy:
     rows : list of SecureReach
     curves : dict of str to list of dict
         Per profile, the analytic constraints on the plot's grid: ``km``, ``load`` (spending / net key rate),
-        ``eps_ratio`` (ε per hour / target), ``eps_sec``.
+        ``eps_ratio`` (ε per hour / target; NaN where the links make no key), ``eps_sec``.
     goal : float
         The criteria's final-deviation goal (Hz or a fraction of the nominal voltage).
     """
@@ -353,6 +353,7 @@ class SecureReachStudy:
             ax.plot([x.fiber_km for x in runs], [min(criteria_margin(x, self.goal), 1e4) for x in runs], "o",
                     color="C2", label="criteria: worst metric / goal (runs)")
             ax.axhline(1.0, color="k", ls=":")
+            ax.set_xlim(0.0, km[-1])
             if r.km is not None:
                 ax.axvline(r.km, color="C3", ls="--", label=f"secure reach {r.km:.1f} km")
             ax.set_yscale("log")
@@ -377,7 +378,8 @@ def _curve(name: str, use: LinkUse, target: float, high_km: float, points: int =
     out = []
     for k in range(points):
         p = choose_epsilon(profile, high_km * k / (points - 1), use, target)
-        out.append({"km": p.km, "load": p.link.load, "eps_ratio": p.eps_per_hour / target, "eps_sec": p.eps_sec})
+        ratio = p.eps_per_hour / target if p.link.key_bps > 0 else math.nan  # no key: the run starves, no ε
+        out.append({"km": p.km, "load": p.link.load, "eps_ratio": ratio, "eps_sec": p.eps_sec})
     return out
 
 
@@ -413,7 +415,8 @@ def secure_reach_study(scenario_name: str = "ac-step-load", controller: str = "q
             return reach_row(scenario_name, controller, profile, km, scenario.settings.shots, AUTO, settings)
 
     rows = [profile_reach(p, use, run or default_run, target, max_km) for p in profiles]
-    shown = max([1.0] + [x for r in rows for x in (r.km, r.sustainable_km, r.epsilon_from_km) if x is not None])
-    curves = {p: _curve(p, use, target, min(max_km, 1.5 * shown)) for p in profiles}
+    shown = max([1.0] + [x for r in rows for x in (r.km, r.sustainable_km, r.epsilon_km, r.criteria_km)
+                         if x is not None])
+    curves = {p: _curve(p, use, target, min(max_km, 1.2 * shown)) for p in profiles}
     return SecureReachStudy(scenario_name, controller, target, supply, rows, curves,
                             FINAL_DEVIATION[scenario.model][1])

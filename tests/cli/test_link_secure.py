@@ -29,13 +29,13 @@ def test_errors_exit_2_with_one_line(argv, words, capsys):
 
 @pytest.mark.parametrize("option, value, words", [
     ("--epsilon-per-hour", "1", "argument --epsilon-per-hour: expected a number > 0 and < 1, got '1'"),
-    ("--max-km", "0", "argument --max-km: expected a number > 0"),
+    ("--max-km", "0", "argument --max-km: expected a number <= 10000 and > 0, got '0'"),
     ("--supply", "lazy", "argument --supply: invalid choice: 'lazy'"),
 ])
 def test_bad_numbers_are_one_line(option, value, words, capsys):
-    with pytest.raises(SystemExit) as stop:
-        main(["link", "--reach", "ac-step-load", "--secure", option, value])
-    assert stop.value.code == 2 and words in capsys.readouterr().err
+    assert main(["link", "--reach", "ac-step-load", "--secure", option, value]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("qsdc link: error: ") and words in err and len(err.strip().splitlines()) == 1
 
 
 def test_the_command_prints_the_table_and_writes_json_and_plot(tmp_path, monkeypatch, capsys):
