@@ -28,6 +28,7 @@ import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 from ..link.profiles import load_profile
 from ..otp.layout import OtpLayout, copies_per_step
@@ -233,6 +234,8 @@ def profile_reach(name: str, use: LinkUse, run: Runner, target: float = EPSILON_
     c = _Profile(name, use, target, run)
     sustainable = last_true_scan(c.sustainable, 0.0, max_km, step_km, TOL_KM)
     analytic = last_true_scan(c.analytic, 0.0, max_km, step_km, TOL_KM)
+    reach: float | None
+    eps_high: float | None
     if analytic is not None and c.met(analytic):
         criteria, reach = last_true(c.met, analytic, max_km, RUN_TOL_KM, RUN_TOL_REL), analytic
     else:
@@ -251,11 +254,12 @@ def profile_reach(name: str, use: LinkUse, run: Runner, target: float = EPSILON_
         binding = CRITERIA if criteria is None else SUSTAINABLE if sustainable is None else EPSILON
         at = min(x for x in (sustainable, criteria) if x is not None) if binding == EPSILON else 0.0
     p = c.point(at)
-    row = {"profile": name, "km": reach, "evaluated_km": at, "attempts": [p.link.attempts, p.link.attempts],
-           "eps_sec": p.eps_sec, "key_bps": p.link.key_bps, "spend_bps": p.link.spend_bps,
-           "eps_per_hour": p.eps_per_hour, "eps_terms": p.terms(), "binding": binding, "criteria_km": criteria,
-           "sustainable_km": sustainable, "epsilon_km": eps_high, "epsilon_from_km": eps_low, "searched_km": max_km,
-           "runs": [c.rows[k] for k in sorted(c.rows)]}
+    row: dict[str, Any] = {
+        "profile": name, "km": reach, "evaluated_km": at, "attempts": [p.link.attempts, p.link.attempts],
+        "eps_sec": p.eps_sec, "key_bps": p.link.key_bps, "spend_bps": p.link.spend_bps,
+        "eps_per_hour": p.eps_per_hour, "eps_terms": p.terms(), "binding": binding, "criteria_km": criteria,
+        "sustainable_km": sustainable, "epsilon_km": eps_high, "epsilon_from_km": eps_low, "searched_km": max_km,
+        "runs": [c.rows[k] for k in sorted(c.rows)]}
     return SecureReach(**row, note=_note(row, target, max_km))
 
 
@@ -404,15 +408,16 @@ def secure_reach_study(scenario_name: str = "ac-step-load", controller: str = "q
     if scenario.model not in FINAL_DEVIATION:
         raise ValueError(f"{scenario_name} is not a microgrid scenario (kind {scenario.kind}): no grid criteria")
     use = LinkUse.of(scenario, supply)
-    steps = round(scenario.settings.t_end / scenario.settings.dt) + 1
+    settings = scenario.run_settings
+    steps, shots = round(settings.t_end / settings.dt) + 1, settings.shots
 
     def default_run(profile: str, km: float, eps_sec: float) -> ReachRow:
         if progress is not None:
             progress(f"{profile} at {km:.1f} km")
-        settings = {**(overrides or {}), **run_settings(use, steps, eps_sec, use.eps_cor)}
+        chosen = {**(overrides or {}), **run_settings(use, steps, eps_sec, use.eps_cor)}
         with warnings.catch_warnings():  # auto's cap is reached far out, on every link: the rows show it
             warnings.simplefilter("ignore", AttemptsCapped)
-            return reach_row(scenario_name, controller, profile, km, scenario.settings.shots, AUTO, settings)
+            return reach_row(scenario_name, controller, profile, km, shots, AUTO, chosen)
 
     rows = [profile_reach(p, use, run or default_run, target, max_km) for p in profiles]
     shown = max([1.0] + [x for r in rows for x in (r.km, r.sustainable_km, r.epsilon_km, r.criteria_km)
