@@ -18,6 +18,8 @@ from qsdc_ros.engine.link_reach import ReachRow
     (["link", "--reach", "ac-step-load", "--secure", "--attempts-list", "1,auto"], "drop --attempts"),
     (["link", "--reach", "ac-step-load", "--secure", "--set", "eps_sec=1e-12"], "give eps_cor only"),
     (["link", "--reach", "three-node-phase", "--secure"], "unknown scenario"),
+    (["link", "--reach", "three-node", "--secure"], "a phase scenario"),
+    (["link", "--reach", "cigre-mv", "--secure"], "gives its links their own lengths (its fiber_km table)"),
     (["link", "--reach", "ac-step-load", "--secure", "--profiles", "nope"], "--profiles: unknown profile 'nope'"),
 ])
 def test_errors_exit_2_with_one_line(argv, words, capsys):
