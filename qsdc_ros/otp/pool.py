@@ -37,6 +37,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .wegman_carter import MESSAGE_KEY_BITS, is_long
+
 log = logging.getLogger(__name__)
 
 #: tag of the pool's bit streams
@@ -186,6 +188,7 @@ class KeyPool:
         self.taken = 0  # by the steps (take); the tags are counted apart
         self.auth_tags = self.auth_bits = 0
         self.auth_forgery = 0.0
+        self.message_key_bits = 0  # the GF(2^127 - 1) hash key of long messages' tags, taken with the first
 
     def _append(self, block: int, bits: int, key: bytes | None = None) -> None:
         if bits > 0:
@@ -202,12 +205,17 @@ class KeyPool:
         aborted with that reason, paying nothing and adding nothing."""
         while self._next is not None and self._next.time_s <= t:
             refill = self._next
-            if refill.auth_bits > self.size:
+            cost = self._auth_cost(refill)
+            if cost > self.size:
                 refill = replace(refill, bits=0, key=None, auth_tags=0, auth_bits=0, auth_forgery=0.0,
                                  reason=f"block {refill.block} aborted: its {refill.auth_tags} Wegman-Carter tags "
-                                        f"need {refill.auth_bits} bits, the pool holds {self.size}: its messages "
+                                        f"need {cost} bits, the pool holds {self.size}: its messages "
                                         "cannot be authenticated")
             elif refill.auth_bits:
+                if cost > refill.auth_bits:  # the first long message's tag: its field's hash key first
+                    self._spend(MESSAGE_KEY_BITS, step, "message hash key")
+                    self.message_key_bits = MESSAGE_KEY_BITS
+                    self.added -= MESSAGE_KEY_BITS
                 self._spend(refill.auth_bits, step, f"tags of block {refill.block}")
                 self.auth_tags += refill.auth_tags
                 self.auth_bits += refill.auth_bits
@@ -237,11 +245,20 @@ class KeyPool:
                 self._segments.popleft()
         self.size -= bits
 
+    def _auth_cost(self, refill: Refill) -> int:
+        """What authenticating ``refill``'s messages takes from the pool (bits): its tags' pads, and with the
+        first long message's tag (over GF(2^127 - 1)) that field's hash key."""
+        if not refill.auth_bits:
+            return 0
+        key = not self.message_key_bits and any(is_long(n) for n in refill.messages)
+        return refill.auth_bits + (MESSAGE_KEY_BITS if key else 0)
+
     @property
     def reserve(self) -> int:
-        """Bits the steps leave in the pool (bits): what the tags of the next block's messages take. Without it a
-        pool the steps drained could never pay a block's tags again, and its link would stay dry for good."""
-        return 0 if self._next is None else self._next.auth_bits
+        """Bits the steps leave in the pool (bits): what the tags of the next block's messages take (with the
+        first, their hash key). Without it a pool the steps drained could never pay a block's tags again, and its
+        link would stay dry for good."""
+        return 0 if self._next is None else self._auth_cost(self._next)
 
     @property
     def available(self) -> int:

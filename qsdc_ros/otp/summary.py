@@ -37,6 +37,7 @@ def pool_summaries(link_keys_by_der: Mapping[int, OtpLinkKeys]) -> dict[str, dic
                                "bits_per_step": stream.layout.bits, "bits_taken": pool.taken,
                                "bits_added": pool.added, "pre_shared_bits": keys.initial_bits,
                                "auth_tags": pool.auth_tags, "auth_bits": pool.auth_bits,
+                               "message_key_bits": pool.message_key_bits,
                                "auth_forgery": pool.auth_forgery,
                                "blocks": len(pool.refills), "blocks_spent": blocks_spent(pool.bits_by_block),
                                "blocks_aborted": len(pool.aborted),

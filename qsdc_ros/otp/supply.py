@@ -44,7 +44,7 @@ from ..link.profiles import LinkProfile
 from ..link.scenario_links import link_model, link_profile
 from ..schema.settings import RunSettings
 from .pool import Refill
-from .wegman_carter import KEY_BITS, forgery_bound
+from .wegman_carter import message_forgery_bound, message_tag_bits
 
 #: tag of the per-pulse blocks' seeds
 PERPULSE_BLOCKS = 0x9B10
@@ -52,10 +52,11 @@ PERPULSE_BLOCKS = 0x9B10
 
 def tag_cost(message_bytes) -> tuple[int, int, float]:
     """(tags, pool bits, the sum of their forgery bounds) of authenticating messages of ``message_bytes`` bytes
-    each: one Wegman-Carter tag a message, a fresh :data:`~.wegman_carter.KEY_BITS`-bit pad per tag (the hash key
-    is the link's, reused), forgery bound :func:`~.wegman_carter.forgery_bound` of each length."""
+    each: one Wegman-Carter tag a message, a fresh pad per tag of its field's bits (61, or 127 for a message
+    longer than :data:`~.wegman_carter.SHORT_MESSAGE_BYTES`: :func:`~.wegman_carter.message_tag_bits`; the hash
+    keys are the link's, reused), forgery bound :func:`~.wegman_carter.message_forgery_bound` of each length."""
     lengths = tuple(message_bytes)
-    return len(lengths), KEY_BITS * len(lengths), sum(forgery_bound(n) for n in lengths)
+    return len(lengths), sum(message_tag_bits(n) for n in lengths), sum(message_forgery_bound(n) for n in lengths)
 
 
 def charged(refill: Refill, message_bytes) -> Refill:

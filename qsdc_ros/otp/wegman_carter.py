@@ -17,6 +17,13 @@ tags (each padded anew), a forgery succeeds with probability at most (l + 1)/p
 The hash key may be reused; the pad may not. The pad is drawn from 61 key bits,
 and drawn again when they spell p itself (probability 2^-61), so that it is uniform.
 
+The BB84 blocks' own post-processing messages (:mod:`qsdc_ros.link.block_messages`) are tagged the same way; those
+longer than :data:`SHORT_MESSAGE_BYTES` over GF(2^127 - 1) in 15-byte words (:data:`MESSAGE_PRIME`): a block's
+detections message runs to hundreds of MB on a slow link (a ghz-ingaas block: 207 MB), and over GF(2^61 - 1) its
+3e7 words would allow a forgery with probability 1.3e-11 a block, more than the block's own eps_sec; over the
+wider field it is ~1e-31. Their hash key (127 bits) is the link's, taken with the first such tag; each tag takes a
+fresh pad of its field's bits.
+
 :class:`WegmanCarterTags` tags and checks the packets of a DER's links with the hash
 key and the step pads of their streams (:mod:`.stream`), and counts the tags it checked.
 """
@@ -33,6 +40,13 @@ KEY_BITS = 61
 #: bytes of a tag on the wire
 TAG_BYTES = 8
 _WORD = 7
+#: the field of the BB84 messages' tags: the Mersenne prime 2^127 - 1
+MESSAGE_PRIME = (1 << 127) - 1
+#: key bits per hash key and per pad of a BB84 message's tag
+MESSAGE_KEY_BITS = 127
+_MESSAGE_WORD = 15
+#: the longest BB84 message tagged over GF(2^61 - 1) (bytes): 1024 words, a forgery bound <= 4.5e-16
+SHORT_MESSAGE_BYTES = 1024 * _WORD
 
 
 def poly_hash(key: int, data: bytes) -> int:
@@ -55,6 +69,25 @@ def tag(key: int, pad: int, data: bytes) -> bytes:
 def forgery_bound(data_bytes: int) -> float:
     """The probability (dimensionless) that a forged message of ``data_bytes`` bytes passes: (l + 1)/p."""
     return (-(-data_bytes // _WORD) + 1) / PRIME
+
+
+def is_long(data_bytes: int) -> bool:
+    """True for a BB84 message of ``data_bytes`` bytes tagged over GF(2^127 - 1) (longer than
+    :data:`SHORT_MESSAGE_BYTES`)."""
+    return data_bytes > SHORT_MESSAGE_BYTES
+
+
+def message_tag_bits(data_bytes: int) -> int:
+    """The pad bits of a BB84 message's tag (bits): :data:`KEY_BITS`, or :data:`MESSAGE_KEY_BITS` for a long one."""
+    return MESSAGE_KEY_BITS if is_long(data_bytes) else KEY_BITS
+
+
+def message_forgery_bound(data_bytes: int) -> float:
+    """The forgery bound of a BB84 message's tag (dimensionless): :func:`forgery_bound`, or for a long message
+    (l + 1)/p over GF(2^127 - 1), l its 15-byte words."""
+    if not is_long(data_bytes):
+        return forgery_bound(data_bytes)
+    return (-(-data_bytes // _MESSAGE_WORD) + 1) / MESSAGE_PRIME
 
 
 class WegmanCarterTags:

@@ -21,8 +21,9 @@ from qsdc_ros.scenario import load_scenario
 KEYED = "qsdc-keyed"
 STEP_BITS = OtpLayout(0.0, copies_per_step(0)).bits
 #: three-node for 1 s, snspd-ull at 10 km, a pre-shared pool of 20 steps: the first BB84 block (0.098 s) is spent
-REFILLED = {"t_end": "1", "key_mode": "otp", "link": "snspd-ull", "fiber_km": "10",
-            "key_pool_bits": str(61 + 20 * STEP_BITS)}
+#: (and what the pool keeps back for the first block's nine message tags and the wide field's hash key)
+PRE_SHARED = 61 + 20 * STEP_BITS + 6 * 127 + 3 * 61 + 127
+REFILLED = {"t_end": "1", "key_mode": "otp", "link": "snspd-ull", "fiber_km": "10", "key_pool_bits": str(PRE_SHARED)}
 #: the bytes a channel packet's tag covers, counted from its layout: "channel", step, stamp and link ids, then per
 #: twin its dimension and two lengths and the 4 + 4 doubles of a 2x2 density matrix
 PACKET_BYTES = len(b"channel") + struct.calcsize("<QiIHH") + 2 * (struct.calcsize("<III") + 8 * 8)
@@ -32,6 +33,19 @@ P = 2 ** 61 - 1
 def forgery(data_bytes: int) -> float:
     """A tag's forgery bound over ``data_bytes`` bytes: (ceil(bytes / 7) + 1) / p (7-byte words, p = 2^61 - 1)."""
     return (math.ceil(data_bytes / 7) + 1) / P
+
+
+def message_forgery(data_bytes: int) -> float:
+    """A BB84 message's tag's forgery bound: over GF(2^61 - 1) up to 1024 words, over GF(2^127 - 1) in 15-byte
+    words beyond."""
+    if data_bytes <= 7 * 1024:
+        return forgery(data_bytes)
+    return (math.ceil(data_bytes / 15) + 1) / (2 ** 127 - 1)
+
+
+def message_pads(lengths) -> int:
+    """The pad bits of the tags of messages of ``lengths`` bytes: 127 for a long one, 61 for a short one."""
+    return sum(127 if n > 7 * 1024 else 61 for n in lengths)
 
 
 def message_tags(result, link) -> tuple[int, float]:
@@ -45,10 +59,10 @@ def message_tags(result, link) -> tuple[int, float]:
     for block in paid:
         f = simulate_block(model, profile.finite, int(profile.pulses(model)), block_rng(settings.seed, i, j, block),
                            intercept=settings.key_pool_intercept)
-        completes = f.final_bits > 9 * 61  # a key that pays its nine 61-bit pads; else it stopped at the decision
-        lengths = [m.bytes for m in block_messages(f.finite.counts, profile.finite, f.finite.leaked_ec, f.final_bits,
-                                                   completes)]
-        tags, total = tags + len(lengths), total + sum(forgery(n) for n in lengths)
+        nine = [m.bytes for m in block_messages(f.finite.counts, profile.finite, f.finite.leaked_ec, f.final_bits)]
+        completes = f.final_bits > message_pads(nine)  # a key that pays its nine pads; else it stopped at the decision
+        lengths = nine if completes else nine[:5]
+        tags, total = tags + len(lengths), total + sum(message_forgery(n) for n in lengths)
     return tags, total
 
 
@@ -82,7 +96,7 @@ def test_a_three_node_otp_run_is_information_theoretic_with_the_epsilon_of_its_c
                  for n in result.key_pools)
     bb84_tags = sum(message_tags(result, (int(n[0]), int(n[2])))[0] for n in result.key_pools)
     assert f"{blocks} BB84 blocks spent, 600 tags and {bb84_tags} on BB84's messages; assumes " \
-           f"{61 + 20 * STEP_BITS} pre-shared bits per link" in cert.line()
+           f"{PRE_SHARED} pre-shared bits per link" in cert.line()
     result.write(tmp_path)
     security = json.loads((tmp_path / "summary.json").read_text())["security"]
     assert security["regime"] == "information-theoretic" and math.isclose(security["epsilon"], expected,
@@ -91,8 +105,8 @@ def test_a_three_node_otp_run_is_information_theoretic_with_the_epsilon_of_its_c
     link = security["links"]["1>2"]
     assert [t["name"] for t in link["terms"]] == ["BB84 blocks spent", "packet tags checked", "BB84 message tags"]
     assert link["terms"][0]["epsilon"] == link["terms"][0]["count"] * (eps_sec + 1e-15)
-    assert link["pre_shared_bits"] == 61 + 20 * STEP_BITS and link["starved_steps"] == 0
-    assert any("pre-shared pool of 1321 bits per link" in a for a in security["assumptions"])
+    assert link["pre_shared_bits"] == PRE_SHARED and link["starved_steps"] == 0
+    assert any(f"pre-shared pool of {PRE_SHARED} bits per link" in a for a in security["assumptions"])
 
 
 def test_a_starved_link_stays_information_theoretic_and_the_line_counts_its_steps():
@@ -164,8 +178,11 @@ def test_a_smaller_eps_sec_costs_each_block_its_log_term_and_the_bounds_it_loose
     pools = [run_inproc(load_scenario("three-node", {**REFILLED, "t_end": "0.2"} | extra), KEYED).key_pools["1>2"]
              for extra in ({}, {"eps_sec": "1e-12"})]
     assert [p["blocks"] for p in pools] == [1, 1]
-    # each block less its nine 61-bit tag pads
-    assert [p["bits_added"] - p["pre_shared_bits"] for p in pools] == [b.length - 9 * 61 for b in blocks]
+    # each block less its nine tags' pads, and the wide field's hash key
+    pads = [message_pads(m.bytes for m in block_messages(b.counts, link_profile(s).finite, b.leaked_ec, b.length))
+            for b, s in zip(blocks, (settings, small), strict=True)]
+    assert [p["bits_added"] - p["pre_shared_bits"] for p in pools] == \
+        [b.length - pad - 127 for b, pad in zip(blocks, pads, strict=True)]
 
 
 def test_a_bad_eps_setting_is_one_line():

@@ -67,6 +67,18 @@ def test_the_scans_find_both_edges_of_a_window():
     assert last_true_scan(lambda km: False, 0.0, 100.0, 5.0, 0.1) is None
 
 
+def message_pads(messages) -> int:
+    """The tags' pads of a block's messages (bits): 127 for one over 1024 7-byte words, 61 for a shorter one."""
+    return sum(127 if m.bytes > 7 * 1024 else 61 for m in messages)
+
+
+def message_forgery(messages) -> float:
+    """The summed forgery bounds of their tags: (l + 1)/p over GF(2^61 - 1), or over GF(2^127 - 1) in 15-byte
+    words for a long message."""
+    return sum(forgery_bound(m.bytes) if m.bytes <= 7 * 1024 else (math.ceil(m.bytes / 15) + 1) / (2 ** 127 - 1)
+               for m in messages)
+
+
 def expected_attempts(profile, km):
     p1 = copy_arrival(profile.at(km)).probability
     return math.ceil(math.log(USE.miss_target) / math.log1p(-p1))
@@ -86,15 +98,15 @@ def test_a_link_steady_state_from_the_counts():
     f = rate.result
     messages = block_messages(f.counts, rate.params, f.leaked_ec, f.length)
     made = 3600.0 / block_s
-    spent = min(made, (3600.0 * bits / USE.dt + made * 61 * len(messages)) / f.length)
+    spent = min(made, (3600.0 * bits / USE.dt + made * message_pads(messages)) / f.length)
     per_link = (spent * (eps + USE.eps_cor) + 3600.0 / USE.dt * forgery_bound(CHANNEL_PACKET_BYTES)
-                + made * sum(forgery_bound(m.bytes) for m in messages))
+                + made * message_forgery(messages))
     assert s.eps_per_hour == pytest.approx(per_link, rel=1e-12)
     assert s.blocks_made_h == pytest.approx(made) and s.blocks_spent_h == pytest.approx(spent)
     demand = link_steady_state(profile, km, LinkUse(**{**USE.__dict__, "supply": "on-demand"}), eps)
     on_demand = 3600.0 * bits / USE.dt / (f.length - tags)
     assert demand.blocks_made_h == demand.blocks_spent_h == pytest.approx(on_demand)
-    assert demand.eps_messages_h == pytest.approx(on_demand * sum(forgery_bound(m.bytes) for m in messages))
+    assert demand.eps_messages_h == pytest.approx(on_demand * message_forgery(messages))
 
 
 def test_the_chosen_eps_sec_is_the_largest_of_the_ladder_that_meets_the_target():
@@ -105,7 +117,10 @@ def test_the_chosen_eps_sec_is_the_largest_of_the_ladder_that_meets_the_target()
         total = USE.links * link_steady_state(profile, 245.0, USE, eps).eps_per_hour
         assert (total <= 1e-9) == (eps == point.eps_sec)
     assert point.eps_per_hour == pytest.approx(sum(point.terms().values()))
-    assert choose_epsilon(profile, 10.0, USE, 1e-9).eps_sec is None  # 10 km: the blocks' message tags alone
+    # 10 km makes ~37 000 blocks an hour a link, and every block's message tags count: over GF(2^61 - 1) alone their
+    # long messages' bounds exceeded 1e-9 an hour; with those tagged over GF(2^127 - 1) the packets' tags dominate
+    near = choose_epsilon(profile, 10.0, USE, 1e-9)
+    assert near.eps_sec is not None and near.terms()["message_tags"] < near.terms()["packet_tags"]
 
 
 def fake_runs(boundary_km, calls=None):
@@ -139,12 +154,17 @@ def test_criteria_bind_below_the_analytic_limits_and_are_bisected_with_few_runs(
 def test_no_secure_length_names_the_constraint():
     failing = profile_reach("snspd-ull", USE, fake_runs(-1.0), target=1.0)
     assert failing.km is None and failing.binding == CRITERIA and "0 km" in failing.note
-    # the default target: at every length where ghz-ingaas makes key its blocks' message tags exceed 1e-9 per hour
+    # the default target: with ghz-ingaas's 207 MB messages tagged over GF(2^127 - 1) its key binds, at >= 100 km
     ghz = profile_reach("ghz-ingaas", USE, fake_runs(math.inf))
-    assert ghz.km is None and ghz.binding == EPSILON and ghz.eps_sec is None
-    assert ghz.eps_terms["message_tags"] > 1e-9 and "message tags" in ghz.note
+    assert ghz.km is not None and ghz.km >= 100.0 and ghz.binding == SUSTAINABLE and ghz.eps_sec is not None
+    assert ghz.eps_terms["message_tags"] < 1e-9 and ghz.eps_per_hour <= 1e-9
+    assert math.isclose(ghz.km, ghz.sustainable_km) and "sustainable key" in ghz.note
+    # a target below the packets' tags alone (1.7e-10 an hour over 40 links) no eps_sec meets: ε binds
+    hopeless = profile_reach("ghz-ingaas", USE, fake_runs(math.inf), target=1e-12)
+    assert hopeless.km is None and hopeless.binding == EPSILON and hopeless.eps_sec is None
     snspd = profile_reach("snspd-ull", USE, fake_runs(math.inf))
-    assert snspd.km is not None and snspd.epsilon_from_km > 0.0 and snspd.eps_per_hour <= 1e-9
+    # and snspd-ull meets the target from 0 km up (over GF(2^61 - 1) its blocks' tags kept it out below 242 km)
+    assert snspd.km is not None and snspd.epsilon_from_km == 0.0 and snspd.eps_per_hour <= 1e-9
 
 
 def test_the_study_writes_json_markdown_and_its_plot(tmp_path):

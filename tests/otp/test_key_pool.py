@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from qsdc_ros.link.block_messages import block_messages
 from qsdc_ros.link.profiles import load_profile
 from qsdc_ros.otp.keyring import OtpLinkKeys
 from qsdc_ros.otp.layout import OtpLayout, copies_per_step, phase_bits
@@ -222,15 +223,21 @@ def test_qsdc_link_consumption_gives_the_spending_and_where_a_profile_stops_sust
     assert spend["checks 0.1"]["bits_per_s"] == pytest.approx(100 * (61 + 2 + 10 + 8))
     profile = load_profile("snspd-ull")
 
-    def net(km):  # the finite-key length at the expected counts less the nine tags' 61-bit pads, per block time
+    def tags(km):  # the nine tags' pads: 127 bits for a message over 1024 7-byte words, 61 for a shorter one
+        f = profile.finite_key(km).result
+        return sum(127 if m.bytes > 7 * 1024 else 61 for m in block_messages(f.counts, profile.finite, f.leaked_ec,
+                                                                              f.length))
+
+    def net(km):  # the finite-key length at the expected counts less the nine tags' pads, per block time
         r = profile.finite_key(km)
-        return max(0, r.result.length - 9 * 61) / r.block_time_s
+        return max(0, r.result.length - tags(km)) / r.block_time_s
 
     for name, s in spend.items():
         km = report["crossover_km"]["snspd-ull"][name]
         assert net(km - 1.0) > s["bits_per_s"] > net(km + 1.0)
     for row in report["rows"]:
-        assert row["tag_bits"] == 9 * 61 and row["key_bps"] == pytest.approx(net(row["length_km"]), rel=1e-12)
+        km = row["length_km"]
+        assert row["tag_bits"] == tags(km) and row["key_bps"] == pytest.approx(net(km), rel=1e-12)
         assert row["key_bps"] < row["gross_bps"] == pytest.approx(profile.finite_key(row["length_km"]).per_second)
     assert "Sustainable up to" in capsys.readouterr().out
     assert main(["link", "--consumption", "--check-fraction", "0.0001"]) == 2
@@ -248,17 +255,19 @@ def test_per_pulse_blocks_add_the_exchanges_own_final_keys_less_their_tags():
     good = [b for b in blocks if not b.aborted]
     assert len(good) >= 2 and all(b.key is not None and 8 * len(b.key) >= b.bits for b in good)
     assert all(b.key is None and b.reason for b in blocks if b.aborted)  # a real exchange may abort
-    for b in blocks:  # a tag for every classical message the exchange sent, both directions, 61 bits each
+    wide = lambda n: 127 if n > 7 * 1024 else 61  # noqa: E731  (a message's pad bits: its field's)
+    for b in blocks:  # a tag for every classical message the exchange sent, both directions
         seed = int(np.random.SeedSequence([3, PERPULSE_BLOCKS, 1, 2, b.block]).generate_state(1)[0])
         sent = lossy_exchange(model, pulses, seed, link=(1, 2)).messages
         assert {sender for sender, _, _ in sent} == {"alice", "bob"}
         assert b.messages == tuple(n for _, _, n in sent) and b.auth_tags == len(sent)
-        assert b.auth_bits == 61 * len(sent) and b.net_bits == b.bits - 61 * len(sent)
+        assert b.auth_bits == sum(wide(n) for _, _, n in sent) and b.net_bits == b.bits - b.auth_bits
     ends = [KeyPool(1, 2, 3, initial, perpulse_refills(model, pulses, 3, 1, 2)) for _ in range(2)]
     taken = []
     for pool in ends:
         pool.advance(blocks[2].time_s)
-        assert pool.size == initial + sum(b.net_bits for b in blocks) == pool.added
+        key = 127 if any(wide(n) == 127 for b in blocks for n in b.messages) else 0  # the wide field's hash key
+        assert pool.size == initial - key + sum(b.net_bits for b in blocks) == pool.added
         taken.append(pool.take(pool.available, 0, "all"))  # all but the next block's tag reserve
     assert taken[0] == taken[1] and ends[0].ledger == ends[1].ledger
     # what the steps take: the bits left of each block, oldest first (the tags took each block's newest bits)

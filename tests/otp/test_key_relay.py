@@ -27,8 +27,10 @@ from qsdc_ros.schema.params import PARAMS_DIR
 
 STEP_BITS = OtpLayout(0.0, copies_per_step(0)).bits
 PRE_SHARED_STEPS = 20
-#: what a pool keeps back for its next block's nine message tags (61-bit pads): the steps never take it
-FIRST_TAGS = 9 * 61
+#: what a pool keeps back for its next block's nine message tags and the wide field's hash key (bits): the steps never
+#: take it. The messages over 1024 7-byte words take 127-bit pads, the others 61 (the 10 km blocks of this test,
+#: and the 300 km ones: six long messages and three short ones)
+FIRST_TAGS = 6 * 127 + 3 * 61 + 127
 SETTINGS = {"t_end": "0.5", "key_mode": "otp", "link": "snspd-ull", "fiber_km": "10",
             "key_pool_bits": str(61 + PRE_SHARED_STEPS * STEP_BITS + FIRST_TAGS)}
 FAR = (1, 2)

@@ -17,6 +17,19 @@ from qsdc_ros.schema.errors import ScenarioError
 SHORT = {"t_end": "1", "key_mode": "otp"}
 
 
+def first_block_cost(km: float) -> int:
+    """What authenticating the first snspd-ull block at ``km`` takes (bits), the most over the run's links: its
+    nine tags' pads (127 bits for a message over 1024 7-byte words, 61 for a shorter one) and the wide field's
+    hash key (127 bits), from the block's message lengths."""
+    from qsdc_ros.link.profiles import load_profile
+    from qsdc_ros.otp.supply import block_refills
+
+    profile, scenario = load_profile("snspd-ull"), load_scenario("ac-step-load")
+    links = [link for i, j in scenario.communication_edges for link in ((i, j), (j, i))]
+    firsts = [next(block_refills(profile, profile.at(km), scenario.settings.seed, *link)) for link in links]
+    return max(sum(127 if n > 7 * 1024 else 61 for n in b.messages) for b in firsts) + 127
+
+
 @pytest.fixture(scope="module")
 def otp_runs():
     """ac-step-load for 1 s in otp mode: a pre-shared pool that runs dry at step 40 (ideal link, no refill), one
@@ -24,12 +37,12 @@ def otp_runs():
     (sustainable) and at 300 km (not)."""
     step_bits = OtpLayout(0.0, copies_per_step(0)).bits
     dry = 61 + 40 * step_bits
-    first_tags = len(MESSAGES) * KEY_BITS  # the first block's nine messages, a 61-bit pad each
     settings = {"dry": {"key_pool_bits": dry}, "ample": {"key_pool_bits": 10 ** 6},
                 # the first block comes at 0.415 s (step 42): the pool has to last that long, and then pay its tags
-                "near": {"key_pool_bits": dry + 10 * step_bits + first_tags, "link": "snspd-ull", "fiber_km": 50},
+                "near": {"key_pool_bits": dry + 10 * step_bits + first_block_cost(50.0), "link": "snspd-ull",
+                         "fiber_km": 50},
                 # the steps leave the first block's tags in the pool (its reserve), though that block is ~4 000 s away
-                "far": {"key_pool_bits": dry + first_tags, "link": "snspd-ull", "fiber_km": 300}}
+                "far": {"key_pool_bits": dry + first_block_cost(300.0), "link": "snspd-ull", "fiber_km": 300}}
     return {name: run_inproc(load_scenario("ac-step-load", {**SHORT, **{k: str(v) for k, v in s.items()}}),
                              "qsdc-keyed") for name, s in settings.items()}
 
@@ -75,7 +88,8 @@ def test_blocks_refill_the_pool_at_a_sustainable_distance_and_not_at_an_unsustai
                for p in near.key_pools.values())
     # every block paid its nine tags; what the pool holds is what came in less what the steps took
     assert all(p["blocks_aborted"] == 0 and p["auth_tags"] == len(MESSAGES) * p["blocks"]
-               and p["auth_bits"] == KEY_BITS * p["auth_tags"] and p["bits_left"] == p["bits_added"] - p["bits_taken"]
+               and KEY_BITS * p["auth_tags"] < p["auth_bits"] < 127 * p["auth_tags"] and p["message_key_bits"] == 127
+               and p["bits_left"] == p["bits_added"] - p["bits_taken"]
                for p in near.key_pools.values())
     assert all(p["starved_steps"] == n - 40 and p["blocks"] == 0 for p in far.key_pools.values())
 
@@ -96,8 +110,8 @@ def test_an_intercept_resend_on_the_key_exchange_aborts_every_block():
     pools = result.key_pools.values()
     # an aborted block adds nothing but pays the tags of the five messages it exchanged before its decision
     assert all(p["blocks"] > 0 and p["blocks_aborted"] == p["blocks"] and p["auth_tags"] > 0
-               and p["auth_tags"] % UNTIL_DECISION == 0 and p["auth_bits"] == KEY_BITS * p["auth_tags"]
-               and p["bits_added"] == 3000 - p["auth_bits"] for p in pools)
+               and p["auth_tags"] % UNTIL_DECISION == 0 and KEY_BITS * p["auth_tags"] < p["auth_bits"]
+               and p["bits_added"] == 3000 - p["auth_bits"] - p["message_key_bits"] for p in pools)
     assert all("aborted" in reason for p in pools for reason in p["aborted"])
 
 
