@@ -165,6 +165,11 @@ def _secure_reach(args, profiles, epsilon) -> int:
                                                            flush=True))
     study = secure_reach_study(args.reach, controller, profiles or ["ghz-ingaas", "snspd-ull"],
                                args.epsilon_per_hour, args.supply, overrides, args.max_km, progress=progress)
+    return _report(args, study)
+
+
+def _report(args, study) -> int:
+    """Print a reach study, write its files to ``--out`` (and ``--json``), say where; the exit status."""
     print(study.markdown())
     out = Path(args.out)
     paths = [*study.write(out), study.plot(out)]
@@ -186,14 +191,7 @@ def _reach(args, profiles) -> int:
     study = reach_study(args.reach, args.controller, profiles or ["ghz-ingaas", "snspd-ull"], distances, shots,
                         attempts, {**(overrides or {}), **parse_assignments(args.set)} or None,
                         progress=None if args.quiet else Progress(f"link --reach {args.reach}"))
-    print(study.markdown())
-    out = Path(args.out)
-    paths = [*study.write(out), study.plot(out)]
-    print("wrote " + "  ".join(str(p) for p in paths))
-    if args.json:
-        Path(args.json).write_text(json.dumps(study.as_dict(), indent=2) + "\n")
-        print(f"wrote {args.json}")
-    return 0
+    return _report(args, study)
 
 
 def _link_arguments(p) -> None:
