@@ -343,11 +343,9 @@ class SecureReachStudy:
         """Per profile, the three constraints' margins against fiber length (each <= 1 where it holds: criteria
         metric / goal of the runs, spending / net key rate, ε per hour / target; log scale), the reach marked;
         ``secure_reach.png``."""
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        from ..plots.style import new_figure, save
 
-        fig, axes = plt.subplots(1, len(self.rows), figsize=(5.5 * len(self.rows), 4.2), squeeze=False)
+        fig, axes = new_figure(1, len(self.rows), width=5.5 * len(self.rows), height=4.2)
         for ax, r in zip(axes[0], self.rows, strict=True):
             curve = self.curves[r.profile]
             km = [c["km"] for c in curve]
@@ -368,12 +366,10 @@ class SecureReachStudy:
             ax.grid(True, which="both", alpha=0.3)
             ax.legend(fontsize=7)
         fig.suptitle(f"secure reach of {self.scenario} ({self.controller}, otp, auto attempts)")
-        fig.tight_layout()
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
         path = outdir / "secure_reach.png"
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
+        save(fig, path)
         return path
 
 
