@@ -106,8 +106,31 @@ def ros_output_dir(out: str | None, plan) -> Path:
     return output_dir(out or plan.output, Path(plan.scenario).stem, plan.controller, "ros")
 
 
+def check_kme_certificates(plan) -> None:
+    """Before a run whose DERs take their keys from the KME a ``kme`` file names: one status call per DER with its
+    certificate (to its first neighbour); UsageError, naming the first SAE the KME refuses, before anything
+    starts."""
+    scenario = plan.load_scenario()
+    s = scenario.run_settings
+    if s.key_source != "etsi014" or not s.kme:
+        return
+    from ..kme.client import check_certificate
+    from ..kme.config import KmeFile
+
+    kme = KmeFile.load(s.kme)
+    peers = {i: j for a, b in scenario.communication_edges for i, j in ((a, b), (b, a))}
+    for i in scenario.der_ids:
+        if i not in peers:
+            continue
+        sae = f"der{i}"
+        reason = check_certificate(kme.url_of(sae), kme.ca_cert, *kme.cert_of(sae), f"der{peers[i]}")
+        if reason is not None:
+            raise UsageError(reason)
+
+
 def run_plan(args, plan) -> int:
     """Run ``plan`` on this host (``qsdc run --plan`` / ``--engine ros``) and print where its results are."""
+    check_kme_certificates(plan)
     outdir = ros_output_dir(args.out, plan)
     der_processes = sum(1 for p in plan.processes if all(n.startswith("der") for n in plan.process(p).nodes))
     shape = f"{len(plan.ders())} DERs in {der_processes} processes"

@@ -122,6 +122,8 @@ class SecurityCertificate:
         What ε does not cover.
     trusted : tuple of int
         DERs trusted with key (a key relay's); named in the assumptions when there are any.
+    key_origin : str
+        Where the keys came from (one-time pads: :func:`key_origin`); "" otherwise.
     """
 
     regime: str
@@ -130,6 +132,7 @@ class SecurityCertificate:
     links: tuple[LinkPart, ...] = ()
     assumptions: tuple[str, ...] = ()
     trusted: tuple[int, ...] = field(default=())
+    key_origin: str = ""
 
     def __post_init__(self):
         if self.regime not in REGIMES:
@@ -185,7 +188,7 @@ class SecurityCertificate:
         return {"regime": self.regime, "primitive": self.primitive, "epsilon": self.epsilon,
                 "epsilon_per_hour": self.epsilon_per_hour,
                 "links": {p.link: p.as_dict() for p in self.links}, "assumptions": list(self.all_assumptions),
-                "trusted": list(self.trusted), "line": self.line()}
+                "trusted": list(self.trusted), "key_origin": self.key_origin, "line": self.line()}
 
 
 def block_epsilon(settings) -> float:
@@ -214,9 +217,21 @@ def link_part(name: str, pool: Mapping, per_block: float, checked: int = 0) -> L
                     int(pool["pre_shared_bits"]))
 
 
+def key_origin(settings) -> str:
+    """Where a one-time-pad run's keys came from, in a phrase: the DERs' own model of the links, the run's own key
+    manager serving that model (ETSI GS QKD 014), or an external key manager."""
+    if settings.key_source != "etsi014":
+        return "the simulated links (each DER's model)"
+    if not settings.kme:
+        return "the run's own ETSI GS QKD 014 KME, serving the simulated links"
+    return f"the ETSI GS QKD 014 KME of {settings.kme}"
+
+
 def _otp(scenario, key_pools: Mapping[str, Mapping], tags_checked: Mapping[str, int], trusted) -> SecurityCertificate:
     s = scenario.settings
-    per_block = block_epsilon(s)
+    external = s.key_source == "etsi014" and bool(s.kme)
+    # an external KME's keys come with its own epsilon, which this project does not know: an assumption, not a term
+    per_block = 0.0 if external else block_epsilon(s)
     links = tuple(link_part(name, pool, per_block, tags_checked.get(name, 0)) for name, pool in key_pools.items())
     bits = sorted({p.pre_shared_bits for p in links}) or [s.key_pool_bits]
     blocks = ("per-pulse BB84 blocks: 2 x 1e-10 + 2^-64 each" if s.key_blocks == "per-pulse"
@@ -228,8 +243,15 @@ def _otp(scenario, key_pools: Mapping[str, Mapping], tags_checked: Mapping[str, 
         "a block's bits stand in for its distilled key" if s.key_blocks == "block-level"
         else "per-pulse blocks follow the project's BB84 bound, without decoys",
     )
+    if s.key_source == "etsi014":
+        assumptions += ("the KME and the DERs' TLS channel to it are trusted (ETSI GS QKD 014 hands keys to the "
+                        "SAEs in the clear of TLS)",)
+    if external:
+        blocks = f"keys from {key_origin(s)}"
+        assumptions += (f"the keys of the KME of {s.kme} are secret and authentic except with a probability it "
+                        "states; not known to this project, and not in ε",)
     return SecurityCertificate(REGIMES[0], f"one-time pads and Wegman-Carter tags; {blocks}", s.t_end, links,
-                               assumptions, tuple(trusted))
+                               assumptions, tuple(trusted), key_origin(s))
 
 
 def certify(scenario, controller: str, key_pools: Mapping[str, Mapping] | None = None,

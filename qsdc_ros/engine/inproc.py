@@ -18,6 +18,7 @@ from ..control.registry import controller_kind
 from ..link.scenario_links import lossy
 from ..otp import OtpLinkKeys, run_pools
 from ..scenario.loader import Scenario
+from ..schema.errors import ScenarioError
 from ..security.key_exchange import exchange_keys, refused_line
 from ..security.link_keys import LinkKeys
 from .batched import run_batched
@@ -80,6 +81,10 @@ def run_inproc(scenario: Scenario, controller: str, progress: ProgressFn | None 
     if path not in PATHS:
         raise ValueError(f"unknown in-process path {path!r}; choose one of {PATHS}")
     check_controller(scenario, controller)
+    if scenario.run_settings.key_source == "etsi014":
+        raise ScenarioError(*scenario.culprit("key_source"),
+                            "etsi014 takes the keys from a key manager, which a ROS run has (--engine ros); "
+                            "key_source=links draws the same bits in this process")
     reason = per_der_reason(scenario, controller, channel)
     if path == "batched" and reason:
         raise ValueError(f"the batched path cannot run this: {reason}")

@@ -17,6 +17,7 @@ from ..link.scenario_links import link_attempts
 from ..schema.errors import ScenarioError
 from ..schema.graph import neighbours
 from ..schema.settings import AUTO
+from .delivered import DeliveredPool
 from .layout import CHECK_BITS, OtpLayout, check_threshold, copies_per_step
 from .pool import KeyPool, Refill, Take
 from .relay import RelayPlan, relay_plan
@@ -51,15 +52,19 @@ class OtpLinkKeys:
     plan : RelayPlan, optional
         With key relay (``key_relay = on``): the plan of the whole graph, whose streams these links share; the
         pools are then the plan's, not built here.
+    pools : dict of (int, int) to KeyPool, optional
+        The pools of the links, made elsewhere (``key_source = etsi014``: :class:`~.delivered.DeliveredPool`,
+        which a key manager fills); ``seed``, ``initial_bits`` and ``refills`` are then not used.
     """
 
     origin = "the one-time-pad pools"
 
     def __init__(self, links: Iterable[tuple[int, int]], seed: int, initial_bits: int,
                  refills: Callable[[int, int], Iterator[Refill]], copies: int | Callable[[int, int], int],
-                 dt: float, check_fraction: float = 0.0, plan: RelayPlan | None = None):
+                 dt: float, check_fraction: float = 0.0, plan: RelayPlan | None = None,
+                 pools: Mapping[tuple[int, int], KeyPool] | None = None):
         self.links = frozenset(links)
-        self.plan = plan
+        self.plan, self.pools = plan, pools
         self.seed, self.initial_bits, self.refills, self.copies, self.dt = seed, initial_bits, refills, copies, dt
         self.check_fraction = check_fraction
         #: the layout of every link when ``copies`` is one number (None when it is per link: :meth:`layout_of`)
@@ -93,7 +98,8 @@ class OtpLinkKeys:
             if self.plan is not None:
                 self.streams[link] = self.plan.streams[link]
                 return self.streams[link]
-            pool = KeyPool(source, destination, self.seed, self.initial_bits, self.refills(source, destination))
+            pool = self.pools[link] if self.pools is not None else \
+                KeyPool(source, destination, self.seed, self.initial_bits, self.refills(source, destination))
             self.streams[link] = OtpStream(pool, self.layout_of(source, destination), self.dt)
         return self.streams[link]
 
@@ -130,6 +136,8 @@ def check_otp(scenario) -> None:
         raise ScenarioError(source, key,
                             "key_relay=on charges every hop one step size, and copy_attempts=auto gives the links "
                             "steps of different sizes; give copy_attempts a number")
+    if s.key_source == "etsi014":
+        check_etsi014(scenario)
     if s.check_fraction and check_threshold(s.check_fraction) == 0:
         source, key = scenario.culprit("check_fraction")
         raise ScenarioError(source, key,
@@ -137,10 +145,24 @@ def check_otp(scenario) -> None:
                             f"or at least 2^-{CHECK_BITS}")
 
 
+def check_etsi014(scenario) -> None:
+    """Raise ScenarioError for settings a key manager's keys (``key_source = etsi014``) cannot serve."""
+    s = scenario.settings
+    if s.kme_key_bits % 8:
+        source, key = scenario.culprit("kme_key_bits")
+        raise ScenarioError(source, key, f"ETSI GS QKD 014 keys are whole bytes: {s.kme_key_bits} is not a multiple "
+                                         "of 8")
+    if s.key_relay == "on":
+        source, key = scenario.culprit("key_relay")
+        raise ScenarioError(source, key, "key_relay=on draws on every link's pool at once; a key manager's keys "
+                                         "serve their own link (use key_source=links)")
+
+
 def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:
     """The pools of DER ``der_id``'s links of ``scenario``, both directions (its outgoing and incoming links),
     refilled by the links' BB84 blocks (with ``key_relay = on``: the streams of the scenario's
-    :func:`~qsdc_ros.otp.relay.relay_plan`); ScenarioError for settings the mode cannot run with."""
+    :func:`~qsdc_ros.otp.relay.relay_plan`; with ``key_source = etsi014``: empty pools a key manager fills,
+    :class:`~.delivered.DeliveredPool`); ScenarioError for settings the mode cannot run with."""
     check_otp(scenario)
     s = scenario.settings
     links = [link for j in neighbours(scenario.communication_edges, der_id) for link in ((der_id, j), (j, der_id))]
@@ -151,5 +173,6 @@ def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:
 
     # a number of attempts is every link's: one layout, as before auto
     copies = per_link if s.copy_attempts == AUTO else copies_per_step(s.shots, s.copy_attempts)
+    pools = {link: DeliveredPool(*link, s.dt) for link in links} if s.key_source == "etsi014" else None
     return OtpLinkKeys(links, s.seed, s.key_pool_bits, lambda i, j: scenario_refills(s, i, j, lengths),
-                       copies, s.dt, s.check_fraction, relay_plan(scenario) if s.key_relay == "on" else None)
+                       copies, s.dt, s.check_fraction, relay_plan(scenario) if s.key_relay == "on" else None, pools)

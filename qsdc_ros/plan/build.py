@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..control.registry import ControllerKind, controller_kind
+from ..kme.config import KmeFile
 from ..engine.factory import UnsupportedController, build_plant, check_controller
 from ..scenario.loader import Scenario, load_scenario
 from ..schema.errors import ScenarioError
@@ -163,7 +164,8 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
     check_controller(sc, controller)
     kind = controller_kind(controller)
     chosen = _check_options(o, sc.communication_edges, controller, kind)
-    roles = _node_roles(sc.der_ids, o, chosen)
+    etsi014 = _check_key_source(sc, controller, kind)
+    roles = _node_roles(sc.der_ids, o, chosen, own_kme=etsi014 and not sc.run_settings.kme)
     hosts, home, ros = _place_on_hosts(o, list(roles), sc.der_ids)
     processes = _processes(o, roles, hosts, home, sc.der_ids)
     shape = RunShape(
@@ -171,7 +173,7 @@ def build_plan(scenario: str, controller: str | None = None, settings: dict[str,
         links=tuple(chosen.directed), tapped=frozenset(chosen.tapped),
         attacked=(chosen.attack.link.source, chosen.attack.link.destination) if chosen.attack else None,
         link_kind=kind.link, keyed=kind.keyed, bb84=kind.keyed and sc.run_settings.link_keys == "bb84",
-        intercept_resend=o.intercept_resend, pluggable=o.lifecycle and sc.model in ("ac", "dc"))
+        intercept_resend=o.intercept_resend, pluggable=o.lifecycle and sc.model in ("ac", "dc"), etsi014=etsi014)
     return RunPlan(
         run_id=o.run_id or secrets.token_hex(4), scenario=scenario, controller=controller,
         settings={k: str(v) for k, v in (settings or {}).items()}, ros=ros,
@@ -257,9 +259,24 @@ def _check_intercept_resend(o: PlanOptions, edges: Sequence[tuple[int, int]], co
         raise _refuse("--intercept-links", str(exc)) from None
 
 
-def _node_roles(ids: Iterable[int], o: PlanOptions, chosen: _Choices) -> dict[str, str]:
+def _check_key_source(sc: Scenario, controller: str, kind: ControllerKind) -> bool:
+    """True when the run's keys come from a key manager (``key_source = etsi014``); PlanError where they cannot."""
+    s = sc.run_settings
+    if s.key_source != "etsi014":
+        return False
+    if not (kind.keyed and s.key_mode == "otp"):
+        raise _refuse("key_source", f"etsi014 fills the one-time-pad pools of qsdc-keyed; {controller} with "
+                                    f"key_mode={s.key_mode} takes no such keys (--controller qsdc-keyed --set "
+                                    "key_mode=otp)")
+    if s.kme:  # every DER's URL and certificate named: checked now, not in each process
+        KmeFile.load(s.kme, [f"der{i}" for i in sc.der_ids])
+    return True
+
+
+def _node_roles(ids: Iterable[int], o: PlanOptions, chosen: _Choices, own_kme: bool = False) -> dict[str, str]:
     """Node name -> role of every node of the run, in plan order: the plant, the DERs in id order, then the
-    eavesdropper (where it taps a link), the recorder and the forger where the options ask for them."""
+    eavesdropper (where it taps a link), the recorder and the forger where the options ask for them, and the
+    run's own key manager (``own_kme``: ``key_source = etsi014`` without a ``kme`` file)."""
     roles = {"plant": "plant", **{f"der{i}": "der" for i in ids}}
     if chosen.tapped:
         roles["eavesdropper"] = "eavesdropper"
@@ -267,6 +284,8 @@ def _node_roles(ids: Iterable[int], o: PlanOptions, chosen: _Choices) -> dict[st
         roles["recorder"] = "recorder"
     if chosen.attack:
         roles["forger"] = "forger"
+    if own_kme:
+        roles["kme"] = "kme"
     return roles
 
 

@@ -28,9 +28,9 @@ from .options import DEFAULTS
 from .topics import QOS_NAMES, TOPIC_KINDS
 
 VERSION = 1
-ROLES = ("der", "plant", "eavesdropper", "recorder", "forger")
+ROLES = ("der", "plant", "eavesdropper", "recorder", "forger", "kme")
 #: the order a run stops in: attackers first, then the lockstep, the recorders last
-STOP_STAGE = {"forger": 0, "der": 1, "plant": 1, "eavesdropper": 2, "recorder": 2}
+STOP_STAGE = {"forger": 0, "der": 1, "plant": 1, "eavesdropper": 2, "recorder": 2, "kme": 2}
 #: topics no node's readiness waits for: a late reader still gets what matters, the latched announcements or
 #: the next periodic status
 UNGATED_KINDS = ("ready", "diagnostics")

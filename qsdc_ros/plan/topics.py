@@ -79,7 +79,7 @@ BLOCKS = ((
                carries="u_i and φ_i, with the DER's telemetry of the step: pinner, Bloch vector, rejected-packet "
                        "count"),
 ), (
-    TopicEntry("clock", "clock", "/clock", "rosgraph_msgs/msg/Clock", "lockstep", ("plant",), ("recorder",),
+    TopicEntry("clock", "clock", "/clock", "rosgraph_msgs/msg/Clock", "lockstep", ("plant",), ("recorder", "kme"),
                carries="the step's simulated time (for `use_sim_time` users too)"),
     TopicEntry("state", "state", "/qsdc/plant/state", "qsdc_msgs/msg/PlantState", "lockstep", ("plant",),
                ("recorder",), carries="one trajectory row"),
@@ -119,6 +119,15 @@ BLOCKS = ((
                "lockstep", ("source",), ("destination", "eavesdropper", "recorder"), "bb84",
                carries="link, sender, seq, kind, JSON payload, HMAC tag: every message DER i sends DER j, for both "
                        "exchanges between them"),
+), (
+    TopicEntry("kme_keys", "kme_keys", "/qsdc/kme/keys/der{i}_to_der{j}", STRING, "latched", ("source",),
+               ("destination", "recorder"), "etsi014",
+               carries="JSON: the key_IDs of each batch of keys DER i took from its KME for the link (seq, "
+                       "key_IDs), then the first step that may use it (seq, first_step); no key material"),
+    TopicEntry("kme_acks", "kme_acks", "/qsdc/kme/acks/der{i}_to_der{j}", STRING, "latched", ("destination",),
+               ("source", "recorder"), "etsi014",
+               carries="JSON: DER j holds batch seq of the link's keys (fetched from its KME by their IDs) and "
+                       "proposes the first step that may use it"),
 ), (
     TopicEntry("bb84_results", "bb84_result", "/qsdc/bb84/results", STRING, "lockstep", ("ders",),
                ("plant", "recorder"), "bb84",
@@ -162,6 +171,8 @@ class RunShape:
         The eavesdropper intercepts and resends on every link.
     pluggable : bool
         The DERs' lifecycle can unplug them from the grid (lifecycle services, a microgrid plant).
+    etsi014 : bool
+        The link keys come from a key manager over ETSI GS QKD 014 (``key_source = etsi014``).
     """
 
     ders: dict
@@ -175,6 +186,7 @@ class RunShape:
     bb84: bool = False
     intercept_resend: bool = False
     pluggable: bool = False
+    etsi014: bool = False
 
     def has(self, role: str) -> bool:
         return role in self.nodes
@@ -185,6 +197,7 @@ class RunShape:
 MEMBERS: dict[str, tuple[Callable[[RunShape, int | None, int | None], tuple[str, ...]], str]] = {
     "plant": (lambda s, i, j: ("plant",), "plant"),
     "recorder": (lambda s, i, j: ("recorder",) if s.has("recorder") else (), "recorder"),
+    "kme": (lambda s, i, j: ("kme",) if s.has("kme") else (), "the run's own KME (`key_source = etsi014`)"),
     "eavesdropper": (lambda s, i, j: ("eavesdropper",) if s.has("eavesdropper") and (j is None or (i, j) in s.tapped)
                      else (), "eavesdropper"),
     "forger": (lambda s, i, j: ("forger",) if s.attacked == (i, j) else (), "forger (`--attack`)"),
@@ -207,6 +220,7 @@ CONDITIONS: dict[str, tuple[Callable[[RunShape], bool], str]] = {
     "intercept_resend": (lambda s: s.intercept_resend, "`--intercept-resend`"),
     "bb84": (lambda s: s.bb84, "`link_keys = bb84`, before step 0"),
     "bb84_intercept_resend": (lambda s: s.bb84 and s.intercept_resend, "`link_keys = bb84` with `--intercept-resend`"),
+    "etsi014": (lambda s: s.etsi014, "`key_source = etsi014`"),
     "pluggable": (lambda s: s.pluggable, "AC and DC scenarios with lifecycle services (not `--no-lifecycle`)"),
 }
 

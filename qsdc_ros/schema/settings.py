@@ -36,6 +36,9 @@ KEY_MODES = ("stream", "otp")
 KEY_BLOCKS = ("block-level", "per-pulse")
 #: whether a link whose pool is short draws its step's bits relayed over other links' pools (trusted DERs)
 KEY_RELAY = ("off", "on")
+#: where the one-time-pad pools' bits come from: each DER's model of the project's simulated links, or a key
+#: manager over ETSI GS QKD 014 (docs/kme.md)
+KEY_SOURCES = ("links", "etsi014")
 
 #: the longest run a scenario may ask for: round(t_end / dt) steps. The longest shipped run is 30 000 steps
 #: (``qsdc bench memory``: 300 s of the 1500-DER ring at dt = 10 ms); 10^7 steps of 10 ms are 28 simulated hours
@@ -51,7 +54,8 @@ LOWEST = {"count": 0, "integer": None, "ring_size": 3}
 #: the types of settings: the whole numbers, one of a few words, a link profile's name, a fiber length (km, a bare
 #: number allowed in a file too), a share, a probability (in [0, 1], or a tail probability in (0, 1)), and the
 #: dimensions of :mod:`.quantities` (``time``, ``angle``)
-TYPES = (*LOWEST, "choice", "link_profile", "fiber", "fraction", "probability", "tail_probability", "time", "angle")
+TYPES = (*LOWEST, "choice", "link_profile", "fiber", "fraction", "probability", "tail_probability", "path", "time",
+         "angle")
 #: the word a whole-number setting with ``auto=True`` takes instead of a number (``copy_attempts=auto``)
 AUTO = "auto"
 #: the key of a field's :class:`Setting` in its ``dataclasses.field`` metadata
@@ -124,6 +128,10 @@ class Setting:
             if not 0.0 <= out <= MAX_FIBER_KM:
                 raise QuantityError(f"must lie in [0, {MAX_FIBER_KM:g}] km, got {value!r}")
             return out
+        if self.type == "path":
+            if not isinstance(value, str):
+                raise QuantityError(f"expected a file's path, got {value!r}")
+            return value.strip()
         if self.type in ("fraction", "probability", "tail_probability"):
             out = parse_quantity(value, "dimensionless")
             if self.type == "fraction" and not 0.0 <= out < 1.0:
@@ -156,6 +164,8 @@ class Setting:
             return "a probability in [0, 1]"
         if self.type == "tail_probability":
             return "a probability in (0, 1)"
+        if self.type == "path":
+            return "a file's path"
         return "a time > 0" if self.type == "time" else "an angle"
 
 
@@ -405,6 +415,22 @@ class RunSettings(Settings):
         "choice", "key_mode=otp: a link whose pool cannot pay a step draws its bits relayed over a path of links "
                   "whose pools can (every hop pays them; the path's DERs are trusted: docs/keys.md)",
         choices=KEY_RELAY))
+    key_source: str = field(default="links", metadata=about(
+        "choice", "key_mode=otp: what fills the pools: links (each DER models its links' BB84, pre-shared pool "
+                  "first) or etsi014 (a key manager over ETSI GS QKD 014: the run's own, or the kme file's; "
+                  "docs/kme.md)", choices=KEY_SOURCES))
+    kme: str = field(default="", metadata=about(
+        "path", "key_source=etsi014: the KME file (kme_url, ca_cert, sae_certs: docs/kme.md); empty: the run's own "
+                "KME, a process of the run plan serving the simulated links"))
+    kme_key_bits: int = field(default=256, metadata=about(
+        "count", "key_source=etsi014: the size of the keys a DER asks its KME for (a multiple of 8)", unit="bit",
+        bounds=(8, 8192)))
+    kme_prefetch_steps: int = field(default=200, metadata=about(
+        "count", "key_source=etsi014: steps of key a DER keeps fetched ahead on every link it sends on",
+        bounds=(1, 10 ** 6)))
+    kme_lead_steps: int = field(default=20, metadata=about(
+        "count", "key_source=etsi014: steps between the receiver's word that it holds a batch of keys and the first "
+                 "step that may use it (the batch's announcement must arrive within them)", bounds=(1, 10 ** 4)))
     check_fraction: float = field(default=0.0, metadata=about(
         "fraction", "share of the steps per link sent as check pairs (qsdc-keyed only)"))
     channel_noise: float = field(default=0.0, metadata=about(

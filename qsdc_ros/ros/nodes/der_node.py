@@ -73,7 +73,7 @@ class DerNode(PlanNode):
         The plan's scenario, already loaded (processes hosting several DERs load it once).
     """
 
-    def __init__(self, context, plan: RunPlan, name: str, scenario=None):
+    def __init__(self, context, plan: RunPlan, name: str, scenario=None, out_dir=None):
         super().__init__(context, plan, name)
         self.der_id = _der_id(self.spec)
         self.scenario = scenario or plan.load_scenario()
@@ -89,6 +89,7 @@ class DerNode(PlanNode):
         self.keystore: Keystore | None = None
         self.link_keys: LinkKeys | OtpLinkKeys | None = None
         self.keys: DerKeys | None = None
+        self.kme: Any = None  # the SAE of a key manager (key_source = etsi014: .der_kme.DerKme)
         #: what signs and checks the packet tags: the keystore's keys, or the BB84 keys
         self.tag_keys: Keystore | WegmanCarterTags | None = None
         bb84 = self.kind.keyed and self.scenario.run_settings.link_keys == "bb84"
@@ -96,6 +97,9 @@ class DerNode(PlanNode):
         if otp:  # the pools key the links and their Wegman-Carter tags, with or without a keystore
             self.link_keys = otp_link_keys(self.scenario, self.der_id)
             self.tag_keys = self.link_keys.tag_keystore()
+            if self.scenario.run_settings.key_source == "etsi014":
+                from .der_kme import DerKme  # aiohttp: ~0.3 s to import, for this key source only
+                self.kme = DerKme(self, plan, name, self.scenario, self.link_keys, out_dir)
         elif plan.keystore:
             self.keystore = self.tag_keys = Keystore.load(plan.keystore)
             if self.kind.keyed and not bb84:  # the keystore's link secrets key the links too
@@ -154,10 +158,16 @@ class DerNode(PlanNode):
         self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
                                f"neighbours {self.graph_neighbours})")
 
+    @classmethod
+    def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario, resume: bool = False) -> DerNode:
+        return cls(context, plan, name, scenario=scenario, out_dir=out_dir)
+
     # --- readiness ------------------------------------------------------------
     def prepared(self) -> bool:
         """The BB84 exchanges (``link_keys = bb84``), once the topics are matched: True once they have ended and
         the link keys are set."""
+        if self.kme is not None and not self.kme.poll():
+            return False
         if self.keys is None:
             return True
         if not self.keys.poll():
@@ -170,6 +180,8 @@ class DerNode(PlanNode):
         return True
 
     def starting(self) -> str | None:
+        if not self.ready and self.kme is not None and not self.unmatched():
+            return self.kme.starting()
         if not self.ready and self.keys is not None and not self.unmatched():
             return self.keys.starting()
         return super().starting()
@@ -241,6 +253,9 @@ class DerNode(PlanNode):
     def on_link(self, source: int, msg) -> None:
         """A decoded packet (a message, or its fields as :mod:`wire` reads them) from DER ``source``."""
         topic = self.link_topics[source]
+        if self.kme is not None and self.kme.pending(int(msg.step), source):
+            self.kme.hold(source, msg)  # its tag's pad is drawn once the step's key batch is agreed
+            return
         if getattr(self.tag_keys, "per_step", False) and int(msg.step) > self.answered_step + MAX_LEAD_STEPS:
             # before the tag: checking it would draw the pool's keys up to that step
             self.reject(topic, "future_step", f"step {msg.step} is too far ahead of {self.answered_step + 1}")
@@ -339,8 +354,15 @@ class DerNode(PlanNode):
         self.get_logger().info(f"rejected {sum(self.rejected.values())} packets: {dict(self.rejected)}")
         digests = self.link_keys.digests(self.answered_step) if isinstance(self.link_keys, OtpLinkKeys) else {}
         for (i, j), (bits, digest) in digests.items():
+            starved = self.link_keys.streams[i, j].starved  # the streams of these digests
             self.get_logger().info(f"key pool {i}>{j}: {bits} bits taken through step {self.answered_step}, "
-                                   f"ledger {digest}")
+                                   f"ledger {digest}; starved steps: {StepRanges.of(starved).text() or 'none'}")
+        if self.kme is not None:
+            self.kme.report()
+
+    def close(self) -> None:
+        if self.kme is not None:
+            self.kme.stop()
 
     def status(self) -> Status:
         """Steps answered, neighbours missed and packets rejected (by reason); WARN for a rejection or a missed
@@ -367,7 +389,8 @@ class DerNode(PlanNode):
                   "packets_published": sum(self.published.values()),
                   **{published_key(j): n for j, n in sorted(self.published.items())}, "rejected_packets": total,
                   **{f"rejected_{r}": n for r, n in sorted(self.rejected.items())},
-                  **{f"starved_from_der{j}": n for j, n in getattr(self.controller, "starved_steps", {}).items()}}
+                  **{f"starved_from_der{j}": n for j, n in getattr(self.controller, "starved_steps", {}).items()},
+                  **(self.kme.values() if self.kme is not None else {})}
         return Status(level, "; ".join(parts), values)
 
     def final_values(self) -> dict[str, str]:
@@ -380,6 +403,8 @@ class DerNode(PlanNode):
         m = self.measurement
         if m is None:
             return
+        if self.kme is not None and self.kme.pending(m.step):
+            return  # a key batch of this step is not agreed yet: its confirmation steps the DER
         received = self.inbox.get(m.step, {})
         # a keyed link refused, alarmed or (otp) starved at this step: not waited for
         listens = getattr(self.controller, "listens_to", None)
@@ -407,6 +432,8 @@ class DerNode(PlanNode):
             self.get_logger().info(f"answered the plant from step {command.step}")
         self.answered_step = command.step
         self.measurement = None
+        if self.kme is not None:
+            self.kme.after_step()
         for step in [s for s in self.inbox if s <= command.step]:
             del self.inbox[step]
 

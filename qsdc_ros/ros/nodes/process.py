@@ -17,9 +17,21 @@ from .hosting import host
 from .plant_node import PlantNode
 from .recorder_node import RecorderNode
 
+
+
+class OwnKme:
+    """The run's own key manager (:class:`~.kme_node.KmeNode`), imported by the one process that hosts it: its
+    HTTPS server (aiohttp) takes about 0.3 s to import, which no other process should pay."""
+
+    @staticmethod
+    def from_plan(*args, **kwargs):
+        from .kme_node import KmeNode
+        return KmeNode.from_plan(*args, **kwargs)
+
+
 #: the node class of each role of a plan
 NODE_CLASSES = {"der": DerNode, "plant": PlantNode, "eavesdropper": EavesdropperNode, "recorder": RecorderNode,
-                "forger": ForgerNode}
+                "forger": ForgerNode, "kme": OwnKme}
 
 
 def host_command(command: NodeCommand) -> int:
