@@ -41,6 +41,8 @@ LAYERS: tuple[Layer, ...] = (
     Layer("engine", ("qsdc_ros.engine",), "the in-process engine, run results, comparisons, sweeps"),
     Layer("eve", ("qsdc_ros.eve",),
           "the eavesdropper: intercept-resend, attacks on captured traffic, detection, the single-qubit experiment"),
+    Layer("kme", ("qsdc_ros.kme",),
+          "the ETSI GS QKD 014 key manager: its key store, HTTPS server, SAE client, certificates"),
     Layer("plan", ("qsdc_ros.plan",), "run plans: nodes, processes, hosts, topics"),
     Layer("ros", ("qsdc_ros.ros",), "the ROS 2 shell: nodes, wire formats, recordings, launcher, tools"),
     Layer("front end", ("qsdc_ros.cli", "qsdc_ros.demo"),
