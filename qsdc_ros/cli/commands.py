@@ -43,6 +43,8 @@ COMMANDS = {
     "keys": Command("security", "BB84 key exchange on every link, alone: QBER, key lengths, refusals"),
     "detect": Command("security", "check pairs: false alarms and detection delay against the check fraction"),
     "keystore": Command("security", "make a keystore of fresh per-link keys for packet authentication"),
+    "kme": Command("kme", "the ETSI GS QKD 014 key manager: test certificates (certs DIR), or serve a scenario's "
+                          "links (serve SCENARIO)"),
     "link": Command("links", "physical quantum links: key rates, reach and QSDC's photon budget per fiber length"),
     "import": Command("imports", "a pandapower network (cigre-mv, mv-oberrhein, a JSON file) as an islanded AC "
                                  "scenario"),
