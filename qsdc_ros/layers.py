@@ -58,6 +58,7 @@ LAZY: dict[str, str] = {
     "domain_coordinator": "ROS's test helper for a free ROS domain",
     "foxglove": "the live view's WebSocket server, only with --foxglove",
     "matplotlib": "plots, only when a run draws them",
+    "aiohttp": "about 0.3 s to import: the ETSI GS QKD 014 KME and its SAE client, only with key_source=etsi014",
     "qutip": "about 1.5 s to import: only the Bloch-sphere plot and the benchmark's mesolve comparison",
     "scipy.signal": "about 1 s to import: only BB84's Toeplitz hashing",
     "pandapower": "benchmark grids, only qsdc import (the written scenarios run without it)",

@@ -10,6 +10,7 @@ import json
 import sys
 from pathlib import Path
 
+from ..kme.config import KmeFile
 from ..plan import PlanOptions, build_plan, check_plan, load_plan
 from ..plan.options import DEFAULTS
 from ..ros.launch.launcher import LaunchError, run_ros
@@ -115,7 +116,6 @@ def check_kme_certificates(plan) -> None:
     if s.key_source != "etsi014" or not s.kme:
         return
     from ..kme.client import check_certificate
-    from ..kme.config import KmeFile
 
     kme = KmeFile.load(s.kme)
     peers = {i: j for a, b in scenario.communication_edges for i, j in ((a, b), (b, a))}

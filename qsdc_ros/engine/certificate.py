@@ -180,6 +180,8 @@ class SecurityCertificate:
             out += f"; assumes {'/'.join(str(b) for b in bits)} pre-shared bits per link"
         if self.trusted:
             out += f", trusts DER(s) {', '.join(str(d) for d in self.trusted)}"
+        if "ETSI" in self.key_origin:
+            out += f"; keys from {self.key_origin}"
         return out
 
     def as_dict(self) -> dict:

@@ -14,27 +14,7 @@ keys by their IDs; the bits are those of the project's own pool of that link, in
 - :mod:`.certs`: :func:`write_certs`, a test CA, the KME's server certificate and the SAEs' client
   certificates;
 - :mod:`.config`: :class:`KmeFile`, the KME file (``--set kme=FILE``), and :func:`write_kme_file`.
+
+Import from the modules: the package imports none of them, since the server and the client load aiohttp
+(about 0.3 s) and the certificates cryptography, which a run plan that reads a KME file should not pay.
 """
-
-from .certs import write_certs
-from .client import KmeError, SaeClient, check_certificate
-from .config import KmeFile, write_kme_file
-from .server import KmeServer, make_app
-from .store import KeySource, KeyStore, KmeRefusal, pool_source, sae_id, scenario_sources
-
-__all__ = [
-    "KeySource",
-    "KeyStore",
-    "KmeError",
-    "KmeFile",
-    "KmeRefusal",
-    "KmeServer",
-    "SaeClient",
-    "check_certificate",
-    "make_app",
-    "pool_source",
-    "sae_id",
-    "scenario_sources",
-    "write_certs",
-    "write_kme_file",
-]

@@ -158,11 +158,12 @@ def check_etsi014(scenario) -> None:
                                          "serve their own link (use key_source=links)")
 
 
-def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:
+def otp_link_keys(scenario, der_id: int, modelled: bool = False) -> OtpLinkKeys:
     """The pools of DER ``der_id``'s links of ``scenario``, both directions (its outgoing and incoming links),
     refilled by the links' BB84 blocks (with ``key_relay = on``: the streams of the scenario's
     :func:`~qsdc_ros.otp.relay.relay_plan`; with ``key_source = etsi014``: empty pools a key manager fills,
-    :class:`~.delivered.DeliveredPool`); ScenarioError for settings the mode cannot run with."""
+    :class:`~.delivered.DeliveredPool`, unless ``modelled``: the pools the DERs would model, which the run's own KME
+    serves); ScenarioError for settings the mode cannot run with."""
     check_otp(scenario)
     s = scenario.settings
     links = [link for j in neighbours(scenario.communication_edges, der_id) for link in ((der_id, j), (j, der_id))]
@@ -173,6 +174,7 @@ def otp_link_keys(scenario, der_id: int) -> OtpLinkKeys:
 
     # a number of attempts is every link's: one layout, as before auto
     copies = per_link if s.copy_attempts == AUTO else copies_per_step(s.shots, s.copy_attempts)
-    pools = {link: DeliveredPool(*link, s.dt) for link in links} if s.key_source == "etsi014" else None
+    pools = {link: DeliveredPool(*link, s.dt) for link in links} if s.key_source == "etsi014" and not modelled \
+        else None
     return OtpLinkKeys(links, s.seed, s.key_pool_bits, lambda i, j: scenario_refills(s, i, j, lengths),
                        copies, s.dt, s.check_fraction, relay_plan(scenario) if s.key_relay == "on" else None, pools)

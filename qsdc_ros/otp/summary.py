@@ -74,11 +74,11 @@ def run_pools(link_keys_by_der: Mapping[int, OtpLinkKeys], steps: int) -> dict:
 def scenario_pools(scenario, steps: int | None = None) -> dict:
     """``key_pools`` and ``key_pool_sizes`` of ``scenario`` in otp mode through ``steps`` steps (all by default),
     computed from the scenario alone: what the DERs of any engine draw (the ROS plant writes it in
-    ``summary.json``)."""
+    ``summary.json``); with ``key_source = etsi014`` the pools the run's own KME serves."""
     steps = scenario.n_steps if steps is None else steps
     keys = {}
     for der in scenario.der_ids:
-        keys[der] = otp_link_keys(scenario, der)
+        keys[der] = otp_link_keys(scenario, der, modelled=True)
         for j in neighbours(scenario.communication_edges, der):
             keys[der].stream(der, j)
     return run_pools(keys, steps)

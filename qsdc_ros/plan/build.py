@@ -10,8 +10,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..control.registry import ControllerKind, controller_kind
-from ..kme.config import KmeFile
 from ..engine.factory import UnsupportedController, build_plant, check_controller
+from ..kme.config import KmeFile
+from ..otp.keyring import check_otp
 from ..scenario.loader import Scenario, load_scenario
 from ..schema.errors import ScenarioError
 from ..schema.graph import parse_links
@@ -268,6 +269,7 @@ def _check_key_source(sc: Scenario, controller: str, kind: ControllerKind) -> bo
         raise _refuse("key_source", f"etsi014 fills the one-time-pad pools of qsdc-keyed; {controller} with "
                                     f"key_mode={s.key_mode} takes no such keys (--controller qsdc-keyed --set "
                                     "key_mode=otp)")
+    check_otp(sc)  # kme_key_bits whole bytes, no key relay, ...: refused now, not by each process
     if s.kme:  # every DER's URL and certificate named: checked now, not in each process
         KmeFile.load(s.kme, [f"der{i}" for i in sc.der_ids])
     return True

@@ -13,7 +13,10 @@ import ssl
 import aiohttp
 import pytest
 
-from qsdc_ros.kme import KeyStore, KmeError, KmeServer, SaeClient, check_certificate, scenario_sources, write_certs
+from qsdc_ros.kme.certs import write_certs
+from qsdc_ros.kme.client import KmeError, SaeClient, check_certificate
+from qsdc_ros.kme.server import KmeServer
+from qsdc_ros.kme.store import KeyStore, scenario_sources
 from qsdc_ros.otp.pool import KeyPool, pool_rng
 from qsdc_ros.otp.supply import scenario_refills
 from qsdc_ros.scenario import load_scenario

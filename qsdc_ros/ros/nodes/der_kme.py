@@ -17,15 +17,17 @@ gave, and the two ends of link i>j fill theirs with the same keys, in the same o
 
 The first batch of every link (seq 0) is usable from the start (``first_step = -1``, the Wegman-Carter hash key
 included); a DER announces ready once the first batches of all its links are in. The sender keeps
-``kme_prefetch_steps`` steps of key fetched ahead of the steps it draws. The HTTP calls run on a thread of
-their own (an asyncio loop), never in a step's callback; their results come back to the node's executor through
-a guard condition. A KME that fails (down, slow, 503) is asked again every :data:`RETRY_S`, each failure
+``kme_prefetch_steps`` steps of key fetched ahead of the steps it draws (it asks again once half of them are
+used). The HTTP calls run on a thread of
+their own (an asyncio loop), never in a step's callback; their results come back to the node's executor, whose
+timer takes them (every 50 ms). A KME that fails (down, slow, 503) is asked again every :data:`RETRY_S`, each failure
 counted; the pools meanwhile drain and steps starve (counted by the streams, as with the model's pools).
 """
 
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 import math
 import queue
@@ -52,10 +54,10 @@ OWN_KME_FILE = Path("kme") / "kme.yaml"
 
 class ClientThread:
     """An asyncio loop on a thread of its own, where the SAE client's calls run; what they return is queued for
-    the node's executor, which a guard condition wakes."""
+    the node's executor (its timer drains the queue: rclpy's events executor has no guard conditions)."""
 
-    def __init__(self, client: SaeClient, wake):
-        self.client, self.wake = client, wake
+    def __init__(self, client: SaeClient):
+        self.client = client
         self.results: queue.Queue = queue.Queue()
         self.loop = asyncio.new_event_loop()
         self.thread = threading.Thread(target=self.loop.run_forever, name="kme-client", daemon=True)
@@ -83,18 +85,24 @@ class ClientThread:
 
     def _put(self, what: tuple, result) -> None:
         self.results.put((what, result))
-        self.wake()
+
+    async def _shut_down(self) -> None:
+        calls = [task for task in asyncio.all_tasks() if task is not asyncio.current_task()]
+        for task in calls:
+            task.cancel()
+        await asyncio.gather(*calls, return_exceptions=True)
+        await self.client.close()
 
     def stop(self) -> None:
-        """Close the client's session and stop the loop (at most 2 s)."""
+        """Cancel the calls under way, close the client's session and stop the loop (at most 3 s)."""
         if not self.loop.is_running():
             return
-        try:
-            asyncio.run_coroutine_threadsafe(self.client.close(), self.loop).result(timeout=1.0)
-        except Exception:  # noqa: BLE001 - a session that will not close goes with the loop
-            pass
+        with contextlib.suppress(Exception):  # a session that will not close goes with the loop
+            asyncio.run_coroutine_threadsafe(self._shut_down(), self.loop).result(timeout=1.0)
         self.loop.call_soon_threadsafe(self.loop.stop)
         self.thread.join(timeout=2.0)
+        if not self.thread.is_alive():
+            self.loop.close()
 
 
 class DerKme:
@@ -103,7 +111,7 @@ class DerKme:
     Parameters
     ----------
     node : DerNode
-        Its ``der_id``, ``publisher``, ``subscription``, guard conditions and logger are used.
+        Its ``der_id``, ``publisher``, ``subscription``, timer and logger are used.
     plan : RunPlan
     name : str
         The DER's node in the plan.
@@ -120,6 +128,8 @@ class DerKme:
         self.node, self.der_id, self.link_keys = node, node.der_id, link_keys
         self.sae = f"der{self.der_id}"
         self.key_bits, self.prefetch, self.lead = s.kme_key_bits, s.kme_prefetch_steps, s.kme_lead_steps
+        #: a dry step waits for keys on the way this long (s), as for a neighbour's packet; not in a real-time run
+        self.wait_s = 0.0 if plan.lockstep.realtime else plan.lockstep.neighbour_timeout
         if s.kme:
             self.file_path = Path(s.kme)
         elif out_dir is not None:
@@ -148,6 +158,10 @@ class DerKme:
         self.held: dict[int, dict[int, tuple]] = defaultdict(dict)
         self.proposed: dict[int, dict[int, int]] = defaultdict(dict)
         self.held_packets: list[tuple[int, Any]] = []
+        self.dry_word: dict[int, int | None] = {}  # source -> its latest "dry from step d" not followed by a batch
+        self.dry_said: dict[int, int | None] = {}  # destination -> the step this DER said its link is dry from
+        self.exhausted: set[int] = set()  # destinations whose KME said it holds no more key (503)
+        self.waiting_since: float | None = None  # a dry step began to wait for keys on the way
         self.failures: Counter[str] = Counter()  # by call and status
         self.refused_messages = 0
         self._failure_lines: dict[str, float] = {}
@@ -166,11 +180,13 @@ class DerKme:
     def _start(self) -> None:
         kme = KmeFile.load(self.file_path)
         cert, key = kme.cert_of(self.sae)
-        guard = self.node.create_guard_condition(self.drain)
-        self.client = ClientThread(SaeClient(kme.url_of(self.sae), kme.ca_cert, cert, key), guard.trigger)
+        self.client = ClientThread(SaeClient(kme.url_of(self.sae), kme.ca_cert, cert, key))
         self.node.get_logger().info(f"SAE {self.sae} of the KME at {kme.url_of(self.sae)}")
         for j in sorted(self.keys_pubs):
             self._fetch(j)
+        for i in sorted(self.to_fetch):  # announced before this DER was an SAE
+            if self.to_fetch[i]:
+                self._fetch_ids(i)
 
     def starting(self) -> str:
         """What the DER still waits for, as a phrase."""
@@ -189,13 +205,14 @@ class DerKme:
         return 0 if stream is None else stream.next_step
 
     def _fetch(self, j: int) -> None:
-        """Ask for more keys of link me>j if fewer than ``kme_prefetch_steps`` steps are fetched ahead."""
+        """Once fewer than half of ``kme_prefetch_steps`` steps of link me>j are fetched ahead, ask for keys up to
+        ``kme_prefetch_steps`` steps ahead (a batch every half of them, not one at every step)."""
         if j in self.fetching or self.client is None:
             return
-        want = KEY_BITS + (self._next_step(self.der_id, j) + self.prefetch) * self._step_bits(j)
-        missing = want - self.fetched_bits[j]
-        if missing <= 0:
+        step, bits = self._next_step(self.der_id, j), self._step_bits(j)
+        if self.fetched_bits[j] >= KEY_BITS + (step + self.prefetch // 2) * bits:
             return
+        missing = KEY_BITS + (step + self.prefetch) * bits - self.fetched_bits[j]
         number = math.ceil(missing / self.key_bits)
         seq = len(self.announced[j]) + self.pools[self.der_id, j].delivered
         self.fetching.add(j)
@@ -223,6 +240,7 @@ class DerKme:
 
     def _on_enc(self, j: int, seq: int, number: int, keys) -> None:
         self.fetching.discard(j)
+        self.exhausted.discard(j)
         self.fetched_bits[j] += 8 * sum(len(k) for _, k in keys)
         self.announced[j][seq] = tuple(keys)
         self.keys_pubs[j].publish(String(data=json.dumps({"seq": seq, "key_IDs": [k for k, _ in keys]})))
@@ -243,7 +261,9 @@ class DerKme:
         first = -1 if seq == 0 else max(proposed, self._next_step(self.der_id, j))
         self.pools[self.der_id, j].deliver(Batch(seq, first, keys))
         self.keys_pubs[j].publish(String(data=json.dumps({"seq": seq, "first_step": first})))
+        self.dry_said[j] = None
         self._fetch(j)
+        self.node.resume()  # a step that waited for these keys goes on
 
     # --- as slave ---------------------------------------------------------------------------
     def on_keys(self, i: int, msg: String) -> None:
@@ -251,6 +271,10 @@ class DerKme:
         topic = f"/qsdc/kme/keys/der{i}_to_der{self.der_id}"
         try:
             word = json.loads(msg.data)
+            if "dry_from" in word:
+                self.dry_word[i] = int(word["dry_from"])
+                self._release()
+                return
             seq = int(word["seq"])
             if "key_IDs" in word:
                 ids = [str(k) for k in word["key_IDs"]]
@@ -261,7 +285,7 @@ class DerKme:
             return
         if "key_IDs" in word:
             self.to_fetch[i].append((seq, ids))
-            if len(self.to_fetch[i]) == 1:
+            if len(self.to_fetch[i]) == 1 and self.client is not None:
                 self._fetch_ids(i)
             return
         keys = self.held[i].pop(seq, None)
@@ -269,27 +293,75 @@ class DerKme:
             self._refuse(topic, f"confirms batch {seq}, which this DER does not hold")
             return
         self.pools[i, self.der_id].deliver(Batch(seq, first, keys))
+        self.dry_word[i] = None
         self._release()
 
     def _fetch_ids(self, i: int) -> None:
         seq, ids = self.to_fetch[i][0]
-        assert self.client is not None  # announcements come once the DER is an SAE
+        assert self.client is not None  # the caller checked
         self.client.call(("dec", i, seq, len(ids)), lambda: self.client.client.dec_keys(f"der{i}", ids))
 
     def _on_dec(self, i: int, seq: int, keys) -> None:
         self.to_fetch[i].pop(0)
         self.held[i][seq] = tuple(keys)
-        first = -1 if seq == 0 else self._next_step(i, self.der_id) + self.lead
+        step = self._next_step(i, self.der_id)
+        # a link that waits for these keys takes them from its next step; one that does not, kme_lead_steps later
+        first = -1 if seq == 0 else step if self._dry(i, self.der_id, step) else step + self.lead
         self.proposed[i][seq] = first
         self.ack_pubs[i].publish(String(data=json.dumps({"seq": seq, "first_step": first})))
         if self.to_fetch[i]:
             self._fetch_ids(i)
 
+    def _dry(self, i: int, j: int, step: int) -> bool:
+        """True when link i>j's pool cannot pay the steps up to ``step`` not drawn yet with the batches it holds
+        for them (its Wegman-Carter hash key first, before its stream exists)."""
+        stream = self.link_keys.streams.get((i, j))
+        first = 0 if stream is None else stream.next_step
+        if step < first:
+            return False
+        pool = self.pools[i, j]
+        have = pool.size + sum(b.bits for b in pool.waiting if b.first_step <= step)
+        return have < (step - first + 1) * self.link_keys.layout_of(i, j).bits + (KEY_BITS if stream is None else 0)
+
     def pending(self, step: int, source: int | None = None) -> bool:
-        """True while a batch whose proposed first step is at most ``step`` is not confirmed (on the link from
-        ``source``, or on any): drawing that step now could take other bits than its sender did."""
-        links = [source] if source is not None else list(self.proposed)
-        return any(first <= step for i in links for first in self.proposed.get(i, {}).values())
+        """True while this DER may not draw ``step`` on the link from ``source`` (or from any neighbour): a batch
+        it proposed a first step for at most ``step`` is not confirmed, or its pool is dry there and its sender
+        has not said whether keys come (drawing now could take other bits than the sender did)."""
+        for i in [source] if source is not None else list(self.ack_pubs):
+            if any(first <= step for first in self.proposed.get(i, {}).values()):
+                return True
+            if self.ready_links and self._dry(i, self.der_id, step):
+                dry = self.dry_word.get(i)
+                if dry is None or dry > step:
+                    return True
+        return False
+
+    @property
+    def ready_links(self) -> bool:
+        """Every link's first batch is in (before, the DER is not ready and draws nothing)."""
+        return all(pool.delivered > 0 for pool in self.pools.values())
+
+    def holds_back(self, step: int) -> bool:
+        """True while this DER must not send step ``step`` yet: a link it sends on is dry there and keys are on the
+        way (fetched, or asked for of a KME that does not answer), for at most the neighbour timeout of a
+        lockstep run (never in a real-time run). Once it sends, it tells each such receiver the link is dry from
+        this step (its stream starves it)."""
+        dry = [j for j in sorted(self.keys_pubs) if self._dry(self.der_id, j, step)]
+        if not dry:
+            self.waiting_since = None
+            return False
+        coming = [j for j in dry if (j in self.fetching and j not in self.exhausted) or self.announced[j]]
+        if coming and self.wait_s > 0:
+            now = time.monotonic()
+            self.waiting_since = self.waiting_since or now
+            if now - self.waiting_since < self.wait_s:
+                return True
+        self.waiting_since = None
+        for j in dry:
+            if self.dry_said.get(j) is None:
+                self.dry_said[j] = step
+                self.keys_pubs[j].publish(String(data=json.dumps({"dry_from": step})))
+        return False
 
     def hold(self, source: int, msg) -> None:
         """Keep a packet of a pending step until its batch is confirmed."""
@@ -303,21 +375,24 @@ class DerKme:
 
     # --- results of the calls ---------------------------------------------------------------
     def drain(self) -> None:
-        """Handle what the client's calls returned (on the node's executor)."""
-        assert self.client is not None
+        """Handle what the client's calls returned (on the node's executor: its timer calls this)."""
+        if self.client is None:
+            return
         while True:
             try:
                 (kind, peer, seq, number), result = self.client.results.get_nowait()
             except queue.Empty:
                 return
             if isinstance(result, KmeError):
-                self._failed(kind, result)
+                self._failed(kind, peer, result)
             elif kind == "enc":
                 self._on_enc(peer, seq, number, result)
             else:
                 self._on_dec(peer, seq, result)
 
-    def _failed(self, kind: str, exc: KmeError) -> None:
+    def _failed(self, kind: str, peer: int, exc: KmeError) -> None:
+        if kind == "enc" and exc.status == 503:
+            self.exhausted.add(peer)  # the KME holds no more key for the link now: no step waits for it
         what = f"{'enc_keys' if kind == 'enc' else 'dec_keys'} {exc.status or 'unreachable'}"
         self.failures[what] += 1
         now = time.monotonic()

@@ -92,23 +92,13 @@ class DerNode(PlanNode):
         self.kme: Any = None  # the SAE of a key manager (key_source = etsi014: .der_kme.DerKme)
         #: what signs and checks the packet tags: the keystore's keys, or the BB84 keys
         self.tag_keys: Keystore | WegmanCarterTags | None = None
-        bb84 = self.kind.keyed and self.scenario.run_settings.link_keys == "bb84"
-        otp = self.kind.keyed and self.scenario.run_settings.key_mode == "otp"
-        if otp:  # the pools key the links and their Wegman-Carter tags, with or without a keystore
-            self.link_keys = otp_link_keys(self.scenario, self.der_id)
-            self.tag_keys = self.link_keys.tag_keystore()
-            if self.scenario.run_settings.key_source == "etsi014":
-                from .der_kme import DerKme  # aiohttp: ~0.3 s to import, for this key source only
-                self.kme = DerKme(self, plan, name, self.scenario, self.link_keys, out_dir)
-        elif plan.keystore:
-            self.keystore = self.tag_keys = Keystore.load(plan.keystore)
-            if self.kind.keyed and not bb84:  # the keystore's link secrets key the links too
-                self.link_keys = LinkKeys.from_keystore(self.keystore)
+        bb84 = self._set_up_keys(plan, name, out_dir)
         self.alarms_reported = 0
 
         # state of the lockstep
         self.measurement: Measurement | None = None
         self.measurement_since = 0.0
+        self.links_sent = False  # the current measurement's packets are out (a key manager's keys may hold them)
         self.answered_step = -1
         self.inbox: dict[int, dict[int, object]] = defaultdict(dict)
         self.rejected: Counter[str] = Counter()  # by reason
@@ -158,6 +148,23 @@ class DerNode(PlanNode):
         self.get_logger().info(f"DER {self.der_id} of {self.scenario.name} up ({self.controller_name}, "
                                f"neighbours {self.graph_neighbours})")
 
+    def _set_up_keys(self, plan: RunPlan, name: str, out_dir) -> bool:
+        """The link keys and tag keys of the controller (one-time-pad pools, filled by a key manager with
+        ``key_source = etsi014``; or a keystore's); True when BB84 exchanges make them before the run."""
+        s = self.scenario.run_settings
+        bb84 = self.kind.keyed and s.link_keys == "bb84"
+        if self.kind.keyed and s.key_mode == "otp":  # the pools key the links and their tags, keystore or not
+            self.link_keys = otp_link_keys(self.scenario, self.der_id)
+            self.tag_keys = self.link_keys.tag_keystore()
+            if s.key_source == "etsi014":
+                from .der_kme import DerKme  # aiohttp: ~0.3 s to import, for this key source only
+                self.kme = DerKme(self, plan, name, self.scenario, self.link_keys, out_dir)
+        elif plan.keystore:
+            self.keystore = self.tag_keys = Keystore.load(plan.keystore)
+            if self.kind.keyed and not bb84:  # the keystore's link secrets key the links too
+                self.link_keys = LinkKeys.from_keystore(self.keystore)
+        return bb84
+
     @classmethod
     def from_plan(cls, context, plan: RunPlan, name: str, out_dir, scenario, resume: bool = False) -> DerNode:
         return cls(context, plan, name, scenario=scenario, out_dir=out_dir)
@@ -198,7 +205,12 @@ class DerNode(PlanNode):
             self._say_waiting()
         if self.ready and self.keys is not None:
             self.keys.poll()  # exchanges again with a neighbour that restarted
-        if self.measurement is not None and time.monotonic() - self.measurement_since > self.neighbour_timeout:
+        if self.kme is not None:
+            self.kme.drain()  # what the KME answered since
+            if self.measurement is not None and not self.links_sent:
+                self.resume()  # the wait for keys on the way may be over
+        if self.measurement is not None and self.links_sent and \
+                time.monotonic() - self.measurement_since > self.neighbour_timeout:
             missing = [j for j in self.measurement.neighbors if j not in self.inbox[self.measurement.step]]
             self.missed.update(missing)
             self.get_logger().warning(f"step {self.measurement.step}: no packet from DER(s) {missing} within "
@@ -303,8 +315,21 @@ class DerNode(PlanNode):
         if self.controller is None:
             self.controller = build_controller(self.scenario, self.controller_name, self.der_id, m, self.link_keys)
         self.measurement, self.measurement_since = m, time.monotonic()
-        if self.link_codec is not None:
-            self._send_links(m)
+        self.links_sent = False
+        self.resume()
+
+    def resume(self) -> None:
+        """Send the current step's packets unless the key manager's keys for them are still on the way, then step
+        if every input is in (called again when they come, and by the timer)."""
+        m = self.measurement
+        if m is None:
+            return
+        if not self.links_sent:
+            if self.kme is not None and self.kme.holds_back(m.step):
+                return
+            if self.link_codec is not None:
+                self._send_links(m)
+            self.links_sent = True
         self.try_step()
 
     # --- lifecycle ----------------------------------------------------------------
@@ -401,7 +426,7 @@ class DerNode(PlanNode):
     # --- the step -----------------------------------------------------------------
     def try_step(self) -> None:
         m = self.measurement
-        if m is None:
+        if m is None or not self.links_sent:
             return
         if self.kme is not None and self.kme.pending(m.step):
             return  # a key batch of this step is not agreed yet: its confirmation steps the DER

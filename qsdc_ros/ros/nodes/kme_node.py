@@ -60,6 +60,7 @@ class KmeNode(PlanNode):
         tmp = self.folder / f".{KME_FILE}.tmp"
         write_kme_file(tmp, self.server.url, self.folder / "ca.crt", self.folder)
         os.replace(tmp, self.folder / KME_FILE)  # the DERs never read half a file
+        self.create_timer(0.05, self.check_ready)
         self.get_logger().info(f"KME of {scenario.name} serving {len(self.store.sources)} links at {self.server.url}")
 
     @classmethod

@@ -18,7 +18,6 @@ from .plant_node import PlantNode
 from .recorder_node import RecorderNode
 
 
-
 class OwnKme:
     """The run's own key manager (:class:`~.kme_node.KmeNode`), imported by the one process that hosts it: its
     HTTPS server (aiohttp) takes about 0.3 s to import, which no other process should pay."""
