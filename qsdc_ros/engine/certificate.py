@@ -238,7 +238,7 @@ def _otp(scenario, key_pools: Mapping[str, Mapping], tags_checked: Mapping[str, 
     bits = sorted({p.pre_shared_bits for p in links}) or [s.key_pool_bits]
     blocks = ("per-pulse BB84 blocks: 2 x 1e-10 + 2^-64 each" if s.key_blocks == "per-pulse"
               else f"block-level BB84 blocks: eps_sec {s.eps_sec:g} + eps_cor {s.eps_cor:g} each")
-    assumptions = (
+    assumptions: tuple[str, ...] = (
         f"the pre-shared pool of {'/'.join(str(b) for b in bits)} bits per link is perfectly secret and authentic",
         "the eavesdropper's devices and the DERs' own are outside the model: the block bound assumes the "
         "hardware model of the link profile",

@@ -81,6 +81,17 @@ class DeliveredPool(KeyPool):
                 self._append(self.keys_taken_in, bits, key)
                 self.refills.append(Refill(self.keys_taken_in, max(batch.first_step, 0) * self.dt, bits, key=key))
 
+    def dry_step(self, next_step: int, step_bits: int, first_bits: int = 0) -> int:
+        """The first step from ``next_step`` on that this pool cannot pay ``step_bits`` bits with what it holds and
+        the batches waiting (each from its first step), after ``first_bits`` bits taken first (the hash key)."""
+        held, step = self.size - first_bits, next_step
+        for batch in self.waiting:
+            step = next_step + max(held, 0) // step_bits if held >= 0 else next_step
+            if step < batch.first_step:
+                return step
+            held += batch.bits
+        return next_step + max(held, 0) // step_bits if held >= 0 else next_step
+
     @property
     def ahead(self) -> int:
         """Bits delivered that no step has taken yet (bits): the pool's and its waiting batches'."""

@@ -93,55 +93,66 @@ def test_the_kme_recording_leaves_every_attacker_guessing(runs, tmp_path):
 
 
 # --- a KME of the standard's text, with an outage ---------------------------------------------------------------
-#: the outage run: three-node for 8 s in real time, 60 steps of key fetched ahead (so that 3 s without the KME
-#: starve the links: in a real-time run late keys starve the step)
+#: the outage runs: three-node for 8 s, 60 steps of key fetched ahead (so that 3 s without the KME dry the pools),
+#: once in real time (late keys starve the step) and once in lockstep (a dry step waits for keys on the way up to
+#: the neighbour timeout, then starves: with the tests' patient timeout, it only waits)
 PREFETCH = 60
 STEPS = 800
 OUTAGE = {"t_end": str(STEPS // 100), "key_mode": "otp", "key_source": "etsi014",
           "kme_prefetch_steps": str(PREFETCH), "kme_lead_steps": "5"}
 OUTAGE_S = 3.0
+PACING = {"real time": True, "lockstep": False}
+
+
+class Outage:
+    """A :class:`~standard_kme.StandardKme` that stops for :data:`OUTAGE_S` once it served the third batch of link
+    1>2, and starts again on the same port; ``served``: the bits it had served each link when it stopped."""
+
+    def __init__(self, root):
+        import threading
+
+        from qsdc_ros.cli import main
+
+        from standard_kme import StandardKme
+
+        assert main(["kme", "certs", str(root / "certs"), "--scenario", "three-node"]) == 0
+        self.kme = StandardKme(root / "certs").start()
+        self.file = root / "kme.yaml"
+        self.file.write_text(f"kme_url: {self.kme.url}\nca_cert: certs/ca.crt\nsae_certs: certs\n")
+        self.served: dict = {}
+        self.stopped = threading.Event()
+        self.thread = threading.Thread(target=self.interrupt, daemon=True)
+        self.thread.start()
+
+    def interrupt(self) -> None:
+        from timing import deadline
+
+        end = time.monotonic() + deadline(120.0)
+        while self.kme.calls["enc_keys", "der1", "der2"] < 3 and time.monotonic() < end:
+            time.sleep(0.01)
+        self.kme.stop()  # what was being served is answered first (a graceful shutdown)
+        self.served.update(self.kme.bits_served)
+        self.stopped.set()
+        time.sleep(OUTAGE_S)
+        self.kme.start()
 
 
 @pytest.fixture(scope="module")
-def outage(tmp_path_factory):
-    """(output folder, the test KME, bits it had served each link when it stopped): a run against
-    :class:`~standard_kme.StandardKme`, which stops for :data:`OUTAGE_S` once it served the third batch of link
-    1>2, and starts again on the same port."""
-    import threading
-
-    from qsdc_ros.cli import main
-
-    from standard_kme import StandardKme
-    from timing import deadline
-
-    root = tmp_path_factory.mktemp("kme-outage")
-    assert main(["kme", "certs", str(root / "certs"), "--scenario", "three-node"]) == 0
-    kme = StandardKme(root / "certs").start()
-    (root / "kme.yaml").write_text(f"kme_url: {kme.url}\nca_cert: certs/ca.crt\nsae_certs: certs\n")
-    served: dict = {}
-    stopped = threading.Event()
-
-    def interrupt() -> None:
-        end = time.monotonic() + deadline(120.0)
-        while kme.calls["enc_keys", "der1", "der2"] < 3 and time.monotonic() < end:
-            time.sleep(0.01)
-        kme.stop()  # what was being served is answered first (a graceful shutdown)
-        served.update(kme.bits_served)
-        stopped.set()
-        time.sleep(OUTAGE_S)
-        kme.start()
-
-    thread = threading.Thread(target=interrupt, daemon=True)
-    thread.start()
+def outages(tmp_path_factory):
+    """pacing -> (output folder, its :class:`Outage`): both runs at once."""
+    roots = {name: tmp_path_factory.mktemp(f"kme-outage-{name.replace(' ', '-')}") for name in PACING}
+    outages = {name: Outage(root) for name, root in roots.items()}
     try:
-        [out] = ros_runs([("three-node", KEYED, {**OUTAGE, "kme": str(root / "kme.yaml")}, root / "run",
-                           dict(eavesdropper=False, recorder=False, compose=["network=plant,der1-3"],
-                                realtime=True))])
-        thread.join(timeout=30)
-        assert stopped.is_set(), "the run ended before the KME's outage"
-        yield out, kme, served
+        outs = ros_runs([("three-node", KEYED, {**OUTAGE, "kme": str(outages[name].file)}, roots[name] / "run",
+                          dict(eavesdropper=False, recorder=False, compose=["network=plant,der1-3"],
+                               realtime=realtime)) for name, realtime in PACING.items()])
+        for outage in outages.values():
+            outage.thread.join(timeout=30)
+            assert outage.stopped.is_set(), "the run ended before the KME's outage"
+        yield {name: (out, outages[name]) for name, out in zip(PACING, outs, strict=True)}
     finally:
-        kme.close()
+        for outage in outages.values():
+            outage.kme.close()
 
 
 def starved_ranges(log: str) -> dict[tuple[int, int, int], list[tuple[int, int]]]:
@@ -153,8 +164,10 @@ def starved_ranges(log: str) -> dict[tuple[int, int, int], list[tuple[int, int]]
     return out
 
 
-def test_a_kme_of_the_standard_serves_every_link_to_the_end(outage):
-    out, kme, _served = outage
+@pytest.mark.parametrize("pacing", list(PACING))
+def test_a_kme_of_the_standard_serves_every_link_to_the_end(outages, pacing):
+    out, outage = outages[pacing]
+    kme = outage.kme
     summary = json.loads((out / "summary.json").read_text())
     rows = (out / "trajectories.csv").read_text().strip().splitlines()
     assert len(rows) - 1 >= STEPS, len(rows)  # every step (and the state before the first)
@@ -167,18 +180,36 @@ def test_a_kme_of_the_standard_serves_every_link_to_the_end(outage):
         assert rejected is not None and int(rejected.group(1)) == 0, rejected
 
 
-def test_an_outage_of_the_kme_starves_the_steps_past_the_keys_it_had_served(outage):
-    out, _kme, served = outage
-    ranges = starved_ranges(network_log(out))
+def check_outage(ranges, served, longest: float):
+    """Every link starved one run of steps, the same at both ends, from where the keys served before the stop run
+    out, at most ``longest`` steps long, and had keys again before the end."""
     assert len(ranges) == 12, ranges  # both ends of the six links
     batch = PREFETCH * STEP_BITS + 256  # at most one fetch of kme_prefetch_steps steps, in whole keys
-    for (der, i, j), starved in ranges.items():
-        # both ends starve the same steps; one run of them, past the steps the keys served before the stop cover
+    starved_links = 0
+    for (_der, i, j), starved in ranges.items():
         assert starved == ranges[i, i, j] == ranges[j, i, j], (i, j, ranges[i, i, j], ranges[j, i, j])
-        assert len(starved) == 1, (der, i, j, starved)
+        if not starved:
+            continue
+        starved_links += 1
+        assert len(starved) == 1, (i, j, starved)
         first, last = starved[0]
         covered = (served[f"der{i}", f"der{j}"] - 61) // STEP_BITS
         assert covered - 2 * batch // STEP_BITS <= first <= covered, (i, j, first, covered)
-        # no longer than the outage (steps of 10 ms in real time; a loaded host steps slower, never faster), and
-        # the keys came back before the end
-        assert 1 <= last - first + 1 <= (OUTAGE_S + 1.0) / 0.01 and last < STEPS - 1, (i, j, first, last)
+        assert last - first + 1 <= longest and last < STEPS - 1, (i, j, first, last)
+    assert starved_links >= 1
+
+
+def test_in_real_time_an_outage_of_the_kme_starves_the_steps_it_lasts(outages):
+    out, outage = outages["real time"]
+    # steps of 10 ms in real time: no more than the outage lasted (a loaded host steps slower, never faster)
+    check_outage(starved_ranges(network_log(out)), outage.served, (OUTAGE_S + 1.0) / 0.01)
+
+
+def test_in_lockstep_an_outage_shorter_than_the_neighbour_timeout_costs_time_not_steps(outages):
+    out, _outage = outages["lockstep"]
+    log = network_log(out)
+    # the steps wait for the keys on the way, as for a neighbour's packet (the tests' neighbour timeout is 15 s or
+    # more): nothing starves, and the wait is said
+    assert all(not starved for starved in starved_ranges(log).values()), starved_ranges(log)
+    waits = re.findall(r"\[qsdc_der\d\]: step \d+ waits (\d+\.\d) s for (.*)", log)
+    assert waits and all(float(s) < OUTAGE_S + 10 for s, _ in waits), waits

@@ -166,7 +166,6 @@ class DerKme:
         self.refused_messages = 0
         self._failure_lines: dict[str, float] = {}
         self.client: ClientThread | None = None
-        self.waiting_since: float | None = None
 
     # --- start ------------------------------------------------------------------------------
     def poll(self) -> bool:
@@ -305,8 +304,12 @@ class DerKme:
         self.to_fetch[i].pop(0)
         self.held[i][seq] = tuple(keys)
         step = self._next_step(i, self.der_id)
-        # a link that waits for these keys takes them from its next step; one that does not, kme_lead_steps later
-        first = -1 if seq == 0 else step if self._dry(i, self.der_id, step) else step + self.lead
+        stream = self.link_keys.streams.get((i, self.der_id))
+        dry = self.pools[i, self.der_id].dry_step(step, self.link_keys.layout_of(i, self.der_id).bits,
+                                                  KEY_BITS if stream is None else 0)
+        # kme_lead_steps from now, but no later than the step the pool runs dry at: the sender then never starves
+        # a step while the batch waits
+        first = -1 if seq == 0 else min(step + self.lead, dry)
         self.proposed[i][seq] = first
         self.ack_pubs[i].publish(String(data=json.dumps({"seq": seq, "first_step": first})))
         if self.to_fetch[i]:
@@ -330,11 +333,25 @@ class DerKme:
         for i in [source] if source is not None else list(self.ack_pubs):
             if any(first <= step for first in self.proposed.get(i, {}).values()):
                 return True
-            if self.ready_links and self._dry(i, self.der_id, step):
-                dry = self.dry_word.get(i)
-                if dry is None or dry > step:
-                    return True
+            if self.ready_links and self._dry(i, self.der_id, step) and not self._said_dry(i, step):
+                return True
         return False
+
+    def _said_dry(self, i: int, step: int) -> bool:
+        """DER ``i`` said its link to this DER is dry from ``step`` or before (and no batch came since)."""
+        dry = self.dry_word.get(i)
+        return dry is not None and dry <= step
+
+    def waiting_for(self, step: int) -> str:
+        """What keeps ``step`` from being drawn, as a phrase ("" when nothing)."""
+        out = []
+        for i in sorted(self.ack_pubs):
+            proposed = sorted(s for s, first in self.proposed.get(i, {}).items() if first <= step)
+            if proposed:
+                out.append(f"DER {i}'s confirmation of batch(es) {proposed} of link {i}>{self.der_id}")
+            elif self._dry(i, self.der_id, step) and not self._said_dry(i, step):
+                out.append(f"DER {i}'s next batch of link {i}>{self.der_id}, or its word that none comes")
+        return "; ".join(out)
 
     @property
     def ready_links(self) -> bool:
@@ -356,11 +373,15 @@ class DerKme:
             self.waiting_since = self.waiting_since or now
             if now - self.waiting_since < self.wait_s:
                 return True
+        waited = 0.0 if self.waiting_since is None else time.monotonic() - self.waiting_since
         self.waiting_since = None
         for j in dry:
             if self.dry_said.get(j) is None:
                 self.dry_said[j] = step
                 self.keys_pubs[j].publish(String(data=json.dumps({"dry_from": step})))
+                why = "keys on the way did not come" if j in coming else "no keys on the way"
+                self.node.get_logger().warning(f"link {self.der_id}>{j} dry from step {step} ({why}; waited "
+                                               f"{waited:.2f} s): its steps starve until the next batch")
         return False
 
     def hold(self, source: int, msg) -> None:

@@ -209,6 +209,7 @@ class DerNode(PlanNode):
             self.kme.drain()  # what the KME answered since
             if self.measurement is not None and not self.links_sent:
                 self.resume()  # the wait for keys on the way may be over
+            self._say_waiting_for_keys()
         if self.measurement is not None and self.links_sent and \
                 time.monotonic() - self.measurement_since > self.neighbour_timeout:
             missing = [j for j in self.measurement.neighbors if j not in self.inbox[self.measurement.step]]
@@ -220,6 +221,17 @@ class DerNode(PlanNode):
                                            tuple(j for j in m.neighbors if j not in missing), m.sharing_signal,
                                            m.droop_gain, m.output, m.local_value, m.mixing_purity)
             self.try_step()
+
+    def _say_waiting_for_keys(self) -> None:
+        """Log, every :data:`WAITING_LOG_PERIOD_S` s, what a step held back by its key batches waits for."""
+        m, now = self.measurement, time.monotonic()
+        if m is None or now - self.measurement_since < WAITING_LOG_PERIOD_S / 5 or \
+                now - self._said_waiting < WAITING_LOG_PERIOD_S / 5:
+            return
+        waiting = self.kme.waiting_for(m.step) if self.links_sent else "keys on the way for its own links"
+        if waiting:
+            self._said_waiting = now
+            self.get_logger().warning(f"step {m.step} waits {now - self.measurement_since:.1f} s for {waiting}")
 
     def _say_waiting(self) -> None:
         """Log what the node still waits for, every :data:`WAITING_LOG_PERIOD_S` s until it is ready and the
@@ -377,9 +389,11 @@ class DerNode(PlanNode):
         for j, count in sorted(self.published.items()):
             self.get_logger().info(f"published {count} packets on {self.link_pubs[j].topic_name}")
         self.get_logger().info(f"rejected {sum(self.rejected.values())} packets: {dict(self.rejected)}")
-        digests = self.link_keys.digests(self.answered_step) if isinstance(self.link_keys, OtpLinkKeys) else {}
+        pools = self.link_keys if isinstance(self.link_keys, OtpLinkKeys) else None
+        digests = pools.digests(self.answered_step) if pools is not None else {}
         for (i, j), (bits, digest) in digests.items():
-            starved = self.link_keys.streams[i, j].starved  # the streams of these digests
+            assert pools is not None  # digests come from pools
+            starved = pools.streams[i, j].starved  # the streams of these digests
             self.get_logger().info(f"key pool {i}>{j}: {bits} bits taken through step {self.answered_step}, "
                                    f"ledger {digest}; starved steps: {StepRanges.of(starved).text() or 'none'}")
         if self.kme is not None:
