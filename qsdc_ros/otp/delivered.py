@@ -25,7 +25,8 @@ class Batch:
     Attributes
     ----------
     seq : int
-        Its number on its link, from 0.
+        Its number on its link, from 0 (a batch refused at either end is delivered at neither: numbers may
+        miss).
     first_step : int
         The first step that may draw its bits (-1: from the start, the Wegman-Carter hash key included).
     keys : tuple of (str, bytes)
@@ -58,15 +59,18 @@ class DeliveredPool(KeyPool):
         self.dt = dt
         self.waiting: deque[Batch] = deque()  # delivered, in seq order, not yet taken in
         self.delivered = 0  # batches handed to the pool
+        self.last_seq = -1
         self.keys_taken_in = 0
 
     def deliver(self, batch: Batch) -> None:
-        """Hand the pool its next batch (batches come in seq order; a step takes it in from its first step)."""
-        if batch.seq != self.delivered:
-            raise ValueError(f"link {self.source}>{self.destination}: batch {batch.seq} delivered, batch "
-                             f"{self.delivered} expected")
+        """Hand the pool its next batch (batches come in seq order, a refused one missing; a step takes it in
+        from its first step)."""
+        if batch.seq <= self.last_seq:
+            raise ValueError(f"link {self.source}>{self.destination}: batch {batch.seq} delivered after batch "
+                             f"{self.last_seq}")
         self.waiting.append(batch)
         self.delivered += 1
+        self.last_seq = batch.seq
         if batch.first_step < 0:
             self.advance(0.0, -1)
 

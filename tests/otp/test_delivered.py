@@ -49,8 +49,9 @@ def test_a_batch_is_taken_in_at_its_first_step_and_not_before():
 
 def test_batches_come_in_order_or_are_refused():
     pool = DeliveredPool(1, 2, DT)
-    with pytest.raises(ValueError, match="batch 1 delivered, batch 0 expected"):
-        pool.deliver(Batch(1, -1, (("k", b"\0" * 32),)))
+    pool.deliver(Batch(1, -1, (("k1", b"\0" * 32),)))  # batch 0 refused at an end: delivered at neither
+    with pytest.raises(ValueError, match="batch 1 delivered after batch 1"):
+        pool.deliver(Batch(1, 5, (("k2", b"\0" * 32),)))
 
 
 @pytest.mark.parametrize("held, waiting, expected", [

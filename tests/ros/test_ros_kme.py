@@ -102,13 +102,16 @@ OUTAGE = {"t_end": str(STEPS // 100), "key_mode": "otp", "key_source": "etsi014"
           "kme_prefetch_steps": str(PREFETCH), "kme_lead_steps": "5"}
 OUTAGE_S = 3.0
 PACING = {"real time": True, "lockstep": False}
+#: the lockstep run's KME also does wrong once each: a key_ID again (2nd enc_keys of link 1>2), keys 8 bits short
+#: (4th), keys 8 bits short at dec_keys (5th)
+FAULTS = {"real time": {}, "lockstep": {"repeat_id": 2, "short_key": 4, "short_dec": 5}}
 
 
 class Outage:
     """A :class:`~standard_kme.StandardKme` that stops for :data:`OUTAGE_S` once it served the third batch of link
     1>2, and starts again on the same port; ``served``: the bits it had served each link when it stopped."""
 
-    def __init__(self, root):
+    def __init__(self, root, faults):
         import threading
 
         from qsdc_ros.cli import main
@@ -116,7 +119,7 @@ class Outage:
         from standard_kme import StandardKme
 
         assert main(["kme", "certs", str(root / "certs"), "--scenario", "three-node"]) == 0
-        self.kme = StandardKme(root / "certs").start()
+        self.kme = StandardKme(root / "certs", faults=faults).start()
         self.file = root / "kme.yaml"
         self.file.write_text(f"kme_url: {self.kme.url}\nca_cert: certs/ca.crt\nsae_certs: certs\n")
         self.served: dict = {}
@@ -141,7 +144,7 @@ class Outage:
 def outages(tmp_path_factory):
     """pacing -> (output folder, its :class:`Outage`): both runs at once."""
     roots = {name: tmp_path_factory.mktemp(f"kme-outage-{name.replace(' ', '-')}") for name in PACING}
-    outages = {name: Outage(root) for name, root in roots.items()}
+    outages = {name: Outage(root, FAULTS[name]) for name, root in roots.items()}
     try:
         outs = ros_runs([("three-node", KEYED, {**OUTAGE, "kme": str(outages[name].file)}, roots[name] / "run",
                           dict(eavesdropper=False, recorder=False, compose=["network=plant,der1-3"],
@@ -176,8 +179,15 @@ def test_a_kme_of_the_standard_serves_every_link_to_the_end(outages, pacing):
     assert set(kme.calls_of("enc_keys")) == links and set(kme.calls_of("dec_keys")) == links
     log = network_log(out)
     for der in (1, 2, 3):  # the two ends held the same bits at every step: every packet passed its tag
-        rejected = re.search(rf"\[qsdc_der{der}\]: rejected (\d+) packets", log)
-        assert rejected is not None and int(rejected.group(1)) == 0, rejected
+        rejected = re.search(rf"\[qsdc_der{der}\]: rejected \d+ packets: (\{{.*\}})", log)
+        assert rejected is not None and set(re.findall(r"'(\w+)'", rejected.group(1))) <= {"bad_kme_keys"}, rejected
+    # a key_ID given again, keys of another size at either end: refused, counted, never used (the tags passed)
+    refused = {int(d): int(n) for d, n in re.findall(r"\[qsdc_der(\d)\]: KME batches: .*; keys refused: (\d+)", log)}
+    assert set(kme.faults_done) == set(FAULTS[pacing]), kme.faults_done  # each done, once
+    assert refused[1] >= (1 if FAULTS[pacing].get("repeat_id") else 0) + (1 if "short_key" in FAULTS[pacing] else 0)
+    assert refused[2] >= (1 if "short_dec" in FAULTS[pacing] else 0), refused
+    if not FAULTS[pacing]:
+        assert not any(refused.values()), refused
 
 
 def check_outage(ranges, served, longest: float):

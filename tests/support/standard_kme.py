@@ -26,10 +26,16 @@ class StandardKme:
     ----------
     certs : Path
         A folder with ``ca.crt`` (it signs the SAEs' certificates) and ``kme.crt``/``kme.key``.
+    faults : dict of str to int
+        What it does wrong once, on link der1>der2, at the n-th call from 1: ``repeat_id`` (enc_keys gives a
+        key_ID it gave before), ``short_key`` (enc_keys gives keys 8 bits shorter than asked), ``short_dec``
+        (dec_keys gives the keys 8 bits shorter).
     """
 
-    def __init__(self, certs: Path, key_size: int = 256, seed: int = 1):
+    def __init__(self, certs: Path, key_size: int = 256, seed: int = 1, faults: dict[str, int] | None = None):
         self.certs, self.key_size = Path(certs), key_size
+        self.faults = dict(faults or {})
+        self.faults_done: Counter[str] = Counter()
         self.rng = random.Random(seed)
         self.issued: dict[tuple[str, str], dict[str, bytes]] = {}  # (master, slave) -> key_ID -> key
         self.calls: Counter[tuple[str, str, str]] = Counter()  # (call, master, slave)
@@ -71,14 +77,31 @@ class StandardKme:
             return web.json_response({"message": "size or number out of range"}, status=400)
         with self.lock:
             self.calls["enc_keys", master, slave] += 1
+            fault = self._fault("enc_keys", master, slave)
             keys = self.issued.setdefault((master, slave), {})
             out = []
             for _ in range(number):
                 key_id = str(uuid.UUID(int=self.rng.getrandbits(128), version=4))
-                keys[key_id] = self.rng.getrandbits(size).to_bytes(size // 8, "little")
+                if fault == "repeat_id" and not out:
+                    key_id = self.first_id
+                bits = size - 8 if fault == "short_key" else size
+                keys[key_id] = self.rng.getrandbits(bits).to_bytes(bits // 8, "little")
                 out.append({"key_ID": key_id, "key": base64.b64encode(keys[key_id]).decode()})
+            self.first_id = getattr(self, "first_id", out[0]["key_ID"])
             self.bits_served[master, slave] += number * size
         return web.json_response({"keys": out})
+
+    def _fault(self, call: str, master: str, slave: str) -> str | None:
+        """The fault to do at this call (link der1>der2 only), once each."""
+        if (master, slave) != ("der1", "der2"):
+            return None
+        for fault, n in self.faults.items():
+            if fault.startswith("short_dec") != (call == "dec_keys") or self.faults_done[fault]:
+                continue
+            if self.calls[call, master, slave] == n:
+                self.faults_done[fault] += 1
+                return fault
+        return None
 
     async def dec_keys(self, request: web.Request) -> web.Response:
         slave, master = self.caller(request), request.match_info["sae"]
@@ -91,7 +114,9 @@ class StandardKme:
             if any(k not in keys for k in ids):
                 return web.json_response({"message": "unknown key_ID"}, status=400)
             self.calls["dec_keys", master, slave] += 1
-            out = [{"key_ID": k, "key": base64.b64encode(keys.pop(k)).decode()} for k in ids]
+            short = self._fault("dec_keys", master, slave) == "short_dec"
+            out = [{"key_ID": k, "key": base64.b64encode(keys.pop(k)[:-1] if short else keys.pop(k)).decode()}
+                   for k in ids]
         return web.json_response({"keys": out})
 
     # --- up and down --------------------------------------------------------------------------

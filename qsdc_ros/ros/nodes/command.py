@@ -39,6 +39,7 @@ ABOUT = {
     "eavesdropper": "taps the plan's channel links and records them to the bag DIR/eve",
     "recorder": "records measurements, commands, plant state, /clock, /diagnostics to DIR/run",
     "forger": "false data injection on the link the plan names: forged or replayed packets",
+    "kme": "the run's own ETSI GS QKD 014 key manager (key_source=etsi014): its certificates and kme.yaml in DIR/kme",
 }
 #: the ROS parameters a DER started without --plan or --scenario reads (name -> default)
 PARAMETERS: dict[str, Any] = {"plan": "", "node": "", "scenario": "", "der_id": 0, "controller": "", "settings": [""]}

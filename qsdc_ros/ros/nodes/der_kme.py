@@ -153,6 +153,9 @@ class DerKme:
         self.announced: dict[int, dict[int, tuple]] = defaultdict(dict)
         self.fetched_bits: Counter[int] = Counter()  # bits fetched or being fetched, per destination
         self.fetching: set[int] = set()
+        self.next_seq: Counter[int] = Counter()  # per destination
+        self.seen: dict[tuple[int, int], set[str]] = defaultdict(set)  # link -> every key_ID it had: none twice
+        self.refused_keys = 0  # keys of another size, repeated or unknown IDs: never used
         # as slave (links i>me): IDs to fetch in order, keys held until confirmed, and the steps proposed for them
         self.to_fetch: dict[int, list[tuple[int, list[str]]]] = defaultdict(list)
         self.held: dict[int, dict[int, tuple]] = defaultdict(dict)
@@ -213,7 +216,8 @@ class DerKme:
             return
         missing = KEY_BITS + (step + self.prefetch) * bits - self.fetched_bits[j]
         number = math.ceil(missing / self.key_bits)
-        seq = len(self.announced[j]) + self.pools[self.der_id, j].delivered
+        seq = self.next_seq[j]
+        self.next_seq[j] += 1
         self.fetching.add(j)
         self.client.call(("enc", j, seq, number), lambda: self._enc_keys(f"der{j}", number))
 
@@ -237,9 +241,31 @@ class DerKme:
         for j in self.keys_pubs:
             self._fetch(j)
 
+    def _bad_keys(self, link: tuple[int, int], keys) -> str | None:
+        """Why ``keys`` cannot be used on ``link`` (a size other than asked, a key_ID twice or seen before), or
+        None; the IDs of good keys are remembered."""
+        ids = [k for k, _ in keys]
+        sizes = sorted({8 * len(key) for _, key in keys} - {self.key_bits})
+        if sizes:
+            return f"keys of {sizes[0]} bits, not the {self.key_bits} asked for"
+        if len(set(ids)) < len(ids) or self.seen[link] & set(ids):
+            return f"key_ID {next(k for k in ids if k in self.seen[link] or ids.count(k) > 1)} given again"
+        self.seen[link] |= set(ids)
+        return None
+
+    def _refuse_keys(self, link: tuple[int, int], count: int, why: str) -> None:
+        self.refused_keys += count
+        self.node.reject(f"/qsdc/kme/keys/der{link[0]}_to_der{link[1]}", "bad_kme_keys",
+                         f"{count} keys from the KME refused, never used: {why}")
+
     def _on_enc(self, j: int, seq: int, number: int, keys) -> None:
         self.fetching.discard(j)
         self.exhausted.discard(j)
+        why = self._bad_keys((self.der_id, j), keys)
+        if why is not None:
+            self._refuse_keys((self.der_id, j), len(keys), why)
+            self._fetch(j)
+            return
         self.fetched_bits[j] += 8 * sum(len(k) for _, k in keys)
         self.announced[j][seq] = tuple(keys)
         self.keys_pubs[j].publish(String(data=json.dumps({"seq": seq, "key_IDs": [k for k, _ in keys]})))
@@ -247,17 +273,26 @@ class DerKme:
     def on_ack(self, j: int, msg: String) -> None:
         """The receiver of link me>j holds batch ``seq`` and proposes its first step: take it (or the next step
         this DER draws, if it drew the proposed one already), fill the pool, confirm."""
+        topic = f"/qsdc/kme/acks/der{self.der_id}_to_der{j}"
         try:
             word = json.loads(msg.data)
-            seq, proposed = int(word["seq"]), int(word["first_step"])
+            seq = int(word["seq"])
+            refused = str(word["refused"]) if "refused" in word else None
+            proposed = int(word["first_step"]) if refused is None else 0
         except (ValueError, KeyError, TypeError) as exc:
-            self._refuse(f"/qsdc/kme/acks/der{self.der_id}_to_der{j}", f"malformed acknowledgement: {exc}")
+            self._refuse(topic, f"malformed acknowledgement: {exc}")
             return
         keys = self.announced[j].pop(seq, None)
         if keys is None:
-            self._refuse(f"/qsdc/kme/acks/der{self.der_id}_to_der{j}", f"acknowledges batch {seq}, not announced")
+            self._refuse(topic, f"acknowledges batch {seq}, not announced")
             return
-        first = -1 if seq == 0 else max(proposed, self._next_step(self.der_id, j))
+        if refused is not None:  # the receiver could not take it: used by neither end, fetched again
+            self.fetched_bits[j] -= 8 * sum(len(k) for _, k in keys)
+            self._refuse_keys((self.der_id, j), len(keys), f"DER {j} refused batch {seq}: {refused}")
+            self._fetch(j)
+            return
+        pool = self.pools[self.der_id, j]
+        first = -1 if pool.delivered == 0 else max(proposed, self._next_step(self.der_id, j))
         self.pools[self.der_id, j].deliver(Batch(seq, first, keys))
         self.keys_pubs[j].publish(String(data=json.dumps({"seq": seq, "first_step": first})))
         self.dry_said[j] = None
@@ -283,6 +318,9 @@ class DerKme:
             self._refuse(topic, f"malformed message: {exc}")
             return
         if "key_IDs" in word:
+            if len(set(ids)) < len(ids) or self.seen[i, self.der_id] & set(ids):
+                self._nack(i, seq, "a key_ID given again")
+                return
             self.to_fetch[i].append((seq, ids))
             if len(self.to_fetch[i]) == 1 and self.client is not None:
                 self._fetch_ids(i)
@@ -300,8 +338,19 @@ class DerKme:
         assert self.client is not None  # the caller checked
         self.client.call(("dec", i, seq, len(ids)), lambda: self.client.client.dec_keys(f"der{i}", ids))
 
+    def _nack(self, i: int, seq: int, why: str) -> None:
+        """Refuse batch ``seq`` of link i>me (counted); its sender drops it."""
+        self._refuse_keys((i, self.der_id), 1, f"batch {seq}: {why}")
+        self.ack_pubs[i].publish(String(data=json.dumps({"seq": seq, "refused": why})))
+
     def _on_dec(self, i: int, seq: int, keys) -> None:
         self.to_fetch[i].pop(0)
+        why = self._bad_keys((i, self.der_id), keys)
+        if why is not None:
+            self._nack(i, seq, why)
+            if self.to_fetch[i]:
+                self._fetch_ids(i)
+            return
         self.held[i][seq] = tuple(keys)
         step = self._next_step(i, self.der_id)
         stream = self.link_keys.streams.get((i, self.der_id))
@@ -309,7 +358,8 @@ class DerKme:
                                                   KEY_BITS if stream is None else 0)
         # kme_lead_steps from now, but no later than the step the pool runs dry at: the sender then never starves
         # a step while the batch waits
-        first = -1 if seq == 0 else min(step + self.lead, dry)
+        first = -1 if self.pools[i, self.der_id].delivered == 0 and not self.proposed[i] else \
+            min(step + self.lead, dry)
         self.proposed[i][seq] = first
         self.ack_pubs[i].publish(String(data=json.dumps({"seq": seq, "first_step": first})))
         if self.to_fetch[i]:
@@ -429,13 +479,15 @@ class DerKme:
     def values(self) -> dict[str, int]:
         """Counts for the DER's status."""
         return {"kme_batches_in": sum(p.delivered for p in self.pools.values()),
-                "kme_call_failures": sum(self.failures.values()), "kme_bad_messages": self.refused_messages}
+                "kme_call_failures": sum(self.failures.values()), "kme_bad_messages": self.refused_messages,
+                "kme_keys_refused": self.refused_keys}
 
     def report(self) -> None:
         """Log the batches each link took in and the calls that failed (read by tests and users)."""
         batches = {f"{i}>{j}": pool.delivered for (i, j), pool in sorted(self.pools.items())}
         self.node.get_logger().info(f"KME batches: {json.dumps(batches)}; failed calls: "
-                                    f"{json.dumps(dict(sorted(self.failures.items())))}")
+                                    f"{json.dumps(dict(sorted(self.failures.items())))}; keys refused: "
+                                    f"{self.refused_keys}")
 
     def stop(self) -> None:
         if self.client is not None:

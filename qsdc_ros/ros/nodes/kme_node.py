@@ -22,7 +22,9 @@ from ...kme.config import write_kme_file
 from ...kme.server import KmeServer
 from ...kme.store import KeyStore, scenario_sources
 from ...plan.model import RunPlan
+from .command import parse
 from .diagnostics import OK, WARN, Status
+from .hosting import host
 from .plan_node import PlanNode
 
 #: the run's own KME's folder in the run's output folder: its certificates and the KME file
@@ -92,3 +94,9 @@ class KmeNode(PlanNode):
     def close(self) -> None:
         self.server.stop()
         super().close()
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``qsdc_kme --plan P --out DIR`` (``ros2 run qsdc_ros qsdc_kme ...``): the run's own KME of a run plan in
+    this process, until the run is done or SIGINT/SIGTERM; the exit status."""
+    return host(parse("kme", argv), {"kme": KmeNode})
