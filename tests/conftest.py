@@ -79,12 +79,7 @@ SKIPS = {"ros": lambda: ROS_MISSING, "netns": _netns_missing}
 
 def pytest_collection_modifyitems(config, items):
     """Tests carrying a marker of :data:`SKIPS` are skipped, one by one, where the machine lacks what it names;
-    the other tests of their module still run. The files holding a test marked slow go first, in the shuffled
-    order pytest-randomly gave them (it shuffles before this hook), then the rest: the workers (``--dist
-    loadfile``) take the long files while fast ones are left to even out their ends, instead of one idling
-    while the other runs a 3-minute file last."""
-    slow = {item.path for item in items if item.get_closest_marker("slow") is not None}
-    items.sort(key=lambda item: item.path not in slow)  # stable: the order within each group stays
+    the other tests of their module still run."""
     reasons = {}
     for item in items:
         for marker in SKIPS:
