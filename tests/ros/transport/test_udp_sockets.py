@@ -180,7 +180,9 @@ def test_a_reader_stopped_while_its_writers_send_a_burst_loses_nothing_and_drops
             wait_for("the burst reached the stopped reader", settled, 60)
         finally:
             os.kill(reader.proc.pid, signal.SIGCONT)
-        result = json.loads(wait_for("the reader's counts", lambda: reader.said("{"), 150))
+        # longer than the reader's own limit (240 s after it was ready), so a slow burst ends in its counts (what
+        # it lost, what its sockets dropped) rather than in this deadline
+        result = json.loads(wait_for("the reader's counts", lambda: reader.said("{"), 260))
     finally:
         writer.stop()
         reader.stop()
