@@ -166,6 +166,7 @@ def test_a_reader_stopped_while_its_writers_send_a_burst_loses_nothing_and_drops
         wait_for("the writer matched every reader", lambda: writer.said("matched"), 120)
         wait_for("the reader matched every writer", lambda: reader.said("ready"), 120)
         os.kill(reader.proc.pid, signal.SIGSTOP)
+        stopped = time.monotonic()
         try:
             writer.proc.stdin.write(f"go {count}\n")
             writer.proc.stdin.flush()
@@ -180,6 +181,7 @@ def test_a_reader_stopped_while_its_writers_send_a_burst_loses_nothing_and_drops
             wait_for("the burst reached the stopped reader", settled, 60)
         finally:
             os.kill(reader.proc.pid, signal.SIGCONT)
+            stopped = time.monotonic() - stopped
         # longer than the reader's own limit (240 s after it was ready), so a slow burst ends in its counts (what
         # it lost, what its sockets dropped) rather than in this deadline
         result = json.loads(wait_for("the reader's counts", lambda: reader.said("{"), 260))
@@ -187,5 +189,7 @@ def test_a_reader_stopped_while_its_writers_send_a_burst_loses_nothing_and_drops
         writer.stop()
         reader.stop()
     received = sum(result["counts"].values())
-    assert (result["dropped"], received) == (0, topics * count)
+    # the stop's length and what the reader's queues held when it was let go say which way a failure went
+    assert (result["dropped"], received) == (0, topics * count), \
+        f"stopped {stopped:.1f} s with {last['bytes']} bytes queued at its sockets"
     assert last["bytes"] > 2 * 212992  # what the system's default buffer could not have held
