@@ -149,6 +149,13 @@ def rx_queue_bytes(pid: int) -> int:
     return total
 
 
+#: the longest the reader stays stopped (s): well inside Fast DDS's 20 s participant lease. A reader stopped
+#: longer may, on waking, drop its writers' participant before it reads what they sent (their announcements wait
+#: in the same queues): the whole burst is then lost to it. The writers' heartbeats to the stopped reader can keep
+#: its queues changing for that long on a loaded machine (stopped 20.8 s, 4.4 MB queued, 0 received: a full suite)
+STOP_LIMIT_S = 10.0
+
+
 @pytest.mark.ros
 @pytest.mark.slow
 def test_a_reader_stopped_while_its_writers_send_a_burst_loses_nothing_and_drops_nothing(ros_domain):
@@ -173,11 +180,11 @@ def test_a_reader_stopped_while_its_writers_send_a_burst_loses_nothing_and_drops
             wait_for("the writer sent its burst", lambda: writer.said("sent"), 120)
             last = {"bytes": -1, "since": time.monotonic()}
 
-            def settled():  # the burst is in the reader's queues once they stop growing
+            def settled():  # the burst is in the reader's queues once they stop growing, or after STOP_LIMIT_S
                 now = rx_queue_bytes(reader.proc.pid)
                 if now != last["bytes"]:
                     last.update(bytes=now, since=time.monotonic())
-                return time.monotonic() - last["since"] > 1.0
+                return time.monotonic() - last["since"] > 1.0 or time.monotonic() - stopped > STOP_LIMIT_S
             wait_for("the burst reached the stopped reader", settled, 60)
         finally:
             os.kill(reader.proc.pid, signal.SIGCONT)
